@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.25)
+project(trigrasp VERSION 0.1.0 DESCRIPTION "Global grasp planning on triangle meshes" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(TRIGRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TRIGRASP_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ON)
+option(TRIGRASP_BUILD_SMOOTH "Build the Ipopt smooth-surface baseline" ON)
+option(TRIGRASP_BUILD_CLOUD "Build the PCL point-cloud variant" ON)
+option(TRIGRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Qhull REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+if(TRIGRASP_BUILD_SMOOTH)
+  find_package(Ceres REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+endif()
+if(TRIGRASP_BUILD_CLOUD)
+  find_package(PCL REQUIRED COMPONENTS common io search kdtree features)
+endif()
+
+# Warnings and sanitizers apply to the project's own targets only.
+function(trigrasp_target_defaults target)
+  target_compile_features(${target} PUBLIC cxx_std_17)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+  if(TRIGRASP_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+add_subdirectory(src/trigrasp)
+if(TRIGRASP_BUILD_SMOOTH AND EXISTS ${PROJECT_SOURCE_DIR}/baselines/smooth_ipopt/CMakeLists.txt)
+  add_subdirectory(baselines/smooth_ipopt)
+endif()
+if(TRIGRASP_BUILD_CLOUD AND EXISTS ${PROJECT_SOURCE_DIR}/baselines/pointcloud_pcl/CMakeLists.txt)
+  add_subdirectory(baselines/pointcloud_pcl)
+endif()
+add_subdirectory(src/cli)
+if(EXISTS ${PROJECT_SOURCE_DIR}/datasets/CMakeLists.txt)
+  add_subdirectory(datasets)
+endif()
+
+if(TRIGRASP_BUILD_TESTS)
+  enable_testing()
+endif()
+if(TRIGRASP_BUILD_TESTS OR TRIGRASP_BUILD_BENCHMARKS)
+  add_subdirectory(tests)
+endif()
+
+# Installation: the library, its public headers, the command and a CMake package config.
+include(CMakePackageConfigHelpers)
+install(TARGETS trigrasp EXPORT trigraspTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY src/trigrasp/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/trigrasp
+        FILES_MATCHING PATTERN "*.h")
+install(TARGETS trigrasp_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT trigraspTargets NAMESPACE trigrasp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trigrasp)
+configure_package_config_file(src/trigrasp/trigraspConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/trigraspConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trigrasp)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/trigraspConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trigraspConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/trigraspConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trigrasp)

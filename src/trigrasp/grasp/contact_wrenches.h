@@ -1,0 +1,46 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "trigrasp/mesh/surface_point.h"
+#include "trigrasp/mesh/triangle_mesh.h"
+
+namespace trigrasp {
+
+using Wrench = Eigen::Matrix<double, 6, 1>;
+using Wrenches = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+
+// A hard-finger contact: position p_W and outward unit surface normal n_out.
+struct Contact {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  Eigen::Vector3d n_out = Eigen::Vector3d::UnitZ();
+};
+
+// The friction model and the torque convention: w = [d ; (p - torque_origin) x d / torque_scale].
+struct GraspModel {
+  double mu = 0.5;       // friction coefficient
+  int cone_edges = 8;    // m
+  Eigen::Vector3d torque_origin = Eigen::Vector3d::Zero();  // c, the centre of mass by default
+  double torque_scale = 1.0;                                 // rho, the largest radius by default
+
+  // Returns false and says why when an option is out of range.
+  bool IsValid(std::string* error) const;
+};
+
+// mu and m as given, c and rho from the mesh (its centre of mass and max radius), so Q does not
+// change when the object is scaled.
+GraspModel MeshGraspModel(const TriangleMesh& mesh, double mu, int cone_edges);
+
+// 6 by (n m) elementary wrenches: column i m + j is edge j of contact i's cone. The cone opens
+// around the inward normal -n_out. Throws InputError for an invalid model or a non-unit normal.
+Wrenches ContactWrenches(const std::vector<Contact>& contacts, const GraspModel& model);
+
+// 6 by m: the wrenches of one contact, written into `out` (resized when needed).
+void ContactWrenchesOf(const Contact& contact, const GraspModel& model, Wrenches* out);
+
+// The contact at a mesh point: its position and the face's outward normal.
+Contact ContactAt(const TriangleMesh& mesh, const SurfacePoint& point);
+
+}  // namespace trigrasp

@@ -1,0 +1,18 @@
+#pragma once
+
+#include <Eigen/Core>
+
+namespace trigrasp {
+
+// A deterministic orthonormal tangent frame (t1, t2) of unit vector n, with t1 x t2 = n. t1 is the
+// normalised cross product of n with the coordinate axis least aligned with it, so the frame
+// depends continuously on n away from the switching boundaries and is the same on every run.
+void TangentFrame(const Eigen::Vector3d& n, Eigen::Vector3d* t1, Eigen::Vector3d* t2);
+
+// 3 by m edges of the polyhedral friction cone around the inward unit normal n_in:
+//   d_j = n_in + mu (cos(theta_j) t1 + sin(theta_j) t2),  theta_j = 2 pi j / m,  j = 0..m-1,
+// with (t1, t2) = TangentFrame(n_in). The normal component is 1 (not normalised), as the paper's
+// Sec. III says. Throws InputError unless mu >= 0, m >= 3 and n_in has unit length within 1e-6.
+Eigen::Matrix3Xd FrictionCone(const Eigen::Vector3d& n_in, double mu, int m);
+
+}  // namespace trigrasp

@@ -1,0 +1,15 @@
+#pragma once
+
+#include "trigrasp/mesh/surface_point.h"
+#include "trigrasp/random.h"
+
+namespace trigrasp {
+
+// A uniform random point of face f.
+SurfacePoint SamplePointInFace(const TriangleMesh& mesh, int face, Rng& rng);
+
+// A uniform random point of the whole surface: a face drawn with probability proportional to its
+// area, then a uniform point in it.
+SurfacePoint SampleSurfacePoint(const TriangleMesh& mesh, Rng& rng);
+
+}  // namespace trigrasp

@@ -1,0 +1,48 @@
+#pragma once
+
+#include <vector>
+
+#include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/mesh/surface_point.h"
+#include "trigrasp/random.h"
+
+namespace trigrasp {
+
+// What Algorithm 1 needs from the surface it plans on. The triangle walker (MeshSurface) and the
+// point-cloud variant implement it; Algorithm 1 and the random sampler are written once, on top.
+// A location is a SurfacePoint whose `face` is the element it lies on (a triangle, or a cloud
+// point with alpha1 = alpha2 = 0).
+class GraspSurface {
+ public:
+  virtual ~GraspSurface() = default;
+
+  // Number of elements (triangles or points).
+  virtual int num_elements() const = 0;
+  // A uniform random location of the surface (area-weighted for a mesh).
+  virtual SurfacePoint RandomLocation(Rng& rng) const = 0;
+  // The candidate moves of Algorithm 2 from `from` with step S, appended to `out` (cleared
+  // first). A candidate that cannot be used (e.g. it would cross a boundary edge) is left out.
+  virtual void Candidates(const SurfacePoint& from, double step, Rng& rng,
+                          std::vector<SurfacePoint>* out) const = 0;
+  // The contact (position, outward normal) at a location.
+  virtual Contact ContactAt(const SurfacePoint& location) const = 0;
+};
+
+// The triangle walker's surface: Eqs. 5-10 in the face's (alpha1, alpha2); a candidate outside the
+// face becomes a uniform random point of the neighbour across the edge the segment leaves through
+// (through a vertex: one of the two edges at random); across a boundary edge it is dropped.
+class MeshSurface final : public GraspSurface {
+ public:
+  explicit MeshSurface(const TriangleMesh& mesh) : mesh_(mesh) {}
+  int num_elements() const override { return mesh_.num_faces(); }
+  SurfacePoint RandomLocation(Rng& rng) const override;
+  void Candidates(const SurfacePoint& from, double step, Rng& rng,
+                  std::vector<SurfacePoint>* out) const override;
+  Contact ContactAt(const SurfacePoint& location) const override;
+  const TriangleMesh& mesh() const { return mesh_; }
+
+ private:
+  const TriangleMesh& mesh_;
+};
+
+}  // namespace trigrasp

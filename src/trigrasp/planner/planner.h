@@ -1,0 +1,98 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/planner/grasp_surface.h"
+#include "trigrasp/quality/quality.h"
+
+namespace trigrasp {
+
+// How Algorithm 1 decides that a restart has converged (paper, lines 15-23).
+enum class Convergence {
+  // Rounds over a random permutation of the fingers until a whole round improves nothing (the
+  // text: "this process repeats until no further improvements are possible"). Default.
+  kRounds,
+  // The pseudo-code as printed: Converged is set by the first finger of a round that fails to
+  // improve Best, and the restart ends when that round is over.
+  kLiteral,
+};
+
+struct PlannerOptions {
+  int fingers = 4;           // n
+  int K = 100;               // random grasps that set the threshold Thr (Sec. V; Sec. IV says 90)
+  int restarts = 10;         // R
+  Metric metric = Metric::kL1;
+  Evaluator evaluator = Evaluator::kFast;
+  Convergence convergence = Convergence::kRounds;
+  double initial_step = 0.5;  // S at the start of every restart (Sec. IV)
+  // S' = S (v - b) / |v| can grow when the best value crosses from negative to positive (v small,
+  // b < 0); the step is capped here. The paper says only that S "decreases".
+  double max_step = 0.5;
+  // A step below this ends the local improvement of a finger (S -> 0 as v -> b).
+  double min_step = 1e-9;
+  // Exact pruning: a candidate proved unable to beat the current best is not fully evaluated.
+  // It never changes the result or the path (a test checks).
+  bool prune = true;
+  // Safeguards against an endless loop; reaching one is reported in the result.
+  long max_draws_per_restart = 1000000;  // random grasps drawn to pass Thr
+  int max_moves_per_improve = 100000;    // accepted moves of one finger in one Improve call
+  int threads = 0;                       // 0: all cores
+  std::uint64_t seed = 1;
+  bool record_paths = false;  // every accepted location of every finger, for Fig. 6
+  bool record_curve = false;  // best-so-far Q after every evaluation, for Fig. 7
+
+  bool IsValid(std::string* error) const;
+};
+
+// One restart of Algorithm 1.
+struct RestartResult {
+  std::vector<SurfacePoint> start;     // the random grasp that passed Thr
+  double start_q = 0.0;
+  std::vector<SurfacePoint> contacts;  // the local optimum
+  double q = 0.0;
+  long draws = 0;                      // random grasps drawn to pass Thr
+  bool threshold_reached = true;       // false: max_draws_per_restart hit, best draw used
+  long evaluations = 0;                // every Q the paper would compute in this restart
+  long full_evaluations = 0;
+  long pruned_evaluations = 0;
+  int rounds = 0;
+  std::vector<int> triangles_visited;  // distinct elements visited, per finger
+  // record_paths: per finger, the sequence of locations it held (start first).
+  std::vector<std::vector<SurfacePoint>> paths;
+  // record_curve: Q of each evaluation in order, NaN where pruned (proved below the best).
+  std::vector<double> evaluated_q;
+};
+
+struct PlanResult {
+  std::vector<SurfacePoint> contacts;  // the best of the restarts' optima
+  double q = 0.0;
+  bool force_closure = false;
+  double threshold = 0.0;              // Thr, the best of the K initial grasps
+  int best_restart = -1;
+  long evaluations = 0;                // every Q the paper would compute (Fig. 7's x axis)
+  long full_evaluations = 0;           // of which fully evaluated
+  long pruned_evaluations = 0;         // of which proved unable to win without a hull
+  std::vector<int> triangles_visited;      // per finger, in the best restart (Table IV)
+  std::vector<int> triangles_visited_all;  // per finger, distinct over all restarts
+  double seconds = 0.0;                // wall time of planning
+  std::vector<RestartResult> restarts;
+  // record_curve: best-so-far Q after each evaluation (K phase, then restarts in order).
+  std::vector<double> curve;
+  std::string message;                 // empty, or what a safeguard did
+};
+
+// Algorithm 1 on a surface. Throws InputError for invalid options. Deterministic: the same
+// options give the same result for any number of threads (restart r draws from stream r + 1 of
+// the seed; the K phase from stream 0).
+PlanResult PlanGrasp(const GraspSurface& surface, const GraspModel& model,
+                     const PlannerOptions& options);
+
+// The paper's random-sampling baseline (Sec. V-A): draw `evaluations` random grasps, keep the
+// best. Uses fingers, metric, evaluator, seed, record_curve of the options.
+PlanResult SampleGrasps(const GraspSurface& surface, const GraspModel& model,
+                        const PlannerOptions& options, long evaluations);
+
+}  // namespace trigrasp

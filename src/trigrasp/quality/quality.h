@@ -1,0 +1,64 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <limits>
+#include <string>
+
+#include "trigrasp/grasp/contact_wrenches.h"
+
+namespace trigrasp {
+
+enum class Metric {
+  kL1,    // the paper's: the convex hull of all n m elementary wrenches
+  kLinf,  // the Minkowski sum of the contacts' cones (m^n points)
+};
+
+enum class Evaluator {
+  kFast,   // exact support-function search (GJK outside, expanding polytope inside); default
+  kQhull,  // reference: the full hull with reentrant qhull
+};
+
+const char* MetricName(Metric metric);        // "l1", "linf"
+const char* EvaluatorName(Evaluator evaluator);  // "fast", "qhull"
+// Parse a name; throw InputError naming the bad value and the accepted ones.
+Metric ParseMetric(const std::string& name);
+Evaluator ParseEvaluator(const std::string& name);
+
+struct QualityOptions {
+  Metric metric = Metric::kL1;
+  Evaluator evaluator = Evaluator::kFast;
+  // kLinf only: the wrenches come in consecutive groups of this many columns, one group a contact.
+  int group_size = 8;
+  // kLinf only: refuse (InputError) when the Minkowski sum would have more points than this.
+  long max_linf_points = 1L << 20;
+  // When finite, the evaluator may stop as soon as it has proved Q < cutoff; it then returns
+  // below_cutoff = true and q is an upper bound (< cutoff), not the exact value. When Q >= cutoff
+  // the result is exactly what it would be without a cutoff.
+  double cutoff = -std::numeric_limits<double>::infinity();
+};
+
+struct QualityResult {
+  // Ferrari-Canny Q (design.md): the radius of the largest origin-centred ball inside the hull
+  // when the origin is interior; minus the distance from the origin to the hull otherwise; 0 on
+  // the boundary or for a lower-dimensional hull containing the origin.
+  double q = std::numeric_limits<double>::quiet_NaN();
+  bool force_closure = false;  // q > 0
+  bool below_cutoff = false;   // see QualityOptions::cutoff
+  Evaluator evaluator = Evaluator::kFast;
+  // The facet nearest the origin (interior case) or the separating plane through the nearest
+  // point (exterior case): unit normal u and offset d, with u . w <= d on the hull. Valid when
+  // has_facet; not set for below_cutoff results or lower-dimensional hulls.
+  bool has_facet = false;
+  Wrench facet_normal = Wrench::Zero();
+  double facet_offset = 0.0;
+  // Empty, or what was met: e.g. "lower-dimensional hull (rank 5)", "qhull retried with QJ".
+  std::string degeneracy;
+  int facets = 0;      // facets built (qhull) or polytope facets created (fast)
+  int iterations = 0;  // support queries (fast) / qhull attempts
+};
+
+// Q of the wrenches W (6 by N). Throws InputError for non-finite entries, N = 0, or (kLinf) a
+// column count that is not a multiple of group_size or too many Minkowski points.
+QualityResult EvaluateQuality(const Wrenches& W, const QualityOptions& options = {});
+
+}  // namespace trigrasp
