@@ -41,7 +41,6 @@ struct PlannerOptions {
   int max_moves_per_improve = 100000;    // accepted moves of one finger in one Improve call
   int threads = 0;                       // 0: all cores
   std::uint64_t seed = 1;
-  bool record_paths = false;  // every accepted location of every finger, for Fig. 6
   bool record_curve = false;  // best-so-far Q after every evaluation, for Fig. 7
 
   bool IsValid(std::string* error) const;
@@ -60,7 +59,7 @@ struct RestartResult {
   long pruned_evaluations = 0;
   int rounds = 0;
   std::vector<int> triangles_visited;  // distinct elements visited, per finger
-  // record_paths: per finger, the sequence of locations it held (start first).
+  // Per finger, the sequence of locations it held (start first): every accepted move.
   std::vector<std::vector<SurfacePoint>> paths;
   // record_curve: Q of each evaluation in order, NaN where pruned (proved below the best).
   std::vector<double> evaluated_q;
