@@ -21,9 +21,9 @@ enum class Convergence {
 };
 
 struct PlannerOptions {
-  int fingers = 4;           // n
-  int K = 100;               // random grasps that set the threshold Thr (Sec. V; Sec. IV says 90)
-  int restarts = 10;         // R
+  int fingers = 4;    // n
+  int K = 100;        // random grasps that set the threshold Thr (Sec. V; Sec. IV says 90)
+  int restarts = 10;  // R
   Metric metric = Metric::kL1;
   Evaluator evaluator = Evaluator::kFast;
   Convergence convergence = Convergence::kRounds;
@@ -48,16 +48,20 @@ struct PlannerOptions {
 
 // One restart of Algorithm 1.
 struct RestartResult {
-  std::vector<SurfacePoint> start;     // the random grasp that passed Thr
+  std::vector<SurfacePoint> start;  // the random grasp that passed Thr
   double start_q = 0.0;
   std::vector<SurfacePoint> contacts;  // the local optimum
   double q = 0.0;
-  long draws = 0;                      // random grasps drawn to pass Thr
-  bool threshold_reached = true;       // false: max_draws_per_restart hit, best draw used
-  long evaluations = 0;                // every Q the paper would compute in this restart
+  long draws = 0;                 // random grasps drawn to pass Thr
+  bool threshold_reached = true;  // false: max_draws_per_restart hit, best draw used
+  long evaluations = 0;           // every Q the paper would compute in this restart
   long full_evaluations = 0;
   long pruned_evaluations = 0;
   int rounds = 0;
+  // Per round, how many fingers improved Best (Algorithm 1, lines 18-22).
+  std::vector<int> improved_fingers;
+  double final_step = 0.0;             // S when the restart ended
+  std::vector<double> accepted_q;      // Q after every accepted move (start first)
   std::vector<int> triangles_visited;  // distinct elements visited, per finger
   // Per finger, the sequence of locations it held (start first): every accepted move.
   std::vector<std::vector<SurfacePoint>> paths;
@@ -69,18 +73,18 @@ struct PlanResult {
   std::vector<SurfacePoint> contacts;  // the best of the restarts' optima
   double q = 0.0;
   bool force_closure = false;
-  double threshold = 0.0;              // Thr, the best of the K initial grasps
+  double threshold = 0.0;  // Thr, the best of the K initial grasps
   int best_restart = -1;
-  long evaluations = 0;                // every Q the paper would compute (Fig. 7's x axis)
-  long full_evaluations = 0;           // of which fully evaluated
-  long pruned_evaluations = 0;         // of which proved unable to win without a hull
+  long evaluations = 0;                    // every Q the paper would compute (Fig. 7's x axis)
+  long full_evaluations = 0;               // of which fully evaluated
+  long pruned_evaluations = 0;             // of which proved unable to win without a hull
   std::vector<int> triangles_visited;      // per finger, in the best restart (Table IV)
   std::vector<int> triangles_visited_all;  // per finger, distinct over all restarts
-  double seconds = 0.0;                // wall time of planning
+  double seconds = 0.0;                    // wall time of planning
   std::vector<RestartResult> restarts;
   // record_curve: best-so-far Q after each evaluation (K phase, then restarts in order).
   std::vector<double> curve;
-  std::string message;                 // empty, or what a safeguard did
+  std::string message;  // empty, or what a safeguard did
 };
 
 // Algorithm 1 on a surface. Throws InputError for invalid options. Deterministic: the same

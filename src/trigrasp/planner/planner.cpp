@@ -1,0 +1,454 @@
+#include "trigrasp/planner/planner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "trigrasp/error.h"
+
+namespace trigrasp {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A candidate is pruned only when an upper bound on its Q is below the value it must beat by
+// more than this, so pruning can never reject a candidate the full evaluation would accept.
+constexpr double kPruneMargin = 1e-12;
+// Directions kept for the planner-side bound: the nearest facets of the latest accepted grasps.
+constexpr int kMaxBoundDirections = 4;
+
+using Clock = std::chrono::steady_clock;
+
+// Everything one thread needs to evaluate grasps that differ from a current one in one finger:
+// the wrench blocks of the fixed fingers are computed once and reused (design.md, issue 6).
+class GraspEvaluator {
+ public:
+  GraspEvaluator(const GraspSurface& surface, const GraspModel& model,
+                 const PlannerOptions& options)
+      : surface_(surface), model_(model), options_(options), m_(model.cone_edges) {
+    quality_.metric = options.metric;
+    quality_.evaluator = options.evaluator;
+    quality_.group_size = m_;
+    W_.resize(6, static_cast<Eigen::Index>(options.fingers) * m_);
+  }
+
+  // Sets the current grasp and returns its exact Q (never pruned).
+  double SetGrasp(const std::vector<SurfacePoint>& grasp) {
+    for (int i = 0; i < options_.fingers; ++i) {
+      ContactWrenchesOf(surface_.ContactAt(grasp[i]), model_, &block_);
+      W_.middleCols(static_cast<Eigen::Index>(i) * m_, m_) = block_;
+    }
+    const QualityResult r = Evaluate(W_, -kInf);
+    RememberDirection(r);
+    return r.q;
+  }
+
+  // Q of the current grasp with finger i moved to `location`, or NaN when proved below
+  // `must_beat` (pruned). Counts the evaluation. The current grasp is left unchanged.
+  double EvaluateMove(int finger, const SurfacePoint& location, double must_beat,
+                      RestartResult* stats) {
+    W_candidate_ = W_;
+    ContactWrenchesOf(surface_.ContactAt(location), model_, &block_);
+    W_candidate_.middleCols(static_cast<Eigen::Index>(finger) * m_, m_) = block_;
+    return Count(EvaluateWithBound(W_candidate_, must_beat, &last_), stats);
+  }
+
+  // Remembers the candidate of the last EvaluateMove as the best of its batch so far.
+  void KeepLastAsBest() {
+    best_block_ = block_;
+    best_ = last_;
+  }
+
+  // Moves finger i of the current grasp to the kept best candidate.
+  void CommitBest(int finger) {
+    W_.middleCols(static_cast<Eigen::Index>(finger) * m_, m_) = best_block_;
+    RememberDirection(best_);
+  }
+
+  // Q of a whole new grasp, or NaN when proved below `must_beat`. Counts the evaluation.
+  double EvaluateGrasp(const std::vector<SurfacePoint>& grasp, double must_beat,
+                       RestartResult* stats) {
+    W_candidate_.resize(6, W_.cols());
+    for (int i = 0; i < options_.fingers; ++i) {
+      ContactWrenchesOf(surface_.ContactAt(grasp[i]), model_, &block_);
+      W_candidate_.middleCols(static_cast<Eigen::Index>(i) * m_, m_) = block_;
+    }
+    QualityResult r;
+    const double q = EvaluateWithBound(W_candidate_, must_beat, &r);
+    return Count(q, stats);
+  }
+
+ private:
+  double Count(double q, RestartResult* stats) const {
+    ++stats->evaluations;
+    if (std::isnan(q)) {
+      ++stats->pruned_evaluations;
+    } else {
+      ++stats->full_evaluations;
+    }
+    return q;
+  }
+
+  QualityResult Evaluate(const Wrenches& W, double cutoff) {
+    quality_.cutoff = cutoff;
+    return EvaluateQuality(W, quality_);
+  }
+
+  // Support function of the hull the metric uses: Q(W) <= h(u) for every unit u.
+  double Support(const Wrenches& W, const Wrench& u) const {
+    if (options_.metric == Metric::kL1) return (u.transpose() * W).maxCoeff();
+    double h = 0.0;
+    for (int i = 0; i < options_.fingers; ++i) {
+      h += (u.transpose() * W.middleCols(static_cast<Eigen::Index>(i) * m_, m_)).maxCoeff();
+    }
+    return h;
+  }
+
+  double EvaluateWithBound(const Wrenches& W, double must_beat, QualityResult* result) {
+    if (!options_.prune) {
+      *result = Evaluate(W, -kInf);
+      return result->q;
+    }
+    if (std::isfinite(must_beat)) {
+      for (const Wrench& u : directions_) {
+        if (Support(W, u) < must_beat - kPruneMargin) return kNaN;
+      }
+    }
+    *result = Evaluate(W, must_beat);
+    return result->below_cutoff ? kNaN : result->q;
+  }
+
+  void RememberDirection(const QualityResult& r) {
+    if (!options_.prune || !r.has_facet) return;
+    if (static_cast<int>(directions_.size()) == kMaxBoundDirections) {
+      directions_.erase(directions_.begin());
+    }
+    directions_.push_back(r.facet_normal);
+  }
+
+  const GraspSurface& surface_;
+  const GraspModel& model_;
+  const PlannerOptions& options_;
+  const int m_;
+  QualityOptions quality_;
+  Wrenches W_, W_candidate_, block_, best_block_;
+  QualityResult last_, best_;
+  std::vector<Wrench> directions_;
+};
+
+std::vector<SurfacePoint> RandomGrasp(const GraspSurface& surface, int fingers, Rng& rng) {
+  std::vector<SurfacePoint> grasp(fingers);
+  for (auto& p : grasp) p = surface.RandomLocation(rng);
+  return grasp;
+}
+
+std::vector<int> RandomPermutation(int n, Rng& rng) {
+  std::vector<int> perm(n);
+  for (int i = 0; i < n; ++i) perm[i] = i;
+  for (int i = n - 1; i > 0; --i) std::swap(perm[i], perm[UniformInt(rng, i + 1)]);
+  return perm;
+}
+
+// The K phase (Algorithm 1, lines 3-7): the best Q of K random grasps. Drawn from stream 0, the
+// same stream as the random sampler, so both start from the same grasps.
+double Threshold(const GraspSurface& surface, const GraspModel& model,
+                 const PlannerOptions& options, RestartResult* stats) {
+  GraspEvaluator evaluator(surface, model, options);
+  Rng rng = StreamRng(options.seed, 0);
+  double thr = -kInf;
+  for (int k = 0; k < options.K; ++k) {
+    const auto grasp = RandomGrasp(surface, options.fingers, rng);
+    const double q = evaluator.EvaluateGrasp(grasp, thr, stats);
+    if (options.record_curve) stats->evaluated_q.push_back(q);
+    if (!std::isnan(q) && q > thr) {
+      thr = q;
+      stats->start = grasp;
+      stats->start_q = q;
+    }
+  }
+  return thr;
+}
+
+// Algorithm 2: improve finger i with the others fixed until no candidate beats the current value.
+double Improve(int finger, double step, double value, const GraspSurface& surface,
+               const PlannerOptions& options, GraspEvaluator* evaluator,
+               std::vector<SurfacePoint>* grasp, std::vector<std::set<int>>* visited,
+               std::vector<SurfacePoint>* candidates, Rng& rng, RestartResult* stats) {
+  if (step < options.min_step) return value;
+  for (int moves = 0; moves < options.max_moves_per_improve; ++moves) {
+    surface.Candidates((*grasp)[finger], step, rng, candidates);
+    int best = -1;
+    double best_q = value;
+    for (int j = 0; j < static_cast<int>(candidates->size()); ++j) {
+      // A candidate must beat the current value and the best candidate so far (ties keep the
+      // earlier one), so anything proved below best_q is pruned without changing the choice.
+      const double q = evaluator->EvaluateMove(finger, (*candidates)[j], best_q, stats);
+      if (options.record_curve) stats->evaluated_q.push_back(q);
+      if (!std::isnan(q) && q > best_q) {
+        best = j;
+        best_q = q;
+        evaluator->KeepLastAsBest();
+      }
+    }
+    if (best < 0) return value;
+    (*grasp)[finger] = (*candidates)[best];
+    evaluator->CommitBest(finger);
+    value = best_q;
+    stats->accepted_q.push_back(value);
+    (*visited)[finger].insert((*grasp)[finger].face);
+    stats->paths[finger].push_back((*grasp)[finger]);
+  }
+  return value;
+}
+
+// One restart of Algorithm 1 (lines 11-23) from stream r + 1 of the seed.
+RestartResult RunRestart(int r, double thr, const GraspSurface& surface, const GraspModel& model,
+                         const PlannerOptions& options) {
+  RestartResult out;
+  Rng rng = StreamRng(options.seed, static_cast<std::uint64_t>(r) + 1);
+  GraspEvaluator evaluator(surface, model, options);
+  const int n = options.fingers;
+
+  // Lines 12-13: random grasps until one reaches Thr. A draw proved below Thr is pruned.
+  std::vector<SurfacePoint> grasp;
+  double value = -kInf;
+  std::vector<SurfacePoint> best_draw;
+  double best_draw_q = -kInf;
+  for (;;) {
+    auto draw = RandomGrasp(surface, n, rng);
+    ++out.draws;
+    const double q = evaluator.EvaluateGrasp(draw, thr, &out);
+    if (options.record_curve) out.evaluated_q.push_back(q);
+    if (!std::isnan(q) && q >= thr) {
+      grasp = std::move(draw);
+      value = q;
+      break;
+    }
+    if (!std::isnan(q) && q > best_draw_q) {
+      best_draw_q = q;
+      best_draw = draw;
+    }
+    if (out.draws >= options.max_draws_per_restart) {
+      out.threshold_reached = false;
+      grasp = best_draw.empty() ? std::move(draw) : std::move(best_draw);
+      break;
+    }
+  }
+  value = evaluator.SetGrasp(grasp);  // exact, also when the safeguard took a pruned draw
+  out.start = grasp;
+  out.start_q = value;
+  out.accepted_q.push_back(value);
+
+  std::vector<std::set<int>> visited(n);
+  out.paths.assign(n, {});
+  for (int i = 0; i < n; ++i) {
+    visited[i].insert(grasp[i].face);
+    out.paths[i].push_back(grasp[i]);
+  }
+
+  // Lines 14-23. Best starts at the starting grasp's Q in every restart (the pseudo-code's
+  // -infinity would make the first step update S (v - b) / |v| infinite).
+  double best = value;
+  double step = options.initial_step;
+  std::vector<SurfacePoint> candidates;
+  for (;;) {
+    ++out.rounds;
+    int improved = 0;
+    bool some_finger_failed = false;
+    for (const int finger : RandomPermutation(n, rng)) {
+      const double v = Improve(finger, step, value, surface, options, &evaluator, &grasp, &visited,
+                               &candidates, rng, &out);
+      value = v;
+      if (v > best) {
+        step = std::min(options.max_step, step * (v - best) / std::abs(v));
+        best = v;
+        ++improved;
+      } else {
+        some_finger_failed = true;
+      }
+    }
+    out.improved_fingers.push_back(improved);
+    if (options.convergence == Convergence::kLiteral ? some_finger_failed : improved == 0) break;
+    if (step < options.min_step) break;
+  }
+  out.final_step = step;
+  out.contacts = grasp;
+  out.q = value;
+  out.triangles_visited.resize(n);
+  for (int i = 0; i < n; ++i) out.triangles_visited[i] = static_cast<int>(visited[i].size());
+  return out;
+}
+
+int ThreadCount(int requested, int work) {
+  int t = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
+  return std::max(1, std::min(t, work));
+}
+
+// Runs body(i) for i in [0, count) on `threads` threads; the first exception is rethrown.
+template <typename Body>
+void ParallelFor(int count, int threads, Body body) {
+  if (threads <= 1) {
+    for (int i = 0; i < count; ++i) body(i);
+    return;
+  }
+  std::atomic<int> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&] {
+      for (int i = next++; i < count; i = next++) {
+        try {
+          body(i);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(error_mutex);
+          if (!error) error = std::current_exception();
+        }
+      }
+    });
+  }
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+}
+
+void AppendCurve(const std::vector<double>& evaluated_q, double* best, std::vector<double>* curve) {
+  for (const double q : evaluated_q) {
+    if (!std::isnan(q)) *best = std::max(*best, q);
+    curve->push_back(*best);
+  }
+}
+
+void CheckOptions(const GraspModel& model, const PlannerOptions& options) {
+  std::string error;
+  if (!model.IsValid(&error)) throw InputError(error);
+  if (!options.IsValid(&error)) throw InputError(error);
+}
+
+}  // namespace
+
+bool PlannerOptions::IsValid(std::string* error) const {
+  std::ostringstream why;
+  if (fingers < 2)
+    why << "fingers must be at least 2, got " << fingers;
+  else if (K < 1)
+    why << "K must be at least 1, got " << K;
+  else if (restarts < 1)
+    why << "restarts must be at least 1, got " << restarts;
+  else if (!(initial_step > 0.0) || !std::isfinite(initial_step))
+    why << "initial step must be positive, got " << initial_step;
+  else if (!(max_step >= initial_step) || !std::isfinite(max_step))
+    why << "max step must be at least the initial step, got " << max_step;
+  else if (!(min_step >= 0.0))
+    why << "min step must be non-negative, got " << min_step;
+  else if (max_draws_per_restart < 1)
+    why << "max draws per restart must be at least 1, got " << max_draws_per_restart;
+  else if (max_moves_per_improve < 1)
+    why << "max moves per improvement must be at least 1, got " << max_moves_per_improve;
+  else if (threads < 0)
+    why << "threads must be non-negative, got " << threads;
+  if (why.str().empty()) return true;
+  if (error) *error = why.str();
+  return false;
+}
+
+PlanResult PlanGrasp(const GraspSurface& surface, const GraspModel& model,
+                     const PlannerOptions& options) {
+  CheckOptions(model, options);
+  if (surface.num_elements() < 1) throw InputError("the surface has no elements to grasp");
+  const auto t0 = Clock::now();
+
+  RestartResult k_phase;
+  const double thr = Threshold(surface, model, options, &k_phase);
+
+  PlanResult result;
+  result.threshold = thr;
+  result.restarts.resize(options.restarts);
+  ParallelFor(options.restarts, ThreadCount(options.threads, options.restarts),
+              [&](int r) { result.restarts[r] = RunRestart(r, thr, surface, model, options); });
+
+  const int n = options.fingers;
+  std::vector<std::set<int>> visited_all(n);
+  result.evaluations = k_phase.evaluations;
+  result.full_evaluations = k_phase.full_evaluations;
+  result.pruned_evaluations = k_phase.pruned_evaluations;
+  std::vector<std::string> notes;
+  for (int r = 0; r < options.restarts; ++r) {
+    const RestartResult& rr = result.restarts[r];
+    if (result.best_restart < 0 || rr.q > result.q) {
+      result.best_restart = r;
+      result.q = rr.q;
+    }
+    result.evaluations += rr.evaluations;
+    result.full_evaluations += rr.full_evaluations;
+    result.pruned_evaluations += rr.pruned_evaluations;
+    for (int i = 0; i < n; ++i) {
+      for (const SurfacePoint& p : rr.paths[i]) visited_all[i].insert(p.face);
+    }
+    if (!rr.threshold_reached) notes.push_back("restart " + std::to_string(r));
+  }
+  const RestartResult& best = result.restarts[result.best_restart];
+  result.contacts = best.contacts;
+  result.force_closure = result.q > 0.0;
+  result.triangles_visited = best.triangles_visited;
+  result.triangles_visited_all.resize(n);
+  for (int i = 0; i < n; ++i) {
+    result.triangles_visited_all[i] = static_cast<int>(visited_all[i].size());
+  }
+  if (!notes.empty()) {
+    std::string msg = "no random grasp reached Thr within " +
+                      std::to_string(options.max_draws_per_restart) + " draws in";
+    for (const auto& note : notes) msg += " " + note;
+    result.message = msg + "; the best draw was used";
+  }
+  if (options.record_curve) {
+    double running = -kInf;
+    AppendCurve(k_phase.evaluated_q, &running, &result.curve);
+    for (const RestartResult& rr : result.restarts)
+      AppendCurve(rr.evaluated_q, &running, &result.curve);
+  }
+  result.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return result;
+}
+
+PlanResult SampleGrasps(const GraspSurface& surface, const GraspModel& model,
+                        const PlannerOptions& options, long evaluations) {
+  CheckOptions(model, options);
+  if (evaluations < 1) {
+    throw InputError("evaluations must be at least 1, got " + std::to_string(evaluations));
+  }
+  if (surface.num_elements() < 1) throw InputError("the surface has no elements to grasp");
+  const auto t0 = Clock::now();
+  GraspEvaluator evaluator(surface, model, options);
+  Rng rng = StreamRng(options.seed, 0);  // the planner's K phase draws the same first grasps
+  RestartResult stats;
+  PlanResult result;
+  double best = -kInf;
+  for (long e = 0; e < evaluations; ++e) {
+    auto grasp = RandomGrasp(surface, options.fingers, rng);
+    const double q = evaluator.EvaluateGrasp(grasp, best, &stats);
+    if (!std::isnan(q) && (result.contacts.empty() || q > best)) {
+      best = q;
+      result.contacts = std::move(grasp);
+    }
+    if (options.record_curve) result.curve.push_back(best);
+  }
+  result.q = best;
+  result.force_closure = best > 0.0;
+  result.threshold = best;
+  result.evaluations = stats.evaluations;
+  result.full_evaluations = stats.full_evaluations;
+  result.pruned_evaluations = stats.pruned_evaluations;
+  result.triangles_visited.assign(options.fingers, 1);
+  result.triangles_visited_all.assign(options.fingers, 1);
+  result.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace trigrasp

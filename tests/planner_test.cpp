@@ -1,0 +1,350 @@
+#include "trigrasp/planner/planner.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "trigrasp/error.h"
+#include "trigrasp/mesh/triangle_mesh.h"
+
+namespace trigrasp {
+namespace {
+
+// A unit cube [-1, 1]^3 as 12 outward-oriented triangles.
+TriangleMesh Cube() {
+  Eigen::MatrixX3d V(8, 3);
+  V << -1, -1, -1, 1, -1, -1, 1, 1, -1, -1, 1, -1, -1, -1, 1, 1, -1, 1, 1, 1, 1, -1, 1, 1;
+  Eigen::MatrixX3i F(12, 3);
+  F << 0, 2, 1, 0, 3, 2,  // z = -1
+      4, 5, 6, 4, 6, 7,   // z = +1
+      0, 1, 5, 0, 5, 4,   // y = -1
+      2, 3, 7, 2, 7, 6,   // y = +1
+      1, 2, 6, 1, 6, 5,   // x = +1
+      0, 4, 7, 0, 7, 3;   // x = -1
+  return TriangleMesh(V, F);
+}
+
+// A UV sphere of radius 1 with polar triangle fans: 2 * segments * (rings - 1) triangles.
+TriangleMesh Sphere(int segments, int rings) {
+  const int n = segments * (rings - 1) + 2;
+  Eigen::MatrixX3d V(n, 3);
+  V.row(0) << 0, 0, 1;
+  for (int r = 1; r < rings; ++r) {
+    const double theta = M_PI * r / rings;
+    for (int s = 0; s < segments; ++s) {
+      const double phi = 2 * M_PI * s / segments;
+      V.row(1 + (r - 1) * segments + s) << std::sin(theta) * std::cos(phi),
+          std::sin(theta) * std::sin(phi), std::cos(theta);
+    }
+  }
+  V.row(n - 1) << 0, 0, -1;
+  std::vector<Eigen::Vector3i> faces;
+  auto ring = [&](int r, int s) { return 1 + (r - 1) * segments + (s % segments); };
+  for (int s = 0; s < segments; ++s) faces.emplace_back(0, ring(1, s), ring(1, s + 1));
+  for (int r = 1; r + 1 < rings; ++r) {
+    for (int s = 0; s < segments; ++s) {
+      faces.emplace_back(ring(r, s), ring(r + 1, s), ring(r + 1, s + 1));
+      faces.emplace_back(ring(r, s), ring(r + 1, s + 1), ring(r, s + 1));
+    }
+  }
+  for (int s = 0; s < segments; ++s)
+    faces.emplace_back(n - 1, ring(rings - 1, s + 1), ring(rings - 1, s));
+  Eigen::MatrixX3i F(faces.size(), 3);
+  for (size_t f = 0; f < faces.size(); ++f) F.row(f) = faces[f].transpose();
+  return TriangleMesh(V, F);
+}
+
+// An open box: the cube without its top (z = +1) face.
+TriangleMesh OpenBox() {
+  const TriangleMesh cube = Cube();
+  Eigen::MatrixX3i F(10, 3);
+  int k = 0;
+  for (int f = 0; f < 12; ++f) {
+    if (f == 2 || f == 3) continue;
+    F.row(k++) = cube.faces().row(f);
+  }
+  return TriangleMesh(cube.vertices(), F);
+}
+
+PlannerOptions SmallOptions(std::uint64_t seed) {
+  PlannerOptions o;
+  o.K = 30;
+  o.restarts = 3;
+  o.seed = seed;
+  o.threads = 1;
+  return o;
+}
+
+bool AreNeighbours(const TriangleMesh& mesh, int f, int g) {
+  for (int e = 0; e < 3; ++e) {
+    if (mesh.neighbours()(f, e) == g) return true;
+  }
+  return false;
+}
+
+TEST(PlanGrasp, FindsForceClosureOnCubeAndSphere) {
+  for (const TriangleMesh& mesh : {Cube(), Sphere(16, 8)}) {
+    const MeshSurface surface(mesh);
+    const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+    const PlanResult r = PlanGrasp(surface, model, SmallOptions(7));
+    EXPECT_TRUE(r.force_closure);
+    EXPECT_GT(r.q, 0.0);
+    ASSERT_EQ(r.contacts.size(), 4u);
+    EXPECT_EQ(r.q, r.restarts[r.best_restart].q);
+    for (const RestartResult& rr : r.restarts) EXPECT_LE(rr.q, r.q);
+    EXPECT_EQ(r.evaluations, r.full_evaluations + r.pruned_evaluations);
+  }
+}
+
+TEST(PlanGrasp, ImprovementsNeverLowerQ) {
+  const TriangleMesh mesh = Sphere(16, 8);
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const PlanResult r = PlanGrasp(surface, model, SmallOptions(seed));
+    for (const RestartResult& rr : r.restarts) {
+      EXPECT_GE(rr.start_q, r.threshold);
+      ASSERT_FALSE(rr.accepted_q.empty());
+      EXPECT_EQ(rr.accepted_q.front(), rr.start_q);
+      for (size_t k = 1; k < rr.accepted_q.size(); ++k) {
+        EXPECT_GT(rr.accepted_q[k], rr.accepted_q[k - 1]);
+      }
+      EXPECT_EQ(rr.accepted_q.back(), rr.q);
+    }
+  }
+}
+
+// At convergence no move of Eqs. 5-10 that stays in the finger's face improves Q: those moves
+// are deterministic, so re-running Algorithm 2 at the final step cannot move the finger in-face.
+TEST(PlanGrasp, ConvergedGraspIsLocalOptimumOfInFaceMoves) {
+  const TriangleMesh mesh = Cube();
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  const PlanResult r = PlanGrasp(surface, model, SmallOptions(3));
+  int checked = 0;
+  for (const RestartResult& rr : r.restarts) {
+    if (rr.final_step < 1e-9) continue;
+    std::vector<Contact> contacts;
+    for (const auto& p : rr.contacts) contacts.push_back(surface.ContactAt(p));
+    for (size_t i = 0; i < rr.contacts.size(); ++i) {
+      Rng rng(99);
+      std::vector<SurfacePoint> candidates;
+      surface.Candidates(rr.contacts[i], rr.final_step, rng, &candidates);
+      for (const SurfacePoint& c : candidates) {
+        if (c.face != rr.contacts[i].face) continue;
+        auto moved = contacts;
+        moved[i] = surface.ContactAt(c);
+        const double q = EvaluateQuality(ContactWrenches(moved, model)).q;
+        EXPECT_LE(q, rr.q) << "finger " << i << " can still improve";
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 0);
+}
+
+TEST(PlanGrasp, RoundsEndWhenAWholeRoundImprovesNothing) {
+  const TriangleMesh mesh = Sphere(16, 8);
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  const PlanResult r = PlanGrasp(surface, model, SmallOptions(5));
+  for (const RestartResult& rr : r.restarts) {
+    ASSERT_EQ(static_cast<int>(rr.improved_fingers.size()), rr.rounds);
+    for (int k = 0; k + 1 < rr.rounds; ++k) EXPECT_GT(rr.improved_fingers[k], 0);
+    if (rr.final_step >= 1e-9) EXPECT_EQ(rr.improved_fingers.back(), 0);
+  }
+}
+
+TEST(PlanGrasp, LiteralConvergenceEndsAfterTheFirstRoundWithAFailure) {
+  const TriangleMesh mesh = Sphere(16, 8);
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  PlannerOptions o = SmallOptions(5);
+  o.convergence = Convergence::kLiteral;
+  const PlanResult r = PlanGrasp(surface, model, o);
+  for (const RestartResult& rr : r.restarts) {
+    ASSERT_EQ(static_cast<int>(rr.improved_fingers.size()), rr.rounds);
+    for (int k = 0; k + 1 < rr.rounds; ++k) EXPECT_EQ(rr.improved_fingers[k], o.fingers);
+    if (rr.final_step >= 1e-9) EXPECT_LT(rr.improved_fingers.back(), o.fingers);
+  }
+}
+
+TEST(PlanGrasp, FingersCrossBetweenCubeFaces) {
+  const TriangleMesh mesh = Cube();
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  int crossings = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const PlanResult r = PlanGrasp(surface, model, SmallOptions(seed));
+    for (const RestartResult& rr : r.restarts) {
+      for (const auto& path : rr.paths) {
+        for (size_t k = 1; k < path.size(); ++k) {
+          const double dot =
+              mesh.face_normals().row(path[k - 1].face).dot(mesh.face_normals().row(path[k].face));
+          if (dot < 0.5) ++crossings;  // onto another side of the cube: a 90 degree edge
+        }
+      }
+    }
+  }
+  EXPECT_GT(crossings, 0);
+}
+
+TEST(PlanGrasp, NeverStepsAcrossABoundaryEdge) {
+  const TriangleMesh mesh = OpenBox();
+  ASSERT_FALSE(mesh.closed());
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const PlanResult r = PlanGrasp(surface, model, SmallOptions(seed));
+    for (const RestartResult& rr : r.restarts) {
+      for (const auto& path : rr.paths) {
+        for (size_t k = 1; k < path.size(); ++k) {
+          const int f = path[k - 1].face, g = path[k].face;
+          EXPECT_TRUE(f == g || AreNeighbours(mesh, f, g)) << f << " -> " << g;
+        }
+      }
+    }
+  }
+  // The candidates of a point at the boundary edge never include a face across it.
+  Rng rng(1);
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    for (double a1 : {0.0, 0.5, 1.0}) {
+      SurfacePoint p{f, a1 * 0.999, 0.0};
+      std::vector<SurfacePoint> candidates;
+      surface.Candidates(p, 0.5, rng, &candidates);
+      for (const SurfacePoint& c : candidates) {
+        EXPECT_TRUE(c.face == f || AreNeighbours(mesh, f, c.face));
+      }
+    }
+  }
+}
+
+TEST(PlanGrasp, SameSeedSameResultForAnyThreadCount) {
+  const TriangleMesh mesh = Cube();
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  PlannerOptions o = SmallOptions(11);
+  o.restarts = 5;
+  const PlanResult one = PlanGrasp(surface, model, o);
+  for (int threads : {1, 2, 3, 8}) {
+    o.threads = threads;
+    const PlanResult r = PlanGrasp(surface, model, o);
+    EXPECT_EQ(r.q, one.q) << threads << " threads";
+    EXPECT_EQ(r.evaluations, one.evaluations);
+    ASSERT_EQ(r.contacts.size(), one.contacts.size());
+    for (size_t i = 0; i < r.contacts.size(); ++i) {
+      EXPECT_EQ(r.contacts[i].face, one.contacts[i].face);
+      EXPECT_EQ(r.contacts[i].alpha1, one.contacts[i].alpha1);
+      EXPECT_EQ(r.contacts[i].alpha2, one.contacts[i].alpha2);
+    }
+  }
+  o.seed = 12;
+  const PlanResult other = PlanGrasp(surface, model, o);
+  EXPECT_NE(other.contacts[0].alpha1, one.contacts[0].alpha1);
+}
+
+TEST(PlanGrasp, PruningNeverChangesThePath) {
+  const TriangleMesh mesh = Sphere(16, 8);
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    PlannerOptions o = SmallOptions(seed);
+    o.record_curve = true;
+    o.prune = true;
+    const PlanResult pruned = PlanGrasp(surface, model, o);
+    o.prune = false;
+    const PlanResult full = PlanGrasp(surface, model, o);
+    EXPECT_EQ(pruned.q, full.q);
+    EXPECT_EQ(pruned.evaluations, full.evaluations);
+    EXPECT_EQ(full.pruned_evaluations, 0);
+    EXPECT_GT(pruned.pruned_evaluations, 0);
+    EXPECT_EQ(pruned.curve, full.curve);
+    for (size_t r = 0; r < full.restarts.size(); ++r) {
+      const auto& a = pruned.restarts[r].paths;
+      const auto& b = full.restarts[r].paths;
+      ASSERT_EQ(a.size(), b.size());
+      for (size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a[i].size(), b[i].size());
+        for (size_t k = 0; k < a[i].size(); ++k) {
+          EXPECT_EQ(a[i][k].face, b[i][k].face);
+          EXPECT_EQ(a[i][k].alpha1, b[i][k].alpha1);
+          EXPECT_EQ(a[i][k].alpha2, b[i][k].alpha2);
+        }
+      }
+    }
+  }
+}
+
+TEST(PlanGrasp, RunsWithTwoToSixFingers) {
+  const TriangleMesh mesh = Sphere(16, 8);
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  for (int n = 2; n <= 6; ++n) {
+    PlannerOptions o = SmallOptions(2);
+    o.fingers = n;
+    o.K = 10;
+    o.restarts = 2;
+    const PlanResult r = PlanGrasp(surface, model, o);
+    EXPECT_EQ(static_cast<int>(r.contacts.size()), n);
+    EXPECT_EQ(static_cast<int>(r.triangles_visited.size()), n);
+    EXPECT_TRUE(std::isfinite(r.q));
+    if (n == 2) EXPECT_LE(r.q, 0.0);  // two hard fingers cannot resist every wrench
+    if (n >= 4) EXPECT_TRUE(r.force_closure);
+  }
+}
+
+TEST(PlanGrasp, RejectsBadOptions) {
+  const TriangleMesh mesh = Cube();
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  PlannerOptions o = SmallOptions(1);
+  o.fingers = 1;
+  EXPECT_THAT([&] { PlanGrasp(surface, model, o); },
+              testing::ThrowsMessage<InputError>(testing::HasSubstr("fingers must be at least 2")));
+  o = SmallOptions(1);
+  o.restarts = 0;
+  EXPECT_THAT(
+      [&] { PlanGrasp(surface, model, o); },
+      testing::ThrowsMessage<InputError>(testing::HasSubstr("restarts must be at least 1")));
+}
+
+TEST(SampleGrasps, CurveNeverDecreasesAndStartsLikeThePlanner) {
+  const TriangleMesh mesh = Cube();
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  PlannerOptions o = SmallOptions(4);
+  o.record_curve = true;
+  const PlanResult s = SampleGrasps(surface, model, o, 300);
+  ASSERT_EQ(s.curve.size(), 300u);
+  for (size_t k = 1; k < s.curve.size(); ++k) EXPECT_GE(s.curve[k], s.curve[k - 1]);
+  EXPECT_EQ(s.curve.back(), s.q);
+  const PlanResult p = PlanGrasp(surface, model, o);
+  ASSERT_GE(p.curve.size(), static_cast<size_t>(o.K));
+  for (int k = 0; k < o.K; ++k) EXPECT_EQ(p.curve[k], s.curve[k]) << k;
+  EXPECT_EQ(p.curve[o.K - 1], p.threshold);
+}
+
+// The paper's Sec. V-A claim on simple objects: at the same number of evaluations the planner's
+// mean Q beats the random sampler's. The margin is several times the spread seen over seeds.
+TEST(SampleGrasps, PlannerBeatsRandomSamplingAtEqualEvaluations) {
+  for (const TriangleMesh& mesh : {Cube(), Sphere(16, 8)}) {
+    const MeshSurface surface(mesh);
+    const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+    double planner = 0.0, sampler = 0.0;
+    const int episodes = 4;
+    for (int e = 0; e < episodes; ++e) {
+      PlannerOptions o = SmallOptions(100 + e);
+      o.restarts = 4;
+      const PlanResult p = PlanGrasp(surface, model, o);
+      const PlanResult s = SampleGrasps(surface, model, o, p.evaluations);
+      planner += p.q / episodes;
+      sampler += s.q / episodes;
+    }
+    EXPECT_GT(planner, sampler + 0.02) << "planner " << planner << " sampler " << sampler;
+  }
+}
+
+}  // namespace
+}  // namespace trigrasp
