@@ -10,11 +10,11 @@ namespace trigrasp::cli {
 
 // A batch of independent episodes, one per seed: seeds first_seed .. first_seed + episodes - 1.
 struct EpisodeBatch {
-  std::string out_path;      // JSON Lines, one record per episode; "" or "-" for stdout
+  std::string out_path;  // JSON Lines, one record per episode; "" or "-" for stdout
   long episodes = 1;
   std::uint64_t first_seed = 1;
-  int threads = 0;           // episodes run in parallel, each on one thread; 0: all cores
-  std::string label;         // shown in the progress line
+  int threads = 0;    // episodes run in parallel, each on one thread; 0: all cores
+  std::string label;  // shown in the progress line
 };
 
 // Runs run_episode(seed) for every seed of the batch that out_path does not already hold (a
