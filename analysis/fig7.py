@@ -1,0 +1,133 @@
+"""Fig. 7: mean best-so-far Q against grasp evaluations, planner (red) vs random sampler (blue).
+
+Planner: the Tables II-IV setting with --curve (best-so-far Q after every evaluation, the K phase
+then the restarts in order), for the joystick and the teapot. Sampler: `trigrasp sample` with the
+same mu, m and torque scale, 5000 evaluations (Sec. V-A). Both averaged over the episodes (100).
+A planner episode that has finished keeps its final value in the mean (it has returned its grasp);
+the red curve ends at the longest planner episode, and a dotted line marks the planner's mean
+evaluation count. Writes OUT/fig7.png, OUT/fig7.csv (the two mean curves per object, and the
+fraction of planner episodes still running) and OUT/fig7_summary.csv (equal-evaluation comparison).
+"""
+
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pipeline as pl  # noqa: E402
+
+FIG7_OBJECTS = ["joystick", "teapot"]
+SAMPLER_EVALUATIONS = 5000
+QUICK_SAMPLER_EVALUATIONS = 1000
+
+
+def sampler_evaluations(args):
+    return QUICK_SAMPLER_EVALUATIONS if args.quick else SAMPLER_EVALUATIONS
+
+
+def planner_records(args, obj):
+    settings = pl.main_settings(args, obj, curve=True)
+    return pl.episodes(args, "plan", settings, args.episodes, label="fig7 planner %s" % obj)
+
+
+def sampler_records(args, obj):
+    chosen = pl.calibration(args)
+    settings = pl.sampler_settings(args, obj, chosen["mu"], chosen["cone_edges"],
+                                   chosen["torque_scale"], sampler_evaluations(args))
+    return pl.episodes(args, "sample", settings, args.episodes, label="fig7 sampler %s" % obj)
+
+
+def mean_curves(records, length):
+    """Mean best-so-far after e = 1..length evaluations (finished curves held) and running share."""
+    import numpy as np
+    curves = np.full((len(records), length), np.nan)
+    running = np.zeros(length)
+    for i, record in enumerate(records):
+        curve = np.asarray(record["curve"], dtype=float)[:length]
+        if curve.size == 0:
+            pl.fail("seed %s has an empty curve" % record.get("seed"))
+        curves[i, :curve.size] = curve
+        curves[i, curve.size:] = curve[-1]
+        running[:curve.size] += 1
+    return curves.mean(axis=0), running / len(records)
+
+
+def summarise(args, obj, planner, sampler):
+    """The equal-evaluation comparison behind claim (4)."""
+    import numpy as np
+    p_evals = np.array([r["evaluations"] for r in planner], dtype=float)
+    p_final = np.array([r["q"] for r in planner], dtype=float)
+    s_curves = np.array([r["curve"] for r in sampler], dtype=float)
+    s_mean = s_curves.mean(axis=0)
+    at_mean = int(round(p_evals.mean()))
+    at = min(at_mean, s_mean.size)
+    # Per planner episode: the sampler's mean best-so-far after the same number of evaluations.
+    matched = [s_mean[min(int(e), s_mean.size) - 1] for e in p_evals]
+    wins = sum(1 for q, e in zip(p_final, p_evals)
+               if q > s_curves[:, min(int(e), s_mean.size) - 1].mean())
+    return {"object": obj, "episodes": len(planner),
+            "planner_mean_evaluations": float(p_evals.mean()),
+            "planner_std_evaluations": float(p_evals.std(ddof=1)) if len(p_evals) > 1 else None,
+            "planner_mean_q": float(p_final.mean()),
+            "sampler_mean_q_at_planner_mean_evaluations": float(s_mean[at - 1]),
+            "sampler_mean_q_matched_per_episode": float(np.mean(matched)),
+            "sampler_evaluations": int(s_mean.size),
+            "sampler_mean_q_at_end": float(s_mean[-1]),
+            "planner_episodes_above_sampler_mean_at_equal_evaluations": wins,
+            "gap_at_planner_mean_evaluations": float(p_final.mean() - s_mean[at - 1]),
+            "gap_vs_sampler_end": float(p_final.mean() - s_mean[-1])}
+
+
+def write(args):
+    plt = pl.matplotlib_pyplot()
+    import numpy as np
+    data = {}
+    for obj in FIG7_OBJECTS:
+        data[obj] = (planner_records(args, obj), sampler_records(args, obj))
+    n_samp = sampler_evaluations(args)
+    longest = max(len(r["curve"]) for obj in FIG7_OBJECTS for r in data[obj][0])
+    length = max(longest, n_samp)
+    columns, header, summaries = [], ["evaluations"], []
+    for obj in FIG7_OBJECTS:
+        planner, sampler = data[obj]
+        p_mean, p_running = mean_curves(planner, length)
+        p_len = max(len(r["curve"]) for r in planner)
+        p_mean[p_len:] = np.nan
+        s_mean, _ = mean_curves(sampler, length)
+        s_mean[n_samp:] = np.nan
+        columns += [p_mean, s_mean, p_running]
+        header += ["%s_planner_mean_q" % obj, "%s_sampler_mean_q" % obj,
+                   "%s_planner_running_fraction" % obj]
+        summaries.append(summarise(args, obj, planner, sampler))
+    rows = [[e + 1] + [float(c[e]) for c in columns] for e in range(length)]
+    pl.write_csv(os.path.join(args.out_dir, "fig7.csv"), header, rows)
+    keys = list(summaries[0].keys())
+    pl.write_csv(os.path.join(args.out_dir, "fig7_summary.csv"), keys,
+                 [[s[k] for k in keys] for s in summaries])
+
+    fig, axes = plt.subplots(1, len(FIG7_OBJECTS), figsize=(10, 3.8))
+    x = np.arange(1, length + 1)
+    for ax, obj, k in zip(axes, FIG7_OBJECTS, range(len(FIG7_OBJECTS))):
+        p_mean, s_mean = columns[3 * k], columns[3 * k + 1]
+        summary = summaries[k]
+        ax.plot(x, s_mean, color="blue", linewidth=1.3, label="random sampler")
+        ax.plot(x, p_mean, color="red", linewidth=1.3, label="planner (K 100, R 10)")
+        ax.axvline(summary["planner_mean_evaluations"], color="red", linestyle=":", linewidth=0.9,
+                   label="planner mean evaluations (%.0f)" % summary["planner_mean_evaluations"])
+        finite = np.concatenate([p_mean[np.isfinite(p_mean)], s_mean[np.isfinite(s_mean)]])
+        lo = np.percentile(finite, 1)
+        hi = finite.max()
+        ax.set_ylim(max(lo, 0.0) - 0.05 * (hi - max(lo, 0.0)), hi + 0.08 * (hi - max(lo, 0.0)))
+        ax.set_xlim(0, length)
+        ax.set_title(pl.OBJECT_LABELS[obj])
+        ax.set_xlabel("grasp evaluations")
+        ax.set_ylabel("mean best-so-far Q (%d trials)" % args.episodes)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="lower right")
+    fig.suptitle("Fig. 7: planner vs random sampler at equal evaluations", fontsize=10)
+    fig.tight_layout()
+    pl.save_figure(fig, os.path.join(args.out_dir, "fig7.png"))
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    pl.run_target("fig7", write, __doc__)

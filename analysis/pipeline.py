@@ -1,0 +1,480 @@
+"""Shared machinery of the reproduction pipeline (tables II-IV, figures 5-7, scaling, report).
+
+Every pipeline script runs as
+
+    python3 analysis/T.py --root ROOT --trigrasp build/bin/trigrasp [--episodes N] [--threads N]
+                          [--quick] [--seed S] [--out-dir DIR] [--results-dir DIR]
+
+and uses the helpers here to (1) run episodes through `trigrasp plan|sample --episodes`,
+(2) cache them in RESULTS/<experiment>/<key>.jsonl and (3) write its artifacts atomically.
+
+The results cache
+-----------------
+A key is the SHA-256 (first 16 hex digits) of a JSON object holding every setting that changes
+what an episode computes or records: the command (plan | sample), the object, the SHA-256 of the
+mesh file and of its patch file, n, K, R, mu, m, metric, evaluator, convergence, torque scale,
+pruning, the record flags (--trace, --curve), the sampler's evaluation count, the first seed, the
+quick flag and the code version. The episode count is not part of the key: a file holds every seed
+ever run for that key, a larger run extends it (the binary resumes, skipping seeds it already
+holds), and a reader takes the seeds it asked for. So the calibration's 20 episodes of the chosen
+setting are the first 20 of the 100 that Tables II-IV use, and `table3` after `table2` runs nothing.
+Quick runs (--quick) carry "quick": true in the key and never share files with full runs.
+
+The code version is the SHA-256 of the `trigrasp` binary that produced the episodes. It changes
+whenever the planner, the evaluators or the CLI are rebuilt with different code, and never when a
+file outside the binary changes (analysis scripts, docs, tests, datasets: the mesh is keyed by its
+own hash). It is conservative: a change to another subcommand linked into the same binary (the
+smooth or point-cloud baselines) also invalidates the cache; it never serves stale episodes.
+Threads are not part of the key: results do not depend on them (design.md, determinism); the
+per-episode times do, slightly, through contention, and are reported as measured.
+
+Beside each <key>.jsonl a <key>.settings.json records the settings the key hashes.
+"""
+
+import argparse
+import contextlib
+import hashlib
+import io
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+OBJECTS = ["joystick", "c_shape", "teapot", "cube", "sphere"]
+OBJECT_LABELS = {"joystick": "Joystick", "c_shape": "C shape", "teapot": "Teapot",
+                 "cube": "Cube", "sphere": "Sphere"}
+
+# The paper does not state mu, m or the torque scaling; used when no calibration exists.
+FALLBACK_CALIBRATION = {"mu": 0.5, "cone_edges": 8, "torque_scale": "max_radius"}
+
+# Sec. V: 100 episodes per object, K 100, R 10, 4 fingers.
+PAPER_K = 100
+PAPER_R = 10
+PAPER_FINGERS = 4
+QUICK_EPISODES = 3
+
+
+# ----------------------------------------------------------------------------------------------
+# Arguments
+
+
+def parse_args(description, extra=None, argv=None):
+    """The common options of every pipeline script; unknown options are ignored (with a note)."""
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--root", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                        help="repository root (default: the parent of analysis/)")
+    parser.add_argument("--trigrasp", default=None,
+                        help="the trigrasp binary (default: ROOT/build/bin/trigrasp)")
+    parser.add_argument("--episodes", type=int, default=None,
+                        help="episodes per object (default 100; 3 with --quick)")
+    parser.add_argument("--threads", type=int, default=os.cpu_count() or 1,
+                        help="episodes run in parallel (default: all cores)")
+    parser.add_argument("--quick", action="store_true",
+                        help="a few episodes and small grids, cached under separate keys (smoke run)")
+    parser.add_argument("--seed", type=int, default=1, help="seed of the first episode (default 1)")
+    parser.add_argument("--out-dir", default=None, help="artifacts (default: ROOT/paper_figures)")
+    parser.add_argument("--results-dir", default=None, help="raw episodes (default: ROOT/results)")
+    if extra is not None:
+        extra(parser)
+    args, unknown = parser.parse_known_args(argv)
+    if unknown:
+        log("ignoring unknown options: %s" % " ".join(unknown))
+    args.root = os.path.abspath(args.root)
+    if args.trigrasp is None:
+        args.trigrasp = os.path.join(args.root, "build", "bin", "trigrasp")
+    args.trigrasp = os.path.abspath(args.trigrasp)
+    if args.episodes is None:
+        args.episodes = QUICK_EPISODES if args.quick else 100
+    if args.episodes < 1:
+        fail("--episodes must be at least 1, got %d" % args.episodes)
+    if args.threads < 1:
+        fail("--threads must be at least 1, got %d" % args.threads)
+    args.out_dir = os.path.abspath(args.out_dir or os.path.join(args.root, "paper_figures"))
+    args.results_dir = os.path.abspath(args.results_dir or os.path.join(args.root, "results"))
+    os.makedirs(args.out_dir, exist_ok=True)
+    os.makedirs(args.results_dir, exist_ok=True)
+    return args
+
+
+def log(message):
+    print("[pipeline] %s" % message, file=sys.stderr, flush=True)
+
+
+class PipelineError(Exception):
+    pass
+
+
+def fail(message):
+    raise PipelineError(message)
+
+
+def run_target(target, body, description=None, extra=None):
+    """Parses the common options, runs body(args) and records its time in RESULTS/timings.json.
+
+    A PipelineError becomes one line on stderr, `trigrasp: error: TARGET: what`, and exit code 2.
+    """
+    try:
+        args = parse_args(description or "trigrasp pipeline target %s" % target, extra)
+        start = time.time()
+        body(args)
+    except PipelineError as error:
+        print("trigrasp: error: %s: %s" % (target, error), file=sys.stderr)
+        sys.exit(2)
+    elapsed = time.time() - start
+    record_timing(args, target, elapsed)
+    log("%s done in %.1f s (%d episodes computed, %d from the cache)"
+        % (target, elapsed, RunStats.computed, RunStats.cached))
+
+
+# ----------------------------------------------------------------------------------------------
+# Files
+
+
+@contextlib.contextmanager
+def atomic_open(path, mode="w"):
+    """Writes to a temporary file in the same folder, renamed over path only on success."""
+    folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", dir=folder)
+    try:
+        with os.fdopen(fd, mode) as handle:
+            yield handle
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def write_text(path, text):
+    with atomic_open(path, "w") as handle:
+        handle.write(text)
+
+
+def write_json(path, value):
+    write_text(path, json.dumps(value, indent=2, sort_keys=True) + "\n")
+
+
+def write_csv(path, header, rows):
+    """rows: lists of values; floats written with repr-like precision, None as empty."""
+    out = io.StringIO()
+    out.write(",".join(header) + "\n")
+    for row in rows:
+        out.write(",".join(csv_cell(v) for v in row) + "\n")
+    write_text(path, out.getvalue())
+
+
+def csv_cell(value):
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        if math.isnan(value):
+            return ""
+        return "%.6g" % value
+    text = str(value)
+    if "," in text or '"' in text:
+        text = '"' + text.replace('"', '""') + '"'
+    return text
+
+
+def save_figure(fig, path, dpi=150):
+    """Saves a matplotlib figure atomically (PNG)."""
+    with atomic_open(path, "wb") as handle:
+        fig.savefig(handle, format="png", dpi=dpi, bbox_inches="tight")
+
+
+def read_json(path, default=None):
+    try:
+        with open(path) as handle:
+            return json.load(handle)
+    except FileNotFoundError:
+        return default
+
+
+def sha256_file(path, _cache={}):
+    stat = os.stat(path)
+    memo = (os.path.abspath(path), stat.st_size, stat.st_mtime_ns)
+    if memo not in _cache:
+        digest = hashlib.sha256()
+        with open(path, "rb") as handle:
+            for block in iter(lambda: handle.read(1 << 20), b""):
+                digest.update(block)
+        _cache[memo] = digest.hexdigest()
+    return _cache[memo]
+
+
+def matplotlib_pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+# ----------------------------------------------------------------------------------------------
+# Meshes, paper values, calibration
+
+
+def mesh_path(args, name):
+    path = os.path.join(args.root, "datasets", "meshes", name + ".off")
+    if not os.path.isfile(path):
+        fail("mesh %s not found (run ./reproduce info to generate the datasets)" % path)
+    return path
+
+
+def patch_path(mesh):
+    path = os.path.splitext(mesh)[0] + ".patches.json"
+    return path if os.path.isfile(path) else None
+
+
+def load_patches(mesh):
+    """(face_patch list, names list) of the mesh's patch file, or (None, None)."""
+    path = patch_path(mesh)
+    if path is None:
+        return None, None
+    data = read_json(path)
+    names = []
+    for index, patch in enumerate(data.get("patches", [])):
+        names.append(patch.get("name", str(index)) if isinstance(patch, dict) else str(patch))
+    return data.get("face_patch"), names
+
+
+def paper_values(args):
+    path = os.path.join(args.root, "analysis", "paper_values.json")
+    data = read_json(path)
+    if data is None:
+        fail("%s not found: the paper's values are typed there" % path)
+    return data
+
+
+def trigrasp_version(args, _cache={}):
+    if not os.path.isfile(args.trigrasp):
+        fail("%s not found: build first (./reproduce build)" % args.trigrasp)
+    if args.trigrasp not in _cache:
+        _cache[args.trigrasp] = sha256_file(args.trigrasp)[:16]
+    return _cache[args.trigrasp]
+
+
+def calibration_paths(args):
+    name = "calibration.quick.json" if args.quick else "calibration.json"
+    return os.path.join(args.results_dir, name), os.path.join(args.out_dir, "calibration.json")
+
+
+def calibration(args):
+    """The setting the calibration chose: results/, then the committed copy, then the fallback."""
+    results_copy, out_copy = calibration_paths(args)
+    candidates = [results_copy]
+    if args.quick:
+        candidates.append(os.path.join(args.results_dir, "calibration.json"))
+    candidates += [out_copy, os.path.join(args.root, "paper_figures", "calibration.json")]
+    for path in candidates:
+        data = read_json(path)
+        if data and data.get("quick") and not args.quick:
+            continue  # a smoke run's choice never steers a full run
+        if data and "chosen" in data:
+            chosen = dict(data["chosen"])
+            chosen["source"] = os.path.relpath(path, args.root) if path.startswith(args.root) else path
+            return chosen
+    chosen = dict(FALLBACK_CALIBRATION)
+    chosen["source"] = "fallback (no calibration run)"
+    return chosen
+
+
+# ----------------------------------------------------------------------------------------------
+# Episodes
+
+
+def planner_settings(args, obj, mu, cone_edges, torque_scale, K=PAPER_K, restarts=PAPER_R,
+                     fingers=PAPER_FINGERS, metric="l1", evaluator="fast", convergence="rounds",
+                     prune=True, trace=False, curve=False, mesh=None):
+    mesh = mesh or mesh_path(args, obj)
+    return {
+        "command": "plan", "object": obj, "mesh": os.path.relpath(mesh, args.root),
+        "mesh_sha256": sha256_file(mesh),
+        "patches_sha256": sha256_file(patch_path(mesh)) if patch_path(mesh) else None,
+        "fingers": fingers, "K": K, "restarts": restarts, "mu": mu, "cone_edges": cone_edges,
+        "metric": metric, "evaluator": evaluator, "convergence": convergence,
+        "torque_scale": torque_scale, "prune": prune, "trace": trace, "curve": curve,
+        "first_seed": args.seed, "quick": bool(args.quick), "code": trigrasp_version(args),
+    }
+
+
+def sampler_settings(args, obj, mu, cone_edges, torque_scale, evaluations, fingers=PAPER_FINGERS,
+                     metric="l1", evaluator="fast", prune=True, mesh=None):
+    mesh = mesh or mesh_path(args, obj)
+    return {
+        "command": "sample", "object": obj, "mesh": os.path.relpath(mesh, args.root),
+        "mesh_sha256": sha256_file(mesh),
+        "patches_sha256": sha256_file(patch_path(mesh)) if patch_path(mesh) else None,
+        "fingers": fingers, "evaluations": evaluations, "mu": mu, "cone_edges": cone_edges,
+        "metric": metric, "evaluator": evaluator, "torque_scale": torque_scale, "prune": prune,
+        "curve": True, "first_seed": args.seed, "quick": bool(args.quick),
+        "code": trigrasp_version(args),
+    }
+
+
+def settings_key(settings):
+    blob = json.dumps(settings, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+def command_line(args, settings, episodes, out):
+    """The trigrasp command that runs `episodes` episodes of `settings` into `out`."""
+    mesh = os.path.join(args.root, settings["mesh"])
+    cmd = [args.trigrasp, settings["command"], mesh]
+    if settings["command"] == "sample":
+        cmd += ["--evaluations", str(settings["evaluations"])]
+    else:
+        cmd += ["--K", str(settings["K"]), "--restarts", str(settings["restarts"]),
+                "--convergence", settings["convergence"]]
+        if settings["trace"]:
+            cmd.append("--trace")
+        if settings["curve"]:
+            cmd.append("--curve")
+    cmd += ["--fingers", str(settings["fingers"]), "--mu", repr(float(settings["mu"])),
+            "--cone-edges", str(settings["cone_edges"]), "--metric", settings["metric"],
+            "--evaluator", settings["evaluator"], "--torque-scale", str(settings["torque_scale"]),
+            "--seed", str(settings["first_seed"]), "--threads", str(args.threads),
+            "--episodes", str(episodes), "--out", out]
+    if not settings["prune"]:
+        cmd.append("--no-prune")
+    return cmd
+
+
+def read_records(path):
+    """Records of a JSON Lines file keyed by seed; a torn last line is ignored."""
+    records = {}
+    if not os.path.isfile(path):
+        return records
+    with open(path) as handle:
+        for line in handle:
+            line = line.strip()
+            if not line:
+                continue
+            try:
+                record = json.loads(line)
+            except ValueError:
+                continue
+            if "seed" in record:
+                records[int(record["seed"])] = record
+    return records
+
+
+class RunStats:
+    """How many episodes each target computed and how many it took from the cache."""
+    computed = 0
+    cached = 0
+
+
+def episodes(args, experiment, settings, count, label=None):
+    """The records of seeds first_seed .. first_seed + count - 1, running only the missing ones."""
+    key = settings_key(settings)
+    folder = os.path.join(args.results_dir, experiment)
+    os.makedirs(folder, exist_ok=True)
+    path = os.path.join(folder, "%s-%s.jsonl" % (settings["object"], key))
+    settings_path = os.path.join(folder, "%s-%s.settings.json" % (settings["object"], key))
+    if not os.path.isfile(settings_path):
+        write_json(settings_path, settings)
+    first = int(settings["first_seed"])
+    wanted = list(range(first, first + count))
+    records = read_records(path)
+    missing = [s for s in wanted if s not in records or "error" in records[s]]
+    label = label or "%s %s" % (experiment, settings["object"])
+    if missing:
+        log("%s: %d of %d episodes cached, running %d (%s)"
+            % (label, count - len(missing), count, len(missing), os.path.relpath(path, args.root)))
+        cmd = command_line(args, settings, count, path)
+        start = time.time()
+        result = subprocess.run(cmd, stdout=subprocess.DEVNULL)
+        records = read_records(path)
+        errors = [records[s]["error"] for s in wanted if s in records and "error" in records[s]]
+        still = [s for s in wanted if s not in records]
+        if result.returncode != 0 or errors or still:
+            detail = errors[0] if errors else "exit code %d" % result.returncode
+            fail("%s failed (%s); command: %s" % (label, detail, " ".join(cmd)))
+        RunStats.computed += len(missing)
+        log("%s: %d episodes in %.1f s" % (label, len(missing), time.time() - start))
+    else:
+        RunStats.cached += count
+    return [records[s] for s in wanted]
+
+
+def main_settings(args, obj, **overrides):
+    """The Tables II-IV experiment: the calibrated setting, K 100, R 10, 4 fingers."""
+    chosen = calibration(args)
+    params = {"mu": chosen["mu"], "cone_edges": chosen["cone_edges"],
+              "torque_scale": chosen["torque_scale"]}
+    params.update(overrides)
+    return planner_settings(args, obj, **params)
+
+
+def main_episodes(args, obj, **overrides):
+    """Episodes of the shared Tables II-IV experiment (results/plan/), cached."""
+    return episodes(args, "plan", main_settings(args, obj, **overrides), args.episodes)
+
+
+def settings_summary(args, settings):
+    return ("n %d, K %d, R %d, mu %g, m %d, torque scale %s, metric %s, evaluator %s, "
+            "convergence %s, seeds %d..%d, code %s"
+            % (settings["fingers"], settings["K"], settings["restarts"], settings["mu"],
+               settings["cone_edges"], settings["torque_scale"], settings["metric"],
+               settings["evaluator"], settings["convergence"], settings["first_seed"],
+               settings["first_seed"] + args.episodes - 1, settings["code"]))
+
+
+# ----------------------------------------------------------------------------------------------
+# Statistics and tables
+
+
+def mean(values):
+    values = [float(v) for v in values]
+    return sum(values) / len(values) if values else float("nan")
+
+
+def std(values):
+    """Sample standard deviation (n - 1), as a table over 100 episodes would report."""
+    values = [float(v) for v in values]
+    if len(values) < 2:
+        return float("nan")
+    m = mean(values)
+    return math.sqrt(sum((v - m) ** 2 for v in values) / (len(values) - 1))
+
+
+def fmt(value, digits=4):
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "-"
+    if isinstance(value, int):
+        return str(value)
+    return "%.*f" % (digits, value)
+
+
+def markdown_table(header, rows, align=None):
+    align = align or ["l"] + ["r"] * (len(header) - 1)
+    marks = {"l": ":---", "r": "---:", "c": ":---:"}
+    lines = ["| " + " | ".join(header) + " |",
+             "| " + " | ".join(marks[a] for a in align) + " |"]
+    for row in rows:
+        lines.append("| " + " | ".join(str(c) for c in row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+# ----------------------------------------------------------------------------------------------
+# Timings
+
+
+def timings_path(args):
+    return os.path.join(args.results_dir, "timings.quick.json" if args.quick else "timings.json")
+
+
+def record_timing(args, target, elapsed):
+    path = timings_path(args)
+    data = read_json(path, {}) or {}
+    data[target] = {"seconds": round(elapsed, 3), "episodes_computed": RunStats.computed,
+                    "episodes_cached": RunStats.cached, "episodes_per_object": args.episodes,
+                    "threads": args.threads, "finished": time.strftime("%Y-%m-%d %H:%M:%S")}
+    write_json(path, data)

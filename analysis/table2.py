@@ -1,0 +1,57 @@
+"""Table II: mean and standard deviation of Q per object over 100 episodes (K 100, R 10, n 4).
+
+Writes OUT/table2.md and OUT/table2.csv: the paper's value, ours and the difference side by side,
+with the fraction of episodes that ended in force closure (Q > 0).
+"""
+
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pipeline as pl  # noqa: E402
+
+
+def rows(args):
+    paper = pl.paper_values(args)["table2"]["rows"]
+    out = []
+    for obj in pl.OBJECTS:
+        records = pl.main_episodes(args, obj)
+        q = [r["q"] for r in records]
+        fc = sum(1 for r in records if r.get("force_closure", r["q"] > 0)) / len(records)
+        p = paper[obj]
+        ours_mean, ours_std = pl.mean(q), pl.std(q)
+        out.append({"object": obj, "paper_mean_q": p["mean_q"], "paper_std_q": p["std_q"],
+                    "mean_q": ours_mean, "std_q": ours_std,
+                    "diff_mean_q": ours_mean - p["mean_q"], "diff_std_q": ours_std - p["std_q"],
+                    "min_q": min(q), "max_q": max(q), "force_closure": fc,
+                    "episodes": len(records)})
+    return out
+
+
+def write(args):
+    table = rows(args)
+    settings = pl.main_settings(args, "joystick")
+    header = ["object", "paper_mean_q", "paper_std_q", "mean_q", "std_q", "diff_mean_q",
+              "diff_std_q", "min_q", "max_q", "force_closure_fraction", "episodes"]
+    pl.write_csv(os.path.join(args.out_dir, "table2.csv"), header,
+                 [[r["object"], r["paper_mean_q"], r["paper_std_q"], r["mean_q"], r["std_q"],
+                   r["diff_mean_q"], r["diff_std_q"], r["min_q"], r["max_q"], r["force_closure"],
+                   r["episodes"]] for r in table])
+    md = ["# Table II: grasp quality Q per object\n",
+          "Mean and sample standard deviation of Q (L1 Ferrari-Canny) of the planner's result over "
+          "%d episodes per object. Paper: Table II (100 episodes). Difference = ours - paper.\n"
+          % args.episodes,
+          pl.markdown_table(
+              ["Object", "Paper avg. Q", "Ours avg. Q", "Diff.", "Paper std. Q", "Ours std. Q",
+               "Diff.", "Force closure"],
+              [[pl.OBJECT_LABELS[r["object"]], pl.fmt(r["paper_mean_q"]), pl.fmt(r["mean_q"]),
+                "%+.4f" % r["diff_mean_q"], pl.fmt(r["paper_std_q"]), pl.fmt(r["std_q"]),
+                "%+.4f" % r["diff_std_q"], "%d%%" % round(100 * r["force_closure"])]
+               for r in table]),
+          "\nSettings: %s (calibration: %s).\n"
+          % (pl.settings_summary(args, settings), pl.calibration(args)["source"])]
+    pl.write_text(os.path.join(args.out_dir, "table2.md"), "\n".join(md))
+
+
+if __name__ == "__main__":
+    pl.run_target("table2", write, __doc__)

@@ -1,0 +1,69 @@
+"""Table III: planning time per episode, and the number of Q evaluations, per object.
+
+Writes OUT/table3.md and OUT/table3.csv: the paper's seconds, ours, the difference and the
+speed-up (paper / ours; different machines and an optimised evaluator, see the notes), and our
+mean and standard deviation of evaluations (the paper gives only "around 3000", Sec. V-A).
+"""
+
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pipeline as pl  # noqa: E402
+
+
+def rows(args):
+    paper = pl.paper_values(args)["table3"]["rows"]
+    out = []
+    for obj in pl.OBJECTS:
+        records = pl.main_episodes(args, obj)
+        seconds = [r["seconds"] for r in records]
+        evaluations = [r["evaluations"] for r in records]
+        full = [r.get("full_evaluations", r["evaluations"]) for r in records]
+        p = paper[obj]
+        ours_mean = pl.mean(seconds)
+        out.append({"object": obj, "paper_mean_s": p["mean_s"], "paper_std_s": p["std_s"],
+                    "mean_s": ours_mean, "std_s": pl.std(seconds),
+                    "diff_mean_s": ours_mean - p["mean_s"],
+                    "speedup": p["mean_s"] / ours_mean if ours_mean > 0 else float("nan"),
+                    "mean_evaluations": pl.mean(evaluations), "std_evaluations": pl.std(evaluations),
+                    "mean_full_evaluations": pl.mean(full), "episodes": len(records)})
+    return out
+
+
+def write(args):
+    table = rows(args)
+    values = pl.paper_values(args)
+    settings = pl.main_settings(args, "joystick")
+    header = ["object", "paper_mean_s", "paper_std_s", "mean_s", "std_s", "diff_mean_s",
+              "speedup", "mean_evaluations", "std_evaluations", "mean_full_evaluations", "episodes"]
+    pl.write_csv(os.path.join(args.out_dir, "table3.csv"), header,
+                 [[r[h] for h in header] for r in table])
+    paper_evals = values.get("fig7", {}).get("planner_mean_evaluations")
+    md = ["# Table III: planning time per episode\n",
+          "Mean and sample standard deviation over %d episodes per object of the wall time of one "
+          "episode (K %d random grasps, then R %d restarts; mesh loading excluded), and of the "
+          "number of grasp evaluations. Paper: Table III (seconds only).\n"
+          % (args.episodes, settings["K"], settings["restarts"]),
+          pl.markdown_table(
+              ["Object", "Paper avg. T (s)", "Ours avg. T (s)", "Paper std. T", "Ours std. T",
+               "Speed-up", "Ours avg. evaluations", "Ours std. evaluations", "Fully evaluated"],
+              [[pl.OBJECT_LABELS[r["object"]], pl.fmt(r["paper_mean_s"], 2), pl.fmt(r["mean_s"], 4),
+                pl.fmt(r["paper_std_s"], 4), pl.fmt(r["std_s"], 4), "%.0fx" % r["speedup"],
+                pl.fmt(r["mean_evaluations"], 0), pl.fmt(r["std_evaluations"], 0),
+                pl.fmt(r["mean_full_evaluations"], 0)] for r in table]),
+          "\nSpeed-up = paper's mean time / ours. The machines differ (the paper's is a 2012 "
+          "single-core run of an unoptimised qhull-based implementation; ours: this machine, "
+          "evaluator `%s` with exact pruning, %d episodes in parallel, each on one thread), so "
+          "the ratio measures implementation and hardware together, not the algorithm.\n"
+          % (settings["evaluator"], args.threads)]
+    if paper_evals:
+        md.append("The paper reports no evaluation counts in Table III; Sec. V-A says an episode "
+                  "took \"around %d grasp evaluations\" on average (joystick and teapot).\n"
+                  % paper_evals)
+    md.append("Settings: %s.\n" % pl.settings_summary(args, settings))
+    pl.write_text(os.path.join(args.out_dir, "table3.md"), "\n".join(md))
+
+
+if __name__ == "__main__":
+    pl.run_target("table3", write, __doc__)
