@@ -1,0 +1,185 @@
+#include "pointcloud_pcl/cloud_normals.h"
+
+#include <pcl/features/normal_3d.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <queue>
+#include <tuple>
+#include <vector>
+
+#include "trigrasp/error.h"
+
+namespace trigrasp::cloud {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// A fitted plane needs three points.
+constexpr int kMinPlanePoints = 3;
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(const Eigen::MatrixX3d& P) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  cloud->resize(static_cast<std::size_t>(P.rows()));
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
+    (*cloud)[static_cast<std::size_t>(i)].getVector3fMap() = P.row(i).transpose().cast<float>();
+  }
+  return cloud;
+}
+
+}  // namespace
+
+bool NormalOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error != nullptr) *error = why;
+    return false;
+  };
+  if (!std::isfinite(radius) || radius < 0.0) {
+    return fail("--radius: expected a number > 0, got " + std::to_string(radius));
+  }
+  if (radius == 0.0 && k < kMinPlanePoints) {
+    return fail("--k: expected at least 3 (a plane through the neighbours), got " +
+                std::to_string(k));
+  }
+  if (orient_k < 1) return fail("orient_k: expected at least 1, got " + std::to_string(orient_k));
+  return true;
+}
+
+Eigen::MatrixX3d EstimateNormals(const Eigen::MatrixX3d& P, const NormalOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError(error);
+  const long n = static_cast<long>(P.rows());
+  if (n == 0) throw InputError("no points");
+  if (options.radius == 0.0 && n < options.k) {
+    throw InputError(std::to_string(n) + " points, fewer than the " + std::to_string(options.k) +
+                     " neighbours a normal is fitted to (--k " + std::to_string(options.k) + ")");
+  }
+  if (n < kMinPlanePoints) {
+    throw InputError(std::to_string(n) + " points, fewer than the 3 a normal is fitted to");
+  }
+  auto cloud = ToPcl(P);
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimation;
+  estimation.setInputCloud(cloud);
+  estimation.setSearchMethod(tree);
+  if (options.radius > 0.0) {
+    estimation.setRadiusSearch(options.radius);
+  } else {
+    estimation.setKSearch(options.k);
+  }
+  pcl::PointCloud<pcl::Normal> normals;
+  estimation.compute(normals);
+
+  Eigen::MatrixX3d N(n, 3);
+  long missing = 0;
+  for (long i = 0; i < n; ++i) {
+    const auto& m = normals[static_cast<std::size_t>(i)];
+    Eigen::Vector3d v(m.normal_x, m.normal_y, m.normal_z);
+    if (!v.allFinite() || v.norm() < 0.5) {
+      ++missing;
+      v = Eigen::Vector3d::UnitZ();
+    }
+    N.row(i) = v.normalized().transpose();
+  }
+  if (missing > 0) {
+    throw InputError(std::to_string(missing) + " of " + std::to_string(n) +
+                     " points have fewer than 3 neighbours within --radius " +
+                     std::to_string(options.radius) + " (choose a larger radius)");
+  }
+  OrientNormalsOutward(P, options.orient_k, &N);
+  return N;
+}
+
+void OrientNormalsOutward(const Eigen::MatrixX3d& P, int orient_k, Eigen::MatrixX3d* N) {
+  const int n = static_cast<int>(P.rows());
+  if (N->rows() != n) {
+    throw InputError(std::to_string(N->rows()) + " normals for " + std::to_string(n) + " points");
+  }
+  if (n == 0) return;
+  const int k = std::min(orient_k, n - 1);
+
+  // The symmetric k-nearest-neighbour graph.
+  std::vector<std::vector<int>> adjacency(static_cast<std::size_t>(n));
+  if (k > 0) {
+    auto cloud = ToPcl(P);
+    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+    tree.setInputCloud(cloud);
+    std::vector<int> ids;
+    std::vector<float> d2;
+    for (int i = 0; i < n; ++i) {
+      tree.nearestKSearch((*cloud)[static_cast<std::size_t>(i)], k + 1, ids, d2);
+      for (int j : ids) {
+        if (j == i) continue;
+        adjacency[static_cast<std::size_t>(i)].push_back(j);
+        adjacency[static_cast<std::size_t>(j)].push_back(i);
+      }
+    }
+    for (auto& a : adjacency) {
+      std::sort(a.begin(), a.end());
+      a.erase(std::unique(a.begin(), a.end()), a.end());
+    }
+  }
+  auto weight = [&](int i, int j) {
+    const Eigen::Vector3d ni = N->row(i).transpose();
+    const Eigen::Vector3d nj = N->row(j).transpose();
+    Eigen::Vector3d d = (P.row(j) - P.row(i)).transpose();
+    const double len = d.norm();
+    const double off_plane =
+        len > 0.0 ? (std::abs(d.dot(ni)) + std::abs(d.dot(nj))) / (2 * len) : 0.0;
+    return 1.0 - std::abs(ni.dot(nj)) + off_plane;
+  };
+
+  // Prim's algorithm from the highest point of each component; a vertex joins the tree with the
+  // sign that agrees with its parent. Ties break on indices, so the result is deterministic.
+  std::vector<int> order(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return P(a, 2) > P(b, 2); });
+  std::vector<char> in_tree(static_cast<std::size_t>(n), 0);
+  using Item = std::tuple<double, int, int>;  // weight, vertex, parent
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (int seed : order) {
+    if (in_tree[static_cast<std::size_t>(seed)]) continue;
+    if ((*N)(seed, 2) < 0.0) N->row(seed) *= -1.0;
+    queue.emplace(0.0, seed, -1);
+    while (!queue.empty()) {
+      const auto [w, v, parent] = queue.top();
+      queue.pop();
+      (void)w;
+      if (in_tree[static_cast<std::size_t>(v)]) continue;
+      in_tree[static_cast<std::size_t>(v)] = 1;
+      if (parent >= 0 && N->row(v).dot(N->row(parent)) < 0.0) N->row(v) *= -1.0;
+      for (int u : adjacency[static_cast<std::size_t>(v)]) {
+        if (!in_tree[static_cast<std::size_t>(u)]) queue.emplace(weight(v, u), u, v);
+      }
+    }
+  }
+}
+
+NormalError CompareNormals(const Eigen::MatrixX3d& estimated, const Eigen::MatrixX3d& truth) {
+  if (estimated.rows() != truth.rows()) {
+    throw InputError(std::to_string(estimated.rows()) + " estimated normals for " +
+                     std::to_string(truth.rows()) + " true ones");
+  }
+  NormalError e;
+  const long n = static_cast<long>(truth.rows());
+  if (n == 0) return e;
+  long flipped = 0;
+  double sum = 0.0;
+  for (long i = 0; i < n; ++i) {
+    const double c =
+        std::clamp(estimated.row(i).normalized().dot(truth.row(i).normalized()), -1.0, 1.0);
+    const double deg = std::acos(c) * 180.0 / kPi;
+    sum += deg;
+    e.max_deg = std::max(e.max_deg, deg);
+    if (c < 0.0) ++flipped;
+  }
+  e.mean_deg = sum / static_cast<double>(n);
+  e.flipped_fraction = static_cast<double>(flipped) / static_cast<double>(n);
+  return e;
+}
+
+}  // namespace trigrasp::cloud
