@@ -21,6 +21,7 @@ struct MeshDiagnostics {
   int boundary_edges = 0;
   int components = 0;
   bool reoriented = false;          // some faces were flipped to make orientation consistent
+  int duplicate_faces_dropped = 0;  // repeated triangles (same three vertices) removed
 };
 
 // A triangle mesh as the planner reads it: flat arrays, built once.

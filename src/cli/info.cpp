@@ -1,0 +1,98 @@
+// `trigrasp info MESH`: what the mesh core sees in a mesh file, as one JSON object.
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli/args.h"
+#include "cli/command.h"
+#include "trigrasp/error.h"
+#include "trigrasp/mesh/load_mesh.h"
+
+namespace trigrasp::cli {
+namespace {
+
+constexpr const char* kHelp = R"(usage: trigrasp info MESH
+
+Loads MESH (.off, .obj, .stl or .ply; polygons are triangulated, duplicated vertices merged,
+degenerate faces dropped, faces oriented consistently and outward) and prints one JSON object:
+
+  vertices, triangles     counts after repair and triangulation
+  closed                  true when no edge is a boundary edge
+  boundary_edges          edges with a face on one side only
+  components              edge-connected components
+  non_manifold_edges      always 0 (a mesh with such edges is refused)
+  non_manifold_vertices   vertices whose faces form several fans (split apart)
+  degenerate_faces        zero-area faces dropped
+  area, volume            surface area; enclosed volume (null when the mesh is open)
+  center_of_mass          volume centroid when closed, area centroid otherwise
+  max_radius              largest vertex distance from center_of_mass
+  bbox                    {"min": [x, y, z], "max": [x, y, z]}
+  patches                 number of patches, when NAME.patches.json sits beside MESH
+
+Bad input: one line 'trigrasp: error: FILE: reason' on stderr, exit code 2.
+)";
+
+// NAME.patches.json for NAME.EXT (same folder, same stem).
+std::string PatchesPath(const std::string& mesh_path) {
+  const auto slash = mesh_path.find_last_of('/');
+  const auto dot = mesh_path.find_last_of('.');
+  const std::string stem = (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+                               ? mesh_path
+                               : mesh_path.substr(0, dot);
+  return stem + ".patches.json";
+}
+
+nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+int RunInfo(const std::vector<std::string>& raw_args) {
+  const Args args(raw_args, {}, {});
+  if (args.help()) {
+    std::cout << kHelp;
+    return 0;
+  }
+  if (args.positionals().size() != 1)
+    throw InputError("info: expected one mesh file, got " +
+                     std::to_string(args.positionals().size()) + " (see trigrasp info --help)");
+  const std::string& path = args.positionals()[0];
+  const TriangleMesh mesh = LoadMesh(path);
+  const MeshDiagnostics& d = mesh.diagnostics();
+
+  nlohmann::ordered_json out;
+  out["vertices"] = mesh.num_vertices();
+  out["triangles"] = mesh.num_faces();
+  out["closed"] = mesh.closed();
+  out["boundary_edges"] = d.boundary_edges;
+  out["components"] = d.components;
+  out["non_manifold_edges"] = 0;
+  out["non_manifold_vertices"] = d.non_manifold_vertices;
+  out["degenerate_faces"] = d.degenerate_faces_dropped;
+  out["area"] = mesh.area();
+  out["volume"] = mesh.volume() ? nlohmann::ordered_json(*mesh.volume()) : nullptr;
+  out["center_of_mass"] = Vec(mesh.center_of_mass());
+  out["max_radius"] = mesh.max_radius();
+  out["bbox"] = {{"min", Vec(mesh.bbox_min())}, {"max", Vec(mesh.bbox_max())}};
+
+  const std::string patches_path = PatchesPath(path);
+  std::ifstream patches_in(patches_path);
+  if (patches_in) {
+    nlohmann::json patches;
+    try {
+      patches = nlohmann::json::parse(patches_in);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(patches_path + ": cannot parse JSON (" + std::string(e.what()) + ")");
+    }
+    if (!patches.is_object() || !patches.contains("patches") || !patches["patches"].is_array())
+      throw InputError(patches_path + ": expected an object with a \"patches\" array");
+    out["patches"] = patches["patches"].size();
+  }
+  std::cout << out.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+TRIGRASP_COMMAND(info, "info", "print what the mesh core sees in a mesh file (JSON)", RunInfo);
+
+}  // namespace trigrasp::cli
