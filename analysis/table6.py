@@ -1,0 +1,143 @@
+"""Table VI (beyond the paper): planning on point clouds instead of meshes.
+
+    python3 analysis/table6.py --root ROOT --trigrasp build/bin/trigrasp [--episodes N --threads N --quick]
+
+Per object and noise level (0, 0.5%, 1%, 2% of the bounding-box diagonal), 10,000 points sampled
+from the mesh (one cloud per episode, drawn from the episode's seed), normals estimated with PCL
+(k = 16) and oriented outward, the planner run on the cloud (`trigrasp plan-cloud`, K 100, R 10,
+4 fingers, the calibrated mu, m and torque scale): mean and standard deviation over the episodes
+of q_belief (Q with the estimated normals at the cloud points) and q_true (each contact moved to
+the nearest mesh point, with the mesh's normal), next to the triangle walker on the mesh (the
+Table II episodes, shared cache). Raw episodes are cached under results/table6/<settings-hash>.jsonl
+(`trigrasp plan-cloud --episodes N --out FILE` resumes them). Writes OUT/table6.md and .csv.
+"""
+
+import os
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pipeline as pl  # noqa: E402
+
+NOISE_LEVELS = [0.0, 0.005, 0.01, 0.02]
+POINTS = 10000
+QUICK_POINTS = 2000
+NORMAL_K = 16
+
+
+def cloud_settings(args, obj, noise):
+    chosen = pl.calibration(args)
+    mesh = pl.mesh_path(args, obj)
+    return {
+        "command": "plan-cloud", "object": obj, "mesh": os.path.relpath(mesh, args.root),
+        "mesh_sha256": pl.sha256_file(mesh), "points": QUICK_POINTS if args.quick else POINTS,
+        "noise": noise, "k": NORMAL_K, "fingers": pl.PAPER_FINGERS, "K": pl.PAPER_K,
+        "restarts": pl.PAPER_R, "mu": chosen["mu"], "cone_edges": chosen["cone_edges"],
+        "torque_scale": chosen["torque_scale"], "first_seed": args.seed,
+        "quick": bool(args.quick), "code": pl.trigrasp_version(args),
+    }
+
+
+def cloud_command(args, settings, count, out):
+    return [args.trigrasp, "plan-cloud", "--from-mesh", os.path.join(args.root, settings["mesh"]),
+            "--points", str(settings["points"]), "--noise", repr(float(settings["noise"])),
+            "--k", str(settings["k"]), "--fingers", str(settings["fingers"]),
+            "--K", str(settings["K"]), "--restarts", str(settings["restarts"]),
+            "--mu", repr(float(settings["mu"])), "--cone-edges", str(settings["cone_edges"]),
+            "--torque-scale", str(settings["torque_scale"]), "--seed", str(settings["first_seed"]),
+            "--threads", str(args.threads), "--episodes", str(count), "--out", out]
+
+
+def cloud_episodes(args, settings, count):
+    """The records of the wanted seeds, running only the missing ones (the command resumes)."""
+    key = pl.settings_key(settings)
+    folder = os.path.join(args.results_dir, "table6")
+    os.makedirs(folder, exist_ok=True)
+    path = os.path.join(folder, "%s.jsonl" % key)
+    settings_path = os.path.join(folder, "%s.settings.json" % key)
+    if not os.path.isfile(settings_path):
+        pl.write_json(settings_path, settings)
+    first = int(settings["first_seed"])
+    wanted = list(range(first, first + count))
+    records = pl.read_records(path)
+    missing = [s for s in wanted if s not in records or "error" in records[s]]
+    label = "table6 %s noise %g" % (settings["object"], settings["noise"])
+    if missing:
+        pl.log("%s: %d of %d episodes cached, running %d (%s)"
+               % (label, count - len(missing), count, len(missing), os.path.relpath(path, args.root)))
+        cmd = cloud_command(args, settings, count, path)
+        start = time.time()
+        result = subprocess.run(cmd, stdout=subprocess.DEVNULL)
+        records = pl.read_records(path)
+        errors = [records[s]["error"] for s in wanted if s in records and "error" in records[s]]
+        still = [s for s in wanted if s not in records]
+        if result.returncode != 0 or errors or still:
+            detail = errors[0] if errors else "exit code %d" % result.returncode
+            pl.fail("%s failed (%s); command: %s" % (label, detail, " ".join(cmd)))
+        pl.RunStats.computed += len(missing)
+        pl.log("%s: %d episodes in %.1f s" % (label, len(missing), time.time() - start))
+    else:
+        pl.RunStats.cached += count
+    return [records[s] for s in wanted]
+
+
+def rows(args):
+    out = []
+    for obj in pl.OBJECTS:
+        walker = [r["q"] for r in pl.main_episodes(args, obj)]
+        for noise in NOISE_LEVELS:
+            settings = cloud_settings(args, obj, noise)
+            records = cloud_episodes(args, settings, args.episodes)
+            belief = [r["q_belief"] for r in records]
+            true = [r["q_true"] for r in records]
+            out.append({
+                "object": obj, "noise": noise, "points": settings["points"],
+                "mean_q_belief": pl.mean(belief), "std_q_belief": pl.std(belief),
+                "mean_q_true": pl.mean(true), "std_q_true": pl.std(true),
+                "force_closure_true": sum(1 for q in true if q > 0) / len(true),
+                "mean_normal_error_deg": pl.mean(r["normal_error"]["mean_deg"] for r in records),
+                "flipped_fraction": pl.mean(r["normal_error"]["flipped_fraction"] for r in records),
+                "walker_mean_q": pl.mean(walker), "walker_std_q": pl.std(walker),
+                "episodes": len(records),
+            })
+    return out
+
+
+HEADER = ["object", "noise", "points", "mean_q_belief", "std_q_belief", "mean_q_true",
+          "std_q_true", "force_closure_true", "mean_normal_error_deg", "flipped_fraction",
+          "walker_mean_q", "walker_std_q", "episodes"]
+
+
+def write(args):
+    table = rows(args)
+    pl.write_csv(os.path.join(args.out_dir, "table6.csv"), HEADER,
+                 [[r[h] for h in HEADER] for r in table])
+    points = table[0]["points"] if table else POINTS
+    md = ["# Table VI: planning on point clouds (beyond the paper)\n",
+          "Per object and noise level (Gaussian, per coordinate, as a fraction of the mesh's "
+          "bounding-box diagonal): %d points sampled from the mesh, one cloud per episode; normals "
+          "by PCL (k = %d) oriented outward along a minimum spanning tree; the planner "
+          "(Algorithm 1 unchanged) on the cloud. q_belief is Q as the planner sees it (estimated "
+          "normals at cloud points), q_true the same grasp on the mesh (each contact moved to the "
+          "nearest mesh point, with the mesh's normal). Mean and sample standard deviation over "
+          "%d episodes; the walker column is the triangle walker on the mesh (Table II's "
+          "episodes). Torques about the mesh's centre of mass in both.\n"
+          % (points, NORMAL_K, args.episodes),
+          pl.markdown_table(
+              ["Object", "Noise", "q_belief avg.", "q_belief std.", "q_true avg.", "q_true std.",
+               "FC (true)", "Normal err. (deg)", "Flipped", "Walker avg. Q", "Walker std. Q"],
+              [[pl.OBJECT_LABELS[r["object"]], "%g%%" % (100 * r["noise"]),
+                pl.fmt(r["mean_q_belief"]), pl.fmt(r["std_q_belief"]), pl.fmt(r["mean_q_true"]),
+                pl.fmt(r["std_q_true"]), "%d%%" % round(100 * r["force_closure_true"]),
+                pl.fmt(r["mean_normal_error_deg"], 2), "%.2f%%" % (100 * r["flipped_fraction"]),
+                pl.fmt(r["walker_mean_q"]), pl.fmt(r["walker_std_q"])] for r in table]),
+          "\nSettings: n %d, K %d, R %d, mu %g, m %d, torque scale %s (calibration: %s), seeds "
+          "%d..%d.\n" % (pl.PAPER_FINGERS, pl.PAPER_K, pl.PAPER_R, pl.calibration(args)["mu"],
+                         pl.calibration(args)["cone_edges"], pl.calibration(args)["torque_scale"],
+                         pl.calibration(args)["source"], args.seed, args.seed + args.episodes - 1)]
+    pl.write_text(os.path.join(args.out_dir, "table6.md"), "\n".join(md))
+
+
+if __name__ == "__main__":
+    pl.run_target("table6", write, __doc__)
