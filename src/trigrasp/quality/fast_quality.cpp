@@ -1,0 +1,595 @@
+#include "trigrasp/quality/fast_quality.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "trigrasp/error.h"
+
+namespace trigrasp {
+namespace {
+
+// Tolerances, relative to `scale` (the largest norm a hull point can have). The wrench sets are
+// degenerate by construction (each contact's cone edges lie on a 2-flat), so every test that
+// decides a combinatorial question carries one of these.
+constexpr double kZeroTol = 1e-12;     // |x| below this: the origin is in the hull
+constexpr double kGapTol = 1e-13;      // Wolfe: x.x - x.s below this * scale^2: x is optimal
+constexpr double kBaryTol = 1e-12;     // Wolfe: a barycentric weight this small counts as zero
+constexpr double kFlatTol = 1e-10;     // hull width below this: lower-dimensional
+constexpr double kEpaTol = 1e-10;      // support above a facet by more: a new vertex; else done
+constexpr double kResidualTol = 1e-9;  // a facet normal must be this orthogonal to its edges
+// An upper bound must be below cutoff - kCutoffMargin to prove Q < cutoff.
+constexpr double kCutoffMargin = 1e-12;
+constexpr int kMaxWolfeIterations = 1000;
+constexpr int kMaxVertices = 4000;  // vertex ids are packed in 16 bits in ridge keys
+constexpr int kMaxFacets = 400000;
+
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+using Corral = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 7>;
+
+// The support function of conv(W): value h(u) and the point attaining it.
+struct L1Support {
+  const Wrenches& W;
+  double operator()(const Wrench& u, Wrench* point) const {
+    Eigen::Index best = 0;
+    double best_value = W.col(0).dot(u);
+    for (Eigen::Index i = 1; i < W.cols(); ++i) {
+      const double value = W.col(i).dot(u);
+      if (value > best_value) {
+        best_value = value;
+        best = i;
+      }
+    }
+    *point = W.col(best);
+    return best_value;
+  }
+};
+
+// The support function of the Minkowski sum of the groups: the sum of the groups' supports.
+struct LinfSupport {
+  const Wrenches& W;
+  int group_size;
+  double operator()(const Wrench& u, Wrench* point) const {
+    point->setZero();
+    double total = 0.0;
+    for (Eigen::Index g = 0; g < W.cols(); g += group_size) {
+      Eigen::Index best = g;
+      double best_value = W.col(g).dot(u);
+      for (Eigen::Index i = g + 1; i < g + group_size; ++i) {
+        const double value = W.col(i).dot(u);
+        if (value > best_value) {
+          best_value = value;
+          best = i;
+        }
+      }
+      *point += W.col(best);
+      total += best_value;
+    }
+    return total;
+  }
+};
+
+struct Facet {
+  Wrench normal = Wrench::Zero();  // unit, outward
+  double offset = 0.0;             // normal . x on the facet's plane
+  int vertex[6] = {0, 0, 0, 0, 0, 0};
+  int neighbour[6] = {0, 0, 0, 0, 0, 0};  // across the ridge opposite vertex[i]
+  int seen = 0;                           // BFS stamp
+  bool alive = true;
+  bool visible = false;
+};
+
+struct RidgeSlot {
+  std::uint64_t key;  // the four vertices of the ridge other than the new apex, sorted
+  int facet;
+  int slot;
+  bool operator<(const RidgeSlot& other) const {
+    return key < other.key || (key == other.key && facet < other.facet);
+  }
+};
+
+struct Horizon {
+  int visible;  // the removed facet
+  int slot;     // its slot opposite the vertex not on the ridge
+  int outside;  // the kept facet across the ridge
+};
+
+// Per-thread buffers, reused by every call so the hot loop does not allocate.
+struct Workspace {
+  std::vector<Wrench> vertices;
+  std::vector<Facet> facets;
+  std::vector<std::pair<double, int>> heap;
+  std::vector<int> stack;
+  std::vector<Horizon> horizon;
+  std::vector<RidgeSlot> ridges;
+  std::vector<int> created;
+};
+
+Workspace& ThreadWorkspace() {
+  thread_local Workspace workspace;
+  return workspace;
+}
+
+bool AllFinite(const Wrenches& W) { return W.allFinite(); }
+
+template <class Support>
+class Solver {
+ public:
+  Solver(const Support& support, double scale, double cutoff)
+      : support_(support), scale_(scale), cutoff_(cutoff), ws_(ThreadWorkspace()) {}
+
+  QualityResult Run(const Wrench& start_direction);
+  bool failed() const { return failed_; }
+
+ private:
+  enum class Status { kDone, kInside, kFailed };
+
+  // Support query with its count and the cutoff test: true when h proves Q < cutoff.
+  bool Query(const Wrench& u, Wrench* point, double* value) {
+    ++iterations_;
+    *value = support_(u, point);
+    return *value < cutoff_ - kCutoffMargin;
+  }
+  QualityResult BelowCutoff(double bound) {
+    QualityResult result;
+    result.q = bound;
+    result.force_closure = false;
+    result.below_cutoff = true;
+    result.iterations = iterations_;
+    result.facets = facets_created_;
+    return result;
+  }
+  QualityResult Fail(const std::string& why) {
+    QualityResult result;
+    result.q = std::numeric_limits<double>::quiet_NaN();
+    result.degeneracy = why;
+    failed_ = true;
+    result.iterations = iterations_;
+    result.facets = facets_created_;
+    return result;
+  }
+
+  Status Wolfe(const Wrench& start_direction, QualityResult* result);
+  bool AffineMinNorm(const Corral& points,
+                     Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7, 1>* alpha);
+  Status Complete(QualityResult* result);
+  Status Expand(QualityResult* result);
+  bool MakeFacet(int facet_index);
+  bool AddVertex(int from_facet, const Wrench& point, std::string* why);
+
+  const Support support_;
+  const double scale_;
+  const double cutoff_;
+  Workspace& ws_;
+  Corral corral_;
+  Wrench interior_ = Wrench::Zero();
+  int iterations_ = 0;
+  int facets_created_ = 0;
+  int stamp_ = 0;
+  std::string failure_;
+  bool failed_ = false;
+};
+
+// Minimum-norm point of the affine hull of the corral's points: weights alpha, summing to 1.
+// Least squares on the edge vectors with column-pivoting QR, which stays accurate when the
+// corral is close to affinely dependent (cone edges of one contact are coplanar).
+template <class Support>
+bool Solver<Support>::AffineMinNorm(const Corral& points,
+                                    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7, 1>* alpha) {
+  const int k = static_cast<int>(points.cols());
+  alpha->resize(k);
+  if (k == 1) {
+    (*alpha)(0) = 1.0;
+    return true;
+  }
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> edges(6, k - 1);
+  for (int i = 1; i < k; ++i) edges.col(i - 1) = points.col(i) - points.col(0);
+  Eigen::ColPivHouseholderQR<Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>> qr(edges);
+  const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> beta = qr.solve(-points.col(0));
+  if (!beta.allFinite()) return false;
+  (*alpha)(0) = 1.0 - beta.sum();
+  alpha->tail(k - 1) = beta;
+  return true;
+}
+
+// Wolfe's algorithm with support queries: a finite active-set method, exact up to rounding.
+template <class Support>
+typename Solver<Support>::Status Solver<Support>::Wolfe(const Wrench& start_direction,
+                                                        QualityResult* result) {
+  Wrench s;
+  double h;
+  if (Query(start_direction, &s, &h)) {
+    *result = BelowCutoff(h);
+    return Status::kDone;
+  }
+  corral_.resize(6, 1);
+  corral_.col(0) = s;
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7, 1> lambda(1), alpha;
+  lambda(0) = 1.0;
+  Wrench x = s;
+  const double zero = kZeroTol * scale_;
+  for (int major = 0; major < kMaxWolfeIterations; ++major) {
+    const double norm = x.norm();
+    if (norm <= zero || corral_.cols() == 7) return Status::kInside;
+    const Wrench u = -x / norm;
+    if (Query(u, &s, &h)) {
+      *result = BelowCutoff(h);
+      return Status::kDone;
+    }
+    // h = -x.s / |x|: optimal when x.s >= x.x up to rounding.
+    if (x.squaredNorm() + h * norm <= kGapTol * scale_ * scale_) {
+      result->q = -norm;
+      result->force_closure = false;
+      result->has_facet = true;
+      result->facet_normal = u;
+      result->facet_offset = -norm;
+      return Status::kDone;
+    }
+    const int k = static_cast<int>(corral_.cols());
+    corral_.conservativeResize(6, k + 1);
+    corral_.col(k) = s;
+    lambda.conservativeResize(k + 1);
+    lambda(k) = 0.0;
+    for (int minor = 0; minor <= 7; ++minor) {
+      if (!AffineMinNorm(corral_, &alpha)) {
+        failure_ = "singular corral";
+        return Status::kFailed;
+      }
+      if (alpha.minCoeff() > kBaryTol) {
+        lambda = alpha;
+        break;
+      }
+      // Step from lambda towards alpha until a weight reaches zero; drop the zero weights.
+      double theta = 1.0;
+      for (int i = 0; i < alpha.size(); ++i) {
+        if (alpha(i) <= kBaryTol && lambda(i) - alpha(i) > 0.0) {
+          theta = std::min(theta, lambda(i) / (lambda(i) - alpha(i)));
+        }
+      }
+      lambda = lambda + theta * (alpha - lambda);
+      int write = 0;
+      Eigen::Index drop = 0;
+      lambda.minCoeff(&drop);
+      for (int i = 0; i < lambda.size(); ++i) {
+        if (i == drop || lambda(i) <= kBaryTol) continue;
+        corral_.col(write) = corral_.col(i);
+        lambda(write) = lambda(i);
+        ++write;
+      }
+      corral_.conservativeResize(6, write);
+      lambda.conservativeResize(write);
+      lambda /= lambda.sum();
+    }
+    x = corral_ * lambda;
+  }
+  failure_ = "minimum-norm point did not terminate";
+  return Status::kFailed;
+}
+
+// The origin is in the hull of the corral: add support points orthogonal to its affine span
+// until it is a full-dimensional simplex, or find the hull flat in some direction.
+template <class Support>
+typename Solver<Support>::Status Solver<Support>::Complete(QualityResult* result) {
+  while (corral_.cols() < 7) {
+    const int k = static_cast<int>(corral_.cols());
+    Wrench v;
+    if (k == 1) {
+      v = Wrench::UnitX();
+    } else {
+      Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> edges(6, k - 1);
+      for (int i = 1; i < k; ++i) edges.col(i - 1) = corral_.col(i) - corral_.col(0);
+      Eigen::HouseholderQR<Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>> qr(edges);
+      const Matrix6 q = qr.householderQ();
+      v = q.col(k - 1);
+    }
+    Wrench plus, minus;
+    double h_plus, h_minus;
+    if (Query(v, &plus, &h_plus)) {
+      *result = BelowCutoff(h_plus);
+      return Status::kDone;
+    }
+    if (Query(-v, &minus, &h_minus)) {
+      *result = BelowCutoff(h_minus);
+      return Status::kDone;
+    }
+    const double base = v.dot(corral_.col(0));
+    const double up = h_plus - base;
+    const double down = h_minus + base;
+    if (std::max(up, down) <= kFlatTol * scale_) {
+      result->q = 0.0;
+      result->force_closure = false;
+      result->degeneracy = "lower-dimensional hull (rank < 6)";
+      return Status::kDone;
+    }
+    corral_.conservativeResize(6, k + 1);
+    corral_.col(k) = up >= down ? plus : minus;
+  }
+  return Status::kInside;
+}
+
+// Plane of facet `facet_index` from its six vertices, oriented away from the interior point.
+template <class Support>
+bool Solver<Support>::MakeFacet(int facet_index) {
+  Facet& f = ws_.facets[facet_index];
+  const std::vector<Wrench>& v = ws_.vertices;
+  const Wrench& v0 = v[f.vertex[0]];
+  Wrench centroid = v0;
+  Matrix6 a;
+  for (int i = 1; i < 6; ++i) {
+    const Wrench& vi = v[f.vertex[i]];
+    a.row(i - 1) = (vi - v0).transpose();
+    centroid += vi;
+  }
+  centroid /= 6.0;
+  a.row(5) = (centroid - interior_).transpose();
+  Wrench rhs = Wrench::Zero();
+  rhs(5) = 1.0;
+  Wrench n = a.partialPivLu().solve(rhs);
+  const double length = n.norm();
+  if (!(length > 0.0) || !std::isfinite(length)) return false;
+  n /= length;
+  const double residual = (a.topRows<5>() * n).cwiseAbs().maxCoeff();
+  if (!(residual <= kResidualTol * scale_)) return false;
+  f.normal = n;
+  f.offset = n.dot(centroid);
+  return true;
+}
+
+// Add `point` (beyond facet `from_facet`): remove the facets it sees, cone it over the horizon.
+template <class Support>
+bool Solver<Support>::AddVertex(int from_facet, const Wrench& point, std::string* why) {
+  if (static_cast<int>(ws_.vertices.size()) >= kMaxVertices) {
+    *why = "too many polytope vertices";
+    return false;
+  }
+  const int apex = static_cast<int>(ws_.vertices.size());
+  ws_.vertices.push_back(point);
+  const double tol = kEpaTol * scale_;
+  ++stamp_;
+  std::vector<Facet>& facets = ws_.facets;
+  ws_.stack.clear();
+  ws_.horizon.clear();
+  facets[from_facet].seen = stamp_;
+  facets[from_facet].visible = true;
+  ws_.stack.push_back(from_facet);
+  for (std::size_t i = 0; i < ws_.stack.size(); ++i) {
+    const int fi = ws_.stack[i];
+    for (int j = 0; j < 6; ++j) {
+      const int gi = facets[fi].neighbour[j];
+      Facet& g = facets[gi];
+      if (g.seen != stamp_) {
+        g.seen = stamp_;
+        g.visible = g.normal.dot(point) - g.offset > tol;
+        if (g.visible) ws_.stack.push_back(gi);
+      }
+      if (!g.visible) ws_.horizon.push_back({fi, j, gi});
+    }
+  }
+  if (static_cast<int>(facets.size() + ws_.horizon.size()) > kMaxFacets) {
+    *why = "too many polytope facets";
+    return false;
+  }
+  ws_.ridges.clear();
+  ws_.created.clear();
+  for (const Horizon& h : ws_.horizon) {
+    const int ni = static_cast<int>(facets.size());
+    facets.emplace_back();
+    Facet& n = facets.back();
+    const Facet& f = facets[h.visible];
+    int w = 0;
+    for (int j = 0; j < 6; ++j) {
+      if (j != h.slot) n.vertex[w++] = f.vertex[j];
+    }
+    n.vertex[5] = apex;
+    n.neighbour[5] = h.outside;
+    n.seen = 0;
+    n.alive = true;
+    n.visible = false;
+    Facet& g = facets[h.outside];
+    int back = -1;
+    for (int j = 0; j < 6; ++j) {
+      if (g.neighbour[j] == h.visible) back = j;
+    }
+    if (back < 0) {
+      *why = "inconsistent polytope adjacency";
+      return false;
+    }
+    g.neighbour[back] = ni;
+    for (int t = 0; t < 5; ++t) {
+      int ids[4];
+      int c = 0;
+      for (int j = 0; j < 5; ++j) {
+        if (j != t) ids[c++] = n.vertex[j];
+      }
+      std::sort(ids, ids + 4);
+      const std::uint64_t key =
+          (static_cast<std::uint64_t>(ids[0]) << 48) | (static_cast<std::uint64_t>(ids[1]) << 32) |
+          (static_cast<std::uint64_t>(ids[2]) << 16) | static_cast<std::uint64_t>(ids[3]);
+      ws_.ridges.push_back({key, ni, t});
+    }
+    ws_.created.push_back(ni);
+  }
+  // Each new ridge through the apex is shared by exactly two new facets.
+  std::sort(ws_.ridges.begin(), ws_.ridges.end());
+  for (std::size_t i = 0; i < ws_.ridges.size(); i += 2) {
+    if (i + 1 >= ws_.ridges.size() || ws_.ridges[i].key != ws_.ridges[i + 1].key ||
+        (i + 2 < ws_.ridges.size() && ws_.ridges[i + 2].key == ws_.ridges[i].key)) {
+      *why = "horizon is not a closed ridge cycle";
+      return false;
+    }
+    facets[ws_.ridges[i].facet].neighbour[ws_.ridges[i].slot] = ws_.ridges[i + 1].facet;
+    facets[ws_.ridges[i + 1].facet].neighbour[ws_.ridges[i + 1].slot] = ws_.ridges[i].facet;
+  }
+  for (const int fi : ws_.stack) facets[fi].alive = false;
+  for (const int ni : ws_.created) {
+    if (!MakeFacet(ni)) {
+      *why = "ill-conditioned facet";
+      return false;
+    }
+    ++facets_created_;
+    ws_.heap.emplace_back(facets[ni].offset, ni);
+    std::push_heap(ws_.heap.begin(), ws_.heap.end(), std::greater<>());
+  }
+  return true;
+}
+
+// Expanding polytope from the full simplex in corral_: the nearest facet's offset is a lower
+// bound on Q (the polytope is inside the hull and contains the origin), the support value in its
+// normal an upper bound; they meet at a facet of the hull nearest the origin.
+template <class Support>
+typename Solver<Support>::Status Solver<Support>::Expand(QualityResult* result) {
+  ws_.vertices.clear();
+  ws_.facets.clear();
+  ws_.heap.clear();
+  interior_.setZero();
+  for (int i = 0; i < 7; ++i) {
+    ws_.vertices.push_back(corral_.col(i));
+    interior_ += corral_.col(i);
+  }
+  interior_ /= 7.0;
+  for (int i = 0; i < 7; ++i) {
+    Facet f;
+    int w = 0;
+    for (int j = 0; j < 7; ++j) {
+      if (j == i) continue;
+      f.vertex[w] = j;
+      f.neighbour[w] = j;  // the facet opposite vertex j shares every vertex but j
+      ++w;
+    }
+    f.seen = 0;
+    f.alive = true;
+    f.visible = false;
+    ws_.facets.push_back(f);
+    if (!MakeFacet(i)) {
+      failure_ = "ill-conditioned initial simplex";
+      return Status::kFailed;
+    }
+    ++facets_created_;
+    ws_.heap.emplace_back(ws_.facets[i].offset, i);
+  }
+  std::make_heap(ws_.heap.begin(), ws_.heap.end(), std::greater<>());
+  const double tol = kEpaTol * scale_;
+  Wrench s;
+  double h;
+  while (!ws_.heap.empty()) {
+    std::pop_heap(ws_.heap.begin(), ws_.heap.end(), std::greater<>());
+    const int fi = ws_.heap.back().second;
+    ws_.heap.pop_back();
+    if (!ws_.facets[fi].alive) continue;
+    const Wrench normal = ws_.facets[fi].normal;
+    const double offset = ws_.facets[fi].offset;
+    ++iterations_;
+    h = support_(normal, &s);
+    if (h - offset <= tol) {
+      const double q = std::abs(offset) <= kZeroTol * scale_ ? 0.0 : offset;
+      result->q = q;
+      result->force_closure = q > 0.0;
+      result->has_facet = true;
+      result->facet_normal = normal;
+      result->facet_offset = offset;
+      return Status::kDone;
+    }
+    if (h < cutoff_ - kCutoffMargin) {
+      *result = BelowCutoff(h);
+      return Status::kDone;
+    }
+    if (!AddVertex(fi, s, &failure_)) return Status::kFailed;
+  }
+  failure_ = "empty facet queue";
+  return Status::kFailed;
+}
+
+template <class Support>
+QualityResult Solver<Support>::Run(const Wrench& start_direction) {
+  QualityResult result;
+  Status status = Wolfe(start_direction, &result);
+  if (status == Status::kInside) status = Complete(&result);
+  if (status == Status::kInside) status = Expand(&result);
+  if (status == Status::kFailed) return Fail(failure_);
+  result.evaluator = Evaluator::kFast;
+  result.iterations = iterations_;
+  result.facets = facets_created_;
+  return result;
+}
+
+void CheckInput(const Wrenches& W, const QualityOptions& options) {
+  if (W.cols() == 0) throw InputError("quality: no wrenches (6 by 0)");
+  if (!AllFinite(W)) throw InputError("quality: wrenches have a non-finite entry");
+  if (options.metric == Metric::kLinf) {
+    if (options.group_size < 1) {
+      throw InputError("quality: group_size " + std::to_string(options.group_size) +
+                       " is not positive");
+    }
+    if (W.cols() % options.group_size != 0) {
+      throw InputError("quality: " + std::to_string(W.cols()) +
+                       " wrenches are not a multiple of group_size " +
+                       std::to_string(options.group_size));
+    }
+  }
+}
+
+}  // namespace
+
+double SupportUpperBound(const Wrenches& W, const Wrench& u, const QualityOptions& options) {
+  Wrench point;
+  if (options.metric == Metric::kLinf) return LinfSupport{W, options.group_size}(u, &point);
+  return L1Support{W}(u, &point);
+}
+
+QualityResult FastQuality(const Wrenches& W, const QualityOptions& options) {
+  CheckInput(W, options);
+  // Start Wolfe's search in the direction away from the centroid: a good first point, and when
+  // the centroid is far outside, already a separating direction.
+  Wrench centroid;
+  double scale = 0.0;
+  if (options.metric == Metric::kLinf) {
+    centroid.setZero();
+    for (Eigen::Index g = 0; g < W.cols(); g += options.group_size) {
+      centroid += W.middleCols(g, options.group_size).rowwise().mean();
+      scale += W.middleCols(g, options.group_size).colwise().norm().maxCoeff();
+    }
+  } else {
+    centroid = W.rowwise().mean();
+    scale = W.colwise().norm().maxCoeff();
+  }
+  if (scale == 0.0) {
+    // Every wrench is zero: a single point at the origin, a lower-dimensional hull containing it.
+    QualityResult result;
+    result.q = 0.0;
+    result.evaluator = Evaluator::kFast;
+    result.degeneracy = "lower-dimensional hull (rank 0)";
+    return result;
+  }
+  const double length = centroid.norm();
+  const Wrench start = length > kZeroTol * scale ? Wrench(-centroid / length) : Wrench::UnitX();
+  const double cutoff = options.cutoff;
+  QualityResult result;
+  bool failed = false;
+  if (options.metric == Metric::kLinf) {
+    Solver<LinfSupport> solver(LinfSupport{W, options.group_size}, scale, cutoff);
+    result = solver.Run(start);
+    failed = solver.failed();
+  } else {
+    Solver<L1Support> solver(L1Support{W}, scale, cutoff);
+    result = solver.Run(start);
+    failed = solver.failed();
+  }
+  if (!failed) return result;
+  // The reference answers exactly; the cutoff is not used there, so the result is the same with
+  // and without one.
+  QualityOptions reference = options;
+  reference.evaluator = Evaluator::kQhull;
+  QualityResult exact = EvaluateQuality(W, reference);
+  exact.degeneracy = "fast evaluator fell back to qhull (" + result.degeneracy + ")" +
+                     (exact.degeneracy.empty() ? "" : "; " + exact.degeneracy);
+  exact.iterations += result.iterations;
+  return exact;
+}
+
+}  // namespace trigrasp

@@ -1,0 +1,29 @@
+#pragma once
+
+#include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/quality/quality.h"
+
+namespace trigrasp {
+
+// The exact fast evaluator of Q (Evaluator::kFast), working on the support function of the hull,
+//   h(u) = max_i u . w_i                         (Metric::kL1)
+//   h(u) = sum_c max_{j in contact c} u . w_cj    (Metric::kLinf, the Minkowski sum of the cones,
+//                                                  never enumerated),
+// since Q = min over unit u of h(u) in every case of the definition (inside, outside, boundary,
+// lower-dimensional). Outside the hull, Wolfe's minimum-norm-point algorithm driven by support
+// queries gives -dist(0, hull); inside, an expanding polytope grows from the final simplex
+// towards the facet nearest the origin, with the facet offsets as lower bounds and h as upper
+// bounds, and stops when both agree. The facet and cutoff conventions are those of quality.h.
+// If the polytope search meets a degeneracy it cannot resolve (rare; counted by the benchmark),
+// the reference evaluator answers and `degeneracy` starts with "fast evaluator fell back".
+//   W        6 by N wrenches (for kLinf: N / options.group_size contacts, consecutive columns)
+//   options  metric, group_size and cutoff; the evaluator field is ignored
+// Throws InputError for N = 0, non-finite entries, or a kLinf layout error. No limit on the
+// number of Minkowski points (max_linf_points is for the enumerating reference).
+QualityResult FastQuality(const Wrenches& W, const QualityOptions& options = {});
+
+// h(u) for a unit direction u: an upper bound on Q (design.md, "Measured facts") for any unit u,
+// the cheap test behind exact pruning. Same metric and group layout as FastQuality; no checks.
+double SupportUpperBound(const Wrenches& W, const Wrench& u, const QualityOptions& options = {});
+
+}  // namespace trigrasp

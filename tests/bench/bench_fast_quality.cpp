@@ -1,0 +1,175 @@
+// The fast exact evaluator against the qhull reference, side by side in one run: microseconds per
+// evaluation for 4 contacts x 8 cone edges on random sphere and cube grasps (median over grasps,
+// split by force closure), and an agreement run over many seeded grasps that reports
+// max |Q_fast - Q_qhull| and how often the fast evaluator fell back to the reference.
+//   bench_fast_quality [--benchmark_filter=...]   TRIGRASP_AGREEMENT_GRASPS=N (default 100000)
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/quality/fast_quality.h"
+#include "trigrasp/quality/quality.h"
+#include "trigrasp/random.h"
+
+namespace trigrasp {
+namespace {
+
+Contact RandomContact(Rng& rng, bool cube) {
+  Contact c;
+  if (!cube) {
+    Eigen::Vector3d v(StandardNormal(rng), StandardNormal(rng), StandardNormal(rng));
+    c.p = v.normalized();
+    c.n_out = c.p;
+    return c;
+  }
+  const int axis = UniformInt(rng, 3);
+  const double side = UniformInt(rng, 2) == 0 ? -1.0 : 1.0;
+  for (int k = 0; k < 3; ++k) c.p(k) = 2.0 * Uniform01(rng) - 1.0;
+  c.p(axis) = side;
+  c.n_out = Eigen::Vector3d::Zero();
+  c.n_out(axis) = side;
+  return c;
+}
+
+// Random 4 x 8 grasps: mu in [0.2, 1], torques about the object's centre with rho = 1.
+std::vector<Wrenches> Grasps(bool cube, int count, std::uint64_t seed) {
+  Rng rng = StreamRng(seed, cube ? 1 : 0);
+  std::vector<Wrenches> grasps;
+  for (int g = 0; g < count; ++g) {
+    std::vector<Contact> contacts;
+    for (int i = 0; i < 4; ++i) contacts.push_back(RandomContact(rng, cube));
+    GraspModel model;
+    model.mu = 0.2 + 0.8 * Uniform01(rng);
+    model.cone_edges = 8;
+    grasps.push_back(ContactWrenches(contacts, model));
+  }
+  return grasps;
+}
+
+QualityOptions Options(Evaluator evaluator) {
+  QualityOptions options;
+  options.evaluator = evaluator;
+  return options;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t h = v.size() / 2;
+  return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+}
+
+// Per-evaluation time: each grasp timed alone (repeated for the fast evaluator, whose single
+// call is near the clock's resolution); counters give the medians over the grasps.
+void BM_Quality(benchmark::State& state, Evaluator evaluator, bool cube) {
+  const int count = evaluator == Evaluator::kFast ? 2000 : 200;
+  const std::vector<Wrenches> grasps = Grasps(cube, count, 42);
+  const QualityOptions options = Options(evaluator);
+  const int repeat = evaluator == Evaluator::kFast ? 20 : 1;
+  std::vector<double> all, inside, outside;
+  for (auto _ : state) {
+    all.clear();
+    inside.clear();
+    outside.clear();
+    for (const Wrenches& W : grasps) {
+      const auto start = std::chrono::steady_clock::now();
+      QualityResult r;
+      for (int k = 0; k < repeat; ++k) {
+        r = EvaluateQuality(W, options);
+        benchmark::DoNotOptimize(r.q);
+      }
+      const double us =
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+              .count() /
+          repeat;
+      all.push_back(us);
+      (r.q > 0 ? inside : outside).push_back(us);
+    }
+  }
+  state.counters["median_us"] = Median(all);
+  state.counters["median_us_fc"] = Median(inside);
+  state.counters["median_us_not_fc"] = Median(outside);
+  state.counters["force_closure"] = static_cast<double>(inside.size());
+  state.counters["grasps"] = static_cast<double>(grasps.size());
+}
+
+// Whole-batch throughput of the fast evaluator's inner loop (Google Benchmark's own timing).
+void BM_FastThroughput(benchmark::State& state, bool cube) {
+  const std::vector<Wrenches> grasps = Grasps(cube, 1000, 7);
+  const QualityOptions options = Options(Evaluator::kFast);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const QualityResult r = EvaluateQuality(grasps[i], options);
+    benchmark::DoNotOptimize(r.q);
+    i = (i + 1) % grasps.size();
+  }
+}
+
+void BM_Agreement(benchmark::State& state) {
+  int count = 100000;
+  if (const char* env = std::getenv("TRIGRASP_AGREEMENT_GRASPS")) count = std::atoi(env);
+  double max_diff = 0.0;
+  int fallbacks = 0, force_closure = 0, lower_dimensional = 0, sign_mismatch = 0;
+  double fast_us = 0.0, qhull_us = 0.0;
+  for (auto _ : state) {
+    for (int half = 0; half < 2; ++half) {
+      Rng rng = StreamRng(2026, 10 + half);
+      for (int g = 0; g < count / 2; ++g) {
+        std::vector<Contact> contacts;
+        for (int i = 0; i < 4; ++i) contacts.push_back(RandomContact(rng, half == 1));
+        GraspModel model;
+        model.mu = 0.2 + 0.8 * Uniform01(rng);
+        model.cone_edges = 8;
+        const Wrenches W = ContactWrenches(contacts, model);
+        auto t0 = std::chrono::steady_clock::now();
+        const QualityResult fast = EvaluateQuality(W, Options(Evaluator::kFast));
+        auto t1 = std::chrono::steady_clock::now();
+        const QualityResult ref = EvaluateQuality(W, Options(Evaluator::kQhull));
+        auto t2 = std::chrono::steady_clock::now();
+        fast_us += std::chrono::duration<double, std::micro>(t1 - t0).count();
+        qhull_us += std::chrono::duration<double, std::micro>(t2 - t1).count();
+        const double diff = std::abs(fast.q - ref.q);
+        max_diff = std::max(max_diff, std::isfinite(diff) ? diff : 1e300);
+        fallbacks += fast.degeneracy.rfind("fast evaluator fell back", 0) == 0;
+        force_closure += ref.q > 0;
+        lower_dimensional += fast.degeneracy.find("lower-dimensional") != std::string::npos;
+        sign_mismatch += (fast.q > 0) != (ref.q > 0);
+      }
+    }
+  }
+  state.counters["grasps"] = count;
+  state.counters["max_abs_diff"] = max_diff;
+  state.counters["fallbacks"] = fallbacks;
+  state.counters["force_closure"] = force_closure;
+  state.counters["lower_dim"] = lower_dimensional;
+  state.counters["fc_mismatch"] = sign_mismatch;
+  state.counters["mean_us_fast"] = fast_us / count;
+  state.counters["mean_us_qhull"] = qhull_us / count;
+}
+
+BENCHMARK_CAPTURE(BM_Quality, fast_sphere, Evaluator::kFast, false)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Quality, qhull_sphere, Evaluator::kQhull, false)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Quality, fast_cube, Evaluator::kFast, true)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Quality, qhull_cube, Evaluator::kQhull, true)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FastThroughput, sphere, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FastThroughput, cube, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Agreement)->Iterations(1)->Unit(benchmark::kSecond);
+
+}  // namespace
+}  // namespace trigrasp
+
+BENCHMARK_MAIN();

@@ -1,0 +1,248 @@
+#include "trigrasp/quality/fast_quality.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "trigrasp/error.h"
+#include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/quality/qhull_quality.h"
+#include "trigrasp/quality/quality.h"
+#include "trigrasp/random.h"
+
+namespace trigrasp {
+namespace {
+
+constexpr double kAgree = 1e-9;
+
+Eigen::Vector3d RandomUnit(Rng& rng) {
+  Eigen::Vector3d v(StandardNormal(rng), StandardNormal(rng), StandardNormal(rng));
+  return v.normalized();
+}
+
+// A contact on the unit sphere (outward normal = position) or on the cube [-1, 1]^3.
+Contact RandomContact(Rng& rng, bool cube) {
+  Contact c;
+  if (!cube) {
+    c.p = RandomUnit(rng);
+    c.n_out = c.p;
+    return c;
+  }
+  const int axis = UniformInt(rng, 3);
+  const double side = UniformInt(rng, 2) == 0 ? -1.0 : 1.0;
+  for (int k = 0; k < 3; ++k) c.p(k) = 2.0 * Uniform01(rng) - 1.0;
+  c.p(axis) = side;
+  c.n_out = Eigen::Vector3d::Zero();
+  c.n_out(axis) = side;
+  return c;
+}
+
+Wrenches RandomGrasp(Rng& rng, int contacts, int edges, bool cube) {
+  std::vector<Contact> cs;
+  for (int i = 0; i < contacts; ++i) cs.push_back(RandomContact(rng, cube));
+  GraspModel model;
+  model.mu = 0.2 + 0.8 * Uniform01(rng);
+  model.cone_edges = edges;
+  return ContactWrenches(cs, model);
+}
+
+QualityResult Reference(const Wrenches& W, Metric metric = Metric::kL1, int group_size = 8) {
+  QualityOptions options;
+  options.evaluator = Evaluator::kQhull;
+  options.metric = metric;
+  options.group_size = group_size;
+  return EvaluateQuality(W, options);
+}
+
+void ExpectAgrees(const Wrenches& W, const QualityResult& fast, const QualityResult& ref) {
+  ASSERT_TRUE(std::isfinite(fast.q)) << fast.degeneracy;
+  EXPECT_NEAR(fast.q, ref.q, kAgree)
+      << "N = " << W.cols() << ", fast: " << fast.degeneracy << ", qhull: " << ref.degeneracy;
+  EXPECT_EQ(fast.force_closure, fast.q > 0.0);
+  // The seeded sets are all answered by the polytope search itself, without the fallback.
+  EXPECT_EQ(fast.evaluator, Evaluator::kFast) << fast.degeneracy;
+  EXPECT_FALSE(fast.below_cutoff);
+  if (fast.has_facet) {
+    // u . w <= offset on the hull, with equality attained, and the offset is Q.
+    EXPECT_NEAR(fast.facet_normal.norm(), 1.0, 1e-12);
+    const double support = SupportUpperBound(W, fast.facet_normal);
+    EXPECT_NEAR(support, fast.facet_offset, 1e-9);
+    EXPECT_NEAR(fast.facet_offset, fast.q, 1e-9);
+  }
+}
+
+TEST(FastQuality, AgreesWithQhullOnRandomSphereAndCubeGrasps) {
+  Rng rng = StreamRng(6, 1);
+  int inside = 0, outside = 0;
+  for (int trial = 0; trial < 900; ++trial) {
+    const int contacts = 2 + trial % 4;
+    const int edges = contacts >= 4 ? 3 + UniformInt(rng, 5) : 3 + UniformInt(rng, 14);
+    const Wrenches W = RandomGrasp(rng, contacts, edges, trial % 2 == 1);
+    const QualityResult ref = Reference(W);
+    const QualityResult fast = FastQuality(W);
+    ExpectAgrees(W, fast, ref);
+    (ref.q > 0 ? inside : outside) += 1;
+  }
+  // The seeded sample covers both sides of force closure.
+  EXPECT_GT(inside, 100);
+  EXPECT_GT(outside, 100);
+}
+
+TEST(FastQuality, AgreesWithQhullOnRandomPointSets) {
+  Rng rng = StreamRng(6, 2);
+  for (int trial = 0; trial < 1000; ++trial) {
+    const int n = 7 + UniformInt(rng, 20);
+    Wrenches W(6, n);
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < 6; ++k) W(k, i) = StandardNormal(rng);
+    }
+    // Shift some sets away from the origin so that they miss it or barely contain it.
+    Wrench shift;
+    for (int k = 0; k < 6; ++k) shift(k) = StandardNormal(rng);
+    W.colwise() += (0.6 * (trial % 5)) * shift.normalized();
+    ExpectAgrees(W, FastQuality(W), Reference(W));
+  }
+}
+
+TEST(FastQuality, TwelveUnitWrenchesGiveOneOverSqrtSix) {
+  Wrenches W(6, 12);
+  W << Eigen::Matrix<double, 6, 6>::Identity(), -Eigen::Matrix<double, 6, 6>::Identity();
+  const QualityResult fast = FastQuality(W);
+  EXPECT_NEAR(fast.q, 1.0 / std::sqrt(6.0), 1e-14);
+  EXPECT_TRUE(fast.force_closure);
+  EXPECT_TRUE(fast.has_facet);
+  EXPECT_NEAR(fast.facet_normal.cwiseAbs().minCoeff(), 1.0 / std::sqrt(6.0), 1e-14);
+}
+
+TEST(FastQuality, RegularSimplexShiftedOutsideGivesMinusTheDistance) {
+  // The 7 vertices of a regular simplex centred at the origin (circumradius 1): inradius 1/6.
+  Eigen::Matrix<double, 7, 7> centred =
+      Eigen::Matrix<double, 7, 7>::Identity() - Eigen::Matrix<double, 7, 7>::Constant(1.0 / 7.0);
+  Eigen::JacobiSVD<Eigen::Matrix<double, 7, 7>> svd(centred, Eigen::ComputeFullU);
+  Wrenches W = (svd.matrixU().leftCols<6>().transpose() * centred);
+  W /= W.col(0).norm();
+  EXPECT_NEAR(FastQuality(W).q, 1.0 / 6.0, 1e-12);
+  // Push it along the inward normal of vertex 0's opposite facet: the facet moves to distance 1.
+  const Wrench toward = W.col(0).normalized();
+  Wrenches shifted = W;
+  shifted.colwise() += (1.0 / 6.0 + 1.0) * toward;
+  const QualityResult far = FastQuality(shifted);
+  EXPECT_NEAR(far.q, -1.0, 1e-12);
+  EXPECT_TRUE(far.has_facet);
+  EXPECT_NEAR(far.facet_offset, -1.0, 1e-12);
+  EXPECT_NEAR(far.facet_normal.dot(toward), -1.0, 1e-12);
+}
+
+TEST(FastQuality, DegenerateSets) {
+  Rng rng = StreamRng(6, 3);
+  for (int trial = 0; trial < 60; ++trial) {
+    Wrenches W = RandomGrasp(rng, 3 + trial % 2, 3 + trial % 5, trial % 2 == 0);
+    std::vector<Wrenches> cases;
+    // Every wrench twice.
+    Wrenches twice(6, 2 * W.cols());
+    twice << W, W;
+    cases.push_back(twice);
+    // Projected on a hyperplane through the origin: rank 5, Q = 0 or minus the distance.
+    Wrench u;
+    for (int k = 0; k < 6; ++k) u(k) = StandardNormal(rng);
+    u.normalize();
+    cases.push_back(W - u * (u.transpose() * W));
+    // Translated so that the origin lies on the nearest facet (from the reference).
+    const QualityResult ref = Reference(W);
+    if (ref.has_facet) {
+      cases.push_back(W.colwise() - ref.facet_offset * ref.facet_normal);
+    }
+    for (const Wrenches& D : cases) ExpectAgrees(D, FastQuality(D), Reference(D));
+  }
+}
+
+TEST(FastQuality, OriginOnAFacetOfACubeGivesZero) {
+  Wrenches W(6, 64);
+  for (int c = 0; c < 64; ++c) {
+    for (int k = 0; k < 6; ++k) W(k, c) = (c >> k) & 1 ? 1.0 : -1.0;
+  }
+  W.row(0).array() += 1.0;  // [0, 2] x [-1, 1]^5
+  const QualityResult fast = FastQuality(W);
+  EXPECT_EQ(fast.q, 0.0);
+  EXPECT_FALSE(fast.force_closure);
+  W.row(0).array() += 0.25;
+  EXPECT_NEAR(FastQuality(W).q, -0.25, 1e-13);
+  W.row(0).array() -= 0.5;
+  EXPECT_NEAR(FastQuality(W).q, 0.25, 1e-13);
+}
+
+TEST(FastQuality, LinfAgreesWithTheEnumeratedMinkowskiSum) {
+  Rng rng = StreamRng(6, 4);
+  for (int trial = 0; trial < 120; ++trial) {
+    const int contacts = 2 + trial % 2;
+    const int edges = 3 + UniformInt(rng, contacts == 2 ? 8 : 3);
+    const Wrenches W = RandomGrasp(rng, contacts, edges, trial % 4 >= 2);
+    QualityOptions options;
+    options.metric = Metric::kLinf;
+    options.group_size = edges;
+    const QualityResult fast = FastQuality(W, options);
+    const QualityResult ref = Reference(W, Metric::kLinf, edges);
+    ASSERT_TRUE(std::isfinite(fast.q));
+    EXPECT_NEAR(fast.q, ref.q, kAgree) << fast.degeneracy << " / " << ref.degeneracy;
+  }
+}
+
+TEST(FastQuality, CutoffGivesAnUpperBoundOrTheExactResult) {
+  Rng rng = StreamRng(6, 5);
+  int pruned = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Wrenches W = RandomGrasp(rng, 3 + trial % 2, 8, trial % 3 == 0);
+    const QualityResult exact = FastQuality(W);
+    for (const double cutoff : {-0.5, -0.1, -0.01, 0.0, 0.01, 0.05, 0.2}) {
+      QualityOptions options;
+      options.cutoff = cutoff;
+      const QualityResult r = FastQuality(W, options);
+      if (r.below_cutoff) {
+        ++pruned;
+        EXPECT_LT(r.q, cutoff);
+        EXPECT_GE(r.q, exact.q - 1e-12);
+        EXPECT_FALSE(r.force_closure);
+        EXPECT_FALSE(r.has_facet);
+      } else {
+        EXPECT_EQ(r.q, exact.q);
+        EXPECT_EQ(r.has_facet, exact.has_facet);
+        EXPECT_EQ(r.facet_offset, exact.facet_offset);
+        EXPECT_EQ(r.facet_normal, exact.facet_normal);
+        EXPECT_EQ(r.iterations, exact.iterations);
+        EXPECT_EQ(r.facets, exact.facets);
+        EXPECT_EQ(r.degeneracy, exact.degeneracy);
+      }
+      if (exact.q >= cutoff) {
+        EXPECT_FALSE(r.below_cutoff);
+      }
+    }
+  }
+  EXPECT_GT(pruned, 300);
+}
+
+TEST(FastQuality, AllZeroWrenchesAreLowerDimensionalWithTheOriginInside) {
+  const QualityResult r = FastQuality(Wrenches::Zero(6, 5));
+  EXPECT_EQ(r.q, 0.0);
+  EXPECT_FALSE(r.force_closure);
+  EXPECT_FALSE(r.has_facet);
+}
+
+TEST(FastQuality, RejectsBadInput) {
+  EXPECT_THROW(FastQuality(Wrenches(6, 0)), InputError);
+  Wrenches W = Wrenches::Ones(6, 8);
+  W(3, 5) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THAT([&] { FastQuality(W); },
+              testing::ThrowsMessage<InputError>(testing::HasSubstr("non-finite")));
+  QualityOptions options;
+  options.metric = Metric::kLinf;
+  options.group_size = 3;
+  EXPECT_THAT([&] { FastQuality(Wrenches::Ones(6, 8), options); },
+              testing::ThrowsMessage<InputError>(testing::HasSubstr("group_size 3")));
+}
+
+}  // namespace
+}  // namespace trigrasp
