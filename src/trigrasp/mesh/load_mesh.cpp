@@ -249,6 +249,7 @@ void PrecheckObj(const std::string& text) {
   }
   for (const auto& [face, index] : positive)
     if (index > nv) throw Reason(OutOfRange(face, index, nv));
+  if (nf == 0) throw Reason("no faces");  // CGAL's reader fails without saying why
 }
 
 std::uint32_t ReadU32(const std::string& text, size_t offset) {
@@ -290,43 +291,62 @@ size_t PlyTypeSize(const std::string& type) {
   return it->second;
 }
 
-// Checks the header and that the body is long enough for the element counts it declares, so
-// that garbage counts cannot make CGAL's reader allocate or loop for long.
+// Checks the header strictly (CGAL's reader dereferences a missing element when a property
+// comes first) and that the body is long enough for the element counts it declares, so that
+// garbage counts cannot make CGAL's reader allocate or loop for long.
 void PrecheckPly(const std::string& text) {
-  const auto header_end = text.find("end_header");
   if (text.compare(0, 3, "ply") != 0) throw Reason("cannot parse PLY: no 'ply' magic word");
+  const auto header_end = text.find("end_header");
   if (header_end == std::string::npos) throw Reason("cannot parse PLY: no end_header");
   const auto body_start = text.find('\n', header_end);
   const size_t body_bytes = body_start == std::string::npos ? 0 : text.size() - body_start - 1;
   std::istringstream header(text.substr(0, header_end));
   std::string line, format;
   unsigned long long min_bytes = 0, min_lines = 0, current_count = 0;
+  bool in_element = false;
+  int number = 0;
   while (std::getline(header, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::string at = "cannot parse PLY: line " + std::to_string(number) + ": ";
     std::istringstream in(line);
     std::string word;
     in >> word;
-    if (word == "format") {
+    if (number == 1) {
+      if (word != "ply" || (in >> word)) throw Reason(at + "expected 'ply'");
+    } else if (word == "format") {
       in >> format;
+      if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
+        throw Reason(at + "unknown format " + Quote(format));
+    } else if (word == "comment" || word == "obj_info" || word.empty()) {
+      continue;
     } else if (word == "element") {
       std::string name, count_text;
       in >> name >> count_text;
       long long count = 0;
-      if (!ParseInt(count_text, &count) || count < 0)
-        throw Reason("cannot parse PLY: element " + Quote(name) + " has count " +
-                     Quote(count_text));
+      if (name.empty() || !ParseInt(count_text, &count) || count < 0)
+        throw Reason(at + "element " + Quote(name) + " has count " + Quote(count_text));
       current_count = static_cast<unsigned long long>(count);
-      min_lines += current_count;
-      if (min_lines > text.size()) break;  // reported below as truncation
+      in_element = true;
+      min_lines = std::min<unsigned long long>(min_lines + current_count, 1ull << 62);
     } else if (word == "property") {
-      std::string type;
+      if (!in_element) throw Reason(at + "a property before any element");
+      std::string type, name;
       in >> type;
-      if (type == "list") in >> type;  // the count type; a list has at least its count
-      min_bytes += current_count * PlyTypeSize(type);
-      if (min_bytes > text.size()) break;
+      if (type == "list") {
+        std::string index_type;
+        in >> type >> index_type;  // the count type; a list has at least its count
+        PlyTypeSize(index_type);
+      }
+      in >> name;
+      if (name.empty()) throw Reason(at + "a property without a name");
+      const unsigned long long size = PlyTypeSize(type);
+      min_bytes = std::min<unsigned long long>(min_bytes + current_count * size, 1ull << 62);
+    } else {
+      throw Reason(at + "unexpected " + Quote(word) + " in the header");
     }
   }
-  if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
-    throw Reason("cannot parse PLY: unknown format " + Quote(format));
+  if (format.empty()) throw Reason("cannot parse PLY: no format line");
   if (format == "ascii") {
     unsigned long long lines = 0;
     for (size_t i = body_start == std::string::npos ? text.size() : body_start + 1; i < text.size();
@@ -524,12 +544,13 @@ TriangleMesh LoadMeshOrReason(const std::string& path, const std::vector<int>& p
     }
   }
   if (triangles.empty()) throw Reason("no faces (all polygons are degenerate)");
-  // 5. Drop vertices no face uses.
+  // 5. Drop vertices no face uses, keeping the order of the others.
   std::vector<int> new_index(unique_points.size(), -1);
-  int used = 0;
   for (const auto& t : triangles)
-    for (std::size_t v : t)
-      if (new_index[v] < 0) new_index[v] = used++;
+    for (std::size_t v : t) new_index[v] = 0;
+  int used = 0;
+  for (int& index : new_index)
+    if (index == 0) index = used++;
   Eigen::MatrixX3d V(used, 3);
   for (size_t v = 0; v < unique_points.size(); ++v)
     if (new_index[v] >= 0)

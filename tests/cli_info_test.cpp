@@ -1,0 +1,123 @@
+// `trigrasp info` through the built command (TRIGRASP_CLI).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string TempDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::path(::testing::TempDir()) / "trigrasp_cli_info" / info->name();
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct CliRun {
+  int exit_code;
+  std::string out, err;
+};
+
+CliRun Trigrasp(const std::string& dir, const std::string& args) {
+  const std::string out = dir + "/stdout.txt", err = dir + "/stderr.txt";
+  const std::string command =
+      std::string("'") + TRIGRASP_CLI + "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const int status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out), Slurp(err)};
+}
+
+const char* kCube =
+    "OFF\n8 6 0\n"
+    "-1 -1 -1\n1 -1 -1\n-1 1 -1\n1 1 -1\n-1 -1 1\n1 -1 1\n-1 1 1\n1 1 1\n"
+    "4 0 2 3 1\n4 4 5 7 6\n4 0 1 5 4\n4 2 6 7 3\n4 0 4 6 2\n4 1 3 7 5\n";
+
+TEST(CliInfo, PrintsTheMeshAsJson) {
+  const std::string dir = TempDir();
+  std::ofstream(dir + "/cube.off") << kCube;
+  const CliRun run = Trigrasp(dir, "info '" + dir + "/cube.off'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.err, "");
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["vertices"], 8);
+  EXPECT_EQ(j["triangles"], 12);
+  EXPECT_EQ(j["closed"], true);
+  EXPECT_EQ(j["boundary_edges"], 0);
+  EXPECT_EQ(j["components"], 1);
+  EXPECT_EQ(j["non_manifold_edges"], 0);
+  EXPECT_EQ(j["non_manifold_vertices"], 0);
+  EXPECT_EQ(j["degenerate_faces"], 0);
+  EXPECT_NEAR(j["area"].get<double>(), 24.0, 1e-12);
+  EXPECT_NEAR(j["volume"].get<double>(), 8.0, 1e-12);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(j["center_of_mass"][k].get<double>(), 0.0, 1e-14);
+    EXPECT_EQ(j["bbox"]["min"][k], -1.0);
+    EXPECT_EQ(j["bbox"]["max"][k], 1.0);
+  }
+  EXPECT_NEAR(j["max_radius"].get<double>(), std::sqrt(3.0), 1e-14);
+  EXPECT_FALSE(j.contains("patches"));
+}
+
+TEST(CliInfo, CountsPatchesFromTheSideFile) {
+  const std::string dir = TempDir();
+  std::ofstream(dir + "/cube.off") << kCube;
+  std::ofstream(dir + "/cube.patches.json")
+      << R"({"patches": [{"name": "a"}, {"name": "b"}], "face_patch": [0, 0, 1, 1, 0, 1]})";
+  const CliRun run = Trigrasp(dir, "info '" + dir + "/cube.off'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(nlohmann::json::parse(run.out)["patches"], 2);
+}
+
+TEST(CliInfo, OpenMeshHasNullVolume) {
+  const std::string dir = TempDir();
+  std::ofstream(dir + "/sheet.obj") << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+  const CliRun run = Trigrasp(dir, "info '" + dir + "/sheet.obj'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  EXPECT_TRUE(j["volume"].is_null());
+  EXPECT_EQ(j["closed"], false);
+  EXPECT_EQ(j["boundary_edges"], 4);
+}
+
+TEST(CliInfo, BadFileGivesOneErrorLineAndExitCode2) {
+  const std::string dir = TempDir();
+  std::ofstream(dir + "/bad.off") << "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n";
+  CliRun run = Trigrasp(dir, "info '" + dir + "/bad.off'");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.out, "");
+  EXPECT_EQ(run.err, "trigrasp: error: " + dir +
+                         "/bad.off: face 0 has vertex index 7 out of range (3 vertices)\n");
+  run = Trigrasp(dir, "info '" + dir + "/missing.stl'");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err, "trigrasp: error: " + dir + "/missing.stl: cannot open file\n");
+  run = Trigrasp(dir, "info");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, ::testing::StartsWith("trigrasp: error: info: expected one mesh file"));
+}
+
+TEST(CliInfo, HelpExplainsTheFields) {
+  const std::string dir = TempDir();
+  const CliRun run = Trigrasp(dir, "info --help");
+  EXPECT_EQ(run.exit_code, 0);
+  EXPECT_THAT(run.out, ::testing::HasSubstr("usage: trigrasp info MESH"));
+  EXPECT_THAT(run.out, ::testing::HasSubstr("center_of_mass"));
+}
+
+}  // namespace

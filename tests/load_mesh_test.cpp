@@ -1,0 +1,387 @@
+#include "trigrasp/mesh/load_mesh.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "trigrasp/error.h"
+#include "trigrasp/random.h"
+
+namespace trigrasp {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+using ::testing::ThrowsMessage;
+
+// A fresh folder per test under the GoogleTest temporary directory.
+std::string TempDir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::path(::testing::TempDir()) / "trigrasp_load_mesh" /
+                       (std::string(info->test_suite_name()) + "." + info->name());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+std::string Write(const std::string& dir, const std::string& name, const std::string& bytes) {
+  const std::string path = dir + "/" + name;
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+// The unit cube [0,1]^3: 8 corners, 12 outward triangles.
+const double kCorners[8][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0},
+                               {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
+const int kTriangles[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                               {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+// The same cube as 6 quads.
+const int kQuads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                          {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+
+std::string CubeOff() {
+  std::string s = "OFF\n# unit cube\n8 12 0\n";
+  for (const auto& c : kCorners)
+    s += std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) + "\n";
+  for (const auto& t : kTriangles)
+    s += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) +
+         "\n";
+  return s;
+}
+
+std::string CubeObj() {
+  std::string s = "# unit cube\no cube\n";
+  for (const auto& c : kCorners)
+    s += "v " + std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) +
+         "\n";
+  s += "vn 0 0 1\n";
+  for (const auto& t : kTriangles)
+    s += "f " + std::to_string(t[0] + 1) + "//1 " + std::to_string(t[1] + 1) + "//1 " +
+         std::to_string(t[2] + 1) + "//1\n";
+  return s;
+}
+
+std::string CubeStlAscii() {
+  std::string s = "solid cube\n";
+  for (const auto& t : kTriangles) {
+    s += "  facet normal 0 0 0\n    outer loop\n";
+    for (int k = 0; k < 3; ++k) {
+      const auto& c = kCorners[t[k]];
+      s += "      vertex " + std::to_string(c[0]) + " " + std::to_string(c[1]) + " " +
+           std::to_string(c[2]) + "\n";
+    }
+    s += "    endloop\n  endfacet\n";
+  }
+  return s + "endsolid cube\n";
+}
+
+template <typename T>
+void Append(std::string& s, T x) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &x, sizeof(T));  // little-endian host
+  s.append(bytes, sizeof(T));
+}
+
+std::string CubeStlBinary() {
+  std::string s(80, ' ');
+  Append<std::uint32_t>(s, 12);
+  for (const auto& t : kTriangles) {
+    for (int k = 0; k < 3; ++k) Append<float>(s, 0.0f);
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 3; ++j) Append<float>(s, static_cast<float>(kCorners[t[k]][j]));
+    Append<std::uint16_t>(s, 0);
+  }
+  return s;
+}
+
+std::string PlyHeader(const std::string& format, int nv, int nf) {
+  return "ply\nformat " + format + " 1.0\nelement vertex " + std::to_string(nv) +
+         "\nproperty double x\nproperty double y\nproperty double z\nelement face " +
+         std::to_string(nf) + "\nproperty list uchar int vertex_indices\nend_header\n";
+}
+
+std::string CubePlyAscii() {
+  std::string s = PlyHeader("ascii", 8, 12);
+  for (const auto& c : kCorners)
+    s += std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) + "\n";
+  for (const auto& t : kTriangles)
+    s += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) +
+         "\n";
+  return s;
+}
+
+std::string CubePlyBinary() {
+  std::string s = PlyHeader("binary_little_endian", 8, 12);
+  for (const auto& c : kCorners)
+    for (int j = 0; j < 3; ++j) Append<double>(s, c[j]);
+  for (const auto& t : kTriangles) {
+    Append<std::uint8_t>(s, 3);
+    for (int k = 0; k < 3; ++k) Append<std::int32_t>(s, t[k]);
+  }
+  return s;
+}
+
+void ExpectUnitCube(const TriangleMesh& mesh) {
+  EXPECT_EQ(mesh.num_vertices(), 8);
+  EXPECT_EQ(mesh.num_faces(), 12);
+  EXPECT_TRUE(mesh.closed());
+  EXPECT_EQ(mesh.diagnostics().components, 1);
+  ASSERT_TRUE(mesh.volume().has_value());
+  EXPECT_NEAR(*mesh.volume(), 1.0, 1e-12);
+  EXPECT_NEAR(mesh.area(), 6.0, 1e-12);
+  EXPECT_TRUE(mesh.center_of_mass().isApprox(Eigen::Vector3d(0.5, 0.5, 0.5), 1e-12));
+  for (int f = 0; f < 12; ++f)
+    for (int e = 0; e < 3; ++e) EXPECT_NE(mesh.neighbours()(f, e), kNoFace);
+}
+
+TEST(LoadMesh, ReadsACubeInEveryFormat) {
+  const std::string dir = TempDir();
+  ExpectUnitCube(LoadMesh(Write(dir, "cube.off", CubeOff())));
+  ExpectUnitCube(LoadMesh(Write(dir, "cube.OBJ", CubeObj())));
+  ExpectUnitCube(LoadMesh(Write(dir, "cube_ascii.stl", CubeStlAscii())));
+  ExpectUnitCube(LoadMesh(Write(dir, "cube_binary.stl", CubeStlBinary())));
+  ExpectUnitCube(LoadMesh(Write(dir, "cube_ascii.ply", CubePlyAscii())));
+  ExpectUnitCube(LoadMesh(Write(dir, "cube_binary.ply", CubePlyBinary())));
+}
+
+TEST(LoadMesh, QuadsBecomeTwiceAsManyTrianglesAndPatchIdsFollow) {
+  const std::string dir = TempDir();
+  std::string s = "OFF\n8 6 0\n";
+  for (const auto& c : kCorners)
+    s += std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) + "\n";
+  for (const auto& q : kQuads)
+    s += "4 " + std::to_string(q[0]) + " " + std::to_string(q[1]) + " " + std::to_string(q[2]) +
+         " " + std::to_string(q[3]) + "\n";
+  const TriangleMesh mesh = LoadMesh(Write(dir, "quads.off", s), {10, 11, 12, 13, 14, 15});
+  ExpectUnitCube(mesh);
+  EXPECT_EQ(mesh.diagnostics().polygons_triangulated, 6);
+  EXPECT_EQ(mesh.diagnostics().input_polygons, 6);
+  ASSERT_EQ(mesh.patch_ids().size(), 12u);
+  // Both triangles of a quad carry its id and lie in its plane (the same outward normal).
+  for (int p = 10; p < 16; ++p) {
+    std::vector<int> faces;
+    for (int f = 0; f < 12; ++f)
+      if (mesh.patch_ids()[f] == p) faces.push_back(f);
+    ASSERT_EQ(faces.size(), 2u) << p;
+    EXPECT_TRUE(mesh.face_normals().row(faces[0]).isApprox(mesh.face_normals().row(faces[1])));
+  }
+}
+
+TEST(LoadMesh, ConcavePolygonIsEarClipped) {
+  const std::string dir = TempDir();
+  // An L-shaped hexagon (area 3); a fan from vertex 0 would leave the polygon.
+  const std::string s = "OFF\n6 1 0\n1 1 0\n1 2 0\n0 2 0\n0 0 0\n2 0 0\n2 1 0\n6 0 1 2 3 4 5\n";
+  const TriangleMesh mesh = LoadMesh(Write(dir, "l.off", s));
+  EXPECT_EQ(mesh.num_faces(), 4);
+  EXPECT_NEAR(mesh.area(), 3.0, 1e-14);
+  for (int f = 0; f < 4; ++f) EXPECT_NEAR(mesh.face_normals()(f, 2), 1.0, 1e-14);
+}
+
+TEST(LoadMesh, DuplicatedVerticesPerPatchAreMerged) {
+  const std::string dir = TempDir();
+  // Each quad with its own four vertices, as meshes saved patch by patch are.
+  std::string s = "OFF\n24 6 0\n";
+  std::string faces;
+  for (int q = 0; q < 6; ++q) {
+    faces += "4";
+    for (int k = 0; k < 4; ++k) {
+      const auto& c = kCorners[kQuads[q][k]];
+      s += std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) + "\n";
+      faces += " " + std::to_string(4 * q + k);
+    }
+    faces += "\n";
+  }
+  const TriangleMesh mesh = LoadMesh(Write(dir, "patches.off", s + faces));
+  ExpectUnitCube(mesh);
+  EXPECT_EQ(mesh.diagnostics().duplicate_vertices_merged, 16);
+}
+
+TEST(LoadMesh, InconsistentAndInwardFacesAreOrientedOutward) {
+  const std::string dir = TempDir();
+  std::string s = "OFF\n8 12 0\n";
+  for (const auto& c : kCorners)
+    s += std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) + "\n";
+  for (int f = 0; f < 12; ++f) {
+    const auto& t = kTriangles[f];
+    const bool flip = f != 3 && f != 7;  // mostly inward, two faces outward
+    s += "3 " + std::to_string(t[0]) + " " + std::to_string(flip ? t[2] : t[1]) + " " +
+         std::to_string(flip ? t[1] : t[2]) + "\n";
+  }
+  const TriangleMesh mesh = LoadMesh(Write(dir, "mixed.off", s));
+  ExpectUnitCube(mesh);
+  EXPECT_TRUE(mesh.diagnostics().reoriented);
+}
+
+TEST(LoadMesh, OpenMeshIsAccepted) {
+  const std::string dir = TempDir();
+  const TriangleMesh mesh =
+      LoadMesh(Write(dir, "quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"));
+  EXPECT_EQ(mesh.num_faces(), 2);
+  EXPECT_FALSE(mesh.closed());
+  EXPECT_EQ(mesh.diagnostics().boundary_edges, 4);
+  EXPECT_FALSE(mesh.volume().has_value());
+}
+
+TEST(LoadMesh, DegenerateAndRepeatedFacesAreDropped) {
+  const std::string dir = TempDir();
+  std::string s = CubeOff();
+  s.replace(s.find("8 12 0"), 6, "8 14 0");
+  s += "3 0 0 1\n3 7 6 4\n";  // a face with a repeated corner; a repeat of face 3
+  const TriangleMesh mesh = LoadMesh(Write(dir, "dirty.off", s));
+  ExpectUnitCube(mesh);
+  EXPECT_EQ(mesh.diagnostics().degenerate_faces_dropped, 1);
+  EXPECT_EQ(mesh.diagnostics().duplicate_faces_dropped, 1);
+}
+
+TEST(WriteMesh, RoundTripsOffAndObjAtFullPrecision) {
+  const std::string dir = TempDir();
+  Eigen::MatrixX3d V(4, 3);
+  V << 0, 0, 0, 1.0 / 3, 0, 0, 0, M_PI, 0, 0, 0, 1e-7 / 3;
+  Eigen::MatrixX3i F(4, 3);
+  F << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3;
+  const TriangleMesh mesh(V, F);
+  for (const std::string name : {"out.off", "out.obj"}) {
+    const std::string path = dir + "/" + name;
+    WriteMesh(mesh, path);
+    const TriangleMesh back = LoadMesh(path);
+    EXPECT_EQ(back.vertices(), mesh.vertices()) << name;
+    EXPECT_EQ(back.faces(), mesh.faces()) << name;
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);
+  EXPECT_THAT([&] { WriteMesh(mesh, dir + "/out.stl"); },
+              ThrowsMessage<InputError>(dir + "/out.stl: cannot write mesh format '.stl' "
+                                              "(expected .off or .obj)"));
+  EXPECT_THROW(WriteMesh(mesh, dir + "/no/such/folder/out.off"), InputError);
+}
+
+// path: reason, exactly.
+void ExpectError(const std::string& path, const std::string& reason) {
+  EXPECT_THAT([&] { LoadMesh(path); }, ThrowsMessage<InputError>(path + ": " + reason));
+}
+
+TEST(LoadMesh, ExactErrorTextForEachKindOfBadInput) {
+  const std::string dir = TempDir();
+  ExpectError(dir + "/missing.off", "cannot open file");
+  ExpectError(Write(dir, "empty.off", ""), "empty file");
+  ExpectError(Write(dir, "blank.obj", "  \n\n"), "empty file");
+  ExpectError(Write(dir, "cube.xyz", CubeOff()),
+              "unknown mesh format '.xyz' (expected .off, .obj, .stl or .ply)");
+  ExpectError(Write(dir, "noext", CubeOff()),
+              "unknown mesh format '' (expected .off, .obj, .stl or .ply)");
+  ExpectError(Write(dir, "garbage.off", "hello world\n"),
+              "cannot parse OFF: line 1: expected the keyword OFF, got 'hello'");
+  ExpectError(Write(dir, "garbage.obj", "hello world\n"),
+              "cannot parse OBJ: line 1: unsupported element 'hello'");
+  ExpectError(Write(dir, "garbage.ply", "hello world\n"), "cannot parse PLY: no 'ply' magic word");
+  ExpectError(Write(dir, "garbage.stl", "hello world\n"),
+              "cannot parse STL: truncated: 12 bytes, a binary STL has at least 84");
+
+  const std::string cube = CubeOff();
+  const std::string truncated = cube.substr(0, cube.rfind("3 1 3 7"));
+  ExpectError(Write(dir, "truncated.off", truncated),
+              "cannot parse OFF: truncated: the header promises 12 faces, the file has 10");
+  ExpectError(Write(dir, "cut_line.off", truncated + "3 1 3"),
+              "cannot parse OFF: line 22: face 10 lists fewer than 3 vertex indices");
+  ExpectError(Write(dir, "few_vertices.off", "OFF\n8 12 0\n0 0 0\n1 0 0\n"),
+              "cannot parse OFF: truncated: the header promises 8 vertices, the file has 2 more "
+              "lines");
+  ExpectError(Write(dir, "range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"),
+              "face 0 has vertex index 3 out of range (3 vertices)");
+  ExpectError(Write(dir, "range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"),
+              "face 0 has vertex index 4 out of range (3 vertices)");
+  ExpectError(Write(dir, "zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"),
+              "face 0 has vertex index 0 out of range (3 vertices); OBJ indices start at 1");
+  ExpectError(Write(dir, "range.ply", PlyHeader("ascii", 3, 1) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n"),
+              "face 0 has vertex index 5 out of range (3 vertices)");
+  ExpectError(Write(dir, "nan.off", "OFF\n3 1 0\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n"),
+              "vertex 1 has a non-finite coordinate (nan)");
+  ExpectError(Write(dir, "inf.obj", "v 0 0 0\nv 1 0 0\nv 0 1 -inf\nf 1 2 3\n"),
+              "vertex 2 has a non-finite coordinate (-inf)");
+  std::string nan_stl = CubeStlBinary();
+  const float nan = std::nanf("");
+  std::memcpy(&nan_stl[84 + 12 + 4], &nan, 4);  // y of the first corner of the first triangle
+  ExpectError(Write(dir, "nan.stl", nan_stl), "vertex 0 has a non-finite coordinate (nan)");
+  ExpectError(Write(dir, "nonmanifold.off",
+                    "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n"),
+              "1 non-manifold edge(s) (shared by more than two faces), e.g. the edge between "
+              "vertices 0 and 1");
+  ExpectError(Write(dir, "nofaces.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n"), "no faces");
+  ExpectError(Write(dir, "points.obj", "v 0 0 0\nv 1 0 0\n"), "no faces");
+  ExpectError(Write(dir, "line.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n"),
+              "no faces (all 1 are degenerate)");
+  ExpectError(Write(dir, "short.stl", CubeStlAscii().substr(0, 300)),
+              "cannot parse STL: truncated ASCII STL (no 'endsolid')");
+  std::string short_ply = CubePlyBinary();
+  short_ply.resize(short_ply.size() - 7);
+  EXPECT_THAT([&] { LoadMesh(Write(dir, "short.ply", short_ply)); },
+              ThrowsMessage<InputError>(StartsWith(dir + "/short.ply: cannot parse PLY")));
+  EXPECT_THAT(
+      [&] {
+        LoadMesh(Write(dir, "quads.off", CubeOff()), {1, 2});
+      },
+      ThrowsMessage<InputError>(dir + "/quads.off: 2 patch ids for 12 polygons"));
+}
+
+// Whatever the bytes, LoadMesh returns a mesh or throws InputError naming the file; it never
+// crashes (run under AddressSanitizer by ./reproduce test).
+void ExpectLoadsOrInputError(const std::string& path) {
+  try {
+    const TriangleMesh mesh = LoadMesh(path);
+    EXPECT_GT(mesh.num_faces(), 0);
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), StartsWith(path + ": "));
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << path << ": unexpected exception " << e.what();
+  }
+}
+
+TEST(LoadMesh, TruncationsAndRandomBytesNeverCrash) {
+  const std::string dir = TempDir();
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"off", CubeOff()},       {"obj", CubeObj()},      {"stl", CubeStlAscii()},
+      {"stl", CubeStlBinary()}, {"ply", CubePlyAscii()}, {"ply", CubePlyBinary()}};
+  Rng rng(20240601);
+  int n = 0;
+  for (const auto& [ext, good] : files) {
+    // Every 7th truncation point, and all of the last bytes.
+    for (size_t len = 0; len < good.size(); len += (len + 40 < good.size() ? 7 : 1))
+      ExpectLoadsOrInputError(
+          Write(dir, "t" + std::to_string(n++) + "." + ext, good.substr(0, len)));
+    // Random byte flips of a valid file.
+    for (int trial = 0; trial < 40; ++trial) {
+      std::string bad = good;
+      const int flips = 1 + UniformInt(rng, 4);
+      for (int k = 0; k < flips; ++k)
+        bad[UniformInt(rng, static_cast<int>(bad.size()))] =
+            static_cast<char>(UniformInt(rng, 256));
+      ExpectLoadsOrInputError(Write(dir, "f" + std::to_string(n++) + "." + ext, bad));
+    }
+    // Random bytes, and random bytes after a valid-looking header.
+    for (int trial = 0; trial < 20; ++trial) {
+      std::string bytes(1 + UniformInt(rng, 600), '\0');
+      for (char& c : bytes) c = static_cast<char>(UniformInt(rng, 256));
+      ExpectLoadsOrInputError(Write(dir, "r" + std::to_string(n++) + "." + ext, bytes));
+      ExpectLoadsOrInputError(
+          Write(dir, "h" + std::to_string(n++) + "." + ext, good.substr(0, 60) + bytes));
+    }
+  }
+  // Headers promising absurd counts.
+  ExpectLoadsOrInputError(Write(dir, "huge.off", "OFF\n2000000000 2000000000 0\n0 0 0\n"));
+  ExpectLoadsOrInputError(Write(dir, "huge.ply", PlyHeader("binary_little_endian", 2000000000, 5)));
+  ExpectLoadsOrInputError(Write(dir, "huge.ply", PlyHeader("ascii", 2000000000, 2000000000)));
+  std::string huge_stl(80, ' ');
+  Append<std::uint32_t>(huge_stl, 0xFFFFFFFFu);
+  ExpectLoadsOrInputError(Write(dir, "huge.stl", huge_stl));
+}
+
+}  // namespace
+}  // namespace trigrasp
