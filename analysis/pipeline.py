@@ -328,7 +328,7 @@ def command_line(args, settings, episodes, out):
     mesh = os.path.join(args.root, settings["mesh"])
     cmd = [args.trigrasp, settings["command"], mesh]
     if settings["command"] == "sample":
-        cmd += ["--evaluations", str(settings["evaluations"])]
+        cmd += ["--evaluations", str(settings["evaluations"]), "--curve"]
     else:
         cmd += ["--K", str(settings["K"]), "--restarts", str(settings["restarts"]),
                 "--convergence", settings["convergence"]]
