@@ -5,7 +5,8 @@ result) and draws one episode: the mesh in light grey, each contact's path in re
 cyan and its end in blue, as in the paper.
 
 Which episode (deterministic): each visited face is mapped through datasets/meshes/
-joystick.patches.json to its part, box (the six planes), cylinder or sphere. Episodes are ranked by
+joystick.patches.json to its part by the patch's kind: box (the six planes), cylinder (the stick)
+or sphere (the knob). Episodes are ranked by
 (1) the number of parts the paths touch, (2) the number of contacts whose own path spans two or
 more parts, (3) the number of moves between parts, (4) the number of moves between patches; the
 first-ranked episode is drawn, the lowest seed on a tie. Writes OUT/fig6.png and OUT/fig6.csv
@@ -35,8 +36,9 @@ def read_off(path):
     return vertices, rest[:, 1:]
 
 
-def part_of(name):
-    name = name.lower()
+def part_of(label):
+    """box, cylinder or sphere from a patch label ("kind:name", or a bare name)."""
+    name = label.lower()
     if "cyl" in name:
         return "cylinder"
     if "sph" in name or "ball" in name:

@@ -233,7 +233,10 @@ def patch_path(mesh):
 
 
 def load_patches(mesh):
-    """(face_patch list, names list) of the mesh's patch file, or (None, None)."""
+    """(face_patch list, labels list) of the mesh's patch file, or (None, None).
+
+    A patch's label is its "kind" (plane, cylinder, sphere, ...) when the file gives one, with its
+    "name" after a colon: "plane:top", "cylinder:stick"."""
     path = patch_path(mesh)
     if path is None:
         return None, None
