@@ -243,7 +243,11 @@ def load_patches(mesh):
     data = read_json(path)
     names = []
     for index, patch in enumerate(data.get("patches", [])):
-        names.append(patch.get("name", str(index)) if isinstance(patch, dict) else str(patch))
+        if isinstance(patch, dict):
+            name = str(patch.get("name", index))
+            names.append("%s:%s" % (patch["kind"], name) if "kind" in patch else name)
+        else:
+            names.append(str(patch))
     return data.get("face_patch"), names
 
 
