@@ -20,7 +20,8 @@ namespace {
 constexpr double kAgree = 1e-9;
 
 Eigen::Vector3d RandomUnit(Rng& rng) {
-  Eigen::Vector3d v(StandardNormal(rng), StandardNormal(rng), StandardNormal(rng));
+  Eigen::Vector3d v;
+  for (int k = 0; k < 3; ++k) v(k) = StandardNormal(rng);  // sequenced: the same on any compiler
   return v.normalized();
 }
 

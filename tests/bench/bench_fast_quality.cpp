@@ -1,14 +1,14 @@
 // The fast exact evaluator against the qhull reference, side by side in one run: microseconds per
-// evaluation for 4 contacts x 8 cone edges on random sphere and cube grasps (median over grasps,
-// split by force closure), and an agreement run over many seeded grasps that reports
-// max |Q_fast - Q_qhull| and how often the fast evaluator fell back to the reference.
+// evaluation (thread CPU time) for 4 contacts x 8 cone edges on random sphere and cube grasps
+// (median over grasps, split by force closure), and an agreement run over many seeded grasps that
+// reports max |Q_fast - Q_qhull| and how often the fast evaluator fell back to the reference.
 //   bench_fast_quality [--benchmark_filter=...]   TRIGRASP_AGREEMENT_GRASPS=N (default 100000)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -23,7 +23,8 @@ namespace {
 Contact RandomContact(Rng& rng, bool cube) {
   Contact c;
   if (!cube) {
-    Eigen::Vector3d v(StandardNormal(rng), StandardNormal(rng), StandardNormal(rng));
+    Eigen::Vector3d v;
+    for (int k = 0; k < 3; ++k) v(k) = StandardNormal(rng);  // sequenced: the same on any compiler
     c.p = v.normalized();
     c.n_out = c.p;
     return c;
@@ -58,6 +59,13 @@ QualityOptions Options(Evaluator evaluator) {
   return options;
 }
 
+// CPU time of this thread in microseconds: other processes on a shared machine do not count.
+double ThreadMicroseconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e6 * static_cast<double>(t.tv_sec) + 1e-3 * static_cast<double>(t.tv_nsec);
+}
+
 double Median(std::vector<double> v) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
@@ -72,24 +80,22 @@ void BM_Quality(benchmark::State& state, Evaluator evaluator, bool cube) {
   const std::vector<Wrenches> grasps = Grasps(cube, count, 42);
   const QualityOptions options = Options(evaluator);
   const int repeat = evaluator == Evaluator::kFast ? 20 : 1;
+  std::vector<bool> force_closure;
+  for (const Wrenches& W : grasps) force_closure.push_back(EvaluateQuality(W, options).q > 0.0);
   std::vector<double> all, inside, outside;
   for (auto _ : state) {
     all.clear();
     inside.clear();
     outside.clear();
-    for (const Wrenches& W : grasps) {
-      const auto start = std::chrono::steady_clock::now();
-      QualityResult r;
+    for (std::size_t g = 0; g < grasps.size(); ++g) {
+      const double start = ThreadMicroseconds();
       for (int k = 0; k < repeat; ++k) {
-        r = EvaluateQuality(W, options);
+        const QualityResult r = EvaluateQuality(grasps[g], options);
         benchmark::DoNotOptimize(r.q);
       }
-      const double us =
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
-              .count() /
-          repeat;
+      const double us = (ThreadMicroseconds() - start) / repeat;
       all.push_back(us);
-      (r.q > 0 ? inside : outside).push_back(us);
+      (force_closure[g] ? inside : outside).push_back(us);
     }
   }
   state.counters["median_us"] = Median(all);
@@ -127,13 +133,13 @@ void BM_Agreement(benchmark::State& state) {
         model.mu = 0.2 + 0.8 * Uniform01(rng);
         model.cone_edges = 8;
         const Wrenches W = ContactWrenches(contacts, model);
-        auto t0 = std::chrono::steady_clock::now();
+        const double t0 = ThreadMicroseconds();
         const QualityResult fast = EvaluateQuality(W, Options(Evaluator::kFast));
-        auto t1 = std::chrono::steady_clock::now();
+        const double t1 = ThreadMicroseconds();
         const QualityResult ref = EvaluateQuality(W, Options(Evaluator::kQhull));
-        auto t2 = std::chrono::steady_clock::now();
-        fast_us += std::chrono::duration<double, std::micro>(t1 - t0).count();
-        qhull_us += std::chrono::duration<double, std::micro>(t2 - t1).count();
+        const double t2 = ThreadMicroseconds();
+        fast_us += t1 - t0;
+        qhull_us += t2 - t1;
         const double diff = std::abs(fast.q - ref.q);
         max_diff = std::max(max_diff, std::isfinite(diff) ? diff : 1e300);
         fallbacks += fast.degeneracy.rfind("fast evaluator fell back", 0) == 0;

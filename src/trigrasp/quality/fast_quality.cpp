@@ -89,9 +89,6 @@ struct RidgeSlot {
   std::uint64_t key;  // the four vertices of the ridge other than the new apex, sorted
   int facet;
   int slot;
-  bool operator<(const RidgeSlot& other) const {
-    return key < other.key || (key == other.key && facet < other.facet);
-  }
 };
 
 struct Horizon {
@@ -108,6 +105,7 @@ struct Workspace {
   std::vector<int> stack;
   std::vector<Horizon> horizon;
   std::vector<RidgeSlot> ridges;
+  std::vector<int> table;
   std::vector<int> created;
 };
 
@@ -313,28 +311,62 @@ typename Solver<Support>::Status Solver<Support>::Complete(QualityResult* result
   return Status::kInside;
 }
 
-// Plane of facet `facet_index` from its six vertices, oriented away from the interior point.
+// Solve a x = e_5 by Gaussian elimination with partial pivoting, unrolled for 6 by 6 (the hot
+// loop creates hundreds of facets per call). False when a pivot vanishes.
+bool SolveForLastUnit(double a[6][6], double x[6]) {
+  double b[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 1.0};
+  for (int c = 0; c < 6; ++c) {
+    int p = c;
+    for (int r = c + 1; r < 6; ++r) {
+      if (std::abs(a[r][c]) > std::abs(a[p][c])) p = r;
+    }
+    if (!(std::abs(a[p][c]) > 0.0)) return false;
+    if (p != c) {
+      for (int k = 0; k < 6; ++k) std::swap(a[p][k], a[c][k]);
+      std::swap(b[p], b[c]);
+    }
+    const double inv = 1.0 / a[c][c];
+    for (int r = c + 1; r < 6; ++r) {
+      const double f = a[r][c] * inv;
+      for (int k = c + 1; k < 6; ++k) a[r][k] -= f * a[c][k];
+      b[r] -= f * b[c];
+    }
+  }
+  for (int c = 5; c >= 0; --c) {
+    double v = b[c];
+    for (int k = c + 1; k < 6; ++k) v -= a[c][k] * x[k];
+    x[c] = v / a[c][c];
+  }
+  return true;
+}
+
+// Plane of facet `facet_index` from its six vertices, oriented away from the interior point: the
+// normal n solves (v_i - v_0) . n = 0 and (centroid - interior) . n = 1.
 template <class Support>
 bool Solver<Support>::MakeFacet(int facet_index) {
   Facet& f = ws_.facets[facet_index];
   const std::vector<Wrench>& v = ws_.vertices;
   const Wrench& v0 = v[f.vertex[0]];
   Wrench centroid = v0;
-  Matrix6 a;
+  Eigen::Matrix<double, 5, 6> edges;
   for (int i = 1; i < 6; ++i) {
     const Wrench& vi = v[f.vertex[i]];
-    a.row(i - 1) = (vi - v0).transpose();
+    edges.row(i - 1) = (vi - v0).transpose();
     centroid += vi;
   }
   centroid /= 6.0;
-  a.row(5) = (centroid - interior_).transpose();
-  Wrench rhs = Wrench::Zero();
-  rhs(5) = 1.0;
-  Wrench n = a.partialPivLu().solve(rhs);
+  const Wrench out = centroid - interior_;
+  double a[6][6];
+  for (int r = 0; r < 5; ++r) {
+    for (int k = 0; k < 6; ++k) a[r][k] = edges(r, k);
+  }
+  for (int k = 0; k < 6; ++k) a[5][k] = out(k);
+  Wrench n;
+  if (!SolveForLastUnit(a, n.data())) return false;
   const double length = n.norm();
   if (!(length > 0.0) || !std::isfinite(length)) return false;
   n /= length;
-  const double residual = (a.topRows<5>() * n).cwiseAbs().maxCoeff();
+  const double residual = (edges * n).cwiseAbs().maxCoeff();
   if (!(residual <= kResidualTol * scale_)) return false;
   f.normal = n;
   f.offset = n.dot(centroid);
@@ -415,16 +447,35 @@ bool Solver<Support>::AddVertex(int from_facet, const Wrench& point, std::string
     }
     ws_.created.push_back(ni);
   }
-  // Each new ridge through the apex is shared by exactly two new facets.
-  std::sort(ws_.ridges.begin(), ws_.ridges.end());
-  for (std::size_t i = 0; i < ws_.ridges.size(); i += 2) {
-    if (i + 1 >= ws_.ridges.size() || ws_.ridges[i].key != ws_.ridges[i + 1].key ||
-        (i + 2 < ws_.ridges.size() && ws_.ridges[i + 2].key == ws_.ridges[i].key)) {
+  // Each new ridge through the apex is shared by exactly two new facets: pair them through an
+  // open-addressing table keyed by the ridge's other four vertices.
+  std::size_t size = 16;
+  while (size < 2 * ws_.ridges.size()) size *= 2;
+  ws_.table.assign(size, -1);
+  for (int r = 0; r < static_cast<int>(ws_.ridges.size()); ++r) {
+    const std::uint64_t key = ws_.ridges[r].key;
+    std::size_t h = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 32) & (size - 1);
+    while (ws_.table[h] >= 0 && ws_.ridges[ws_.table[h]].key != key) h = (h + 1) & (size - 1);
+    if (ws_.table[h] < 0) {
+      ws_.table[h] = r;
+      ws_.ridges[r].facet = ~ws_.ridges[r].facet;  // unmatched so far
+      continue;
+    }
+    RidgeSlot& first = ws_.ridges[ws_.table[h]];
+    if (first.facet >= 0) {
       *why = "horizon is not a closed ridge cycle";
       return false;
     }
-    facets[ws_.ridges[i].facet].neighbour[ws_.ridges[i].slot] = ws_.ridges[i + 1].facet;
-    facets[ws_.ridges[i + 1].facet].neighbour[ws_.ridges[i + 1].slot] = ws_.ridges[i].facet;
+    first.facet = ~first.facet;
+    const RidgeSlot& second = ws_.ridges[r];
+    facets[first.facet].neighbour[first.slot] = second.facet;
+    facets[second.facet].neighbour[second.slot] = first.facet;
+  }
+  for (const RidgeSlot& r : ws_.ridges) {
+    if (r.facet < 0) {
+      *why = "horizon is not a closed ridge cycle";
+      return false;
+    }
   }
   for (const int fi : ws_.stack) facets[fi].alive = false;
   for (const int ni : ws_.created) {
