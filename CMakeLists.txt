@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
-project(trigrasp VERSION 0.1.0 DESCRIPTION "Global grasp planning on triangle meshes" LANGUAGES CXX)
+project(trigrasp VERSION 0.1.0 DESCRIPTION "Global grasp planning on triangle meshes" LANGUAGES C CXX)
+# C is enabled because PCL's VTK dependency asks for MPI::MPI_C.
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

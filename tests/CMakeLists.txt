@@ -11,9 +11,11 @@ function(trigrasp_add_test source)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE trigrasp GTest::gtest GTest::gmock GTest::gtest_main
                                         nlohmann_json::nlohmann_json)
-  foreach(extra trigrasp_smooth trigrasp_cloud trigrasp_datasets)
-    if(TARGET ${extra})
-      target_link_libraries(${name} PRIVATE ${extra})
+  # Only the tests of a heavy optional part link it: smooth_* (Ipopt, Ceres), cloud_* (PCL),
+  # datasets_* (the CGAL generator).
+  foreach(part smooth cloud datasets)
+    if(name MATCHES "^${part}_" AND TARGET trigrasp_${part})
+      target_link_libraries(${name} PRIVATE trigrasp_${part})
     endif()
   endforeach()
   target_compile_definitions(${name} PRIVATE

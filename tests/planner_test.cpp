@@ -125,7 +125,7 @@ TEST(PlanGrasp, ConvergedGraspIsLocalOptimumOfInFaceMoves) {
   const PlanResult r = PlanGrasp(surface, model, SmallOptions(3));
   int checked = 0;
   for (const RestartResult& rr : r.restarts) {
-    if (rr.final_step < 1e-9) continue;
+    if (rr.final_step < PlannerOptions().min_step) continue;  // ended by the step, not a round
     std::vector<Contact> contacts;
     for (const auto& p : rr.contacts) contacts.push_back(surface.ContactAt(p));
     for (size_t i = 0; i < rr.contacts.size(); ++i) {
@@ -153,7 +153,9 @@ TEST(PlanGrasp, RoundsEndWhenAWholeRoundImprovesNothing) {
   for (const RestartResult& rr : r.restarts) {
     ASSERT_EQ(static_cast<int>(rr.improved_fingers.size()), rr.rounds);
     for (int k = 0; k + 1 < rr.rounds; ++k) EXPECT_GT(rr.improved_fingers[k], 0);
-    if (rr.final_step >= 1e-9) EXPECT_EQ(rr.improved_fingers.back(), 0);
+    if (rr.final_step >= PlannerOptions().min_step) {
+      EXPECT_EQ(rr.improved_fingers.back(), 0);
+    }
   }
 }
 
@@ -167,7 +169,9 @@ TEST(PlanGrasp, LiteralConvergenceEndsAfterTheFirstRoundWithAFailure) {
   for (const RestartResult& rr : r.restarts) {
     ASSERT_EQ(static_cast<int>(rr.improved_fingers.size()), rr.rounds);
     for (int k = 0; k + 1 < rr.rounds; ++k) EXPECT_EQ(rr.improved_fingers[k], o.fingers);
-    if (rr.final_step >= 1e-9) EXPECT_LT(rr.improved_fingers.back(), o.fingers);
+    if (rr.final_step >= PlannerOptions().min_step) {
+      EXPECT_LT(rr.improved_fingers.back(), o.fingers);
+    }
   }
 }
 
@@ -290,8 +294,12 @@ TEST(PlanGrasp, RunsWithTwoToSixFingers) {
     EXPECT_EQ(static_cast<int>(r.contacts.size()), n);
     EXPECT_EQ(static_cast<int>(r.triangles_visited.size()), n);
     EXPECT_TRUE(std::isfinite(r.q));
-    if (n == 2) EXPECT_LE(r.q, 0.0);  // two hard fingers cannot resist every wrench
-    if (n >= 4) EXPECT_TRUE(r.force_closure);
+    if (n == 2) {
+      EXPECT_LE(r.q, 0.0);  // two hard fingers cannot resist every wrench
+    }
+    if (n >= 4) {
+      EXPECT_TRUE(r.force_closure);
+    }
   }
 }
 

@@ -13,7 +13,7 @@ namespace trigrasp::cli {
 std::set<std::string> PlanValueFlags() {
   return {"--fingers",  "--mu",      "--cone-edges",   "--K",         "--restarts",
           "--seed",     "--threads", "--metric",       "--evaluator", "--convergence",
-          "--episodes", "--out",     "--torque-scale", "--step"};
+          "--episodes", "--out",     "--torque-scale", "--step",      "--min-step"};
 }
 
 std::set<std::string> PlanSwitches() { return {"--trace", "--curve", "--no-prune"}; }
@@ -30,7 +30,8 @@ std::string PlanOptionsHelp(bool sample) {
            "  --restarts R         restarts R (default 10)\n"
            "  --convergence C      rounds (default): until a whole round over the fingers\n"
            "                       improves nothing; literal: Algorithm 1 as printed\n"
-           "  --step S             initial (and largest) step S (default 0.5)\n";
+           "  --step S             initial (and largest) step S (default 0.5)\n"
+           "  --min-step S         a restart ends when the step falls below S (default 1e-2)\n";
   }
   out << "  --metric l1|linf     Q on all cone edges (l1, the paper's, default) or on the\n"
          "                       Minkowski sum of the cones (linf)\n"
@@ -75,6 +76,10 @@ PlanSetup ParsePlanSetup(const Args& args) {
     if (!(o.initial_step > 0.0)) {
       throw InputError("--step: must be positive, got '" + *args.Value("--step") + "'");
     }
+  }
+  o.min_step = args.Double("--min-step", o.min_step);
+  if (!(o.min_step >= 0.0)) {
+    throw InputError("--min-step: must be non-negative, got '" + *args.Value("--min-step") + "'");
   }
   s.mu = args.Double("--mu", s.mu);
   s.cone_edges = args.Int("--cone-edges", s.cone_edges);
@@ -181,6 +186,7 @@ nlohmann::json SettingsJson(const PlanSetup& setup, const PlannerOptions& o) {
           {"prune", o.prune},
           {"initial_step", o.initial_step},
           {"max_step", o.max_step},
+          {"min_step", o.min_step},
           {"torque_scale", setup.torque_scale},
           {"threads", o.threads}};
 }

@@ -185,10 +185,11 @@ double Improve(int finger, double step, double value, const GraspSurface& surfac
   for (int moves = 0; moves < options.max_moves_per_improve; ++moves) {
     surface.Candidates((*grasp)[finger], step, rng, candidates);
     int best = -1;
-    double best_q = value;
+    double best_q = value + options.min_improvement;
     for (int j = 0; j < static_cast<int>(candidates->size()); ++j) {
-      // A candidate must beat the current value and the best candidate so far (ties keep the
-      // earlier one), so anything proved below best_q is pruned without changing the choice.
+      // A candidate must beat the current value (by min_improvement) and the best candidate so
+      // far (ties keep the earlier one), so anything proved below best_q is pruned without
+      // changing the choice.
       const double q = evaluator->EvaluateMove(finger, (*candidates)[j], best_q, stats);
       if (options.record_curve) stats->evaluated_q.push_back(q);
       if (!std::isnan(q) && q > best_q) {
@@ -266,7 +267,7 @@ RestartResult RunRestart(int r, double thr, const GraspSurface& surface, const G
       const double v = Improve(finger, step, value, surface, options, &evaluator, &grasp, &visited,
                                &candidates, rng, &out);
       value = v;
-      if (v > best) {
+      if (v > best + options.min_improvement) {
         step = std::min(options.max_step, step * (v - best) / std::abs(v));
         best = v;
         ++improved;

@@ -31,8 +31,13 @@ struct PlannerOptions {
   // S' = S (v - b) / |v| can grow when the best value crosses from negative to positive (v small,
   // b < 0); the step is capped here. The paper says only that S "decreases".
   double max_step = 0.5;
-  // A step below this ends the local improvement of a finger (S -> 0 as v -> b).
-  double min_step = 1e-9;
+  // A restart ends when S falls below this (S -> 0 as v -> b, Sec. IV). The paper does not say
+  // when it stops; 1e-2 gives about the paper's 3000 evaluations per episode (Sec. V-A) on its
+  // objects, and smaller values change Q by about 1% for 2-5 times the evaluations.
+  double min_step = 1e-2;
+  // A move counts as an improvement only when it raises Q by more than this. Without it a finger
+  // whose moves leave the nearest facet unchanged can trade rounding-level gains forever.
+  double min_improvement = 1e-12;
   // Exact pruning: a candidate proved unable to beat the current best is not fully evaluated.
   // It never changes the result or the path (a test checks).
   bool prune = true;
