@@ -434,6 +434,14 @@ Mesh Cylinder(double radius, double z0, double z1, int sides, double phase) {
   return mesh;
 }
 
+// A decimal dimension scaled to metres, written as the decimal it is (0.05 * 0.45 is
+// 0.022500000000000003 in binary; the patch says 0.0225).
+double Metres(double s, double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.12g", s * x);
+  return std::strtod(buffer, nullptr);
+}
+
 Mesh Scaled(Mesh mesh, double s) {
   for (Vec3& v : mesh.V) v *= s;
   return mesh;
@@ -582,19 +590,19 @@ DatasetFiles Joystick() {
   const double meet_z = knob_z - std::sqrt(knob_radius * knob_radius - stick_radius * stick_radius);
   patches[5].extra_json =
       ", \"holes\": [{\"kind\": \"circle\", \"center\": " + Vec(Vec3(0, 0, s)) +
-      ", \"radius\": " + Num(s * stick_radius) +
+      ", \"radius\": " + Num(Metres(s, stick_radius)) +
       ", \"note\": \"the stick's footprint; the polygon is the outer boundary\"}]";
   Patch stick;
   stick.kind = Patch::Kind::kCylinder;
   stick.name = "stick";
-  stick.axis_point = Vec3(0, 0, s * stick_z0);
+  stick.axis_point = Vec3(0, 0, Metres(s, stick_z0));
   stick.axis = Vec3::UnitZ();
-  stick.radius = s * stick_radius;
-  stick.h0 = s * (visible_z0 - stick_z0);
+  stick.radius = Metres(s, stick_radius);
+  stick.h0 = Metres(s, visible_z0 - stick_z0);
   stick.h1 = s * (meet_z - stick_z0);
   stick.extra_json = ", \"angle_range\": [0, " + Num(2 * kPi) +
                      "], \"angle_zero\": [1, 0, 0], \"solid_height_range\": [0, " +
-                     Num(s * (stick_z1 - stick_z0)) +
+                     Num(Metres(s, stick_z1 - stick_z0)) +
                      "], \"sides\": " + std::to_string(stick_sides) +
                      ", \"first_side_angle\": " + Num(2 * kPi * stick_phase / stick_sides) +
                      ", \"note\": \"height_range is the visible part: from the top of the base "
@@ -603,8 +611,8 @@ DatasetFiles Joystick() {
   Patch knob;
   knob.kind = Patch::Kind::kSphere;
   knob.name = "knob";
-  knob.center = Vec3(0, 0, s * knob_z);
-  knob.radius = s * knob_radius;
+  knob.center = Vec3(0, 0, Metres(s, knob_z));
+  knob.radius = Metres(s, knob_radius);
   const double polar_max = kPi - std::asin(stick_radius / knob_radius);
   knob.extra_json = ", \"polar_range\": [0, " + Num(polar_max) + "], \"azimuth_range\": [0, " +
                     Num(2 * kPi) +
@@ -652,7 +660,7 @@ DatasetFiles Joystick() {
         const Eigen::Vector2d r = xy.normalized() * stick.radius;
         p.x() = r.x();
         p.y() = r.y();
-        if (on_knob) p.z() = s * meet_z;
+        if (on_knob) p.z() = stick.axis_point.z() + stick.h1;
       } else {
         p = knob.center + (p - knob.center).normalized() * knob.radius;
       }
