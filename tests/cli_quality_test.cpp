@@ -119,17 +119,20 @@ TEST_F(CliQuality, ContactsLineMatchesTheLibraryToFullPrecision) {
   EXPECT_EQ(out["q"].get<double>(), expected.q);  // printed so that it reads back exactly
   EXPECT_EQ(out["force_closure"], true);
 
-  // The flags set mu and m when the line does not; the L-infinity metric groups by contact.
+  // The flags set mu and m when the line does not; the L-infinity metric groups by contact
+  // (4^4 Minkowski points).
   const CliRun flags = RunQuality(
-      "--evaluator qhull --mu 0.5 --cone-edges 6 --metric linf",
+      "--evaluator qhull --mu 0.5 --cone-edges 4 --metric linf",
       R"({"contacts": [{"p": [1,0,0], "n": [1,0,0]}, {"p": [-1,0,0], "n": [-1,0,0]},)"
       R"( {"p": [0,0.6,0.8], "n": [0,0.6,0.8]}, {"p": [0,-0.8,-0.6], "n": [0,-0.8,-0.6]}]})"
       "\n");
   EXPECT_EQ(flags.code, 0) << flags.err;
   ASSERT_EQ(flags.lines.size(), 1u);
   options.metric = Metric::kLinf;
-  options.group_size = 6;
-  EXPECT_EQ(json::parse(flags.lines[0])["q"].get<double>(), EvaluateQuality(W, options).q);
+  options.group_size = 4;
+  model.cone_edges = 4;
+  EXPECT_EQ(json::parse(flags.lines[0])["q"].get<double>(),
+            EvaluateQuality(ContactWrenches(SphereContacts(), model), options).q);
   EXPECT_EQ(json::parse(flags.lines[0])["metric"], "linf");
 }
 
