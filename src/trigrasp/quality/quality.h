@@ -29,8 +29,10 @@ struct QualityOptions {
   Evaluator evaluator = Evaluator::kFast;
   // kLinf only: the wrenches come in consecutive groups of this many columns, one group a contact.
   int group_size = 8;
-  // kLinf only: refuse (InputError) when the Minkowski sum would have more points than this.
-  long max_linf_points = 1L << 20;
+  // kLinf with the qhull reference only (the fast evaluator never enumerates): refuse
+  // (InputError) when the Minkowski sum would have more points than this. qhull takes about
+  // 2 minutes on the 8^4 = 4096 points of 4 contacts x 8 edges, so the default stops below.
+  long max_linf_points = 2048;
   // When finite, the evaluator may stop as soon as it has proved Q < cutoff; it then returns
   // below_cutoff = true and q is an upper bound (< cutoff), not the exact value. When Q >= cutoff
   // the result is exactly what it would be without a cutoff.
