@@ -24,6 +24,7 @@ constexpr double kBaryTol = 1e-12;     // Wolfe: a barycentric weight this small
 constexpr double kFlatTol = 1e-10;     // hull width below this: lower-dimensional
 constexpr double kEpaTol = 1e-10;      // support above a facet by more: a new vertex; else done
 constexpr double kResidualTol = 1e-9;  // a facet normal must be this orthogonal to its edges
+constexpr double kConeTol = 1e-13;     // spread of a combined normal over its facet's vertices
 // An upper bound must be below cutoff - kCutoffMargin to prove Q < cutoff.
 constexpr double kCutoffMargin = 1e-12;
 constexpr int kMaxWolfeIterations = 1000;
@@ -81,6 +82,7 @@ struct Facet {
   int vertex[6] = {0, 0, 0, 0, 0, 0};
   int neighbour[6] = {0, 0, 0, 0, 0, 0};  // across the ridge opposite vertex[i]
   int seen = 0;                           // BFS stamp
+  double height = 0.0;                    // normal . apex - offset, set when seen
   bool alive = true;
   bool visible = false;
 };
@@ -159,6 +161,7 @@ class Solver {
   Status Complete(QualityResult* result);
   Status Expand(QualityResult* result);
   bool MakeFacet(int facet_index);
+  bool MakeConeFacet(int facet_index, int visible, int outside);
   bool AddVertex(int from_facet, const Wrench& point, std::string* why);
 
   const Support support_;
@@ -373,6 +376,45 @@ bool Solver<Support>::MakeFacet(int facet_index) {
   return true;
 }
 
+// Plane of a new facet `facet_index`, the cone of the apex (its vertex[5]) over the horizon ridge
+// between the removed facet `visible` and the kept facet `outside`. The ridge's directions are
+// orthogonal to both old normals, so the new normal is the combination of the two that is also
+// orthogonal to apex - ridge: with heights a = n_v . apex - d_v > 0 and b = n_o . apex - d_o,
+// n = a n_o - b n_v. Six dot products instead of a 6 by 6 solve; when the result is not planar
+// on the facet's vertices to within kConeTol (rounding inherited from the parents) or is not
+// oriented outward, the facet is solved from its vertices instead.
+template <class Support>
+bool Solver<Support>::MakeConeFacet(int facet_index, int visible, int outside) {
+  Facet& f = ws_.facets[facet_index];
+  const Facet& fv = ws_.facets[visible];
+  const Facet& fo = ws_.facets[outside];
+  Wrench n = fv.height * fo.normal - fo.height * fv.normal;
+  const double length = n.norm();
+  if (length > 0.0 && std::isfinite(length)) {
+    n /= length;
+    const std::vector<Wrench>& v = ws_.vertices;
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    double sum = 0.0;
+    Wrench centroid = Wrench::Zero();
+    for (int i = 0; i < 6; ++i) {
+      const Wrench& vi = v[f.vertex[i]];
+      centroid += vi;
+      const double d = n.dot(vi);
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+      sum += d;
+    }
+    centroid /= 6.0;
+    if (hi - lo <= kConeTol * scale_ && n.dot(centroid - interior_) > 0.0) {
+      f.normal = n;
+      f.offset = n.dot(centroid);
+      return true;
+    }
+  }
+  return MakeFacet(facet_index);
+}
+
 // Add `point` (beyond facet `from_facet`): remove the facets it sees, cone it over the horizon.
 template <class Support>
 bool Solver<Support>::AddVertex(int from_facet, const Wrench& point, std::string* why) {
@@ -389,6 +431,7 @@ bool Solver<Support>::AddVertex(int from_facet, const Wrench& point, std::string
   ws_.horizon.clear();
   facets[from_facet].seen = stamp_;
   facets[from_facet].visible = true;
+  facets[from_facet].height = facets[from_facet].normal.dot(point) - facets[from_facet].offset;
   ws_.stack.push_back(from_facet);
   for (std::size_t i = 0; i < ws_.stack.size(); ++i) {
     const int fi = ws_.stack[i];
@@ -397,7 +440,8 @@ bool Solver<Support>::AddVertex(int from_facet, const Wrench& point, std::string
       Facet& g = facets[gi];
       if (g.seen != stamp_) {
         g.seen = stamp_;
-        g.visible = g.normal.dot(point) - g.offset > tol;
+        g.height = g.normal.dot(point) - g.offset;
+        g.visible = g.height > tol;
         if (g.visible) ws_.stack.push_back(gi);
       }
       if (!g.visible) ws_.horizon.push_back({fi, j, gi});
@@ -478,8 +522,9 @@ bool Solver<Support>::AddVertex(int from_facet, const Wrench& point, std::string
     }
   }
   for (const int fi : ws_.stack) facets[fi].alive = false;
-  for (const int ni : ws_.created) {
-    if (!MakeFacet(ni)) {
+  for (std::size_t i = 0; i < ws_.created.size(); ++i) {
+    const int ni = ws_.created[i];
+    if (!MakeConeFacet(ni, ws_.horizon[i].visible, ws_.horizon[i].outside)) {
       *why = "ill-conditioned facet";
       return false;
     }
@@ -538,12 +583,18 @@ typename Solver<Support>::Status Solver<Support>::Expand(QualityResult* result) 
     ++iterations_;
     h = support_(normal, &s);
     if (h - offset <= tol) {
-      const double q = std::abs(offset) <= kZeroTol * scale_ ? 0.0 : offset;
+      // The answer's plane is solved from the facet's vertices, not inherited from its parents.
+      if (!MakeFacet(fi)) {
+        failure_ = "ill-conditioned facet";
+        return Status::kFailed;
+      }
+      const Facet& answer = ws_.facets[fi];
+      const double q = std::abs(answer.offset) <= kZeroTol * scale_ ? 0.0 : answer.offset;
       result->q = q;
       result->force_closure = q > 0.0;
       result->has_facet = true;
-      result->facet_normal = normal;
-      result->facet_offset = offset;
+      result->facet_normal = answer.normal;
+      result->facet_offset = answer.offset;
       return Status::kDone;
     }
     if (h < cutoff_ - kCutoffMargin) {
