@@ -8,7 +8,13 @@ from the mesh (one cloud per episode, drawn from the episode's seed), normals es
 4 fingers, the calibrated mu, m and torque scale): mean and standard deviation over the episodes
 of q_belief (Q with the estimated normals at the cloud points) and q_true (each contact moved to
 the nearest mesh point, with the mesh's normal), next to the triangle walker on the mesh (the
-Table II episodes, shared cache). Raw episodes are cached under results/table6/<settings-hash>.jsonl
+Table II episodes, shared cache).
+
+Size: one cloud episode at 10,000 points costs about 0.23 s of CPU (sampling, PCL normals, the
+orientation tree and the planner; measured on the teapot and the sphere), so 20 settings x 100
+episodes would take about 4 minutes on 2 cores. Unless --episodes is given, the full run uses
+CLOUD_EPISODES = 40 cloud episodes per object and noise level (about 1.5 minutes on 2 cores);
+--quick uses 3 episodes at 2,000 points. Raw episodes are cached under results/table6/<settings-hash>.jsonl
 (`trigrasp plan-cloud --episodes N --out FILE` resumes them). Writes OUT/table6.md and .csv.
 """
 
@@ -24,6 +30,14 @@ NOISE_LEVELS = [0.0, 0.005, 0.01, 0.02]
 POINTS = 10000
 QUICK_POINTS = 2000
 NORMAL_K = 16
+# Cloud episodes per object and noise level of the full run when --episodes is not given (see the
+# module text for the cost); the walker column keeps Table II's episode count.
+CLOUD_EPISODES = 40
+
+
+def cloud_episode_count(args):
+    explicit = any(a == "--episodes" or a.startswith("--episodes=") for a in sys.argv[1:])
+    return args.episodes if explicit or args.quick else min(args.episodes, CLOUD_EPISODES)
 
 
 def cloud_settings(args, obj, noise):
@@ -33,7 +47,8 @@ def cloud_settings(args, obj, noise):
         "command": "plan-cloud", "object": obj, "mesh": os.path.relpath(mesh, args.root),
         "mesh_sha256": pl.sha256_file(mesh), "points": QUICK_POINTS if args.quick else POINTS,
         "noise": noise, "k": NORMAL_K, "fingers": pl.PAPER_FINGERS, "K": pl.PAPER_K,
-        "restarts": pl.PAPER_R, "mu": chosen["mu"], "cone_edges": chosen["cone_edges"],
+        "restarts": pl.PAPER_R, "metric": "l1", "evaluator": "fast", "convergence": "rounds",
+        "mu": chosen["mu"], "cone_edges": chosen["cone_edges"],
         "torque_scale": chosen["torque_scale"], "first_seed": args.seed,
         "quick": bool(args.quick), "code": pl.trigrasp_version(args),
     }
@@ -44,6 +59,8 @@ def cloud_command(args, settings, count, out):
             "--points", str(settings["points"]), "--noise", repr(float(settings["noise"])),
             "--k", str(settings["k"]), "--fingers", str(settings["fingers"]),
             "--K", str(settings["K"]), "--restarts", str(settings["restarts"]),
+            "--metric", settings["metric"], "--evaluator", settings["evaluator"],
+            "--convergence", settings["convergence"],
             "--mu", repr(float(settings["mu"])), "--cone-edges", str(settings["cone_edges"]),
             "--torque-scale", str(settings["torque_scale"]), "--seed", str(settings["first_seed"]),
             "--threads", str(args.threads), "--episodes", str(count), "--out", out]
@@ -88,7 +105,7 @@ def rows(args):
         walker = [r["q"] for r in pl.main_episodes(args, obj)]
         for noise in NOISE_LEVELS:
             settings = cloud_settings(args, obj, noise)
-            records = cloud_episodes(args, settings, args.episodes)
+            records = cloud_episodes(args, settings, cloud_episode_count(args))
             belief = [r["q_belief"] for r in records]
             true = [r["q_true"] for r in records]
             out.append({
@@ -114,6 +131,7 @@ def write(args):
     pl.write_csv(os.path.join(args.out_dir, "table6.csv"), HEADER,
                  [[r[h] for h in HEADER] for r in table])
     points = table[0]["points"] if table else POINTS
+    count = table[0]["episodes"] if table else cloud_episode_count(args)
     md = ["# Table VI: planning on point clouds (beyond the paper)\n",
           "Per object and noise level (Gaussian, per coordinate, as a fraction of the mesh's "
           "bounding-box diagonal): %d points sampled from the mesh, one cloud per episode; normals "
@@ -121,9 +139,12 @@ def write(args):
           "(Algorithm 1 unchanged) on the cloud. q_belief is Q as the planner sees it (estimated "
           "normals at cloud points), q_true the same grasp on the mesh (each contact moved to the "
           "nearest mesh point, with the mesh's normal). Mean and sample standard deviation over "
-          "%d episodes; the walker column is the triangle walker on the mesh (Table II's "
+          "%d episodes%s; the walker column is the triangle walker on the mesh (Table II's "
           "episodes). Torques about the mesh's centre of mass in both.\n"
-          % (points, NORMAL_K, args.episodes),
+          % (points, NORMAL_K, count,
+             "" if count == args.episodes else
+             " (fewer than Table II's %d, to keep the target near two minutes on two cores; "
+             "--episodes sets both)" % args.episodes),
           pl.markdown_table(
               ["Object", "Noise", "q_belief avg.", "q_belief std.", "q_true avg.", "q_true std.",
                "FC (true)", "Normal err. (deg)", "Flipped", "Walker avg. Q", "Walker std. Q"],
@@ -135,7 +156,7 @@ def write(args):
           "\nSettings: n %d, K %d, R %d, mu %g, m %d, torque scale %s (calibration: %s), seeds "
           "%d..%d.\n" % (pl.PAPER_FINGERS, pl.PAPER_K, pl.PAPER_R, pl.calibration(args)["mu"],
                          pl.calibration(args)["cone_edges"], pl.calibration(args)["torque_scale"],
-                         pl.calibration(args)["source"], args.seed, args.seed + args.episodes - 1)]
+                         pl.calibration(args)["source"], args.seed, args.seed + count - 1)]
     pl.write_text(os.path.join(args.out_dir, "table6.md"), "\n".join(md))
 
 
