@@ -77,9 +77,9 @@ struct LinfSupport {
 };
 
 struct Facet {
-  Wrench normal = Wrench::Zero();  // unit, outward
-  double offset = 0.0;             // normal . x on the facet's plane
-  int vertex[6] = {0, 0, 0, 0, 0, 0};
+  Wrench normal = Wrench::Zero();         // unit, outward
+  double offset = 0.0;                    // normal . x on the facet's plane
+  int vertex[6] = {0, 0, 0, 0, 0, 0};     // ascending (the apex of a new facet is the newest)
   int neighbour[6] = {0, 0, 0, 0, 0, 0};  // across the ridge opposite vertex[i]
   int seen = 0;                           // BFS stamp
   double height = 0.0;                    // normal . apex - offset, set when seen
@@ -396,19 +396,16 @@ bool Solver<Support>::MakeConeFacet(int facet_index, int visible, int outside) {
     double lo = std::numeric_limits<double>::infinity();
     double hi = -lo;
     double sum = 0.0;
-    Wrench centroid = Wrench::Zero();
     for (int i = 0; i < 6; ++i) {
-      const Wrench& vi = v[f.vertex[i]];
-      centroid += vi;
-      const double d = n.dot(vi);
+      const double d = n.dot(v[f.vertex[i]]);
       lo = std::min(lo, d);
       hi = std::max(hi, d);
       sum += d;
     }
-    centroid /= 6.0;
-    if (hi - lo <= kConeTol * scale_ && n.dot(centroid - interior_) > 0.0) {
+    const double offset = sum / 6.0;
+    if (hi - lo <= kConeTol * scale_ && offset > n.dot(interior_)) {
       f.normal = n;
-      f.offset = n.dot(centroid);
+      f.offset = offset;
       return true;
     }
   }
@@ -483,7 +480,6 @@ bool Solver<Support>::AddVertex(int from_facet, const Wrench& point, std::string
       for (int j = 0; j < 5; ++j) {
         if (j != t) ids[c++] = n.vertex[j];
       }
-      std::sort(ids, ids + 4);
       const std::uint64_t key =
           (static_cast<std::uint64_t>(ids[0]) << 48) | (static_cast<std::uint64_t>(ids[1]) << 32) |
           (static_cast<std::uint64_t>(ids[2]) << 16) | static_cast<std::uint64_t>(ids[3]);
