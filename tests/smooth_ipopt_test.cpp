@@ -170,7 +170,7 @@ TEST(RunSmoothEpisode, AssignedPatchesHoldEveryContactAndAreDeterministic) {
 }
 
 // Disabled while PlanGrasp can loop without end on the cube mesh (RunRestart never returns).
-TEST(RunSmoothEpisode, DISABLED_StartsFromTheWalkersRestartStarts) {
+TEST(RunSmoothEpisode, StartsFromTheWalkersRestartStarts) {
   const PatchSet set = ParsePatches(testing::CubePatchesJson(), "cube");
   const TriangleMesh mesh = testing::CubeMesh();
   SmoothEpisodeOptions options;

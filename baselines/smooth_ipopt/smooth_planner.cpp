@@ -64,6 +64,35 @@ struct Constraint {
   LinearConstraint c;
 };
 
+// Ipopt's MUMPS linear solver is not thread-safe in this Ipopt (3.11), so a solve holds one
+// process-wide mutex -- except while Ipopt calls back for Q and its gradient, where nearly all the
+// time goes and no MUMPS code runs: the callbacks release it, so solves on several threads
+// interleave their linear algebra but never run it concurrently.
+std::mutex& IpoptMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+// Releases a held lock for the scope of a callback.
+class Unlocked {
+ public:
+  explicit Unlocked(std::unique_lock<std::mutex>* lock) : lock_(lock) {
+    if (lock_ != nullptr && lock_->owns_lock()) {
+      lock_->unlock();
+    } else {
+      lock_ = nullptr;
+    }
+  }
+  ~Unlocked() {
+    if (lock_ != nullptr) lock_->lock();
+  }
+  Unlocked(const Unlocked&) = delete;
+  Unlocked& operator=(const Unlocked&) = delete;
+
+ private:
+  std::unique_lock<std::mutex>* lock_;
+};
+
 class GraspNlp : public Ipopt::TNLP {
  public:
   GraspNlp(const PatchSet& patches, std::vector<PatchContact> start, const GraspModel& model,
@@ -138,6 +167,7 @@ class GraspNlp : public Ipopt::TNLP {
   }
 
   bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& obj_value) override {
+    const Unlocked unlocked(lock_);
     const double q = Quality(x);
     if (!std::isfinite(q)) return false;
     obj_value = -q;
@@ -145,6 +175,7 @@ class GraspNlp : public Ipopt::TNLP {
   }
 
   bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* grad_f) override {
+    const Unlocked unlocked(lock_);
     std::vector<double> y(x, x + n);
     for (int k = 0; k < n; ++k) {
       const Patch& patch = *patch_of_[k / 2];
@@ -230,6 +261,7 @@ class GraspNlp : public Ipopt::TNLP {
     final_x_.assign(x, x + n);
   }
 
+  std::unique_lock<std::mutex>* lock_ = nullptr;  // the solve's hold on IpoptMutex
   int n_ = 0;
   const PatchSet& patches_;
   std::vector<PatchContact> start_;
@@ -305,13 +337,6 @@ SolveStatus StatusOf(Ipopt::ApplicationReturnStatus s) {
     default:
       return SolveStatus::kFailure;
   }
-}
-
-// Ipopt's MUMPS linear solver keeps global state in this Debian build, so solves are serialised
-// (episodes still run in parallel between solves).
-std::mutex& IpoptMutex() {
-  static std::mutex mutex;
-  return mutex;
 }
 
 std::vector<PatchContact> ToContacts(const std::vector<PatchContact>& like, const double* x) {
@@ -395,7 +420,8 @@ SmoothSolveResult OptimizeOnPatches(const PatchSet& patches, const std::vector<P
 
   Ipopt::ApplicationReturnStatus status;
   {
-    std::lock_guard<std::mutex> lock(IpoptMutex());
+    std::unique_lock<std::mutex> lock(IpoptMutex());
+    nlp->lock_ = &lock;
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     app->Options()->SetIntegerValue("print_level", 0);
     app->Options()->SetStringValue("sb", "yes");
@@ -419,6 +445,7 @@ SmoothSolveResult OptimizeOnPatches(const PatchSet& patches, const std::vector<P
     }
     status = app->Initialize();
     if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(nlp);
+    nlp->lock_ = nullptr;
   }
   result.ipopt_code = static_cast<int>(status);
   result.ipopt_status = IpoptStatusName(status);
@@ -499,6 +526,7 @@ SmoothEpisodeResult RunSmoothEpisode(const TriangleMesh& mesh, const PatchSet& p
     episode.walker_q = walker.q;
     episode.walker_seconds = walker.seconds;
     episode.walker_evaluations = walker.evaluations;
+    episode.walker_best_restart = walker.best_restart;
     const auto t0 = std::chrono::steady_clock::now();
     for (const RestartResult& restart : walker.restarts) {
       std::vector<PatchContact> s;

@@ -106,6 +106,7 @@ struct SmoothEpisodeResult {
   double walker_q = 0.0;
   double walker_seconds = 0.0;
   long walker_evaluations = 0;
+  int walker_best_restart = -1;  // the walker's restart that gave its result (same start index)
   double max_projection_distance = 0.0;  // mesh start point to its patch point, over all starts
 };
 

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "cli/args.h"
 #include "cli/command.h"
 #include "cli/episodes.h"
+#include "cli/plan_common.h"
 #include "smooth_ipopt/patch.h"
 #include "smooth_ipopt/smooth_planner.h"
 #include "trigrasp/error.h"
@@ -25,10 +27,8 @@ using smooth::PatchContact;
 using smooth::PatchSet;
 
 constexpr const char* kUsage =
-    "usage: trigrasp smooth MESH [--patches FILE] [--assign p1,p2,...] [--fingers N] [--mu X]\n"
-    "         [--cone-edges M] [--K N] [--restarts R] [--seed S] [--threads T] [--metric l1|linf]\n"
-    "         [--evaluator fast|qhull] [--max-iter N] [--tol X] [--episodes N --out FILE]\n"
-    "         [--trace] [--out FILE]\n\n"
+    "usage: trigrasp smooth MESH [--patches FILE] [--assign p1,p2,...] [--max-iter N] [--tol X]\n"
+    "         [the options of trigrasp plan]\n\n"
     "The smooth-surface baseline: each contact stays on one analytic patch (plane polygon,\n"
     "cylinder, sphere, Bezier patch) and Ipopt maximises Q over the patch parameters. Without\n"
     "--assign, restart r starts from the walker's restart start (the random grasp that passed\n"
@@ -37,7 +37,15 @@ constexpr const char* kUsage =
     "--patches defaults to NAME.patches.json beside MESH. Writes the grasp as JSON (the fields\n"
     "of `plan`, each contact with patch and initial_patch, and Ipopt's status and iterations per\n"
     "restart); --trace adds every contact's position at each Ipopt iterate of every restart.\n"
-    "With --episodes N, seeds S .. S+N-1 go to the JSON Lines file --out (resumable).\n";
+    "With --episodes N, seeds S .. S+N-1 go to the JSON Lines file --out (resumable). The\n"
+    "walker's options (K, restarts, convergence, step, torque scale, ...) are those of `plan`,\n"
+    "so an episode pairs with `trigrasp plan` of the same options and seed; \"walker\" in the\n"
+    "record gives that episode's q, seconds, evaluations and best_restart.\n\n"
+    "smooth options:\n"
+    "  --patches FILE       the patch file (default: NAME.patches.json beside MESH)\n"
+    "  --assign p1,p2,...   start each finger on this patch (one id per finger)\n"
+    "  --max-iter N         Ipopt iterations per restart (default 100)\n"
+    "  --tol X              Ipopt's tol (default 1e-6; acceptable_tol is 100 times it)\n\n";
 
 nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -95,13 +103,11 @@ std::vector<int> ParseAssign(const std::string& text) {
 }
 
 int RunSmooth(const std::vector<std::string>& argv) {
-  const Args args(
-      argv,
-      {"--patches", "--assign", "--fingers", "--mu", "--cone-edges", "--K", "--restarts", "--seed",
-       "--threads", "--episodes", "--out", "--metric", "--evaluator", "--max-iter", "--tol"},
-      {"--trace", "--help"});
+  std::set<std::string> value_flags = PlanValueFlags();
+  value_flags.insert({"--patches", "--assign", "--max-iter", "--tol"});
+  const Args args(argv, value_flags, {"--trace", "--no-prune", "--help"});
   if (args.help()) {
-    std::cout << kUsage;
+    std::cout << kUsage << PlanOptionsHelp(false);
     return 0;
   }
   if (args.positionals().size() != 1) throw InputError("smooth: expected one MESH (see --help)");
@@ -114,23 +120,17 @@ int RunSmooth(const std::vector<std::string>& argv) {
     throw InputError(patch_path + ": \"face_patch\" does not match the faces of " + mesh_path);
   }
 
+  const PlanSetup setup = ParsePlanSetup(args);
   smooth::SmoothEpisodeOptions options;
-  options.planner.fingers = args.Int("--fingers", options.planner.fingers);
-  options.planner.K = args.Int("--K", options.planner.K);
-  options.planner.restarts = args.Int("--restarts", options.planner.restarts);
-  options.planner.threads = args.Int("--threads", 0);
-  options.planner.metric = ParseMetric(args.String("--metric", "l1"));
-  options.planner.evaluator = ParseEvaluator(args.String("--evaluator", "fast"));
+  options.planner = setup.options;
+  options.planner.record_curve = false;
   options.solver.metric = options.planner.metric;
   options.solver.evaluator = options.planner.evaluator;
   options.solver.max_iterations = args.Int("--max-iter", options.solver.max_iterations);
   options.solver.tolerance = args.Double("--tol", options.solver.tolerance);
   options.solver.record_path = args.Has("--trace");
   if (args.Has("--assign")) options.assign = ParseAssign(*args.Value("--assign"));
-  const GraspModel defaults;
-  const double mu = args.Double("--mu", defaults.mu);
-  const int cone_edges = args.Int("--cone-edges", defaults.cone_edges);
-  const GraspModel model = MeshGraspModel(mesh, mu, cone_edges);
+  const GraspModel model = MakeGraspModel(mesh, setup);
   std::string error;
   if (!model.IsValid(&error)) throw InputError(error);
   if (!options.planner.IsValid(&error)) throw InputError(error);
@@ -142,18 +142,13 @@ int RunSmooth(const std::vector<std::string>& argv) {
                      std::to_string(options.planner.fingers) + " fingers");
   }
 
-  nlohmann::json settings = {{"fingers", options.planner.fingers},
-                             {"K", options.planner.K},
-                             {"restarts", options.planner.restarts},
-                             {"mu", mu},
-                             {"cone_edges", cone_edges},
-                             {"metric", MetricName(options.planner.metric)},
-                             {"evaluator", EvaluatorName(options.planner.evaluator)},
-                             {"max_iter", options.solver.max_iterations},
-                             {"tol", options.solver.tolerance},
-                             {"fd_step", options.solver.fd_step},
-                             {"patches", patch_path},
-                             {"start", options.assign.empty() ? "walker" : "assign"}};
+  nlohmann::json settings = SettingsJson(setup, options.planner);
+  settings.erase("threads");
+  settings["max_iter"] = options.solver.max_iterations;
+  settings["tol"] = options.solver.tolerance;
+  settings["fd_step"] = options.solver.fd_step;
+  settings["patches"] = patch_path;
+  settings["start"] = options.assign.empty() ? "walker" : "assign";
   if (!options.assign.empty()) settings["assign"] = options.assign;
 
   auto episode = [&](std::uint64_t seed, int threads) {
@@ -170,14 +165,34 @@ int RunSmooth(const std::vector<std::string>& argv) {
     for (size_t i = 0; i < r.contacts.size(); ++i) {
       j["contacts"].push_back(ContactJson(mesh, patches, r.contacts[i], r.initial[i]));
     }
+    // The same grasp on the mesh the walker plans on: each contact at the nearest point of its
+    // patch's faces, with that face's normal (equal to q where the patches are the faces).
+    if (!r.contacts.empty()) {
+      std::vector<Contact> on_mesh;
+      for (const PatchContact& c : r.contacts) {
+        const SurfacePoint s =
+            NearestFaceOnPatch(mesh, c.patch, smooth::PatchContactAt(patches, c).p);
+        if (s.face == kNoFace) break;
+        on_mesh.push_back({s.Position(mesh), mesh.face_normals().row(s.face).transpose()});
+      }
+      if (on_mesh.size() == r.contacts.size()) {
+        QualityOptions qo;
+        qo.metric = options.solver.metric;
+        qo.evaluator = options.solver.evaluator;
+        qo.group_size = model.cone_edges;
+        j["q_mesh"] = EvaluateQuality(ContactWrenches(on_mesh, model), qo).q;
+      }
+    }
     j["best_restart"] = r.best_restart;
     j["evaluations"] = r.evaluations;
     j["seconds"] = r.seconds;
     j["seed"] = seed;
     j["settings"] = settings;
     if (r.has_walker) {
-      j["walker"] = {
-          {"q", r.walker_q}, {"seconds", r.walker_seconds}, {"evaluations", r.walker_evaluations}};
+      j["walker"] = {{"q", r.walker_q},
+                     {"seconds", r.walker_seconds},
+                     {"evaluations", r.walker_evaluations},
+                     {"best_restart", r.walker_best_restart}};
       j["max_projection_distance"] = r.max_projection_distance;
     }
     j["restarts"] = nlohmann::json::array();
@@ -210,12 +225,12 @@ int RunSmooth(const std::vector<std::string>& argv) {
     batch.episodes = args.Long("--episodes", 1);
     if (batch.episodes < 1) throw InputError("--episodes: expected at least 1");
     batch.out_path = args.String("--out", "");
-    batch.first_seed = args.Seed("--seed", 1);
-    batch.threads = options.planner.threads;
+    batch.first_seed = setup.options.seed;
+    batch.threads = setup.options.threads;
     batch.label = "smooth " + mesh_path;
     return RunEpisodes(batch, [&](std::uint64_t seed) { return episode(seed, 1); });
   }
-  const nlohmann::json j = episode(args.Seed("--seed", 1), options.planner.threads);
+  const nlohmann::json j = episode(setup.options.seed, setup.options.threads);
   WriteOutput(args.String("--out", ""), j.dump(2) + "\n");
   return 0;
 }
