@@ -11,6 +11,7 @@
 #include "smooth_ipopt/project.h"
 #include "smooth_test_shapes.h"
 #include "trigrasp/error.h"
+#include "trigrasp/mesh/load_mesh.h"
 #include "trigrasp/random.h"
 
 namespace trigrasp::smooth {
@@ -114,7 +115,8 @@ TEST(Patch, NormalIsUnitAndOrthogonalToTheSurface) {
 }
 
 TEST(Patch, ClampKeepsANonConvexPolygonsPointsInside) {
-  const Patch& plane = MixedPatches().ById(1);
+  const PatchSet set = MixedPatches();
+  const Patch& plane = set.ById(1);
   // (1.5, 1.5) is in the bounding box but in the L's notch: clamped to the notch's border.
   const Eigen::Vector2d q = plane.Clamp(Eigen::Vector2d(1.5, 1.4));
   EXPECT_TRUE(plane.Contains(q));
@@ -180,6 +182,132 @@ TEST(ProjectToPatch, MeshVerticesLieOnTheirFacesPatches) {
       }
     }
   }
+}
+
+TEST(Patch, AHoleIsCutOutOfAPlanesDomain) {
+  const PatchSet set = ParsePatches(
+      R"({"patches":[{"id":0,"kind":"plane","point":[0,0,1],"normal":[0,0,1],
+          "polygon":[[-1,-1,1],[1,-1,1],[1,1,1],[-1,1,1]],
+          "holes":[{"kind":"circle","center":[0.2,0,1],"radius":0.3}]}]})",
+      "hole.json");
+  const Patch& plane = set.ById(0);
+  ASSERT_EQ(plane.holes.size(), 1u);
+  // The frame's first axis follows the first polygon edge (+x), so (u, v) = (x, y) here.
+  EXPECT_NEAR((plane.holes[0].center - Eigen::Vector2d(0.2, 0.0)).norm(), 0.0, 1e-12);
+  EXPECT_FALSE(plane.Contains(Eigen::Vector2d(0.3, 0.1)));
+  EXPECT_TRUE(plane.Contains(Eigen::Vector2d(0.6, 0.1)));
+  // Inside the hole: out radially to the rim.
+  EXPECT_NEAR((plane.Clamp(Eigen::Vector2d(0.3, 0.0)) - Eigen::Vector2d(0.5, 0.0)).norm(), 0.0,
+              1e-12);
+  Rng rng = StreamRng(3, 0);
+  for (int s = 0; s < 200; ++s) {
+    EXPECT_GE((plane.Sample(rng) - plane.holes[0].center).norm(), 0.3);
+  }
+  EXPECT_THAT(
+      [] {
+        ParsePatches(R"({"patches":[{"id":0,"kind":"plane","point":[0,0,0],"normal":[0,0,1],
+            "polygon":[[0,0,0],[1,0,0],[0,1,0]],"holes":[{"kind":"square"}]}]})",
+                     "h.json");
+      },
+      ThrowsMessage<InputError>(HasSubstr("h.json: patch 0 hole: only")));
+}
+
+TEST(Patch, AFullTurnAngleRangeIsPeriodic) {
+  const PatchSet set = ParsePatches(
+      R"({"patches":[
+        {"id":0,"kind":"cylinder","axis_point":[0,0,0],"axis_direction":[0,0,1],"radius":1,
+         "height_range":[0,1],"angle_range":[0,6.283185307179586]},
+        {"id":1,"kind":"cylinder","axis_point":[0,0,0],"axis_direction":[0,0,1],"radius":1,
+         "height_range":[0,1],"angle_range":[0,1.5]},
+        {"id":2,"kind":"sphere","center":[0,0,0],"radius":1,"polar_range":[0,2],
+         "azimuth_range":[0,6.283185307179586]},
+        {"id":3,"kind":"sphere","center":[0,0,0],"radius":1,"azimuth_range":[-1,1]}]})",
+      "turn.json");
+  EXPECT_FALSE(std::isfinite(set.ById(0).lower[0]));  // a seam at 0 would block a contact
+  EXPECT_FALSE(std::isfinite(set.ById(0).upper[0]));
+  EXPECT_EQ(set.ById(1).lower[0], 0.0);
+  EXPECT_EQ(set.ById(1).upper[0], 1.5);
+  EXPECT_FALSE(std::isfinite(set.ById(2).lower[1]));
+  EXPECT_EQ(set.ById(2).upper[0], 2.0);
+  EXPECT_EQ(set.ById(3).lower[1], -1.0);
+  EXPECT_EQ(set.ById(3).upper[1], 1.0);
+  EXPECT_FALSE(set.ById(3).Contains(Eigen::Vector2d(1.0, 1.5)));
+  // A point at azimuth -0.5 projects into the bounded range, not to 2 pi - 0.5.
+  const Projection pr =
+      ProjectToPatch(set.ById(3), Eigen::Vector3d(std::cos(-0.5), std::sin(-0.5), 0.0));
+  EXPECT_NEAR(pr.uv[1], -0.5, 1e-9);
+  EXPECT_LT(pr.distance, 1e-9);
+}
+
+// The generated datasets (datasets/meshes): the generator's conventions are the ones of Patch,
+// and every vertex of every face projects onto the face's patch within 1e-9.
+TEST(ProjectToPatch, DatasetMeshVerticesLieOnTheirFacesPatches) {
+  const std::string dir = std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/";
+  for (const std::string name : {"joystick", "c_shape", "teapot", "cube", "sphere"}) {
+    SCOPED_TRACE(name);
+    const PatchSet set = LoadPatches(dir + name + ".patches.json");
+    const TriangleMesh mesh = LoadMesh(dir + name + ".off", set.face_patch);
+    ASSERT_EQ(static_cast<int>(mesh.patch_ids().size()), mesh.num_faces());
+    double worst = 0.0, weighted_agreement = 0.0, total_area = 0.0;
+    int checked = 0;
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+      const Patch& patch = set.ById(mesh.patch_ids()[f]);
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d v = mesh.vertices().row(mesh.faces()(f, k)).transpose();
+        const Projection pr = ProjectToPatch(patch, v);
+        worst = std::max(worst, pr.distance);
+        ++checked;
+        ASSERT_LT(pr.distance, 1e-9) << "face " << f << " vertex " << k << " patch " << patch.id
+                                     << " (" << PatchKindName(patch.kind) << ")";
+        ASSERT_TRUE(patch.Contains(pr.uv)) << "face " << f << " uv " << pr.uv.transpose();
+        ASSERT_LT((patch.Point(pr.uv) - v).norm(), 1e-9);
+        // And back: the found point projects to itself.
+        ASSERT_LT((patch.Point(ProjectToPatch(patch, pr.p).uv) - v).norm(), 1e-9);
+      }
+      // The patch's normal at the face's centroid agrees with the face's outward normal (a
+      // flipped convention, e.g. a polar angle from -z or an inward Bezier, would turn the
+      // area-weighted mean negative). Only the teapot's coarse facets may differ much: slivers
+      // at the spout's tip and the handle's tight curve.
+      const Eigen::Vector3d centroid =
+          (mesh.vertices().row(mesh.faces()(f, 0)) + mesh.vertices().row(mesh.faces()(f, 1)) +
+           mesh.vertices().row(mesh.faces()(f, 2)))
+              .transpose() /
+          3.0;
+      const Eigen::Vector3d n = patch.Normal(ProjectToPatch(patch, centroid).uv);
+      const double agreement = n.dot(mesh.face_normals().row(f).transpose());
+      const double area = mesh.face_areas()[f];
+      weighted_agreement += area * agreement;
+      total_area += area;
+      if (patch.kind != PatchKind::kBezier) {
+        ASSERT_GT(agreement, 0.9) << "face " << f;
+      }
+    }
+    EXPECT_EQ(checked, 3 * mesh.num_faces());
+    EXPECT_GT(weighted_agreement / total_area, 0.98);
+    RecordProperty(name + "_worst_distance", std::to_string(worst));
+  }
+  // The joystick's stick: angle 0 is +x ("angle_zero": [1, 0, 0]), heights along the axis from
+  // axis_point; the knob's polar angle is from +z and stops where the stick enters it.
+  const PatchSet joystick = LoadPatches(dir + "joystick.patches.json");
+  const Patch& stick = joystick.ById(6);
+  ASSERT_EQ(stick.kind, PatchKind::kCylinder);
+  EXPECT_FALSE(std::isfinite(stick.lower[0]));  // "angle_range": [0, 2 pi] is the full turn
+  const Eigen::Vector3d at0 = stick.Point(Eigen::Vector2d(0.0, stick.lower[1]));
+  EXPECT_NEAR(at0.x(), stick.radius, 1e-12);
+  EXPECT_NEAR(at0.y(), 0.0, 1e-12);
+  EXPECT_NEAR(at0.z(), stick.axis_point.z() + stick.lower[1], 1e-12);
+  EXPECT_GT(stick.Point(Eigen::Vector2d(0.5 * kPi, 0.0)).y(), 0.99 * stick.radius);
+  const Patch& knob = joystick.ById(7);
+  ASSERT_EQ(knob.kind, PatchKind::kSphere);
+  EXPECT_NEAR(knob.Point(Eigen::Vector2d(0.0, 0.0)).z(), knob.center.z() + knob.radius, 1e-12);
+  // The knob's lowest point meets the stick's top rim.
+  const Eigen::Vector3d rim = knob.Point(Eigen::Vector2d(knob.upper[0], 0.0));
+  EXPECT_NEAR(std::hypot(rim.x(), rim.y()), stick.radius, 1e-9);
+  EXPECT_NEAR(rim.z(), stick.axis_point.z() + stick.upper[1], 1e-9);
+  // The base's top has the stick's footprint cut out.
+  const Patch& top = joystick.ById(5);
+  ASSERT_EQ(top.holes.size(), 1u);
+  EXPECT_NEAR(top.holes[0].radius, stick.radius, 1e-12);
 }
 
 }  // namespace

@@ -19,6 +19,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
 // A polygon vertex may lie this far (relative to the polygon's size) off its plane.
 constexpr double kPlaneTolerance = 1e-6;
+// An angle range this close to a full turn (or longer) is the whole circle: periodic.
+constexpr double kFullTurnTolerance = 1e-9;
+
+bool IsFullTurn(const Eigen::Vector2d& range) {
+  return range[1] - range[0] >= 2.0 * kPi - kFullTurnTolerance;
+}
 
 double Cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return a.x() * b.y() - a.y() * b.x();
@@ -136,6 +142,24 @@ Patch ParsePatch(const nlohmann::json& j, const std::string& origin, size_t inde
       }
       patch.polygon.emplace_back(d.dot(patch.t1), d.dot(patch.t2));
     }
+    if (j.contains("holes")) {
+      if (!j.at("holes").is_array()) throw InputError(where + ": \"holes\" is not an array");
+      for (const auto& h : j.at("holes")) {
+        const std::string hole_where = where + " hole";
+        if (!h.is_object() || h.value("kind", std::string()) != "circle") {
+          throw InputError(hole_where + ": only {\"kind\": \"circle\", ...} holes are known");
+        }
+        const Eigen::Vector3d c = ReadVector(h, "center", hole_where);
+        const double r = ReadNumber(h, "radius", hole_where);
+        if (!(r > 0.0)) throw InputError(hole_where + ": radius must be positive");
+        const Eigen::Vector3d d = c - patch.point;
+        if (std::abs(d.dot(patch.normal)) > kPlaneTolerance * std::max(size, 1e-12) + 1e-12) {
+          throw InputError(hole_where + ": center off the plane by " +
+                           std::to_string(d.dot(patch.normal)));
+        }
+        patch.holes.push_back({Eigen::Vector2d(d.dot(patch.t1), d.dot(patch.t2)), r});
+      }
+    }
   } else if (kind == "cylinder") {
     patch.kind = PatchKind::kCylinder;
     patch.axis_point = ReadVector(j, "axis_point", where);
@@ -146,7 +170,7 @@ Patch ParsePatch(const nlohmann::json& j, const std::string& origin, size_t inde
       throw InputError(where + ": missing \"height_range\"");
     }
     Eigen::Vector2d a(-kInf, kInf);
-    ReadRange(j, "angle_range", where, &a);
+    if (ReadRange(j, "angle_range", where, &a) && IsFullTurn(a)) a = Eigen::Vector2d(-kInf, kInf);
     patch.lower = Eigen::Vector2d(a[0], h[0]);
     patch.upper = Eigen::Vector2d(a[1], h[1]);
   } else if (kind == "sphere") {
@@ -155,8 +179,12 @@ Patch ParsePatch(const nlohmann::json& j, const std::string& origin, size_t inde
     patch.radius = ReadNumber(j, "radius", where);
     Eigen::Vector2d polar(0.0, kPi);
     if (!ReadRange(j, "polar_range", where, &polar)) ReadRange(j, "theta_range", where, &polar);
-    patch.lower = Eigen::Vector2d(polar[0], -kInf);
-    patch.upper = Eigen::Vector2d(polar[1], kInf);
+    Eigen::Vector2d azimuth(-kInf, kInf);
+    if (ReadRange(j, "azimuth_range", where, &azimuth) && IsFullTurn(azimuth)) {
+      azimuth = Eigen::Vector2d(-kInf, kInf);
+    }
+    patch.lower = Eigen::Vector2d(polar[0], azimuth[0]);
+    patch.upper = Eigen::Vector2d(polar[1], azimuth[1]);
   } else if (kind == "bezier") {
     patch.kind = PatchKind::kBezier;
     if (!j.contains("control_points") || !j.at("control_points").is_array() ||
@@ -249,7 +277,8 @@ void Patch::Finish() {
       lower[0] = std::max(lower[0], 0.0);
       upper[0] = std::min(upper[0], kPi);
       if (!(lower[0] < upper[0])) throw InputError(where + ": empty polar range");
-      scale = Eigen::Vector2d(upper[0] - lower[0], 2.0 * kPi);
+      scale = Eigen::Vector2d(upper[0] - lower[0],
+                              std::isfinite(lower[1]) ? upper[1] - lower[1] : 2.0 * kPi);
       break;
     }
     case PatchKind::kBezier:
@@ -303,18 +332,29 @@ Eigen::Vector3d Patch::Normal(const Eigen::Vector2d& uv) const {
 
 Eigen::Vector2d Patch::Clamp(const Eigen::Vector2d& uv) const {
   Eigen::Vector2d q = uv.cwiseMax(lower).cwiseMin(upper);
-  if (kind != PatchKind::kPlane || InsidePolygon(polygon, q)) return q;
-  Eigen::Vector2d best = polygon[0];
-  double best_d = kInf;
-  for (size_t i = 0; i < polygon.size(); ++i) {
-    const Eigen::Vector2d c = NearestOnSegment(polygon[i], polygon[(i + 1) % polygon.size()], uv);
-    const double d = (c - uv).squaredNorm();
-    if (d < best_d) {
-      best_d = d;
-      best = c;
+  if (kind != PatchKind::kPlane) return q;
+  if (!InsidePolygon(polygon, q)) {
+    Eigen::Vector2d best = polygon[0];
+    double best_d = kInf;
+    for (size_t i = 0; i < polygon.size(); ++i) {
+      const Eigen::Vector2d c = NearestOnSegment(polygon[i], polygon[(i + 1) % polygon.size()], uv);
+      const double d = (c - uv).squaredNorm();
+      if (d < best_d) {
+        best_d = d;
+        best = c;
+      }
+    }
+    q = best;
+  }
+  // A point inside a hole goes to the hole's rim, radially (its centre to the +u side).
+  for (const CircleHole& hole : holes) {
+    const Eigen::Vector2d d = q - hole.center;
+    const double r = d.norm();
+    if (r < hole.radius) {
+      q = hole.center + hole.radius * (r > 0.0 ? Eigen::Vector2d(d / r) : Eigen::Vector2d::UnitX());
     }
   }
-  return best;
+  return q;
 }
 
 bool Patch::Contains(const Eigen::Vector2d& uv, double tol) const {
@@ -323,6 +363,9 @@ bool Patch::Contains(const Eigen::Vector2d& uv, double tol) const {
     if (uv[k] < lower[k] - tol || uv[k] > upper[k] + tol) return false;
   }
   if (kind != PatchKind::kPlane) return true;
+  for (const CircleHole& hole : holes) {
+    if ((uv - hole.center).norm() < hole.radius - tol) return false;
+  }
   return InsidePolygon(polygon, uv) || (Clamp(uv) - uv).norm() <= tol;
 }
 
@@ -332,7 +375,10 @@ Eigen::Vector2d Patch::Sample(Rng& rng) const {
       for (int attempt = 0; attempt < 100000; ++attempt) {
         const Eigen::Vector2d q(lower[0] + Uniform01(rng) * (upper[0] - lower[0]),
                                 lower[1] + Uniform01(rng) * (upper[1] - lower[1]));
-        if (InsidePolygon(polygon, q)) return q;
+        if (!InsidePolygon(polygon, q)) continue;
+        bool in_hole = false;
+        for (const CircleHole& hole : holes) in_hole |= (q - hole.center).norm() < hole.radius;
+        if (!in_hole) return q;
       }
       return Clamp(0.5 * (lower + upper));  // a sliver polygon: unreachable for sane input
     case PatchKind::kCylinder: {
@@ -344,7 +390,9 @@ Eigen::Vector2d Patch::Sample(Rng& rng) const {
     case PatchKind::kSphere: {
       const double c0 = std::cos(lower[0]), c1 = std::cos(upper[0]);
       const double c = c0 + Uniform01(rng) * (c1 - c0);
-      return Eigen::Vector2d(std::acos(std::clamp(c, -1.0, 1.0)), 2.0 * kPi * Uniform01(rng));
+      const double a0 = std::isfinite(lower[1]) ? lower[1] : 0.0;
+      const double a1 = std::isfinite(upper[1]) ? upper[1] : 2.0 * kPi;
+      return Eigen::Vector2d(std::acos(std::clamp(c, -1.0, 1.0)), a0 + Uniform01(rng) * (a1 - a0));
     }
     case PatchKind::kBezier:
       return Eigen::Vector2d(Uniform01(rng), Uniform01(rng));

@@ -13,6 +13,12 @@ enum class PatchKind { kPlane, kCylinder, kSphere, kBezier };
 
 const char* PatchKindName(PatchKind kind);  // "plane", "cylinder", "sphere", "bezier"
 
+// A disc cut out of a plane patch's polygon, in the plane's (u, v).
+struct CircleHole {
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
+  double radius = 0.0;
+};
+
 // A linear constraint a . (u, v) <= b on a patch's parameters.
 struct LinearConstraint {
   Eigen::Vector2d a = Eigen::Vector2d::Zero();
@@ -25,14 +31,21 @@ struct LinearConstraint {
 //             domain = the polygon (ccw seen from outside, so ccw in (u, v)). A convex polygon
 //             is its bounding box plus one linear constraint per edge; a non-convex one is its
 //             bounding box, and points outside the polygon are clamped to its nearest point
-//             (so a contact never leaves the polygon; see Clamp).
+//             (so a contact never leaves the polygon; see Clamp). Circular holes ("holes":
+//             [{"kind": "circle", "center", "radius"}], e.g. where a stick stands on a face) are
+//             cut out of the domain: Clamp moves a point inside a hole to the hole's rim, Contains
+//             and Sample exclude them.
 //   cylinder  (u, v) = (angle, height): P = axis_point + v a + radius (cos u e1 + sin u e2), with
 //             e1 the unit part of the world x axis normal to a (y when a is along x) and
-//             e2 = a x e1; N is radial outward. Height in height_range; angle in angle_range
-//             when given, else unbounded (periodic).
+//             e2 = a x e1 (for an axis along z: the angle from +x towards +y, the generator's
+//             "angle_zero" [1, 0, 0]); N is radial outward. Height v in height_range, measured
+//             along a from axis_point. The angle is in angle_range when that is shorter than a
+//             full turn, else unbounded (periodic: a full-turn range such as [0, 2 pi] has no
+//             seam a contact could not cross).
 //   sphere    (u, v) = (polar angle from +z, azimuth from +x towards +y):
 //             P = center + radius (sin u cos v, sin u sin v, cos u); polar angle in polar_range
-//             ([0, pi] by default), azimuth unbounded (periodic).
+//             ([0, pi] by default; "theta_range" is read as a synonym); azimuth in azimuth_range
+//             when that is shorter than a full turn, else unbounded (periodic).
 //   bezier    (u, v) in [0, 1]^2: P = sum_ij B_i(u) B_j(v) P[4 i + j] (cubic Bernstein B);
 //             N = orientation * (dP/du x dP/dv) / |...|.
 struct Patch {
@@ -47,6 +60,7 @@ struct Patch {
   Eigen::Vector3d t2 = Eigen::Vector3d::UnitY();
   std::vector<Eigen::Vector2d> polygon;  // in (u, v), ccw
   bool convex = true;
+  std::vector<CircleHole> holes;  // in (u, v)
   // cylinder
   Eigen::Vector3d axis_point = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis_direction = Eigen::Vector3d::UnitZ();

@@ -51,7 +51,8 @@ Eigen::Vector2d InitialGuess(const Patch& patch, const Eigen::Vector3d& q) {
       const Eigen::Vector3d d = q - patch.center;
       const double r = d.norm();
       if (r == 0.0) return Eigen::Vector2d(0.5 * (patch.lower[0] + patch.upper[0]), 0.0);
-      return Eigen::Vector2d(std::acos(std::clamp(d.z() / r, -1.0, 1.0)), std::atan2(d.y(), d.x()));
+      return Eigen::Vector2d(std::acos(std::clamp(d.z() / r, -1.0, 1.0)),
+                             WrapInto(std::atan2(d.y(), d.x()), patch.lower[1], patch.upper[1]));
     }
     case PatchKind::kBezier: {
       Eigen::Vector2d best(0.5, 0.5);
