@@ -13,6 +13,7 @@
 #include <tuple>
 #include <vector>
 
+#include "pointcloud_pcl/point_cloud.h"
 #include "trigrasp/error.h"
 
 namespace trigrasp::cloud {
@@ -39,7 +40,7 @@ bool NormalOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!std::isfinite(radius) || radius < 0.0) {
-    return fail("--radius: expected a number > 0, got " + std::to_string(radius));
+    return fail("--radius: expected a number > 0, got " + FormatNumber(radius));
   }
   if (radius == 0.0 && k < kMinPlanePoints) {
     return fail("--k: expected at least 3 (a plane through the neighbours), got " +
@@ -88,7 +89,7 @@ Eigen::MatrixX3d EstimateNormals(const Eigen::MatrixX3d& P, const NormalOptions&
   if (missing > 0) {
     throw InputError(std::to_string(missing) + " of " + std::to_string(n) +
                      " points have fewer than 3 neighbours within --radius " +
-                     std::to_string(options.radius) + " (choose a larger radius)");
+                     FormatNumber(options.radius) + " (choose a larger radius)");
   }
   OrientNormalsOutward(P, options.orient_k, &N);
   return N;
@@ -123,6 +124,20 @@ void OrientNormalsOutward(const Eigen::MatrixX3d& P, int orient_k, Eigen::Matrix
       a.erase(std::unique(a.begin(), a.end()), a.end());
     }
   }
+  // a_ij = n_i^T (I - d d^T) n_j, d = unit(p_j - p_i): the normals' agreement once their
+  // components along the segment are removed, i.e. after unfolding the surface about the line
+  // perpendicular to d. On a smooth patch it is n_i . n_j; across a sharp edge, where the two
+  // normals are orthogonal and n_i . n_j carries no sign, it is still about 1/2 with the right
+  // signs and -1/2 with one flipped (both a convex and a concave edge); across a thin gap
+  // (d along the normals) it is near 0 and says nothing.
+  auto agreement = [&](int i, int j) {
+    const Eigen::Vector3d ni = N->row(i).transpose();
+    const Eigen::Vector3d nj = N->row(j).transpose();
+    Eigen::Vector3d d = (P.row(j) - P.row(i)).transpose();
+    const double len = d.norm();
+    if (len > 0.0) d /= len;
+    return ni.dot(nj) - ni.dot(d) * nj.dot(d);
+  };
   auto weight = [&](int i, int j) {
     const Eigen::Vector3d ni = N->row(i).transpose();
     const Eigen::Vector3d nj = N->row(j).transpose();
@@ -130,11 +145,12 @@ void OrientNormalsOutward(const Eigen::MatrixX3d& P, int orient_k, Eigen::Matrix
     const double len = d.norm();
     const double off_plane =
         len > 0.0 ? (std::abs(d.dot(ni)) + std::abs(d.dot(nj))) / (2 * len) : 0.0;
-    return 1.0 - std::abs(ni.dot(nj)) + off_plane;
+    return 1.0 - std::abs(agreement(i, j)) + off_plane;
   };
 
   // Prim's algorithm from the highest point of each component; a vertex joins the tree with the
-  // sign that agrees with its parent. Ties break on indices, so the result is deterministic.
+  // sign that agrees with its parent (a_ij >= 0). Ties break on indices, so the result is
+  // deterministic.
   std::vector<int> order(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return P(a, 2) > P(b, 2); });
@@ -151,7 +167,7 @@ void OrientNormalsOutward(const Eigen::MatrixX3d& P, int orient_k, Eigen::Matrix
       (void)w;
       if (in_tree[static_cast<std::size_t>(v)]) continue;
       in_tree[static_cast<std::size_t>(v)] = 1;
-      if (parent >= 0 && N->row(v).dot(N->row(parent)) < 0.0) N->row(v) *= -1.0;
+      if (parent >= 0 && agreement(parent, v) < 0.0) N->row(v) *= -1.0;
       for (int u : adjacency[static_cast<std::size_t>(v)]) {
         if (!in_tree[static_cast<std::size_t>(u)]) queue.emplace(weight(v, u), u, v);
       }

@@ -23,12 +23,18 @@ Eigen::MatrixX3d EstimateNormals(const Eigen::MatrixX3d& P, const NormalOptions&
 
 // Flips rows of N (#P by 3, unit normals of unknown sign) so that they point out of the closed
 // surface that P samples, by propagating a consistent orientation along a minimum spanning tree
-// of the orient_k-nearest-neighbour graph (Hoppe et al. 1992). The edge weight
-//   w_ij = 1 - |n_i . n_j| + (|d_ij . n_i| + |d_ij . n_j|) / 2,  d_ij = unit(p_j - p_i),
+// of the orient_k-nearest-neighbour graph (Hoppe et al. 1992). A point takes the sign for which
+// its normal agrees with its parent's after both are projected onto the plane perpendicular to
+// the segment between them,
+//   a_ij = n_i . n_j - (n_i . d_ij)(n_j . d_ij) >= 0,  d_ij = unit(p_j - p_i),
+// which is Hoppe's n_i . n_j on a smooth patch and stays decisive across a sharp edge, where
+// n_i . n_j is 0 (a cube's edge, a C shape's rim). The edge weight
+//   w_ij = 1 - |a_ij| + (|d_ij . n_i| + |d_ij . n_j|) / 2
 // prefers neighbours whose normals agree and that lie in each other's tangent plane, so the tree
 // follows the surface and does not jump across a thin gap or wall, where the normals of the two
-// sides are anti-parallel. Each connected component starts at its point of largest z, whose
-// outward normal has a positive z component. Works on non-convex shapes (no centroid test).
+// sides are anti-parallel and d_ij is along them. Each connected component starts at its point
+// of largest z, whose outward normal has a positive z component. Works on non-convex shapes (no
+// centroid test).
 void OrientNormalsOutward(const Eigen::MatrixX3d& P, int orient_k, Eigen::MatrixX3d* N);
 
 // How far estimated unit normals are from the true ones: angles in degrees over all points

@@ -34,12 +34,12 @@ bool CloudSurfaceOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!std::isfinite(step_radius) || step_radius <= 0.0) {
-    return fail("--step-radius: expected a number > 0, got " + std::to_string(step_radius));
+    return fail("--step-radius: expected a number > 0, got " + FormatNumber(step_radius));
   }
   if (!std::isfinite(max_normal_turn_deg) || max_normal_turn_deg <= 0.0 ||
       max_normal_turn_deg > 180.0) {
     return fail("max_normal_turn_deg: expected a number in (0, 180], got " +
-                std::to_string(max_normal_turn_deg));
+                FormatNumber(max_normal_turn_deg));
   }
   return true;
 }

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 
 #include "trigrasp/error.h"
 #include "trigrasp/mesh/sample_surface.h"
@@ -30,6 +31,31 @@ Format FormatOf(const std::string& path) {
   throw InputError(path + ": unknown point-cloud extension '" + ext + "' (expected .pcd or .ply)");
 }
 
+// PCL's PCD reader can crash on a file without a PCD header, so the header is checked first:
+// FIELDS naming x, y and z, and DATA, before the first data line. Returns what is missing, or "".
+std::string PcdHeaderProblem(std::ifstream& in) {
+  bool fields = false;
+  std::string line;
+  for (int n = 0; n < 64 && std::getline(in, line); ++n) {
+    std::istringstream words(line);
+    std::string key;
+    if (!(words >> key) || key[0] == '#') continue;
+    if (key == "FIELDS") {
+      std::string f;
+      int xyz = 0;
+      while (words >> f) xyz |= f == "x" ? 1 : f == "y" ? 2 : f == "z" ? 4 : 0;
+      if (xyz != 7) return "its FIELDS line does not name x, y and z";
+      fields = true;
+    } else if (key == "DATA") {
+      return fields ? "" : "no FIELDS line before DATA";
+    } else if (key != "VERSION" && key != "SIZE" && key != "TYPE" && key != "COUNT" &&
+               key != "WIDTH" && key != "HEIGHT" && key != "VIEWPOINT" && key != "POINTS") {
+      return "not a PCD header line: '" + line.substr(0, 40) + "'";
+    }
+  }
+  return "no DATA line in the header";
+}
+
 // PCL reports through its console by default; the project reports through exceptions.
 void SilencePcl() { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
 
@@ -41,6 +67,12 @@ Eigen::MatrixX3d LoadPointCloud(const std::string& path) {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw InputError(path + ": cannot open file");
     if (probe.peek() == std::ifstream::traits_type::eof()) throw InputError(path + ": empty file");
+    if (format == Format::kPcd) {
+      const std::string problem = PcdHeaderProblem(probe);
+      if (!problem.empty()) {
+        throw InputError(path + ": cannot read the point cloud (not a PCD file: " + problem + ")");
+      }
+    }
   }
   SilencePcl();
   pcl::PointCloud<pcl::PointXYZ> cloud;
@@ -105,7 +137,7 @@ void WritePointCloud(const std::string& path, const Eigen::MatrixX3d& P,
 SampledCloud SampleCloud(const TriangleMesh& mesh, int count, double noise, Rng& rng) {
   if (count < 1) throw InputError("--points: expected at least 1, got " + std::to_string(count));
   if (!std::isfinite(noise) || noise < 0.0) {
-    throw InputError("--noise: expected a finite number >= 0, got " + std::to_string(noise));
+    throw InputError("--noise: expected a finite number >= 0, got " + FormatNumber(noise));
   }
   const double sigma = noise * (mesh.bbox_max() - mesh.bbox_min()).norm();
   SampledCloud out;
@@ -132,6 +164,19 @@ SampledCloud SampleCloud(const TriangleMesh& mesh, int count, double noise, Rng&
 double BoundingBoxDiagonal(const Eigen::MatrixX3d& P) {
   if (P.rows() == 0) return 0.0;
   return (P.colwise().maxCoeff() - P.colwise().minCoeff()).norm();
+}
+
+std::string FormatNumber(double x) {
+  if (!std::isfinite(x)) return std::isnan(x) ? "nan" : (x > 0 ? "inf" : "-inf");
+  std::string text;
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::ostringstream out;
+    out.precision(digits);
+    out << x;
+    text = out.str();
+    if (std::stod(text) == x) break;
+  }
+  return text;
 }
 
 }  // namespace trigrasp::cloud

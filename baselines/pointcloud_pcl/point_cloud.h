@@ -37,4 +37,7 @@ SampledCloud SampleCloud(const TriangleMesh& mesh, int count, double noise, Rng&
 // The length of the diagonal of P's axis-aligned bounding box.
 double BoundingBoxDiagonal(const Eigen::MatrixX3d& P);
 
+// The shortest decimal text that reads back as x ("0.01", "1e-05", "nan"), for error messages.
+std::string FormatNumber(double x);
+
 }  // namespace trigrasp::cloud
