@@ -242,5 +242,42 @@ TEST(SmoothCommand, MissingPatchFileIsOneClearErrorAndExitCode2) {
   std::filesystem::remove_all(dir);
 }
 
+// `smooth` takes the options of `plan`, so its episode pairs with the walker's of the same seed.
+TEST(SmoothCommand, PairsWithPlanOfTheSameOptions) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "trigrasp_smooth_pair_test";
+  std::filesystem::create_directories(dir);
+  const std::string mesh = std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/cube.off";
+  const std::string options =
+      " --K 20 --restarts 2 --torque-scale unit --convergence literal --mu 0.4 --seed 3 --threads "
+      "1";
+  const std::string plan_out = (dir / "plan.json").string();
+  const std::string smooth_out = (dir / "smooth.json").string();
+  ASSERT_EQ(std::system((std::string(TRIGRASP_CLI) + " plan " + mesh + options + " --out " +
+                         plan_out + " 2>/dev/null")
+                            .c_str()),
+            0);
+  ASSERT_EQ(std::system((std::string(TRIGRASP_CLI) + " smooth " + mesh + options +
+                         " --max-iter 5 --out " + smooth_out)
+                            .c_str()),
+            0);
+  const nlohmann::json plan = nlohmann::json::parse(Slurp(plan_out));
+  const nlohmann::json smooth = nlohmann::json::parse(Slurp(smooth_out));
+  EXPECT_EQ(smooth["walker"]["q"].get<double>(), plan["q"].get<double>());
+  EXPECT_EQ(smooth["walker"]["best_restart"], plan["best_restart"]);
+  EXPECT_EQ(smooth["settings"]["torque_scale"], "unit");
+  EXPECT_EQ(smooth["settings"]["convergence"], "literal");
+  EXPECT_EQ(smooth["settings"]["mu"], 0.4);
+  ASSERT_EQ(smooth["restarts"].size(), 2u);
+  // The cube's patches are its faces: Q on the mesh is Q on the patches.
+  EXPECT_NEAR(smooth["q_mesh"].get<double>(), smooth["q"].get<double>(), 1e-12);
+  EXPECT_LT(smooth["max_projection_distance"].get<double>(), 1e-9);
+  // Ipopt's best is never below its start.
+  for (const auto& r : smooth["restarts"]) {
+    EXPECT_GE(r["q"].get<double>(), r["start_q"].get<double>());
+  }
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace trigrasp::smooth
