@@ -1,0 +1,291 @@
+"""Table V (beyond the paper): the triangle walker against the patch-restricted smooth baseline.
+
+    python3 analysis/table5.py --root ROOT --trigrasp build/bin/trigrasp [--episodes N --threads N
+                               --quick --out-dir D --results-dir R --smooth-episodes M]
+
+Per object, over the same episodes (seeds S..S+M-1):
+- walker: `trigrasp plan` in the Tables II-IV setting (calibrated mu, m, torque scale; K 100,
+  R 10, 4 fingers), the episodes Table II uses (shared cache results/plan/);
+- smooth: `trigrasp smooth` (baselines/smooth_ipopt): each restart starts from the walker's restart
+  start of the same seed (the random grasp that passed Thr), each contact projected onto its face's
+  patch and held there while Ipopt maximises Q (finite-difference gradients, L-BFGS), at most
+  SMOOTH_MAX_ITER Ipopt iterations per restart; its episode is the best of the R restarts. The
+  record carries the walker's q of the same seed, which must equal the cached walker episode (the
+  pairing is checked, not assumed);
+- sampler: `trigrasp sample --evaluations E`, E the walker's mean evaluation count on the object
+  over these episodes.
+Mean and sample standard deviation of Q and of the time per episode; the paired difference walker
+minus smooth (mean and standard deviation of the per-episode difference, and how often the walker
+is ahead, level, behind). Times: the walker's and the sampler's whole episode; the smooth
+baseline's projection and Ipopt solves (its starts come from the walker's K phase, not counted).
+
+M is --smooth-episodes, by default min(--episodes, SMOOTH_EPISODES): Ipopt with finite-difference
+gradients costs 4n + 1 = 17 Q evaluations per gradient, so a smooth episode costs far more than a
+walker episode, and the full table must run in a few minutes on two cores. The caption says M.
+Raw smooth episodes are cached in RESULTS/smooth/<object>-<settings-hash>.jsonl (`trigrasp smooth
+--episodes N --out FILE` resumes them). Writes OUT/table5.md and OUT/table5.csv.
+"""
+
+import os
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pipeline as pl  # noqa: E402
+
+SMOOTH_EPISODES = 20
+SMOOTH_MAX_ITER = 20
+SMOOTH_TOL = 1e-6
+# Two Q values closer than this count as level in the paired comparison.
+TIE = 1e-9
+
+
+def extra_options(parser):
+    parser.add_argument("--smooth-episodes", type=int, default=None,
+                        help="episodes per object for all three methods (default: min(--episodes, "
+                             "%d))" % SMOOTH_EPISODES)
+
+
+def smooth_settings(args, obj):
+    """The smooth baseline paired with the Table II setting of the walker."""
+    walker = pl.main_settings(args, obj)
+    settings = {k: walker[k] for k in (
+        "object", "mesh", "mesh_sha256", "patches_sha256", "fingers", "K", "restarts", "mu",
+        "cone_edges", "metric", "evaluator", "convergence", "torque_scale", "prune", "first_seed",
+        "quick", "code")}
+    if settings["patches_sha256"] is None:
+        pl.fail("%s has no patch file: the smooth baseline needs one" % settings["mesh"])
+    settings.update({"command": "smooth", "max_iter": SMOOTH_MAX_ITER, "tol": SMOOTH_TOL,
+                     "trace": False})
+    return settings
+
+
+def smooth_command(args, settings, count, out, trace=False):
+    mesh = os.path.join(args.root, settings["mesh"])
+    cmd = [args.trigrasp, "smooth", mesh,
+           "--K", str(settings["K"]), "--restarts", str(settings["restarts"]),
+           "--convergence", settings["convergence"], "--fingers", str(settings["fingers"]),
+           "--mu", repr(float(settings["mu"])), "--cone-edges", str(settings["cone_edges"]),
+           "--metric", settings["metric"], "--evaluator", settings["evaluator"],
+           "--torque-scale", str(settings["torque_scale"]),
+           "--max-iter", str(settings["max_iter"]), "--tol", repr(float(settings["tol"])),
+           "--seed", str(settings["first_seed"]), "--threads", str(args.threads)]
+    if count is not None:
+        cmd += ["--episodes", str(count)]
+    cmd += ["--out", out]
+    if not settings["prune"]:
+        cmd.append("--no-prune")
+    if trace or settings.get("trace"):
+        cmd.append("--trace")
+    return cmd
+
+
+def smooth_episodes(args, settings, count):
+    """The records of the wanted seeds, running only the missing ones (the command resumes)."""
+    key = pl.settings_key(settings)
+    folder = os.path.join(args.results_dir, "smooth")
+    os.makedirs(folder, exist_ok=True)
+    path = os.path.join(folder, "%s-%s.jsonl" % (settings["object"], key))
+    settings_path = os.path.join(folder, "%s-%s.settings.json" % (settings["object"], key))
+    if not os.path.isfile(settings_path):
+        pl.write_json(settings_path, settings)
+    first = int(settings["first_seed"])
+    wanted = list(range(first, first + count))
+    records = pl.read_records(path)
+    missing = [s for s in wanted if s not in records or "error" in records[s]]
+    label = "table5 smooth %s" % settings["object"]
+    if missing:
+        pl.log("%s: %d of %d episodes cached, running %d (%s)"
+               % (label, count - len(missing), count, len(missing), os.path.relpath(path, args.root)))
+        cmd = smooth_command(args, settings, count, path)
+        start = time.time()
+        result = subprocess.run(cmd, stdout=subprocess.DEVNULL)
+        records = pl.read_records(path)
+        errors = [records[s]["error"] for s in wanted if s in records and "error" in records[s]]
+        still = [s for s in wanted if s not in records]
+        if result.returncode != 0 or errors or still:
+            detail = errors[0] if errors else "exit code %d" % result.returncode
+            pl.fail("%s failed (%s); command: %s" % (label, detail, " ".join(cmd)))
+        pl.RunStats.computed += len(missing)
+        pl.log("%s: %d episodes in %.1f s" % (label, len(missing), time.time() - start))
+    else:
+        pl.RunStats.cached += count
+    return [records[s] for s in wanted]
+
+
+def episode_count(args):
+    count = args.smooth_episodes if args.smooth_episodes is not None else min(args.episodes,
+                                                                              SMOOTH_EPISODES)
+    if count < 1:
+        pl.fail("--smooth-episodes must be at least 1, got %d" % count)
+    return count
+
+
+def rows(args):
+    count = episode_count(args)
+    chosen = pl.calibration(args)
+    out = []
+    for obj in pl.OBJECTS:
+        # The walker: Table II's episodes (the first `count` seeds of its cache).
+        walker = pl.episodes(args, "plan", pl.main_settings(args, obj), count)
+        smooth = smooth_episodes(args, smooth_settings(args, obj), count)
+        for w, s in zip(walker, smooth):
+            if int(w["seed"]) != int(s["seed"]) or abs(w["q"] - s["walker"]["q"]) > 1e-12:
+                pl.fail("%s seed %s: the smooth run's walker has q %r, the cached walker %r: the "
+                        "episodes are not paired (settings differ?)"
+                        % (obj, w["seed"], s["walker"]["q"], w["q"]))
+        evaluations = int(round(pl.mean(r["evaluations"] for r in walker)))
+        sampler = pl.episodes(
+            args, "sample",
+            pl.sampler_settings(args, obj, chosen["mu"], chosen["cone_edges"],
+                                chosen["torque_scale"], evaluations), count,
+            label="table5 sampler %s" % obj)
+        wq = [r["q"] for r in walker]
+        sq = [r["q"] for r in smooth]
+        sm = [r.get("q_mesh", float("nan")) for r in smooth]
+        diff_mesh = [a - b for a, b in zip(wq, sm)]
+        rq = [r["q"] for r in sampler]
+        diff = [a - b for a, b in zip(wq, sq)]
+        statuses = {}
+        for r in smooth:
+            for restart in r["restarts"]:
+                statuses[restart["status"]] = statuses.get(restart["status"], 0) + 1
+        restarts = sum(statuses.values())
+        out.append({
+            "object": obj, "episodes": count,
+            "walker_mean_q": pl.mean(wq), "walker_std_q": pl.std(wq),
+            "walker_mean_s": pl.mean(r["seconds"] for r in walker),
+            "walker_std_s": pl.std(r["seconds"] for r in walker),
+            "walker_mean_evaluations": pl.mean(r["evaluations"] for r in walker),
+            "smooth_mean_q": pl.mean(sq), "smooth_std_q": pl.std(sq),
+            "smooth_mean_q_mesh": pl.mean(sm), "smooth_std_q_mesh": pl.std(sm),
+            "diff_mesh_mean_q": pl.mean(diff_mesh), "diff_mesh_std_q": pl.std(diff_mesh),
+            "smooth_mean_s": pl.mean(r["seconds"] for r in smooth),
+            "smooth_std_s": pl.std(r["seconds"] for r in smooth),
+            "smooth_mean_evaluations": pl.mean(r["evaluations"] for r in smooth),
+            "smooth_mean_start_q": pl.mean(r["restarts"][r["best_restart"]]["start_q"]
+                                           for r in smooth),
+            "smooth_mean_iterations": pl.mean(x["iterations"] for r in smooth
+                                              for x in r["restarts"]),
+            "smooth_converged": statuses.get("converged", 0) / restarts,
+            "smooth_stalled": statuses.get("stalled", 0) / restarts,
+            "smooth_iteration_limit": statuses.get("iteration_limit", 0) / restarts,
+            "smooth_failed": (statuses.get("infeasible", 0) + statuses.get("failure", 0)) / restarts,
+            "sampler_evaluations": evaluations,
+            "sampler_mean_q": pl.mean(rq), "sampler_std_q": pl.std(rq),
+            "sampler_mean_s": pl.mean(r["seconds"] for r in sampler),
+            "sampler_std_s": pl.std(r["seconds"] for r in sampler),
+            "diff_mean_q": pl.mean(diff), "diff_std_q": pl.std(diff),
+            "walker_ahead": sum(1 for d in diff if d > TIE) / count,
+            "level": sum(1 for d in diff if abs(d) <= TIE) / count,
+            "walker_behind": sum(1 for d in diff if d < -TIE) / count,
+            "max_projection_distance": max(r.get("max_projection_distance", 0.0) for r in smooth),
+        })
+    return out
+
+
+HEADER = ["object", "episodes", "walker_mean_q", "walker_std_q", "walker_mean_s", "walker_std_s",
+          "walker_mean_evaluations", "smooth_mean_q", "smooth_std_q", "smooth_mean_q_mesh",
+          "smooth_std_q_mesh", "diff_mesh_mean_q", "diff_mesh_std_q", "smooth_mean_s",
+          "smooth_std_s", "smooth_mean_evaluations", "smooth_mean_start_q",
+          "smooth_mean_iterations", "smooth_converged", "smooth_stalled",
+          "smooth_iteration_limit", "smooth_failed", "sampler_evaluations", "sampler_mean_q",
+          "sampler_std_q", "sampler_mean_s", "sampler_std_s", "diff_mean_q", "diff_std_q",
+          "walker_ahead", "level", "walker_behind", "max_projection_distance"]
+
+
+def pct(x):
+    return "%d%%" % round(100 * x)
+
+
+def finding(table):
+    """One sentence stating what the comparison shows, from the numbers."""
+    ahead = [r for r in table if r["diff_mean_q"] > TIE]
+    behind = [r for r in table if r["diff_mean_q"] < -TIE]
+    pairs = sum(r["episodes"] for r in table)
+    wins = sum(round(r["walker_ahead"] * r["episodes"]) for r in table)
+    losses = sum(round(r["walker_behind"] * r["episodes"]) for r in table)
+    names = lambda rows: ", ".join(pl.OBJECT_LABELS[r["object"]] for r in rows) or "none"
+    ahead_mesh = [r for r in table if r["diff_mesh_mean_q"] > TIE]
+    over_sampler = sum(1 for r in table if r["walker_mean_q"] > r["sampler_mean_q"])
+    speed = pl.mean(r["smooth_mean_s"] / r["walker_mean_s"] for r in table if r["walker_mean_s"] > 0)
+    return ("From the same starting grasps, the triangle walker ends with a higher mean Q than the "
+            "patch-restricted smooth optimiser on %d of %d objects (%s; behind on %s) and is ahead "
+            "in %d of %d paired episodes (behind in %d); with the smooth grasps moved onto the mesh "
+            "the walker's mean is higher on %d of %d objects; it beats the random sampler at equal "
+            "evaluations on %d of %d objects, and the smooth baseline's episodes take %.1f times "
+            "the walker's on average."
+            % (len(ahead), len(table), names(ahead), names(behind), wins, pairs, losses,
+               len(ahead_mesh), len(table), over_sampler, len(table), speed))
+
+
+def write(args):
+    table = rows(args)
+    pl.write_csv(os.path.join(args.out_dir, "table5.csv"), HEADER,
+                 [[r[h] for h in HEADER] for r in table])
+    walker = pl.main_settings(args, "joystick")
+    count = episode_count(args)
+    md_rows = []
+    for r in table:
+        md_rows.append([
+            pl.OBJECT_LABELS[r["object"]],
+            "%s ± %s" % (pl.fmt(r["walker_mean_q"]), pl.fmt(r["walker_std_q"])),
+            "%s ± %s" % (pl.fmt(r["smooth_mean_q"]), pl.fmt(r["smooth_std_q"])),
+            "%s ± %s" % (pl.fmt(r["smooth_mean_q_mesh"]), pl.fmt(r["smooth_std_q_mesh"])),
+            "%s ± %s" % (pl.fmt(r["sampler_mean_q"]), pl.fmt(r["sampler_std_q"])),
+            "%+.4f ± %.4f" % (r["diff_mean_q"], r["diff_std_q"]) if count > 1
+            else "%+.4f" % r["diff_mean_q"],
+            "%s / %s / %s" % (pct(r["walker_ahead"]), pct(r["level"]), pct(r["walker_behind"])),
+            "%+.4f ± %.4f" % (r["diff_mesh_mean_q"], r["diff_mesh_std_q"]) if count > 1
+            else "%+.4f" % r["diff_mesh_mean_q"],
+            "%.3f ± %.3f" % (r["walker_mean_s"], r["walker_std_s"]) if count > 1
+            else "%.3f" % r["walker_mean_s"],
+            "%.3f ± %.3f" % (r["smooth_mean_s"], r["smooth_std_s"]) if count > 1
+            else "%.3f" % r["smooth_mean_s"],
+            "%.3f ± %.3f" % (r["sampler_mean_s"], r["sampler_std_s"]) if count > 1
+            else "%.3f" % r["sampler_mean_s"],
+            "%d / %d / %d" % (round(r["walker_mean_evaluations"]),
+                              round(r["smooth_mean_evaluations"]), r["sampler_evaluations"]),
+            "%s / %s / %s" % (pct(r["smooth_converged"]), pct(r["smooth_stalled"]),
+                              pct(r["smooth_iteration_limit"]))])
+    md = ["# Table V: the walker, the smooth baseline on patches, the random sampler (beyond the "
+          "paper)\n",
+          "Per object, mean ± sample standard deviation over %d episodes (seeds %d..%d%s) of Q "
+          "(L1 Ferrari-Canny) and of the time per episode in seconds. Walker: the triangle walker "
+          "(Table II's setting and episodes). Smooth: `trigrasp smooth`, each of the R restarts "
+          "started from the walker's restart start of the same seed, every contact projected "
+          "onto the analytic patch of its face and held on it while Ipopt (L-BFGS, central "
+          "finite-difference gradients of the exact Q, at most %d iterations per restart) "
+          "maximises Q; best of the R restarts. Smooth Q is Q on the analytic patches; \"on mesh\" "
+          "is the same grasp with each contact moved to the nearest point of its patch's mesh "
+          "faces, with the face's normal (the object the walker plans on; equal to Smooth Q on "
+          "the cube and the C shape, whose patches are their faces). Sampler: the best of E "
+          "random grasps, E the "
+          "walker's mean evaluation count on the object. Walker - smooth: the per-episode paired "
+          "difference of Q (mean ± std) and the share of episodes in which the walker is ahead / "
+          "level (within %g) / behind. Smooth times count the projections and Ipopt, not the K "
+          "phase that provides the starts. Evaluations: mean Q evaluations per episode (walker / "
+          "smooth, including finite differences / sampler). Ipopt: share of restarts that "
+          "converged / stalled (a search direction too small, typical at Q's non-smooth optimum) "
+          "/ hit the iteration limit.\n"
+          % (count, args.seed, args.seed + count - 1,
+             "" if count >= 100 else "; fewer than the 100 of Tables II-IV to keep the smooth "
+             "baseline's run to minutes on two cores", SMOOTH_MAX_ITER, TIE),
+          pl.markdown_table(
+              ["Object", "Walker Q", "Smooth Q", "Smooth Q on mesh", "Sampler Q", "Walker - smooth",
+               "Ahead/level/behind", "Walker - smooth on mesh", "Walker s", "Smooth s", "Sampler s", "Evaluations", "Ipopt conv/stall/limit"],
+              md_rows),
+          "\n" + finding(table) + "\n",
+          "\nSettings: %s; Ipopt max_iter %d, tol %g (calibration: %s). Largest distance from a "
+          "walker start to its projection on the patch: %.2g m.\n"
+          % (pl.settings_summary(args, walker).replace(
+              "seeds %d..%d" % (args.seed, args.seed + args.episodes - 1),
+              "seeds %d..%d" % (args.seed, args.seed + count - 1)),
+             SMOOTH_MAX_ITER, SMOOTH_TOL, pl.calibration(args)["source"],
+             max(r["max_projection_distance"] for r in table))]
+    pl.write_text(os.path.join(args.out_dir, "table5.md"), "\n".join(md))
+
+
+if __name__ == "__main__":
+    pl.run_target("table5", write, __doc__, extra_options)
