@@ -25,10 +25,14 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pipeline as pl  # noqa: E402
 
+# The grid is sized so that calibration takes a few minutes on a 2-core machine: 16 settings x
+# 5 objects x 8 episodes. m = 6 and 12 and the mean-radius scaling are left out to fit that
+# budget (trigrasp plan --cone-edges / --torque-scale mean_radius run them); pass --cal-episodes
+# for a finer estimate of each setting.
 MUS = [0.3, 0.5, 0.7, 1.0]
-CONE_EDGES = [4, 6, 8, 12]
-TORQUE_SCALES = ["max_radius", "mean_radius", "unit"]
-CAL_EPISODES = 20
+CONE_EDGES = [4, 8]
+TORQUE_SCALES = ["max_radius", "unit"]
+CAL_EPISODES = 8
 QUICK_GRID = ([0.5], [4, 8], ["max_radius"])
 QUICK_CAL_EPISODES = 2
 

@@ -31,12 +31,16 @@ def parse_args(description, add_options=None):
     parser.add_argument("--root", default=os.path.dirname(here), help="repository root")
     parser.add_argument("--trigrasp", default=None,
                         help="the trigrasp command (default ROOT/build/bin/trigrasp)")
+    parser.add_argument("--out-dir", default=None,
+                        help="where the artifacts go (default ROOT/paper_figures)")
     if add_options:
         add_options(parser)
     args, _unknown = parser.parse_known_args()
     args.root = os.path.abspath(args.root)
     if args.trigrasp is None:
         args.trigrasp = os.path.join(args.root, "build", "bin", "trigrasp")
+    args.out_dir = os.path.abspath(args.out_dir or os.path.join(args.root, "paper_figures"))
+    os.makedirs(args.out_dir, exist_ok=True)
     return args
 
 

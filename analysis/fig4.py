@@ -76,7 +76,7 @@ def main():
         ax = fig.add_subplot(1, len(SHOWN), k + 1, projection="3d")
         draw(ax, name, vertices, faces)
     fig.subplots_adjust(left=0, right=1, bottom=0, top=0.93, wspace=0)
-    out = os.path.join(args.root, "paper_figures", "fig4.png")
+    out = os.path.join(args.out_dir, "fig4.png")
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", metadata={"Software": None})
     plt.close(fig)

@@ -66,7 +66,7 @@ def main():
     for r in table:
         md.append("| " + " | ".join(str(r[c]) for c in COLUMNS) + " |")
     csv = [",".join(COLUMNS)] + [",".join(str(r[c]) for c in COLUMNS) for r in table]
-    folder = os.path.join(args.root, "paper_figures")
+    folder = args.out_dir
     common.write_text(os.path.join(folder, "table1.md"), "\n".join(md) + "\n")
     common.write_text(os.path.join(folder, "table1.csv"), "\n".join(csv) + "\n")
     print("\n".join(md[4:]))
