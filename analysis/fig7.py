@@ -98,7 +98,10 @@ def write(args):
         header += ["%s_planner_mean_q" % obj, "%s_sampler_mean_q" % obj,
                    "%s_planner_running_fraction" % obj]
         summaries.append(summarise(args, obj, planner, sampler))
-    rows = [[e + 1] + [float(c[e]) for c in columns] for e in range(length)]
+    # Every evaluation up to the sampler's range (the paper's x axis), then every 50th: the long
+    # tail of the planner's slowest episodes would otherwise make the file megabytes.
+    kept = [e for e in range(length) if e < n_samp or (e + 1) % 50 == 0 or e == length - 1]
+    rows = [[e + 1] + [float(c[e]) for c in columns] for e in kept]
     pl.write_csv(os.path.join(args.out_dir, "fig7.csv"), header, rows)
     keys = list(summaries[0].keys())
     pl.write_csv(os.path.join(args.out_dir, "fig7_summary.csv"), keys,
