@@ -366,8 +366,8 @@ TEST(EvaluateQuality, RejectsBadInput) {
       ThrowsMessage<InputError>(HasSubstr("16 wrenches are not a multiple of the group size 3")));
   linf.group_size = 8;
   EXPECT_THAT([&] { EvaluateQuality(Wrenches::Ones(6, 32), linf); },
-              ThrowsMessage<InputError>(HasSubstr(
-                  "would enumerate 8^4 Minkowski points, more than the limit of 2048")));
+              ThrowsMessage<InputError>(
+                  HasSubstr("would enumerate 8^4 Minkowski points, more than the limit of 2048")));
   EXPECT_THAT([] { ParseMetric("l2"); },
               ThrowsMessage<InputError>(HasSubstr("unknown metric 'l2' (expected l1 or linf)")));
   EXPECT_THAT(

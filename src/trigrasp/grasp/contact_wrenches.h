@@ -20,10 +20,10 @@ struct Contact {
 
 // The friction model and the torque convention: w = [d ; (p - torque_origin) x d / torque_scale].
 struct GraspModel {
-  double mu = 0.5;       // friction coefficient
-  int cone_edges = 8;    // m
+  double mu = 0.5;                                          // friction coefficient
+  int cone_edges = 8;                                       // m
   Eigen::Vector3d torque_origin = Eigen::Vector3d::Zero();  // c, the centre of mass by default
-  double torque_scale = 1.0;                                 // rho, the largest radius by default
+  double torque_scale = 1.0;                                // rho, the largest radius by default
 
   // Returns false and says why when an option is out of range.
   bool IsValid(std::string* error) const;

@@ -34,9 +34,9 @@ struct FaceStep {
     kBoundary,  // the segment leaves through local edge `edge`, a boundary edge
   };
   Kind kind = Kind::kInside;
-  SurfacePoint point;      // kInside only
-  int edge = -1;           // kCrossed and kBoundary
-  int next_face = kNoFace; // kCrossed only
+  SurfacePoint point;           // kInside only
+  int edge = -1;                // kCrossed and kBoundary
+  int next_face = kNoFace;      // kCrossed only
   bool through_vertex = false;  // the segment left exactly through a vertex; `edge` was drawn
 };
 

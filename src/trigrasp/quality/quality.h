@@ -18,7 +18,7 @@ enum class Evaluator {
   kQhull,  // reference: the full hull with reentrant qhull
 };
 
-const char* MetricName(Metric metric);        // "l1", "linf"
+const char* MetricName(Metric metric);           // "l1", "linf"
 const char* EvaluatorName(Evaluator evaluator);  // "fast", "qhull"
 // Parse a name; throw InputError naming the bad value and the accepted ones.
 Metric ParseMetric(const std::string& name);
