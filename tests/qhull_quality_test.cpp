@@ -300,7 +300,9 @@ TEST(QhullQuality, AgreesWithBruteForceOnRandomSets) {
     if (r.has_facet) {
       EXPECT_NEAR(r.facet_normal.norm(), 1.0, 1e-12);
       EXPECT_LE((W.transpose() * r.facet_normal).maxCoeff(), r.facet_offset + 1e-12 * scale);
-      if (r.q != 0.0) EXPECT_NEAR(r.facet_offset, r.q, 1e-11 * scale);
+      if (r.q != 0.0) {
+        EXPECT_NEAR(r.facet_offset, r.q, 1e-11 * scale);
+      }
     }
     inside += expected > 0;
     outside += expected < 0;
