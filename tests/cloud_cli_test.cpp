@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 #include <array>
 #include <cstdio>
+
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -22,7 +24,9 @@ struct CliRun {
 };
 
 std::filesystem::path Dir() {
-  const auto dir = std::filesystem::temp_directory_path() / "trigrasp_cloud_cli_test";
+  // One folder per process: ctest runs the test cases of this file in parallel.
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("trigrasp_cloud_cli_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
 }

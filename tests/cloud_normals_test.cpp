@@ -2,7 +2,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cstdio>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -133,7 +135,9 @@ TEST(EstimateNormals, TooFewPointsForTheNeighbourhood) {
 class CloudFile : public ::testing::Test {
  protected:
   std::string Write(const std::string& name, const std::string& text) {
-    const auto dir = std::filesystem::temp_directory_path() / "trigrasp_cloud_normals_test";
+    // One folder per process: ctest runs the test cases of this file in parallel.
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("trigrasp_cloud_normals_test_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     const std::string path = (dir / name).string();
     std::ofstream(path) << text;
