@@ -1,6 +1,8 @@
 #include "pointcloud_pcl/point_cloud.h"
 
+#include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
+#include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 #include <pcl/point_cloud.h>
@@ -75,14 +77,21 @@ Eigen::MatrixX3d LoadPointCloud(const std::string& path) {
     }
   }
   SilencePcl();
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  const int status = format == Format::kPcd ? pcl::io::loadPCDFile(path, cloud)
-                                            : pcl::io::loadPLYFile(path, cloud);
+  // Read the untyped blob first: PCL's conversion to typed points indexes data[0] even when
+  // the cloud is empty (undefined behaviour), so an empty cloud is refused before converting.
+  pcl::PCLPointCloud2 blob;
+  const int status =
+      format == Format::kPcd ? pcl::io::loadPCDFile(path, blob) : pcl::io::loadPLYFile(path, blob);
   if (status < 0) {
     throw InputError(path + ": cannot read the point cloud (PCL's " +
                      std::string(format == Format::kPcd ? "PCD" : "PLY") +
                      " reader failed with status " + std::to_string(status) + ")");
   }
+  if (static_cast<std::size_t>(blob.width) * blob.height == 0 || blob.data.empty()) {
+    throw InputError(path + ": no points");
+  }
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  pcl::fromPCLPointCloud2(blob, cloud);
   if (cloud.empty()) throw InputError(path + ": no points");
   Eigen::MatrixX3d P(static_cast<Eigen::Index>(cloud.size()), 3);
   long non_finite = 0;
