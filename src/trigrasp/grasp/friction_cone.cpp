@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "trigrasp/error.h"
 
@@ -17,6 +18,22 @@ std::string Format(const Eigen::Vector3d& v) {
   out.precision(17);
   out << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
   return out.str();
+}
+
+// cos and sin of theta_j = 2 pi j / m, computed once per thread and m: the planner builds cones
+// for millions of contacts with the same m, and the table gives the same bits as computing them.
+const std::vector<Eigen::Vector2d>& ConeAngles(int m) {
+  thread_local int cached_m = 0;
+  thread_local std::vector<Eigen::Vector2d> table;
+  if (cached_m != m) {
+    table.resize(m);
+    for (int j = 0; j < m; ++j) {
+      const double theta = 2.0 * M_PI * j / m;
+      table[j] = Eigen::Vector2d(std::cos(theta), std::sin(theta));
+    }
+    cached_m = m;
+  }
+  return table;
 }
 
 }  // namespace
@@ -45,10 +62,10 @@ Eigen::Matrix3Xd FrictionCone(const Eigen::Vector3d& n_in, double mu, int m) {
   }
   Eigen::Vector3d t1, t2;
   TangentFrame(n_in, &t1, &t2);
+  const std::vector<Eigen::Vector2d>& angles = ConeAngles(m);
   Eigen::Matrix3Xd edges(3, m);
   for (int j = 0; j < m; ++j) {
-    const double theta = 2.0 * M_PI * j / m;
-    edges.col(j) = n_in + mu * (std::cos(theta) * t1 + std::sin(theta) * t2);
+    edges.col(j) = n_in + mu * (angles[j].x() * t1 + angles[j].y() * t2);
   }
   return edges;
 }
