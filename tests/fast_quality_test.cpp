@@ -74,6 +74,17 @@ void ExpectAgrees(const Wrenches& W, const QualityResult& fast, const QualityRes
     EXPECT_NEAR(support, fast.facet_offset, 1e-9);
     EXPECT_NEAR(fast.facet_offset, fast.q, 1e-9);
   }
+  // When the columns at the facet's vertices are given, they lie on its plane and are distinct.
+  if (fast.facet_columns[0] >= 0) {
+    ASSERT_TRUE(fast.has_facet);
+    for (int k = 0; k < 6; ++k) {
+      const int c = fast.facet_columns[k];
+      ASSERT_GE(c, 0);
+      ASSERT_LT(c, W.cols());
+      EXPECT_NEAR(fast.facet_normal.dot(W.col(c)), fast.facet_offset, 1e-9);
+      for (int j = 0; j < k; ++j) EXPECT_NE(fast.facet_columns[j], c);
+    }
+  }
 }
 
 TEST(FastQuality, AgreesWithQhullOnRandomSphereAndCubeGrasps) {
@@ -86,6 +97,10 @@ TEST(FastQuality, AgreesWithQhullOnRandomSphereAndCubeGrasps) {
     const QualityResult ref = Reference(W);
     const QualityResult fast = FastQuality(W);
     ExpectAgrees(W, fast, ref);
+    // Interior L1 answers name the six columns of the nearest facet (the planner follows them).
+    if (fast.q > 0.0) {
+      EXPECT_GE(fast.facet_columns[0], 0);
+    }
     (ref.q > 0 ? inside : outside) += 1;
   }
   // The seeded sample covers both sides of force closure.

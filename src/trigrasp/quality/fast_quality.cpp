@@ -50,6 +50,13 @@ struct L1Support {
     *point = W.col(best);
     return best_value;
   }
+  // The column of W that `point` was copied from, or -1.
+  int ColumnOf(const Wrench& point) const {
+    for (Eigen::Index i = 0; i < W.cols(); ++i) {
+      if (W.col(i) == point) return static_cast<int>(i);
+    }
+    return -1;
+  }
 };
 
 // The support function of the Minkowski sum of the groups: the sum of the groups' supports.
@@ -74,6 +81,7 @@ struct LinfSupport {
     }
     return total;
   }
+  int ColumnOf(const Wrench&) const { return -1; }  // a vertex is a sum of columns
 };
 
 struct Facet {
@@ -177,9 +185,57 @@ class Solver {
   bool failed_ = false;
 };
 
+// Least squares min |A beta - b| for a 6 by c matrix A (c <= 6, columns in a[0..c-1]) by
+// modified Gram-Schmidt with column pivoting, applied to b alongside, which is backward stable for
+// least squares. Columns whose remaining norm is below 6 eps of the first pivot are dependent and
+// get weight zero, as in a rank-revealing QR. Unrolled for the sizes of Wolfe's corral: Eigen's
+// general QR costs more in bookkeeping than in arithmetic here.
+void PivotedLeastSquares(Wrench a[6], int c, Wrench b, double beta[6]) {
+  int perm[6];
+  double r[6][6];
+  double rhs[6];
+  double norm2[6];
+  for (int j = 0; j < c; ++j) {
+    perm[j] = j;
+    norm2[j] = a[j].squaredNorm();
+  }
+  int rank = 0;
+  double first = 0.0;
+  for (int k = 0; k < c; ++k) {
+    int p = k;
+    for (int j = k + 1; j < c; ++j) {
+      if (norm2[j] > norm2[p]) p = j;
+    }
+    std::swap(a[k], a[p]);
+    std::swap(perm[k], perm[p]);
+    std::swap(norm2[k], norm2[p]);
+    for (int i = 0; i < k; ++i) std::swap(r[i][k], r[i][p]);
+    const double length = a[k].norm();  // recomputed: the running norms only choose the pivot
+    if (k == 0) first = length;
+    if (!(length > 6.0 * std::numeric_limits<double>::epsilon() * first)) break;
+    a[k] /= length;
+    r[k][k] = length;
+    for (int j = k + 1; j < c; ++j) {
+      r[k][j] = a[k].dot(a[j]);
+      a[j] -= r[k][j] * a[k];
+      norm2[j] = a[j].squaredNorm();
+    }
+    rhs[k] = a[k].dot(b);
+    b -= rhs[k] * a[k];
+    rank = k + 1;
+  }
+  double x[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  for (int k = rank - 1; k >= 0; --k) {
+    double v = rhs[k];
+    for (int j = k + 1; j < rank; ++j) v -= r[k][j] * x[j];
+    x[k] = v / r[k][k];
+  }
+  for (int k = 0; k < c; ++k) beta[perm[k]] = k < rank ? x[k] : 0.0;
+}
+
 // Minimum-norm point of the affine hull of the corral's points: weights alpha, summing to 1.
-// Least squares on the edge vectors with column-pivoting QR, which stays accurate when the
-// corral is close to affinely dependent (cone edges of one contact are coplanar).
+// Least squares on the edge vectors with a rank-revealing factorisation, which stays accurate when
+// the corral is close to affinely dependent (cone edges of one contact are coplanar).
 template <class Support>
 bool Solver<Support>::AffineMinNorm(const Corral& points,
                                     Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7, 1>* alpha) {
@@ -189,13 +245,17 @@ bool Solver<Support>::AffineMinNorm(const Corral& points,
     (*alpha)(0) = 1.0;
     return true;
   }
-  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6> edges(6, k - 1);
-  for (int i = 1; i < k; ++i) edges.col(i - 1) = points.col(i) - points.col(0);
-  Eigen::ColPivHouseholderQR<Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>> qr(edges);
-  const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> beta = qr.solve(-points.col(0));
-  if (!beta.allFinite()) return false;
-  (*alpha)(0) = 1.0 - beta.sum();
-  alpha->tail(k - 1) = beta;
+  Wrench edges[6];
+  for (int i = 1; i < k; ++i) edges[i - 1] = points.col(i) - points.col(0);
+  double beta[6];
+  PivotedLeastSquares(edges, k - 1, -points.col(0), beta);
+  double sum = 0.0;
+  for (int i = 0; i < k - 1; ++i) {
+    if (!std::isfinite(beta[i])) return false;
+    (*alpha)(i + 1) = beta[i];
+    sum += beta[i];
+  }
+  (*alpha)(0) = 1.0 - sum;
   return true;
 }
 
@@ -591,6 +651,9 @@ typename Solver<Support>::Status Solver<Support>::Expand(QualityResult* result) 
       result->has_facet = true;
       result->facet_normal = answer.normal;
       result->facet_offset = answer.offset;
+      for (int i = 0; i < 6; ++i) {
+        result->facet_columns[i] = support_.ColumnOf(ws_.vertices[answer.vertex[i]]);
+      }
       return Status::kDone;
     }
     if (h < cutoff_ - kCutoffMargin) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <limits>
 #include <string>
 
@@ -53,6 +54,9 @@ struct QualityResult {
   bool has_facet = false;
   Wrench facet_normal = Wrench::Zero();
   double facet_offset = 0.0;
+  // kL1 with the fast evaluator, interior case: the columns of W at the six vertices of that
+  // facet, so a caller can follow the same facet when some wrenches move; -1 when unknown.
+  std::array<int, 6> facet_columns = {-1, -1, -1, -1, -1, -1};
   // Empty, or what was met: e.g. "lower-dimensional hull (rank 5)", "qhull retried with QJ".
   std::string degeneracy;
   int facets = 0;      // facets built (qhull) or polytope facets created (fast)
