@@ -249,36 +249,53 @@ TEST(PlanGrasp, SameSeedSameResultForAnyThreadCount) {
   EXPECT_NE(other.contacts[0].alpha1, one.contacts[0].alpha1);
 }
 
-TEST(PlanGrasp, PruningNeverChangesThePath) {
-  const TriangleMesh mesh = Sphere(16, 8);
-  const MeshSurface surface(mesh);
-  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    PlannerOptions o = SmallOptions(seed);
-    o.record_curve = true;
-    o.prune = true;
-    const PlanResult pruned = PlanGrasp(surface, model, o);
-    o.prune = false;
-    const PlanResult full = PlanGrasp(surface, model, o);
-    EXPECT_EQ(pruned.q, full.q);
-    EXPECT_EQ(pruned.evaluations, full.evaluations);
-    EXPECT_EQ(full.pruned_evaluations, 0);
-    EXPECT_GT(pruned.pruned_evaluations, 0);
-    EXPECT_EQ(pruned.curve, full.curve);
-    for (size_t r = 0; r < full.restarts.size(); ++r) {
-      const auto& a = pruned.restarts[r].paths;
-      const auto& b = full.restarts[r].paths;
-      ASSERT_EQ(a.size(), b.size());
-      for (size_t i = 0; i < a.size(); ++i) {
-        ASSERT_EQ(a[i].size(), b[i].size());
-        for (size_t k = 0; k < a[i].size(); ++k) {
-          EXPECT_EQ(a[i][k].face, b[i][k].face);
-          EXPECT_EQ(a[i][k].alpha1, b[i][k].alpha1);
-          EXPECT_EQ(a[i][k].alpha2, b[i][k].alpha2);
-        }
+void ExpectSamePaths(const PlanResult& a, const PlanResult& b) {
+  EXPECT_EQ(a.q, b.q);
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  ASSERT_EQ(a.restarts.size(), b.restarts.size());
+  for (size_t r = 0; r < a.restarts.size(); ++r) {
+    const auto& pa = a.restarts[r].paths;
+    const auto& pb = b.restarts[r].paths;
+    ASSERT_EQ(pa.size(), pb.size());
+    for (size_t i = 0; i < pa.size(); ++i) {
+      ASSERT_EQ(pa[i].size(), pb[i].size()) << "restart " << r << " finger " << i;
+      for (size_t k = 0; k < pa[i].size(); ++k) {
+        EXPECT_EQ(pa[i][k].face, pb[i][k].face);
+        EXPECT_EQ(pa[i][k].alpha1, pb[i][k].alpha1);
+        EXPECT_EQ(pa[i][k].alpha2, pb[i][k].alpha2);
       }
     }
   }
+}
+
+// Pruning evaluates candidates in the order of their upper bounds (in the paper's order when the
+// curve is recorded); neither may change a move.
+TEST(PlanGrasp, PruningNeverChangesThePath) {
+  const TriangleMesh mesh = Sphere(16, 8);
+  const MeshSurface surface(mesh);
+  long pruned_in_order = 0, pruned_by_bound = 0;
+  for (const double mu : {0.5, 1.0}) {
+    const GraspModel model = MeshGraspModel(mesh, mu, 8);
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      PlannerOptions o = SmallOptions(seed);
+      o.record_curve = true;
+      o.prune = false;
+      const PlanResult full = PlanGrasp(surface, model, o);
+      o.prune = true;
+      const PlanResult in_order = PlanGrasp(surface, model, o);
+      o.record_curve = false;
+      const PlanResult by_bound = PlanGrasp(surface, model, o);
+      EXPECT_EQ(full.pruned_evaluations, 0);
+      EXPECT_GT(in_order.pruned_evaluations, 0);
+      EXPECT_EQ(in_order.curve, full.curve);
+      ExpectSamePaths(in_order, full);
+      ExpectSamePaths(by_bound, full);
+      pruned_in_order += in_order.pruned_evaluations;
+      pruned_by_bound += by_bound.pruned_evaluations;
+    }
+  }
+  // Taking the candidates by their bounds dismisses more of them without a hull.
+  EXPECT_GT(pruned_by_bound, pruned_in_order);
 }
 
 TEST(PlanGrasp, RunsWithTwoToSixFingers) {

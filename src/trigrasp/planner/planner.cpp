@@ -1,6 +1,7 @@
 #include "trigrasp/planner/planner.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -10,6 +11,8 @@
 #include <set>
 #include <sstream>
 #include <thread>
+
+#include <Eigen/LU>
 
 #include "trigrasp/error.h"
 
@@ -46,30 +49,45 @@ class GraspEvaluator {
       W_.middleCols(static_cast<Eigen::Index>(i) * m_, m_) = block_;
     }
     const QualityResult r = Evaluate(W_, -kInf);
-    RememberDirection(r);
+    RememberFacet(r);
     return r.q;
   }
 
-  // Q of the current grasp with finger i moved to `location`, or NaN when proved below
-  // `must_beat` (pruned). Counts the evaluation. The current grasp is left unchanged.
-  double EvaluateMove(int finger, const SurfacePoint& location, double must_beat,
-                      RestartResult* stats) {
+  // Computes the wrenches of finger i at each candidate location and, with pruning, an upper
+  // bound on each candidate's Q (bound(j)); the current grasp is left unchanged.
+  void PrepareBatch(int finger, const std::vector<SurfacePoint>& candidates) {
+    const std::size_t c = candidates.size();
+    if (batch_blocks_.size() < c) batch_blocks_.resize(c);
+    bounds_.assign(c, kInf);
+    for (std::size_t j = 0; j < c; ++j) {
+      ContactWrenchesOf(surface_.ContactAt(candidates[j]), model_, &batch_blocks_[j]);
+      if (options_.prune) bounds_[j] = CandidateBound(finger, batch_blocks_[j]);
+    }
+  }
+  double bound(int j) const { return bounds_[j]; }
+
+  // Q of the current grasp with finger i moved to candidate j of the batch, or NaN when proved
+  // below `must_beat` (pruned). Counts the evaluation.
+  double EvaluateCandidate(int finger, int j, double must_beat, RestartResult* stats) {
     W_candidate_ = W_;
-    ContactWrenchesOf(surface_.ContactAt(location), model_, &block_);
-    W_candidate_.middleCols(static_cast<Eigen::Index>(finger) * m_, m_) = block_;
-    return Count(EvaluateWithBound(W_candidate_, must_beat, &last_), stats);
+    W_candidate_.middleCols(static_cast<Eigen::Index>(finger) * m_, m_) = batch_blocks_[j];
+    last_ = Evaluate(W_candidate_, options_.prune ? must_beat : -kInf);
+    return Count(last_.below_cutoff ? kNaN : last_.q, stats);
   }
 
-  // Remembers the candidate of the last EvaluateMove as the best of its batch so far.
-  void KeepLastAsBest() {
-    best_block_ = block_;
+  // Counts a candidate that bound() proved below the value it had to beat.
+  void CountPruned(RestartResult* stats) const { Count(kNaN, stats); }
+
+  // Remembers candidate j, the last one evaluated, as the best of its batch so far.
+  void KeepLastAsBest(int j) {
+    best_block_ = batch_blocks_[j];
     best_ = last_;
   }
 
   // Moves finger i of the current grasp to the kept best candidate.
   void CommitBest(int finger) {
     W_.middleCols(static_cast<Eigen::Index>(finger) * m_, m_) = best_block_;
-    RememberDirection(best_);
+    RememberFacet(best_);
   }
 
   // Q of a whole new grasp, or NaN when proved below `must_beat`. Counts the evaluation.
@@ -111,6 +129,53 @@ class GraspEvaluator {
     return h;
   }
 
+  // The same support for the current grasp with finger i's wrenches replaced by `block`.
+  double SupportWith(int finger, const Wrenches& block, const Wrench& u) const {
+    const double moved = (u.transpose() * block).maxCoeff();
+    double h = options_.metric == Metric::kL1 ? moved : 0.0;
+    for (int i = 0; i < options_.fingers; ++i) {
+      const double fixed =
+          i == finger
+              ? moved
+              : (u.transpose() * W_.middleCols(static_cast<Eigen::Index>(i) * m_, m_)).maxCoeff();
+      h = options_.metric == Metric::kL1 ? std::max(h, fixed) : h + fixed;
+    }
+    return h;
+  }
+
+  // An upper bound on the Q of the current grasp with finger i's wrenches replaced by `block`:
+  // the support in the remembered facet normals, and in the normal of the hyperplane through the
+  // same six wrench columns as the current nearest facet, moved with the finger. When that facet
+  // stays the nearest one, the second bound is the candidate's Q itself.
+  double CandidateBound(int finger, const Wrenches& block) const {
+    double bound = kInf;
+    for (const Wrench& u : directions_) bound = std::min(bound, SupportWith(finger, block, u));
+    if (!has_columns_) return bound;
+    const int first = finger * m_;
+    bool moved = false;
+    Wrench vertex[6];
+    for (int k = 0; k < 6; ++k) {
+      const int c = facet_columns_[k];
+      if (c >= first && c < first + m_) {
+        vertex[k] = block.col(c - first);
+        moved = true;
+      } else {
+        vertex[k] = W_.col(c);
+      }
+    }
+    if (!moved) return bound;  // the plane did not move: its normal is in directions_
+    // n . (v_k - v_0) = 0 for the five edges and n . u = 1 (u the current normal) pick the
+    // hyperplane's normal on u's side. Any unit direction gives a valid bound, so a poorly
+    // conditioned solve costs tightness only.
+    Eigen::Matrix<double, 6, 6> A;
+    for (int k = 1; k < 6; ++k) A.row(k - 1) = (vertex[k] - vertex[0]).transpose();
+    A.row(5) = facet_normal_.transpose();
+    const Wrench n = A.partialPivLu().solve(Wrench::Unit(5));
+    const double length = n.norm();
+    if (!(length > 0.0) || !std::isfinite(length)) return bound;
+    return std::min(bound, SupportWith(finger, block, n / length));
+  }
+
   double EvaluateWithBound(const Wrenches& W, double must_beat, QualityResult* result) {
     if (!options_.prune) {
       *result = Evaluate(W, -kInf);
@@ -125,12 +190,17 @@ class GraspEvaluator {
     return result->below_cutoff ? kNaN : result->q;
   }
 
-  void RememberDirection(const QualityResult& r) {
+  void RememberFacet(const QualityResult& r) {
+    has_columns_ = false;
     if (!options_.prune || !r.has_facet) return;
     if (static_cast<int>(directions_.size()) == kMaxBoundDirections) {
       directions_.erase(directions_.begin());
     }
     directions_.push_back(r.facet_normal);
+    facet_normal_ = r.facet_normal;
+    facet_columns_ = r.facet_columns;
+    has_columns_ = true;
+    for (const int c : facet_columns_) has_columns_ = has_columns_ && c >= 0 && c < W_.cols();
   }
 
   const GraspSurface& surface_;
@@ -139,8 +209,14 @@ class GraspEvaluator {
   const int m_;
   QualityOptions quality_;
   Wrenches W_, W_candidate_, block_, best_block_;
+  std::vector<Wrenches> batch_blocks_;
+  std::vector<double> bounds_;
   QualityResult last_, best_;
   std::vector<Wrench> directions_;
+  // The current grasp's nearest facet: its normal and the columns of W_ at its vertices.
+  bool has_columns_ = false;
+  Wrench facet_normal_ = Wrench::Zero();
+  std::array<int, 6> facet_columns_ = {-1, -1, -1, -1, -1, -1};
 };
 
 std::vector<SurfacePoint> RandomGrasp(const GraspSurface& surface, int fingers, Rng& rng) {
@@ -177,25 +253,42 @@ double Threshold(const GraspSurface& surface, const GraspModel& model,
 }
 
 // Algorithm 2: improve finger i with the others fixed until no candidate beats the current value.
+// Of each batch of candidates the best is taken (the earliest on a tie) if it beats the current
+// value by more than min_improvement. With pruning, candidates are evaluated in the order of
+// their upper bounds, so that a good one found early lets the bounds and the evaluator's cutoff
+// dismiss the rest; the choice is the same as in the paper's order. With record_curve they are
+// evaluated in the paper's order, so the curve follows it too.
 double Improve(int finger, double step, double value, const GraspSurface& surface,
                const PlannerOptions& options, GraspEvaluator* evaluator,
                std::vector<SurfacePoint>* grasp, std::vector<std::set<int>>* visited,
-               std::vector<SurfacePoint>* candidates, Rng& rng, RestartResult* stats) {
+               std::vector<SurfacePoint>* candidates, std::vector<int>* order, Rng& rng,
+               RestartResult* stats) {
   if (step < options.min_step) return value;
   for (int moves = 0; moves < options.max_moves_per_improve; ++moves) {
     surface.Candidates((*grasp)[finger], step, rng, candidates);
+    const int count = static_cast<int>(candidates->size());
+    evaluator->PrepareBatch(finger, *candidates);
+    order->resize(count);
+    for (int j = 0; j < count; ++j) (*order)[j] = j;
+    if (options.prune && !options.record_curve) {
+      std::stable_sort(order->begin(), order->end(),
+                       [&](int a, int b) { return evaluator->bound(a) > evaluator->bound(b); });
+    }
     int best = -1;
     double best_q = value + options.min_improvement;
-    for (int j = 0; j < static_cast<int>(candidates->size()); ++j) {
-      // A candidate must beat the current value (by min_improvement) and the best candidate so
-      // far (ties keep the earlier one), so anything proved below best_q is pruned without
-      // changing the choice.
-      const double q = evaluator->EvaluateMove(finger, (*candidates)[j], best_q, stats);
+    for (const int j : *order) {
+      double q;
+      if (options.prune && evaluator->bound(j) < best_q - kPruneMargin) {
+        evaluator->CountPruned(stats);
+        q = kNaN;
+      } else {
+        q = evaluator->EvaluateCandidate(finger, j, best_q, stats);
+      }
       if (options.record_curve) stats->evaluated_q.push_back(q);
-      if (!std::isnan(q) && q > best_q) {
+      if (!std::isnan(q) && (q > best_q || (best >= 0 && q == best_q && j < best))) {
         best = j;
         best_q = q;
-        evaluator->KeepLastAsBest();
+        evaluator->KeepLastAsBest(j);
       }
     }
     if (best < 0) return value;
@@ -259,13 +352,14 @@ RestartResult RunRestart(int r, double thr, const GraspSurface& surface, const G
   double best = value;
   double step = options.initial_step;
   std::vector<SurfacePoint> candidates;
+  std::vector<int> order;
   for (;;) {
     ++out.rounds;
     int improved = 0;
     bool some_finger_failed = false;
     for (const int finger : RandomPermutation(n, rng)) {
       const double v = Improve(finger, step, value, surface, options, &evaluator, &grasp, &visited,
-                               &candidates, rng, &out);
+                               &candidates, &order, rng, &out);
       value = v;
       if (v > best + options.min_improvement) {
         step = std::min(options.max_step, step * (v - best) / std::abs(v));

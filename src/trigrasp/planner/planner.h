@@ -36,8 +36,10 @@ struct PlannerOptions {
   // objects, and smaller values change Q by about 1% for 2-5 times the evaluations.
   double min_step = 1e-2;
   // A move counts as an improvement only when it raises Q by more than this. Without it a finger
-  // whose moves leave the nearest facet unchanged can trade rounding-level gains forever.
-  double min_improvement = 1e-12;
+  // whose moves leave the nearest facet unchanged can trade rounding-level gains forever. Being
+  // far above the evaluator's rounding, it also lets pruning dismiss every move of a finger that
+  // is not on the nearest facet with one support query.
+  double min_improvement = 1e-9;
   // Exact pruning: a candidate proved unable to beat the current best is not fully evaluated.
   // It never changes the result or the path (a test checks).
   bool prune = true;
