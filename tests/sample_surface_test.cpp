@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -87,6 +88,51 @@ TEST(SampleSurfacePoint, DrawsFaceThenPointInThatOrder) {
     const SurfacePoint x = SampleSurfacePoint(mesh, a), y = SampleSurfacePoint(mesh, b);
     EXPECT_EQ(x.face, y.face);
     EXPECT_EQ(x.alpha1, y.alpha1);
+  }
+}
+
+// A strip of n triangles whose areas grow geometrically by `ratio`: most faces share a few guide
+// buckets, a few faces span many.
+TriangleMesh UnevenStrip(int n, double ratio) {
+  Eigen::MatrixX3d V(3 * n, 3);
+  Eigen::MatrixX3i F(n, 3);
+  double size = 1.0;
+  for (int f = 0; f < n; ++f, size *= ratio) {
+    V.row(3 * f) << 10.0 * f, 0, 0;
+    V.row(3 * f + 1) << 10.0 * f + size, 0, 0;
+    V.row(3 * f + 2) << 10.0 * f, 1, 0;
+    F.row(f) << 3 * f, 3 * f + 1, 3 * f + 2;
+  }
+  return TriangleMesh(V, F);
+}
+
+// The face of a draw u is the first one whose cumulative share exceeds u, as a binary search over
+// the CDF gives, also for u on and next to the guide's bucket boundaries k / #F.
+TEST(SampleSurfacePoint, GuideTableGivesTheBinarySearchFace) {
+  const TriangleMesh mesh = UnevenStrip(200, 1.05);
+  const Eigen::VectorXd& cdf = mesh.area_cdf();
+  const int nf = mesh.num_faces();
+  ASSERT_EQ(static_cast<int>(mesh.area_guide().size()), nf);
+  auto expected = [&](double u) {
+    const double* begin = cdf.data();
+    return std::min<int>(static_cast<int>(std::upper_bound(begin, begin + nf, u) - begin), nf - 1);
+  };
+  std::vector<double> us;
+  for (int k = 0; k < nf; ++k) {
+    const double edge = static_cast<double>(k) / nf;
+    us.push_back(edge);
+    us.push_back(std::nextafter(edge, 0.0));
+    us.push_back(std::nextafter(edge, 1.0));
+  }
+  for (int f = 0; f < nf; ++f) {
+    us.push_back(cdf(f));
+    us.push_back(std::nextafter(cdf(f), 0.0));
+  }
+  Rng rng(31);
+  for (int i = 0; i < 20000; ++i) us.push_back(Uniform01(rng));
+  for (const double u : us) {
+    if (!(u >= 0.0 && u < 1.0)) continue;
+    EXPECT_EQ(FaceOfDraw(mesh, u), expected(u)) << "u = " << u;
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "trigrasp/error.h"
 
@@ -26,14 +27,26 @@ SurfacePoint SamplePointInFace(const TriangleMesh& mesh, int face, Rng& rng) {
   return p;
 }
 
-SurfacePoint SampleSurfacePoint(const TriangleMesh& mesh, Rng& rng) {
+int FaceOfDraw(const TriangleMesh& mesh, double u) {
+  // The guide table starts the search at most a few faces before the answer, so a draw costs
+  // O(1) cache misses instead of a binary search's log #F on a large mesh; the face is the same.
   const Eigen::VectorXd& cdf = mesh.area_cdf();
+  const std::vector<int>& guide = mesh.area_guide();
+  const int nf = mesh.num_faces();
+  const int k = std::min(std::max(static_cast<int>(u * nf), 0), nf - 1);
+  int face = guide[k];
+  if (face > 0 && cdf(face - 1) > u) {
+    // u * nf rounded up into the next bucket: fall back to the binary search.
+    const double* begin = cdf.data();
+    face = static_cast<int>(std::upper_bound(begin, begin + nf, u) - begin);
+  }
+  while (face < nf - 1 && cdf(face) <= u) ++face;
+  return face;
+}
+
+SurfacePoint SampleSurfacePoint(const TriangleMesh& mesh, Rng& rng) {
   const double u = Uniform01(rng);  // in [0, 1); the last CDF entry is exactly 1
-  const double* begin = cdf.data();
-  const double* end = begin + cdf.size();
-  const int face = static_cast<int>(
-      std::min<std::ptrdiff_t>(std::upper_bound(begin, end, u) - begin, cdf.size() - 1));
-  return SamplePointInFace(mesh, face, rng);
+  return SamplePointInFace(mesh, FaceOfDraw(mesh, u), rng);
 }
 
 }  // namespace trigrasp

@@ -288,6 +288,12 @@ TriangleMesh::TriangleMesh(Eigen::MatrixX3d V, Eigen::MatrixX3i F, std::vector<i
     cdf(f) = running / area_;
   }
   cdf(nf - 1) = 1.0;
+  guide_.resize(nf);
+  for (int k = 0, f = 0; k < nf; ++k) {
+    const double u = static_cast<double>(k) / nf;
+    while (f < nf - 1 && cdf(f) <= u) ++f;
+    guide_[k] = f;
+  }
 
   // Bounding box and radius over the vertices the faces use (unreferenced vertices are not part
   // of the object).

@@ -52,6 +52,9 @@ class TriangleMesh {
   // #F cumulative area fractions: area_cdf()(f) is the share of the area in faces 0..f; the last
   // entry is 1.
   const Eigen::VectorXd& area_cdf() const { return cdf_; }
+  // #F entries: area_guide()[k] is the first face f with area_cdf()(f) > k / #F, so a search for
+  // u in [k / #F, (k + 1) / #F) starts there and takes O(1) steps on average on any mesh size.
+  const std::vector<int>& area_guide() const { return guide_; }
   // #F by 3: neighbours()(f, e) is the face across local edge e of face f, kNoFace on a boundary.
   const Eigen::MatrixX3i& neighbours() const { return adj_; }
   // Empty, or one patch id per face.
@@ -75,6 +78,7 @@ class TriangleMesh {
   Eigen::MatrixX3d N_;
   Eigen::VectorXd A_;
   Eigen::VectorXd cdf_;
+  std::vector<int> guide_;
   Eigen::MatrixX3i adj_;
   std::vector<int> patch_ids_;
   double area_ = 0.0;
