@@ -1,13 +1,18 @@
-// Episode benchmarks: one paper-protocol episode (K 100, R 10, 4 fingers, 8 cone edges) on the
+// Episode benchmarks: paper-protocol episodes (K 100, R 10, 4 fingers, 8 cone edges) on the
 // paper meshes, on 1 and more threads, and on refined spheres from about 1k to 1M triangles
-// (loading excluded). Run from the build folder:
-//   build/bin/bench_planner --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// (loading excluded). Each repetition is one episode with its own seed; the median row is the
+// median episode. Episode times are heavy-tailed (a restart draws random grasps until one reaches
+// Thr, the best of K, and the number of draws that takes has no finite mean), so the mean and max
+// rows are reported beside it. Run:
+//   build/bin/bench_planner --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "trigrasp/mesh/load_mesh.h"
@@ -55,16 +60,20 @@ TriangleMesh UvSphere(int segments, int rings) {
   return TriangleMesh(V, F);
 }
 
-void RunEpisodes(benchmark::State& state, const TriangleMesh& mesh, int threads) {
+// One episode per repetition, seeds 1, 2, ... (one sequence per mesh, mu and thread count, so
+// every thread count plans the same episodes), so that the aggregates are over episodes: the
+// median episode time is the `_median` row.
+void RunEpisode(benchmark::State& state, const TriangleMesh& mesh, double mu, int threads) {
+  static std::map<std::tuple<const TriangleMesh*, double, int>, std::uint64_t> next_seed;
+  std::uint64_t& seed = next_seed[{&mesh, mu, threads}];
   const MeshSurface surface(mesh);
-  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  const GraspModel model = MeshGraspModel(mesh, mu, 8);
   PlannerOptions options;  // the paper's protocol: K 100, R 10, 4 fingers
   options.threads = threads;
-  std::uint64_t seed = 1;
   long evaluations = 0, full = 0;
   double q = 0.0;
   for (auto _ : state) {
-    options.seed = seed++;
+    options.seed = ++seed;
     const PlanResult r = PlanGrasp(surface, model, options);
     evaluations += r.evaluations;
     full += r.full_evaluations;
@@ -75,47 +84,51 @@ void RunEpisodes(benchmark::State& state, const TriangleMesh& mesh, int threads)
   state.counters["evaluations"] =
       benchmark::Counter(evaluations, benchmark::Counter::kAvgIterations);
   state.counters["full_evals"] = benchmark::Counter(full, benchmark::Counter::kAvgIterations);
-  state.counters["mean_q"] = benchmark::Counter(q, benchmark::Counter::kAvgIterations);
+  state.counters["q"] = benchmark::Counter(q, benchmark::Counter::kAvgIterations);
 }
 
-void BM_Episode(benchmark::State& state, const char* name) {
-  RunEpisodes(state, PaperMesh(name), static_cast<int>(state.range(0)));
-}
-BENCHMARK_CAPTURE(BM_Episode, joystick, "joystick")
-    ->Arg(1)
-    ->Arg(2)
-    ->Arg(4)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Episode, teapot, "teapot")
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Episode, c_shape, "c_shape")
-    ->Arg(1)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Episode, cube, "cube")->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Episode, sphere, "sphere")
-    ->Arg(1)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+constexpr int kEpisodes = 51;
 
-// Episode time against mesh size, one thread: segments s, rings s / 2.
+// mu 0.5, the CLI's default, and mu 1, the calibrated setting of the reproduction.
+void BM_Episode(benchmark::State& state, const char* name, double mu) {
+  RunEpisode(state, PaperMesh(name), mu, static_cast<int>(state.range(0)));
+}
+#define TRIGRASP_EPISODE(label, name, mu, ...)                                                \
+  BENCHMARK_CAPTURE(BM_Episode, label, name, mu)                                              \
+      ->ArgName("threads")                                                                    \
+      ->ArgsProduct({{__VA_ARGS__}})                                                          \
+      ->Iterations(1)                                                                         \
+      ->Repetitions(kEpisodes)                                                                \
+      ->ComputeStatistics(                                                                    \
+          "max",                                                                              \
+          [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }) \
+      ->Unit(benchmark::kMillisecond)                                                         \
+      ->UseRealTime()
+TRIGRASP_EPISODE(joystick, "joystick", 0.5, 1, 2, 4);
+TRIGRASP_EPISODE(joystick_mu1, "joystick", 1.0, 1, 2);
+TRIGRASP_EPISODE(teapot, "teapot", 0.5, 1, 2);
+TRIGRASP_EPISODE(c_shape, "c_shape", 0.5, 1);
+TRIGRASP_EPISODE(cube, "cube", 0.5, 1);
+TRIGRASP_EPISODE(sphere, "sphere", 0.5, 1);
+
+// Episode time against mesh size, one thread, mu 0.5: UV spheres with s segments and s / 2 rings,
+// 2 s (s / 2 - 1) triangles, from about 1k (s = 32) to about 1M (s = 1024). Loading is excluded.
 void BM_EpisodeSphereScaling(benchmark::State& state) {
   static std::map<int64_t, std::unique_ptr<TriangleMesh>> cache;
   auto& mesh = cache[state.range(0)];
   if (!mesh) mesh = std::make_unique<TriangleMesh>(UvSphere(state.range(0), state.range(0) / 2));
-  RunEpisodes(state, *mesh, 1);
+  RunEpisode(state, *mesh, 0.5, 1);
 }
 BENCHMARK(BM_EpisodeSphereScaling)
+    ->ArgName("segments")
     ->Arg(32)
     ->Arg(64)
     ->Arg(128)
     ->Arg(256)
     ->Arg(512)
     ->Arg(1024)
+    ->Iterations(1)
+    ->Repetitions(kEpisodes)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
