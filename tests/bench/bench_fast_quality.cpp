@@ -1,8 +1,10 @@
 // The fast exact evaluator against the qhull reference, side by side in one run: microseconds per
 // evaluation (thread CPU time) for 4 contacts x 8 cone edges on random sphere and cube grasps
 // (median over grasps, split by force closure), and an agreement run over many seeded grasps that
-// reports max |Q_fast - Q_qhull| and how often the fast evaluator fell back to the reference.
+// reports max |Q_fast - Q_qhull| and how often the fast evaluator fell back to the reference, on
+// random sphere and cube contacts and on random grasps of the five paper meshes.
 //   bench_fast_quality [--benchmark_filter=...]   TRIGRASP_AGREEMENT_GRASPS=N (default 100000)
+//   TRIGRASP_MESH_AGREEMENT_GRASPS=N (per paper mesh, default 20000)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -13,6 +15,8 @@
 #include <vector>
 
 #include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/mesh/load_mesh.h"
+#include "trigrasp/mesh/sample_surface.h"
 #include "trigrasp/quality/fast_quality.h"
 #include "trigrasp/quality/quality.h"
 #include "trigrasp/random.h"
@@ -158,6 +162,57 @@ void BM_Agreement(benchmark::State& state) {
   state.counters["mean_us_fast"] = fast_us / count;
   state.counters["mean_us_qhull"] = qhull_us / count;
 }
+
+// Agreement on seeded random 4-finger grasps of a paper mesh (uniform contacts, mu in [0.2, 1],
+// 8 edges, torques about the centre of mass over the largest radius): 20,000 per mesh by
+// default, TRIGRASP_MESH_AGREEMENT_GRASPS=N to change, so the five meshes give 100,000.
+void BM_AgreementPaperMesh(benchmark::State& state, const char* name) {
+  int count = 20000;
+  if (const char* env = std::getenv("TRIGRASP_MESH_AGREEMENT_GRASPS")) count = std::atoi(env);
+  const TriangleMesh mesh =
+      LoadMesh(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/" + name + ".off");
+  double max_diff = 0.0;
+  int fallbacks = 0, force_closure = 0, sign_mismatch = 0;
+  std::vector<double> fast_us, qhull_us;
+  for (auto _ : state) {
+    Rng rng = StreamRng(2026, 100 + mesh.num_faces());
+    for (int g = 0; g < count; ++g) {
+      std::vector<Contact> contacts;
+      for (int i = 0; i < 4; ++i)
+        contacts.push_back(ContactAt(mesh, SampleSurfacePoint(mesh, rng)));
+      const GraspModel model = MeshGraspModel(mesh, 0.2 + 0.8 * Uniform01(rng), 8);
+      const Wrenches W = ContactWrenches(contacts, model);
+      const double t0 = ThreadMicroseconds();
+      const QualityResult fast = EvaluateQuality(W, Options(Evaluator::kFast));
+      const double t1 = ThreadMicroseconds();
+      const QualityResult ref = EvaluateQuality(W, Options(Evaluator::kQhull));
+      const double t2 = ThreadMicroseconds();
+      fast_us.push_back(t1 - t0);
+      qhull_us.push_back(t2 - t1);
+      const double diff = std::abs(fast.q - ref.q);
+      max_diff = std::max(max_diff, std::isfinite(diff) ? diff : 1e300);
+      fallbacks += fast.degeneracy.rfind("fast evaluator fell back", 0) == 0;
+      force_closure += ref.q > 0;
+      sign_mismatch += (fast.q > 0) != (ref.q > 0);
+    }
+  }
+  state.counters["grasps"] = count;
+  state.counters["max_abs_diff"] = max_diff;
+  state.counters["fallbacks"] = fallbacks;
+  state.counters["force_closure"] = force_closure;
+  state.counters["fc_mismatch"] = sign_mismatch;
+  state.counters["median_us_fast"] = Median(fast_us);
+  state.counters["median_us_qhull"] = Median(qhull_us);
+}
+BENCHMARK_CAPTURE(BM_AgreementPaperMesh, joystick, "joystick")
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_AgreementPaperMesh, c_shape, "c_shape")
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_AgreementPaperMesh, teapot, "teapot")->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_AgreementPaperMesh, cube, "cube")->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_AgreementPaperMesh, sphere, "sphere")->Iterations(1)->Unit(benchmark::kSecond);
 
 BENCHMARK_CAPTURE(BM_Quality, fast_sphere, Evaluator::kFast, false)
     ->Iterations(1)
