@@ -85,9 +85,41 @@ def choose(records, face_patch, names):
     return max(records, key=lambda r: episode_score(r, face_patch, names))
 
 
+def draw_paths(plt, vertices, faces, paths, figsize, under=(), under_label=None,
+               path_label="path", number_ends=False):
+    """Two views of the mesh with each contact's path (red), start (cyan) and end (blue); `under`
+    are paths drawn first, grey and dashed, for comparison."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+    fig = plt.figure(figsize=figsize)
+    views = [(22, -60), (22, 120)]
+    for index, (elev, azim) in enumerate(views):
+        ax = fig.add_subplot(1, len(views), index + 1, projection="3d")
+        ax.add_collection3d(Poly3DCollection(vertices[faces], facecolor=(0.82, 0.82, 0.82, 0.18),
+                                             edgecolor=(0.55, 0.55, 0.55, 0.25), linewidth=0.2))
+        for finger, pts in enumerate(under):
+            ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], "--", color="0.45", linewidth=0.9, zorder=4,
+                    label=under_label if finger == 0 else None)
+        for finger, pts in enumerate(paths):
+            ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], "-", color="red", linewidth=1.7, zorder=5,
+                    label=path_label if finger == 0 else None)
+            ax.scatter(*pts[0], color="cyan", s=45, edgecolor="k", linewidth=0.5, zorder=6,
+                       depthshade=False, label="start" if finger == 0 else None)
+            ax.scatter(*pts[-1], color="blue", s=45, edgecolor="k", linewidth=0.5, zorder=7,
+                       depthshade=False, label="end" if finger == 0 else None)
+            if number_ends and index == 0:
+                ax.text(*pts[-1], " %d" % (finger + 1), fontsize=8, color="blue", zorder=8)
+        lo, hi = vertices.min(axis=0), vertices.max(axis=0)
+        ax.set_xlim(lo[0], hi[0]); ax.set_ylim(lo[1], hi[1]); ax.set_zlim(lo[2], hi[2])
+        ax.set_box_aspect(hi - lo)
+        ax.view_init(elev=elev, azim=azim)
+        ax.set_axis_off()
+        if index == 0:
+            ax.legend(loc="upper left", fontsize=8)
+    return fig
+
+
 def write(args):
     plt = pl.matplotlib_pyplot()
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
     import numpy as np
     mesh = pl.mesh_path(args, "joystick")
     face_patch, names = pl.load_patches(mesh)
@@ -109,27 +141,8 @@ def write(args):
                  ["finger", "step", "x", "y", "z", "face", "patch", "part"], rows)
 
     vertices, faces = read_off(mesh)
-    fig = plt.figure(figsize=(11, 5.6))
-    views = [(22, -60), (22, 120)]
-    for index, (elev, azim) in enumerate(views):
-        ax = fig.add_subplot(1, len(views), index + 1, projection="3d")
-        ax.add_collection3d(Poly3DCollection(vertices[faces], facecolor=(0.82, 0.82, 0.82, 0.18),
-                                             edgecolor=(0.55, 0.55, 0.55, 0.25), linewidth=0.2))
-        for finger, path in enumerate(paths):
-            pts = np.array([p for p, _ in path], dtype=float)
-            ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], "-", color="red", linewidth=1.6, zorder=5,
-                    label="path" if finger == 0 else None)
-            ax.scatter(*pts[0], color="cyan", s=45, edgecolor="k", linewidth=0.5, zorder=6,
-                       depthshade=False, label="start" if finger == 0 else None)
-            ax.scatter(*pts[-1], color="blue", s=45, edgecolor="k", linewidth=0.5, zorder=7,
-                       depthshade=False, label="end" if finger == 0 else None)
-        lo, hi = vertices.min(axis=0), vertices.max(axis=0)
-        ax.set_xlim(lo[0], hi[0]); ax.set_ylim(lo[1], hi[1]); ax.set_zlim(lo[2], hi[2])
-        ax.set_box_aspect(hi - lo)
-        ax.view_init(elev=elev, azim=azim)
-        ax.set_axis_off()
-        if index == 0:
-            ax.legend(loc="upper left", fontsize=8)
+    fig = draw_paths(plt, vertices, faces, [np.array([p for p, _ in path], dtype=float)
+                                            for path in paths], figsize=(11, 5.6))
     fig.suptitle("Fig. 6: contact paths on the joystick, episode seed %d (Q = %.4f; parts touched "
                  "%d, contacts crossing parts %d, part moves %d, patch moves %d); two views"
                  % (record["seed"], record["q"], score[0], score[1], score[2], score[3]),

@@ -49,7 +49,6 @@ def smooth_record(args, seed):
 
 def write(args):
     plt = pl.matplotlib_pyplot()
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
     import numpy as np
     mesh = pl.mesh_path(args, "joystick")
     face_patch, names = pl.load_patches(mesh)
@@ -94,31 +93,9 @@ def write(args):
                  ["method", "finger", "step", "x", "y", "z", "patch", "patch_label"], rows)
 
     vertices, faces = fig6.read_off(mesh)
-    fig = plt.figure(figsize=(11, 5.9))
-    views = [(22, -60), (22, 120)]
-    for index, (elev, azim) in enumerate(views):
-        ax = fig.add_subplot(1, len(views), index + 1, projection="3d")
-        ax.add_collection3d(Poly3DCollection(vertices[faces], facecolor=(0.82, 0.82, 0.82, 0.18),
-                                             edgecolor=(0.55, 0.55, 0.55, 0.25), linewidth=0.2))
-        for finger, pts in enumerate(walker_paths):
-            ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], "--", color="0.45", linewidth=0.9, zorder=4,
-                    label="walker's path (Fig. 6)" if finger == 0 else None)
-        for finger, pts in enumerate(paths):
-            ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], "-", color="red", linewidth=1.8, zorder=5,
-                    label="smooth path" if finger == 0 else None)
-            ax.scatter(*pts[0], color="cyan", s=45, edgecolor="k", linewidth=0.5, zorder=6,
-                       depthshade=False, label="start" if finger == 0 else None)
-            ax.scatter(*pts[-1], color="blue", s=45, edgecolor="k", linewidth=0.5, zorder=7,
-                       depthshade=False, label="end" if finger == 0 else None)
-            if index == 0:
-                ax.text(*pts[-1], " %d" % (finger + 1), fontsize=8, color="blue", zorder=8)
-        lo, hi = vertices.min(axis=0), vertices.max(axis=0)
-        ax.set_xlim(lo[0], hi[0]); ax.set_ylim(lo[1], hi[1]); ax.set_zlim(lo[2], hi[2])
-        ax.set_box_aspect(hi - lo)
-        ax.view_init(elev=elev, azim=azim)
-        ax.set_axis_off()
-        if index == 0:
-            ax.legend(loc="upper left", fontsize=8)
+    fig = fig6.draw_paths(plt, vertices, faces, paths, figsize=(11, 5.9), under=walker_paths,
+                          under_label="walker's path (Fig. 6)", path_label="smooth path",
+                          number_ends=True)
     held = "; ".join("%d on %s" % (i + 1, names[p]) for i, p in enumerate(patches))
     fig.suptitle("Fig. 6b: the smooth baseline (Ipopt on patches) on the joystick from Fig. 6's start "
                  "(seed %d, restart %d): Q %.4f -> %.4f, %s after %d iterations; the walker from "

@@ -378,13 +378,19 @@ class RunStats:
     cached = 0
 
 
-def episodes(args, experiment, settings, count, label=None):
-    """The records of seeds first_seed .. first_seed + count - 1, running only the missing ones."""
+def episodes(args, experiment, settings, count, label=None, command=None, stem=None):
+    """The records of seeds first_seed .. first_seed + count - 1, running only the missing ones.
+
+    They live in RESULTS/<experiment>/<stem>.jsonl, stem "<object>-<settings key>" by default;
+    `command(args, settings, count, path)` gives the command line that appends the missing ones
+    (a `trigrasp plan` or `sample` run by default; the commands resume from what the file holds).
+    """
     key = settings_key(settings)
     folder = os.path.join(args.results_dir, experiment)
     os.makedirs(folder, exist_ok=True)
-    path = os.path.join(folder, "%s-%s.jsonl" % (settings["object"], key))
-    settings_path = os.path.join(folder, "%s-%s.settings.json" % (settings["object"], key))
+    stem = stem or "%s-%s" % (settings["object"], key)
+    path = os.path.join(folder, stem + ".jsonl")
+    settings_path = os.path.join(folder, stem + ".settings.json")
     if not os.path.isfile(settings_path):
         write_json(settings_path, settings)
     first = int(settings["first_seed"])
@@ -395,7 +401,7 @@ def episodes(args, experiment, settings, count, label=None):
     if missing:
         log("%s: %d of %d episodes cached, running %d (%s)"
             % (label, count - len(missing), count, len(missing), os.path.relpath(path, args.root)))
-        cmd = command_line(args, settings, count, path)
+        cmd = (command or command_line)(args, settings, count, path)
         start = time.time()
         result = subprocess.run(cmd, stdout=subprocess.DEVNULL)
         records = read_records(path)

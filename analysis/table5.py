@@ -27,9 +27,7 @@ Raw smooth episodes are cached in RESULTS/smooth/<object>-<settings-hash>.jsonl 
 """
 
 import os
-import subprocess
 import sys
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pipeline as pl  # noqa: E402
@@ -83,35 +81,8 @@ def smooth_command(args, settings, count, out, trace=False):
 
 def smooth_episodes(args, settings, count):
     """The records of the wanted seeds, running only the missing ones (the command resumes)."""
-    key = pl.settings_key(settings)
-    folder = os.path.join(args.results_dir, "smooth")
-    os.makedirs(folder, exist_ok=True)
-    path = os.path.join(folder, "%s-%s.jsonl" % (settings["object"], key))
-    settings_path = os.path.join(folder, "%s-%s.settings.json" % (settings["object"], key))
-    if not os.path.isfile(settings_path):
-        pl.write_json(settings_path, settings)
-    first = int(settings["first_seed"])
-    wanted = list(range(first, first + count))
-    records = pl.read_records(path)
-    missing = [s for s in wanted if s not in records or "error" in records[s]]
-    label = "table5 smooth %s" % settings["object"]
-    if missing:
-        pl.log("%s: %d of %d episodes cached, running %d (%s)"
-               % (label, count - len(missing), count, len(missing), os.path.relpath(path, args.root)))
-        cmd = smooth_command(args, settings, count, path)
-        start = time.time()
-        result = subprocess.run(cmd, stdout=subprocess.DEVNULL)
-        records = pl.read_records(path)
-        errors = [records[s]["error"] for s in wanted if s in records and "error" in records[s]]
-        still = [s for s in wanted if s not in records]
-        if result.returncode != 0 or errors or still:
-            detail = errors[0] if errors else "exit code %d" % result.returncode
-            pl.fail("%s failed (%s); command: %s" % (label, detail, " ".join(cmd)))
-        pl.RunStats.computed += len(missing)
-        pl.log("%s: %d episodes in %.1f s" % (label, len(missing), time.time() - start))
-    else:
-        pl.RunStats.cached += count
-    return [records[s] for s in wanted]
+    return pl.episodes(args, "smooth", settings, count, label="table5 smooth %s" % settings["object"],
+                       command=smooth_command)
 
 
 def episode_count(args):
