@@ -5,56 +5,17 @@
 
 #include <cmath>
 #include <set>
+#include <string>
 
+#include "test_meshes.h"
 #include "trigrasp/error.h"
 #include "trigrasp/mesh/triangle_mesh.h"
 
 namespace trigrasp {
 namespace {
 
-// A unit cube [-1, 1]^3 as 12 outward-oriented triangles.
-TriangleMesh Cube() {
-  Eigen::MatrixX3d V(8, 3);
-  V << -1, -1, -1, 1, -1, -1, 1, 1, -1, -1, 1, -1, -1, -1, 1, 1, -1, 1, 1, 1, 1, -1, 1, 1;
-  Eigen::MatrixX3i F(12, 3);
-  F << 0, 2, 1, 0, 3, 2,  // z = -1
-      4, 5, 6, 4, 6, 7,   // z = +1
-      0, 1, 5, 0, 5, 4,   // y = -1
-      2, 3, 7, 2, 7, 6,   // y = +1
-      1, 2, 6, 1, 6, 5,   // x = +1
-      0, 4, 7, 0, 7, 3;   // x = -1
-  return TriangleMesh(V, F);
-}
-
-// A UV sphere of radius 1 with polar triangle fans: 2 * segments * (rings - 1) triangles.
-TriangleMesh Sphere(int segments, int rings) {
-  const int n = segments * (rings - 1) + 2;
-  Eigen::MatrixX3d V(n, 3);
-  V.row(0) << 0, 0, 1;
-  for (int r = 1; r < rings; ++r) {
-    const double theta = M_PI * r / rings;
-    for (int s = 0; s < segments; ++s) {
-      const double phi = 2 * M_PI * s / segments;
-      V.row(1 + (r - 1) * segments + s) << std::sin(theta) * std::cos(phi),
-          std::sin(theta) * std::sin(phi), std::cos(theta);
-    }
-  }
-  V.row(n - 1) << 0, 0, -1;
-  std::vector<Eigen::Vector3i> faces;
-  auto ring = [&](int r, int s) { return 1 + (r - 1) * segments + (s % segments); };
-  for (int s = 0; s < segments; ++s) faces.emplace_back(0, ring(1, s), ring(1, s + 1));
-  for (int r = 1; r + 1 < rings; ++r) {
-    for (int s = 0; s < segments; ++s) {
-      faces.emplace_back(ring(r, s), ring(r + 1, s), ring(r + 1, s + 1));
-      faces.emplace_back(ring(r, s), ring(r + 1, s + 1), ring(r, s + 1));
-    }
-  }
-  for (int s = 0; s < segments; ++s)
-    faces.emplace_back(n - 1, ring(rings - 1, s + 1), ring(rings - 1, s));
-  Eigen::MatrixX3i F(faces.size(), 3);
-  for (size_t f = 0; f < faces.size(); ++f) F.row(f) = faces[f].transpose();
-  return TriangleMesh(V, F);
-}
+using testing_meshes::Cube;
+TriangleMesh Sphere(int segments, int rings) { return testing_meshes::UvSphere(segments, rings); }
 
 // An open box: the cube without its top (z = +1) face.
 TriangleMesh OpenBox() {
@@ -137,7 +98,9 @@ TEST(PlanGrasp, ConvergedGraspIsLocalOptimumOfInFaceMoves) {
         auto moved = contacts;
         moved[i] = surface.ContactAt(c);
         const double q = EvaluateQuality(ContactWrenches(moved, model)).q;
-        EXPECT_LE(q, rr.q) << "finger " << i << " can still improve";
+        // A move counts only when it gains more than min_improvement.
+        EXPECT_LE(q, rr.q + PlannerOptions().min_improvement)
+            << "finger " << i << " can still improve";
         ++checked;
       }
     }
@@ -225,28 +188,86 @@ TEST(PlanGrasp, NeverStepsAcrossABoundaryEdge) {
   }
 }
 
+// Everything a result reports, restart by restart, is the same for any thread count.
+void ExpectSameResult(const PlanResult& r, const PlanResult& one) {
+  EXPECT_EQ(r.q, one.q);
+  EXPECT_EQ(r.threshold, one.threshold);
+  EXPECT_EQ(r.evaluations, one.evaluations);
+  EXPECT_EQ(r.full_evaluations, one.full_evaluations);
+  EXPECT_EQ(r.pruned_evaluations, one.pruned_evaluations);
+  EXPECT_EQ(r.curve, one.curve);
+  EXPECT_EQ(r.message, one.message);
+  ASSERT_EQ(r.contacts.size(), one.contacts.size());
+  for (size_t i = 0; i < r.contacts.size(); ++i) {
+    EXPECT_EQ(r.contacts[i].face, one.contacts[i].face);
+    EXPECT_EQ(r.contacts[i].alpha1, one.contacts[i].alpha1);
+    EXPECT_EQ(r.contacts[i].alpha2, one.contacts[i].alpha2);
+  }
+  ASSERT_EQ(r.restarts.size(), one.restarts.size());
+  for (size_t k = 0; k < r.restarts.size(); ++k) {
+    const RestartResult& a = r.restarts[k];
+    const RestartResult& b = one.restarts[k];
+    EXPECT_EQ(a.draws, b.draws) << "restart " << k;
+    EXPECT_EQ(a.threshold_reached, b.threshold_reached);
+    EXPECT_EQ(a.start_q, b.start_q);
+    EXPECT_EQ(a.evaluations, b.evaluations);
+    EXPECT_EQ(a.full_evaluations, b.full_evaluations);
+    EXPECT_EQ(a.q, b.q);
+  }
+}
+
 TEST(PlanGrasp, SameSeedSameResultForAnyThreadCount) {
   const TriangleMesh mesh = Cube();
   const MeshSurface surface(mesh);
   const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
   PlannerOptions o = SmallOptions(11);
   o.restarts = 5;
-  const PlanResult one = PlanGrasp(surface, model, o);
-  for (int threads : {1, 2, 3, 8}) {
-    o.threads = threads;
-    const PlanResult r = PlanGrasp(surface, model, o);
-    EXPECT_EQ(r.q, one.q) << threads << " threads";
-    EXPECT_EQ(r.evaluations, one.evaluations);
-    ASSERT_EQ(r.contacts.size(), one.contacts.size());
-    for (size_t i = 0; i < r.contacts.size(); ++i) {
-      EXPECT_EQ(r.contacts[i].face, one.contacts[i].face);
-      EXPECT_EQ(r.contacts[i].alpha1, one.contacts[i].alpha1);
-      EXPECT_EQ(r.contacts[i].alpha2, one.contacts[i].alpha2);
+  for (const bool curve : {false, true}) {
+    o.record_curve = curve;
+    o.threads = 1;
+    const PlanResult one = PlanGrasp(surface, model, o);
+    for (int threads : {2, 3, 8}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads");
+      o.threads = threads;
+      ExpectSameResult(PlanGrasp(surface, model, o), one);
     }
   }
+  o.threads = 1;
+  const PlanResult one = PlanGrasp(surface, model, o);
   o.seed = 12;
   const PlanResult other = PlanGrasp(surface, model, o);
   EXPECT_NE(other.contacts[0].alpha1, one.contacts[0].alpha1);
+}
+
+// A restart whose draws do not reach Thr within max_draws_per_restart starts from its best draw
+// and says so, the same on any number of threads; a restart that reaches it starts at Q >= Thr.
+TEST(PlanGrasp, DrawSafeguardIsReportedAndThreadIndependent) {
+  const TriangleMesh mesh = Sphere(16, 8);
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  PlannerOptions o = SmallOptions(3);
+  o.K = 3000;  // a Thr that few draws reach
+  o.restarts = 6;
+  o.max_draws_per_restart = 37;
+  const PlanResult one = PlanGrasp(surface, model, o);
+  int capped = 0;
+  for (const RestartResult& r : one.restarts) {
+    if (r.threshold_reached) {
+      EXPECT_LE(r.draws, 37);
+      EXPECT_GE(r.start_q, one.threshold);
+    } else {
+      ++capped;
+      EXPECT_EQ(r.draws, 37);
+      EXPECT_LT(r.start_q, one.threshold);
+    }
+  }
+  EXPECT_GT(capped, 0);
+  EXPECT_THAT(one.message, ::testing::StartsWith("no random grasp reached Thr within 37 draws in"));
+  for (int threads : {2, 5}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    o.threads = threads;
+    ExpectSameResult(PlanGrasp(surface, model, o), one);
+  }
 }
 
 void ExpectSamePaths(const PlanResult& a, const PlanResult& b) {

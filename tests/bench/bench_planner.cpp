@@ -15,6 +15,7 @@
 #include <tuple>
 #include <vector>
 
+#include "tests/test_meshes.h"
 #include "trigrasp/mesh/load_mesh.h"
 #include "trigrasp/planner/planner.h"
 
@@ -31,34 +32,7 @@ const TriangleMesh& PaperMesh(const std::string& name) {
   return *slot;
 }
 
-// A UV sphere with polar fans: 2 * segments * (rings - 1) triangles.
-TriangleMesh UvSphere(int segments, int rings) {
-  const int n = segments * (rings - 1) + 2;
-  Eigen::MatrixX3d V(n, 3);
-  V.row(0) << 0, 0, 1;
-  for (int r = 1; r < rings; ++r) {
-    const double theta = M_PI * r / rings;
-    for (int s = 0; s < segments; ++s) {
-      const double phi = 2 * M_PI * s / segments;
-      V.row(1 + (r - 1) * segments + s) << std::sin(theta) * std::cos(phi),
-          std::sin(theta) * std::sin(phi), std::cos(theta);
-    }
-  }
-  V.row(n - 1) << 0, 0, -1;
-  Eigen::MatrixX3i F(2 * segments * (rings - 1), 3);
-  int k = 0;
-  auto ring = [&](int r, int s) { return 1 + (r - 1) * segments + (s % segments); };
-  for (int s = 0; s < segments; ++s) F.row(k++) << 0, ring(1, s), ring(1, s + 1);
-  for (int r = 1; r + 1 < rings; ++r) {
-    for (int s = 0; s < segments; ++s) {
-      F.row(k++) << ring(r, s), ring(r + 1, s), ring(r + 1, s + 1);
-      F.row(k++) << ring(r, s), ring(r + 1, s + 1), ring(r, s + 1);
-    }
-  }
-  for (int s = 0; s < segments; ++s)
-    F.row(k++) << n - 1, ring(rings - 1, s + 1), ring(rings - 1, s);
-  return TriangleMesh(V, F);
-}
+using testing_meshes::UvSphere;
 
 // One episode per repetition, seeds 1, 2, ... (one sequence per mesh, mu and thread count, so
 // every thread count plans the same episodes), so that the aggregates are over episodes: the
