@@ -121,12 +121,45 @@ void BM_FastThroughput(benchmark::State& state, bool cube) {
   }
 }
 
+// Both evaluators on each grasp, timed side by side, and how far they differ.
+class AgreementTally {
+ public:
+  void Add(const Wrenches& W) {
+    const double t0 = ThreadMicroseconds();
+    const QualityResult fast = EvaluateQuality(W, Options(Evaluator::kFast));
+    const double t1 = ThreadMicroseconds();
+    const QualityResult ref = EvaluateQuality(W, Options(Evaluator::kQhull));
+    const double t2 = ThreadMicroseconds();
+    fast_us_.push_back(t1 - t0);
+    qhull_us_.push_back(t2 - t1);
+    const double diff = std::abs(fast.q - ref.q);
+    max_diff_ = std::max(max_diff_, std::isfinite(diff) ? diff : 1e300);
+    fallbacks_ += fast.degeneracy.rfind("fast evaluator fell back", 0) == 0;
+    force_closure_ += ref.q > 0;
+    lower_dimensional_ += fast.degeneracy.find("lower-dimensional") != std::string::npos;
+    sign_mismatch_ += (fast.q > 0) != (ref.q > 0);
+  }
+  void Report(benchmark::State& state) const {
+    state.counters["grasps"] = static_cast<double>(fast_us_.size());
+    state.counters["max_abs_diff"] = max_diff_;
+    state.counters["fallbacks"] = fallbacks_;
+    state.counters["force_closure"] = force_closure_;
+    state.counters["lower_dim"] = lower_dimensional_;
+    state.counters["fc_mismatch"] = sign_mismatch_;
+    state.counters["median_us_fast"] = Median(fast_us_);
+    state.counters["median_us_qhull"] = Median(qhull_us_);
+  }
+
+ private:
+  std::vector<double> fast_us_, qhull_us_;
+  double max_diff_ = 0.0;
+  int fallbacks_ = 0, force_closure_ = 0, lower_dimensional_ = 0, sign_mismatch_ = 0;
+};
+
 void BM_Agreement(benchmark::State& state) {
   int count = 100000;
   if (const char* env = std::getenv("TRIGRASP_AGREEMENT_GRASPS")) count = std::atoi(env);
-  double max_diff = 0.0;
-  int fallbacks = 0, force_closure = 0, lower_dimensional = 0, sign_mismatch = 0;
-  double fast_us = 0.0, qhull_us = 0.0;
+  AgreementTally tally;
   for (auto _ : state) {
     for (int half = 0; half < 2; ++half) {
       Rng rng = StreamRng(2026, 10 + half);
@@ -136,31 +169,11 @@ void BM_Agreement(benchmark::State& state) {
         GraspModel model;
         model.mu = 0.2 + 0.8 * Uniform01(rng);
         model.cone_edges = 8;
-        const Wrenches W = ContactWrenches(contacts, model);
-        const double t0 = ThreadMicroseconds();
-        const QualityResult fast = EvaluateQuality(W, Options(Evaluator::kFast));
-        const double t1 = ThreadMicroseconds();
-        const QualityResult ref = EvaluateQuality(W, Options(Evaluator::kQhull));
-        const double t2 = ThreadMicroseconds();
-        fast_us += t1 - t0;
-        qhull_us += t2 - t1;
-        const double diff = std::abs(fast.q - ref.q);
-        max_diff = std::max(max_diff, std::isfinite(diff) ? diff : 1e300);
-        fallbacks += fast.degeneracy.rfind("fast evaluator fell back", 0) == 0;
-        force_closure += ref.q > 0;
-        lower_dimensional += fast.degeneracy.find("lower-dimensional") != std::string::npos;
-        sign_mismatch += (fast.q > 0) != (ref.q > 0);
+        tally.Add(ContactWrenches(contacts, model));
       }
     }
   }
-  state.counters["grasps"] = count;
-  state.counters["max_abs_diff"] = max_diff;
-  state.counters["fallbacks"] = fallbacks;
-  state.counters["force_closure"] = force_closure;
-  state.counters["lower_dim"] = lower_dimensional;
-  state.counters["fc_mismatch"] = sign_mismatch;
-  state.counters["mean_us_fast"] = fast_us / count;
-  state.counters["mean_us_qhull"] = qhull_us / count;
+  tally.Report(state);
 }
 
 // Agreement on seeded random 4-finger grasps of a paper mesh (uniform contacts, mu in [0.2, 1],
@@ -171,38 +184,17 @@ void BM_AgreementPaperMesh(benchmark::State& state, const char* name) {
   if (const char* env = std::getenv("TRIGRASP_MESH_AGREEMENT_GRASPS")) count = std::atoi(env);
   const TriangleMesh mesh =
       LoadMesh(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/" + name + ".off");
-  double max_diff = 0.0;
-  int fallbacks = 0, force_closure = 0, sign_mismatch = 0;
-  std::vector<double> fast_us, qhull_us;
+  AgreementTally tally;
   for (auto _ : state) {
     Rng rng = StreamRng(2026, 100 + mesh.num_faces());
     for (int g = 0; g < count; ++g) {
       std::vector<Contact> contacts;
       for (int i = 0; i < 4; ++i)
         contacts.push_back(ContactAt(mesh, SampleSurfacePoint(mesh, rng)));
-      const GraspModel model = MeshGraspModel(mesh, 0.2 + 0.8 * Uniform01(rng), 8);
-      const Wrenches W = ContactWrenches(contacts, model);
-      const double t0 = ThreadMicroseconds();
-      const QualityResult fast = EvaluateQuality(W, Options(Evaluator::kFast));
-      const double t1 = ThreadMicroseconds();
-      const QualityResult ref = EvaluateQuality(W, Options(Evaluator::kQhull));
-      const double t2 = ThreadMicroseconds();
-      fast_us.push_back(t1 - t0);
-      qhull_us.push_back(t2 - t1);
-      const double diff = std::abs(fast.q - ref.q);
-      max_diff = std::max(max_diff, std::isfinite(diff) ? diff : 1e300);
-      fallbacks += fast.degeneracy.rfind("fast evaluator fell back", 0) == 0;
-      force_closure += ref.q > 0;
-      sign_mismatch += (fast.q > 0) != (ref.q > 0);
+      tally.Add(ContactWrenches(contacts, MeshGraspModel(mesh, 0.2 + 0.8 * Uniform01(rng), 8)));
     }
   }
-  state.counters["grasps"] = count;
-  state.counters["max_abs_diff"] = max_diff;
-  state.counters["fallbacks"] = fallbacks;
-  state.counters["force_closure"] = force_closure;
-  state.counters["fc_mismatch"] = sign_mismatch;
-  state.counters["median_us_fast"] = Median(fast_us);
-  state.counters["median_us_qhull"] = Median(qhull_us);
+  tally.Report(state);
 }
 BENCHMARK_CAPTURE(BM_AgreementPaperMesh, joystick, "joystick")
     ->Iterations(1)
