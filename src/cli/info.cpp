@@ -1,5 +1,4 @@
 // `trigrasp info MESH`: what the mesh core sees in a mesh file, as one JSON object.
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -7,6 +6,7 @@
 
 #include "cli/args.h"
 #include "cli/command.h"
+#include "cli/mesh_input.h"
 #include "trigrasp/error.h"
 #include "trigrasp/mesh/load_mesh.h"
 
@@ -34,16 +34,6 @@ degenerate faces dropped, faces oriented consistently and outward) and prints on
 Bad input: one line 'trigrasp: error: FILE: reason' on stderr, exit code 2.
 )";
 
-// NAME.patches.json for NAME.EXT (same folder, same stem).
-std::string PatchesPath(const std::string& mesh_path) {
-  const auto slash = mesh_path.find_last_of('/');
-  const auto dot = mesh_path.find_last_of('.');
-  const std::string stem = (dot == std::string::npos || (slash != std::string::npos && dot < slash))
-                               ? mesh_path
-                               : mesh_path.substr(0, dot);
-  return stem + ".patches.json";
-}
-
 nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 int RunInfo(const std::vector<std::string>& raw_args) {
@@ -55,8 +45,8 @@ int RunInfo(const std::vector<std::string>& raw_args) {
   if (args.positionals().size() != 1)
     throw InputError("info: expected one mesh file, got " +
                      std::to_string(args.positionals().size()) + " (see trigrasp info --help)");
-  const std::string& path = args.positionals()[0];
-  const TriangleMesh mesh = LoadMesh(path);
+  const MeshInput input = LoadMeshInput(args.positionals()[0]);
+  const TriangleMesh& mesh = input.mesh;
   const MeshDiagnostics& d = mesh.diagnostics();
 
   nlohmann::ordered_json out;
@@ -74,19 +64,7 @@ int RunInfo(const std::vector<std::string>& raw_args) {
   out["max_radius"] = mesh.max_radius();
   out["bbox"] = {{"min", Vec(mesh.bbox_min())}, {"max", Vec(mesh.bbox_max())}};
 
-  const std::string patches_path = PatchesPath(path);
-  std::ifstream patches_in(patches_path);
-  if (patches_in) {
-    nlohmann::json patches;
-    try {
-      patches = nlohmann::json::parse(patches_in);
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(patches_path + ": cannot parse JSON (" + std::string(e.what()) + ")");
-    }
-    if (!patches.is_object() || !patches.contains("patches") || !patches["patches"].is_array())
-      throw InputError(patches_path + ": expected an object with a \"patches\" array");
-    out["patches"] = patches["patches"].size();
-  }
+  if (input.patches_path) out["patches"] = input.patches.size();
   std::cout << out.dump(2) << "\n";
   return 0;
 }
