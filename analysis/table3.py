@@ -11,6 +11,14 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pipeline as pl  # noqa: E402
 
+MAX_DRAWS = 1000000  # PlannerOptions::max_draws_per_restart
+
+
+def median(values):
+    v = sorted(values)
+    h = len(v) // 2
+    return v[h] if len(v) % 2 else 0.5 * (v[h - 1] + v[h])
+
 
 def rows(args):
     paper = pl.paper_values(args)["table3"]["rows"]
@@ -20,6 +28,7 @@ def rows(args):
         seconds = [r["seconds"] for r in records]
         evaluations = [r["evaluations"] for r in records]
         full = [r.get("full_evaluations", r["evaluations"]) for r in records]
+        draws = [sum(x.get("draws", 0) for x in r.get("restarts", [])) for r in records]
         p = paper[obj]
         ours_mean = pl.mean(seconds)
         out.append({"object": obj, "paper_mean_s": p["mean_s"], "paper_std_s": p["std_s"],
@@ -27,7 +36,10 @@ def rows(args):
                     "diff_mean_s": ours_mean - p["mean_s"],
                     "speedup": p["mean_s"] / ours_mean if ours_mean > 0 else float("nan"),
                     "mean_evaluations": pl.mean(evaluations), "std_evaluations": pl.std(evaluations),
-                    "mean_full_evaluations": pl.mean(full), "episodes": len(records)})
+                    "mean_full_evaluations": pl.mean(full), "episodes": len(records),
+                    "median_s": median(seconds), "median_evaluations": median(evaluations),
+                    "max_evaluations": max(evaluations),
+                    "draw_share": sum(draws) / sum(evaluations) if sum(evaluations) else 0.0})
     return out
 
 
@@ -36,7 +48,8 @@ def write(args):
     values = pl.paper_values(args)
     settings = pl.main_settings(args, "joystick")
     header = ["object", "paper_mean_s", "paper_std_s", "mean_s", "std_s", "diff_mean_s",
-              "speedup", "mean_evaluations", "std_evaluations", "mean_full_evaluations", "episodes"]
+              "speedup", "mean_evaluations", "std_evaluations", "mean_full_evaluations", "episodes",
+              "median_s", "median_evaluations", "max_evaluations", "draw_share"]
     pl.write_csv(os.path.join(args.out_dir, "table3.csv"), header,
                  [[r[h] for h in header] for r in table])
     paper_evals = values.get("fig7", {}).get("planner_mean_evaluations")
@@ -57,6 +70,18 @@ def write(args):
           "evaluator `%s` with exact pruning, %d episodes in parallel, each on one thread), so "
           "the ratio measures implementation and hardware together, not the algorithm.\n"
           % (settings["evaluator"], args.threads)]
+    md.append("Times and evaluation counts are heavy-tailed, ours and (judging by its standard "
+              "deviations) the paper's. Each restart draws random grasps until one reaches Thr, "
+              "the best of the K initial ones; the draws are exchangeable with those K, so a "
+              "restart needs more than d draws with probability K / (K + d), whose mean is "
+              "infinite (a safeguard stops at %d draws per restart). Medians and the largest "
+              "episode:\n" % MAX_DRAWS)
+    md.append(pl.markdown_table(
+        ["Object", "Median T (s)", "Median evaluations", "Most evaluations in an episode",
+         "Share of evaluations that are start draws"],
+        [[pl.OBJECT_LABELS[r["object"]], pl.fmt(r["median_s"], 4),
+          pl.fmt(r["median_evaluations"], 0), "%d" % r["max_evaluations"],
+          "%.0f%%" % (100 * r["draw_share"])] for r in table]))
     if paper_evals:
         md.append("The paper reports no evaluation counts in Table III; Sec. V-A says an episode "
                   "took \"around %d grasp evaluations\" on average (joystick and teapot).\n"
