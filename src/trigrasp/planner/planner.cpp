@@ -59,6 +59,14 @@ class GraspEvaluator {
     const std::size_t c = candidates.size();
     if (batch_blocks_.size() < c) batch_blocks_.resize(c);
     bounds_.assign(c, kInf);
+    if (options_.prune) {
+      // The fixed fingers' supports in the remembered normals are the same for every candidate.
+      const std::size_t fingers = options_.fingers;
+      direction_supports_.resize(directions_.size() * fingers);
+      for (std::size_t k = 0; k < directions_.size(); ++k) {
+        FingerSupports(finger, directions_[k], &direction_supports_[k * fingers]);
+      }
+    }
     for (std::size_t j = 0; j < c; ++j) {
       ContactWrenchesOf(surface_.ContactAt(candidates[j]), model_, &batch_blocks_[j]);
       if (options_.prune) bounds_[j] = CandidateBound(finger, batch_blocks_[j]);
@@ -129,16 +137,23 @@ class GraspEvaluator {
     return h;
   }
 
-  // The same support for the current grasp with finger i's wrenches replaced by `block`.
-  double SupportWith(int finger, const Wrenches& block, const Wrench& u) const {
+  // Per finger but `finger`, the support of the current grasp's wrenches in u, into fixed[].
+  void FingerSupports(int finger, const Wrench& u, double* fixed) const {
+    for (int i = 0; i < options_.fingers; ++i) {
+      if (i == finger) continue;
+      fixed[i] = (u.transpose() * W_.middleCols(static_cast<Eigen::Index>(i) * m_, m_)).maxCoeff();
+    }
+  }
+
+  // The support of the current grasp with finger i's wrenches replaced by `block`, from the other
+  // fingers' supports fixed[] in u.
+  double SupportWith(int finger, const Wrenches& block, const Wrench& u,
+                     const double* fixed) const {
     const double moved = (u.transpose() * block).maxCoeff();
     double h = options_.metric == Metric::kL1 ? moved : 0.0;
     for (int i = 0; i < options_.fingers; ++i) {
-      const double fixed =
-          i == finger
-              ? moved
-              : (u.transpose() * W_.middleCols(static_cast<Eigen::Index>(i) * m_, m_)).maxCoeff();
-      h = options_.metric == Metric::kL1 ? std::max(h, fixed) : h + fixed;
+      const double f = i == finger ? moved : fixed[i];
+      h = options_.metric == Metric::kL1 ? std::max(h, f) : h + f;
     }
     return h;
   }
@@ -149,7 +164,11 @@ class GraspEvaluator {
   // stays the nearest one, the second bound is the candidate's Q itself.
   double CandidateBound(int finger, const Wrenches& block) const {
     double bound = kInf;
-    for (const Wrench& u : directions_) bound = std::min(bound, SupportWith(finger, block, u));
+    const std::size_t fingers = options_.fingers;
+    for (std::size_t k = 0; k < directions_.size(); ++k) {
+      bound = std::min(
+          bound, SupportWith(finger, block, directions_[k], &direction_supports_[k * fingers]));
+    }
     if (!has_columns_) return bound;
     const int first = finger * m_;
     bool moved = false;
@@ -173,7 +192,10 @@ class GraspEvaluator {
     const Wrench n = A.partialPivLu().solve(Wrench::Unit(5));
     const double length = n.norm();
     if (!(length > 0.0) || !std::isfinite(length)) return bound;
-    return std::min(bound, SupportWith(finger, block, n / length));
+    const Wrench u = n / length;
+    plane_supports_.resize(options_.fingers);
+    FingerSupports(finger, u, plane_supports_.data());
+    return std::min(bound, SupportWith(finger, block, u, plane_supports_.data()));
   }
 
   double EvaluateWithBound(const Wrenches& W, double must_beat, QualityResult* result) {
@@ -211,6 +233,9 @@ class GraspEvaluator {
   Wrenches W_, W_candidate_, block_, best_block_;
   std::vector<Wrenches> batch_blocks_;
   std::vector<double> bounds_;
+  // Per remembered normal k and finger i: direction_supports_[k * fingers + i], for the batch.
+  std::vector<double> direction_supports_;
+  mutable std::vector<double> plane_supports_;  // scratch for the moved facet's normal
   QualityResult last_, best_;
   std::vector<Wrench> directions_;
   // The current grasp's nearest facet: its normal and the columns of W_ at its vertices.
