@@ -118,15 +118,21 @@ def draw_paths(plt, vertices, faces, paths, figsize, under=(), under_label=None,
     return fig
 
 
-def write(args):
-    plt = pl.matplotlib_pyplot()
-    import numpy as np
+def traced_episodes(args, label):
+    """The joystick, its patches and the main run's episodes with their paths (Figs. 6 and 6b)."""
     mesh = pl.mesh_path(args, "joystick")
     face_patch, names = pl.load_patches(mesh)
     if face_patch is None:
         pl.fail("%s has no patch file: cannot tell box, cylinder and sphere apart" % mesh)
     settings = pl.main_settings(args, "joystick", trace=True)
-    records = pl.episodes(args, "plan", settings, args.episodes, label="fig6 joystick (trace)")
+    records = pl.episodes(args, "plan", settings, args.episodes, label="%s joystick (trace)" % label)
+    return mesh, face_patch, names, settings, records
+
+
+def write(args):
+    plt = pl.matplotlib_pyplot()
+    import numpy as np
+    mesh, face_patch, names, settings, records = traced_episodes(args, "fig6")
     record = choose(records, face_patch, names)
     score = episode_score(record, face_patch, names)
     paths = finger_paths(record)

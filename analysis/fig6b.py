@@ -50,12 +50,7 @@ def smooth_record(args, seed):
 def write(args):
     plt = pl.matplotlib_pyplot()
     import numpy as np
-    mesh = pl.mesh_path(args, "joystick")
-    face_patch, names = pl.load_patches(mesh)
-    if face_patch is None:
-        pl.fail("%s has no patch file" % mesh)
-    settings = pl.main_settings(args, "joystick", trace=True)
-    records = pl.episodes(args, "plan", settings, args.episodes, label="fig6b joystick (trace)")
+    mesh, face_patch, names, _, records = fig6.traced_episodes(args, "fig6b")
     walker = fig6.choose(records, face_patch, names)
     seed = int(walker["seed"])
     smooth = smooth_record(args, seed)

@@ -449,6 +449,14 @@ def mean(values):
     return sum(values) / len(values) if values else float("nan")
 
 
+def median(values):
+    v = sorted(values)
+    if not v:
+        return float("nan")
+    h = len(v) // 2
+    return v[h] if len(v) % 2 else 0.5 * (v[h - 1] + v[h])
+
+
 def std(values):
     """Sample standard deviation (n - 1), as a table over 100 episodes would report."""
     values = [float(v) for v in values]

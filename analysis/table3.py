@@ -14,12 +14,6 @@ import pipeline as pl  # noqa: E402
 MAX_DRAWS = 1000000  # PlannerOptions::max_draws_per_restart
 
 
-def median(values):
-    v = sorted(values)
-    h = len(v) // 2
-    return v[h] if len(v) % 2 else 0.5 * (v[h - 1] + v[h])
-
-
 def rows(args):
     paper = pl.paper_values(args)["table3"]["rows"]
     out = []
@@ -37,7 +31,7 @@ def rows(args):
                     "speedup": p["mean_s"] / ours_mean if ours_mean > 0 else float("nan"),
                     "mean_evaluations": pl.mean(evaluations), "std_evaluations": pl.std(evaluations),
                     "mean_full_evaluations": pl.mean(full), "episodes": len(records),
-                    "median_s": median(seconds), "median_evaluations": median(evaluations),
+                    "median_s": pl.median(seconds), "median_evaluations": pl.median(evaluations),
                     "max_evaluations": max(evaluations),
                     "draw_share": sum(draws) / sum(evaluations) if sum(evaluations) else 0.0})
     return out
