@@ -3,13 +3,17 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <string>
 
 #include "test_meshes.h"
 #include "trigrasp/error.h"
 #include "trigrasp/mesh/triangle_mesh.h"
+#include "trigrasp/quality/quality.h"
+#include "trigrasp/random.h"
 
 namespace trigrasp {
 namespace {
@@ -237,6 +241,51 @@ TEST(PlanGrasp, SameSeedSameResultForAnyThreadCount) {
   o.seed = 12;
   const PlanResult other = PlanGrasp(surface, model, o);
   EXPECT_NE(other.contacts[0].alpha1, one.contacts[0].alpha1);
+}
+
+// Threads share a restart's search for its start in blocks of draws, and the K phase in blocks of
+// grasps. With a Thr that takes hundreds of draws to reach, idle threads join the searches still
+// running; every count, the curve and each restart's start are still those of one thread, and Thr
+// is still the best of the K grasps one by one (the random sampler's best of the same grasps).
+TEST(PlanGrasp, SharedDrawSearchesGiveTheOneThreadResult) {
+  const TriangleMesh mesh = Sphere(16, 8);
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  PlannerOptions o = SmallOptions(5);
+  o.K = 400;
+  o.restarts = 3;
+  o.record_curve = true;
+  const PlanResult one = PlanGrasp(surface, model, o);
+  long most = 0;
+  for (const RestartResult& r : one.restarts) most = std::max(most, r.draws);
+  EXPECT_GT(most, 100) << "no search long enough to be shared";
+  EXPECT_EQ(one.threshold, SampleGrasps(surface, model, o, o.K).q);
+  // Restart r's start is the first of its stream's draws, one by one, with Q >= Thr.
+  for (int r = 0; r < o.restarts; ++r) {
+    SCOPED_TRACE("restart " + std::to_string(r));
+    Rng rng = StreamRng(o.seed, static_cast<std::uint64_t>(r) + 1);
+    long draws = 0;
+    std::vector<SurfacePoint> grasp(o.fingers);
+    for (double q = -std::numeric_limits<double>::infinity(); q < one.threshold; ++draws) {
+      std::vector<Contact> contacts;
+      for (auto& p : grasp) {
+        p = surface.RandomLocation(rng);
+        contacts.push_back(surface.ContactAt(p));
+      }
+      q = EvaluateQuality(ContactWrenches(contacts, model)).q;
+    }
+    EXPECT_EQ(one.restarts[r].draws, draws);
+    ASSERT_EQ(one.restarts[r].start.size(), grasp.size());
+    for (int i = 0; i < o.fingers; ++i) {
+      EXPECT_EQ(one.restarts[r].start[i].face, grasp[i].face);
+      EXPECT_EQ(one.restarts[r].start[i].alpha1, grasp[i].alpha1);
+    }
+  }
+  for (int threads : {2, 4, 7}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    o.threads = threads;
+    ExpectSameResult(PlanGrasp(surface, model, o), one);
+  }
 }
 
 // A restart whose draws do not reach Thr within max_draws_per_restart starts from its best draw

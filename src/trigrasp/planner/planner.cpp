@@ -5,8 +5,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
+#include <deque>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -15,6 +16,7 @@
 #include <Eigen/LU>
 
 #include "trigrasp/error.h"
+#include "trigrasp/planner/worker_pool.h"
 
 namespace trigrasp {
 namespace {
@@ -26,8 +28,31 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPruneMargin = 1e-12;
 // Directions kept for the planner-side bound: the nearest facets of the latest accepted grasps.
 constexpr int kMaxBoundDirections = 4;
+// The K phase is evaluated in blocks of this many grasps, and a restart's draws are handed to
+// threads in blocks of this many (see Threshold and DrawSearch). Fixed, so that no count depends
+// on the number of threads.
+constexpr int kThresholdBlock = 50;
+constexpr long kDrawBlock = 16;
 
 using Clock = std::chrono::steady_clock;
+
+// Evaluations counted as the paper counts them, and how each was done.
+struct Tally {
+  long evaluations = 0;
+  long full = 0;    // fully evaluated
+  long pruned = 0;  // proved unable to win without a full evaluation
+
+  void Add(const Tally& other) {
+    evaluations += other.evaluations;
+    full += other.full;
+    pruned += other.pruned;
+  }
+  void AddTo(RestartResult* result) const {
+    result->evaluations += evaluations;
+    result->full_evaluations += full;
+    result->pruned_evaluations += pruned;
+  }
+};
 
 // Everything one thread needs to evaluate grasps that differ from a current one in one finger:
 // the wrench blocks of the fixed fingers are computed once and reused (design.md, issue 6).
@@ -76,7 +101,7 @@ class GraspEvaluator {
 
   // Q of the current grasp with finger i moved to candidate j of the batch, or NaN when proved
   // below `must_beat` (pruned). Counts the evaluation.
-  double EvaluateCandidate(int finger, int j, double must_beat, RestartResult* stats) {
+  double EvaluateCandidate(int finger, int j, double must_beat, Tally* stats) {
     W_candidate_ = W_;
     W_candidate_.middleCols(static_cast<Eigen::Index>(finger) * m_, m_) = batch_blocks_[j];
     last_ = Evaluate(W_candidate_, options_.prune ? must_beat : -kInf);
@@ -84,7 +109,7 @@ class GraspEvaluator {
   }
 
   // Counts a candidate that bound() proved below the value it had to beat.
-  void CountPruned(RestartResult* stats) const { Count(kNaN, stats); }
+  void CountPruned(Tally* stats) const { Count(kNaN, stats); }
 
   // Remembers candidate j, the last one evaluated, as the best of its batch so far.
   void KeepLastAsBest(int j) {
@@ -99,8 +124,7 @@ class GraspEvaluator {
   }
 
   // Q of a whole new grasp, or NaN when proved below `must_beat`. Counts the evaluation.
-  double EvaluateGrasp(const std::vector<SurfacePoint>& grasp, double must_beat,
-                       RestartResult* stats) {
+  double EvaluateGrasp(const std::vector<SurfacePoint>& grasp, double must_beat, Tally* stats) {
     W_candidate_.resize(6, W_.cols());
     for (int i = 0; i < options_.fingers; ++i) {
       ContactWrenchesOf(surface_.ContactAt(grasp[i]), model_, &block_);
@@ -112,12 +136,12 @@ class GraspEvaluator {
   }
 
  private:
-  double Count(double q, RestartResult* stats) const {
+  double Count(double q, Tally* stats) const {
     ++stats->evaluations;
     if (std::isnan(q)) {
-      ++stats->pruned_evaluations;
+      ++stats->pruned;
     } else {
-      ++stats->full_evaluations;
+      ++stats->full;
     }
     return q;
   }
@@ -257,24 +281,57 @@ std::vector<int> RandomPermutation(int n, Rng& rng) {
   return perm;
 }
 
-// The K phase (Algorithm 1, lines 3-7): the best Q of K random grasps. Drawn from stream 0, the
-// same stream as the random sampler, so both start from the same grasps.
-double Threshold(const GraspSurface& surface, const GraspModel& model,
-                 const PlannerOptions& options, RestartResult* stats) {
-  GraspEvaluator evaluator(surface, model, options);
-  Rng rng = StreamRng(options.seed, 0);
+// Runs body(i) for i in [0, count) on `threads` threads; the first exception is rethrown.
+template <typename Body>
+void ParallelFor(int count, int threads, Body body) {
+  std::atomic<int> next{0};
+  RunOnThreads(std::min(threads, count), [&] {
+    for (int i = next++; i < count; i = next++) body(i);
+  });
+}
+
+// The K phase (Algorithm 1, lines 3-7): the best Q of K random grasps, drawn from stream 0, the
+// same stream as the random sampler, so both start from the same grasps. The grasps are evaluated
+// in blocks of kThresholdBlock, each with the best Q of its own block so far as the cutoff, so the
+// blocks can run on any threads and the counts do not depend on how many there are. Thr is that
+// of evaluating the K grasps one by one.
+struct ThresholdPhase {
   double thr = -kInf;
-  for (int k = 0; k < options.K; ++k) {
-    const auto grasp = RandomGrasp(surface, options.fingers, rng);
-    const double q = evaluator.EvaluateGrasp(grasp, thr, stats);
-    if (options.record_curve) stats->evaluated_q.push_back(q);
-    if (!std::isnan(q) && q > thr) {
-      thr = q;
-      stats->start = grasp;
-      stats->start_q = q;
+  Tally tally;
+  std::vector<double> evaluated_q;  // record_curve
+};
+
+ThresholdPhase Threshold(const GraspSurface& surface, const GraspModel& model,
+                         const PlannerOptions& options, int threads) {
+  Rng rng = StreamRng(options.seed, 0);
+  std::vector<std::vector<SurfacePoint>> grasps(options.K);
+  for (auto& g : grasps) g = RandomGrasp(surface, options.fingers, rng);
+
+  struct Block {
+    Tally tally;
+    double best = -kInf;
+    std::vector<double> q;
+  };
+  const int blocks = (options.K + kThresholdBlock - 1) / kThresholdBlock;
+  std::vector<Block> results(blocks);
+  ParallelFor(blocks, threads, [&](int b) {
+    GraspEvaluator evaluator(surface, model, options);
+    Block& block = results[b];
+    const int end = std::min(options.K, (b + 1) * kThresholdBlock);
+    for (int k = b * kThresholdBlock; k < end; ++k) {
+      const double q = evaluator.EvaluateGrasp(grasps[k], block.best, &block.tally);
+      if (options.record_curve) block.q.push_back(q);
+      if (!std::isnan(q)) block.best = std::max(block.best, q);
     }
+  });
+
+  ThresholdPhase phase;
+  for (const Block& block : results) {
+    phase.tally.Add(block.tally);
+    phase.evaluated_q.insert(phase.evaluated_q.end(), block.q.begin(), block.q.end());
+    phase.thr = std::max(phase.thr, block.best);
   }
-  return thr;
+  return phase;
 }
 
 // Algorithm 2: improve finger i with the others fixed until no candidate beats the current value.
@@ -287,7 +344,7 @@ double Improve(int finger, double step, double value, const GraspSurface& surfac
                const PlannerOptions& options, GraspEvaluator* evaluator,
                std::vector<SurfacePoint>* grasp, std::vector<std::set<int>>* visited,
                std::vector<SurfacePoint>* candidates, std::vector<int>* order, Rng& rng,
-               RestartResult* stats) {
+               Tally* tally, RestartResult* stats) {
   if (step < options.min_step) return value;
   for (int moves = 0; moves < options.max_moves_per_improve; ++moves) {
     surface.Candidates((*grasp)[finger], step, rng, candidates);
@@ -304,10 +361,10 @@ double Improve(int finger, double step, double value, const GraspSurface& surfac
     for (const int j : *order) {
       double q;
       if (options.prune && evaluator->bound(j) < best_q - kPruneMargin) {
-        evaluator->CountPruned(stats);
+        evaluator->CountPruned(tally);
         q = kNaN;
       } else {
-        q = evaluator->EvaluateCandidate(finger, j, best_q, stats);
+        q = evaluator->EvaluateCandidate(finger, j, best_q, tally);
       }
       if (options.record_curve) stats->evaluated_q.push_back(q);
       if (!std::isnan(q) && (q > best_q || (best >= 0 && q == best_q && j < best))) {
@@ -327,64 +384,183 @@ double Improve(int finger, double step, double value, const GraspSurface& surfac
   return value;
 }
 
-// One restart of Algorithm 1 (lines 11-23) from stream r + 1 of the seed.
-RestartResult RunRestart(int r, double thr, const GraspSurface& surface, const GraspModel& model,
-                         const PlannerOptions& options) {
-  RestartResult out;
-  Rng rng = StreamRng(options.seed, static_cast<std::uint64_t>(r) + 1);
+// Restart r's search for its starting grasp (Algorithm 1, lines 12-13): random grasps from stream
+// r + 1 of the seed until one reaches Thr. Threads share it: the draws are handed out in blocks of
+// kDrawBlock in the stream's order, any thread evaluates a block, and the search ends at the
+// first draw in that order that reaches Thr. Its start, counts and curve, and the generator's
+// state that the walk goes on with, are those of drawing one by one on one thread; the draws some
+// thread evaluated past that first one are left out of all of them.
+class DrawSearch {
+ public:
+  struct Block {
+    long first = 0;                                 // index of the block's first draw
+    std::vector<std::vector<SurfacePoint>> grasps;  // the block's draws
+    std::vector<double> q;                          // Q of those evaluated, NaN when pruned
+    Tally tally;
+    int pass = -1;  // offset of the first draw that reached Thr, if any
+  };
+
+  DrawSearch(int r, double thr, const GraspSurface& surface, const PlannerOptions& options)
+      : thr_(thr),
+        surface_(surface),
+        options_(options),
+        rng_(StreamRng(options.seed, static_cast<std::uint64_t>(r) + 1)) {}
+
+  // Hands out the next block of draws; false when the search needs no more.
+  bool Claim(Block* block) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const long generated = generated_.load();
+    if (done_ || generated >= options_.max_draws_per_restart || pass_.load() < generated) {
+      return false;
+    }
+    const long count = std::min<long>(kDrawBlock, options_.max_draws_per_restart - generated);
+    pending_.push_back(Pending{generated, false, Block{}, rng_});
+    block->first = generated;
+    block->grasps.resize(count);
+    for (auto& grasp : block->grasps) grasp = RandomGrasp(surface_, options_.fingers, rng_);
+    block->q.clear();
+    block->tally = Tally{};
+    block->pass = -1;
+    generated_.store(generated + count);
+    return true;
+  }
+
+  // Evaluates a claimed block in order, up to its first draw that reaches Thr, or up to a draw
+  // past one that another thread has found.
+  void Evaluate(GraspEvaluator* evaluator, Block* block) {
+    for (std::size_t i = 0; i < block->grasps.size(); ++i) {
+      const long index = block->first + static_cast<long>(i);
+      if (pass_.load(std::memory_order_relaxed) < index) return;
+      const double q = evaluator->EvaluateGrasp(block->grasps[i], thr_, &block->tally);
+      block->q.push_back(q);
+      if (!std::isnan(q) && q >= thr_) {
+        block->pass = static_cast<int>(i);
+        long known = pass_.load();
+        while (index < known && !pass_.compare_exchange_weak(known, index)) {
+        }
+        return;
+      }
+    }
+  }
+
+  // Hands back an evaluated block. True for exactly one call: the one after which the search's
+  // result is known; the caller then goes on with the walk (TakeStart).
+  bool Finish(Block* block) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (done_) return false;
+    for (Pending& p : pending_) {
+      if (p.first == block->first) {
+        p.evaluated = true;
+        std::swap(p.block, *block);
+      }
+    }
+    // Take the evaluated blocks in the stream's order, up to the first draw that reached Thr.
+    while (!pending_.empty() && pending_.front().evaluated) {
+      Pending& p = pending_.front();
+      const Block& b = p.block;
+      const std::size_t evaluated = b.pass >= 0 ? b.pass + 1 : b.q.size();
+      b.tally.AddTo(&out_);
+      out_.draws += static_cast<long>(evaluated);
+      if (options_.record_curve) {
+        out_.evaluated_q.insert(out_.evaluated_q.end(), b.q.begin(), b.q.begin() + evaluated);
+      }
+      if (b.pass >= 0) {
+        start_ = b.grasps[b.pass];
+        // The generator as it was right after this draw.
+        rng_ = p.rng;
+        for (int i = 0; i <= b.pass; ++i) RandomGrasp(surface_, options_.fingers, rng_);
+        done_ = true;
+        pending_.clear();
+        return true;
+      }
+      for (std::size_t i = 0; i < evaluated; ++i) {
+        if (!std::isnan(b.q[i]) && b.q[i] > best_draw_q_) {
+          best_draw_q_ = b.q[i];
+          best_draw_ = b.grasps[i];
+        }
+      }
+      last_draw_ = b.grasps.back();
+      pending_.pop_front();
+    }
+    if (pending_.empty() && generated_.load() >= options_.max_draws_per_restart) {
+      // The safeguard: no draw reached Thr; the walk starts from the best draw.
+      out_.threshold_reached = false;
+      start_ = best_draw_.empty() ? last_draw_ : best_draw_;
+      done_ = true;
+      return true;
+    }
+    return false;
+  }
+
+  // After the Finish that returned true: the start, the restart's counts so far and the
+  // generator to go on with.
+  RestartResult* result() { return &out_; }
+  const std::vector<SurfacePoint>& start() const { return start_; }
+  Rng& rng() { return rng_; }
+
+  // For choosing which search an idle thread helps: started, not over, and how far drawn.
+  void Start() { started_.store(true); }
+  bool open() const {
+    return started_.load() && generated_.load() < options_.max_draws_per_restart &&
+           pass_.load() == kNone;
+  }
+  long generated() const { return generated_.load(); }
+
+ private:
+  struct Pending {
+    long first;
+    bool evaluated;
+    Block block;
+    Rng rng;  // the generator before the block's first draw
+  };
+  static constexpr long kNone = std::numeric_limits<long>::max();
+
+  const double thr_;
+  const GraspSurface& surface_;
+  const PlannerOptions& options_;
+  std::mutex mutex_;
+  Rng rng_;
+  std::atomic<long> generated_{0};
+  std::atomic<long> pass_{kNone};  // the smallest index of a draw found to reach Thr
+  std::atomic<bool> started_{false};
+  bool done_ = false;
+  std::deque<Pending> pending_;  // claimed blocks not yet taken, in the stream's order
+  RestartResult out_;
+  std::vector<SurfacePoint> start_, best_draw_, last_draw_;
+  double best_draw_q_ = -kInf;
+};
+
+// The rest of a restart once its start is known (Algorithm 1, lines 14-23).
+void Walk(const GraspSurface& surface, const GraspModel& model, const PlannerOptions& options,
+          std::vector<SurfacePoint> grasp, Rng& rng, RestartResult* out) {
   GraspEvaluator evaluator(surface, model, options);
   const int n = options.fingers;
-
-  // Lines 12-13: random grasps until one reaches Thr. A draw proved below Thr is pruned.
-  std::vector<SurfacePoint> grasp;
-  double value = -kInf;
-  std::vector<SurfacePoint> best_draw;
-  double best_draw_q = -kInf;
-  for (;;) {
-    auto draw = RandomGrasp(surface, n, rng);
-    ++out.draws;
-    const double q = evaluator.EvaluateGrasp(draw, thr, &out);
-    if (options.record_curve) out.evaluated_q.push_back(q);
-    if (!std::isnan(q) && q >= thr) {
-      grasp = std::move(draw);
-      value = q;
-      break;
-    }
-    if (!std::isnan(q) && q > best_draw_q) {
-      best_draw_q = q;
-      best_draw = draw;
-    }
-    if (out.draws >= options.max_draws_per_restart) {
-      out.threshold_reached = false;
-      grasp = best_draw.empty() ? std::move(draw) : std::move(best_draw);
-      break;
-    }
-  }
-  value = evaluator.SetGrasp(grasp);  // exact, also when the safeguard took a pruned draw
-  out.start = grasp;
-  out.start_q = value;
-  out.accepted_q.push_back(value);
+  double value = evaluator.SetGrasp(grasp);  // exact, also when the safeguard took a pruned draw
+  out->start = grasp;
+  out->start_q = value;
+  out->accepted_q.push_back(value);
 
   std::vector<std::set<int>> visited(n);
-  out.paths.assign(n, {});
+  out->paths.assign(n, {});
   for (int i = 0; i < n; ++i) {
     visited[i].insert(grasp[i].face);
-    out.paths[i].push_back(grasp[i]);
+    out->paths[i].push_back(grasp[i]);
   }
 
-  // Lines 14-23. Best starts at the starting grasp's Q in every restart (the pseudo-code's
-  // -infinity would make the first step update S (v - b) / |v| infinite).
+  // Best starts at the starting grasp's Q in every restart (the pseudo-code's -infinity would
+  // make the first step update S (v - b) / |v| infinite).
   double best = value;
   double step = options.initial_step;
   std::vector<SurfacePoint> candidates;
   std::vector<int> order;
+  Tally tally;
   for (;;) {
-    ++out.rounds;
+    ++out->rounds;
     int improved = 0;
     bool some_finger_failed = false;
     for (const int finger : RandomPermutation(n, rng)) {
       const double v = Improve(finger, step, value, surface, options, &evaluator, &grasp, &visited,
-                               &candidates, &order, rng, &out);
+                               &candidates, &order, rng, &tally, out);
       value = v;
       if (v > best + options.min_improvement) {
         step = std::min(options.max_step, step * (v - best) / std::abs(v));
@@ -394,48 +570,69 @@ RestartResult RunRestart(int r, double thr, const GraspSurface& surface, const G
         some_finger_failed = true;
       }
     }
-    out.improved_fingers.push_back(improved);
+    out->improved_fingers.push_back(improved);
     if (options.convergence == Convergence::kLiteral ? some_finger_failed : improved == 0) break;
     if (step < options.min_step) break;
   }
-  out.final_step = step;
-  out.contacts = grasp;
-  out.q = value;
-  out.triangles_visited.resize(n);
-  for (int i = 0; i < n; ++i) out.triangles_visited[i] = static_cast<int>(visited[i].size());
-  return out;
+  tally.AddTo(out);
+  out->final_step = step;
+  out->contacts = grasp;
+  out->q = value;
+  out->triangles_visited.resize(n);
+  for (int i = 0; i < n; ++i) out->triangles_visited[i] = static_cast<int>(visited[i].size());
+}
+
+// The R restarts (Algorithm 1, lines 11-23) on `threads` threads. A thread takes the next restart
+// not yet started and searches its start; when every restart has been started it helps the search
+// that has drawn the most so far (the one likely to need the most more, the draws being
+// heavy-tailed). The thread whose block ends a search goes on with that restart's walk.
+std::vector<RestartResult> RunRestarts(double thr, const GraspSurface& surface,
+                                       const GraspModel& model, const PlannerOptions& options,
+                                       int threads) {
+  const int R = options.restarts;
+  std::vector<std::unique_ptr<DrawSearch>> searches(R);
+  for (int r = 0; r < R; ++r) searches[r] = std::make_unique<DrawSearch>(r, thr, surface, options);
+  std::vector<RestartResult> results(R);
+  std::atomic<int> next{0};
+  std::atomic<bool> failed{false};
+  RunOnThreads(threads, [&] {
+    try {
+      GraspEvaluator draws(surface, model, options);  // never holds a grasp: no remembered normals
+      DrawSearch::Block block;
+      while (!failed.load()) {
+        int r = next++;
+        if (r < R) {
+          searches[r]->Start();
+        } else {
+          r = -1;
+          for (int k = 0; k < R; ++k) {
+            if (searches[k]->open() &&
+                (r < 0 || searches[k]->generated() > searches[r]->generated()))
+              r = k;
+          }
+          if (r < 0) return;
+        }
+        DrawSearch& search = *searches[r];
+        while (!failed.load() && search.Claim(&block)) {
+          search.Evaluate(&draws, &block);
+          if (search.Finish(&block)) {
+            results[r] = std::move(*search.result());
+            Walk(surface, model, options, search.start(), search.rng(), &results[r]);
+            break;
+          }
+        }
+      }
+    } catch (...) {
+      failed.store(true);
+      throw;
+    }
+  });
+  return results;
 }
 
 int ThreadCount(int requested, int work) {
   int t = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
   return std::max(1, std::min(t, work));
-}
-
-// Runs body(i) for i in [0, count) on `threads` threads; the first exception is rethrown.
-template <typename Body>
-void ParallelFor(int count, int threads, Body body) {
-  if (threads <= 1) {
-    for (int i = 0; i < count; ++i) body(i);
-    return;
-  }
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) {
-    pool.emplace_back([&] {
-      for (int i = next++; i < count; i = next++) {
-        try {
-          body(i);
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(error_mutex);
-          if (!error) error = std::current_exception();
-        }
-      }
-    });
-  }
-  for (auto& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
 }
 
 void AppendCurve(const std::vector<double>& evaluated_q, double* best, std::vector<double>* curve) {
@@ -484,20 +681,19 @@ PlanResult PlanGrasp(const GraspSurface& surface, const GraspModel& model,
   if (surface.num_elements() < 1) throw InputError("the surface has no elements to grasp");
   const auto t0 = Clock::now();
 
-  RestartResult k_phase;
-  const double thr = Threshold(surface, model, options, &k_phase);
+  const int threads = ThreadCount(options.threads, options.restarts);
+  const ThresholdPhase k_phase = Threshold(surface, model, options, threads);
+  const double thr = k_phase.thr;
 
   PlanResult result;
   result.threshold = thr;
-  result.restarts.resize(options.restarts);
-  ParallelFor(options.restarts, ThreadCount(options.threads, options.restarts),
-              [&](int r) { result.restarts[r] = RunRestart(r, thr, surface, model, options); });
+  result.restarts = RunRestarts(thr, surface, model, options, threads);
 
   const int n = options.fingers;
   std::vector<std::set<int>> visited_all(n);
-  result.evaluations = k_phase.evaluations;
-  result.full_evaluations = k_phase.full_evaluations;
-  result.pruned_evaluations = k_phase.pruned_evaluations;
+  result.evaluations = k_phase.tally.evaluations;
+  result.full_evaluations = k_phase.tally.full;
+  result.pruned_evaluations = k_phase.tally.pruned;
   std::vector<std::string> notes;
   for (int r = 0; r < options.restarts; ++r) {
     const RestartResult& rr = result.restarts[r];
@@ -547,7 +743,7 @@ PlanResult SampleGrasps(const GraspSurface& surface, const GraspModel& model,
   const auto t0 = Clock::now();
   GraspEvaluator evaluator(surface, model, options);
   Rng rng = StreamRng(options.seed, 0);  // the planner's K phase draws the same first grasps
-  RestartResult stats;
+  Tally stats;
   PlanResult result;
   double best = -kInf;
   for (long e = 0; e < evaluations; ++e) {
@@ -563,8 +759,8 @@ PlanResult SampleGrasps(const GraspSurface& surface, const GraspModel& model,
   result.force_closure = best > 0.0;
   result.threshold = best;
   result.evaluations = stats.evaluations;
-  result.full_evaluations = stats.full_evaluations;
-  result.pruned_evaluations = stats.pruned_evaluations;
+  result.full_evaluations = stats.full;
+  result.pruned_evaluations = stats.pruned;
   result.triangles_visited.assign(options.fingers, 1);
   result.triangles_visited_all.assign(options.fingers, 1);
   result.seconds = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -1,0 +1,14 @@
+#pragma once
+
+#include <functional>
+
+namespace trigrasp {
+
+// Runs work() on `threads` threads at once, the calling thread among them, and returns when all
+// have returned; the first exception thrown is rethrown. The threads other than the caller come
+// from a process-wide pool that is started on first use and kept, so a call does not pay for
+// creating threads or for warming their thread-local workspaces. Calls made while the pool is busy
+// (from several threads, or from inside work()) run on threads of their own instead.
+void RunOnThreads(int threads, const std::function<void()>& work);
+
+}  // namespace trigrasp
