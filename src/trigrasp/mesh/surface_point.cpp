@@ -32,15 +32,16 @@ void SurfacePoint::Validate(const TriangleMesh& mesh) const {
   if (face < 0 || face >= mesh.num_faces())
     throw InputError("surface point: face " + std::to_string(face) + " out of range (" +
                      std::to_string(mesh.num_faces()) + " faces)");
-  const std::string where = "surface point on face " + std::to_string(face) + ": ";
+  // Built only for a message: this check runs for every contact the planner evaluates.
+  const auto where = [&] { return "surface point on face " + std::to_string(face) + ": "; };
   if (!std::isfinite(alpha1) || !std::isfinite(alpha2))
-    throw InputError(where + "non-finite coordinates (" + Num(alpha1) + ", " + Num(alpha2) + ")");
+    throw InputError(where() + "non-finite coordinates (" + Num(alpha1) + ", " + Num(alpha2) + ")");
   if (alpha1 < -kCoordinateTolerance)
-    throw InputError(where + "alpha1 = " + Num(alpha1) + " is below -1e-4");
+    throw InputError(where() + "alpha1 = " + Num(alpha1) + " is below -1e-4");
   if (alpha2 < -kCoordinateTolerance)
-    throw InputError(where + "alpha2 = " + Num(alpha2) + " is below -1e-4");
+    throw InputError(where() + "alpha2 = " + Num(alpha2) + " is below -1e-4");
   if (alpha1 + alpha2 > 1.0 + kCoordinateTolerance)
-    throw InputError(where + "alpha1 + alpha2 = " + Num(alpha1 + alpha2) + " exceeds 1 + 1e-4");
+    throw InputError(where() + "alpha1 + alpha2 = " + Num(alpha1 + alpha2) + " exceeds 1 + 1e-4");
 }
 
 Eigen::Vector3d SurfacePoint::Position(const TriangleMesh& mesh) const {

@@ -124,7 +124,8 @@ Workspace& ThreadWorkspace() {
   return workspace;
 }
 
-bool AllFinite(const Wrenches& W) { return W.allFinite(); }
+// 0 x is 0 unless x is infinite or NaN; unlike allFinite() this has no branch per entry.
+bool AllFinite(const Wrenches& W) { return (W.array() * 0.0).sum() == 0.0; }
 
 template <class Support>
 class Solver {
@@ -713,11 +714,13 @@ QualityResult FastQuality(const Wrenches& W, const QualityOptions& options) {
     centroid.setZero();
     for (Eigen::Index g = 0; g < W.cols(); g += options.group_size) {
       centroid += W.middleCols(g, options.group_size).rowwise().mean();
-      scale += W.middleCols(g, options.group_size).colwise().norm().maxCoeff();
+      scale += std::sqrt(W.middleCols(g, options.group_size).colwise().squaredNorm().maxCoeff());
     }
   } else {
     centroid = W.rowwise().mean();
-    scale = W.colwise().norm().maxCoeff();
+    // The largest norm, with one square root (sqrt is monotone and correctly rounded, so this
+    // is the same number as the largest of the norms).
+    scale = std::sqrt(W.colwise().squaredNorm().maxCoeff());
   }
   if (scale == 0.0) {
     // Every wrench is zero: a single point at the origin, a lower-dimensional hull containing it.

@@ -19,11 +19,15 @@ namespace {
 
 void ValidateWrenches(const Wrenches& W, const QualityOptions& options) {
   if (W.cols() == 0) throw InputError("no wrenches (N = 0)");
-  for (Eigen::Index i = 0; i < W.cols(); ++i) {
-    for (int k = 0; k < 6; ++k) {
-      if (!std::isfinite(W(k, i))) {
-        throw InputError("wrench " + std::to_string(i) + " entry " + std::to_string(k) +
-                         " is not finite");
+  // A branch-free check first (0 x is 0 unless x is infinite or NaN): this runs for every grasp
+  // the planner evaluates.
+  if (!((W.array() * 0.0).sum() == 0.0)) {
+    for (Eigen::Index i = 0; i < W.cols(); ++i) {
+      for (int k = 0; k < 6; ++k) {
+        if (!std::isfinite(W(k, i))) {
+          throw InputError("wrench " + std::to_string(i) + " entry " + std::to_string(k) +
+                           " is not finite");
+        }
       }
     }
   }
