@@ -54,12 +54,12 @@ void ContactWrenchesOf(const Contact& contact, const GraspModel& model, Wrenches
         << contact.n_out.y() << ", " << contact.n_out.z() << "]";
     throw InputError(why.str());
   }
-  const Eigen::Matrix3Xd d = FrictionCone(-contact.n_out, model.mu, model.cone_edges);
+  if (model.cone_edges >= 3) out->resize(6, model.cone_edges);  // FrictionCone rejects fewer
+  FrictionCone(-contact.n_out, model.mu, model.cone_edges, out->topRows<3>());
   const Eigen::Vector3d r = (contact.p - model.torque_origin) / model.torque_scale;
-  out->resize(6, d.cols());
-  for (int j = 0; j < d.cols(); ++j) {
-    out->col(j).head<3>() = d.col(j);
-    out->col(j).tail<3>() = r.cross(d.col(j));
+  for (Eigen::Index j = 0; j < out->cols(); ++j) {
+    const Eigen::Vector3d d = out->col(j).head<3>();
+    out->col(j).tail<3>() = r.cross(d);
   }
 }
 

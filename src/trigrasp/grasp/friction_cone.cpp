@@ -1,8 +1,10 @@
 #include "trigrasp/grasp/friction_cone.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include "trigrasp/error.h"
@@ -50,6 +52,13 @@ void TangentFrame(const Eigen::Vector3d& n, Eigen::Vector3d* t1, Eigen::Vector3d
 }
 
 Eigen::Matrix3Xd FrictionCone(const Eigen::Vector3d& n_in, double mu, int m) {
+  Eigen::Matrix3Xd edges(3, std::max(m, 0));
+  FrictionCone(n_in, mu, m, edges);
+  return edges;
+}
+
+void FrictionCone(const Eigen::Vector3d& n_in, double mu, int m,
+                  Eigen::Ref<Eigen::Matrix3Xd, 0, Eigen::OuterStride<>> edges) {
   if (!(std::isfinite(mu) && mu >= 0.0)) {
     std::ostringstream out;
     out.precision(17);
@@ -62,12 +71,14 @@ Eigen::Matrix3Xd FrictionCone(const Eigen::Vector3d& n_in, double mu, int m) {
   }
   Eigen::Vector3d t1, t2;
   TangentFrame(n_in, &t1, &t2);
+  if (edges.cols() != m) {
+    throw InputError("friction cone: " + std::to_string(edges.cols()) + " columns for " +
+                     std::to_string(m) + " edges");
+  }
   const std::vector<Eigen::Vector2d>& angles = ConeAngles(m);
-  Eigen::Matrix3Xd edges(3, m);
   for (int j = 0; j < m; ++j) {
     edges.col(j) = n_in + mu * (angles[j].x() * t1 + angles[j].y() * t2);
   }
-  return edges;
 }
 
 }  // namespace trigrasp

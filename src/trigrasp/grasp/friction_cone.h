@@ -15,4 +15,9 @@ void TangentFrame(const Eigen::Vector3d& n, Eigen::Vector3d* t1, Eigen::Vector3d
 // Sec. III says. Throws InputError unless mu >= 0, m >= 3 and n_in has unit length within 1e-6.
 Eigen::Matrix3Xd FrictionCone(const Eigen::Vector3d& n_in, double mu, int m);
 
+// The same edges written into `edges` (3 by m, e.g. the force rows of a wrench matrix), so that
+// callers building wrenches for many contacts need no temporary.
+void FrictionCone(const Eigen::Vector3d& n_in, double mu, int m,
+                  Eigen::Ref<Eigen::Matrix3Xd, 0, Eigen::OuterStride<>> edges);
+
 }  // namespace trigrasp

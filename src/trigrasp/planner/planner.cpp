@@ -268,10 +268,11 @@ class GraspEvaluator {
   std::array<int, 6> facet_columns_ = {-1, -1, -1, -1, -1, -1};
 };
 
-std::vector<SurfacePoint> RandomGrasp(const GraspSurface& surface, int fingers, Rng& rng) {
-  std::vector<SurfacePoint> grasp(fingers);
-  for (auto& p : grasp) p = surface.RandomLocation(rng);
-  return grasp;
+// A uniform random grasp of `fingers` locations, into `grasp` (reusing its storage).
+void RandomGrasp(const GraspSurface& surface, int fingers, Rng& rng,
+                 std::vector<SurfacePoint>* grasp) {
+  grasp->resize(fingers);
+  for (auto& p : *grasp) p = surface.RandomLocation(rng);
 }
 
 std::vector<int> RandomPermutation(int n, Rng& rng) {
@@ -305,7 +306,7 @@ ThresholdPhase Threshold(const GraspSurface& surface, const GraspModel& model,
                          const PlannerOptions& options, int threads) {
   Rng rng = StreamRng(options.seed, 0);
   std::vector<std::vector<SurfacePoint>> grasps(options.K);
-  for (auto& g : grasps) g = RandomGrasp(surface, options.fingers, rng);
+  for (auto& g : grasps) RandomGrasp(surface, options.fingers, rng, &g);
 
   struct Block {
     Tally tally;
@@ -417,7 +418,7 @@ class DrawSearch {
     pending_.push_back(Pending{generated, false, Block{}, rng_});
     block->first = generated;
     block->grasps.resize(count);
-    for (auto& grasp : block->grasps) grasp = RandomGrasp(surface_, options_.fingers, rng_);
+    for (auto& grasp : block->grasps) RandomGrasp(surface_, options_.fingers, rng_, &grasp);
     block->q.clear();
     block->tally = Tally{};
     block->pass = -1;
@@ -468,7 +469,8 @@ class DrawSearch {
         start_ = b.grasps[b.pass];
         // The generator as it was right after this draw.
         rng_ = p.rng;
-        for (int i = 0; i <= b.pass; ++i) RandomGrasp(surface_, options_.fingers, rng_);
+        std::vector<SurfacePoint> replay;
+        for (int i = 0; i <= b.pass; ++i) RandomGrasp(surface_, options_.fingers, rng_, &replay);
         done_ = true;
         pending_.clear();
         return true;
@@ -746,8 +748,9 @@ PlanResult SampleGrasps(const GraspSurface& surface, const GraspModel& model,
   Tally stats;
   PlanResult result;
   double best = -kInf;
+  std::vector<SurfacePoint> grasp;
   for (long e = 0; e < evaluations; ++e) {
-    auto grasp = RandomGrasp(surface, options.fingers, rng);
+    RandomGrasp(surface, options.fingers, rng, &grasp);
     const double q = evaluator.EvaluateGrasp(grasp, best, &stats);
     if (!std::isnan(q) && (result.contacts.empty() || q > best)) {
       best = q;
