@@ -85,6 +85,24 @@ TEST(FrictionCone, EdgesAreEvenlySpacedCounterClockwiseFromT1) {
   }
 }
 
+// Written into the force rows of a wrench matrix, the edges have the same bits, and the torque
+// rows are left alone.
+TEST(FrictionCone, WritesTheSameEdgesIntoABlock) {
+  Rng rng(9);
+  const Eigen::Vector3d n = RandomUnit(rng);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> W =
+      Eigen::Matrix<double, 6, Eigen::Dynamic>::Constant(6, 8, 7.0);
+  FrictionCone(n, 0.4, 8, W.topRows<3>());
+  const Eigen::Matrix3Xd d = FrictionCone(n, 0.4, 8);
+  for (int j = 0; j < 8; ++j) {
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(W(k, j), d(k, j));
+    for (int k = 3; k < 6; ++k) EXPECT_EQ(W(k, j), 7.0);
+  }
+  Eigen::Matrix<double, 6, Eigen::Dynamic> wrong(6, 5);
+  EXPECT_THAT([&] { FrictionCone(n, 0.4, 8, wrong.topRows<3>()); },
+              ThrowsMessage<InputError>(HasSubstr("friction cone: 5 columns for 8 edges")));
+}
+
 TEST(FrictionCone, RejectsBadArguments) {
   const Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
   EXPECT_THAT([&] { FrictionCone(n, -0.1, 8); },
