@@ -445,7 +445,7 @@ class DrawSearch {
   }
 
   // Hands back an evaluated block. True for exactly one call: the one after which the search's
-  // result is known; the caller then goes on with the walk (TakeStart).
+  // result is known; the caller then goes on with the walk from start() and rng().
   bool Finish(Block* block) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (done_) return false;

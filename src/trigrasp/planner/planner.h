@@ -46,7 +46,9 @@ struct PlannerOptions {
   // Safeguards against an endless loop; reaching one is reported in the result.
   long max_draws_per_restart = 1000000;  // random grasps drawn to pass Thr
   int max_moves_per_improve = 100000;    // accepted moves of one finger in one Improve call
-  int threads = 0;                       // 0: all cores
+  // 0: all cores. Threads take restarts, help the searches for a start still running once none
+  // is left, and share the K phase; the result and every count are the same for any number.
+  int threads = 0;
   std::uint64_t seed = 1;
   bool record_curve = false;  // best-so-far Q after every evaluation, for Fig. 7
 
