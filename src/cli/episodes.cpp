@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "trigrasp/error.h"
+#include "trigrasp/planner/worker_pool.h"
 
 namespace trigrasp::cli {
 namespace {
@@ -133,10 +134,7 @@ int RunEpisodes(const EpisodeBatch& batch,
   int threads =
       batch.threads > 0 ? batch.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::max(1, std::min<int>(threads, static_cast<int>(todo.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
+  RunOnThreads(threads, worker);
   if (append.is_open()) append.close();
   if (error) std::rethrow_exception(error);
 
