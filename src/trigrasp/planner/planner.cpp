@@ -415,7 +415,7 @@ class DrawSearch {
       return false;
     }
     const long count = std::min<long>(kDrawBlock, options_.max_draws_per_restart - generated);
-    pending_.push_back(Pending{generated, false, Block{}, rng_});
+    pending_.push_back(Pending{generated, false, rng_, {}});
     block->first = generated;
     block->grasps.resize(count);
     for (auto& grasp : block->grasps) RandomGrasp(surface_, options_.fingers, rng_, &grasp);
@@ -444,29 +444,27 @@ class DrawSearch {
     }
   }
 
-  // Hands back an evaluated block. True for exactly one call: the one after which the search's
-  // result is known; the caller then goes on with the walk from start() and rng().
-  bool Finish(Block* block) {
+  // Hands back an evaluated block (the caller keeps its storage for the next one). True for
+  // exactly one call: the one after which the search's result is known; the caller then goes on
+  // with the walk from start() and rng().
+  bool Finish(const Block& block) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (done_) return false;
     for (Pending& p : pending_) {
-      if (p.first == block->first) {
+      if (p.first == block.first) {
         p.evaluated = true;
-        std::swap(p.block, *block);
+        Summarize(block, &p.summary);
       }
     }
     // Take the evaluated blocks in the stream's order, up to the first draw that reached Thr.
     while (!pending_.empty() && pending_.front().evaluated) {
-      Pending& p = pending_.front();
-      const Block& b = p.block;
-      const std::size_t evaluated = b.pass >= 0 ? b.pass + 1 : b.q.size();
+      const Pending& p = pending_.front();
+      const Summary& b = p.summary;
       b.tally.AddTo(&out_);
-      out_.draws += static_cast<long>(evaluated);
-      if (options_.record_curve) {
-        out_.evaluated_q.insert(out_.evaluated_q.end(), b.q.begin(), b.q.begin() + evaluated);
-      }
+      out_.draws += b.evaluated;
+      out_.evaluated_q.insert(out_.evaluated_q.end(), b.q.begin(), b.q.end());
       if (b.pass >= 0) {
-        start_ = b.grasps[b.pass];
+        start_ = b.pass_grasp;
         // The generator as it was right after this draw.
         rng_ = p.rng;
         std::vector<SurfacePoint> replay;
@@ -475,13 +473,11 @@ class DrawSearch {
         pending_.clear();
         return true;
       }
-      for (std::size_t i = 0; i < evaluated; ++i) {
-        if (!std::isnan(b.q[i]) && b.q[i] > best_draw_q_) {
-          best_draw_q_ = b.q[i];
-          best_draw_ = b.grasps[i];
-        }
+      if (b.best_q > best_draw_q_) {
+        best_draw_q_ = b.best_q;
+        best_draw_ = b.best_grasp;
       }
-      last_draw_ = b.grasps.back();
+      last_draw_ = b.last_grasp;
       pending_.pop_front();
     }
     if (pending_.empty() && generated_.load() >= options_.max_draws_per_restart) {
@@ -509,12 +505,42 @@ class DrawSearch {
   long generated() const { return generated_.load(); }
 
  private:
+  // What the search keeps of an evaluated block: its counts, and the few draws it may need.
+  struct Summary {
+    Tally tally;
+    long evaluated = 0;     // draws evaluated up to and including the first that reached Thr
+    std::vector<double> q;  // record_curve: their Q, NaN when pruned
+    int pass = -1;
+    std::vector<SurfacePoint> pass_grasp;  // the draw that reached Thr
+    double best_q = -kInf;                 // otherwise the best draw (the earliest on a tie)
+    std::vector<SurfacePoint> best_grasp, last_grasp;
+  };
   struct Pending {
     long first;
     bool evaluated;
-    Block block;
     Rng rng;  // the generator before the block's first draw
+    Summary summary;
   };
+
+  void Summarize(const Block& block, Summary* summary) const {
+    summary->tally = block.tally;
+    summary->pass = block.pass;
+    summary->evaluated = static_cast<long>(block.q.size());
+    if (options_.record_curve) summary->q = block.q;
+    if (block.pass >= 0) {
+      summary->pass_grasp = block.grasps[block.pass];
+      return;
+    }
+    int best = -1;
+    for (std::size_t i = 0; i < block.q.size(); ++i) {
+      if (!std::isnan(block.q[i]) && block.q[i] > summary->best_q) {
+        summary->best_q = block.q[i];
+        best = static_cast<int>(i);
+      }
+    }
+    if (best >= 0) summary->best_grasp = block.grasps[best];
+    summary->last_grasp = block.grasps.back();
+  }
   static constexpr long kNone = std::numeric_limits<long>::max();
 
   const double thr_;
@@ -617,7 +643,7 @@ std::vector<RestartResult> RunRestarts(double thr, const GraspSurface& surface,
         DrawSearch& search = *searches[r];
         while (!failed.load() && search.Claim(&block)) {
           search.Evaluate(&draws, &block);
-          if (search.Finish(&block)) {
+          if (search.Finish(block)) {
             results[r] = std::move(*search.result());
             Walk(surface, model, options, search.start(), search.rng(), &results[r]);
             break;
