@@ -101,6 +101,13 @@ struct RidgeSlot {
   int slot;
 };
 
+// A slot of the ridge-pairing table: the key is kept beside the ridge's index so that a probe
+// reads one cache line.
+struct TableSlot {
+  std::uint64_t key;
+  int ridge;  // -1: empty
+};
+
 struct Horizon {
   int visible;  // the removed facet
   int slot;     // its slot opposite the vertex not on the ridge
@@ -115,7 +122,7 @@ struct Workspace {
   std::vector<int> stack;
   std::vector<Horizon> horizon;
   std::vector<RidgeSlot> ridges;
-  std::vector<int> table;
+  std::vector<TableSlot> table;
   std::vector<int> created;
 };
 
@@ -549,20 +556,22 @@ bool Solver<Support>::AddVertex(int from_facet, const Wrench& point, std::string
     ws_.created.push_back(ni);
   }
   // Each new ridge through the apex is shared by exactly two new facets: pair them through an
-  // open-addressing table keyed by the ridge's other four vertices.
-  std::size_t size = 16;
-  while (size < 2 * ws_.ridges.size()) size *= 2;
-  ws_.table.assign(size, -1);
+  // open-addressing table keyed by the ridge's other four vertices, with Fibonacci hashing (the
+  // top bits of key * 2^64 / phi, which depend on every bit of the key).
+  int bits = 4;
+  while ((std::size_t{1} << bits) < 2 * ws_.ridges.size()) ++bits;
+  const std::size_t size = std::size_t{1} << bits;
+  ws_.table.assign(size, TableSlot{0, -1});
   for (int r = 0; r < static_cast<int>(ws_.ridges.size()); ++r) {
     const std::uint64_t key = ws_.ridges[r].key;
-    std::size_t h = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 32) & (size - 1);
-    while (ws_.table[h] >= 0 && ws_.ridges[ws_.table[h]].key != key) h = (h + 1) & (size - 1);
-    if (ws_.table[h] < 0) {
-      ws_.table[h] = r;
+    std::size_t h = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> (64 - bits));
+    while (ws_.table[h].ridge >= 0 && ws_.table[h].key != key) h = (h + 1) & (size - 1);
+    if (ws_.table[h].ridge < 0) {
+      ws_.table[h] = TableSlot{key, r};
       ws_.ridges[r].facet = ~ws_.ridges[r].facet;  // unmatched so far
       continue;
     }
-    RidgeSlot& first = ws_.ridges[ws_.table[h]];
+    RidgeSlot& first = ws_.ridges[ws_.table[h].ridge];
     if (first.facet >= 0) {
       *why = "horizon is not a closed ridge cycle";
       return false;
