@@ -95,17 +95,13 @@ struct Facet {
   bool visible = false;
 };
 
-struct RidgeSlot {
-  std::uint64_t key;  // the four vertices of the ridge other than the new apex, sorted
-  int facet;
-  int slot;
-};
-
-// A slot of the ridge-pairing table: the key is kept beside the ridge's index so that a probe
-// reads one cache line.
+// A slot of the ridge-pairing table: a ridge of a new facet, by its key (the ridge's vertices
+// other than the apex), the facet and the facet's slot opposite the ridge.
 struct TableSlot {
   std::uint64_t key;
-  int ridge;  // -1: empty
+  int facet;  // -1: empty
+  int slot;
+  bool paired;  // the ridge's second facet has been seen
 };
 
 struct Horizon {
@@ -121,9 +117,7 @@ struct Workspace {
   std::vector<std::pair<double, int>> heap;
   std::vector<int> stack;
   std::vector<Horizon> horizon;
-  std::vector<RidgeSlot> ridges;
   std::vector<TableSlot> table;
-  std::vector<int> created;
 };
 
 Workspace& ThreadWorkspace() {
@@ -516,8 +510,17 @@ bool Solver<Support>::AddVertex(int from_facet, const Wrench& point, std::string
     *why = "too many polytope facets";
     return false;
   }
-  ws_.ridges.clear();
-  ws_.created.clear();
+  // Each new ridge through the apex is shared by exactly two new facets: pair them through an
+  // open-addressing table keyed by the ridge's other four vertices, filled as the facets are made,
+  // with Fibonacci hashing (the top bits of key * 2^64 / phi, which depend on every bit of the
+  // key).
+  const std::size_t ridges = 5 * ws_.horizon.size();
+  int bits = 4;
+  while ((std::size_t{1} << bits) < 2 * ridges) ++bits;
+  const std::size_t size = std::size_t{1} << bits;
+  ws_.table.assign(size, TableSlot{0, -1, 0, false});
+  std::size_t pairs = 0;
+  const int first_new = static_cast<int>(facets.size());
   for (const Horizon& h : ws_.horizon) {
     const int ni = static_cast<int>(facets.size());
     facets.emplace_back();
@@ -551,45 +554,31 @@ bool Solver<Support>::AddVertex(int from_facet, const Wrench& point, std::string
       const std::uint64_t key =
           (static_cast<std::uint64_t>(ids[0]) << 48) | (static_cast<std::uint64_t>(ids[1]) << 32) |
           (static_cast<std::uint64_t>(ids[2]) << 16) | static_cast<std::uint64_t>(ids[3]);
-      ws_.ridges.push_back({key, ni, t});
+      std::size_t slot = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> (64 - bits));
+      while (ws_.table[slot].facet >= 0 && ws_.table[slot].key != key)
+        slot = (slot + 1) & (size - 1);
+      TableSlot& entry = ws_.table[slot];
+      if (entry.facet < 0) {
+        entry = TableSlot{key, ni, t, false};
+        continue;
+      }
+      if (entry.paired) {
+        *why = "horizon is not a closed ridge cycle";
+        return false;
+      }
+      entry.paired = true;
+      ++pairs;
+      facets[entry.facet].neighbour[entry.slot] = ni;
+      facets[ni].neighbour[t] = entry.facet;
     }
-    ws_.created.push_back(ni);
   }
-  // Each new ridge through the apex is shared by exactly two new facets: pair them through an
-  // open-addressing table keyed by the ridge's other four vertices, with Fibonacci hashing (the
-  // top bits of key * 2^64 / phi, which depend on every bit of the key).
-  int bits = 4;
-  while ((std::size_t{1} << bits) < 2 * ws_.ridges.size()) ++bits;
-  const std::size_t size = std::size_t{1} << bits;
-  ws_.table.assign(size, TableSlot{0, -1});
-  for (int r = 0; r < static_cast<int>(ws_.ridges.size()); ++r) {
-    const std::uint64_t key = ws_.ridges[r].key;
-    std::size_t h = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> (64 - bits));
-    while (ws_.table[h].ridge >= 0 && ws_.table[h].key != key) h = (h + 1) & (size - 1);
-    if (ws_.table[h].ridge < 0) {
-      ws_.table[h] = TableSlot{key, r};
-      ws_.ridges[r].facet = ~ws_.ridges[r].facet;  // unmatched so far
-      continue;
-    }
-    RidgeSlot& first = ws_.ridges[ws_.table[h].ridge];
-    if (first.facet >= 0) {
-      *why = "horizon is not a closed ridge cycle";
-      return false;
-    }
-    first.facet = ~first.facet;
-    const RidgeSlot& second = ws_.ridges[r];
-    facets[first.facet].neighbour[first.slot] = second.facet;
-    facets[second.facet].neighbour[second.slot] = first.facet;
-  }
-  for (const RidgeSlot& r : ws_.ridges) {
-    if (r.facet < 0) {
-      *why = "horizon is not a closed ridge cycle";
-      return false;
-    }
+  if (2 * pairs != ridges) {
+    *why = "horizon is not a closed ridge cycle";
+    return false;
   }
   for (const int fi : ws_.stack) facets[fi].alive = false;
-  for (std::size_t i = 0; i < ws_.created.size(); ++i) {
-    const int ni = ws_.created[i];
+  for (std::size_t i = 0; i < ws_.horizon.size(); ++i) {
+    const int ni = first_new + static_cast<int>(i);
     if (!MakeConeFacet(ni, ws_.horizon[i].visible, ws_.horizon[i].outside)) {
       *why = "ill-conditioned facet";
       return false;
