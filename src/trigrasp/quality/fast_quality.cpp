@@ -182,6 +182,7 @@ class Solver {
   Wrench interior_ = Wrench::Zero();
   int iterations_ = 0;
   int facets_created_ = 0;
+  double upper_ = std::numeric_limits<double>::infinity();  // least support value in Expand
   int stamp_ = 0;
   std::string failure_;
   bool failed_ = false;
@@ -584,6 +585,9 @@ bool Solver<Support>::AddVertex(int from_facet, const Wrench& point, std::string
       return false;
     }
     ++facets_created_;
+    // A facet farther than a known upper bound on Q is never the nearest alive one (the polytope,
+    // inside the hull, always has a facet no farther than Q), so it is never popped: leave it out.
+    if (facets[ni].offset > upper_ + tol) continue;
     ws_.heap.emplace_back(facets[ni].offset, ni);
     std::push_heap(ws_.heap.begin(), ws_.heap.end(), std::greater<>());
   }
@@ -637,6 +641,7 @@ typename Solver<Support>::Status Solver<Support>::Expand(QualityResult* result) 
     const double offset = ws_.facets[fi].offset;
     ++iterations_;
     h = support_(normal, &s);
+    upper_ = std::min(upper_, h);  // Q <= h(u) for every unit u
     if (h - offset <= tol) {
       // The answer's plane is solved from the facet's vertices, not inherited from its parents.
       if (!MakeFacet(fi)) {
