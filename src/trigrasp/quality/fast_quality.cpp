@@ -85,6 +85,9 @@ struct LinfSupport {
 };
 
 struct Facet {
+  // User-provided, so that facets.emplace_back() runs only the member initializers below instead
+  // of first zeroing the whole object (value-initialization of an aggregate-like class).
+  Facet() {}
   Wrench normal = Wrench::Zero();         // unit, outward
   double offset = 0.0;                    // normal . x on the facet's plane
   int vertex[6] = {0, 0, 0, 0, 0, 0};     // ascending (the apex of a new facet is the newest)
@@ -96,12 +99,14 @@ struct Facet {
 };
 
 // A slot of the ridge-pairing table: a ridge of a new facet, by its key (the ridge's vertices
-// other than the apex), the facet and the facet's slot opposite the ridge.
+// other than the apex), the facet and the facet's slot opposite the ridge. A slot is in use only
+// when its stamp is the table's current one, so the table is never cleared.
 struct TableSlot {
-  std::uint64_t key;
-  int facet;  // -1: empty
-  int slot;
-  bool paired;  // the ridge's second facet has been seen
+  std::uint64_t key = 0;
+  std::int32_t facet = -1;
+  std::int16_t slot = 0;
+  bool paired = false;  // the ridge's second facet has been seen
+  std::uint32_t stamp = 0;
 };
 
 struct Horizon {
@@ -118,6 +123,7 @@ struct Workspace {
   std::vector<int> stack;
   std::vector<Horizon> horizon;
   std::vector<TableSlot> table;
+  std::uint32_t table_stamp = 0;
 };
 
 Workspace& ThreadWorkspace() {
@@ -519,7 +525,12 @@ bool Solver<Support>::AddVertex(int from_facet, const Wrench& point, std::string
   int bits = 4;
   while ((std::size_t{1} << bits) < 2 * ridges) ++bits;
   const std::size_t size = std::size_t{1} << bits;
-  ws_.table.assign(size, TableSlot{0, -1, 0, false});
+  if (ws_.table.size() < size) ws_.table.resize(size);
+  if (++ws_.table_stamp == 0) {  // wrapped around: clear the stamps once
+    for (TableSlot& slot : ws_.table) slot.stamp = 0;
+    ws_.table_stamp = 1;
+  }
+  const std::uint32_t stamp = ws_.table_stamp;
   std::size_t pairs = 0;
   const int first_new = static_cast<int>(facets.size());
   for (const Horizon& h : ws_.horizon) {
@@ -556,11 +567,11 @@ bool Solver<Support>::AddVertex(int from_facet, const Wrench& point, std::string
           (static_cast<std::uint64_t>(ids[0]) << 48) | (static_cast<std::uint64_t>(ids[1]) << 32) |
           (static_cast<std::uint64_t>(ids[2]) << 16) | static_cast<std::uint64_t>(ids[3]);
       std::size_t slot = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> (64 - bits));
-      while (ws_.table[slot].facet >= 0 && ws_.table[slot].key != key)
+      while (ws_.table[slot].stamp == stamp && ws_.table[slot].key != key)
         slot = (slot + 1) & (size - 1);
       TableSlot& entry = ws_.table[slot];
-      if (entry.facet < 0) {
-        entry = TableSlot{key, ni, t, false};
+      if (entry.stamp != stamp) {
+        entry = TableSlot{key, ni, static_cast<std::int16_t>(t), false, stamp};
         continue;
       }
       if (entry.paired) {
