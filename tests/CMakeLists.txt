@@ -6,18 +6,25 @@ endif()
 
 function(trigrasp_add_test source)
   get_filename_component(name ${source} NAME_WE)
+  # The tests of an optional part (smooth_*: Ipopt and Ceres, cloud_*: PCL, datasets_*: the CGAL
+  # generator) link it, and are left out when it is not built (TRIGRASP_BUILD_SMOOTH, _CLOUD).
+  set(part_library "")
+  foreach(part smooth cloud datasets)
+    if(name MATCHES "^${part}_")
+      if(NOT TARGET trigrasp_${part})
+        return()
+      endif()
+      set(part_library trigrasp_${part})
+    endif()
+  endforeach()
   add_executable(${name} ${source})
   trigrasp_target_defaults(${name})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE trigrasp GTest::gtest GTest::gmock GTest::gtest_main
                                         nlohmann_json::nlohmann_json)
-  # Only the tests of a heavy optional part link it: smooth_* (Ipopt, Ceres), cloud_* (PCL),
-  # datasets_* (the CGAL generator).
-  foreach(part smooth cloud datasets)
-    if(name MATCHES "^${part}_" AND TARGET trigrasp_${part})
-      target_link_libraries(${name} PRIVATE trigrasp_${part})
-    endif()
-  endforeach()
+  if(part_library)
+    target_link_libraries(${name} PRIVATE ${part_library})
+  endif()
   target_compile_definitions(${name} PRIVATE
     TRIGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TRIGRASP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -30,17 +37,7 @@ endfunction()
 if(TRIGRASP_BUILD_TESTS)
   file(GLOB TRIGRASP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
   foreach(source ${TRIGRASP_TEST_SOURCES})
-    # The tests of an optional part that is not built (TRIGRASP_BUILD_SMOOTH, _CLOUD) are left out.
-    get_filename_component(name ${source} NAME_WE)
-    set(part_missing FALSE)
-    foreach(part smooth cloud datasets)
-      if(name MATCHES "^${part}_" AND NOT TARGET trigrasp_${part})
-        set(part_missing TRUE)
-      endif()
-    endforeach()
-    if(NOT part_missing)
-      trigrasp_add_test(${source})
-    endif()
+    trigrasp_add_test(${source})
   endforeach()
 endif()
 
