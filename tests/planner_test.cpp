@@ -90,7 +90,7 @@ TEST(PlanGrasp, ConvergedGraspIsLocalOptimumOfInFaceMoves) {
   const PlanResult r = PlanGrasp(surface, model, SmallOptions(3));
   int checked = 0;
   for (const RestartResult& rr : r.restarts) {
-    if (rr.final_step < PlannerOptions().min_step) continue;  // ended by the step, not a round
+    if (rr.termination != RestartTermination::kNoImprovement) continue;  // ended by the step
     std::vector<Contact> contacts;
     for (const auto& p : rr.contacts) contacts.push_back(surface.ContactAt(p));
     for (size_t i = 0; i < rr.contacts.size(); ++i) {
@@ -120,8 +120,12 @@ TEST(PlanGrasp, RoundsEndWhenAWholeRoundImprovesNothing) {
   for (const RestartResult& rr : r.restarts) {
     ASSERT_EQ(static_cast<int>(rr.improved_fingers.size()), rr.rounds);
     for (int k = 0; k + 1 < rr.rounds; ++k) EXPECT_GT(rr.improved_fingers[k], 0);
-    if (rr.final_step >= PlannerOptions().min_step) {
+    if (rr.termination == RestartTermination::kNoImprovement) {
       EXPECT_EQ(rr.improved_fingers.back(), 0);
+    } else {
+      EXPECT_EQ(rr.termination, RestartTermination::kStepBelowMinimum);
+      EXPECT_GT(rr.improved_fingers.back(), 0);
+      EXPECT_LT(rr.final_step, PlannerOptions().min_step);
     }
   }
 }
@@ -136,8 +140,11 @@ TEST(PlanGrasp, LiteralConvergenceEndsAfterTheFirstRoundWithAFailure) {
   for (const RestartResult& rr : r.restarts) {
     ASSERT_EQ(static_cast<int>(rr.improved_fingers.size()), rr.rounds);
     for (int k = 0; k + 1 < rr.rounds; ++k) EXPECT_EQ(rr.improved_fingers[k], o.fingers);
-    if (rr.final_step >= PlannerOptions().min_step) {
+    if (rr.termination == RestartTermination::kNoImprovement) {
       EXPECT_LT(rr.improved_fingers.back(), o.fingers);
+    } else {
+      EXPECT_EQ(rr.improved_fingers.back(), o.fingers);
+      EXPECT_LT(rr.final_step, o.min_step);
     }
   }
 }
@@ -312,10 +319,109 @@ TEST(PlanGrasp, DrawSafeguardIsReportedAndThreadIndependent) {
   }
   EXPECT_GT(capped, 0);
   EXPECT_THAT(one.message, ::testing::StartsWith("no random grasp reached Thr within 37 draws in"));
+  EXPECT_EQ(one.termination, PlanTermination::kSafeguardReached);
+  EXPECT_THAT(one.BriefReport(), ::testing::EndsWith("; " + one.message));
   for (int threads : {2, 5}) {
     SCOPED_TRACE(std::to_string(threads) + " threads");
     o.threads = threads;
     ExpectSameResult(PlanGrasp(surface, model, o), one);
+  }
+}
+
+// A finger stopped by max_moves_per_improve is counted in its restart and named in the message;
+// without a safeguard the plan ends kCompleted with an empty message.
+TEST(PlanGrasp, MoveSafeguardIsReported) {
+  const TriangleMesh mesh = Sphere(16, 8);
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  PlannerOptions o = SmallOptions(4);
+  const PlanResult free = PlanGrasp(surface, model, o);
+  EXPECT_EQ(free.termination, PlanTermination::kCompleted);
+  EXPECT_EQ(free.message, "");
+  for (const RestartResult& r : free.restarts) EXPECT_EQ(r.move_limit_hits, 0);
+
+  o.max_moves_per_improve = 1;
+  const PlanResult capped = PlanGrasp(surface, model, o);
+  EXPECT_EQ(capped.termination, PlanTermination::kSafeguardReached);
+  std::string restarts;
+  for (std::size_t r = 0; r < capped.restarts.size(); ++r) {
+    // A finger that moved once in a call hit the limit of one move.
+    const RestartResult& rr = capped.restarts[r];
+    if (rr.move_limit_hits > 0) restarts += " restart " + std::to_string(r);
+    EXPECT_LE(rr.move_limit_hits, rr.rounds * o.fingers);
+    EXPECT_EQ(rr.move_limit_hits, static_cast<int>(rr.accepted_q.size()) - 1);
+  }
+  ASSERT_FALSE(restarts.empty());
+  EXPECT_EQ(capped.message, "a finger reached max_moves_per_improve (1 moves) in" + restarts);
+}
+
+TEST(PlanResult, BriefReportSaysHowItEnded) {
+  PlanResult r;
+  r.q = 0.379612;
+  r.force_closure = true;
+  r.evaluations = 2253;
+  r.full_evaluations = 198;
+  r.seconds = 0.0271;
+  r.restarts.resize(3);
+  r.restarts[1].termination = RestartTermination::kStepBelowMinimum;
+  EXPECT_EQ(r.BriefReport(),
+            "q 0.379612 (force closure), 2253 evaluations (198 full), 3 restarts (2 no "
+            "improvement, 1 step below minimum), 27.1 ms");
+  r.termination = PlanTermination::kSafeguardReached;
+  r.message = "what the safeguard did";
+  EXPECT_THAT(r.BriefReport(), ::testing::EndsWith("27.1 ms; what the safeguard did"));
+
+  RestartResult rr;
+  rr.q = 0.25;
+  rr.start_q = -0.125;
+  rr.rounds = 3;
+  rr.evaluations = 212;
+  rr.full_evaluations = 31;
+  EXPECT_EQ(rr.BriefReport(),
+            "q 0.25 from -0.125, 3 rounds, 212 evaluations (31 full), no improvement");
+
+  SampleResult s;
+  s.q = -0.5;
+  s.evaluations = 3000;
+  s.full_evaluations = 412;
+  s.seconds = 0.012;
+  EXPECT_EQ(s.BriefReport(),
+            "q -0.5 (no force closure), best of 3000 random grasps (412 full), 12.0 ms");
+  EXPECT_STREQ(PlanTerminationName(PlanTermination::kSafeguardReached), "safeguard_reached");
+  EXPECT_STREQ(RestartTerminationName(RestartTermination::kStepBelowMinimum), "step_below_minimum");
+}
+
+// Each invalid option is named by its field, in the library's words, with the bad value.
+TEST(PlannerOptions, IsValidNamesTheFieldAndValue) {
+  struct Case {
+    void (*set)(PlannerOptions*);
+    const char* text;
+  };
+  const Case cases[] = {
+      {[](PlannerOptions* o) { o->fingers = 1; }, "fingers must be at least 2, got 1"},
+      {[](PlannerOptions* o) { o->K = 0; }, "K must be at least 1, got 0"},
+      {[](PlannerOptions* o) { o->restarts = -3; }, "restarts must be at least 1, got -3"},
+      {[](PlannerOptions* o) { o->initial_step = 0.0; },
+       "initial_step must be positive and finite, got 0"},
+      {[](PlannerOptions* o) { o->max_step = 0.25; },
+       "max_step must be finite and at least initial_step, got 0.25"},
+      {[](PlannerOptions* o) { o->min_step = -1e-3; },
+       "min_step must be non-negative and finite, got -0.001"},
+      {[](PlannerOptions* o) { o->min_improvement = std::nan(""); },
+       "min_improvement must be non-negative and finite, got nan"},
+      {[](PlannerOptions* o) { o->max_draws_per_restart = 0; },
+       "max_draws_per_restart must be at least 1, got 0"},
+      {[](PlannerOptions* o) { o->max_moves_per_improve = 0; },
+       "max_moves_per_improve must be at least 1, got 0"},
+      {[](PlannerOptions* o) { o->threads = -1; }, "threads must be non-negative, got -1"},
+  };
+  EXPECT_TRUE(PlannerOptions().IsValid(nullptr));
+  for (const Case& c : cases) {
+    PlannerOptions o;
+    c.set(&o);
+    std::string error;
+    EXPECT_FALSE(o.IsValid(&error));
+    EXPECT_EQ(error, c.text);
   }
 }
 
@@ -411,7 +517,7 @@ TEST(SampleGrasps, CurveNeverDecreasesAndStartsLikeThePlanner) {
   const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
   PlannerOptions o = SmallOptions(4);
   o.record_curve = true;
-  const PlanResult s = SampleGrasps(surface, model, o, 300);
+  const SampleResult s = SampleGrasps(surface, model, o, 300);
   ASSERT_EQ(s.curve.size(), 300u);
   for (size_t k = 1; k < s.curve.size(); ++k) EXPECT_GE(s.curve[k], s.curve[k - 1]);
   EXPECT_EQ(s.curve.back(), s.q);
@@ -433,7 +539,7 @@ TEST(SampleGrasps, PlannerBeatsRandomSamplingAtEqualEvaluations) {
       PlannerOptions o = SmallOptions(100 + e);
       o.restarts = 4;
       const PlanResult p = PlanGrasp(surface, model, o);
-      const PlanResult s = SampleGrasps(surface, model, o, p.evaluations);
+      const SampleResult s = SampleGrasps(surface, model, o, p.evaluations);
       planner += p.q / episodes;
       sampler += s.q / episodes;
     }

@@ -64,10 +64,11 @@ int RunPlanOrSample(const std::vector<std::string>& argv, bool sample) {
   auto run = [&](std::uint64_t seed, const PlannerOptions& options) {
     PlannerOptions o = options;
     o.seed = seed;
-    const PlanResult result =
-        sample ? SampleGrasps(surface, model, o, evaluations) : PlanGrasp(surface, model, o);
-    return PlanResultJson(result, input, geometry, setup, o, sample ? "sample" : "plan",
-                          evaluations);
+    if (sample) {
+      return SampleResultJson(SampleGrasps(surface, model, o, evaluations), input, setup, o,
+                              evaluations);
+    }
+    return PlanResultJson(PlanGrasp(surface, model, o), input, geometry, setup, o, "plan", 0);
   };
 
   if (setup.episodes > 0) {

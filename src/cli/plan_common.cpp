@@ -283,6 +283,33 @@ nlohmann::json PlanResultJson(const PlanResult& result, const MeshInput& input,
   return j;
 }
 
+nlohmann::json SampleResultJson(const SampleResult& result, const MeshInput& input,
+                                const PlanSetup& setup, const PlannerOptions& options,
+                                long evaluations) {
+  nlohmann::json j;
+  j["planner"] = "sample";
+  j["mesh"] = input.path;
+  j["triangles"] = input.mesh.num_faces();
+  j["q"] = result.q;
+  j["force_closure"] = result.force_closure;
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const SurfacePoint& p : result.contacts) contacts.push_back(MeshContactJson(input, p));
+  j["contacts"] = contacts;
+  j["evaluations"] = result.evaluations;
+  j["full_evaluations"] = result.full_evaluations;
+  j["pruned_evaluations"] = result.pruned_evaluations;
+  const std::vector<int> one_each(options.fingers, 1);
+  j["triangles_visited"] = one_each;
+  j["triangles_visited_all"] = one_each;
+  j["seconds"] = result.seconds;
+  j["seed"] = options.seed;
+  j["settings"] = SettingsJson(setup, options);
+  j["settings"]["evaluations"] = evaluations;
+  if (!result.message.empty()) j["message"] = result.message;
+  if (options.record_curve) j["curve"] = result.curve;
+  return j;
+}
+
 std::string Summary(const nlohmann::json& record) {
   char buf[256];
   const double q = record.value("q", std::nan(""));

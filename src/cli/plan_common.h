@@ -61,6 +61,12 @@ nlohmann::json PlanResultJson(const PlanResult& result, const MeshInput& input,
                               const PlannerOptions& options, const std::string& planner,
                               long sample_evaluations);
 
+// The record of one random-sampling episode (`trigrasp sample`): the fields of a plan record that
+// a sampler has, each finger having visited the one element it was drawn on.
+nlohmann::json SampleResultJson(const SampleResult& result, const MeshInput& input,
+                                const PlanSetup& setup, const PlannerOptions& options,
+                                long evaluations);
+
 // One line for stderr: "q 0.4123 (force closure), 2981 evaluations, 12.3 ms, seed 1".
 std::string Summary(const nlohmann::json& record);
 

@@ -43,7 +43,8 @@ struct PlannerOptions {
   // Exact pruning: a candidate proved unable to beat the current best is not fully evaluated.
   // It never changes the result or the path (a test checks).
   bool prune = true;
-  // Safeguards against an endless loop; reaching one is reported in the result.
+  // Safeguards against an endless loop; reaching one ends the plan with
+  // PlanTermination::kSafeguardReached and a message.
   long max_draws_per_restart = 1000000;  // random grasps drawn to pass Thr
   int max_moves_per_improve = 100000;    // accepted moves of one finger in one Improve call
   // 0: all cores. Threads take restarts, help the searches for a start still running once none
@@ -52,8 +53,37 @@ struct PlannerOptions {
   std::uint64_t seed = 1;
   bool record_curve = false;  // best-so-far Q after every evaluation, for Fig. 7
 
+  // False, and says why in *error (naming the field: "fingers must be at least 2, got 1"), when
+  // an option is out of range.
   bool IsValid(std::string* error) const;
 };
+
+// How a restart ended (Algorithm 1, lines 15-23).
+enum class RestartTermination {
+  // No further improvement: a whole round improved nothing (Convergence::kRounds), or a finger
+  // failed to improve Best (Convergence::kLiteral).
+  kNoImprovement,
+  // The step S fell below min_step (S -> 0 as the improvements shrink, Sec. IV).
+  kStepBelowMinimum,
+};
+
+// How a plan ended. The grasp's own quality (force closure or not) is in q, not here.
+enum class PlanTermination {
+  kCompleted,  // every restart searched its start and walked to one of its own endings
+  // A safeguard of PlannerOptions stopped a search or a walk early (max_draws_per_restart,
+  // max_moves_per_improve); `message` says which and in which restarts. The result is valid.
+  kSafeguardReached,
+};
+
+// How the random sampler ended.
+enum class SampleTermination {
+  kEvaluationsSpent,  // every one of the requested random grasps was evaluated
+};
+
+const char* RestartTerminationName(RestartTermination t);  // "no_improvement", ...
+const char* PlanTerminationName(PlanTermination t);        // "completed", "safeguard_reached"
+const char* SampleTerminationName(SampleTermination t);    // "evaluations_spent"
+const char* ConvergenceName(Convergence c);                // "rounds", "literal"
 
 // One restart of Algorithm 1.
 struct RestartResult {
@@ -61,8 +91,10 @@ struct RestartResult {
   double start_q = 0.0;
   std::vector<SurfacePoint> contacts;  // the local optimum
   double q = 0.0;
+  RestartTermination termination = RestartTermination::kNoImprovement;
   long draws = 0;                 // random grasps drawn to pass Thr
   bool threshold_reached = true;  // false: max_draws_per_restart hit, best draw used
+  int move_limit_hits = 0;        // Algorithm 2 calls stopped by max_moves_per_improve
   long evaluations = 0;           // every Q the paper would compute in this restart
   long full_evaluations = 0;
   long pruned_evaluations = 0;
@@ -76,12 +108,17 @@ struct RestartResult {
   std::vector<std::vector<SurfacePoint>> paths;
   // record_curve: Q of each evaluation in order, NaN where pruned (proved below the best).
   std::vector<double> evaluated_q;
+
+  // One line: "q 0.3796 from 0.2011, 3 rounds, 212 evaluations (31 full), no improvement".
+  std::string BriefReport() const;
 };
 
 struct PlanResult {
   std::vector<SurfacePoint> contacts;  // the best of the restarts' optima
   double q = 0.0;
   bool force_closure = false;
+  PlanTermination termination = PlanTermination::kCompleted;
+  std::string message;     // empty when kCompleted; otherwise what the safeguards did
   double threshold = 0.0;  // Thr, the best of the K initial grasps
   int best_restart = -1;
   long evaluations = 0;                    // every Q the paper would compute (Fig. 7's x axis)
@@ -93,18 +130,40 @@ struct PlanResult {
   std::vector<RestartResult> restarts;
   // record_curve: best-so-far Q after each evaluation (K phase, then restarts in order).
   std::vector<double> curve;
-  std::string message;  // empty, or what a safeguard did
+
+  // One line: "q 0.3796 (force closure), 2253 evaluations (198 full), 10 restarts (7 no
+  // improvement, 3 step below minimum), 27.1 ms", then the message of a safeguard.
+  std::string BriefReport() const;
 };
 
-// Algorithm 1 on a surface. Throws InputError for invalid options. Deterministic: the same
-// options give the same result for any number of threads (restart r draws from stream r + 1 of
-// the seed; the K phase from stream 0).
+// The random sampler's result: the best of `evaluations` uniform random grasps.
+struct SampleResult {
+  std::vector<SurfacePoint> contacts;  // the best grasp drawn (the earliest on a tie)
+  double q = 0.0;
+  bool force_closure = false;
+  SampleTermination termination = SampleTermination::kEvaluationsSpent;
+  std::string message;
+  long evaluations = 0;         // grasps drawn and evaluated
+  long full_evaluations = 0;    // of which fully evaluated
+  long pruned_evaluations = 0;  // of which proved below the best so far without a hull
+  double seconds = 0.0;
+  std::vector<double> curve;  // record_curve: best-so-far Q after each evaluation
+
+  // One line: "q 0.3112 (force closure), best of 3000 random grasps (412 full), 12.0 ms".
+  std::string BriefReport() const;
+};
+
+// Algorithm 1 on a surface. Deterministic: the same options give the same result for any
+// number of threads (restart r draws from stream r + 1 of the seed; the K phase from stream 0).
+// @throws InputError if model.IsValid() or options.IsValid() fails, or the surface is empty.
 PlanResult PlanGrasp(const GraspSurface& surface, const GraspModel& model,
                      const PlannerOptions& options);
 
 // The paper's random-sampling baseline (Sec. V-A): draw `evaluations` random grasps, keep the
-// best. Uses fingers, metric, evaluator, seed, record_curve of the options.
-PlanResult SampleGrasps(const GraspSurface& surface, const GraspModel& model,
-                        const PlannerOptions& options, long evaluations);
+// best. Uses fingers, metric, evaluator, prune, seed and record_curve of the options; its first
+// K grasps are the planner's K-phase grasps for the same seed.
+// @throws InputError if model or options are invalid, evaluations < 1, or the surface is empty.
+SampleResult SampleGrasps(const GraspSurface& surface, const GraspModel& model,
+                          const PlannerOptions& options, long evaluations);
 
 }  // namespace trigrasp

@@ -1,0 +1,106 @@
+#include "trigrasp/planner/internal/draw_search.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "trigrasp/planner/internal/random_grasp.h"
+
+namespace trigrasp::internal {
+
+bool DrawSearch::Claim(Block* block) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const long generated = generated_.load();
+  if (done_ || generated >= options_.max_draws_per_restart || pass_.load() < generated) {
+    return false;
+  }
+  const long count = std::min<long>(kDrawBlock, options_.max_draws_per_restart - generated);
+  pending_.push_back(Pending{generated, false, rng_, {}});
+  block->first = generated;
+  block->grasps.resize(count);
+  for (auto& grasp : block->grasps) RandomGrasp(surface_, options_.fingers, rng_, &grasp);
+  block->q.clear();
+  block->tally = Tally{};
+  block->pass = -1;
+  generated_.store(generated + count);
+  return true;
+}
+
+void DrawSearch::Evaluate(GraspEvaluator* evaluator, Block* block) {
+  for (std::size_t i = 0; i < block->grasps.size(); ++i) {
+    const long index = block->first + static_cast<long>(i);
+    if (pass_.load(std::memory_order_relaxed) < index) return;
+    const double q = evaluator->EvaluateGrasp(block->grasps[i], thr_, &block->tally);
+    block->q.push_back(q);
+    if (!std::isnan(q) && q >= thr_) {
+      block->pass = static_cast<int>(i);
+      long known = pass_.load();
+      while (index < known && !pass_.compare_exchange_weak(known, index)) {
+      }
+      return;
+    }
+  }
+}
+
+bool DrawSearch::Finish(const Block& block) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (done_) return false;
+  for (Pending& p : pending_) {
+    if (p.first == block.first) {
+      p.evaluated = true;
+      Summarize(block, &p.summary);
+    }
+  }
+  // Take the evaluated blocks in the stream's order, up to the first draw that reached Thr.
+  while (!pending_.empty() && pending_.front().evaluated) {
+    const Pending& p = pending_.front();
+    const Summary& b = p.summary;
+    b.tally.AddTo(&out_);
+    out_.draws += b.evaluated;
+    out_.evaluated_q.insert(out_.evaluated_q.end(), b.q.begin(), b.q.end());
+    if (b.pass >= 0) {
+      start_ = b.pass_grasp;
+      // The generator as it was right after this draw.
+      rng_ = p.rng;
+      std::vector<SurfacePoint> replay;
+      for (int i = 0; i <= b.pass; ++i) RandomGrasp(surface_, options_.fingers, rng_, &replay);
+      done_ = true;
+      pending_.clear();
+      return true;
+    }
+    if (b.best_q > best_draw_q_) {
+      best_draw_q_ = b.best_q;
+      best_draw_ = b.best_grasp;
+    }
+    last_draw_ = b.last_grasp;
+    pending_.pop_front();
+  }
+  if (pending_.empty() && generated_.load() >= options_.max_draws_per_restart) {
+    // The safeguard: no draw reached Thr; the walk starts from the best draw.
+    out_.threshold_reached = false;
+    start_ = best_draw_.empty() ? last_draw_ : best_draw_;
+    done_ = true;
+    return true;
+  }
+  return false;
+}
+
+void DrawSearch::Summarize(const Block& block, Summary* summary) const {
+  summary->tally = block.tally;
+  summary->pass = block.pass;
+  summary->evaluated = static_cast<long>(block.q.size());
+  if (options_.record_curve) summary->q = block.q;
+  if (block.pass >= 0) {
+    summary->pass_grasp = block.grasps[block.pass];
+    return;
+  }
+  int best = -1;
+  for (std::size_t i = 0; i < block.q.size(); ++i) {
+    if (!std::isnan(block.q[i]) && block.q[i] > summary->best_q) {
+      summary->best_q = block.q[i];
+      best = static_cast<int>(i);
+    }
+  }
+  if (best >= 0) summary->best_grasp = block.grasps[best];
+  summary->last_grasp = block.grasps.back();
+}
+}  // namespace trigrasp::internal

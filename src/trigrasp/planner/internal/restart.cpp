@@ -1,0 +1,72 @@
+#include "trigrasp/planner/internal/restart.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "trigrasp/planner/internal/random_grasp.h"
+
+namespace trigrasp::internal {
+
+Restart::Restart(const GraspSurface& surface, const GraspModel& model,
+                 const PlannerOptions& options, std::vector<SurfacePoint> start, Rng& rng,
+                 RestartResult* out)
+    : surface_(surface),
+      options_(options),
+      evaluator_(surface, model, options),
+      grasp_(std::move(start)),
+      visited_(options.fingers),
+      rng_(rng),
+      out_(out) {}
+
+void Restart::Walk() {
+  const int n = options_.fingers;
+  double value = evaluator_.SetGrasp(grasp_);  // exact, also when the safeguard took a pruned draw
+  out_->start = grasp_;
+  out_->start_q = value;
+  out_->accepted_q.push_back(value);
+  out_->paths.assign(n, {});
+  for (int i = 0; i < n; ++i) {
+    visited_[i].insert(grasp_[i].face);
+    out_->paths[i].push_back(grasp_[i]);
+  }
+
+  // Best starts at the starting grasp's Q in every restart (the pseudo-code's -infinity would
+  // make the first step update S (v - b) / |v| infinite), and so does S.
+  double best = value;
+  double step = options_.initial_step;
+  for (;;) {
+    ++out_->rounds;
+    int improved = 0;
+    bool some_finger_failed = false;
+    for (const int finger : RandomPermutation(n, rng_)) {
+      value = Improve(finger, step, value);
+      if (value > best + options_.min_improvement) {
+        step = std::min(options_.max_step, step * (value - best) / std::abs(value));
+        best = value;
+        ++improved;
+      } else {
+        some_finger_failed = true;
+      }
+    }
+    out_->improved_fingers.push_back(improved);
+    const bool converged =
+        options_.convergence == Convergence::kLiteral ? some_finger_failed : improved == 0;
+    if (converged) {
+      out_->termination = RestartTermination::kNoImprovement;
+      break;
+    }
+    if (step < options_.min_step) {
+      out_->termination = RestartTermination::kStepBelowMinimum;
+      break;
+    }
+  }
+  tally_.AddTo(out_);
+  out_->final_step = step;
+  out_->contacts = grasp_;
+  out_->q = value;
+  out_->triangles_visited.resize(n);
+  for (int i = 0; i < n; ++i) out_->triangles_visited[i] = static_cast<int>(visited_[i].size());
+}
+
+}  // namespace trigrasp::internal

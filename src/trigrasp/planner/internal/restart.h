@@ -1,0 +1,47 @@
+#pragma once
+
+// One restart's walk from its start (Algorithm 1, lines 14-23, with Algorithm 2 for each finger).
+// Internal to the planner.
+
+#include <set>
+#include <vector>
+
+#include "trigrasp/planner/grasp_surface.h"
+#include "trigrasp/planner/internal/grasp_evaluator.h"
+#include "trigrasp/planner/internal/tally.h"
+#include "trigrasp/planner/planner.h"
+#include "trigrasp/random.h"
+
+namespace trigrasp::internal {
+
+// Owns everything a restart's walk changes: the grasp, the elements each finger visited, the
+// tally of evaluations, the candidate scratch, the evaluator holding the current wrenches and the
+// generator the walk draws from. Walk() is Algorithm 1's loop over rounds (restart.cpp); Improve()
+// is Algorithm 2 for one finger (improve.cpp).
+class Restart {
+ public:
+  // `rng` is the restart's generator as the start search left it; `out` already holds the
+  // search's counts (draws, evaluations, curve) and gets the rest.
+  Restart(const GraspSurface& surface, const GraspModel& model, const PlannerOptions& options,
+          std::vector<SurfacePoint> start, Rng& rng, RestartResult* out);
+
+  // Algorithm 1, lines 14-23: rounds over the fingers until the restart ends (out->termination).
+  void Walk();
+
+ private:
+  // Algorithm 2: moves `finger` while a candidate at step S beats `value`; returns the new value.
+  double Improve(int finger, double step, double value);
+
+  const GraspSurface& surface_;
+  const PlannerOptions& options_;
+  GraspEvaluator evaluator_;
+  std::vector<SurfacePoint> grasp_;
+  std::vector<std::set<int>> visited_;  // per finger, the elements it has stood on
+  Tally tally_;
+  Rng& rng_;
+  RestartResult* out_;
+  std::vector<SurfacePoint> candidates_;  // scratch of Improve
+  std::vector<int> order_;                // scratch of Improve
+};
+
+}  // namespace trigrasp::internal

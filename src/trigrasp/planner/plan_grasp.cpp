@@ -1,0 +1,211 @@
+// Algorithm 1: K random grasps set the threshold Thr, then R restarts each search a start that
+// reaches Thr and walk it to a local optimum; the plan is the best of the R optima.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "trigrasp/error.h"
+#include "trigrasp/planner/internal/draw_search.h"
+#include "trigrasp/planner/internal/grasp_evaluator.h"
+#include "trigrasp/planner/internal/random_grasp.h"
+#include "trigrasp/planner/internal/restart.h"
+#include "trigrasp/planner/internal/validate.h"
+#include "trigrasp/planner/planner.h"
+#include "trigrasp/planner/worker_pool.h"
+
+namespace trigrasp {
+namespace {
+
+using internal::DrawSearch;
+using internal::GraspEvaluator;
+using internal::Tally;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// The K phase is evaluated in blocks of this many grasps. Fixed, so that no count depends on the
+// number of threads.
+constexpr int kThresholdBlock = 50;
+
+// The K phase (Algorithm 1, lines 3-7): the best Q of K random grasps, drawn from stream 0, the
+// same stream as the random sampler, so both start from the same grasps. The grasps are evaluated
+// in blocks of kThresholdBlock, each with the best Q of its own block so far as the cutoff, so the
+// blocks can run on any threads and the counts do not depend on how many there are. Thr is that
+// of evaluating the K grasps one by one.
+struct ThresholdPhase {
+  double thr = -kInf;
+  Tally tally;
+  std::vector<double> evaluated_q;  // record_curve
+};
+
+ThresholdPhase Threshold(const GraspSurface& surface, const GraspModel& model,
+                         const PlannerOptions& options, int threads) {
+  Rng rng = StreamRng(options.seed, 0);
+  std::vector<std::vector<SurfacePoint>> grasps(options.K);
+  for (auto& g : grasps) internal::RandomGrasp(surface, options.fingers, rng, &g);
+
+  struct Block {
+    Tally tally;
+    double best = -kInf;
+    std::vector<double> q;
+  };
+  const int blocks = (options.K + kThresholdBlock - 1) / kThresholdBlock;
+  std::vector<Block> results(blocks);
+  ParallelFor(blocks, threads, [&](int b) {
+    GraspEvaluator evaluator(surface, model, options);
+    Block& block = results[b];
+    const int end = std::min(options.K, (b + 1) * kThresholdBlock);
+    for (int k = b * kThresholdBlock; k < end; ++k) {
+      const double q = evaluator.EvaluateGrasp(grasps[k], block.best, &block.tally);
+      if (options.record_curve) block.q.push_back(q);
+      if (!std::isnan(q)) block.best = std::max(block.best, q);
+    }
+  });
+
+  ThresholdPhase phase;
+  for (const Block& block : results) {
+    phase.tally.Add(block.tally);
+    phase.evaluated_q.insert(phase.evaluated_q.end(), block.q.begin(), block.q.end());
+    phase.thr = std::max(phase.thr, block.best);
+  }
+  return phase;
+}
+
+// The R restarts (Algorithm 1, lines 11-23) on `threads` threads. A thread takes the next restart
+// not yet started and searches its start; when every restart has been started it helps the search
+// that has drawn the most so far (the one likely to need the most more, the draws being
+// heavy-tailed). The thread whose block ends a search goes on with that restart's walk.
+std::vector<RestartResult> RunRestarts(double thr, const GraspSurface& surface,
+                                       const GraspModel& model, const PlannerOptions& options,
+                                       int threads) {
+  const int R = options.restarts;
+  std::vector<std::unique_ptr<DrawSearch>> searches(R);
+  for (int r = 0; r < R; ++r) searches[r] = std::make_unique<DrawSearch>(r, thr, surface, options);
+  std::vector<RestartResult> results(R);
+  std::atomic<int> next{0};
+  std::atomic<bool> failed{false};
+  RunOnThreads(threads, [&] {
+    try {
+      GraspEvaluator draws(surface, model, options);  // never holds a grasp: no remembered normals
+      DrawSearch::Block block;
+      while (!failed.load()) {
+        int r = next++;
+        if (r < R) {
+          searches[r]->Start();
+        } else {
+          r = -1;
+          for (int k = 0; k < R; ++k) {
+            if (searches[k]->open() &&
+                (r < 0 || searches[k]->generated() > searches[r]->generated()))
+              r = k;
+          }
+          if (r < 0) return;
+        }
+        DrawSearch& search = *searches[r];
+        while (!failed.load() && search.Claim(&block)) {
+          search.Evaluate(&draws, &block);
+          if (search.Finish(block)) {
+            results[r] = std::move(*search.result());
+            internal::Restart(surface, model, options, search.start(), search.rng(), &results[r])
+                .Walk();
+            break;
+          }
+        }
+      }
+    } catch (...) {
+      failed.store(true);
+      throw;
+    }
+  });
+  return results;
+}
+
+int ThreadCount(int requested, int work) {
+  int t = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
+  return std::max(1, std::min(t, work));
+}
+
+void AppendCurve(const std::vector<double>& evaluated_q, double* best, std::vector<double>* curve) {
+  for (const double q : evaluated_q) {
+    if (!std::isnan(q)) *best = std::max(*best, q);
+    curve->push_back(*best);
+  }
+}
+
+// What the safeguards did, for PlanResult::message; empty when none was reached.
+std::string SafeguardMessage(const PlanResult& result, const PlannerOptions& options) {
+  std::string draws, moves;
+  for (std::size_t r = 0; r < result.restarts.size(); ++r) {
+    if (!result.restarts[r].threshold_reached) draws += " restart " + std::to_string(r);
+    if (result.restarts[r].move_limit_hits > 0) moves += " restart " + std::to_string(r);
+  }
+  std::string message;
+  if (!draws.empty()) {
+    message = "no random grasp reached Thr within " +
+              std::to_string(options.max_draws_per_restart) + " draws in" + draws +
+              "; the best draw was used";
+  }
+  if (!moves.empty()) {
+    if (!message.empty()) message += "; ";
+    message += "a finger reached max_moves_per_improve (" +
+               std::to_string(options.max_moves_per_improve) + " moves) in" + moves;
+  }
+  return message;
+}
+
+}  // namespace
+
+PlanResult PlanGrasp(const GraspSurface& surface, const GraspModel& model,
+                     const PlannerOptions& options) {
+  internal::ValidatePlanInput(surface, model, options);
+  const auto t0 = std::chrono::steady_clock::now();
+
+  const int threads = ThreadCount(options.threads, options.restarts);
+  const ThresholdPhase k_phase = Threshold(surface, model, options, threads);
+  PlanResult result;
+  result.threshold = k_phase.thr;
+  result.restarts = RunRestarts(k_phase.thr, surface, model, options, threads);
+
+  const int n = options.fingers;
+  std::vector<std::set<int>> visited_all(n);
+  result.evaluations = k_phase.tally.evaluations;
+  result.full_evaluations = k_phase.tally.full;
+  result.pruned_evaluations = k_phase.tally.pruned;
+  for (int r = 0; r < options.restarts; ++r) {
+    const RestartResult& rr = result.restarts[r];
+    if (result.best_restart < 0 || rr.q > result.q) {
+      result.best_restart = r;
+      result.q = rr.q;
+    }
+    result.evaluations += rr.evaluations;
+    result.full_evaluations += rr.full_evaluations;
+    result.pruned_evaluations += rr.pruned_evaluations;
+    for (int i = 0; i < n; ++i) {
+      for (const SurfacePoint& p : rr.paths[i]) visited_all[i].insert(p.face);
+    }
+  }
+  const RestartResult& best = result.restarts[result.best_restart];
+  result.contacts = best.contacts;
+  result.force_closure = result.q > 0.0;
+  result.triangles_visited = best.triangles_visited;
+  result.triangles_visited_all.resize(n);
+  for (int i = 0; i < n; ++i) {
+    result.triangles_visited_all[i] = static_cast<int>(visited_all[i].size());
+  }
+  result.message = SafeguardMessage(result, options);
+  result.termination =
+      result.message.empty() ? PlanTermination::kCompleted : PlanTermination::kSafeguardReached;
+  if (options.record_curve) {
+    double running = -kInf;
+    AppendCurve(k_phase.evaluated_q, &running, &result.curve);
+    for (const RestartResult& rr : result.restarts)
+      AppendCurve(rr.evaluated_q, &running, &result.curve);
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace trigrasp

@@ -1,0 +1,54 @@
+#include <cmath>
+#include <sstream>
+
+#include "trigrasp/error.h"
+#include "trigrasp/planner/internal/validate.h"
+#include "trigrasp/planner/planner.h"
+
+namespace trigrasp {
+
+bool PlannerOptions::IsValid(std::string* error) const {
+  std::ostringstream why;
+  why.precision(17);
+  if (fingers < 2)
+    why << "fingers must be at least 2, got " << fingers;
+  else if (K < 1)
+    why << "K must be at least 1, got " << K;
+  else if (restarts < 1)
+    why << "restarts must be at least 1, got " << restarts;
+  else if (!(initial_step > 0.0) || !std::isfinite(initial_step))
+    why << "initial_step must be positive and finite, got " << initial_step;
+  else if (!(max_step >= initial_step) || !std::isfinite(max_step))
+    why << "max_step must be finite and at least initial_step, got " << max_step;
+  else if (!(min_step >= 0.0) || !std::isfinite(min_step))
+    why << "min_step must be non-negative and finite, got " << min_step;
+  else if (!(min_improvement >= 0.0) || !std::isfinite(min_improvement))
+    why << "min_improvement must be non-negative and finite, got " << min_improvement;
+  else if (max_draws_per_restart < 1)
+    why << "max_draws_per_restart must be at least 1, got " << max_draws_per_restart;
+  else if (max_moves_per_improve < 1)
+    why << "max_moves_per_improve must be at least 1, got " << max_moves_per_improve;
+  else if (threads < 0)
+    why << "threads must be non-negative, got " << threads;
+  else
+    return true;
+  if (error) *error = why.str();
+  return false;
+}
+
+const char* ConvergenceName(Convergence c) {
+  return c == Convergence::kLiteral ? "literal" : "rounds";
+}
+
+namespace internal {
+
+void ValidatePlanInput(const GraspSurface& surface, const GraspModel& model,
+                       const PlannerOptions& options) {
+  std::string error;
+  if (!model.IsValid(&error)) throw InputError(error);
+  if (!options.IsValid(&error)) throw InputError(error);
+  if (surface.num_elements() < 1) throw InputError("the surface has no elements to grasp");
+}
+
+}  // namespace internal
+}  // namespace trigrasp

@@ -1,0 +1,47 @@
+// The random-sampling baseline (paper Sec. V-A): the best of N uniform random grasps.
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "trigrasp/error.h"
+#include "trigrasp/planner/internal/grasp_evaluator.h"
+#include "trigrasp/planner/internal/random_grasp.h"
+#include "trigrasp/planner/internal/validate.h"
+#include "trigrasp/planner/planner.h"
+
+namespace trigrasp {
+
+SampleResult SampleGrasps(const GraspSurface& surface, const GraspModel& model,
+                          const PlannerOptions& options, long evaluations) {
+  internal::ValidatePlanInput(surface, model, options);
+  if (evaluations < 1) {
+    throw InputError("evaluations must be at least 1, got " + std::to_string(evaluations));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  internal::GraspEvaluator evaluator(surface, model, options);
+  Rng rng = StreamRng(options.seed, 0);  // the planner's K phase draws the same first grasps
+  internal::Tally tally;
+  SampleResult result;
+  double best = -std::numeric_limits<double>::infinity();
+  std::vector<SurfacePoint> grasp;
+  for (long e = 0; e < evaluations; ++e) {
+    internal::RandomGrasp(surface, options.fingers, rng, &grasp);
+    // With pruning, a grasp proved below the best so far is not fully evaluated (NaN).
+    const double q = evaluator.EvaluateGrasp(grasp, best, &tally);
+    if (!std::isnan(q) && (result.contacts.empty() || q > best)) {
+      best = q;
+      result.contacts = std::move(grasp);
+    }
+    if (options.record_curve) result.curve.push_back(best);
+  }
+  result.q = best;
+  result.force_closure = best > 0.0;
+  result.evaluations = tally.evaluations;
+  result.full_evaluations = tally.full;
+  result.pruned_evaluations = tally.pruned;
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace trigrasp
