@@ -87,17 +87,17 @@ TEST(ContactWrenches, RejectsBadModelsAndContacts) {
   EXPECT_TRUE(model.IsValid(&why));
   model.torque_scale = 0.0;
   EXPECT_FALSE(model.IsValid(&why));
-  EXPECT_EQ(why, "torque scale must be finite and > 0, got 0");
+  EXPECT_EQ(why, "torque_scale must be finite and > 0, got 0");
   EXPECT_THAT([&] { ContactWrenches({Contact{}}, model); },
-              ThrowsMessage<InputError>(HasSubstr("torque scale must be finite and > 0, got 0")));
+              ThrowsMessage<InputError>(HasSubstr("torque_scale must be finite and > 0, got 0")));
   model = GraspModel{};
   model.cone_edges = 2;
   EXPECT_FALSE(model.IsValid(&why));
-  EXPECT_EQ(why, "cone edges m must be >= 3, got 2");
+  EXPECT_EQ(why, "cone_edges must be at least 3, got 2");
   model = GraspModel{};
   model.torque_origin.x() = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(model.IsValid(&why));
-  EXPECT_EQ(why, "torque origin must be finite, got [inf, 0, 0]");
+  EXPECT_EQ(why, "torque_origin must be finite, got [inf, 0, 0]");
 
   std::vector<Contact> contacts(2);
   contacts[1].n_out = Eigen::Vector3d(0, 0.5, 0);

@@ -110,7 +110,7 @@ TEST(FrictionCone, RejectsBadArguments) {
   EXPECT_THAT([&] { FrictionCone(n, std::nan(""), 8); },
               ThrowsMessage<InputError>(HasSubstr("mu must be finite and >= 0, got nan")));
   EXPECT_THAT([&] { FrictionCone(n, 0.5, 2); },
-              ThrowsMessage<InputError>(HasSubstr("cone edges m must be >= 3, got 2")));
+              ThrowsMessage<InputError>(HasSubstr("m must be at least 3, got 2")));
   EXPECT_THAT([&] { FrictionCone(Eigen::Vector3d(0, 0, 2), 0.5, 8); },
               ThrowsMessage<InputError>(HasSubstr("normal must have unit length, got [0, 0, 2]")));
 }

@@ -8,21 +8,29 @@
 #include "trigrasp/grasp/friction_cone.h"
 
 namespace trigrasp {
+namespace {
+
+// A normal whose length is off by more than this is a caller's mistake, not rounding.
+constexpr double kUnitTolerance = 1e-6;
+
+}  // namespace
 
 bool GraspModel::IsValid(std::string* error) const {
+  // The planner checks its model for every contact it builds: the stream is made only to say why.
+  const bool mu_ok = std::isfinite(mu) && mu >= 0.0;
+  const bool scale_ok = std::isfinite(torque_scale) && torque_scale > 0.0;
+  if (mu_ok && cone_edges >= 3 && torque_origin.allFinite() && scale_ok) return true;
   std::ostringstream why;
   why.precision(17);
-  if (!(std::isfinite(mu) && mu >= 0.0)) {
-    why << "friction coefficient mu must be finite and >= 0, got " << mu;
+  if (!mu_ok) {
+    why << "mu must be finite and >= 0, got " << mu;
   } else if (cone_edges < 3) {
-    why << "cone edges m must be >= 3, got " << cone_edges;
+    why << "cone_edges must be at least 3, got " << cone_edges;
   } else if (!torque_origin.allFinite()) {
-    why << "torque origin must be finite, got [" << torque_origin.x() << ", " << torque_origin.y()
+    why << "torque_origin must be finite, got [" << torque_origin.x() << ", " << torque_origin.y()
         << ", " << torque_origin.z() << "]";
-  } else if (!(std::isfinite(torque_scale) && torque_scale > 0.0)) {
-    why << "torque scale must be finite and > 0, got " << torque_scale;
   } else {
-    return true;
+    why << "torque_scale must be finite and > 0, got " << torque_scale;
   }
   if (error) *error = why.str();
   return false;
@@ -37,7 +45,10 @@ GraspModel MeshGraspModel(const TriangleMesh& mesh, double mu, int cone_edges) {
   return model;
 }
 
-void ContactWrenchesOf(const Contact& contact, const GraspModel& model, Wrenches* out) {
+namespace {
+
+// Throws InputError unless the contact's point is finite and its normal a unit vector.
+void CheckContact(const Contact& contact) {
   if (!contact.p.allFinite()) {
     std::ostringstream why;
     why.precision(17);
@@ -45,22 +56,36 @@ void ContactWrenchesOf(const Contact& contact, const GraspModel& model, Wrenches
         << contact.p.z() << "]";
     throw InputError(why.str());
   }
-  // FrictionCone checks mu, m and the normal's length (it sees the inward normal, so the message
-  // is phrased for -n_out; report the outward one the caller gave instead).
-  if (!contact.n_out.allFinite() || std::abs(contact.n_out.norm() - 1.0) > 1e-6) {
+  if (!contact.n_out.allFinite() || std::abs(contact.n_out.norm() - 1.0) > kUnitTolerance) {
     std::ostringstream why;
     why.precision(17);
     why << "contact normal must have unit length, got [" << contact.n_out.x() << ", "
         << contact.n_out.y() << ", " << contact.n_out.z() << "]";
     throw InputError(why.str());
   }
-  if (model.cone_edges >= 3) out->resize(6, model.cone_edges);  // FrictionCone rejects fewer
-  FrictionCone(-contact.n_out, model.mu, model.cone_edges, out->topRows<3>());
+}
+
+// The wrenches of a checked contact under a valid model, into the 6 by m block `out`.
+template <typename Block>
+void WriteContactWrenches(const Contact& contact, const GraspModel& model, Block&& out) {
+  internal::WriteFrictionCone(-contact.n_out, model.mu, model.cone_edges,
+                              out.template topRows<3>());
   const Eigen::Vector3d r = (contact.p - model.torque_origin) / model.torque_scale;
-  for (Eigen::Index j = 0; j < out->cols(); ++j) {
-    const Eigen::Vector3d d = out->col(j).head<3>();
-    out->col(j).tail<3>() = r.cross(d);
+  for (Eigen::Index j = 0; j < out.cols(); ++j) {
+    const Eigen::Vector3d d = out.col(j).template head<3>();
+    out.col(j).template tail<3>() = r.cross(d);
   }
+}
+
+}  // namespace
+
+void ContactWrenchesOf(const Contact& contact, const GraspModel& model, Wrenches* out) {
+  CheckContact(contact);
+  // The model's checks are a handful of comparisons, next to the cone's arithmetic.
+  std::string error;
+  if (!model.IsValid(&error)) throw InputError(error);
+  out->resize(6, model.cone_edges);
+  WriteContactWrenches(contact, model, *out);
 }
 
 Wrenches ContactWrenches(const std::vector<Contact>& contacts, const GraspModel& model) {
@@ -68,14 +93,13 @@ Wrenches ContactWrenches(const std::vector<Contact>& contacts, const GraspModel&
   if (!model.IsValid(&error)) throw InputError(error);
   const int m = model.cone_edges;
   Wrenches W(6, static_cast<Eigen::Index>(contacts.size()) * m);
-  Wrenches one;
   for (size_t i = 0; i < contacts.size(); ++i) {
     try {
-      ContactWrenchesOf(contacts[i], model, &one);
+      CheckContact(contacts[i]);
     } catch (const InputError& e) {
       throw InputError("contact " + std::to_string(i) + ": " + e.what());
     }
-    W.middleCols(static_cast<Eigen::Index>(i) * m, m) = one;
+    WriteContactWrenches(contacts[i], model, W.middleCols(static_cast<Eigen::Index>(i) * m, m));
   }
   return W;
 }

@@ -25,7 +25,8 @@ struct GraspModel {
   Eigen::Vector3d torque_origin = Eigen::Vector3d::Zero();  // c, the centre of mass by default
   double torque_scale = 1.0;                                // rho, the largest radius by default
 
-  // Returns false and says why when an option is out of range.
+  // False, and says why in *error (naming the field: "cone_edges must be at least 3, got 2"),
+  // when an option is out of range.
   bool IsValid(std::string* error) const;
 };
 

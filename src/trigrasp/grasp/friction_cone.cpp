@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "trigrasp/check.h"
 #include "trigrasp/error.h"
 
 namespace trigrasp {
@@ -62,23 +63,32 @@ void FrictionCone(const Eigen::Vector3d& n_in, double mu, int m,
   if (!(std::isfinite(mu) && mu >= 0.0)) {
     std::ostringstream out;
     out.precision(17);
-    out << "friction coefficient mu must be finite and >= 0, got " << mu;
+    out << "mu must be finite and >= 0, got " << mu;
     throw InputError(out.str());
   }
-  if (m < 3) throw InputError("cone edges m must be >= 3, got " + std::to_string(m));
+  if (m < 3) throw InputError("m must be at least 3, got " + std::to_string(m));
   if (!n_in.allFinite() || std::abs(n_in.norm() - 1.0) > kUnitTolerance) {
     throw InputError("contact normal must have unit length, got " + Format(n_in));
   }
-  Eigen::Vector3d t1, t2;
-  TangentFrame(n_in, &t1, &t2);
   if (edges.cols() != m) {
     throw InputError("friction cone: " + std::to_string(edges.cols()) + " columns for " +
                      std::to_string(m) + " edges");
   }
+  internal::WriteFrictionCone(n_in, mu, m, edges);
+}
+
+namespace internal {
+
+void WriteFrictionCone(const Eigen::Vector3d& n_in, double mu, int m,
+                       Eigen::Ref<Eigen::Matrix3Xd, 0, Eigen::OuterStride<>> edges) {
+  TRIGRASP_CHECK(edges.cols() == m, "friction cone written into the wrong number of columns");
+  Eigen::Vector3d t1, t2;
+  TangentFrame(n_in, &t1, &t2);
   const std::vector<Eigen::Vector2d>& angles = ConeAngles(m);
   for (int j = 0; j < m; ++j) {
     edges.col(j) = n_in + mu * (angles[j].x() * t1 + angles[j].y() * t2);
   }
 }
 
+}  // namespace internal
 }  // namespace trigrasp

@@ -16,8 +16,18 @@ void TangentFrame(const Eigen::Vector3d& n, Eigen::Vector3d* t1, Eigen::Vector3d
 Eigen::Matrix3Xd FrictionCone(const Eigen::Vector3d& n_in, double mu, int m);
 
 // The same edges written into `edges` (3 by m, e.g. the force rows of a wrench matrix), so that
-// callers building wrenches for many contacts need no temporary.
+// callers building wrenches for many contacts need no temporary. Throws InputError as above, and
+// when edges does not have m columns.
 void FrictionCone(const Eigen::Vector3d& n_in, double mu, int m,
                   Eigen::Ref<Eigen::Matrix3Xd, 0, Eigen::OuterStride<>> edges);
+
+namespace internal {
+
+// FrictionCone without the checks, for callers that validated mu, m and n_in once at their own
+// public boundary (GraspModel::IsValid and the contact's normal).
+void WriteFrictionCone(const Eigen::Vector3d& n_in, double mu, int m,
+                       Eigen::Ref<Eigen::Matrix3Xd, 0, Eigen::OuterStride<>> edges);
+
+}  // namespace internal
 
 }  // namespace trigrasp
