@@ -23,6 +23,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 # The grid is sized so that calibration takes a few minutes on a 2-core machine: 16 settings x
@@ -86,8 +87,8 @@ def write(args):
                         "torque_scale": sorted({r["torque_scale"] for r in results})},
                "code": pl.trigrasp_version(args), "quick": bool(args.quick)}
     results_copy, out_copy = pl.calibration_paths(args)
-    pl.write_json(results_copy, summary)
-    pl.write_json(out_copy, summary)
+    common.write_json(results_copy, summary)
+    common.write_json(out_copy, summary)
 
     header = ["mu", "cone_edges", "torque_scale", "rms_mean_q", "rms_std_q", "object",
               "episodes", "mean_q", "std_q", "paper_mean_q", "residual_mean_q",
@@ -101,7 +102,7 @@ def write(args):
                          count, o["mean_q"], o["std_q"], paper[obj]["mean_q"], o["residual"],
                          o["force_closure"], o["mean_s"], o["mean_evaluations"],
                          o["mean_triangles"], o["mean_triangles_top"], int(r is best)])
-    pl.write_csv(os.path.join(args.out_dir, "calibration.csv"), header, rows)
+    common.write_csv(os.path.join(args.out_dir, "calibration.csv"), header, rows)
 
     def q_cells(r):
         return ["%.3f (%+.3f)" % (r["objects"][o]["mean_q"], r["objects"][o]["residual"])
@@ -131,7 +132,7 @@ def write(args):
                                               " (chosen)" if r is best else ""),
                               "%.4f" % r["rms"]]
                              + ["%.3f" % r["objects"][o]["mean_q"] for o in pl.OBJECTS]
-                             + ["%.0f%%" % (100 * agg(r, "force_closure")),
+                             + [common.pct(agg(r, "force_closure")),
                                 "%.1f" % (1000 * agg(r, "mean_s")),
                                 "%.0f" % agg(r, "mean_evaluations"),
                                 "%.2f" % agg(r, "mean_triangles"),
@@ -156,13 +157,13 @@ def write(args):
           "Mean Q per object (Table II); force-closure share, time per episode in ms and "
           "evaluations per episode (Table III, averaged over the objects); triangles explored per "
           "contact and by the most-explored contact (Table IV, averaged over the objects).\n",
-          pl.markdown_table(["Setting", "RMS"] + labels + ["FC", "ms", "Evals", "Tri/contact",
+          common.markdown_table(["Setting", "RMS"] + labels + ["FC", "ms", "Evals", "Tri/contact",
                                                           "Tri top"], sens_rows),
           "\n## Every setting, best first\n",
           "Each object's cell: our mean Q (our mean - paper's mean). Paper: %s.\n"
           % ", ".join("%s %.4f" % (pl.OBJECT_LABELS[o], paper[o]["mean_q"]) for o in pl.OBJECTS),
-          pl.markdown_table(["mu", "m", "Torque", "RMS mean", "RMS std"] + labels, grid_rows)]
-    pl.write_text(os.path.join(args.out_dir, "calibration.md"), "\n".join(md))
+          common.markdown_table(["mu", "m", "Torque", "RMS mean", "RMS std"] + labels, grid_rows)]
+    common.write_text(os.path.join(args.out_dir, "calibration.md"), "\n".join(md))
 
 
 if __name__ == "__main__":

@@ -4,15 +4,26 @@
   unknown options (--episodes, --threads, --quick, ...) are ignored.
 - paper_values(root): analysis/paper_values.json, the paper's numbers, typed once.
 - OBJECTS, DISPLAY_NAMES: the five objects of Table I in the paper's order.
+- PipelineError, fail(message): a target cannot go on; pipeline.run_target prints the message
+  as one line and exits 2.
+- read_json(path, default=None): a JSON file, or default when it does not exist.
+- atomic_open(path, mode="w"): a file written to a temporary in the same folder, renamed over path
+  (os.replace) only when the block succeeds, the temporary removed otherwise. write_text(path,
+  text), write_json(path, value), write_csv(path, header, rows) and save_figure(fig, path) write
+  through it.
+- matplotlib_pyplot(): pyplot on the Agg backend (no display).
+- fmt(value, digits=4), pct(fraction), markdown_table(header, rows, align=None): table cells.
 - read_off(path): (vertices #V x 3 float array, faces #F x 3 int array) of a triangle OFF file.
 - read_patches(path): a NAME.patches.json as a dict.
 - mesh_edges(faces): per undirected edge, the faces using it.
 - edge_stats(vertices, faces): boundary edges, closed, components (edge-connected), sharp edges.
-- write_text(path, text): atomic write (temporary file in the same folder, then os.replace).
 """
 
 import argparse
+import contextlib
+import io
 import json
+import math
 import os
 import tempfile
 
@@ -47,6 +58,109 @@ def parse_args(description, add_options=None):
 def paper_values(root):
     with open(os.path.join(root, "analysis", "paper_values.json")) as f:
         return json.load(f)
+
+
+class PipelineError(Exception):
+    pass
+
+
+def fail(message):
+    raise PipelineError(message)
+
+
+def read_json(path, default=None):
+    try:
+        with open(path) as handle:
+            return json.load(handle)
+    except FileNotFoundError:
+        return default
+
+
+@contextlib.contextmanager
+def atomic_open(path, mode="w"):
+    """Writes to a temporary file in the same folder, renamed over path only on success, so a
+    reader never sees half a file and an interrupted run leaves the previous one."""
+    folder = os.path.dirname(os.path.abspath(path))
+    os.makedirs(folder, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", dir=folder)
+    try:
+        with os.fdopen(fd, mode) as handle:
+            yield handle
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def write_text(path, text):
+    with atomic_open(path, "w") as handle:
+        handle.write(text)
+
+
+def write_json(path, value):
+    write_text(path, json.dumps(value, indent=2, sort_keys=True) + "\n")
+
+
+def write_csv(path, header, rows):
+    """rows: lists of values; floats written with repr-like precision, None as empty."""
+    out = io.StringIO()
+    out.write(",".join(header) + "\n")
+    for row in rows:
+        out.write(",".join(csv_cell(v) for v in row) + "\n")
+    write_text(path, out.getvalue())
+
+
+def csv_cell(value):
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        if math.isnan(value):
+            return ""
+        return "%.6g" % value
+    text = str(value)
+    if "," in text or '"' in text:
+        text = '"' + text.replace('"', '""') + '"'
+    return text
+
+
+def save_figure(fig, path, dpi=150):
+    """Saves a matplotlib figure atomically (PNG)."""
+    with atomic_open(path, "wb") as handle:
+        fig.savefig(handle, format="png", dpi=dpi, bbox_inches="tight")
+
+
+def matplotlib_pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def fmt(value, digits=4):
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "-"
+    if isinstance(value, int):
+        return str(value)
+    return "%.*f" % (digits, value)
+
+
+def pct(fraction):
+    """A fraction as a whole percentage: 0.25 -> "25%"."""
+    return "%.0f%%" % (100 * fraction)
+
+
+def markdown_table(header, rows, align=None):
+    align = align or ["l"] + ["r"] * (len(header) - 1)
+    marks = {"l": ":---", "r": "---:", "c": ":---:"}
+    lines = ["| " + " | ".join(header) + " |",
+             "| " + " | ".join(marks[a] for a in align) + " |"]
+    for row in rows:
+        lines.append("| " + " | ".join(str(c) for c in row) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def read_off(path):
@@ -115,17 +229,3 @@ def edge_stats(vertices, faces, sharp_angle_deg=SHARP_ANGLE_DEG):
     return {"boundary_edges": boundary, "closed": boundary == 0, "components": components,
             "sharp_edges": sharp, "non_manifold_edges": non_manifold}
 
-
-def write_text(path, text):
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix="." + os.path.basename(path) + ".")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise

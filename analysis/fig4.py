@@ -6,7 +6,6 @@ matplotlib 3D (Agg), faces shaded by a fixed light (Lambert plus ambient), faces
 the eye hidden, edges drawn, equal aspect, no axes.
 """
 
-import io
 import os
 import sys
 
@@ -77,14 +76,10 @@ def main():
         draw(ax, name, vertices, faces)
     fig.subplots_adjust(left=0, right=1, bottom=0, top=0.93, wspace=0)
     out = os.path.join(args.out_dir, "fig4.png")
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", metadata={"Software": None})
+    # No Software entry, so the PNG's bytes do not name the matplotlib version.
+    with common.atomic_open(out, "wb") as f:
+        fig.savefig(f, format="png", metadata={"Software": None})
     plt.close(fig)
-    os.makedirs(os.path.dirname(out), exist_ok=True)
-    tmp = out + ".tmp"
-    with open(tmp, "wb") as f:
-        f.write(buffer.getvalue())
-    os.replace(tmp, out)
     print(out)
 
 

@@ -9,21 +9,22 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 FIG5_OBJECTS = ["joystick", "teapot"]
 
 
 def write(args):
-    plt = pl.matplotlib_pyplot()
+    plt = common.matplotlib_pyplot()
     paper = pl.paper_values(args)["table2"]["rows"]
     data = {obj: pl.main_episodes(args, obj) for obj in FIG5_OBJECTS}
     rows = []
     for index in range(args.episodes):
         rows.append([index + 1, data[FIG5_OBJECTS[0]][index]["seed"]]
                     + [data[obj][index]["q"] for obj in FIG5_OBJECTS])
-    pl.write_csv(os.path.join(args.out_dir, "fig5.csv"),
-                 ["episode", "seed"] + ["q_" + obj for obj in FIG5_OBJECTS], rows)
+    common.write_csv(os.path.join(args.out_dir, "fig5.csv"),
+                     ["episode", "seed"] + ["q_" + obj for obj in FIG5_OBJECTS], rows)
 
     fig, axes = plt.subplots(1, len(FIG5_OBJECTS), figsize=(10, 3.6), sharey=False)
     for ax, obj in zip(axes, FIG5_OBJECTS):
@@ -45,7 +46,7 @@ def write(args):
     fig.suptitle("Fig. 5: performance on the joystick and teapot objects (%d episodes)"
                  % args.episodes, fontsize=10)
     fig.tight_layout()
-    pl.save_figure(fig, os.path.join(args.out_dir, "fig5.png"))
+    common.save_figure(fig, os.path.join(args.out_dir, "fig5.png"))
     plt.close(fig)
 
 

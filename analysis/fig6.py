@@ -17,6 +17,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 
@@ -26,13 +27,13 @@ def read_off(path):
     with open(path) as handle:
         tokens = [t for line in handle for t in line.split("#", 1)[0].split()]
     if not tokens or not tokens[0].endswith("OFF"):
-        pl.fail("%s is not an OFF file" % path)
+        common.fail("%s is not an OFF file" % path)
     nv, nf = int(tokens[1]), int(tokens[2])
     start = 4
     vertices = np.array(tokens[start:start + 3 * nv], dtype=float).reshape(nv, 3)
     rest = np.array(tokens[start + 3 * nv:start + 3 * nv + 4 * nf], dtype=np.int64).reshape(nf, 4)
     if (rest[:, 0] != 3).any():
-        pl.fail("%s has non-triangular faces" % path)
+        common.fail("%s has non-triangular faces" % path)
     return vertices, rest[:, 1:]
 
 
@@ -50,7 +51,7 @@ def finger_paths(record):
     """Per finger: list of (point, face) from the record's "paths" (start first)."""
     paths = record.get("paths")
     if paths is None:
-        pl.fail("record of seed %s has no paths (--trace)" % record.get("seed"))
+        common.fail("record of seed %s has no paths (--trace)" % record.get("seed"))
     out = []
     for path in paths:
         if isinstance(path, dict):
@@ -123,14 +124,14 @@ def traced_episodes(args, label):
     mesh = pl.mesh_path(args, "joystick")
     face_patch, names = pl.load_patches(mesh)
     if face_patch is None:
-        pl.fail("%s has no patch file: cannot tell box, cylinder and sphere apart" % mesh)
+        common.fail("%s has no patch file: cannot tell box, cylinder and sphere apart" % mesh)
     settings = pl.main_settings(args, "joystick", trace=True)
     records = pl.episodes(args, "plan", settings, args.episodes, label="%s joystick (trace)" % label)
     return mesh, face_patch, names, settings, records
 
 
 def write(args):
-    plt = pl.matplotlib_pyplot()
+    plt = common.matplotlib_pyplot()
     import numpy as np
     mesh, face_patch, names, settings, records = traced_episodes(args, "fig6")
     record = choose(records, face_patch, names)
@@ -143,8 +144,8 @@ def write(args):
             patch = face_patch[f] if f is not None else None
             rows.append([finger + 1, step, p[0], p[1], p[2], f, patch,
                          part_of(names[patch]) if patch is not None else None])
-    pl.write_csv(os.path.join(args.out_dir, "fig6.csv"),
-                 ["finger", "step", "x", "y", "z", "face", "patch", "part"], rows)
+    common.write_csv(os.path.join(args.out_dir, "fig6.csv"),
+                     ["finger", "step", "x", "y", "z", "face", "patch", "part"], rows)
 
     vertices, faces = read_off(mesh)
     fig = draw_paths(plt, vertices, faces, [np.array([p for p, _ in path], dtype=float)
@@ -154,7 +155,7 @@ def write(args):
                  % (record["seed"], record["q"], score[0], score[1], score[2], score[3]),
                  fontsize=9)
     fig.tight_layout()
-    pl.save_figure(fig, os.path.join(args.out_dir, "fig6.png"))
+    common.save_figure(fig, os.path.join(args.out_dir, "fig6.png"))
     plt.close(fig)
 
     part_sequences = []
@@ -163,13 +164,13 @@ def write(args):
         compact = [p for i, p in enumerate(parts) if i == 0 or p != parts[i - 1]]
         part_sequences.append("contact %d: %d locations, %s" % (finger + 1, len(path),
                                                                " -> ".join(compact)))
-    pl.write_text(os.path.join(args.out_dir, "fig6.md"),
-                  "# Fig. 6: the episode drawn\n\nSeed %d of %d joystick episodes (%s), Q = %.4f, "
-                  "chosen by the rule in analysis/fig6.py: most parts touched, then most contacts "
-                  "whose path spans parts, then most moves between parts, then between patches, "
-                  "then lowest seed.\n\n%s\n"
-                  % (record["seed"], len(records), pl.settings_summary(args, settings), record["q"],
-                     "\n".join("- " + s for s in part_sequences)))
+    md = ("# Fig. 6: the episode drawn\n\nSeed %d of %d joystick episodes (%s), Q = %.4f, "
+          "chosen by the rule in analysis/fig6.py: most parts touched, then most contacts "
+          "whose path spans parts, then most moves between parts, then between patches, "
+          "then lowest seed.\n\n%s\n"
+          % (record["seed"], len(records), pl.settings_summary(args, settings), record["q"],
+             "\n".join("- " + s for s in part_sequences)))
+    common.write_text(os.path.join(args.out_dir, "fig6.md"), md)
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import fig6  # noqa: E402
 import pipeline as pl  # noqa: E402
 import table5  # noqa: E402
@@ -31,16 +32,16 @@ def smooth_record(args, seed):
     folder = os.path.join(args.results_dir, "fig6b")
     os.makedirs(folder, exist_ok=True)
     path = os.path.join(folder, "%s.json" % key)
-    record = pl.read_json(path)
+    record = common.read_json(path)
     if record is None:
-        pl.write_json(os.path.join(folder, "%s.settings.json" % key), settings)
+        common.write_json(os.path.join(folder, "%s.settings.json" % key), settings)
         cmd = table5.smooth_command(args, settings, None, path, trace=True)
         pl.log("fig6b: smooth baseline on the joystick, seed %d, with --trace" % seed)
         result = subprocess.run(cmd, stdout=subprocess.DEVNULL)
-        record = pl.read_json(path)
+        record = common.read_json(path)
         if result.returncode != 0 or record is None:
-            pl.fail("the smooth run failed (exit code %d); command: %s"
-                    % (result.returncode, " ".join(cmd)))
+            common.fail("the smooth run failed (exit code %d); command: %s"
+                        % (result.returncode, " ".join(cmd)))
         pl.RunStats.computed += 1
     else:
         pl.RunStats.cached += 1
@@ -48,19 +49,19 @@ def smooth_record(args, seed):
 
 
 def write(args):
-    plt = pl.matplotlib_pyplot()
+    plt = common.matplotlib_pyplot()
     import numpy as np
     mesh, face_patch, names, _, records = fig6.traced_episodes(args, "fig6b")
     walker = fig6.choose(records, face_patch, names)
     seed = int(walker["seed"])
     smooth = smooth_record(args, seed)
     if abs(smooth["walker"]["q"] - walker["q"]) > 1e-12:
-        pl.fail("seed %d: the smooth run's walker has q %r, Fig. 6's episode %r: not paired"
-                % (seed, smooth["walker"]["q"], walker["q"]))
+        common.fail("seed %d: the smooth run's walker has q %r, Fig. 6's episode %r: not paired"
+                    % (seed, smooth["walker"]["q"], walker["q"]))
     best = int(smooth["walker"]["best_restart"])
     if "best_restart" in walker and int(walker["best_restart"]) != best:
-        pl.fail("seed %d: best restart %s in the plan record, %d in the smooth record"
-                % (seed, walker["best_restart"], best))
+        common.fail("seed %d: best restart %s in the plan record, %d in the smooth record"
+                    % (seed, walker["best_restart"], best))
     restart = smooth["restarts"][best]
     paths = [np.array(p, dtype=float) for p in restart["paths"]]
     patches = restart["patches"]
@@ -71,8 +72,8 @@ def write(args):
     limit = float(smooth.get("max_projection_distance", 0.0)) + 1e-9
     for finger, (s, w) in enumerate(zip(paths, walker_paths)):
         if np.linalg.norm(s[0] - w[0]) > limit:
-            pl.fail("seed %d contact %d: the smooth start %s is not the walker's start %s"
-                    % (seed, finger + 1, s[0].tolist(), w[0].tolist()))
+            common.fail("seed %d contact %d: the smooth start %s is not the walker's start %s"
+                        % (seed, finger + 1, s[0].tolist(), w[0].tolist()))
 
     rows = []
     for finger, path in enumerate(paths):
@@ -84,8 +85,8 @@ def write(args):
             patch = face_patch[f] if f is not None else None
             rows.append(["walker", finger + 1, step, p[0], p[1], p[2], patch,
                          names[patch] if patch is not None else None])
-    pl.write_csv(os.path.join(args.out_dir, "fig6b.csv"),
-                 ["method", "finger", "step", "x", "y", "z", "patch", "patch_label"], rows)
+    common.write_csv(os.path.join(args.out_dir, "fig6b.csv"),
+                     ["method", "finger", "step", "x", "y", "z", "patch", "patch_label"], rows)
 
     vertices, faces = fig6.read_off(mesh)
     fig = fig6.draw_paths(plt, vertices, faces, paths, figsize=(11, 5.9), under=walker_paths,
@@ -98,7 +99,7 @@ def write(args):
                  % (seed, best, restart["start_q"], restart["q"], restart["status"],
                     restart["iterations"], walker["q"], held), fontsize=8.5)
     fig.tight_layout()
-    pl.save_figure(fig, os.path.join(args.out_dir, "fig6b.png"))
+    common.save_figure(fig, os.path.join(args.out_dir, "fig6b.png"))
     plt.close(fig)
 
 

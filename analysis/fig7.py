@@ -13,6 +13,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 FIG7_OBJECTS = ["joystick", "teapot"]
@@ -44,7 +45,7 @@ def mean_curves(records, length):
     for i, record in enumerate(records):
         curve = np.asarray(record["curve"], dtype=float)[:length]
         if curve.size == 0:
-            pl.fail("seed %s has an empty curve" % record.get("seed"))
+            common.fail("seed %s has an empty curve" % record.get("seed"))
         curves[i, :curve.size] = curve
         curves[i, curve.size:] = curve[-1]
         running[:curve.size] += 1
@@ -78,7 +79,7 @@ def summarise(args, obj, planner, sampler):
 
 
 def write(args):
-    plt = pl.matplotlib_pyplot()
+    plt = common.matplotlib_pyplot()
     import numpy as np
     data = {}
     for obj in FIG7_OBJECTS:
@@ -102,10 +103,10 @@ def write(args):
     # tail of the planner's slowest episodes would otherwise make the file megabytes.
     kept = [e for e in range(length) if e < n_samp or (e + 1) % 50 == 0 or e == length - 1]
     rows = [[e + 1] + [float(c[e]) for c in columns] for e in kept]
-    pl.write_csv(os.path.join(args.out_dir, "fig7.csv"), header, rows)
+    common.write_csv(os.path.join(args.out_dir, "fig7.csv"), header, rows)
     keys = list(summaries[0].keys())
-    pl.write_csv(os.path.join(args.out_dir, "fig7_summary.csv"), keys,
-                 [[s[k] for k in keys] for s in summaries])
+    common.write_csv(os.path.join(args.out_dir, "fig7_summary.csv"), keys,
+                     [[s[k] for k in keys] for s in summaries])
 
     fig, axes = plt.subplots(1, len(FIG7_OBJECTS), figsize=(10, 3.8))
     x = np.arange(1, length + 1)
@@ -128,7 +129,7 @@ def write(args):
         ax.legend(fontsize=7, loc="lower right")
     fig.suptitle("Fig. 7: planner vs random sampler at equal evaluations", fontsize=10)
     fig.tight_layout()
-    pl.save_figure(fig, os.path.join(args.out_dir, "fig7.png"))
+    common.save_figure(fig, os.path.join(args.out_dir, "fig7.png"))
     plt.close(fig)
 
 

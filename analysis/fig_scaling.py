@@ -22,6 +22,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 # (segments, stacks): 100, 960 (the paper's sphere size), 10 000, 99 856, 1 000 000 triangles.
@@ -44,13 +45,13 @@ def read_off(path):
     vertices = np.array(tokens[4:4 + 3 * nv], dtype=float).reshape(nv, 3)
     rest = np.array(tokens[4 + 3 * nv:4 + 3 * nv + 4 * nf], dtype=np.int64).reshape(nf, 4)
     if (rest[:, 0] != 3).any():
-        pl.fail("%s has non-triangular faces" % path)
+        common.fail("%s has non-triangular faces" % path)
     return vertices, rest[:, 1:]
 
 
 def write_off(path, vertices, faces):
     """OFF with 17 significant digits (the coordinates round-trip exactly), atomically."""
-    with pl.atomic_open(path, "w") as handle:
+    with common.atomic_open(path, "w") as handle:
         handle.write("OFF\n%d %d 0\n" % (len(vertices), len(faces)))
         handle.write(("%.17g %.17g %.17g\n" * len(vertices)) % tuple(vertices.ravel().tolist()))
         handle.write(("3 %d %d %d\n" * len(faces)) % tuple(faces.ravel().tolist()))
@@ -131,7 +132,7 @@ def scaling_meshes(args):
         if vertices is None:
             vertices, faces = read_off(source)
             patch_file = pl.patch_path(source)
-            patch_data = pl.read_json(patch_file) if patch_file else None
+            patch_data = common.read_json(patch_file) if patch_file else None
             face_patch = np.asarray(patch_data["face_patch"]) if patch_data else None
         else:
             vertices, faces = subdivide(vertices, faces)
@@ -144,7 +145,7 @@ def scaling_meshes(args):
             if patch_data is not None:
                 refined = dict(patch_data)
                 refined["face_patch"] = face_patch.tolist()
-                pl.write_json(os.path.splitext(path)[0] + ".patches.json", refined)
+                common.write_json(os.path.splitext(path)[0] + ".patches.json", refined)
             write_off(path, vertices, faces)
         out.append(("joystick", level, triangles, path))
     return out
@@ -164,7 +165,7 @@ def fit_exponent(triangles, seconds):
 
 
 def write(args):
-    plt = pl.matplotlib_pyplot()
+    plt = common.matplotlib_pyplot()
     count = QUICK_EPISODES if args.quick else EPISODES
     chosen = pl.calibration(args)
     rows = []
@@ -190,8 +191,8 @@ def write(args):
         r["fitted_exponent"] = exponents[r["family"]]
     header = ["family", "level", "triangles", "episodes", "mean_s", "std_s", "median_s",
               "mean_evaluations", "mean_us_per_evaluation", "mean_q", "fitted_exponent"]
-    pl.write_csv(os.path.join(args.out_dir, "fig_scaling.csv"), header,
-                 [[r[h] for h in header] for r in rows])
+    common.write_csv(os.path.join(args.out_dir, "fig_scaling.csv"), header,
+                     [[r[h] for h in header] for r in rows])
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.9))
     styles = {"sphere": ("tab:blue", "o", "UV spheres"),
@@ -218,7 +219,7 @@ def write(args):
     fig.suptitle("Scaling: time vs mesh size (%d episodes per mesh, K 100, R 10, n 4)" % count,
                  fontsize=10)
     fig.tight_layout()
-    pl.save_figure(fig, os.path.join(args.out_dir, "fig_scaling.png"))
+    common.save_figure(fig, os.path.join(args.out_dir, "fig_scaling.png"))
     plt.close(fig)
 
 

@@ -5,8 +5,9 @@ Every pipeline script runs as
     python3 analysis/T.py --root ROOT --trigrasp build/bin/trigrasp [--episodes N] [--threads N]
                           [--quick] [--seed S] [--out-dir DIR] [--results-dir DIR]
 
-and uses the helpers here to (1) run episodes through `trigrasp plan|sample --episodes`,
-(2) cache them in RESULTS/<experiment>/<key>.jsonl and (3) write its artifacts atomically.
+and uses the helpers here to (1) run episodes through `trigrasp plan|sample --episodes` and
+(2) cache them in RESULTS/<experiment>/<key>.jsonl; it writes its artifacts atomically, and
+formats their cells, with the helpers of common.py.
 
 The results cache
 -----------------
@@ -32,16 +33,15 @@ Beside each <key>.jsonl a <key>.settings.json records the settings the key hashe
 """
 
 import argparse
-import contextlib
 import hashlib
-import io
 import json
 import math
 import os
 import subprocess
 import sys
-import tempfile
 import time
+
+import common
 
 OBJECTS = ["joystick", "c_shape", "teapot", "cube", "sphere"]
 OBJECT_LABELS = {"joystick": "Joystick", "c_shape": "C shape", "teapot": "Teapot",
@@ -89,9 +89,9 @@ def parse_args(description, extra=None, argv=None):
     if args.episodes is None:
         args.episodes = QUICK_EPISODES if args.quick else 100
     if args.episodes < 1:
-        fail("--episodes must be at least 1, got %d" % args.episodes)
+        common.fail("--episodes must be at least 1, got %d" % args.episodes)
     if args.threads < 1:
-        fail("--threads must be at least 1, got %d" % args.threads)
+        common.fail("--threads must be at least 1, got %d" % args.threads)
     args.out_dir = os.path.abspath(args.out_dir or os.path.join(args.root, "paper_figures"))
     args.results_dir = os.path.abspath(args.results_dir or os.path.join(args.root, "results"))
     os.makedirs(args.out_dir, exist_ok=True)
@@ -103,14 +103,6 @@ def log(message):
     print("[pipeline] %s" % message, file=sys.stderr, flush=True)
 
 
-class PipelineError(Exception):
-    pass
-
-
-def fail(message):
-    raise PipelineError(message)
-
-
 def run_target(target, body, description=None, extra=None):
     """Parses the common options, runs body(args) and records its time in RESULTS/timings.json.
 
@@ -120,7 +112,7 @@ def run_target(target, body, description=None, extra=None):
         args = parse_args(description or "trigrasp pipeline target %s" % target, extra)
         start = time.time()
         body(args)
-    except PipelineError as error:
+    except common.PipelineError as error:
         print("trigrasp: error: %s: %s" % (target, error), file=sys.stderr)
         sys.exit(2)
     elapsed = time.time() - start
@@ -130,71 +122,7 @@ def run_target(target, body, description=None, extra=None):
 
 
 # ----------------------------------------------------------------------------------------------
-# Files
-
-
-@contextlib.contextmanager
-def atomic_open(path, mode="w"):
-    """Writes to a temporary file in the same folder, renamed over path only on success."""
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", dir=folder)
-    try:
-        with os.fdopen(fd, mode) as handle:
-            yield handle
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
-
-
-def write_text(path, text):
-    with atomic_open(path, "w") as handle:
-        handle.write(text)
-
-
-def write_json(path, value):
-    write_text(path, json.dumps(value, indent=2, sort_keys=True) + "\n")
-
-
-def write_csv(path, header, rows):
-    """rows: lists of values; floats written with repr-like precision, None as empty."""
-    out = io.StringIO()
-    out.write(",".join(header) + "\n")
-    for row in rows:
-        out.write(",".join(csv_cell(v) for v in row) + "\n")
-    write_text(path, out.getvalue())
-
-
-def csv_cell(value):
-    if value is None:
-        return ""
-    if isinstance(value, float):
-        if math.isnan(value):
-            return ""
-        return "%.6g" % value
-    text = str(value)
-    if "," in text or '"' in text:
-        text = '"' + text.replace('"', '""') + '"'
-    return text
-
-
-def save_figure(fig, path, dpi=150):
-    """Saves a matplotlib figure atomically (PNG)."""
-    with atomic_open(path, "wb") as handle:
-        fig.savefig(handle, format="png", dpi=dpi, bbox_inches="tight")
-
-
-def read_json(path, default=None):
-    try:
-        with open(path) as handle:
-            return json.load(handle)
-    except FileNotFoundError:
-        return default
+# Hashes
 
 
 def sha256_file(path, _cache={}):
@@ -209,13 +137,6 @@ def sha256_file(path, _cache={}):
     return _cache[memo]
 
 
-def matplotlib_pyplot():
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
-
-
 # ----------------------------------------------------------------------------------------------
 # Meshes, paper values, calibration
 
@@ -223,7 +144,7 @@ def matplotlib_pyplot():
 def mesh_path(args, name):
     path = os.path.join(args.root, "datasets", "meshes", name + ".off")
     if not os.path.isfile(path):
-        fail("mesh %s not found (run ./reproduce info to generate the datasets)" % path)
+        common.fail("mesh %s not found (run ./reproduce info to generate the datasets)" % path)
     return path
 
 
@@ -240,7 +161,7 @@ def load_patches(mesh):
     path = patch_path(mesh)
     if path is None:
         return None, None
-    data = read_json(path)
+    data = common.read_json(path)
     names = []
     for index, patch in enumerate(data.get("patches", [])):
         if isinstance(patch, dict):
@@ -253,15 +174,15 @@ def load_patches(mesh):
 
 def paper_values(args):
     path = os.path.join(args.root, "analysis", "paper_values.json")
-    data = read_json(path)
+    data = common.read_json(path)
     if data is None:
-        fail("%s not found: the paper's values are typed there" % path)
+        common.fail("%s not found: the paper's values are typed there" % path)
     return data
 
 
 def trigrasp_version(args, _cache={}):
     if not os.path.isfile(args.trigrasp):
-        fail("%s not found: build first (./reproduce build)" % args.trigrasp)
+        common.fail("%s not found: build first (./reproduce build)" % args.trigrasp)
     if args.trigrasp not in _cache:
         _cache[args.trigrasp] = sha256_file(args.trigrasp)[:16]
     return _cache[args.trigrasp]
@@ -280,7 +201,7 @@ def calibration(args):
         candidates.append(os.path.join(args.results_dir, "calibration.json"))
     candidates += [out_copy, os.path.join(args.root, "paper_figures", "calibration.json")]
     for path in candidates:
-        data = read_json(path)
+        data = common.read_json(path)
         if data and data.get("quick") and not args.quick:
             continue  # a smoke run's choice never steers a full run
         if data and "chosen" in data:
@@ -392,7 +313,7 @@ def episodes(args, experiment, settings, count, label=None, command=None, stem=N
     path = os.path.join(folder, stem + ".jsonl")
     settings_path = os.path.join(folder, stem + ".settings.json")
     if not os.path.isfile(settings_path):
-        write_json(settings_path, settings)
+        common.write_json(settings_path, settings)
     first = int(settings["first_seed"])
     wanted = list(range(first, first + count))
     records = read_records(path)
@@ -409,7 +330,7 @@ def episodes(args, experiment, settings, count, label=None, command=None, stem=N
         still = [s for s in wanted if s not in records]
         if result.returncode != 0 or errors or still:
             detail = errors[0] if errors else "exit code %d" % result.returncode
-            fail("%s failed (%s); command: %s" % (label, detail, " ".join(cmd)))
+            common.fail("%s failed (%s); command: %s" % (label, detail, " ".join(cmd)))
         RunStats.computed += len(missing)
         log("%s: %d episodes in %.1f s" % (label, len(missing), time.time() - start))
     else:
@@ -441,7 +362,7 @@ def settings_summary(args, settings):
 
 
 # ----------------------------------------------------------------------------------------------
-# Statistics and tables
+# Statistics
 
 
 def mean(values):
@@ -466,24 +387,6 @@ def std(values):
     return math.sqrt(sum((v - m) ** 2 for v in values) / (len(values) - 1))
 
 
-def fmt(value, digits=4):
-    if value is None or (isinstance(value, float) and math.isnan(value)):
-        return "-"
-    if isinstance(value, int):
-        return str(value)
-    return "%.*f" % (digits, value)
-
-
-def markdown_table(header, rows, align=None):
-    align = align or ["l"] + ["r"] * (len(header) - 1)
-    marks = {"l": ":---", "r": "---:", "c": ":---:"}
-    lines = ["| " + " | ".join(header) + " |",
-             "| " + " | ".join(marks[a] for a in align) + " |"]
-    for row in rows:
-        lines.append("| " + " | ".join(str(c) for c in row) + " |")
-    return "\n".join(lines) + "\n"
-
-
 # ----------------------------------------------------------------------------------------------
 # Timings
 
@@ -494,8 +397,8 @@ def timings_path(args):
 
 def record_timing(args, target, elapsed):
     path = timings_path(args)
-    data = read_json(path, {}) or {}
+    data = common.read_json(path, {}) or {}
     data[target] = {"seconds": round(elapsed, 3), "episodes_computed": RunStats.computed,
                     "episodes_cached": RunStats.cached, "episodes_per_object": args.episodes,
                     "threads": args.threads, "finished": time.strftime("%Y-%m-%d %H:%M:%S")}
-    write_json(path, data)
+    common.write_json(path, data)

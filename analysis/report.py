@@ -13,6 +13,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 ORDER = ["table1", "fig4", "calibrate", "table2", "table3", "table4", "fig5", "fig6", "fig7",
@@ -79,7 +80,7 @@ def crossing_stats(args):
 
 
 def timings(args):
-    data = pl.read_json(pl.timings_path(args), {}) or {}
+    data = common.read_json(pl.timings_path(args), {}) or {}
     rows, total = [], 0.0
     for target in ORDER + sorted(set(data) - set(ORDER)):
         if target in data and target != "report":
@@ -104,7 +105,7 @@ def write(args):
     t4 = read_csv(os.path.join(out, "table4.csv"))
     f7 = read_csv(os.path.join(out, "fig7_summary.csv"))
     fs = read_csv(os.path.join(out, "fig_scaling.csv"))
-    cal = pl.read_json(os.path.join(out, "calibration.json"))
+    cal = common.read_json(os.path.join(out, "calibration.json"))
     stats = crossing_stats(args)
     time_rows, total, _ = timings(args)
     L = pl.OBJECT_LABELS
@@ -125,11 +126,11 @@ def write(args):
         for a, b in zip(t2, t3):
             rows.append([L[a["object"]], "%.4f" % num(a, "paper_mean_q"), "%.4f" % num(a, "mean_q"),
                          "%+.4f" % num(a, "diff_mean_q"),
-                         "%.0f%%" % (100 * num(a, "force_closure_fraction")),
+                         common.pct(num(a, "force_closure_fraction")),
                          "%.2f" % num(b, "paper_mean_s"), "%.4f" % num(b, "mean_s"),
                          "%.0f" % num(b, "mean_evaluations")])
-        md.append(pl.markdown_table(["Object", "Paper Q", "Ours Q", "Diff.", "Force closure",
-                                     "Paper T (s)", "Ours T (s)", "Ours evaluations"], rows))
+        md.append(common.markdown_table(["Object", "Paper Q", "Ours Q", "Diff.", "Force closure",
+                                         "Paper T (s)", "Ours T (s)", "Ours evaluations"], rows))
     md.append("\nTotal time of the pipeline targets in the last run: **%.1f s** (%.1f min; "
               "breakdown at the end).\n" % (total, total / 60))
 
@@ -140,9 +141,9 @@ def write(args):
     md.append("%s. Share of episodes whose result is in force closure (Q > 0), from the mesh "
               "file only (no patch, no initial placement):\n"
               % verdict(fc_all, any(s["fc"] > 0.5 for s in stats.values())))
-    md.append(pl.markdown_table(["Object", "Episodes", "Force closure", "Min Q"],
-                                [[L[o], s["episodes"], "%.0f%%" % (100 * s["fc"]),
-                                  "%.4f" % s["min_q"]] for o, s in stats.items()]))
+    md.append(common.markdown_table(["Object", "Episodes", "Force closure", "Min Q"],
+                                    [[L[o], s["episodes"], common.pct(s["fc"]),
+                                      "%.4f" % s["min_q"]] for o, s in stats.items()]))
     md.append("")
     md.append("### (2) Contacts cross between surfaces and across sharp edges\n")
     joy = stats["joystick"]
@@ -152,13 +153,13 @@ def write(args):
               "onto a face of another patch of the object's patch file (patch; the joystick's "
               "patches are its 6 box planes, cylinder and sphere), and triangles visited; 'all "
               "restarts' sums the ten restarts.\n" % verdict(crosses, joy["sharp_any"] > 0))
-    md.append(pl.markdown_table(
+    md.append(common.markdown_table(
         ["Object", "Sharp crossings / episode", "Episodes with one", "Sharp, all restarts",
          "Patch crossings / episode", "Episodes with one", "Triangles (4 contacts)",
          "Triangles, all restarts"],
-        [[L[o], "%.2f" % s["sharp"], "%.0f%%" % (100 * s["sharp_any"]), "%.2f" % s["sharp_all"],
+        [[L[o], "%.2f" % s["sharp"], common.pct(s["sharp_any"]), "%.2f" % s["sharp_all"],
           "%.2f" % s["patch"] if s["patch"] is not None else "-",
-          "%.0f%%" % (100 * s["patch_any"]) if s["patch_any"] is not None else "-",
+          common.pct(s["patch_any"]) if s["patch_any"] is not None else "-",
           "%.2f" % s["tri"], "%.2f" % s["tri_all"]] for o, s in stats.items()]))
     md.append("\nFig. 6 below draws one such joystick episode. Objects without a patch file show "
               "'-' for patch crossings.\n")
@@ -188,7 +189,7 @@ def write(args):
                   "and of the sampler after the planner's mean number of evaluations, and at "
                   "5000:\n" % verdict(beats, any(num(r, "gap_at_planner_mean_evaluations") > 0
                                                  for r in f7)))
-        md.append(pl.markdown_table(
+        md.append(common.markdown_table(
             ["Object", "Planner evaluations (mean)", "Planner Q", "Sampler Q at that count",
              "Gap", "Sampler Q at 5000", "Gap", "Planner episodes above sampler mean"],
             [[L[r["object"]], "%.0f" % num(r, "planner_mean_evaluations"),
@@ -253,10 +254,10 @@ def write(args):
     md.append("## Time of the run\n")
     md.append("Elapsed seconds of each target (RESULTS/timings.json; 'computed' episodes were run, "
               "'cached' ones read back). Build and dataset generation are not included.\n")
-    md.append(pl.markdown_table(["Target", "Seconds", "Episodes computed", "Episodes cached",
-                                 "Finished"], time_rows))
+    md.append(common.markdown_table(["Target", "Seconds", "Episodes computed", "Episodes cached",
+                                     "Finished"], time_rows))
     md.append("\nTotal: %.1f s on %d threads.\n" % (total, args.threads))
-    pl.write_text(os.path.join(out, "REPORT.md"), "\n".join(md))
+    common.write_text(os.path.join(out, "REPORT.md"), "\n".join(md))
 
 
 def discussion(args, t2, t3, t4, f7, stats):

@@ -8,6 +8,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 
@@ -33,24 +34,25 @@ def write(args):
     settings = pl.main_settings(args, "joystick")
     header = ["object", "paper_mean_q", "paper_std_q", "mean_q", "std_q", "diff_mean_q",
               "diff_std_q", "min_q", "max_q", "force_closure_fraction", "episodes"]
-    pl.write_csv(os.path.join(args.out_dir, "table2.csv"), header,
-                 [[r["object"], r["paper_mean_q"], r["paper_std_q"], r["mean_q"], r["std_q"],
-                   r["diff_mean_q"], r["diff_std_q"], r["min_q"], r["max_q"], r["force_closure"],
-                   r["episodes"]] for r in table])
+    common.write_csv(os.path.join(args.out_dir, "table2.csv"), header,
+                     [[r["object"], r["paper_mean_q"], r["paper_std_q"], r["mean_q"], r["std_q"],
+                       r["diff_mean_q"], r["diff_std_q"], r["min_q"], r["max_q"],
+                       r["force_closure"], r["episodes"]] for r in table])
     md = ["# Table II: grasp quality Q per object\n",
           "Mean and sample standard deviation of Q (L1 Ferrari-Canny) of the planner's result over "
           "%d episodes per object. Paper: Table II (100 episodes). Difference = ours - paper.\n"
           % args.episodes,
-          pl.markdown_table(
+          common.markdown_table(
               ["Object", "Paper avg. Q", "Ours avg. Q", "Diff.", "Paper std. Q", "Ours std. Q",
                "Diff.", "Force closure"],
-              [[pl.OBJECT_LABELS[r["object"]], pl.fmt(r["paper_mean_q"]), pl.fmt(r["mean_q"]),
-                "%+.4f" % r["diff_mean_q"], pl.fmt(r["paper_std_q"]), pl.fmt(r["std_q"]),
-                "%+.4f" % r["diff_std_q"], "%d%%" % round(100 * r["force_closure"])]
+              [[pl.OBJECT_LABELS[r["object"]], common.fmt(r["paper_mean_q"]),
+                common.fmt(r["mean_q"]), "%+.4f" % r["diff_mean_q"], common.fmt(r["paper_std_q"]),
+                common.fmt(r["std_q"]),
+                "%+.4f" % r["diff_std_q"], common.pct(r["force_closure"])]
                for r in table]),
           "\nSettings: %s (calibration: %s).\n"
           % (pl.settings_summary(args, settings), pl.calibration(args)["source"])]
-    pl.write_text(os.path.join(args.out_dir, "table2.md"), "\n".join(md))
+    common.write_text(os.path.join(args.out_dir, "table2.md"), "\n".join(md))
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 MAX_DRAWS = 1000000  # PlannerOptions::max_draws_per_restart
@@ -44,21 +45,22 @@ def write(args):
     header = ["object", "paper_mean_s", "paper_std_s", "mean_s", "std_s", "diff_mean_s",
               "speedup", "mean_evaluations", "std_evaluations", "mean_full_evaluations", "episodes",
               "median_s", "median_evaluations", "max_evaluations", "draw_share"]
-    pl.write_csv(os.path.join(args.out_dir, "table3.csv"), header,
-                 [[r[h] for h in header] for r in table])
+    common.write_csv(os.path.join(args.out_dir, "table3.csv"), header,
+                     [[r[h] for h in header] for r in table])
     paper_evals = values.get("fig7", {}).get("planner_mean_evaluations")
     md = ["# Table III: planning time per episode\n",
           "Mean and sample standard deviation over %d episodes per object of the wall time of one "
           "episode (K %d random grasps, then R %d restarts; mesh loading excluded), and of the "
           "number of grasp evaluations. Paper: Table III (seconds only).\n"
           % (args.episodes, settings["K"], settings["restarts"]),
-          pl.markdown_table(
+          common.markdown_table(
               ["Object", "Paper avg. T (s)", "Ours avg. T (s)", "Paper std. T", "Ours std. T",
                "Speed-up", "Ours avg. evaluations", "Ours std. evaluations", "Fully evaluated"],
-              [[pl.OBJECT_LABELS[r["object"]], pl.fmt(r["paper_mean_s"], 2), pl.fmt(r["mean_s"], 4),
-                pl.fmt(r["paper_std_s"], 4), pl.fmt(r["std_s"], 4), "%.0fx" % r["speedup"],
-                pl.fmt(r["mean_evaluations"], 0), pl.fmt(r["std_evaluations"], 0),
-                pl.fmt(r["mean_full_evaluations"], 0)] for r in table]),
+              [[pl.OBJECT_LABELS[r["object"]], common.fmt(r["paper_mean_s"], 2),
+                common.fmt(r["mean_s"], 4), common.fmt(r["paper_std_s"], 4),
+                common.fmt(r["std_s"], 4), "%.0fx" % r["speedup"],
+                common.fmt(r["mean_evaluations"], 0), common.fmt(r["std_evaluations"], 0),
+                common.fmt(r["mean_full_evaluations"], 0)] for r in table]),
           "\nSpeed-up = paper's mean time / ours. The machines differ (the paper's is a 2012 "
           "single-core run of an unoptimised qhull-based implementation; ours: this machine, "
           "evaluator `%s` with exact pruning, %d episodes in parallel, each on one thread), so "
@@ -70,18 +72,18 @@ def write(args):
               "restart needs more than d draws with probability K / (K + d), whose mean is "
               "infinite (a safeguard stops at %d draws per restart). Medians and the largest "
               "episode:\n" % MAX_DRAWS)
-    md.append(pl.markdown_table(
+    md.append(common.markdown_table(
         ["Object", "Median T (s)", "Median evaluations", "Most evaluations in an episode",
          "Share of evaluations that are start draws"],
-        [[pl.OBJECT_LABELS[r["object"]], pl.fmt(r["median_s"], 4),
-          pl.fmt(r["median_evaluations"], 0), "%d" % r["max_evaluations"],
-          "%.0f%%" % (100 * r["draw_share"])] for r in table]))
+        [[pl.OBJECT_LABELS[r["object"]], common.fmt(r["median_s"], 4),
+          common.fmt(r["median_evaluations"], 0), "%d" % r["max_evaluations"],
+          common.pct(r["draw_share"])] for r in table]))
     if paper_evals:
         md.append("The paper reports no evaluation counts in Table III; Sec. V-A says an episode "
                   "took \"around %d grasp evaluations\" on average (joystick and teapot).\n"
                   % paper_evals)
     md.append("Settings: %s.\n" % pl.settings_summary(args, settings))
-    pl.write_text(os.path.join(args.out_dir, "table3.md"), "\n".join(md))
+    common.write_text(os.path.join(args.out_dir, "table3.md"), "\n".join(md))
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 
@@ -44,17 +45,19 @@ def write(args):
     settings = pl.main_settings(args, "joystick")
     header = ["object", "contact", "paper_mean", "paper_std", "paper_max", "mean", "std", "max",
               "diff_mean", "rank_mean", "rank_std", "rank_max", "diff_rank_mean", "episodes"]
-    pl.write_csv(os.path.join(args.out_dir, "table4.csv"), header,
-                 [[r[h] for h in header] for r in table])
+    common.write_csv(os.path.join(args.out_dir, "table4.csv"), header,
+                     [[r[h] for h in header] for r in table])
     md_rows = []
     for r in table:
         md_rows.append([pl.OBJECT_LABELS[r["object"]] if r["contact"] == 1 else "", r["contact"],
-                        "%s / %s / %s" % (pl.fmt(r["paper_mean"], 2), pl.fmt(r["paper_std"], 2),
-                                          pl.fmt(r["paper_max"])),
-                        "%s / %s / %d" % (pl.fmt(r["mean"], 2), pl.fmt(r["std"], 2), r["max"]),
+                        "%s / %s / %s" % (common.fmt(r["paper_mean"], 2),
+                                          common.fmt(r["paper_std"], 2),
+                                          common.fmt(r["paper_max"])),
+                        "%s / %s / %d" % (common.fmt(r["mean"], 2), common.fmt(r["std"], 2),
+                                          r["max"]),
                         "%+.2f" % r["diff_mean"] if r["diff_mean"] is not None else "-",
-                        "%s / %s / %d" % (pl.fmt(r["rank_mean"], 2), pl.fmt(r["rank_std"], 2),
-                                          r["rank_max"]),
+                        "%s / %s / %d" % (common.fmt(r["rank_mean"], 2),
+                                          common.fmt(r["rank_std"], 2), r["rank_max"]),
                         "%+.2f" % r["diff_rank_mean"] if r["diff_rank_mean"] is not None else "-"])
     md = ["# Table IV: triangles explored by each contact\n",
           "Average / standard deviation / maximum number N of distinct triangles each contact "
@@ -63,11 +66,11 @@ def write(args):
           "so rank 4 is the most-explored contact of the episode (the paper's contact 4 is the one "
           "its search starts from; ours visits fingers in a random order each round).\n"
           % args.episodes,
-          pl.markdown_table(["Object", "Contact", "Paper N (avg / std / max)",
-                             "Ours by index", "Diff. avg.", "Ours by rank", "Diff. avg."],
-                            md_rows, ["l", "r", "r", "r", "r", "r", "r"]),
+          common.markdown_table(["Object", "Contact", "Paper N (avg / std / max)",
+                                 "Ours by index", "Diff. avg.", "Ours by rank", "Diff. avg."],
+                                md_rows, ["l", "r", "r", "r", "r", "r", "r"]),
           "\nSettings: %s.\n" % pl.settings_summary(args, settings)]
-    pl.write_text(os.path.join(args.out_dir, "table4.md"), "\n".join(md))
+    common.write_text(os.path.join(args.out_dir, "table4.md"), "\n".join(md))
 
 
 if __name__ == "__main__":

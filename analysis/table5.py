@@ -30,6 +30,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 SMOOTH_EPISODES = 20
@@ -53,7 +54,7 @@ def smooth_settings(args, obj):
         "cone_edges", "metric", "evaluator", "convergence", "torque_scale", "prune", "first_seed",
         "quick", "code")}
     if settings["patches_sha256"] is None:
-        pl.fail("%s has no patch file: the smooth baseline needs one" % settings["mesh"])
+        common.fail("%s has no patch file: the smooth baseline needs one" % settings["mesh"])
     settings.update({"command": "smooth", "max_iter": SMOOTH_MAX_ITER, "tol": SMOOTH_TOL,
                      "trace": False})
     return settings
@@ -89,7 +90,7 @@ def episode_count(args):
     count = args.smooth_episodes if args.smooth_episodes is not None else min(args.episodes,
                                                                               SMOOTH_EPISODES)
     if count < 1:
-        pl.fail("--smooth-episodes must be at least 1, got %d" % count)
+        common.fail("--smooth-episodes must be at least 1, got %d" % count)
     return count
 
 
@@ -103,9 +104,9 @@ def rows(args):
         smooth = smooth_episodes(args, smooth_settings(args, obj), count)
         for w, s in zip(walker, smooth):
             if int(w["seed"]) != int(s["seed"]) or abs(w["q"] - s["walker"]["q"]) > 1e-12:
-                pl.fail("%s seed %s: the smooth run's walker has q %r, the cached walker %r: the "
-                        "episodes are not paired (settings differ?)"
-                        % (obj, w["seed"], s["walker"]["q"], w["q"]))
+                common.fail("%s seed %s: the smooth run's walker has q %r, the cached walker %r: "
+                            "the episodes are not paired (settings differ?)"
+                            % (obj, w["seed"], s["walker"]["q"], w["q"]))
         evaluations = int(round(pl.mean(r["evaluations"] for r in walker)))
         sampler = pl.episodes(
             args, "sample",
@@ -166,10 +167,6 @@ HEADER = ["object", "episodes", "walker_mean_q", "walker_std_q", "walker_mean_s"
           "walker_ahead", "level", "walker_behind", "max_projection_distance"]
 
 
-def pct(x):
-    return "%d%%" % round(100 * x)
-
-
 def finding(table):
     """One sentence stating what the comparison shows, from the numbers."""
     ahead = [r for r in table if r["diff_mean_q"] > TIE]
@@ -193,21 +190,22 @@ def finding(table):
 
 def write(args):
     table = rows(args)
-    pl.write_csv(os.path.join(args.out_dir, "table5.csv"), HEADER,
-                 [[r[h] for h in HEADER] for r in table])
+    common.write_csv(os.path.join(args.out_dir, "table5.csv"), HEADER,
+                     [[r[h] for h in HEADER] for r in table])
     walker = pl.main_settings(args, "joystick")
     count = episode_count(args)
     md_rows = []
     for r in table:
         md_rows.append([
             pl.OBJECT_LABELS[r["object"]],
-            "%s ± %s" % (pl.fmt(r["walker_mean_q"]), pl.fmt(r["walker_std_q"])),
-            "%s ± %s" % (pl.fmt(r["smooth_mean_q"]), pl.fmt(r["smooth_std_q"])),
-            "%s ± %s" % (pl.fmt(r["smooth_mean_q_mesh"]), pl.fmt(r["smooth_std_q_mesh"])),
-            "%s ± %s" % (pl.fmt(r["sampler_mean_q"]), pl.fmt(r["sampler_std_q"])),
+            "%s ± %s" % (common.fmt(r["walker_mean_q"]), common.fmt(r["walker_std_q"])),
+            "%s ± %s" % (common.fmt(r["smooth_mean_q"]), common.fmt(r["smooth_std_q"])),
+            "%s ± %s" % (common.fmt(r["smooth_mean_q_mesh"]), common.fmt(r["smooth_std_q_mesh"])),
+            "%s ± %s" % (common.fmt(r["sampler_mean_q"]), common.fmt(r["sampler_std_q"])),
             "%+.4f ± %.4f" % (r["diff_mean_q"], r["diff_std_q"]) if count > 1
             else "%+.4f" % r["diff_mean_q"],
-            "%s / %s / %s" % (pct(r["walker_ahead"]), pct(r["level"]), pct(r["walker_behind"])),
+            "%s / %s / %s" % (common.pct(r["walker_ahead"]), common.pct(r["level"]),
+                              common.pct(r["walker_behind"])),
             "%+.4f ± %.4f" % (r["diff_mesh_mean_q"], r["diff_mesh_std_q"]) if count > 1
             else "%+.4f" % r["diff_mesh_mean_q"],
             "%.3f ± %.3f" % (r["walker_mean_s"], r["walker_std_s"]) if count > 1
@@ -218,8 +216,8 @@ def write(args):
             else "%.3f" % r["sampler_mean_s"],
             "%d / %d / %d" % (round(r["walker_mean_evaluations"]),
                               round(r["smooth_mean_evaluations"]), r["sampler_evaluations"]),
-            "%s / %s / %s" % (pct(r["smooth_converged"]), pct(r["smooth_stalled"]),
-                              pct(r["smooth_iteration_limit"]))])
+            "%s / %s / %s" % (common.pct(r["smooth_converged"]), common.pct(r["smooth_stalled"]),
+                              common.pct(r["smooth_iteration_limit"]))])
     md = ["# Table V: the walker, the smooth baseline on patches, the random sampler (beyond the "
           "paper)\n",
           "Per object, mean ± sample standard deviation over %d episodes (seeds %d..%d%s) of Q "
@@ -243,7 +241,7 @@ def write(args):
           % (count, args.seed, args.seed + count - 1,
              "" if count >= 100 else "; fewer than the 100 of Tables II-IV to keep the smooth "
              "baseline's run to minutes on two cores", SMOOTH_MAX_ITER, TIE),
-          pl.markdown_table(
+          common.markdown_table(
               ["Object", "Walker Q", "Smooth Q", "Smooth Q on mesh", "Sampler Q", "Walker - smooth",
                "Ahead/level/behind", "Walker - smooth on mesh", "Walker s", "Smooth s", "Sampler s", "Evaluations", "Ipopt conv/stall/limit"],
               md_rows),
@@ -255,7 +253,7 @@ def write(args):
               "seeds %d..%d" % (args.seed, args.seed + count - 1)),
              SMOOTH_MAX_ITER, SMOOTH_TOL, pl.calibration(args)["source"],
              max(r["max_projection_distance"] for r in table))]
-    pl.write_text(os.path.join(args.out_dir, "table5.md"), "\n".join(md))
+    common.write_text(os.path.join(args.out_dir, "table5.md"), "\n".join(md))
 
 
 if __name__ == "__main__":

@@ -22,6 +22,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 NOISE_LEVELS = [0.0, 0.005, 0.01, 0.02]
@@ -100,8 +101,8 @@ HEADER = ["object", "noise", "points", "mean_q_belief", "std_q_belief", "mean_q_
 
 def write(args):
     table = rows(args)
-    pl.write_csv(os.path.join(args.out_dir, "table6.csv"), HEADER,
-                 [[r[h] for h in HEADER] for r in table])
+    common.write_csv(os.path.join(args.out_dir, "table6.csv"), HEADER,
+                     [[r[h] for h in HEADER] for r in table])
     points = table[0]["points"] if table else POINTS
     count = table[0]["episodes"] if table else cloud_episode_count(args)
     md = ["# Table VI: planning on point clouds (beyond the paper)\n",
@@ -117,19 +118,20 @@ def write(args):
              "" if count == args.episodes else
              " (fewer than Table II's %d, to keep the target near two minutes on two cores; "
              "--episodes sets both)" % args.episodes),
-          pl.markdown_table(
+          common.markdown_table(
               ["Object", "Noise", "q_belief avg.", "q_belief std.", "q_true avg.", "q_true std.",
                "FC (true)", "Normal err. (deg)", "Flipped", "Walker avg. Q", "Walker std. Q"],
               [[pl.OBJECT_LABELS[r["object"]], "%g%%" % (100 * r["noise"]),
-                pl.fmt(r["mean_q_belief"]), pl.fmt(r["std_q_belief"]), pl.fmt(r["mean_q_true"]),
-                pl.fmt(r["std_q_true"]), "%d%%" % round(100 * r["force_closure_true"]),
-                pl.fmt(r["mean_normal_error_deg"], 2), "%.2f%%" % (100 * r["flipped_fraction"]),
-                pl.fmt(r["walker_mean_q"]), pl.fmt(r["walker_std_q"])] for r in table]),
+                common.fmt(r["mean_q_belief"]), common.fmt(r["std_q_belief"]),
+                common.fmt(r["mean_q_true"]), common.fmt(r["std_q_true"]),
+                common.pct(r["force_closure_true"]),
+                common.fmt(r["mean_normal_error_deg"], 2), "%.2f%%" % (100 * r["flipped_fraction"]),
+                common.fmt(r["walker_mean_q"]), common.fmt(r["walker_std_q"])] for r in table]),
           "\nSettings: n %d, K %d, R %d, mu %g, m %d, torque scale %s (calibration: %s), seeds "
           "%d..%d.\n" % (pl.PAPER_FINGERS, pl.PAPER_K, pl.PAPER_R, pl.calibration(args)["mu"],
                          pl.calibration(args)["cone_edges"], pl.calibration(args)["torque_scale"],
                          pl.calibration(args)["source"], args.seed, args.seed + count - 1)]
-    pl.write_text(os.path.join(args.out_dir, "table6.md"), "\n".join(md))
+    common.write_text(os.path.join(args.out_dir, "table6.md"), "\n".join(md))
 
 
 if __name__ == "__main__":
