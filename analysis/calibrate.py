@@ -51,7 +51,7 @@ def grid(args):
 
 def evaluate(args, mu, m, scale, count, paper):
     per_object = {}
-    for obj in pl.OBJECTS:
+    for obj in common.OBJECTS:
         settings = pl.planner_settings(args, obj, mu, m, scale)
         records = pl.episodes(args, "plan", settings, count,
                               label="calibrate mu %g m %d %s %s" % (mu, m, scale, obj))
@@ -96,7 +96,7 @@ def write(args):
               "mean_triangles_top_finger", "chosen"]
     rows = []
     for r in results:
-        for obj in pl.OBJECTS:
+        for obj in common.OBJECTS:
             o = r["objects"][obj]
             rows.append([r["mu"], r["cone_edges"], r["torque_scale"], r["rms"], r["rms_std"], obj,
                          count, o["mean_q"], o["std_q"], paper[obj]["mean_q"], o["residual"],
@@ -106,7 +106,7 @@ def write(args):
 
     def q_cells(r):
         return ["%.3f (%+.3f)" % (r["objects"][o]["mean_q"], r["objects"][o]["residual"])
-                for o in pl.OBJECTS]
+                for o in common.OBJECTS]
 
     ranked = sorted(results, key=lambda r: r["rms"])
     grid_rows = [[("**%g**" if r is best else "%g") % r["mu"], r["cone_edges"], r["torque_scale"],
@@ -118,7 +118,7 @@ def write(args):
         return diffs <= 1
 
     def agg(r, key):
-        return pl.mean([r["objects"][o][key] for o in pl.OBJECTS])
+        return pl.mean([r["objects"][o][key] for o in common.OBJECTS])
 
     sens_rows = []
     for factor in ("mu", "cone_edges", "torque_scale"):
@@ -131,13 +131,13 @@ def write(args):
                                                "torque_scale": "torque"}[factor], r[factor],
                                               " (chosen)" if r is best else ""),
                               "%.4f" % r["rms"]]
-                             + ["%.3f" % r["objects"][o]["mean_q"] for o in pl.OBJECTS]
+                             + ["%.3f" % r["objects"][o]["mean_q"] for o in common.OBJECTS]
                              + [common.pct(agg(r, "force_closure")),
                                 "%.1f" % (1000 * agg(r, "mean_s")),
                                 "%.0f" % agg(r, "mean_evaluations"),
                                 "%.2f" % agg(r, "mean_triangles"),
                                 "%.2f" % agg(r, "mean_triangles_top")])
-    labels = [pl.OBJECT_LABELS[o] for o in pl.OBJECTS]
+    labels = [common.DISPLAY_NAMES[o] for o in common.OBJECTS]
     md = ["# Calibration of mu, m and the torque scaling against Table II\n",
           "The paper states neither the friction coefficient mu, nor the number m of cone edges, "
           "nor how torques are scaled. Grid: mu in {%s}, m in {%s}, torque scale in {%s}; %d "
@@ -161,7 +161,8 @@ def write(args):
                                                           "Tri top"], sens_rows),
           "\n## Every setting, best first\n",
           "Each object's cell: our mean Q (our mean - paper's mean). Paper: %s.\n"
-          % ", ".join("%s %.4f" % (pl.OBJECT_LABELS[o], paper[o]["mean_q"]) for o in pl.OBJECTS),
+          % ", ".join("%s %.4f" % (common.DISPLAY_NAMES[o], paper[o]["mean_q"])
+                      for o in common.OBJECTS),
           common.markdown_table(["mu", "m", "Torque", "RMS mean", "RMS std"] + labels, grid_rows)]
     common.write_text(os.path.join(args.out_dir, "calibration.md"), "\n".join(md))
 

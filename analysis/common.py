@@ -3,7 +3,10 @@
 - parse_args(description, add_options=None): the pipeline's options (--root, --trigrasp);
   unknown options (--episodes, --threads, --quick, ...) are ignored.
 - paper_values(root): analysis/paper_values.json, the paper's numbers, typed once.
-- OBJECTS, DISPLAY_NAMES: the five objects of Table I in the paper's order.
+- OBJECTS, DISPLAY_NAMES: the five objects of Table I in the paper's order, and the name each
+  has in tables and figures.
+- TARGETS: the pipeline targets in the order `./reproduce` makes them.
+- mesh_file(root, name): ROOT/datasets/meshes/NAME.off, whether or not it exists yet.
 - PipelineError, fail(message): a target cannot go on; pipeline.run_target prints the message
   as one line and exits 2.
 - read_json(path, default=None): a JSON file, or default when it does not exist.
@@ -27,11 +30,14 @@ import math
 import os
 import tempfile
 
-import numpy as np
-
 OBJECTS = ["joystick", "c_shape", "teapot", "cube", "sphere"]
 DISPLAY_NAMES = {"joystick": "Joystick", "c_shape": "C shape", "teapot": "Teapot",
                  "cube": "Cube", "sphere": "Sphere"}
+
+# The pipeline targets (analysis/TARGET.py) in the order of ALL_TARGETS in ./reproduce.
+TARGETS = ["table1", "fig4", "calibrate", "table2", "table3", "table4", "fig5", "fig6", "fig7",
+           "fig_scaling", "table5", "fig6b", "table6", "report"]
+
 # An edge is sharp when its two faces' normals differ by more than this (degrees).
 SHARP_ANGLE_DEG = 30.0
 
@@ -53,6 +59,10 @@ def parse_args(description, add_options=None):
     args.out_dir = os.path.abspath(args.out_dir or os.path.join(args.root, "paper_figures"))
     os.makedirs(args.out_dir, exist_ok=True)
     return args
+
+
+def mesh_file(root, name):
+    return os.path.join(root, "datasets", "meshes", name + ".off")
 
 
 def paper_values(root):
@@ -163,7 +173,12 @@ def markdown_table(header, rows, align=None):
     return "\n".join(lines) + "\n"
 
 
+# numpy is imported inside the functions that use it: the pipeline scripts that need no arrays,
+# and smoke.py, import this module and run without it.
+
+
 def read_off(path):
+    import numpy as np
     with open(path) as f:
         tokens = [t for line in f for t in line.split("#", 1)[0].split()]
     if not tokens or tokens[0] != "OFF":
@@ -201,6 +216,7 @@ def edge_stats(vertices, faces, sharp_angle_deg=SHARP_ANGLE_DEG):
     shared edges, so faces meeting at a single vertex are separate components, as the planner's
     walk sees them), and sharp edges (two faces whose normals differ by more than
     sharp_angle_deg)."""
+    import numpy as np
     edges = mesh_edges(faces)
     normals = np.cross(vertices[faces[:, 1]] - vertices[faces[:, 0]],
                        vertices[faces[:, 2]] - vertices[faces[:, 0]])

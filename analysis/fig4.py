@@ -70,8 +70,7 @@ def main():
     args = common.parse_args(__doc__.splitlines()[0])
     fig = plt.figure(figsize=(12, 4.4), dpi=150)
     for k, name in enumerate(SHOWN):
-        vertices, faces = common.read_off(
-            os.path.join(args.root, "datasets", "meshes", name + ".off"))
+        vertices, faces = common.read_off(common.mesh_file(args.root, name))
         ax = fig.add_subplot(1, len(SHOWN), k + 1, projection="3d")
         draw(ax, name, vertices, faces)
     fig.subplots_adjust(left=0, right=1, bottom=0, top=0.93, wspace=0)

@@ -37,7 +37,7 @@ def write(args):
         ax.axhline(pm, color="0.3", linestyle="--", linewidth=1.0,
                    label="paper mean %.4f (Table II)" % pm)
         ax.axhspan(pm - ps, pm + ps, color="0.5", alpha=0.15, label="paper mean $\\pm$ std")
-        ax.set_title("%s: mean %.4f, std %.4f" % (pl.OBJECT_LABELS[obj], m, s))
+        ax.set_title("%s: mean %.4f, std %.4f" % (common.DISPLAY_NAMES[obj], m, s))
         ax.set_xlabel("episode")
         ax.set_ylabel("Q (best of R = 10 restarts)")
         ax.set_xlim(0, len(q) + 1)

@@ -122,7 +122,7 @@ def write(args):
         hi = finite.max()
         ax.set_ylim(max(lo, 0.0) - 0.05 * (hi - max(lo, 0.0)), hi + 0.08 * (hi - max(lo, 0.0)))
         ax.set_xlim(0, length)
-        ax.set_title(pl.OBJECT_LABELS[obj])
+        ax.set_title(common.DISPLAY_NAMES[obj])
         ax.set_xlabel("grasp evaluations")
         ax.set_ylabel("mean best-so-far Q (%d trials)" % args.episodes)
         ax.grid(alpha=0.3)

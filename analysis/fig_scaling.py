@@ -99,7 +99,7 @@ def subdivide(vertices, faces):
 
 
 def sphere_radius(args):
-    path = os.path.join(args.root, "datasets", "meshes", "sphere.off")
+    path = common.mesh_file(args.root, "sphere")
     if not os.path.isfile(path):
         return 1.0
     import numpy as np

@@ -43,10 +43,6 @@ import time
 
 import common
 
-OBJECTS = ["joystick", "c_shape", "teapot", "cube", "sphere"]
-OBJECT_LABELS = {"joystick": "Joystick", "c_shape": "C shape", "teapot": "Teapot",
-                 "cube": "Cube", "sphere": "Sphere"}
-
 # The paper does not state mu, m or the torque scaling; used when no calibration exists.
 FALLBACK_CALIBRATION = {"mu": 0.5, "cone_edges": 8, "torque_scale": "max_radius"}
 
@@ -142,7 +138,7 @@ def sha256_file(path, _cache={}):
 
 
 def mesh_path(args, name):
-    path = os.path.join(args.root, "datasets", "meshes", name + ".off")
+    path = common.mesh_file(args.root, name)
     if not os.path.isfile(path):
         common.fail("mesh %s not found (run ./reproduce info to generate the datasets)" % path)
     return path

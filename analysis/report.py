@@ -16,10 +16,6 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
-ORDER = ["table1", "fig4", "calibrate", "table2", "table3", "table4", "fig5", "fig6", "fig7",
-         "fig_scaling", "table5", "fig6b", "table6"]
-
-
 def read_csv(path):
     if not os.path.isfile(path):
         return None
@@ -54,7 +50,7 @@ def image(args, name, caption):
 
 def crossing_stats(args):
     stats = {}
-    for obj in pl.OBJECTS:
+    for obj in common.OBJECTS:
         records = pl.main_episodes(args, obj)
         has_patches = any("patch_crossings" in r for r in records) and \
             pl.patch_path(pl.mesh_path(args, obj)) is not None
@@ -82,7 +78,7 @@ def crossing_stats(args):
 def timings(args):
     data = common.read_json(pl.timings_path(args), {}) or {}
     rows, total = [], 0.0
-    for target in ORDER + sorted(set(data) - set(ORDER)):
+    for target in common.TARGETS + sorted(set(data) - set(common.TARGETS)):
         if target in data and target != "report":
             t = data[target]
             total += t["seconds"]
@@ -108,7 +104,7 @@ def write(args):
     cal = common.read_json(os.path.join(out, "calibration.json"))
     stats = crossing_stats(args)
     time_rows, total, _ = timings(args)
-    L = pl.OBJECT_LABELS
+    L = common.DISPLAY_NAMES
     md = []
     md.append("# Reproduction report: global grasp planning on triangle meshes\n")
     md.append("Every number below comes from episodes run by `./reproduce` (raw records in "
@@ -261,6 +257,7 @@ def write(args):
 
 
 def discussion(args, t2, t3, t4, f7, stats):
+    L = common.DISPLAY_NAMES
     md = ["## Where we differ from the paper, and why we think so\n"]
     if t2:
         worst = max(t2, key=lambda r: abs(num(r, "diff_mean_q")))
@@ -270,10 +267,10 @@ def discussion(args, t2, t3, t4, f7, stats):
                   "what is evidence is the per-object pattern under one shared setting. The meshes "
                   "are regenerated from the paper's description (Table I counts), not the "
                   "authors' files, and Q is sensitive to the exact shape (the teapot most)."
-                  % (pl.OBJECT_LABELS[worst["object"]], num(worst, "diff_mean_q"),
+                  % (L[worst["object"]], num(worst, "diff_mean_q"),
                      100 * num(worst, "diff_mean_q") / num(worst, "paper_mean_q")))
         md.append("- **Spread of Q.** Ours std vs paper's: %s."
-                  % ", ".join("%s %.4f vs %.4f" % (pl.OBJECT_LABELS[r["object"]], num(r, "std_q"),
+                  % ", ".join("%s %.4f vs %.4f" % (L[r["object"]], num(r, "std_q"),
                                                     num(r, "paper_std_q")) for r in t2))
     if t3:
         md.append("- **Table III (time).** Ours is %s faster per episode. Three causes, in "
@@ -283,7 +280,7 @@ def discussion(args, t2, t3, t4, f7, stats):
                   "implementation is \"in no-way optimized\". The ratio does not measure the "
                   "algorithm. The paper's large deviations (std up to 1.5x the mean) suggest "
                   "occasional very long restarts (waiting for a random grasp above Thr)."
-                  % " / ".join("%s %.0fx" % (pl.OBJECT_LABELS[r["object"]], num(r, "speedup"))
+                  % " / ".join("%s %.0fx" % (L[r["object"]], num(r, "speedup"))
                                for r in t3))
     if t4:
         top = [r for r in t4 if r["contact"] == "4"]
@@ -291,7 +288,7 @@ def discussion(args, t2, t3, t4, f7, stats):
                   "search starts from that finger; ours visits the fingers in a random permutation "
                   "each round, so by index all four are alike, and our per-episode rank 4 (the "
                   "most-explored contact) is the comparable number: %s (paper contact 4 first)."
-                  % ", ".join("%s %.2f vs ours %.2f" % (pl.OBJECT_LABELS[r["object"]],
+                  % ", ".join("%s %.2f vs ours %.2f" % (L[r["object"]],
                                                        num(r, "paper_mean"), num(r, "rank_mean"))
                               for r in top))
     if f7:
@@ -299,7 +296,7 @@ def discussion(args, t2, t3, t4, f7, stats):
                   "episode; we count every grasp the paper would evaluate, including those our "
                   "pruning proves cannot win (they cost no hull here but would in the paper's "
                   "implementation): %s." % ", ".join(
-                      "%s %.0f" % (pl.OBJECT_LABELS[r["object"]], num(r, "planner_mean_evaluations"))
+                      "%s %.0f" % (L[r["object"]], num(r, "planner_mean_evaluations"))
                       for r in f7))
     md.append("")
     return "\n".join(md) + "\n"

@@ -18,8 +18,8 @@ import sys
 import tempfile
 import time
 
-ORDER = ["table1", "fig4", "calibrate", "table2", "table3", "table4", "fig5", "fig6", "fig7",
-         "fig_scaling", "table5", "fig6b", "table6", "report"]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 
 # Artifacts (glob patterns in the output folder) each target must write.
 ARTIFACTS = {
@@ -63,7 +63,7 @@ def main():
     os.makedirs(out_dir, exist_ok=True)
     failures, ran, skipped = [], [], []
     start_all = time.time()
-    for target in ORDER:
+    for target in common.TARGETS:
         script = os.path.join(root, "analysis", target + ".py")
         if not os.path.isfile(script):
             continue

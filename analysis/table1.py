@@ -33,7 +33,7 @@ def rows(args):
     paper = common.paper_values(args.root)["table1"]["triangles"]
     out = []
     for name in common.OBJECTS:
-        mesh = os.path.join(args.root, "datasets", "meshes", name + ".off")
+        mesh = common.mesh_file(args.root, name)
         info = trigrasp_info(args.trigrasp, mesh)
         vertices, faces = common.read_off(mesh)
         own = common.edge_stats(vertices, faces)

@@ -15,7 +15,7 @@ import pipeline as pl  # noqa: E402
 def rows(args):
     paper = pl.paper_values(args)["table2"]["rows"]
     out = []
-    for obj in pl.OBJECTS:
+    for obj in common.OBJECTS:
         records = pl.main_episodes(args, obj)
         q = [r["q"] for r in records]
         fc = sum(1 for r in records if r.get("force_closure", r["q"] > 0)) / len(records)
@@ -45,7 +45,7 @@ def write(args):
           common.markdown_table(
               ["Object", "Paper avg. Q", "Ours avg. Q", "Diff.", "Paper std. Q", "Ours std. Q",
                "Diff.", "Force closure"],
-              [[pl.OBJECT_LABELS[r["object"]], common.fmt(r["paper_mean_q"]),
+              [[common.DISPLAY_NAMES[r["object"]], common.fmt(r["paper_mean_q"]),
                 common.fmt(r["mean_q"]), "%+.4f" % r["diff_mean_q"], common.fmt(r["paper_std_q"]),
                 common.fmt(r["std_q"]),
                 "%+.4f" % r["diff_std_q"], common.pct(r["force_closure"])]

@@ -18,7 +18,7 @@ MAX_DRAWS = 1000000  # PlannerOptions::max_draws_per_restart
 def rows(args):
     paper = pl.paper_values(args)["table3"]["rows"]
     out = []
-    for obj in pl.OBJECTS:
+    for obj in common.OBJECTS:
         records = pl.main_episodes(args, obj)
         seconds = [r["seconds"] for r in records]
         evaluations = [r["evaluations"] for r in records]
@@ -56,7 +56,7 @@ def write(args):
           common.markdown_table(
               ["Object", "Paper avg. T (s)", "Ours avg. T (s)", "Paper std. T", "Ours std. T",
                "Speed-up", "Ours avg. evaluations", "Ours std. evaluations", "Fully evaluated"],
-              [[pl.OBJECT_LABELS[r["object"]], common.fmt(r["paper_mean_s"], 2),
+              [[common.DISPLAY_NAMES[r["object"]], common.fmt(r["paper_mean_s"], 2),
                 common.fmt(r["mean_s"], 4), common.fmt(r["paper_std_s"], 4),
                 common.fmt(r["std_s"], 4), "%.0fx" % r["speedup"],
                 common.fmt(r["mean_evaluations"], 0), common.fmt(r["std_evaluations"], 0),
@@ -75,7 +75,7 @@ def write(args):
     md.append(common.markdown_table(
         ["Object", "Median T (s)", "Median evaluations", "Most evaluations in an episode",
          "Share of evaluations that are start draws"],
-        [[pl.OBJECT_LABELS[r["object"]], common.fmt(r["median_s"], 4),
+        [[common.DISPLAY_NAMES[r["object"]], common.fmt(r["median_s"], 4),
           common.fmt(r["median_evaluations"], 0), "%d" % r["max_evaluations"],
           common.pct(r["draw_share"])] for r in table]))
     if paper_evals:

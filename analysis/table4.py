@@ -19,7 +19,7 @@ import pipeline as pl  # noqa: E402
 def rows(args):
     paper = pl.paper_values(args)["table4"]["rows"]
     out = []
-    for obj in pl.OBJECTS:
+    for obj in common.OBJECTS:
         records = pl.main_episodes(args, obj)
         per_finger = [r["triangles_visited"] for r in records]
         fingers = len(per_finger[0])
@@ -49,7 +49,8 @@ def write(args):
                      [[r[h] for h in header] for r in table])
     md_rows = []
     for r in table:
-        md_rows.append([pl.OBJECT_LABELS[r["object"]] if r["contact"] == 1 else "", r["contact"],
+        label = common.DISPLAY_NAMES[r["object"]] if r["contact"] == 1 else ""
+        md_rows.append([label, r["contact"],
                         "%s / %s / %s" % (common.fmt(r["paper_mean"], 2),
                                           common.fmt(r["paper_std"], 2),
                                           common.fmt(r["paper_max"])),

@@ -98,7 +98,7 @@ def rows(args):
     count = episode_count(args)
     chosen = pl.calibration(args)
     out = []
-    for obj in pl.OBJECTS:
+    for obj in common.OBJECTS:
         # The walker: Table II's episodes (the first `count` seeds of its cache).
         walker = pl.episodes(args, "plan", pl.main_settings(args, obj), count)
         smooth = smooth_episodes(args, smooth_settings(args, obj), count)
@@ -174,7 +174,7 @@ def finding(table):
     pairs = sum(r["episodes"] for r in table)
     wins = sum(round(r["walker_ahead"] * r["episodes"]) for r in table)
     losses = sum(round(r["walker_behind"] * r["episodes"]) for r in table)
-    names = lambda rows: ", ".join(pl.OBJECT_LABELS[r["object"]] for r in rows) or "none"
+    names = lambda rows: ", ".join(common.DISPLAY_NAMES[r["object"]] for r in rows) or "none"
     ahead_mesh = [r for r in table if r["diff_mesh_mean_q"] > TIE]
     over_sampler = sum(1 for r in table if r["walker_mean_q"] > r["sampler_mean_q"])
     speed = pl.mean(r["smooth_mean_s"] / r["walker_mean_s"] for r in table if r["walker_mean_s"] > 0)
@@ -197,7 +197,7 @@ def write(args):
     md_rows = []
     for r in table:
         md_rows.append([
-            pl.OBJECT_LABELS[r["object"]],
+            common.DISPLAY_NAMES[r["object"]],
             "%s ± %s" % (common.fmt(r["walker_mean_q"]), common.fmt(r["walker_std_q"])),
             "%s ± %s" % (common.fmt(r["smooth_mean_q"]), common.fmt(r["smooth_std_q"])),
             "%s ± %s" % (common.fmt(r["smooth_mean_q_mesh"]), common.fmt(r["smooth_std_q_mesh"])),

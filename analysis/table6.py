@@ -74,7 +74,7 @@ def cloud_episodes(args, settings, count):
 
 def rows(args):
     out = []
-    for obj in pl.OBJECTS:
+    for obj in common.OBJECTS:
         walker = [r["q"] for r in pl.main_episodes(args, obj)]
         for noise in NOISE_LEVELS:
             settings = cloud_settings(args, obj, noise)
@@ -121,7 +121,7 @@ def write(args):
           common.markdown_table(
               ["Object", "Noise", "q_belief avg.", "q_belief std.", "q_true avg.", "q_true std.",
                "FC (true)", "Normal err. (deg)", "Flipped", "Walker avg. Q", "Walker std. Q"],
-              [[pl.OBJECT_LABELS[r["object"]], "%g%%" % (100 * r["noise"]),
+              [[common.DISPLAY_NAMES[r["object"]], "%g%%" % (100 * r["noise"]),
                 common.fmt(r["mean_q_belief"]), common.fmt(r["std_q_belief"]),
                 common.fmt(r["mean_q_true"]), common.fmt(r["std_q_true"]),
                 common.pct(r["force_closure_true"]),
