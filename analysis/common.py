@@ -1,7 +1,10 @@
 """Small helpers shared by the analysis scripts.
 
-- parse_args(description, add_options=None): the pipeline's options (--root, --trigrasp);
-  unknown options (--episodes, --threads, --quick, ...) are ignored.
+- parse_args(description, add_options=None, complete=None, argv=None): the options every target
+  takes (--root, --trigrasp, --out-dir) and the script's own; unknown options (--episodes,
+  --threads, --quick, ... for table1 and fig4) are ignored unless complete(args, unknown) says.
+- add_repository_options(parser), resolve_repository(args): --root and --trigrasp alone, with
+  their defaults (smoke.py).
 - paper_values(root): analysis/paper_values.json, the paper's numbers, typed once.
 - OBJECTS, DISPLAY_NAMES: the five objects of Table I in the paper's order, and the name each
   has in tables and figures.
@@ -42,21 +45,38 @@ TARGETS = ["table1", "fig4", "calibrate", "table2", "table3", "table4", "fig5", 
 SHARP_ANGLE_DEG = 30.0
 
 
-def parse_args(description, add_options=None):
-    parser = argparse.ArgumentParser(description=description)
-    here = os.path.dirname(os.path.abspath(__file__))
-    parser.add_argument("--root", default=os.path.dirname(here), help="repository root")
+def add_repository_options(parser):
+    """--root and --trigrasp, which every target and smoke.py take."""
+    parser.add_argument("--root", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                        help="repository root (default: the parent of analysis/)")
     parser.add_argument("--trigrasp", default=None,
-                        help="the trigrasp command (default ROOT/build/bin/trigrasp)")
-    parser.add_argument("--out-dir", default=None,
-                        help="where the artifacts go (default ROOT/paper_figures)")
-    if add_options:
-        add_options(parser)
-    args, _unknown = parser.parse_known_args()
+                        help="the trigrasp binary (default: ROOT/build/bin/trigrasp)")
+
+
+def resolve_repository(args):
+    """Makes args.root and args.trigrasp absolute, the binary defaulting to ROOT/build/bin."""
     args.root = os.path.abspath(args.root)
     if args.trigrasp is None:
         args.trigrasp = os.path.join(args.root, "build", "bin", "trigrasp")
+    args.trigrasp = os.path.abspath(args.trigrasp)
+
+
+def parse_args(description, add_options=None, complete=None, argv=None):
+    """--root, --trigrasp and --out-dir, then add_options(parser)'s; creates the output folder.
+
+    ./reproduce passes every target the pipeline's options, so a target ignores the options it
+    does not know, or hands them to complete(args, unknown), which finishes the script's own
+    options before any folder is made."""
+    parser = argparse.ArgumentParser(description=description)
+    add_repository_options(parser)
+    parser.add_argument("--out-dir", default=None, help="artifacts (default: ROOT/paper_figures)")
+    if add_options:
+        add_options(parser)
+    args, unknown = parser.parse_known_args(argv)
+    resolve_repository(args)
     args.out_dir = os.path.abspath(args.out_dir or os.path.join(args.root, "paper_figures"))
+    if complete:
+        complete(args, unknown)
     os.makedirs(args.out_dir, exist_ok=True)
     return args
 

@@ -32,7 +32,6 @@ per-episode times do, slightly, through contention, and are reported as measured
 Beside each <key>.jsonl a <key>.settings.json records the settings the key hashes.
 """
 
-import argparse
 import hashlib
 import json
 import math
@@ -59,38 +58,34 @@ QUICK_EPISODES = 3
 
 def parse_args(description, extra=None, argv=None):
     """The common options of every pipeline script; unknown options are ignored (with a note)."""
-    parser = argparse.ArgumentParser(description=description)
-    parser.add_argument("--root", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                        help="repository root (default: the parent of analysis/)")
-    parser.add_argument("--trigrasp", default=None,
-                        help="the trigrasp binary (default: ROOT/build/bin/trigrasp)")
-    parser.add_argument("--episodes", type=int, default=None,
-                        help="episodes per object (default 100; 3 with --quick)")
-    parser.add_argument("--threads", type=int, default=os.cpu_count() or 1,
-                        help="episodes run in parallel (default: all cores)")
-    parser.add_argument("--quick", action="store_true",
-                        help="a few episodes and small grids, cached under separate keys (smoke run)")
-    parser.add_argument("--seed", type=int, default=1, help="seed of the first episode (default 1)")
-    parser.add_argument("--out-dir", default=None, help="artifacts (default: ROOT/paper_figures)")
-    parser.add_argument("--results-dir", default=None, help="raw episodes (default: ROOT/results)")
-    if extra is not None:
-        extra(parser)
-    args, unknown = parser.parse_known_args(argv)
-    if unknown:
-        log("ignoring unknown options: %s" % " ".join(unknown))
-    args.root = os.path.abspath(args.root)
-    if args.trigrasp is None:
-        args.trigrasp = os.path.join(args.root, "build", "bin", "trigrasp")
-    args.trigrasp = os.path.abspath(args.trigrasp)
-    if args.episodes is None:
-        args.episodes = QUICK_EPISODES if args.quick else 100
-    if args.episodes < 1:
-        common.fail("--episodes must be at least 1, got %d" % args.episodes)
-    if args.threads < 1:
-        common.fail("--threads must be at least 1, got %d" % args.threads)
-    args.out_dir = os.path.abspath(args.out_dir or os.path.join(args.root, "paper_figures"))
-    args.results_dir = os.path.abspath(args.results_dir or os.path.join(args.root, "results"))
-    os.makedirs(args.out_dir, exist_ok=True)
+
+    def add_options(parser):
+        parser.add_argument("--episodes", type=int, default=None,
+                            help="episodes per object (default 100; 3 with --quick)")
+        parser.add_argument("--threads", type=int, default=os.cpu_count() or 1,
+                            help="episodes run in parallel (default: all cores)")
+        parser.add_argument("--quick", action="store_true",
+                            help="a few episodes and small grids, cached under separate keys "
+                                 "(smoke run)")
+        parser.add_argument("--seed", type=int, default=1,
+                            help="seed of the first episode (default 1)")
+        parser.add_argument("--results-dir", default=None,
+                            help="raw episodes (default: ROOT/results)")
+        if extra is not None:
+            extra(parser)
+
+    def complete(args, unknown):
+        if unknown:
+            log("ignoring unknown options: %s" % " ".join(unknown))
+        if args.episodes is None:
+            args.episodes = QUICK_EPISODES if args.quick else 100
+        if args.episodes < 1:
+            common.fail("--episodes must be at least 1, got %d" % args.episodes)
+        if args.threads < 1:
+            common.fail("--threads must be at least 1, got %d" % args.threads)
+        args.results_dir = os.path.abspath(args.results_dir or os.path.join(args.root, "results"))
+
+    args = common.parse_args(description, add_options, complete, argv)
     os.makedirs(args.results_dir, exist_ok=True)
     return args
 

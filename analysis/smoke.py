@@ -49,13 +49,12 @@ def takes_out_dir(script):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--root", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    parser.add_argument("--trigrasp", default=None)
+    common.add_repository_options(parser)
     parser.add_argument("--threads", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--keep", action="store_true", help="keep the temporary folder")
     args, _ = parser.parse_known_args()
-    root = os.path.abspath(args.root)
-    trigrasp = os.path.abspath(args.trigrasp or os.path.join(root, "build", "bin", "trigrasp"))
+    common.resolve_repository(args)
+    root, trigrasp = args.root, args.trigrasp
     tmp = tempfile.mkdtemp(prefix="trigrasp-smoke-")
     out_dir, results_dir = os.path.join(tmp, "paper_figures"), os.path.join(tmp, "results")
     if os.path.isdir(os.path.join(root, "paper_figures")):
