@@ -75,7 +75,7 @@ def evaluate(args, mu, m, scale, count, paper):
 
 def write(args):
     count = args.cal_episodes or (QUICK_CAL_EPISODES if args.quick else CAL_EPISODES)
-    paper = pl.paper_values(args)["table2"]["rows"]
+    paper = common.paper_values(args.root)["table2"]["rows"]
     results = [evaluate(args, mu, m, s, count, paper) for mu, m, s in grid(args)]
     best = min(results, key=lambda r: r["rms"])  # min keeps the first on ties
     chosen = {"mu": best["mu"], "cone_edges": best["cone_edges"],

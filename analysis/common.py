@@ -20,7 +20,7 @@
 - matplotlib_pyplot(): pyplot on the Agg backend (no display).
 - fmt(value, digits=4), pct(fraction), markdown_table(header, rows, align=None): table cells.
 - read_off(path): (vertices #V x 3 float array, faces #F x 3 int array) of a triangle OFF file.
-- read_patches(path): a NAME.patches.json as a dict.
+- face_normals(vertices, faces): the faces' unit normals (#F x 3).
 - mesh_edges(faces): per undirected edge, the faces using it.
 - edge_stats(vertices, faces): boundary edges, closed, components (edge-connected), sharp edges.
 """
@@ -86,8 +86,11 @@ def mesh_file(root, name):
 
 
 def paper_values(root):
-    with open(os.path.join(root, "analysis", "paper_values.json")) as f:
-        return json.load(f)
+    path = os.path.join(root, "analysis", "paper_values.json")
+    data = read_json(path)
+    if data is None:
+        fail("%s not found: the paper's values are typed there" % path)
+    return data
 
 
 class PipelineError(Exception):
@@ -202,24 +205,20 @@ def read_off(path):
     with open(path) as f:
         tokens = [t for line in f for t in line.split("#", 1)[0].split()]
     if not tokens or tokens[0] != "OFF":
-        raise ValueError(f"{path}: not an OFF file")
+        fail("%s is not an OFF file" % path)
     nv, nf = int(tokens[1]), int(tokens[2])
-    pos = 4
-    vertices = np.array(tokens[pos:pos + 3 * nv], dtype=float).reshape(nv, 3)
-    pos += 3 * nv
-    faces = []
-    for _ in range(nf):
-        k = int(tokens[pos])
-        if k != 3:
-            raise ValueError(f"{path}: a face with {k} vertices (triangles only)")
-        faces.append([int(t) for t in tokens[pos + 1:pos + 4]])
-        pos += 4
-    return vertices, np.array(faces, dtype=int).reshape(-1, 3)
+    vertices = np.array(tokens[4:4 + 3 * nv], dtype=float).reshape(nv, 3)
+    rest = np.array(tokens[4 + 3 * nv:4 + 3 * nv + 4 * nf], dtype=np.int64).reshape(nf, 4)
+    if (rest[:, 0] != 3).any():
+        fail("%s has non-triangular faces" % path)
+    return vertices, rest[:, 1:]
 
 
-def read_patches(path):
-    with open(path) as f:
-        return json.load(f)
+def face_normals(vertices, faces):
+    import numpy as np
+    normals = np.cross(vertices[faces[:, 1]] - vertices[faces[:, 0]],
+                       vertices[faces[:, 2]] - vertices[faces[:, 0]])
+    return normals / np.linalg.norm(normals, axis=1)[:, None]
 
 
 def mesh_edges(faces):
@@ -238,9 +237,7 @@ def edge_stats(vertices, faces, sharp_angle_deg=SHARP_ANGLE_DEG):
     sharp_angle_deg)."""
     import numpy as np
     edges = mesh_edges(faces)
-    normals = np.cross(vertices[faces[:, 1]] - vertices[faces[:, 0]],
-                       vertices[faces[:, 2]] - vertices[faces[:, 0]])
-    normals /= np.linalg.norm(normals, axis=1)[:, None]
+    normals = face_normals(vertices, faces)
     parent = list(range(len(faces)))
 
     def find(i):

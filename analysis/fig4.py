@@ -26,12 +26,6 @@ VIEW = {"joystick": (22, -58), "c_shape": (20, -62), "teapot": (24, -64)}  # ele
 ZOOM = {"joystick": 1.15, "c_shape": 1.05, "teapot": 1.45}
 
 
-def unit_normals(vertices, faces):
-    n = np.cross(vertices[faces[:, 1]] - vertices[faces[:, 0]],
-                 vertices[faces[:, 2]] - vertices[faces[:, 0]])
-    return n / np.linalg.norm(n, axis=1)[:, None]
-
-
 def shade(normals):
     light = LIGHT / np.linalg.norm(LIGHT)
     intensity = 0.38 + 0.62 * np.clip(normals @ light, 0.0, 1.0)
@@ -43,7 +37,7 @@ def draw(ax, name, vertices, faces):
     elevation, azimuth = np.radians(VIEW[name])
     eye = np.array([np.cos(elevation) * np.cos(azimuth), np.cos(elevation) * np.sin(azimuth),
                     np.sin(elevation)])
-    normals = unit_normals(vertices, faces)
+    normals = common.face_normals(vertices, faces)
     # Faces turned away from the eye are hidden (the faces point outward), which also spares
     # matplotlib's per-face depth sort the cases it gets wrong.
     # The open teapot shows its inside through the gap at the lid: there the back faces are drawn

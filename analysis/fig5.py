@@ -17,7 +17,7 @@ FIG5_OBJECTS = ["joystick", "teapot"]
 
 def write(args):
     plt = common.matplotlib_pyplot()
-    paper = pl.paper_values(args)["table2"]["rows"]
+    paper = common.paper_values(args.root)["table2"]["rows"]
     data = {obj: pl.main_episodes(args, obj) for obj in FIG5_OBJECTS}
     rows = []
     for index in range(args.episodes):

@@ -21,22 +21,6 @@ import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 
-def read_off(path):
-    """(vertices, faces) of an OFF file of triangles, as nested lists (numpy arrays if present)."""
-    import numpy as np
-    with open(path) as handle:
-        tokens = [t for line in handle for t in line.split("#", 1)[0].split()]
-    if not tokens or not tokens[0].endswith("OFF"):
-        common.fail("%s is not an OFF file" % path)
-    nv, nf = int(tokens[1]), int(tokens[2])
-    start = 4
-    vertices = np.array(tokens[start:start + 3 * nv], dtype=float).reshape(nv, 3)
-    rest = np.array(tokens[start + 3 * nv:start + 3 * nv + 4 * nf], dtype=np.int64).reshape(nf, 4)
-    if (rest[:, 0] != 3).any():
-        common.fail("%s has non-triangular faces" % path)
-    return vertices, rest[:, 1:]
-
-
 def part_of(label):
     """box, cylinder or sphere from a patch label ("kind:name", or a bare name)."""
     name = label.lower()
@@ -147,7 +131,7 @@ def write(args):
     common.write_csv(os.path.join(args.out_dir, "fig6.csv"),
                      ["finger", "step", "x", "y", "z", "face", "patch", "part"], rows)
 
-    vertices, faces = read_off(mesh)
+    vertices, faces = common.read_off(mesh)
     fig = draw_paths(plt, vertices, faces, [np.array([p for p, _ in path], dtype=float)
                                             for path in paths], figsize=(11, 5.6))
     fig.suptitle("Fig. 6: contact paths on the joystick, episode seed %d (Q = %.4f; parts touched "

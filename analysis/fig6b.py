@@ -88,7 +88,7 @@ def write(args):
     common.write_csv(os.path.join(args.out_dir, "fig6b.csv"),
                      ["method", "finger", "step", "x", "y", "z", "patch", "patch_label"], rows)
 
-    vertices, faces = fig6.read_off(mesh)
+    vertices, faces = common.read_off(mesh)
     fig = fig6.draw_paths(plt, vertices, faces, paths, figsize=(11, 5.9), under=walker_paths,
                           under_label="walker's path (Fig. 6)", path_label="smooth path",
                           number_ends=True)

@@ -37,18 +37,6 @@ QUICK_MAX_TRIANGLES = 20000
 # Meshes
 
 
-def read_off(path):
-    import numpy as np
-    with open(path) as handle:
-        tokens = [t for line in handle for t in line.split("#", 1)[0].split()]
-    nv, nf = int(tokens[1]), int(tokens[2])
-    vertices = np.array(tokens[4:4 + 3 * nv], dtype=float).reshape(nv, 3)
-    rest = np.array(tokens[4 + 3 * nv:4 + 3 * nv + 4 * nf], dtype=np.int64).reshape(nf, 4)
-    if (rest[:, 0] != 3).any():
-        common.fail("%s has non-triangular faces" % path)
-    return vertices, rest[:, 1:]
-
-
 def write_off(path, vertices, faces):
     """OFF with 17 significant digits (the coordinates round-trip exactly), atomically."""
     with common.atomic_open(path, "w") as handle:
@@ -103,7 +91,7 @@ def sphere_radius(args):
     if not os.path.isfile(path):
         return 1.0
     import numpy as np
-    vertices, _ = read_off(path)
+    vertices, _ = common.read_off(path)
     center = 0.5 * (vertices.min(axis=0) + vertices.max(axis=0))
     return float(np.linalg.norm(vertices - center, axis=1).max())
 
@@ -130,7 +118,7 @@ def scaling_meshes(args):
     for level in JOYSTICK_LEVELS:
         path = os.path.join(folder, "joystick_%s_l%d.off" % (tag, level))
         if vertices is None:
-            vertices, faces = read_off(source)
+            vertices, faces = common.read_off(source)
             patch_file = pl.patch_path(source)
             patch_data = common.read_json(patch_file) if patch_file else None
             face_patch = np.asarray(patch_data["face_patch"]) if patch_data else None

@@ -129,7 +129,7 @@ def sha256_file(path, _cache={}):
 
 
 # ----------------------------------------------------------------------------------------------
-# Meshes, paper values, calibration
+# Meshes, calibration
 
 
 def mesh_path(args, name):
@@ -161,14 +161,6 @@ def load_patches(mesh):
         else:
             names.append(str(patch))
     return data.get("face_patch"), names
-
-
-def paper_values(args):
-    path = os.path.join(args.root, "analysis", "paper_values.json")
-    data = common.read_json(path)
-    if data is None:
-        common.fail("%s not found: the paper's values are typed there" % path)
-    return data
 
 
 def trigrasp_version(args, _cache={}):

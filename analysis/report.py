@@ -93,7 +93,7 @@ def verdict(ok, partial=False):
 
 def write(args):
     out = args.out_dir
-    paper = pl.paper_values(args)
+    paper = common.paper_values(args.root)
     chosen = pl.calibration(args)
     settings = pl.main_settings(args, "joystick")
     t2 = read_csv(os.path.join(out, "table2.csv"))

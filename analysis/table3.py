@@ -16,7 +16,7 @@ MAX_DRAWS = 1000000  # PlannerOptions::max_draws_per_restart
 
 
 def rows(args):
-    paper = pl.paper_values(args)["table3"]["rows"]
+    paper = common.paper_values(args.root)["table3"]["rows"]
     out = []
     for obj in common.OBJECTS:
         records = pl.main_episodes(args, obj)
@@ -40,7 +40,7 @@ def rows(args):
 
 def write(args):
     table = rows(args)
-    values = pl.paper_values(args)
+    values = common.paper_values(args.root)
     settings = pl.main_settings(args, "joystick")
     header = ["object", "paper_mean_s", "paper_std_s", "mean_s", "std_s", "diff_mean_s",
               "speedup", "mean_evaluations", "std_evaluations", "mean_full_evaluations", "episodes",

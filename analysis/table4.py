@@ -17,7 +17,7 @@ import pipeline as pl  # noqa: E402
 
 
 def rows(args):
-    paper = pl.paper_values(args)["table4"]["rows"]
+    paper = common.paper_values(args.root)["table4"]["rows"]
     out = []
     for obj in common.OBJECTS:
         records = pl.main_episodes(args, obj)
