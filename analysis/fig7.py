@@ -31,9 +31,8 @@ def planner_records(args, obj):
 
 
 def sampler_records(args, obj):
-    chosen = pl.calibration(args)
-    settings = pl.sampler_settings(args, obj, chosen["mu"], chosen["cone_edges"],
-                                   chosen["torque_scale"], sampler_evaluations(args))
+    settings = pl.sampler_settings(args, obj, evaluations=sampler_evaluations(args),
+                                   **pl.calibrated(args))
     return pl.episodes(args, "sample", settings, args.episodes, label="fig7 sampler %s" % obj)
 
 

@@ -155,11 +155,10 @@ def fit_exponent(triangles, seconds):
 def write(args):
     plt = common.matplotlib_pyplot()
     count = QUICK_EPISODES if args.quick else EPISODES
-    chosen = pl.calibration(args)
+    calibrated = pl.calibrated(args)
     rows = []
     for family, level, triangles, path in scaling_meshes(args):
-        settings = pl.planner_settings(args, family, chosen["mu"], chosen["cone_edges"],
-                                       chosen["torque_scale"], mesh=path)
+        settings = pl.planner_settings(args, family, mesh=path, **calibrated)
         settings["object"] = "%s_%d" % (family, triangles)
         records = pl.episodes(args, "scaling", settings, count,
                               label="scaling %s %d triangles" % (family, triangles))

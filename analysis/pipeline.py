@@ -196,8 +196,22 @@ def calibration(args):
     return chosen
 
 
+def calibrated(args):
+    """mu, cone_edges and torque_scale of calibration(args), as keyword arguments of
+    planner_settings and sampler_settings."""
+    chosen = calibration(args)
+    return {key: chosen[key] for key in ("mu", "cone_edges", "torque_scale")}
+
+
 # ----------------------------------------------------------------------------------------------
 # Episodes
+
+
+def mesh_settings(args, mesh):
+    """The mesh's part of a cache key: its path under ROOT, its hash and its patch file's."""
+    patches = patch_path(mesh)
+    return {"mesh": os.path.relpath(mesh, args.root), "mesh_sha256": sha256_file(mesh),
+            "patches_sha256": sha256_file(patches) if patches else None}
 
 
 def planner_settings(args, obj, mu, cone_edges, torque_scale, K=PAPER_K, restarts=PAPER_R,
@@ -205,9 +219,7 @@ def planner_settings(args, obj, mu, cone_edges, torque_scale, K=PAPER_K, restart
                      prune=True, trace=False, curve=False, mesh=None):
     mesh = mesh or mesh_path(args, obj)
     return {
-        "command": "plan", "object": obj, "mesh": os.path.relpath(mesh, args.root),
-        "mesh_sha256": sha256_file(mesh),
-        "patches_sha256": sha256_file(patch_path(mesh)) if patch_path(mesh) else None,
+        "command": "plan", "object": obj, **mesh_settings(args, mesh),
         "fingers": fingers, "K": K, "restarts": restarts, "mu": mu, "cone_edges": cone_edges,
         "metric": metric, "evaluator": evaluator, "convergence": convergence,
         "torque_scale": torque_scale, "prune": prune, "trace": trace, "curve": curve,
@@ -219,9 +231,7 @@ def sampler_settings(args, obj, mu, cone_edges, torque_scale, evaluations, finge
                      metric="l1", evaluator="fast", prune=True, mesh=None):
     mesh = mesh or mesh_path(args, obj)
     return {
-        "command": "sample", "object": obj, "mesh": os.path.relpath(mesh, args.root),
-        "mesh_sha256": sha256_file(mesh),
-        "patches_sha256": sha256_file(patch_path(mesh)) if patch_path(mesh) else None,
+        "command": "sample", "object": obj, **mesh_settings(args, mesh),
         "fingers": fingers, "evaluations": evaluations, "mu": mu, "cone_edges": cone_edges,
         "metric": metric, "evaluator": evaluator, "torque_scale": torque_scale, "prune": prune,
         "curve": True, "first_seed": args.seed, "quick": bool(args.quick),
@@ -232,6 +242,13 @@ def sampler_settings(args, obj, mu, cone_edges, torque_scale, evaluations, finge
 def settings_key(settings):
     blob = json.dumps(settings, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+def grasp_flags(settings):
+    """The grasp and evaluator flags that `trigrasp plan`, `sample` and `smooth` share."""
+    return ["--fingers", str(settings["fingers"]), "--mu", repr(float(settings["mu"])),
+            "--cone-edges", str(settings["cone_edges"]), "--metric", settings["metric"],
+            "--evaluator", settings["evaluator"], "--torque-scale", str(settings["torque_scale"])]
 
 
 def command_line(args, settings, episodes, out):
@@ -247,10 +264,8 @@ def command_line(args, settings, episodes, out):
             cmd.append("--trace")
         if settings["curve"]:
             cmd.append("--curve")
-    cmd += ["--fingers", str(settings["fingers"]), "--mu", repr(float(settings["mu"])),
-            "--cone-edges", str(settings["cone_edges"]), "--metric", settings["metric"],
-            "--evaluator", settings["evaluator"], "--torque-scale", str(settings["torque_scale"]),
-            "--seed", str(settings["first_seed"]), "--threads", str(args.threads),
+    cmd += grasp_flags(settings)
+    cmd += ["--seed", str(settings["first_seed"]), "--threads", str(args.threads),
             "--episodes", str(episodes), "--out", out]
     if not settings["prune"]:
         cmd.append("--no-prune")
@@ -323,9 +338,7 @@ def episodes(args, experiment, settings, count, label=None, command=None, stem=N
 
 def main_settings(args, obj, **overrides):
     """The Tables II-IV experiment: the calibrated setting, K 100, R 10, 4 fingers."""
-    chosen = calibration(args)
-    params = {"mu": chosen["mu"], "cone_edges": chosen["cone_edges"],
-              "torque_scale": chosen["torque_scale"]}
+    params = calibrated(args)
     params.update(overrides)
     return planner_settings(args, obj, **params)
 

@@ -64,12 +64,10 @@ def smooth_command(args, settings, count, out, trace=False):
     mesh = os.path.join(args.root, settings["mesh"])
     cmd = [args.trigrasp, "smooth", mesh,
            "--K", str(settings["K"]), "--restarts", str(settings["restarts"]),
-           "--convergence", settings["convergence"], "--fingers", str(settings["fingers"]),
-           "--mu", repr(float(settings["mu"])), "--cone-edges", str(settings["cone_edges"]),
-           "--metric", settings["metric"], "--evaluator", settings["evaluator"],
-           "--torque-scale", str(settings["torque_scale"]),
-           "--max-iter", str(settings["max_iter"]), "--tol", repr(float(settings["tol"])),
-           "--seed", str(settings["first_seed"]), "--threads", str(args.threads)]
+           "--convergence", settings["convergence"]]
+    cmd += pl.grasp_flags(settings)
+    cmd += ["--max-iter", str(settings["max_iter"]), "--tol", repr(float(settings["tol"])),
+            "--seed", str(settings["first_seed"]), "--threads", str(args.threads)]
     if count is not None:
         cmd += ["--episodes", str(count)]
     cmd += ["--out", out]
@@ -96,7 +94,7 @@ def episode_count(args):
 
 def rows(args):
     count = episode_count(args)
-    chosen = pl.calibration(args)
+    calibrated = pl.calibrated(args)
     out = []
     for obj in common.OBJECTS:
         # The walker: Table II's episodes (the first `count` seeds of its cache).
@@ -110,8 +108,7 @@ def rows(args):
         evaluations = int(round(pl.mean(r["evaluations"] for r in walker)))
         sampler = pl.episodes(
             args, "sample",
-            pl.sampler_settings(args, obj, chosen["mu"], chosen["cone_edges"],
-                                chosen["torque_scale"], evaluations), count,
+            pl.sampler_settings(args, obj, evaluations=evaluations, **calibrated), count,
             label="table5 sampler %s" % obj)
         wq = [r["q"] for r in walker]
         sq = [r["q"] for r in smooth]

@@ -40,15 +40,13 @@ def cloud_episode_count(args):
 
 
 def cloud_settings(args, obj, noise):
-    chosen = pl.calibration(args)
     mesh = pl.mesh_path(args, obj)
     return {
         "command": "plan-cloud", "object": obj, "mesh": os.path.relpath(mesh, args.root),
         "mesh_sha256": pl.sha256_file(mesh), "points": QUICK_POINTS if args.quick else POINTS,
         "noise": noise, "k": NORMAL_K, "fingers": pl.PAPER_FINGERS, "K": pl.PAPER_K,
         "restarts": pl.PAPER_R, "metric": "l1", "evaluator": "fast", "convergence": "rounds",
-        "mu": chosen["mu"], "cone_edges": chosen["cone_edges"],
-        "torque_scale": chosen["torque_scale"], "first_seed": args.seed,
+        **pl.calibrated(args), "first_seed": args.seed,
         "quick": bool(args.quick), "code": pl.trigrasp_version(args),
     }
 
