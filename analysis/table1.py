@@ -65,10 +65,10 @@ def main():
           "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for r in table:
         md.append("| " + " | ".join(str(r[c]) for c in COLUMNS) + " |")
-    csv = [",".join(COLUMNS)] + [",".join(str(r[c]) for c in COLUMNS) for r in table]
     folder = args.out_dir
     common.write_text(os.path.join(folder, "table1.md"), "\n".join(md) + "\n")
-    common.write_text(os.path.join(folder, "table1.csv"), "\n".join(csv) + "\n")
+    common.write_csv(os.path.join(folder, "table1.csv"), COLUMNS,
+                     [[r[c] for c in COLUMNS] for r in table])
     print("\n".join(md[4:]))
     if any(r["match"] != "yes" for r in table):
         sys.exit("table1: error: a triangle count differs from the paper's")
