@@ -1,8 +1,9 @@
 """Small helpers shared by the analysis scripts.
 
 - parse_args(description, add_options=None, complete=None, argv=None): the options every target
-  takes (--root, --trigrasp, --out-dir) and the script's own; unknown options (--episodes,
-  --threads, --quick, ... for table1 and fig4) are ignored unless complete(args, unknown) says.
+  takes (--root, --trigrasp, --out-dir) and the script's own; the output folder is created.
+  Unknown options go to complete(args, unknown) when given and are ignored otherwise (table1
+  and fig4 are passed the pipeline's --episodes, --threads, --quick, ...).
 - add_repository_options(parser), resolve_repository(args): --root and --trigrasp alone, with
   their defaults (smoke.py).
 - paper_values(root): analysis/paper_values.json, the paper's numbers, typed once.
@@ -22,7 +23,8 @@
 - read_off(path): (vertices #V x 3 float array, faces #F x 3 int array) of a triangle OFF file.
 - face_normals(vertices, faces): the faces' unit normals (#F x 3).
 - mesh_edges(faces): per undirected edge, the faces using it.
-- edge_stats(vertices, faces): boundary edges, closed, components (edge-connected), sharp edges.
+- edge_stats(vertices, faces): boundary edges, closed, components (edge-connected), sharp edges
+  (SHARP_ANGLE_DEG).
 """
 
 import argparse
@@ -54,7 +56,7 @@ def add_repository_options(parser):
 
 
 def resolve_repository(args):
-    """Makes args.root and args.trigrasp absolute, the binary defaulting to ROOT/build/bin."""
+    """Makes args.root and args.trigrasp absolute; the binary defaults to ROOT/build/bin/trigrasp."""
     args.root = os.path.abspath(args.root)
     if args.trigrasp is None:
         args.trigrasp = os.path.join(args.root, "build", "bin", "trigrasp")
