@@ -23,6 +23,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 # The grid is sized so that calibration takes a few minutes on a 2-core machine: 16 settings x
@@ -50,7 +51,7 @@ def grid(args):
 
 def evaluate(args, mu, m, scale, count, paper):
     per_object = {}
-    for obj in pl.OBJECTS:
+    for obj in common.OBJECTS:
         settings = pl.planner_settings(args, obj, mu, m, scale)
         records = pl.episodes(args, "plan", settings, count,
                               label="calibrate mu %g m %d %s %s" % (mu, m, scale, obj))
@@ -74,7 +75,7 @@ def evaluate(args, mu, m, scale, count, paper):
 
 def write(args):
     count = args.cal_episodes or (QUICK_CAL_EPISODES if args.quick else CAL_EPISODES)
-    paper = pl.paper_values(args)["table2"]["rows"]
+    paper = common.paper_values(args.root)["table2"]["rows"]
     results = [evaluate(args, mu, m, s, count, paper) for mu, m, s in grid(args)]
     best = min(results, key=lambda r: r["rms"])  # min keeps the first on ties
     chosen = {"mu": best["mu"], "cone_edges": best["cone_edges"],
@@ -86,8 +87,8 @@ def write(args):
                         "torque_scale": sorted({r["torque_scale"] for r in results})},
                "code": pl.trigrasp_version(args), "quick": bool(args.quick)}
     results_copy, out_copy = pl.calibration_paths(args)
-    pl.write_json(results_copy, summary)
-    pl.write_json(out_copy, summary)
+    common.write_json(results_copy, summary)
+    common.write_json(out_copy, summary)
 
     header = ["mu", "cone_edges", "torque_scale", "rms_mean_q", "rms_std_q", "object",
               "episodes", "mean_q", "std_q", "paper_mean_q", "residual_mean_q",
@@ -95,17 +96,17 @@ def write(args):
               "mean_triangles_top_finger", "chosen"]
     rows = []
     for r in results:
-        for obj in pl.OBJECTS:
+        for obj in common.OBJECTS:
             o = r["objects"][obj]
             rows.append([r["mu"], r["cone_edges"], r["torque_scale"], r["rms"], r["rms_std"], obj,
                          count, o["mean_q"], o["std_q"], paper[obj]["mean_q"], o["residual"],
                          o["force_closure"], o["mean_s"], o["mean_evaluations"],
                          o["mean_triangles"], o["mean_triangles_top"], int(r is best)])
-    pl.write_csv(os.path.join(args.out_dir, "calibration.csv"), header, rows)
+    common.write_csv(os.path.join(args.out_dir, "calibration.csv"), header, rows)
 
     def q_cells(r):
         return ["%.3f (%+.3f)" % (r["objects"][o]["mean_q"], r["objects"][o]["residual"])
-                for o in pl.OBJECTS]
+                for o in common.OBJECTS]
 
     ranked = sorted(results, key=lambda r: r["rms"])
     grid_rows = [[("**%g**" if r is best else "%g") % r["mu"], r["cone_edges"], r["torque_scale"],
@@ -117,7 +118,7 @@ def write(args):
         return diffs <= 1
 
     def agg(r, key):
-        return pl.mean([r["objects"][o][key] for o in pl.OBJECTS])
+        return pl.mean([r["objects"][o][key] for o in common.OBJECTS])
 
     sens_rows = []
     for factor in ("mu", "cone_edges", "torque_scale"):
@@ -130,13 +131,13 @@ def write(args):
                                                "torque_scale": "torque"}[factor], r[factor],
                                               " (chosen)" if r is best else ""),
                               "%.4f" % r["rms"]]
-                             + ["%.3f" % r["objects"][o]["mean_q"] for o in pl.OBJECTS]
-                             + ["%.0f%%" % (100 * agg(r, "force_closure")),
+                             + ["%.3f" % r["objects"][o]["mean_q"] for o in common.OBJECTS]
+                             + [common.pct(agg(r, "force_closure")),
                                 "%.1f" % (1000 * agg(r, "mean_s")),
                                 "%.0f" % agg(r, "mean_evaluations"),
                                 "%.2f" % agg(r, "mean_triangles"),
                                 "%.2f" % agg(r, "mean_triangles_top")])
-    labels = [pl.OBJECT_LABELS[o] for o in pl.OBJECTS]
+    labels = [common.DISPLAY_NAMES[o] for o in common.OBJECTS]
     md = ["# Calibration of mu, m and the torque scaling against Table II\n",
           "The paper states neither the friction coefficient mu, nor the number m of cone edges, "
           "nor how torques are scaled. Grid: mu in {%s}, m in {%s}, torque scale in {%s}; %d "
@@ -156,13 +157,14 @@ def write(args):
           "Mean Q per object (Table II); force-closure share, time per episode in ms and "
           "evaluations per episode (Table III, averaged over the objects); triangles explored per "
           "contact and by the most-explored contact (Table IV, averaged over the objects).\n",
-          pl.markdown_table(["Setting", "RMS"] + labels + ["FC", "ms", "Evals", "Tri/contact",
+          common.markdown_table(["Setting", "RMS"] + labels + ["FC", "ms", "Evals", "Tri/contact",
                                                           "Tri top"], sens_rows),
           "\n## Every setting, best first\n",
           "Each object's cell: our mean Q (our mean - paper's mean). Paper: %s.\n"
-          % ", ".join("%s %.4f" % (pl.OBJECT_LABELS[o], paper[o]["mean_q"]) for o in pl.OBJECTS),
-          pl.markdown_table(["mu", "m", "Torque", "RMS mean", "RMS std"] + labels, grid_rows)]
-    pl.write_text(os.path.join(args.out_dir, "calibration.md"), "\n".join(md))
+          % ", ".join("%s %.4f" % (common.DISPLAY_NAMES[o], paper[o]["mean_q"])
+                      for o in common.OBJECTS),
+          common.markdown_table(["mu", "m", "Torque", "RMS mean", "RMS std"] + labels, grid_rows)]
+    common.write_text(os.path.join(args.out_dir, "calibration.md"), "\n".join(md))
 
 
 if __name__ == "__main__":

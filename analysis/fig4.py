@@ -6,7 +6,6 @@ matplotlib 3D (Agg), faces shaded by a fixed light (Lambert plus ambient), faces
 the eye hidden, edges drawn, equal aspect, no axes.
 """
 
-import io
 import os
 import sys
 
@@ -27,12 +26,6 @@ VIEW = {"joystick": (22, -58), "c_shape": (20, -62), "teapot": (24, -64)}  # ele
 ZOOM = {"joystick": 1.15, "c_shape": 1.05, "teapot": 1.45}
 
 
-def unit_normals(vertices, faces):
-    n = np.cross(vertices[faces[:, 1]] - vertices[faces[:, 0]],
-                 vertices[faces[:, 2]] - vertices[faces[:, 0]])
-    return n / np.linalg.norm(n, axis=1)[:, None]
-
-
 def shade(normals):
     light = LIGHT / np.linalg.norm(LIGHT)
     intensity = 0.38 + 0.62 * np.clip(normals @ light, 0.0, 1.0)
@@ -44,7 +37,7 @@ def draw(ax, name, vertices, faces):
     elevation, azimuth = np.radians(VIEW[name])
     eye = np.array([np.cos(elevation) * np.cos(azimuth), np.cos(elevation) * np.sin(azimuth),
                     np.sin(elevation)])
-    normals = unit_normals(vertices, faces)
+    normals = common.face_normals(vertices, faces)
     # Faces turned away from the eye are hidden (the faces point outward), which also spares
     # matplotlib's per-face depth sort the cases it gets wrong.
     # The open teapot shows its inside through the gap at the lid: there the back faces are drawn
@@ -71,20 +64,15 @@ def main():
     args = common.parse_args(__doc__.splitlines()[0])
     fig = plt.figure(figsize=(12, 4.4), dpi=150)
     for k, name in enumerate(SHOWN):
-        vertices, faces = common.read_off(
-            os.path.join(args.root, "datasets", "meshes", name + ".off"))
+        vertices, faces = common.read_off(common.mesh_file(args.root, name))
         ax = fig.add_subplot(1, len(SHOWN), k + 1, projection="3d")
         draw(ax, name, vertices, faces)
     fig.subplots_adjust(left=0, right=1, bottom=0, top=0.93, wspace=0)
     out = os.path.join(args.out_dir, "fig4.png")
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", metadata={"Software": None})
+    # No Software entry, so the PNG's bytes do not name the matplotlib version.
+    with common.atomic_open(out, "wb") as f:
+        fig.savefig(f, format="png", metadata={"Software": None})
     plt.close(fig)
-    os.makedirs(os.path.dirname(out), exist_ok=True)
-    tmp = out + ".tmp"
-    with open(tmp, "wb") as f:
-        f.write(buffer.getvalue())
-    os.replace(tmp, out)
     print(out)
 
 

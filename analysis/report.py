@@ -13,11 +13,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 import pipeline as pl  # noqa: E402
-
-ORDER = ["table1", "fig4", "calibrate", "table2", "table3", "table4", "fig5", "fig6", "fig7",
-         "fig_scaling", "table5", "fig6b", "table6"]
-
 
 def read_csv(path):
     if not os.path.isfile(path):
@@ -53,7 +50,7 @@ def image(args, name, caption):
 
 def crossing_stats(args):
     stats = {}
-    for obj in pl.OBJECTS:
+    for obj in common.OBJECTS:
         records = pl.main_episodes(args, obj)
         has_patches = any("patch_crossings" in r for r in records) and \
             pl.patch_path(pl.mesh_path(args, obj)) is not None
@@ -79,9 +76,9 @@ def crossing_stats(args):
 
 
 def timings(args):
-    data = pl.read_json(pl.timings_path(args), {}) or {}
+    data = common.read_json(pl.timings_path(args), {}) or {}
     rows, total = [], 0.0
-    for target in ORDER + sorted(set(data) - set(ORDER)):
+    for target in common.TARGETS + sorted(set(data) - set(common.TARGETS)):
         if target in data and target != "report":
             t = data[target]
             total += t["seconds"]
@@ -96,7 +93,7 @@ def verdict(ok, partial=False):
 
 def write(args):
     out = args.out_dir
-    paper = pl.paper_values(args)
+    paper = common.paper_values(args.root)
     chosen = pl.calibration(args)
     settings = pl.main_settings(args, "joystick")
     t2 = read_csv(os.path.join(out, "table2.csv"))
@@ -104,10 +101,10 @@ def write(args):
     t4 = read_csv(os.path.join(out, "table4.csv"))
     f7 = read_csv(os.path.join(out, "fig7_summary.csv"))
     fs = read_csv(os.path.join(out, "fig_scaling.csv"))
-    cal = pl.read_json(os.path.join(out, "calibration.json"))
+    cal = common.read_json(os.path.join(out, "calibration.json"))
     stats = crossing_stats(args)
     time_rows, total, _ = timings(args)
-    L = pl.OBJECT_LABELS
+    L = common.DISPLAY_NAMES
     md = []
     md.append("# Reproduction report: global grasp planning on triangle meshes\n")
     md.append("Every number below comes from episodes run by `./reproduce` (raw records in "
@@ -125,11 +122,11 @@ def write(args):
         for a, b in zip(t2, t3):
             rows.append([L[a["object"]], "%.4f" % num(a, "paper_mean_q"), "%.4f" % num(a, "mean_q"),
                          "%+.4f" % num(a, "diff_mean_q"),
-                         "%.0f%%" % (100 * num(a, "force_closure_fraction")),
+                         common.pct(num(a, "force_closure_fraction")),
                          "%.2f" % num(b, "paper_mean_s"), "%.4f" % num(b, "mean_s"),
                          "%.0f" % num(b, "mean_evaluations")])
-        md.append(pl.markdown_table(["Object", "Paper Q", "Ours Q", "Diff.", "Force closure",
-                                     "Paper T (s)", "Ours T (s)", "Ours evaluations"], rows))
+        md.append(common.markdown_table(["Object", "Paper Q", "Ours Q", "Diff.", "Force closure",
+                                         "Paper T (s)", "Ours T (s)", "Ours evaluations"], rows))
     md.append("\nTotal time of the pipeline targets in the last run: **%.1f s** (%.1f min; "
               "breakdown at the end).\n" % (total, total / 60))
 
@@ -140,9 +137,9 @@ def write(args):
     md.append("%s. Share of episodes whose result is in force closure (Q > 0), from the mesh "
               "file only (no patch, no initial placement):\n"
               % verdict(fc_all, any(s["fc"] > 0.5 for s in stats.values())))
-    md.append(pl.markdown_table(["Object", "Episodes", "Force closure", "Min Q"],
-                                [[L[o], s["episodes"], "%.0f%%" % (100 * s["fc"]),
-                                  "%.4f" % s["min_q"]] for o, s in stats.items()]))
+    md.append(common.markdown_table(["Object", "Episodes", "Force closure", "Min Q"],
+                                    [[L[o], s["episodes"], common.pct(s["fc"]),
+                                      "%.4f" % s["min_q"]] for o, s in stats.items()]))
     md.append("")
     md.append("### (2) Contacts cross between surfaces and across sharp edges\n")
     joy = stats["joystick"]
@@ -152,13 +149,13 @@ def write(args):
               "onto a face of another patch of the object's patch file (patch; the joystick's "
               "patches are its 6 box planes, cylinder and sphere), and triangles visited; 'all "
               "restarts' sums the ten restarts.\n" % verdict(crosses, joy["sharp_any"] > 0))
-    md.append(pl.markdown_table(
+    md.append(common.markdown_table(
         ["Object", "Sharp crossings / episode", "Episodes with one", "Sharp, all restarts",
          "Patch crossings / episode", "Episodes with one", "Triangles (4 contacts)",
          "Triangles, all restarts"],
-        [[L[o], "%.2f" % s["sharp"], "%.0f%%" % (100 * s["sharp_any"]), "%.2f" % s["sharp_all"],
+        [[L[o], "%.2f" % s["sharp"], common.pct(s["sharp_any"]), "%.2f" % s["sharp_all"],
           "%.2f" % s["patch"] if s["patch"] is not None else "-",
-          "%.0f%%" % (100 * s["patch_any"]) if s["patch_any"] is not None else "-",
+          common.pct(s["patch_any"]) if s["patch_any"] is not None else "-",
           "%.2f" % s["tri"], "%.2f" % s["tri_all"]] for o, s in stats.items()]))
     md.append("\nFig. 6 below draws one such joystick episode. Objects without a patch file show "
               "'-' for patch crossings.\n")
@@ -188,7 +185,7 @@ def write(args):
                   "and of the sampler after the planner's mean number of evaluations, and at "
                   "5000:\n" % verdict(beats, any(num(r, "gap_at_planner_mean_evaluations") > 0
                                                  for r in f7)))
-        md.append(pl.markdown_table(
+        md.append(common.markdown_table(
             ["Object", "Planner evaluations (mean)", "Planner Q", "Sampler Q at that count",
              "Gap", "Sampler Q at 5000", "Gap", "Planner episodes above sampler mean"],
             [[L[r["object"]], "%.0f" % num(r, "planner_mean_evaluations"),
@@ -253,13 +250,14 @@ def write(args):
     md.append("## Time of the run\n")
     md.append("Elapsed seconds of each target (RESULTS/timings.json; 'computed' episodes were run, "
               "'cached' ones read back). Build and dataset generation are not included.\n")
-    md.append(pl.markdown_table(["Target", "Seconds", "Episodes computed", "Episodes cached",
-                                 "Finished"], time_rows))
+    md.append(common.markdown_table(["Target", "Seconds", "Episodes computed", "Episodes cached",
+                                     "Finished"], time_rows))
     md.append("\nTotal: %.1f s on %d threads.\n" % (total, args.threads))
-    pl.write_text(os.path.join(out, "REPORT.md"), "\n".join(md))
+    common.write_text(os.path.join(out, "REPORT.md"), "\n".join(md))
 
 
 def discussion(args, t2, t3, t4, f7, stats):
+    L = common.DISPLAY_NAMES
     md = ["## Where we differ from the paper, and why we think so\n"]
     if t2:
         worst = max(t2, key=lambda r: abs(num(r, "diff_mean_q")))
@@ -269,10 +267,10 @@ def discussion(args, t2, t3, t4, f7, stats):
                   "what is evidence is the per-object pattern under one shared setting. The meshes "
                   "are regenerated from the paper's description (Table I counts), not the "
                   "authors' files, and Q is sensitive to the exact shape (the teapot most)."
-                  % (pl.OBJECT_LABELS[worst["object"]], num(worst, "diff_mean_q"),
+                  % (L[worst["object"]], num(worst, "diff_mean_q"),
                      100 * num(worst, "diff_mean_q") / num(worst, "paper_mean_q")))
         md.append("- **Spread of Q.** Ours std vs paper's: %s."
-                  % ", ".join("%s %.4f vs %.4f" % (pl.OBJECT_LABELS[r["object"]], num(r, "std_q"),
+                  % ", ".join("%s %.4f vs %.4f" % (L[r["object"]], num(r, "std_q"),
                                                     num(r, "paper_std_q")) for r in t2))
     if t3:
         md.append("- **Table III (time).** Ours is %s faster per episode. Three causes, in "
@@ -282,7 +280,7 @@ def discussion(args, t2, t3, t4, f7, stats):
                   "implementation is \"in no-way optimized\". The ratio does not measure the "
                   "algorithm. The paper's large deviations (std up to 1.5x the mean) suggest "
                   "occasional very long restarts (waiting for a random grasp above Thr)."
-                  % " / ".join("%s %.0fx" % (pl.OBJECT_LABELS[r["object"]], num(r, "speedup"))
+                  % " / ".join("%s %.0fx" % (L[r["object"]], num(r, "speedup"))
                                for r in t3))
     if t4:
         top = [r for r in t4 if r["contact"] == "4"]
@@ -290,7 +288,7 @@ def discussion(args, t2, t3, t4, f7, stats):
                   "search starts from that finger; ours visits the fingers in a random permutation "
                   "each round, so by index all four are alike, and our per-episode rank 4 (the "
                   "most-explored contact) is the comparable number: %s (paper contact 4 first)."
-                  % ", ".join("%s %.2f vs ours %.2f" % (pl.OBJECT_LABELS[r["object"]],
+                  % ", ".join("%s %.2f vs ours %.2f" % (L[r["object"]],
                                                        num(r, "paper_mean"), num(r, "rank_mean"))
                               for r in top))
     if f7:
@@ -298,7 +296,7 @@ def discussion(args, t2, t3, t4, f7, stats):
                   "episode; we count every grasp the paper would evaluate, including those our "
                   "pruning proves cannot win (they cost no hull here but would in the paper's "
                   "implementation): %s." % ", ".join(
-                      "%s %.0f" % (pl.OBJECT_LABELS[r["object"]], num(r, "planner_mean_evaluations"))
+                      "%s %.0f" % (L[r["object"]], num(r, "planner_mean_evaluations"))
                       for r in f7))
     md.append("")
     return "\n".join(md) + "\n"

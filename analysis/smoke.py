@@ -18,8 +18,8 @@ import sys
 import tempfile
 import time
 
-ORDER = ["table1", "fig4", "calibrate", "table2", "table3", "table4", "fig5", "fig6", "fig7",
-         "fig_scaling", "table5", "fig6b", "table6", "report"]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
 
 # Artifacts (glob patterns in the output folder) each target must write.
 ARTIFACTS = {
@@ -49,13 +49,12 @@ def takes_out_dir(script):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--root", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    parser.add_argument("--trigrasp", default=None)
+    common.add_repository_options(parser)
     parser.add_argument("--threads", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--keep", action="store_true", help="keep the temporary folder")
     args, _ = parser.parse_known_args()
-    root = os.path.abspath(args.root)
-    trigrasp = os.path.abspath(args.trigrasp or os.path.join(root, "build", "bin", "trigrasp"))
+    common.resolve_repository(args)
+    root, trigrasp = args.root, args.trigrasp
     tmp = tempfile.mkdtemp(prefix="trigrasp-smoke-")
     out_dir, results_dir = os.path.join(tmp, "paper_figures"), os.path.join(tmp, "results")
     if os.path.isdir(os.path.join(root, "paper_figures")):
@@ -63,7 +62,7 @@ def main():
     os.makedirs(out_dir, exist_ok=True)
     failures, ran, skipped = [], [], []
     start_all = time.time()
-    for target in ORDER:
+    for target in common.TARGETS:
         script = os.path.join(root, "analysis", target + ".py")
         if not os.path.isfile(script):
             continue

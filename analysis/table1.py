@@ -33,7 +33,7 @@ def rows(args):
     paper = common.paper_values(args.root)["table1"]["triangles"]
     out = []
     for name in common.OBJECTS:
-        mesh = os.path.join(args.root, "datasets", "meshes", name + ".off")
+        mesh = common.mesh_file(args.root, name)
         info = trigrasp_info(args.trigrasp, mesh)
         vertices, faces = common.read_off(mesh)
         own = common.edge_stats(vertices, faces)
@@ -65,10 +65,10 @@ def main():
           "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for r in table:
         md.append("| " + " | ".join(str(r[c]) for c in COLUMNS) + " |")
-    csv = [",".join(COLUMNS)] + [",".join(str(r[c]) for c in COLUMNS) for r in table]
     folder = args.out_dir
     common.write_text(os.path.join(folder, "table1.md"), "\n".join(md) + "\n")
-    common.write_text(os.path.join(folder, "table1.csv"), "\n".join(csv) + "\n")
+    common.write_csv(os.path.join(folder, "table1.csv"), COLUMNS,
+                     [[r[c] for c in COLUMNS] for r in table])
     print("\n".join(md[4:]))
     if any(r["match"] != "yes" for r in table):
         sys.exit("table1: error: a triangle count differs from the paper's")
