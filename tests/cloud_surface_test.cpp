@@ -40,7 +40,7 @@ Eigen::MatrixX3d Rows(const std::vector<Eigen::Vector3d>& v) {
   return M;
 }
 
-SurfacePoint At(int i) { return SurfacePoint{i, 0.0, 0.0}; }
+CloudPoint At(int i) { return CloudPoint{i}; }
 
 TEST(CloudSurface, SixCandidatesNearTheSixTargetsInTheTangentPlane) {
   std::vector<Eigen::Vector3d> P, N;
@@ -51,17 +51,15 @@ TEST(CloudSurface, SixCandidatesNearTheSixTargetsInTheTangentPlane) {
   const double step = 0.5;
   const double r = step * 0.1 * surface.diagonal();  // 0.1414
   Rng rng(1);
-  std::vector<SurfacePoint> out;
+  std::vector<CloudPoint> out;
   surface.Candidates(At(centre), step, rng, &out);
   ASSERT_EQ(out.size(), 6u);
   Eigen::Vector3d t1, t2;
   TangentFrame(Eigen::Vector3d::UnitZ(), &t1, &t2);
   std::set<int> ids;
   for (int k = 0; k < 6; ++k) {
-    const SurfacePoint& s = out[k];
-    EXPECT_EQ(s.alpha1, 0.0);
-    EXPECT_EQ(s.alpha2, 0.0);
-    ids.insert(s.face);
+    const CloudPoint& s = out[k];
+    ids.insert(s.index);
     const Eigen::Vector3d d = surface.ContactAt(s).p;
     EXPECT_LE(d.norm(), r + 1e-6);
     // The grid point nearest to p + r u_k among those within r (by brute force).
@@ -81,7 +79,7 @@ TEST(CloudSurface, NoCandidatesOnceTheRadiusIsBelowTheSpacing) {
   AddGrid(10, 0.1, 0.0, 1.0, &P, &N);
   const CloudSurface surface(Rows(P), Rows(N));
   Rng rng(2);
-  std::vector<SurfacePoint> out{At(3)};
+  std::vector<CloudPoint> out{At(3)};
   // r = S * 0.1 * 2.83 < 0.1 for S < 0.35.
   surface.Candidates(At(110), 0.3, rng, &out);
   EXPECT_TRUE(out.empty());
@@ -98,12 +96,12 @@ TEST(CloudSurface, NeverCrossesAThinWall) {
   AddGrid(10, 0.1, 0.05, 1.0, &P, &N);
   const CloudSurface surface(Rows(P), Rows(N));
   Rng rng(3);
-  std::vector<SurfacePoint> out;
+  std::vector<CloudPoint> out;
   for (double step : {0.05, 0.2, 0.5}) {
     surface.Candidates(At(60), step, rng, &out);
-    for (const SurfacePoint& s : out) EXPECT_LT(s.face, sheet) << step;
+    for (const CloudPoint& s : out) EXPECT_LT(s.index, sheet) << step;
     surface.Candidates(At(sheet + 60), step, rng, &out);
-    for (const SurfacePoint& s : out) EXPECT_GE(s.face, sheet) << step;
+    for (const CloudPoint& s : out) EXPECT_GE(s.index, sheet) << step;
   }
 }
 
@@ -113,7 +111,7 @@ TEST(CloudSurface, RandomLocationsAreUniformOverPoints) {
   const CloudSurface surface(Rows(P), Rows(N));
   Rng rng(4);
   std::map<int, int> counts;
-  for (int i = 0; i < 9000; ++i) ++counts[surface.RandomLocation(rng).face];
+  for (int i = 0; i < 9000; ++i) ++counts[surface.RandomLocation(rng).index];
   ASSERT_EQ(counts.size(), 9u);
   for (const auto& [id, c] : counts) {
     EXPECT_GT(c, 800) << id;  // 1000 expected; 800 is more than 6 standard deviations away
@@ -218,9 +216,9 @@ TEST(PlanGraspOnCloud, SphereCloudMatchesTheMeshPlanner) {
   // apart), which a plane fit across facet edges does not follow exactly: 2.33 measured.
   EXPECT_LT(CompareNormals(N, c.true_normals).mean_deg, 3.0);
   const CloudSurface surface(c.points, N);
-  const PlanResult on_cloud = PlanGrasp(surface, model, o);
+  const CloudPlanResult on_cloud = PlanGrasp(surface, model, o);
   std::vector<Contact> contacts;
-  for (const SurfacePoint& s : on_cloud.contacts) contacts.push_back(surface.ContactAt(s));
+  for (const CloudPoint& s : on_cloud.contacts) contacts.push_back(surface.ContactAt(s));
   const double q_true = EvaluateQuality(ContactWrenches(TrueContacts(mesh, contacts), model)).q;
   RecordProperty("q_mesh", std::to_string(on_mesh.q));
   RecordProperty("q_belief", std::to_string(on_cloud.q));

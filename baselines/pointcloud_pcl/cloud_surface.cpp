@@ -70,18 +70,14 @@ CloudSurface::CloudSurface(Eigen::MatrixX3d P, Eigen::MatrixX3d N, CloudSurfaceO
 
 CloudSurface::~CloudSurface() = default;
 
-SurfacePoint CloudSurface::RandomLocation(Rng& rng) const {
-  SurfacePoint s;
-  s.face = UniformInt(rng, num_elements());
-  s.alpha1 = 0.0;
-  s.alpha2 = 0.0;
-  return s;
+CloudPoint CloudSurface::RandomLocation(Rng& rng) const {
+  return CloudPoint{UniformInt(rng, num_elements())};
 }
 
-void CloudSurface::Candidates(const SurfacePoint& from, double step, Rng& /*rng*/,
-                              std::vector<SurfacePoint>* out) const {
+void CloudSurface::Candidates(const CloudPoint& from, double step, Rng& /*rng*/,
+                              std::vector<CloudPoint>* out) const {
   out->clear();
-  const int i = from.face;
+  const int i = from.index;
   if (i < 0 || i >= num_elements()) {
     throw InputError("cloud point " + std::to_string(i) + " out of range [0, " +
                      std::to_string(num_elements()) + ")");
@@ -120,19 +116,15 @@ void CloudSurface::Candidates(const SurfacePoint& from, double step, Rng& /*rng*
       }
     }
     if (best < 0) continue;
-    const bool seen = std::any_of(out->begin(), out->end(),
-                                  [&](const SurfacePoint& s) { return s.face == best; });
+    const bool seen =
+        std::any_of(out->begin(), out->end(), [&](const CloudPoint& s) { return s.index == best; });
     if (seen) continue;
-    SurfacePoint s;
-    s.face = best;
-    s.alpha1 = 0.0;
-    s.alpha2 = 0.0;
-    out->push_back(s);
+    out->push_back(CloudPoint{best});
   }
 }
 
-Contact CloudSurface::ContactAt(const SurfacePoint& location) const {
-  const int i = location.face;
+Contact CloudSurface::ContactAt(const CloudPoint& location) const {
+  const int i = location.index;
   if (i < 0 || i >= num_elements()) {
     throw InputError("cloud point " + std::to_string(i) + " out of range [0, " +
                      std::to_string(num_elements()) + ")");

@@ -23,14 +23,14 @@ struct CloudSurfaceOptions {
   bool IsValid(std::string* error) const;
 };
 
-// Algorithm 2 on a point cloud. A location is a SurfacePoint whose `face` is a point index, with
-// alpha1 = alpha2 = 0. In place of Eqs. 5-10, which move the point by S along six directions 60
-// degrees apart in its triangle, the candidates are the cloud points nearest to the six targets
-// p + r u_k, u_k = cos(k pi/3) t1 + sin(k pi/3) t2 (k = 0..5, (t1, t2) = TangentFrame(n), n the
-// estimated normal at p), chosen among the neighbours within radius r of p (PCL kd-tree radius
-// search) that lie ahead along u_k ((q - p) . u_k > 0), without repeats and never p itself: up
-// to 6 candidates, fewer where the radius holds few points. Candidates use no randomness.
-class CloudSurface final : public GraspSurface {
+// Algorithm 2 on a point cloud. A location is a CloudPoint, a point index. In place of Eqs. 5-10,
+// which move the point by S along six directions 60 degrees apart in its triangle, the candidates
+// are the cloud points nearest to the six targets p + r u_k, u_k = cos(k pi/3) t1 + sin(k pi/3) t2
+// (k = 0..5, (t1, t2) = TangentFrame(n), n the estimated normal at p), chosen among the neighbours
+// within radius r of p (PCL kd-tree radius search) that lie ahead along u_k ((q - p) . u_k > 0),
+// without repeats and never p itself: up to 6 candidates, fewer where the radius holds few points.
+// Candidates use no randomness.
+class CloudSurface final : public CloudGraspSurface {
  public:
   // P  #P by 3 positions; N  #P by 3 outward unit normals. Throws InputError for a size
   // mismatch, no points, non-finite values or invalid options.
@@ -41,12 +41,12 @@ class CloudSurface final : public GraspSurface {
 
   int num_elements() const override { return static_cast<int>(P_.rows()); }
   // A uniform random point index.
-  SurfacePoint RandomLocation(Rng& rng) const override;
-  void Candidates(const SurfacePoint& from, double step, Rng& rng,
-                  std::vector<SurfacePoint>* out) const override;
+  CloudPoint RandomLocation(Rng& rng) const override;
+  void Candidates(const CloudPoint& from, double step, Rng& rng,
+                  std::vector<CloudPoint>* out) const override;
   // The point's position and estimated outward normal. Throws InputError for an index out of
   // range.
-  Contact ContactAt(const SurfacePoint& location) const override;
+  Contact ContactAt(const CloudPoint& location) const override;
 
   const Eigen::MatrixX3d& points() const { return P_; }
   const Eigen::MatrixX3d& normals() const { return N_; }

@@ -109,7 +109,7 @@ PreparedCloud Prepare(const CloudSetup& cs, const Eigen::MatrixX3d& P,
 }
 
 nlohmann::json Record(const CloudSetup& cs, const PlanSetup& setup, const PlannerOptions& o,
-                      const PreparedCloud& pc, const GraspModel& model, const PlanResult& r) {
+                      const PreparedCloud& pc, const GraspModel& model, const CloudPlanResult& r) {
   const cloud::CloudSurface& surface = *pc.surface;
   nlohmann::json j;
   j["planner"] = "plan-cloud";
@@ -121,13 +121,13 @@ nlohmann::json Record(const CloudSetup& cs, const PlanSetup& setup, const Planne
   j["q_belief"] = r.q;
 
   std::vector<Contact> contacts;
-  for (const SurfacePoint& s : r.contacts) contacts.push_back(surface.ContactAt(s));
+  for (const CloudPoint& s : r.contacts) contacts.push_back(surface.ContactAt(s));
   nlohmann::json cj = nlohmann::json::array();
   std::vector<Contact> truth;
   if (cs.mesh) truth = cloud::TrueContacts(cs.mesh->mesh, contacts);
   for (size_t i = 0; i < contacts.size(); ++i) {
     nlohmann::json c = {
-        {"point", r.contacts[i].face}, {"p", Vec(contacts[i].p)}, {"n", Vec(contacts[i].n_out)}};
+        {"point", r.contacts[i].index}, {"p", Vec(contacts[i].p)}, {"n", Vec(contacts[i].n_out)}};
     if (cs.mesh) {
       c["true"] =
           MeshContactJson(*cs.mesh, cloud::NearestSurfacePoint(cs.mesh->mesh, contacts[i].p));
@@ -176,10 +176,10 @@ nlohmann::json Record(const CloudSetup& cs, const PlanSetup& setup, const Planne
   j["threshold"] = r.threshold;
   j["best_restart"] = r.best_restart;
   if (r.best_restart >= 0) {
-    const RestartResult& best = r.restarts[static_cast<size_t>(r.best_restart)];
+    const auto& best = r.restarts[static_cast<size_t>(r.best_restart)];
     j["start_q"] = best.start_q;
     nlohmann::json restarts = nlohmann::json::array();
-    for (const RestartResult& x : r.restarts) {
+    for (const auto& x : r.restarts) {
       restarts.push_back({{"q", x.q},
                           {"start_q", x.start_q},
                           {"draws", x.draws},
@@ -192,9 +192,9 @@ nlohmann::json Record(const CloudSetup& cs, const PlanSetup& setup, const Planne
       nlohmann::json paths = nlohmann::json::array();
       for (const auto& path : best.paths) {
         nlohmann::json positions = nlohmann::json::array(), ids = nlohmann::json::array();
-        for (const SurfacePoint& s : path) {
+        for (const CloudPoint& s : path) {
           positions.push_back(Vec(surface.ContactAt(s).p));
-          ids.push_back(s.face);
+          ids.push_back(s.index);
         }
         paths.push_back({{"positions", positions}, {"points", ids}});
       }
@@ -277,14 +277,14 @@ int RunPlanCloud(const std::vector<std::string>& argv) {
     PlannerOptions o = options;
     o.seed = seed;
     if (file_cloud) {
-      const PlanResult r = PlanGrasp(*file_cloud->surface, *file_model, o);
+      const CloudPlanResult r = PlanGrasp(*file_cloud->surface, *file_model, o);
       return Record(cs, setup, o, *file_cloud, *file_model, r);
     }
     Rng rng = StreamRng(seed, kCloudStream);
     const cloud::SampledCloud sampled = cloud::SampleCloud(cs.mesh->mesh, cs.points, cs.noise, rng);
     const PreparedCloud pc = Prepare(cs, sampled.points, &sampled.true_normals);
     const GraspModel model = model_for(sampled.points);
-    const PlanResult r = PlanGrasp(*pc.surface, model, o);
+    const CloudPlanResult r = PlanGrasp(*pc.surface, model, o);
     return Record(cs, setup, o, pc, model, r);
   };
 

@@ -22,8 +22,6 @@
 namespace trigrasp {
 namespace {
 
-using internal::DrawSearch;
-using internal::GraspEvaluator;
 using internal::Tally;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // The K phase is evaluated in blocks of this many grasps. Fixed, so that no count depends on the
@@ -41,10 +39,11 @@ struct ThresholdPhase {
   std::vector<double> evaluated_q;  // record_curve
 };
 
-ThresholdPhase Threshold(const GraspSurface& surface, const GraspModel& model,
+template <typename Location>
+ThresholdPhase Threshold(const BasicGraspSurface<Location>& surface, const GraspModel& model,
                          const PlannerOptions& options, int threads) {
   Rng rng = StreamRng(options.seed, 0);
-  std::vector<std::vector<SurfacePoint>> grasps(options.K);
+  std::vector<std::vector<Location>> grasps(options.K);
   for (auto& g : grasps) internal::RandomGrasp(surface, options.fingers, rng, &g);
 
   struct Block {
@@ -55,7 +54,7 @@ ThresholdPhase Threshold(const GraspSurface& surface, const GraspModel& model,
   const int blocks = (options.K + kThresholdBlock - 1) / kThresholdBlock;
   std::vector<Block> results(blocks);
   ParallelFor(blocks, threads, [&](int b) {
-    GraspEvaluator evaluator(surface, model, options);
+    internal::GraspEvaluator<Location> evaluator(surface, model, options);
     Block& block = results[b];
     const int end = std::min(options.K, (b + 1) * kThresholdBlock);
     for (int k = b * kThresholdBlock; k < end; ++k) {
@@ -78,19 +77,23 @@ ThresholdPhase Threshold(const GraspSurface& surface, const GraspModel& model,
 // not yet started and searches its start; when every restart has been started it helps the search
 // that has drawn the most so far (the one likely to need the most more, the draws being
 // heavy-tailed). The thread whose block ends a search goes on with that restart's walk.
-std::vector<RestartResult> RunRestarts(double thr, const GraspSurface& surface,
-                                       const GraspModel& model, const PlannerOptions& options,
-                                       int threads) {
+template <typename Location>
+std::vector<BasicRestartResult<Location>> RunRestarts(double thr,
+                                                      const BasicGraspSurface<Location>& surface,
+                                                      const GraspModel& model,
+                                                      const PlannerOptions& options, int threads) {
+  using DrawSearch = internal::DrawSearch<Location>;
   const int R = options.restarts;
   std::vector<std::unique_ptr<DrawSearch>> searches(R);
   for (int r = 0; r < R; ++r) searches[r] = std::make_unique<DrawSearch>(r, thr, surface, options);
-  std::vector<RestartResult> results(R);
+  std::vector<BasicRestartResult<Location>> results(R);
   std::atomic<int> next{0};
   std::atomic<bool> failed{false};
   RunOnThreads(threads, [&] {
     try {
-      GraspEvaluator draws(surface, model, options);  // never holds a grasp: no remembered normals
-      DrawSearch::Block block;
+      internal::GraspEvaluator<Location> draws(
+          surface, model, options);  // never holds a grasp: no remembered normals
+      typename DrawSearch::Block block;
       while (!failed.load()) {
         int r = next++;
         if (r < R) {
@@ -109,7 +112,8 @@ std::vector<RestartResult> RunRestarts(double thr, const GraspSurface& surface,
           search.Evaluate(&draws, &block);
           if (search.Finish(block)) {
             results[r] = std::move(*search.result());
-            internal::Restart(surface, model, options, search.start(), search.rng(), &results[r])
+            internal::Restart<Location>(surface, model, options, search.start(), search.rng(),
+                                        &results[r])
                 .Walk();
             break;
           }
@@ -136,7 +140,9 @@ void AppendCurve(const std::vector<double>& evaluated_q, double* best, std::vect
 }
 
 // What the safeguards did, for PlanResult::message; empty when none was reached.
-std::string SafeguardMessage(const PlanResult& result, const PlannerOptions& options) {
+template <typename Location>
+std::string SafeguardMessage(const BasicPlanResult<Location>& result,
+                             const PlannerOptions& options) {
   std::string draws, moves;
   for (std::size_t r = 0; r < result.restarts.size(); ++r) {
     if (!result.restarts[r].threshold_reached) draws += " restart " + std::to_string(r);
@@ -156,16 +162,15 @@ std::string SafeguardMessage(const PlanResult& result, const PlannerOptions& opt
   return message;
 }
 
-}  // namespace
-
-PlanResult PlanGrasp(const GraspSurface& surface, const GraspModel& model,
-                     const PlannerOptions& options) {
-  internal::ValidatePlanInput(surface, model, options);
+template <typename Location>
+BasicPlanResult<Location> Plan(const BasicGraspSurface<Location>& surface, const GraspModel& model,
+                               const PlannerOptions& options) {
+  internal::ValidatePlanInput(surface.num_elements(), model, options);
   const auto t0 = std::chrono::steady_clock::now();
 
   const int threads = ThreadCount(options.threads, options.restarts);
   const ThresholdPhase k_phase = Threshold(surface, model, options, threads);
-  PlanResult result;
+  BasicPlanResult<Location> result;
   result.threshold = k_phase.thr;
   result.restarts = RunRestarts(k_phase.thr, surface, model, options, threads);
 
@@ -175,7 +180,7 @@ PlanResult PlanGrasp(const GraspSurface& surface, const GraspModel& model,
   result.full_evaluations = k_phase.tally.full;
   result.pruned_evaluations = k_phase.tally.pruned;
   for (int r = 0; r < options.restarts; ++r) {
-    const RestartResult& rr = result.restarts[r];
+    const BasicRestartResult<Location>& rr = result.restarts[r];
     if (result.best_restart < 0 || rr.q > result.q) {
       result.best_restart = r;
       result.q = rr.q;
@@ -184,10 +189,10 @@ PlanResult PlanGrasp(const GraspSurface& surface, const GraspModel& model,
     result.full_evaluations += rr.full_evaluations;
     result.pruned_evaluations += rr.pruned_evaluations;
     for (int i = 0; i < n; ++i) {
-      for (const SurfacePoint& p : rr.paths[i]) visited_all[i].insert(p.face);
+      for (const Location& p : rr.paths[i]) visited_all[i].insert(ElementOf(p));
     }
   }
-  const RestartResult& best = result.restarts[result.best_restart];
+  const BasicRestartResult<Location>& best = result.restarts[result.best_restart];
   result.contacts = best.contacts;
   result.force_closure = result.q > 0.0;
   result.triangles_visited = best.triangles_visited;
@@ -201,11 +206,22 @@ PlanResult PlanGrasp(const GraspSurface& surface, const GraspModel& model,
   if (options.record_curve) {
     double running = -kInf;
     AppendCurve(k_phase.evaluated_q, &running, &result.curve);
-    for (const RestartResult& rr : result.restarts)
-      AppendCurve(rr.evaluated_q, &running, &result.curve);
+    for (const auto& rr : result.restarts) AppendCurve(rr.evaluated_q, &running, &result.curve);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
+}
+
+}  // namespace
+
+PlanResult PlanGrasp(const GraspSurface& surface, const GraspModel& model,
+                     const PlannerOptions& options) {
+  return Plan(surface, model, options);
+}
+
+CloudPlanResult PlanGrasp(const CloudGraspSurface& surface, const GraspModel& model,
+                          const PlannerOptions& options) {
+  return Plan(surface, model, options);
 }
 
 }  // namespace trigrasp

@@ -60,7 +60,8 @@ const char* SampleTerminationName(SampleTermination t) {
   return "?";
 }
 
-std::string RestartResult::BriefReport() const {
+template <typename Location>
+std::string BasicRestartResult<Location>::BriefReport() const {
   char buf[200];
   std::snprintf(buf, sizeof buf, "q %.6g from %.6g, %d rounds, %ld evaluations (%ld full), %s", q,
                 start_q, rounds, evaluations, full_evaluations,
@@ -71,13 +72,14 @@ std::string RestartResult::BriefReport() const {
   return report;
 }
 
-std::string PlanResult::BriefReport() const {
+template <typename Location>
+std::string BasicPlanResult<Location>::BriefReport() const {
   std::string report = Format("q %.6g (", q, 0, 0) + ClosureText(force_closure) + "), " +
                        std::to_string(evaluations) + " evaluations (" +
                        std::to_string(full_evaluations) + " full), " +
                        std::to_string(restarts.size()) + " restarts";
   int no_improvement = 0, step = 0;
-  for (const RestartResult& r : restarts) {
+  for (const auto& r : restarts) {
     (r.termination == RestartTermination::kNoImprovement ? no_improvement : step) += 1;
   }
   if (!restarts.empty()) {
@@ -89,12 +91,20 @@ std::string PlanResult::BriefReport() const {
   return report;
 }
 
-std::string SampleResult::BriefReport() const {
+template <typename Location>
+std::string BasicSampleResult<Location>::BriefReport() const {
   std::string report = Format("q %.6g (", q, 0, 0) + ClosureText(force_closure) + "), best of " +
                        std::to_string(evaluations) + " random grasps (" +
                        std::to_string(full_evaluations) + " full), " + Milliseconds(seconds);
   if (!message.empty()) report += "; " + message;
   return report;
 }
+
+template struct BasicRestartResult<SurfacePoint>;
+template struct BasicRestartResult<CloudPoint>;
+template struct BasicPlanResult<SurfacePoint>;
+template struct BasicPlanResult<CloudPoint>;
+template struct BasicSampleResult<SurfacePoint>;
+template struct BasicSampleResult<CloudPoint>;
 
 }  // namespace trigrasp

@@ -85,11 +85,12 @@ const char* PlanTerminationName(PlanTermination t);        // "completed", "safe
 const char* SampleTerminationName(SampleTermination t);    // "evaluations_spent"
 const char* ConvergenceName(Convergence c);                // "rounds", "literal"
 
-// One restart of Algorithm 1.
-struct RestartResult {
-  std::vector<SurfacePoint> start;  // the random grasp that passed Thr
+// One restart of Algorithm 1, its locations of type Location (grasp_surface.h).
+template <typename Location>
+struct BasicRestartResult {
+  std::vector<Location> start;  // the random grasp that passed Thr
   double start_q = 0.0;
-  std::vector<SurfacePoint> contacts;  // the local optimum
+  std::vector<Location> contacts;  // the local optimum
   double q = 0.0;
   RestartTermination termination = RestartTermination::kNoImprovement;
   long draws = 0;                 // random grasps drawn to pass Thr
@@ -105,7 +106,7 @@ struct RestartResult {
   std::vector<double> accepted_q;      // Q after every accepted move (start first)
   std::vector<int> triangles_visited;  // distinct elements visited, per finger
   // Per finger, the sequence of locations it held (start first): every accepted move.
-  std::vector<std::vector<SurfacePoint>> paths;
+  std::vector<std::vector<Location>> paths;
   // record_curve: Q of each evaluation in order, NaN where pruned (proved below the best).
   std::vector<double> evaluated_q;
 
@@ -113,8 +114,9 @@ struct RestartResult {
   std::string BriefReport() const;
 };
 
-struct PlanResult {
-  std::vector<SurfacePoint> contacts;  // the best of the restarts' optima
+template <typename Location>
+struct BasicPlanResult {
+  std::vector<Location> contacts;  // the best of the restarts' optima
   double q = 0.0;
   bool force_closure = false;
   PlanTermination termination = PlanTermination::kCompleted;
@@ -127,7 +129,7 @@ struct PlanResult {
   std::vector<int> triangles_visited;      // per finger, in the best restart (Table IV)
   std::vector<int> triangles_visited_all;  // per finger, distinct over all restarts
   double seconds = 0.0;                    // wall time of planning
-  std::vector<RestartResult> restarts;
+  std::vector<BasicRestartResult<Location>> restarts;
   // record_curve: best-so-far Q after each evaluation (K phase, then restarts in order).
   std::vector<double> curve;
 
@@ -137,8 +139,9 @@ struct PlanResult {
 };
 
 // The random sampler's result: the best of `evaluations` uniform random grasps.
-struct SampleResult {
-  std::vector<SurfacePoint> contacts;  // the best grasp drawn (the earliest on a tie)
+template <typename Location>
+struct BasicSampleResult {
+  std::vector<Location> contacts;  // the best grasp drawn (the earliest on a tie)
   double q = 0.0;
   bool force_closure = false;
   SampleTermination termination = SampleTermination::kEvaluationsSpent;
@@ -153,11 +156,20 @@ struct SampleResult {
   std::string BriefReport() const;
 };
 
+using RestartResult = BasicRestartResult<SurfacePoint>;
+using PlanResult = BasicPlanResult<SurfacePoint>;
+using SampleResult = BasicSampleResult<SurfacePoint>;
+using CloudPlanResult = BasicPlanResult<CloudPoint>;
+using CloudSampleResult = BasicSampleResult<CloudPoint>;
+
 // Algorithm 1 on a surface. Deterministic: the same options give the same result for any
 // number of threads (restart r draws from stream r + 1 of the seed; the K phase from stream 0).
 // @throws InputError if model.IsValid() or options.IsValid() fails, or the surface is empty.
 PlanResult PlanGrasp(const GraspSurface& surface, const GraspModel& model,
                      const PlannerOptions& options);
+// The same on a point cloud.
+CloudPlanResult PlanGrasp(const CloudGraspSurface& surface, const GraspModel& model,
+                          const PlannerOptions& options);
 
 // The paper's random-sampling baseline (Sec. V-A): draw `evaluations` random grasps, keep the
 // best. Uses fingers, metric, evaluator, prune, seed and record_curve of the options; its first
@@ -165,5 +177,7 @@ PlanResult PlanGrasp(const GraspSurface& surface, const GraspModel& model,
 // @throws InputError if model or options are invalid, evaluations < 1, or the surface is empty.
 SampleResult SampleGrasps(const GraspSurface& surface, const GraspModel& model,
                           const PlannerOptions& options, long evaluations);
+CloudSampleResult SampleGrasps(const CloudGraspSurface& surface, const GraspModel& model,
+                               const PlannerOptions& options, long evaluations);
 
 }  // namespace trigrasp

@@ -42,12 +42,11 @@ const char* ConvergenceName(Convergence c) {
 
 namespace internal {
 
-void ValidatePlanInput(const GraspSurface& surface, const GraspModel& model,
-                       const PlannerOptions& options) {
+void ValidatePlanInput(int num_elements, const GraspModel& model, const PlannerOptions& options) {
   std::string error;
   if (!model.IsValid(&error)) throw InputError(error);
   if (!options.IsValid(&error)) throw InputError(error);
-  if (surface.num_elements() < 1) throw InputError("the surface has no elements to grasp");
+  if (num_elements < 1) throw InputError("the surface has no elements to grasp");
 }
 
 }  // namespace internal

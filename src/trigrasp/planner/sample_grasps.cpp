@@ -11,20 +11,23 @@
 #include "trigrasp/planner/planner.h"
 
 namespace trigrasp {
+namespace {
 
-SampleResult SampleGrasps(const GraspSurface& surface, const GraspModel& model,
-                          const PlannerOptions& options, long evaluations) {
-  internal::ValidatePlanInput(surface, model, options);
+template <typename Location>
+BasicSampleResult<Location> Sample(const BasicGraspSurface<Location>& surface,
+                                   const GraspModel& model, const PlannerOptions& options,
+                                   long evaluations) {
+  internal::ValidatePlanInput(surface.num_elements(), model, options);
   if (evaluations < 1) {
     throw InputError("evaluations must be at least 1, got " + std::to_string(evaluations));
   }
   const auto t0 = std::chrono::steady_clock::now();
-  internal::GraspEvaluator evaluator(surface, model, options);
+  internal::GraspEvaluator<Location> evaluator(surface, model, options);
   Rng rng = StreamRng(options.seed, 0);  // the planner's K phase draws the same first grasps
   internal::Tally tally;
-  SampleResult result;
+  BasicSampleResult<Location> result;
   double best = -std::numeric_limits<double>::infinity();
-  std::vector<SurfacePoint> grasp;
+  std::vector<Location> grasp;
   for (long e = 0; e < evaluations; ++e) {
     internal::RandomGrasp(surface, options.fingers, rng, &grasp);
     // With pruning, a grasp proved below the best so far is not fully evaluated (NaN).
@@ -42,6 +45,18 @@ SampleResult SampleGrasps(const GraspSurface& surface, const GraspModel& model,
   result.pruned_evaluations = tally.pruned;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
+}
+
+}  // namespace
+
+SampleResult SampleGrasps(const GraspSurface& surface, const GraspModel& model,
+                          const PlannerOptions& options, long evaluations) {
+  return Sample(surface, model, options, evaluations);
+}
+
+CloudSampleResult SampleGrasps(const CloudGraspSurface& surface, const GraspModel& model,
+                               const PlannerOptions& options, long evaluations) {
+  return Sample(surface, model, options, evaluations);
 }
 
 }  // namespace trigrasp

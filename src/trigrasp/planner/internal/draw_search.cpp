@@ -7,7 +7,8 @@
 
 namespace trigrasp::internal {
 
-bool DrawSearch::Claim(Block* block) {
+template <typename Location>
+bool DrawSearch<Location>::Claim(Block* block) {
   std::lock_guard<std::mutex> lock(mutex_);
   const long generated = generated_.load();
   if (done_ || generated >= options_.max_draws_per_restart || pass_.load() < generated) {
@@ -25,7 +26,8 @@ bool DrawSearch::Claim(Block* block) {
   return true;
 }
 
-void DrawSearch::Evaluate(GraspEvaluator* evaluator, Block* block) {
+template <typename Location>
+void DrawSearch<Location>::Evaluate(GraspEvaluator<Location>* evaluator, Block* block) {
   for (std::size_t i = 0; i < block->grasps.size(); ++i) {
     const long index = block->first + static_cast<long>(i);
     if (pass_.load(std::memory_order_relaxed) < index) return;
@@ -41,7 +43,8 @@ void DrawSearch::Evaluate(GraspEvaluator* evaluator, Block* block) {
   }
 }
 
-bool DrawSearch::Finish(const Block& block) {
+template <typename Location>
+bool DrawSearch<Location>::Finish(const Block& block) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (done_) return false;
   for (Pending& p : pending_) {
@@ -61,7 +64,7 @@ bool DrawSearch::Finish(const Block& block) {
       start_ = b.pass_grasp;
       // The generator as it was right after this draw.
       rng_ = p.rng;
-      std::vector<SurfacePoint> replay;
+      std::vector<Location> replay;
       for (int i = 0; i <= b.pass; ++i) RandomGrasp(surface_, options_.fingers, rng_, &replay);
       done_ = true;
       pending_.clear();
@@ -84,7 +87,8 @@ bool DrawSearch::Finish(const Block& block) {
   return false;
 }
 
-void DrawSearch::Summarize(const Block& block, Summary* summary) const {
+template <typename Location>
+void DrawSearch<Location>::Summarize(const Block& block, Summary* summary) const {
   summary->tally = block.tally;
   summary->pass = block.pass;
   summary->evaluated = static_cast<long>(block.q.size());
@@ -103,4 +107,7 @@ void DrawSearch::Summarize(const Block& block, Summary* summary) const {
   if (best >= 0) summary->best_grasp = block.grasps[best];
   summary->last_grasp = block.grasps.back();
 }
+template class DrawSearch<SurfacePoint>;
+template class DrawSearch<CloudPoint>;
+
 }  // namespace trigrasp::internal

@@ -23,6 +23,7 @@ namespace trigrasp::internal {
 // first draw in that order that reaches Thr. Its start, counts and curve, and the generator's
 // state that the walk goes on with, are those of drawing one by one on one thread; the draws some
 // thread evaluated past that first one are left out of all of them.
+template <typename Location>
 class DrawSearch {
  public:
   // Draws are handed to threads in blocks of this many. Fixed, so that no count depends on the
@@ -30,14 +31,15 @@ class DrawSearch {
   static constexpr long kDrawBlock = 16;
 
   struct Block {
-    long first = 0;                                 // index of the block's first draw
-    std::vector<std::vector<SurfacePoint>> grasps;  // the block's draws
-    std::vector<double> q;                          // Q of those evaluated, NaN when pruned
+    long first = 0;                             // index of the block's first draw
+    std::vector<std::vector<Location>> grasps;  // the block's draws
+    std::vector<double> q;                      // Q of those evaluated, NaN when pruned
     Tally tally;
     int pass = -1;  // offset of the first draw that reached Thr, if any
   };
 
-  DrawSearch(int r, double thr, const GraspSurface& surface, const PlannerOptions& options)
+  DrawSearch(int r, double thr, const BasicGraspSurface<Location>& surface,
+             const PlannerOptions& options)
       : thr_(thr),
         surface_(surface),
         options_(options),
@@ -48,7 +50,7 @@ class DrawSearch {
 
   // Evaluates a claimed block in order, up to its first draw that reaches Thr, or up to a draw
   // past one that another thread has found.
-  void Evaluate(GraspEvaluator* evaluator, Block* block);
+  void Evaluate(GraspEvaluator<Location>* evaluator, Block* block);
 
   // Hands back an evaluated block (the caller keeps its storage for the next one). True for
   // exactly one call: the one after which the search's result is known; the caller then goes on
@@ -57,8 +59,8 @@ class DrawSearch {
 
   // After the Finish that returned true: the start, the restart's counts so far and the
   // generator to go on with.
-  RestartResult* result() { return &out_; }
-  const std::vector<SurfacePoint>& start() const { return start_; }
+  BasicRestartResult<Location>* result() { return &out_; }
+  const std::vector<Location>& start() const { return start_; }
   Rng& rng() { return rng_; }
 
   // For choosing which search an idle thread helps: started, not over, and how far drawn.
@@ -76,10 +78,10 @@ class DrawSearch {
     long evaluated = 0;     // draws evaluated up to and including the first that reached Thr
     std::vector<double> q;  // record_curve: their Q, NaN when pruned
     int pass = -1;
-    std::vector<SurfacePoint> pass_grasp;                      // the draw that reached Thr
+    std::vector<Location> pass_grasp;                          // the draw that reached Thr
     double best_q = -std::numeric_limits<double>::infinity();  // otherwise the best draw (the
                                                                // earliest on a tie)
-    std::vector<SurfacePoint> best_grasp, last_grasp;
+    std::vector<Location> best_grasp, last_grasp;
   };
   struct Pending {
     long first;
@@ -92,7 +94,7 @@ class DrawSearch {
   static constexpr long kNone = std::numeric_limits<long>::max();
 
   const double thr_;
-  const GraspSurface& surface_;
+  const BasicGraspSurface<Location>& surface_;
   const PlannerOptions& options_;
   std::mutex mutex_;
   Rng rng_;
@@ -101,8 +103,8 @@ class DrawSearch {
   std::atomic<bool> started_{false};
   bool done_ = false;
   std::deque<Pending> pending_;  // claimed blocks not yet taken, in the stream's order
-  RestartResult out_;
-  std::vector<SurfacePoint> start_, best_draw_, last_draw_;
+  BasicRestartResult<Location> out_;
+  std::vector<Location> start_, best_draw_, last_draw_;
   double best_draw_q_ = -std::numeric_limits<double>::infinity();
 };
 }  // namespace trigrasp::internal

@@ -11,22 +11,25 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
-GraspEvaluator::GraspEvaluator(const GraspSurface& surface, const GraspModel& model,
-                               const PlannerOptions& options)
+template <typename Location>
+GraspEvaluator<Location>::GraspEvaluator(const BasicGraspSurface<Location>& surface,
+                                         const GraspModel& model, const PlannerOptions& options)
     : surface_(surface),
       model_(model),
       options_(options),
       current_(options.fingers, model.cone_edges, options.metric, options.evaluator),
       candidate_(options.fingers, model.cone_edges, options.metric, options.evaluator) {}
 
-void GraspEvaluator::FillGrasp(const std::vector<SurfacePoint>& grasp, FingerWrenches* out) {
+template <typename Location>
+void GraspEvaluator<Location>::FillGrasp(const std::vector<Location>& grasp, FingerWrenches* out) {
   for (int i = 0; i < options_.fingers; ++i) {
     ContactWrenchesOf(surface_.ContactAt(grasp[i]), model_, &block_);
     out->ReplaceBlock(i, block_);
   }
 }
 
-double GraspEvaluator::SetGrasp(const std::vector<SurfacePoint>& grasp) {
+template <typename Location>
+double GraspEvaluator<Location>::SetGrasp(const std::vector<Location>& grasp) {
   FillGrasp(grasp, &current_);
   Evaluation e;
   e.result = current_.Evaluate(-kInf, &e.facet_columns);
@@ -34,7 +37,8 @@ double GraspEvaluator::SetGrasp(const std::vector<SurfacePoint>& grasp) {
   return e.result.q;
 }
 
-void GraspEvaluator::PrepareBatch(int finger, const std::vector<SurfacePoint>& candidates) {
+template <typename Location>
+void GraspEvaluator<Location>::PrepareBatch(int finger, const std::vector<Location>& candidates) {
   const std::size_t c = candidates.size();
   if (batch_blocks_.size() < c) batch_blocks_.resize(c);
   bounds_.assign(c, kInf);
@@ -52,25 +56,30 @@ void GraspEvaluator::PrepareBatch(int finger, const std::vector<SurfacePoint>& c
   }
 }
 
-double GraspEvaluator::EvaluateCandidate(int finger, int j, double must_beat, Tally* tally) {
+template <typename Location>
+double GraspEvaluator<Location>::EvaluateCandidate(int finger, int j, double must_beat,
+                                                   Tally* tally) {
   candidate_.CopyFrom(current_);
   candidate_.ReplaceBlock(finger, batch_blocks_[j]);
   last_.result = candidate_.Evaluate(options_.prune ? must_beat : -kInf, &last_.facet_columns);
   return tally->Count(last_.result.below_cutoff ? kNaN : last_.result.q);
 }
 
-void GraspEvaluator::KeepLastAsBest(int j) {
+template <typename Location>
+void GraspEvaluator<Location>::KeepLastAsBest(int j) {
   best_block_ = batch_blocks_[j];
   best_ = last_;
 }
 
-void GraspEvaluator::CommitBest(int finger) {
+template <typename Location>
+void GraspEvaluator<Location>::CommitBest(int finger) {
   current_.ReplaceBlock(finger, best_block_);
   RememberFacet(best_);
 }
 
-double GraspEvaluator::EvaluateGrasp(const std::vector<SurfacePoint>& grasp, double must_beat,
-                                     Tally* tally) {
+template <typename Location>
+double GraspEvaluator<Location>::EvaluateGrasp(const std::vector<Location>& grasp, double must_beat,
+                                               Tally* tally) {
   FillGrasp(grasp, &candidate_);
   return tally->Count(EvaluateWithBound(must_beat));
 }
@@ -79,7 +88,8 @@ double GraspEvaluator::EvaluateGrasp(const std::vector<SurfacePoint>& grasp, dou
 // support in the remembered facet normals, and in the normal of the hyperplane through the same
 // six wrench columns as the current nearest facet, moved with the finger. When that facet stays
 // the nearest one, the second bound is the candidate's Q itself.
-double GraspEvaluator::CandidateBound(int finger, const Wrenches& block) const {
+template <typename Location>
+double GraspEvaluator<Location>::CandidateBound(int finger, const Wrenches& block) const {
   double bound = kInf;
   const std::size_t fingers = options_.fingers;
   for (std::size_t k = 0; k < directions_.size(); ++k) {
@@ -118,7 +128,8 @@ double GraspEvaluator::CandidateBound(int finger, const Wrenches& block) const {
 
 // Q of candidate_, or NaN when the remembered directions or the evaluator's cutoff prove it
 // below must_beat.
-double GraspEvaluator::EvaluateWithBound(double must_beat) {
+template <typename Location>
+double GraspEvaluator<Location>::EvaluateWithBound(double must_beat) {
   if (!options_.prune) return candidate_.Evaluate(-kInf, nullptr).q;
   if (std::isfinite(must_beat)) {
     for (const Wrench& u : directions_) {
@@ -129,7 +140,8 @@ double GraspEvaluator::EvaluateWithBound(double must_beat) {
   return r.below_cutoff ? kNaN : r.q;
 }
 
-void GraspEvaluator::RememberFacet(const Evaluation& e) {
+template <typename Location>
+void GraspEvaluator<Location>::RememberFacet(const Evaluation& e) {
   has_columns_ = false;
   if (!options_.prune || !e.result.has_facet) return;
   if (static_cast<int>(directions_.size()) == kMaxBoundDirections) {
@@ -142,5 +154,8 @@ void GraspEvaluator::RememberFacet(const Evaluation& e) {
   const int columns = static_cast<int>(current_.wrenches().cols());
   for (const int c : facet_columns_) has_columns_ = has_columns_ && c >= 0 && c < columns;
 }
+
+template class GraspEvaluator<SurfacePoint>;
+template class GraspEvaluator<CloudPoint>;
 
 }  // namespace trigrasp::internal

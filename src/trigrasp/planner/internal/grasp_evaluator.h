@@ -19,17 +19,18 @@ namespace trigrasp::internal {
 // upper bound on its Q from support values, so that one that cannot beat the value it must beat
 // is dismissed without a hull (design.md, "Measured facts"). Pruning never changes a result:
 // a candidate is dismissed only when its bound is below the value to beat by kPruneMargin.
+template <typename Location>
 class GraspEvaluator {
  public:
-  GraspEvaluator(const GraspSurface& surface, const GraspModel& model,
+  GraspEvaluator(const BasicGraspSurface<Location>& surface, const GraspModel& model,
                  const PlannerOptions& options);
 
   // Sets the current grasp and returns its exact Q (never pruned).
-  double SetGrasp(const std::vector<SurfacePoint>& grasp);
+  double SetGrasp(const std::vector<Location>& grasp);
 
   // Computes the wrenches of `finger` at each candidate location and, with pruning, an upper
   // bound on each candidate's Q (bound(j)); the current grasp is left unchanged.
-  void PrepareBatch(int finger, const std::vector<SurfacePoint>& candidates);
+  void PrepareBatch(int finger, const std::vector<Location>& candidates);
   double bound(int j) const { return bounds_[j]; }
 
   // Q of the current grasp with `finger` moved to candidate j of the batch, or NaN when proved
@@ -44,7 +45,7 @@ class GraspEvaluator {
 
   // Q of a whole new grasp, or NaN when proved below `must_beat`. Counts the evaluation. The
   // current grasp is left unchanged.
-  double EvaluateGrasp(const std::vector<SurfacePoint>& grasp, double must_beat, Tally* tally);
+  double EvaluateGrasp(const std::vector<Location>& grasp, double must_beat, Tally* tally);
 
   // A bound proves a candidate unable to win only when it is this far below the value to beat,
   // so pruning can never reject a candidate that the full evaluation would accept.
@@ -61,12 +62,12 @@ class GraspEvaluator {
     std::array<int, 6> facet_columns = {-1, -1, -1, -1, -1, -1};
   };
 
-  void FillGrasp(const std::vector<SurfacePoint>& grasp, FingerWrenches* out);
+  void FillGrasp(const std::vector<Location>& grasp, FingerWrenches* out);
   double CandidateBound(int finger, const Wrenches& block) const;
   double EvaluateWithBound(double must_beat);
   void RememberFacet(const Evaluation& e);
 
-  const GraspSurface& surface_;
+  const BasicGraspSurface<Location>& surface_;
   const GraspModel& model_;
   const PlannerOptions& options_;
   FingerWrenches current_, candidate_;

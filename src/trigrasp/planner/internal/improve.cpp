@@ -13,7 +13,8 @@ namespace trigrasp::internal {
 // order of their upper bounds, so that a good one found early lets the bounds and the evaluator's
 // cutoff dismiss the rest; the choice is the same as in the paper's order. With record_curve
 // they are evaluated in the paper's order, so that the curve follows it too.
-double Restart::Improve(int finger, double step, double value) {
+template <typename Location>
+double Restart<Location>::Improve(int finger, double step, double value) {
   if (step < options_.min_step) return value;
   for (int moves = 0; moves < options_.max_moves_per_improve; ++moves) {
     surface_.Candidates(grasp_[finger], step, rng_, &candidates_);
@@ -29,8 +30,8 @@ double Restart::Improve(int finger, double step, double value) {
     double best_q = value + options_.min_improvement;
     for (const int j : order_) {
       double q;
-      if (options_.prune && evaluator_.bound(j) < best_q - GraspEvaluator::kPruneMargin) {
-        GraspEvaluator::CountPruned(&tally_);
+      if (options_.prune && evaluator_.bound(j) < best_q - GraspEvaluator<Location>::kPruneMargin) {
+        GraspEvaluator<Location>::CountPruned(&tally_);
         q = std::numeric_limits<double>::quiet_NaN();
       } else {
         q = evaluator_.EvaluateCandidate(finger, j, best_q, &tally_);
@@ -47,11 +48,14 @@ double Restart::Improve(int finger, double step, double value) {
     evaluator_.CommitBest(finger);
     value = best_q;
     out_->accepted_q.push_back(value);
-    visited_[finger].insert(grasp_[finger].face);
+    visited_[finger].insert(ElementOf(grasp_[finger]));
     out_->paths[finger].push_back(grasp_[finger]);
   }
   ++out_->move_limit_hits;  // the safeguard: max_moves_per_improve accepted moves in one call
   return value;
 }
+
+template double Restart<SurfacePoint>::Improve(int, double, double);
+template double Restart<CloudPoint>::Improve(int, double, double);
 
 }  // namespace trigrasp::internal

@@ -11,8 +11,9 @@
 namespace trigrasp::internal {
 
 // A uniform random grasp of `fingers` locations, into `grasp` (reusing its storage).
-inline void RandomGrasp(const GraspSurface& surface, int fingers, Rng& rng,
-                        std::vector<SurfacePoint>* grasp) {
+template <typename Location>
+void RandomGrasp(const BasicGraspSurface<Location>& surface, int fingers, Rng& rng,
+                 std::vector<Location>* grasp) {
   grasp->resize(fingers);
   for (auto& p : *grasp) p = surface.RandomLocation(rng);
 }

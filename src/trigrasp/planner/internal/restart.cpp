@@ -8,9 +8,10 @@
 
 namespace trigrasp::internal {
 
-Restart::Restart(const GraspSurface& surface, const GraspModel& model,
-                 const PlannerOptions& options, std::vector<SurfacePoint> start, Rng& rng,
-                 RestartResult* out)
+template <typename Location>
+Restart<Location>::Restart(const BasicGraspSurface<Location>& surface, const GraspModel& model,
+                           const PlannerOptions& options, std::vector<Location> start, Rng& rng,
+                           BasicRestartResult<Location>* out)
     : surface_(surface),
       options_(options),
       evaluator_(surface, model, options),
@@ -19,7 +20,8 @@ Restart::Restart(const GraspSurface& surface, const GraspModel& model,
       rng_(rng),
       out_(out) {}
 
-void Restart::Walk() {
+template <typename Location>
+void Restart<Location>::Walk() {
   const int n = options_.fingers;
   double value = evaluator_.SetGrasp(grasp_);  // exact, also when the safeguard took a pruned draw
   out_->start = grasp_;
@@ -27,7 +29,7 @@ void Restart::Walk() {
   out_->accepted_q.push_back(value);
   out_->paths.assign(n, {});
   for (int i = 0; i < n; ++i) {
-    visited_[i].insert(grasp_[i].face);
+    visited_[i].insert(ElementOf(grasp_[i]));
     out_->paths[i].push_back(grasp_[i]);
   }
 
@@ -68,5 +70,8 @@ void Restart::Walk() {
   out_->triangles_visited.resize(n);
   for (int i = 0; i < n; ++i) out_->triangles_visited[i] = static_cast<int>(visited_[i].size());
 }
+
+template class Restart<SurfacePoint>;
+template class Restart<CloudPoint>;
 
 }  // namespace trigrasp::internal

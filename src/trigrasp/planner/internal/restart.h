@@ -18,12 +18,14 @@ namespace trigrasp::internal {
 // tally of evaluations, the candidate scratch, the evaluator holding the current wrenches and the
 // generator the walk draws from. Walk() is Algorithm 1's loop over rounds (restart.cpp); Improve()
 // is Algorithm 2 for one finger (improve.cpp).
+template <typename Location>
 class Restart {
  public:
   // `rng` is the restart's generator as the start search left it; `out` already holds the
   // search's counts (draws, evaluations, curve) and gets the rest.
-  Restart(const GraspSurface& surface, const GraspModel& model, const PlannerOptions& options,
-          std::vector<SurfacePoint> start, Rng& rng, RestartResult* out);
+  Restart(const BasicGraspSurface<Location>& surface, const GraspModel& model,
+          const PlannerOptions& options, std::vector<Location> start, Rng& rng,
+          BasicRestartResult<Location>* out);
 
   // Algorithm 1, lines 14-23: rounds over the fingers until the restart ends (out->termination).
   void Walk();
@@ -32,16 +34,16 @@ class Restart {
   // Algorithm 2: moves `finger` while a candidate at step S beats `value`; returns the new value.
   double Improve(int finger, double step, double value);
 
-  const GraspSurface& surface_;
+  const BasicGraspSurface<Location>& surface_;
   const PlannerOptions& options_;
-  GraspEvaluator evaluator_;
-  std::vector<SurfacePoint> grasp_;
+  GraspEvaluator<Location> evaluator_;
+  std::vector<Location> grasp_;
   std::vector<std::set<int>> visited_;  // per finger, the elements it has stood on
   Tally tally_;
   Rng& rng_;
-  RestartResult* out_;
-  std::vector<SurfacePoint> candidates_;  // scratch of Improve
-  std::vector<int> order_;                // scratch of Improve
+  BasicRestartResult<Location>* out_;
+  std::vector<Location> candidates_;  // scratch of Improve
+  std::vector<int> order_;            // scratch of Improve
 };
 
 }  // namespace trigrasp::internal

@@ -27,7 +27,8 @@ struct Tally {
     full += other.full;
     pruned += other.pruned;
   }
-  void AddTo(RestartResult* result) const {
+  template <typename Result>
+  void AddTo(Result* result) const {
     result->evaluations += evaluations;
     result->full_evaluations += full;
     result->pruned_evaluations += pruned;

@@ -7,9 +7,9 @@
 namespace trigrasp::internal {
 
 // The planner's public boundary check, done once per PlanGrasp or SampleGrasps call: throws
-// InputError with the text of model.IsValid(), options.IsValid(), or that the surface is empty.
+// InputError with the text of model.IsValid(), options.IsValid(), or that the surface (of
+// num_elements elements) is empty.
 // Everything below it trusts its input.
-void ValidatePlanInput(const GraspSurface& surface, const GraspModel& model,
-                       const PlannerOptions& options);
+void ValidatePlanInput(int num_elements, const GraspModel& model, const PlannerOptions& options);
 
 }  // namespace trigrasp::internal
