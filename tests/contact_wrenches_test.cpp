@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "test_meshes.h"
 #include "trigrasp/error.h"
 #include "trigrasp/grasp/friction_cone.h"
 #include "trigrasp/quality/quality.h"
@@ -156,6 +157,29 @@ TEST(ContactWrenches, QualityDoesNotChangeWhenTheObjectIsScaled) {
     EXPECT_NEAR(q, q1, 1e-9) << "scale " << k;
   }
   EXPECT_NE(q1, 0.0);
+}
+
+TEST(TorqueOrigin, NamesTheFourPointsOfAMesh) {
+  // The box [1, 3] x [-2, 0] x [0, 1]: its bounding box is itself, and its centroid its centre.
+  const TriangleMesh cube = testing_meshes::Cube();
+  Eigen::MatrixX3d V = cube.vertices();
+  V = (V.array() + 1.0).matrix() * 0.5;  // [0, 1]^3
+  V.col(0) = V.col(0) * 2.0 + Eigen::VectorXd::Constant(V.rows(), 1.0);
+  V.col(1) = V.col(1) * 2.0 - Eigen::VectorXd::Constant(V.rows(), 2.0);
+  const TriangleMesh box(V, cube.faces());
+  EXPECT_TRUE(TorqueOriginOf(box, TorqueOrigin::kMeshOrigin).isZero());
+  EXPECT_EQ(TorqueOriginOf(box, TorqueOrigin::kBoundingBoxMin), Eigen::Vector3d(1, -2, 0));
+  EXPECT_EQ(TorqueOriginOf(box, TorqueOrigin::kBoundingBoxCentre), Eigen::Vector3d(2, -1, 0.5));
+  EXPECT_TRUE(TorqueOriginOf(box, TorqueOrigin::kCentreOfMass)
+                  .isApprox(Eigen::Vector3d(2, -1, 0.5), 1e-12));
+  for (const TorqueOrigin o : {TorqueOrigin::kCentreOfMass, TorqueOrigin::kMeshOrigin,
+                               TorqueOrigin::kBoundingBoxMin, TorqueOrigin::kBoundingBoxCentre}) {
+    EXPECT_EQ(ParseTorqueOrigin(TorqueOriginName(o)), o);
+  }
+  EXPECT_THAT([] { ParseTorqueOrigin("centre"); },
+              ThrowsMessage<InputError>(
+                  "unknown torque origin 'centre' (expected com, mesh-origin, bbox-min or "
+                  "bbox-centre)"));
 }
 
 }  // namespace

@@ -391,6 +391,112 @@ TEST(PlanResult, BriefReportSaysHowItEnded) {
   EXPECT_STREQ(RestartTerminationName(RestartTermination::kStepBelowMinimum), "step_below_minimum");
 }
 
+// A surface that records where each of Algorithm 2's candidate batches was drawn around.
+class RecordingSurface final : public GraspSurface {
+ public:
+  explicit RecordingSurface(const TriangleMesh& mesh) : inner_(mesh) {}
+  int num_elements() const override { return inner_.num_elements(); }
+  SurfacePoint RandomLocation(Rng& rng) const override { return inner_.RandomLocation(rng); }
+  void Candidates(const SurfacePoint& from, double step, Rng& rng,
+                  std::vector<SurfacePoint>* out) const override {
+    calls.push_back(from);
+    inner_.Candidates(from, step, rng, out);
+  }
+  Contact ContactAt(const SurfacePoint& location) const override {
+    return inner_.ContactAt(location);
+  }
+  mutable std::vector<SurfacePoint> calls;
+
+ private:
+  MeshSurface inner_;
+};
+
+bool SameLocation(const SurfacePoint& a, const SurfacePoint& b) {
+  return a.face == b.face && a.alpha1 == b.alpha1 && a.alpha2 == b.alpha2;
+}
+
+// A fixed finger order: the walk's first candidates are drawn around the first finger's start.
+TEST(PlanGrasp, FixedFingerOrderStartsEachWalkWithItsFirstFinger) {
+  const TriangleMesh mesh = Sphere(16, 8);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  for (const std::vector<int>& order : {std::vector<int>{3, 0, 1, 2}, {1, 3, 2, 0}}) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      RecordingSurface surface(mesh);
+      PlannerOptions o = SmallOptions(seed);
+      o.restarts = 1;
+      o.finger_order = order;
+      const PlanResult r = PlanGrasp(surface, model, o);
+      ASSERT_FALSE(surface.calls.empty());
+      EXPECT_TRUE(SameLocation(surface.calls.front(), r.restarts[0].start[order[0]]));
+    }
+  }
+  PlannerOptions bad;
+  bad.finger_order = {0, 1, 1, 3};
+  std::string error;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_EQ(error, "finger_order must be empty or hold each finger 0..3 once, got [0, 1, 1, 3]");
+}
+
+// RestartStart::kContinue: every restart after the first walks on from the previous optimum, so
+// the restarts' optima never decrease and no draws are needed.
+TEST(PlanGrasp, ContinuingRestartsStartFromThePreviousOptimum) {
+  const TriangleMesh mesh = Sphere(16, 8);
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  PlannerOptions o = SmallOptions(6);
+  o.restarts = 4;
+  o.restart_start = RestartStart::kContinue;
+  const PlanResult one = PlanGrasp(surface, model, o);
+  for (int r = 1; r < o.restarts; ++r) {
+    const RestartResult& prev = one.restarts[r - 1];
+    const RestartResult& cur = one.restarts[r];
+    EXPECT_EQ(cur.draws, 0);
+    ASSERT_EQ(cur.start.size(), prev.contacts.size());
+    for (size_t i = 0; i < cur.start.size(); ++i) {
+      EXPECT_TRUE(SameLocation(cur.start[i], prev.contacts[i]));
+    }
+    EXPECT_EQ(cur.start_q, prev.q);
+    EXPECT_GE(cur.q, prev.q);
+  }
+  o.threads = 2;
+  ExpectSameResult(PlanGrasp(surface, model, o), one);
+}
+
+// StepScope::kEpisode: S and Best go on from one restart to the next, so a restart that follows
+// one whose step fell below min_step cannot move any finger (unless its start is itself above
+// Best), and a later restart improves only past the best Q of all before it.
+TEST(PlanGrasp, EpisodeStepScopeCarriesSAndBestAcrossRestarts) {
+  const TriangleMesh mesh = Sphere(16, 8);
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  int frozen = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    PlannerOptions o = SmallOptions(seed);
+    o.restarts = 5;
+    o.step_scope = StepScope::kEpisode;
+    const PlanResult r = PlanGrasp(surface, model, o);
+    double best = r.restarts[0].start_q;
+    for (int k = 0; k < o.restarts; ++k) {
+      const RestartResult& rr = r.restarts[k];
+      // (A start above Best is itself an improvement, line 18, and updates S.)
+      if (k > 0 && r.restarts[k - 1].final_step < o.min_step &&
+          rr.start_q <= best + o.min_improvement) {
+        EXPECT_EQ(rr.accepted_q.size(), 1u);
+        EXPECT_EQ(rr.final_step, r.restarts[k - 1].final_step);
+        ++frozen;
+      }
+      // Best only grows over the episode; a restart's improvements count only above it.
+      for (int improved : rr.improved_fingers) {
+        if (improved > 0) EXPECT_GT(rr.q, best);
+      }
+      best = std::max(best, rr.q);
+    }
+    o.threads = 2;
+    ExpectSameResult(PlanGrasp(surface, model, o), r);
+  }
+  EXPECT_GT(frozen, 0);
+}
+
 // Each invalid option is named by its field, in the library's words, with the bad value.
 TEST(PlannerOptions, IsValidNamesTheFieldAndValue) {
   struct Case {

@@ -36,6 +36,44 @@ bool GraspModel::IsValid(std::string* error) const {
   return false;
 }
 
+const char* TorqueOriginName(TorqueOrigin origin) {
+  switch (origin) {
+    case TorqueOrigin::kCentreOfMass:
+      return "com";
+    case TorqueOrigin::kMeshOrigin:
+      return "mesh-origin";
+    case TorqueOrigin::kBoundingBoxMin:
+      return "bbox-min";
+    case TorqueOrigin::kBoundingBoxCentre:
+      return "bbox-centre";
+  }
+  return "?";
+}
+
+TorqueOrigin ParseTorqueOrigin(const std::string& name) {
+  for (const TorqueOrigin o : {TorqueOrigin::kCentreOfMass, TorqueOrigin::kMeshOrigin,
+                               TorqueOrigin::kBoundingBoxMin, TorqueOrigin::kBoundingBoxCentre}) {
+    if (name == TorqueOriginName(o)) return o;
+  }
+  throw InputError("unknown torque origin '" + name +
+                   "' (expected com, mesh-origin, bbox-min or bbox-centre)");
+}
+
+Eigen::Vector3d TorqueOriginOf(const TriangleMesh& mesh, TorqueOrigin origin) {
+  switch (origin) {
+    case TorqueOrigin::kCentreOfMass:
+      return mesh.center_of_mass();
+    case TorqueOrigin::kMeshOrigin:
+      return Eigen::Vector3d::Zero();
+    case TorqueOrigin::kBoundingBoxMin:
+      return mesh.vertices().colwise().minCoeff().transpose();
+    case TorqueOrigin::kBoundingBoxCentre:
+      return 0.5 * (mesh.vertices().colwise().minCoeff() + mesh.vertices().colwise().maxCoeff())
+                       .transpose();
+  }
+  return mesh.center_of_mass();
+}
+
 GraspModel MeshGraspModel(const TriangleMesh& mesh, double mu, int cone_edges) {
   GraspModel model;
   model.mu = mu;

@@ -30,6 +30,21 @@ struct GraspModel {
   bool IsValid(std::string* error) const;
 };
 
+// The point torques are taken about. The centre of mass (with rho the largest radius) makes Q
+// independent of the object's placement and scale, and is the one to plan with; the others are
+// the readings of a file's own frame that the fidelity study compares with the paper.
+enum class TorqueOrigin {
+  kCentreOfMass,       // "com": the volume (closed mesh) or area (open mesh) centroid
+  kMeshOrigin,         // "mesh-origin": (0, 0, 0) of the file's coordinates
+  kBoundingBoxMin,     // "bbox-min": the corner of the axis-aligned bounding box nearest -inf
+  kBoundingBoxCentre,  // "bbox-centre": the centre of the axis-aligned bounding box
+};
+const char* TorqueOriginName(TorqueOrigin origin);
+// Throws InputError naming the bad value and the accepted ones.
+TorqueOrigin ParseTorqueOrigin(const std::string& name);
+// The point of `mesh` that `origin` names.
+Eigen::Vector3d TorqueOriginOf(const TriangleMesh& mesh, TorqueOrigin origin);
+
 // mu and m as given, c and rho from the mesh (its centre of mass and max radius), so Q does not
 // change when the object is scaled.
 GraspModel MeshGraspModel(const TriangleMesh& mesh, double mu, int cone_edges);

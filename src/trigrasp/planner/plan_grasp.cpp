@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "trigrasp/check.h"
 #include "trigrasp/error.h"
 #include "trigrasp/planner/internal/draw_search.h"
 #include "trigrasp/planner/internal/grasp_evaluator.h"
@@ -127,6 +128,46 @@ std::vector<BasicRestartResult<Location>> RunRestarts(double thr,
   return results;
 }
 
+// The restarts one after another, for the readings of Algorithm 1 in which a restart depends on
+// the one before (StepScope::kEpisode: S and Best carried; RestartStart::kContinue: the previous
+// optimum as the start). Each start search is the same as on threads: draws from stream r + 1
+// in blocks, up to the first that reaches Thr.
+template <typename Location>
+std::vector<BasicRestartResult<Location>> RunRestartsInOrder(
+    double thr, const BasicGraspSurface<Location>& surface, const GraspModel& model,
+    const PlannerOptions& options) {
+  using DrawSearch = internal::DrawSearch<Location>;
+  const int R = options.restarts;
+  std::vector<BasicRestartResult<Location>> results(R);
+  internal::GraspEvaluator<Location> draws(surface, model, options);
+  internal::StepState episode;
+  internal::StepState* carried = options.step_scope == StepScope::kEpisode ? &episode : nullptr;
+  for (int r = 0; r < R; ++r) {
+    if (r > 0 && options.restart_start == RestartStart::kContinue) {
+      // The previous optimum reaches Thr (every walk ends at or above its start), so line 12's
+      // loop draws nothing; the walk draws from the restart's own stream.
+      Rng rng = StreamRng(options.seed, static_cast<std::uint64_t>(r) + 1);
+      internal::Restart<Location>(surface, model, options, results[r - 1].contacts, rng,
+                                  &results[r])
+          .Walk(carried);
+      continue;
+    }
+    DrawSearch search(r, thr, surface, options);
+    search.Start();
+    typename DrawSearch::Block block;
+    bool found = false;
+    while (!found && search.Claim(&block)) {
+      search.Evaluate(&draws, &block);
+      found = search.Finish(block);
+    }
+    TRIGRASP_CHECK(found, "a start search ended without a start");
+    results[r] = std::move(*search.result());
+    internal::Restart<Location>(surface, model, options, search.start(), search.rng(), &results[r])
+        .Walk(carried);
+  }
+  return results;
+}
+
 int ThreadCount(int requested, int work) {
   int t = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
   return std::max(1, std::min(t, work));
@@ -172,7 +213,10 @@ BasicPlanResult<Location> Plan(const BasicGraspSurface<Location>& surface, const
   const ThresholdPhase k_phase = Threshold(surface, model, options, threads);
   BasicPlanResult<Location> result;
   result.threshold = k_phase.thr;
-  result.restarts = RunRestarts(k_phase.thr, surface, model, options, threads);
+  const bool in_order =
+      options.step_scope == StepScope::kEpisode || options.restart_start == RestartStart::kContinue;
+  result.restarts = in_order ? RunRestartsInOrder(k_phase.thr, surface, model, options)
+                             : RunRestarts(k_phase.thr, surface, model, options, threads);
 
   const int n = options.fingers;
   std::vector<std::set<int>> visited_all(n);
@@ -192,6 +236,7 @@ BasicPlanResult<Location> Plan(const BasicGraspSurface<Location>& surface, const
       for (const Location& p : rr.paths[i]) visited_all[i].insert(ElementOf(p));
     }
   }
+  TRIGRASP_CHECK(result.best_restart >= 0, "a plan without a best restart");
   const BasicRestartResult<Location>& best = result.restarts[result.best_restart];
   result.contacts = best.contacts;
   result.force_closure = result.q > 0.0;

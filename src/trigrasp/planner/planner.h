@@ -20,6 +20,23 @@ enum class Convergence {
   kLiteral,
 };
 
+// Where S and Best of Algorithm 1 live (lines 8-9).
+enum class StepScope {
+  // S = initial_step and Best = the start's Q at the start of every restart. Default.
+  kRestart,
+  // As printed: S and Best are set once, before the restart loop, and carried from each restart
+  // to the next, so a later restart improves Best only when it beats every earlier one.
+  kEpisode,
+};
+
+// How a restart after the first gets its start (line 12).
+enum class RestartStart {
+  kFresh,  // random grasps from the restart's own stream until one reaches Thr. Default.
+  // As printed: "while Q(p) < Thr, p <- RandomGrasp" with p the previous restart's optimum,
+  // which already reaches Thr, so the restart continues from it.
+  kContinue,
+};
+
 struct PlannerOptions {
   int fingers = 4;    // n
   int K = 100;        // random grasps that set the threshold Thr (Sec. V; Sec. IV says 90)
@@ -27,6 +44,12 @@ struct PlannerOptions {
   Metric metric = Metric::kL1;
   Evaluator evaluator = Evaluator::kFast;
   Convergence convergence = Convergence::kRounds;
+  StepScope step_scope = StepScope::kRestart;
+  RestartStart restart_start = RestartStart::kFresh;
+  // The order in which each round visits the fingers (line 15): empty, a random permutation per
+  // round (default); otherwise this fixed order, every finger 0..n-1 once (0-based; the paper's
+  // "the exploration starts from [the fourth] finger" is {3, 0, 1, 2} or {3, 2, 1, 0}).
+  std::vector<int> finger_order;
   double initial_step = 0.5;  // S at the start of every restart (Sec. IV)
   // S' = S (v - b) / |v| can grow when the best value crosses from negative to positive (v small,
   // b < 0); the step is capped here. The paper says only that S "decreases".
@@ -49,6 +72,8 @@ struct PlannerOptions {
   int max_moves_per_improve = 100000;    // accepted moves of one finger in one Improve call
   // 0: all cores. Threads take restarts, help the searches for a start still running once none
   // is left, and share the K phase; the result and every count are the same for any number.
+  // With StepScope::kEpisode or RestartStart::kContinue a restart depends on the one before, so
+  // the restarts run one after another (the K phase still shares the threads).
   int threads = 0;
   std::uint64_t seed = 1;
   bool record_curve = false;  // best-so-far Q after every evaluation, for Fig. 7
@@ -84,6 +109,8 @@ const char* RestartTerminationName(RestartTermination t);  // "no_improvement", 
 const char* PlanTerminationName(PlanTermination t);        // "completed", "safeguard_reached"
 const char* SampleTerminationName(SampleTermination t);    // "evaluations_spent"
 const char* ConvergenceName(Convergence c);                // "rounds", "literal"
+const char* StepScopeName(StepScope s);                    // "restart", "episode"
+const char* RestartStartName(RestartStart s);              // "fresh", "continue"
 
 // One restart of Algorithm 1, its locations of type Location (grasp_surface.h).
 template <typename Location>

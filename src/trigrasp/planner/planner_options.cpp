@@ -1,11 +1,34 @@
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "trigrasp/error.h"
 #include "trigrasp/planner/internal/validate.h"
 #include "trigrasp/planner/planner.h"
 
 namespace trigrasp {
+namespace {
+
+// Empty, or a permutation of 0 .. fingers-1.
+bool IsFingerOrder(const std::vector<int>& order, int fingers) {
+  if (order.empty()) return true;
+  if (static_cast<int>(order.size()) != fingers) return false;
+  std::vector<bool> seen(fingers, false);
+  for (const int i : order) {
+    if (i < 0 || i >= fingers || seen[i]) return false;
+    seen[i] = true;
+  }
+  return true;
+}
+
+std::string Join(const std::vector<int>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+  return s + "]";
+}
+
+}  // namespace
 
 bool PlannerOptions::IsValid(std::string* error) const {
   std::ostringstream why;
@@ -30,6 +53,9 @@ bool PlannerOptions::IsValid(std::string* error) const {
     why << "max_moves_per_improve must be at least 1, got " << max_moves_per_improve;
   else if (threads < 0)
     why << "threads must be non-negative, got " << threads;
+  else if (!IsFingerOrder(finger_order, fingers))
+    why << "finger_order must be empty or hold each finger 0.." << fingers - 1 << " once, got "
+        << Join(finger_order);
   else
     return true;
   if (error) *error = why.str();
@@ -38,6 +64,12 @@ bool PlannerOptions::IsValid(std::string* error) const {
 
 const char* ConvergenceName(Convergence c) {
   return c == Convergence::kLiteral ? "literal" : "rounds";
+}
+
+const char* StepScopeName(StepScope s) { return s == StepScope::kEpisode ? "episode" : "restart"; }
+
+const char* RestartStartName(RestartStart s) {
+  return s == RestartStart::kContinue ? "continue" : "fresh";
 }
 
 namespace internal {

@@ -21,7 +21,7 @@ Restart<Location>::Restart(const BasicGraspSurface<Location>& surface, const Gra
       out_(out) {}
 
 template <typename Location>
-void Restart<Location>::Walk() {
+void Restart<Location>::Walk(StepState* episode) {
   const int n = options_.fingers;
   double value = evaluator_.SetGrasp(grasp_);  // exact, also when the safeguard took a pruned draw
   out_->start = grasp_;
@@ -33,15 +33,18 @@ void Restart<Location>::Walk() {
     out_->paths[i].push_back(grasp_[i]);
   }
 
-  // Best starts at the starting grasp's Q in every restart (the pseudo-code's -infinity would
-  // make the first step update S (v - b) / |v| infinite), and so does S.
-  double best = value;
-  double step = options_.initial_step;
+  // Best starts at the starting grasp's Q (the pseudo-code's -infinity would make the first step
+  // update S (v - b) / |v| infinite), S at initial_step: in every restart, or (StepScope::kEpisode)
+  // in the first, the later ones going on with the values the one before left.
+  const bool carried = episode != nullptr && episode->set;
+  double best = carried ? episode->best : value;
+  double step = carried ? episode->step : options_.initial_step;
+  const std::vector<int>& fixed_order = options_.finger_order;
   for (;;) {
     ++out_->rounds;
     int improved = 0;
     bool some_finger_failed = false;
-    for (const int finger : RandomPermutation(n, rng_)) {
+    for (const int finger : fixed_order.empty() ? RandomPermutation(n, rng_) : fixed_order) {
       value = Improve(finger, step, value);
       if (value > best + options_.min_improvement) {
         step = std::min(options_.max_step, step * (value - best) / std::abs(value));
@@ -63,6 +66,7 @@ void Restart<Location>::Walk() {
       break;
     }
   }
+  if (episode != nullptr) *episode = StepState{true, best, step};
   tally_.AddTo(out_);
   out_->final_step = step;
   out_->contacts = grasp_;

@@ -14,6 +14,14 @@
 
 namespace trigrasp::internal {
 
+// S and Best of Algorithm 1 (lines 8-9), carried from one restart to the next under
+// StepScope::kEpisode.
+struct StepState {
+  bool set = false;  // false before the first restart: it starts with S = initial_step
+  double best = 0.0;
+  double step = 0.0;
+};
+
 // Owns everything a restart's walk changes: the grasp, the elements each finger visited, the
 // tally of evaluations, the candidate scratch, the evaluator holding the current wrenches and the
 // generator the walk draws from. Walk() is Algorithm 1's loop over rounds (restart.cpp); Improve()
@@ -28,7 +36,9 @@ class Restart {
           BasicRestartResult<Location>* out);
 
   // Algorithm 1, lines 14-23: rounds over the fingers until the restart ends (out->termination).
-  void Walk();
+  // With `episode` null, S and Best start afresh (StepScope::kRestart); otherwise they start from
+  // *episode when it is set and are written back to it at the end.
+  void Walk(StepState* episode = nullptr);
 
  private:
   // Algorithm 2: moves `finger` while a candidate at step S beats `value`; returns the new value.
