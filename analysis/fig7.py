@@ -2,10 +2,12 @@
 
 Planner: the Tables II-IV setting with --curve (best-so-far Q after every evaluation, the K phase
 then the restarts in order), for the joystick and the teapot. Sampler: `trigrasp sample` with the
-same mu, m and torque scale, 5000 evaluations (Sec. V-A). Both averaged over the episodes (100).
-A planner episode that has finished keeps its final value in the mean (it has returned its grasp);
-the red curve ends at the longest planner episode, and a dotted line marks the planner's mean
-evaluation count. Writes OUT/fig7.png, OUT/fig7.csv (the two mean curves per object, and the
+same mu, m and torque scale, 5000 evaluations (Sec. V-A) or, when the planner's mean evaluation
+count is larger, that count rounded up to a thousand, so that the two are compared at the
+planner's mean. Both averaged over the episodes (100). A planner episode that has finished keeps
+its final value in the mean (it has returned its grasp). The main axes show the first 5000
+evaluations, where the paper's figure lives; an inset shows the whole range on a log axis, out to
+the longest planner episode, and a dotted line marks the planner's mean evaluation count. Writes OUT/fig7.png, OUT/fig7.csv (the two mean curves per object, and the
 fraction of planner episodes still running) and OUT/fig7_summary.csv (equal-evaluation comparison).
 """
 
@@ -17,12 +19,15 @@ import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 FIG7_OBJECTS = ["joystick", "teapot"]
-SAMPLER_EVALUATIONS = 5000
+SAMPLER_EVALUATIONS = 5000  # the paper's sampler (Sec. V-A), and the main axes' range
 QUICK_SAMPLER_EVALUATIONS = 1000
 
 
-def sampler_evaluations(args):
-    return QUICK_SAMPLER_EVALUATIONS if args.quick else SAMPLER_EVALUATIONS
+def sampler_evaluations(args, planner):
+    """At least the paper's 5000 and the planner's mean evaluation count (rounded up to 1000)."""
+    least = QUICK_SAMPLER_EVALUATIONS if args.quick else SAMPLER_EVALUATIONS
+    mean = sum(r["evaluations"] for r in planner) / len(planner)
+    return max(least, 1000 * -(-int(mean) // 1000))
 
 
 def planner_records(args, obj):
@@ -30,9 +35,8 @@ def planner_records(args, obj):
     return pl.episodes(args, "plan", settings, args.episodes, label="fig7 planner %s" % obj)
 
 
-def sampler_records(args, obj):
-    settings = pl.sampler_settings(args, obj, evaluations=sampler_evaluations(args),
-                                   **pl.calibrated(args))
+def sampler_records(args, obj, evaluations):
+    settings = pl.sampler_settings(args, obj, evaluations=evaluations, **pl.calibrated(args))
     return pl.episodes(args, "sample", settings, args.episodes, label="fig7 sampler %s" % obj)
 
 
@@ -80,12 +84,13 @@ def summarise(args, obj, planner, sampler):
 def write(args):
     plt = common.matplotlib_pyplot()
     import numpy as np
-    data = {}
+    data, n_samp = {}, {}
     for obj in FIG7_OBJECTS:
-        data[obj] = (planner_records(args, obj), sampler_records(args, obj))
-    n_samp = sampler_evaluations(args)
+        planner = planner_records(args, obj)
+        n_samp[obj] = sampler_evaluations(args, planner)
+        data[obj] = (planner, sampler_records(args, obj, n_samp[obj]))
     longest = max(len(r["curve"]) for obj in FIG7_OBJECTS for r in data[obj][0])
-    length = max(longest, n_samp)
+    length = max([longest] + list(n_samp.values()))
     columns, header, summaries = [], ["evaluations"], []
     for obj in FIG7_OBJECTS:
         planner, sampler = data[obj]
@@ -93,39 +98,56 @@ def write(args):
         p_len = max(len(r["curve"]) for r in planner)
         p_mean[p_len:] = np.nan
         s_mean, _ = mean_curves(sampler, length)
-        s_mean[n_samp:] = np.nan
+        s_mean[n_samp[obj]:] = np.nan
         columns += [p_mean, s_mean, p_running]
         header += ["%s_planner_mean_q" % obj, "%s_sampler_mean_q" % obj,
                    "%s_planner_running_fraction" % obj]
         summaries.append(summarise(args, obj, planner, sampler))
     # Every evaluation up to the sampler's range (the paper's x axis), then every 50th: the long
     # tail of the planner's slowest episodes would otherwise make the file megabytes.
-    kept = [e for e in range(length) if e < n_samp or (e + 1) % 50 == 0 or e == length - 1]
+    dense = max(n_samp.values())
+    kept = [e for e in range(length) if e < dense or (e + 1) % 50 == 0 or e == length - 1]
     rows = [[e + 1] + [float(c[e]) for c in columns] for e in kept]
     common.write_csv(os.path.join(args.out_dir, "fig7.csv"), header, rows)
     keys = list(summaries[0].keys())
     common.write_csv(os.path.join(args.out_dir, "fig7_summary.csv"), keys,
                      [[s[k] for k in keys] for s in summaries])
 
-    fig, axes = plt.subplots(1, len(FIG7_OBJECTS), figsize=(10, 3.8))
+    fig, axes = plt.subplots(1, len(FIG7_OBJECTS), figsize=(10, 4.2))
     x = np.arange(1, length + 1)
+    window = min(SAMPLER_EVALUATIONS, length)
     for ax, obj, k in zip(axes, FIG7_OBJECTS, range(len(FIG7_OBJECTS))):
         p_mean, s_mean = columns[3 * k], columns[3 * k + 1]
         summary = summaries[k]
-        ax.plot(x, s_mean, color="blue", linewidth=1.3, label="random sampler")
-        ax.plot(x, p_mean, color="red", linewidth=1.3, label="planner (K 100, R 10)")
-        ax.axvline(summary["planner_mean_evaluations"], color="red", linestyle=":", linewidth=0.9,
-                   label="planner mean evaluations (%.0f)" % summary["planner_mean_evaluations"])
-        finite = np.concatenate([p_mean[np.isfinite(p_mean)], s_mean[np.isfinite(s_mean)]])
-        lo = np.percentile(finite, 1)
-        hi = finite.max()
-        ax.set_ylim(max(lo, 0.0) - 0.05 * (hi - max(lo, 0.0)), hi + 0.08 * (hi - max(lo, 0.0)))
-        ax.set_xlim(0, length)
+        mean_evals = summary["planner_mean_evaluations"]
+
+        def draw(a, lw):
+            a.plot(x, s_mean, color="blue", linewidth=lw, label="random sampler")
+            a.plot(x, p_mean, color="red", linewidth=lw, label="planner (K 100, R 10)")
+            a.axvline(mean_evals, color="red", linestyle=":", linewidth=0.9,
+                      label="planner mean evaluations (%.0f)" % mean_evals)
+
+        draw(ax, 1.3)
+        shown = np.concatenate([p_mean[:window][np.isfinite(p_mean[:window])],
+                                s_mean[:window][np.isfinite(s_mean[:window])]])
+        lo = max(np.percentile(shown, 1), 0.0)
+        hi = np.nanmax(np.concatenate([p_mean, s_mean]))
+        ax.set_ylim(lo - 0.05 * (hi - lo), hi + 0.45 * (hi - lo))
+        ax.set_xlim(0, window)
         ax.set_title(common.DISPLAY_NAMES[obj])
         ax.set_xlabel("grasp evaluations")
         ax.set_ylabel("mean best-so-far Q (%d trials)" % args.episodes)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="lower right")
+        # The whole range, on a log axis: the planner's slow episodes and the sampler's end.
+        inset = ax.inset_axes([0.42, 0.64, 0.55, 0.33])
+        draw(inset, 1.0)
+        inset.set_xscale("log")
+        inset.set_xlim(1, length)
+        inset.set_ylim(lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
+        inset.tick_params(labelsize=6)
+        inset.set_title("all %d evaluations (log)" % length, fontsize=6, pad=2)
+        inset.grid(alpha=0.3)
     fig.suptitle("Fig. 7: planner vs random sampler at equal evaluations", fontsize=10)
     fig.tight_layout()
     common.save_figure(fig, os.path.join(args.out_dir, "fig7.png"))
