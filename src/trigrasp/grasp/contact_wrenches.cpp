@@ -126,6 +126,16 @@ void ContactWrenchesOf(const Contact& contact, const GraspModel& model, Wrenches
   WriteContactWrenches(contact, model, *out);
 }
 
+namespace internal {
+
+void ContactWrenchesOfValidModel(const Contact& contact, const GraspModel& model, Wrenches* out) {
+  CheckContact(contact);
+  out->resize(6, model.cone_edges);
+  WriteContactWrenches(contact, model, *out);
+}
+
+}  // namespace internal
+
 Wrenches ContactWrenches(const std::vector<Contact>& contacts, const GraspModel& model) {
   std::string error;
   if (!model.IsValid(&error)) throw InputError(error);

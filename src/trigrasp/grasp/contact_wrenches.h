@@ -56,6 +56,14 @@ Wrenches ContactWrenches(const std::vector<Contact>& contacts, const GraspModel&
 // 6 by m: the wrenches of one contact, written into `out` (resized when needed).
 void ContactWrenchesOf(const Contact& contact, const GraspModel& model, Wrenches* out);
 
+namespace internal {
+
+// ContactWrenchesOf for a model that its caller validated once at its own public boundary (the
+// planner, for every candidate it builds): the contact is checked, the model is not.
+void ContactWrenchesOfValidModel(const Contact& contact, const GraspModel& model, Wrenches* out);
+
+}  // namespace internal
+
 // The contact at a mesh point: its position and the face's outward normal.
 Contact ContactAt(const TriangleMesh& mesh, const SurfacePoint& point);
 

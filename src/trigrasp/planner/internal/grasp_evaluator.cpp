@@ -23,7 +23,7 @@ GraspEvaluator<Location>::GraspEvaluator(const BasicGraspSurface<Location>& surf
 template <typename Location>
 void GraspEvaluator<Location>::FillGrasp(const std::vector<Location>& grasp, FingerWrenches* out) {
   for (int i = 0; i < options_.fingers; ++i) {
-    ContactWrenchesOf(surface_.ContactAt(grasp[i]), model_, &block_);
+    internal::ContactWrenchesOfValidModel(surface_.ContactAt(grasp[i]), model_, &block_);
     out->ReplaceBlock(i, block_);
   }
 }
@@ -51,7 +51,8 @@ void GraspEvaluator<Location>::PrepareBatch(int finger, const std::vector<Locati
     }
   }
   for (std::size_t j = 0; j < c; ++j) {
-    ContactWrenchesOf(surface_.ContactAt(candidates[j]), model_, &batch_blocks_[j]);
+    internal::ContactWrenchesOfValidModel(surface_.ContactAt(candidates[j]), model_,
+                                          &batch_blocks_[j]);
     if (options_.prune) bounds_[j] = CandidateBound(finger, batch_blocks_[j]);
   }
 }
