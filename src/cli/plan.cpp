@@ -61,14 +61,18 @@ int RunPlanOrSample(const std::vector<std::string>& argv, bool sample) {
   const GraspModel model = MakeGraspModel(input.mesh, setup);
   const MeshGeometry geometry(input.mesh);
 
-  auto run = [&](std::uint64_t seed, const PlannerOptions& options) {
+  // One episode's record; *brief gets the result's one-line report when asked for.
+  auto run = [&](std::uint64_t seed, const PlannerOptions& options, std::string* brief) {
     PlannerOptions o = options;
     o.seed = seed;
     if (sample) {
-      return SampleResultJson(SampleGrasps(surface, model, o, evaluations), input, setup, o,
-                              evaluations);
+      const SampleResult r = SampleGrasps(surface, model, o, evaluations);
+      if (brief != nullptr) *brief = r.BriefReport();
+      return SampleResultJson(r, input, setup, o, evaluations);
     }
-    return PlanResultJson(PlanGrasp(surface, model, o), input, geometry, setup, o, "plan", 0);
+    const PlanResult r = PlanGrasp(surface, model, o);
+    if (brief != nullptr) *brief = r.BriefReport();
+    return PlanResultJson(r, input, geometry, setup, o, "plan", 0);
   };
 
   if (setup.episodes > 0) {
@@ -80,11 +84,12 @@ int RunPlanOrSample(const std::vector<std::string>& argv, bool sample) {
     batch.first_seed = setup.options.seed;
     batch.threads = setup.options.threads;
     batch.label = std::string(sample ? "sample " : "plan ") + args.positionals()[0];
-    return RunEpisodes(batch, [&](std::uint64_t seed) { return run(seed, per_episode); });
+    return RunEpisodes(batch, [&](std::uint64_t seed) { return run(seed, per_episode, nullptr); });
   }
-  const nlohmann::json record = run(setup.options.seed, setup.options);
+  std::string brief;
+  const nlohmann::json record = run(setup.options.seed, setup.options, &brief);
   WriteOutput(args.String("--out", ""), record.dump(2) + "\n");
-  std::cerr << Summary(record) << "\n";
+  std::cerr << brief << ", seed " << setup.options.seed << "\n";
   return 0;
 }
 

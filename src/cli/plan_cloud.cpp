@@ -155,6 +155,7 @@ nlohmann::json Record(const CloudSetup& cs, const PlanSetup& setup, const Planne
   } else {
     j["normal_error"] = nullptr;
   }
+  j["termination"] = PlanTerminationName(r.termination);
   j["evaluations"] = r.evaluations;
   j["full_evaluations"] = r.full_evaluations;
   j["pruned_evaluations"] = r.pruned_evaluations;
@@ -182,6 +183,9 @@ nlohmann::json Record(const CloudSetup& cs, const PlanSetup& setup, const Planne
     for (const auto& x : r.restarts) {
       restarts.push_back({{"q", x.q},
                           {"start_q", x.start_q},
+                          {"termination", RestartTerminationName(x.termination)},
+                          {"threshold_reached", x.threshold_reached},
+                          {"move_limit_hits", x.move_limit_hits},
                           {"draws", x.draws},
                           {"rounds", x.rounds},
                           {"evaluations", x.evaluations},

@@ -11,9 +11,10 @@
 namespace trigrasp::cli {
 
 std::set<std::string> PlanValueFlags() {
-  return {"--fingers",  "--mu",      "--cone-edges",   "--K",         "--restarts",
-          "--seed",     "--threads", "--metric",       "--evaluator", "--convergence",
-          "--episodes", "--out",     "--torque-scale", "--step",      "--min-step"};
+  return {"--fingers",       "--mu",         "--cone-edges",    "--K",           "--restarts",
+          "--seed",          "--threads",    "--metric",        "--evaluator",   "--convergence",
+          "--episodes",      "--out",        "--torque-scale",  "--step",        "--min-step",
+          "--torque-origin", "--step-scope", "--restart-start", "--finger-order"};
 }
 
 std::set<std::string> PlanSwitches() { return {"--trace", "--curve", "--no-prune"}; }
@@ -31,14 +32,24 @@ std::string PlanOptionsHelp(bool sample) {
            "  --convergence C      rounds (default): until a whole round over the fingers\n"
            "                       improves nothing; literal: Algorithm 1 as printed\n"
            "  --step S             initial (and largest) step S (default 0.5)\n"
-           "  --min-step S         a restart ends when the step falls below S (default 1e-2)\n";
+           "  --min-step S         a restart ends when the step falls below S (default 1e-2)\n"
+           "  --step-scope SCOPE   restart (default): S and Best start afresh in every restart;\n"
+           "                       episode: set once before the restarts, as Algorithm 1 prints\n"
+           "  --restart-start HOW  fresh (default): each restart draws its own start; continue:\n"
+           "                       walk on from the previous restart's optimum (line 12 as "
+           "printed)\n"
+           "  --finger-order O     random (default): a random permutation per round; or a fixed\n"
+           "                       order of the fingers 1..n, e.g. 4,1,2,3\n";
   }
   out << "  --metric l1|linf     Q on all cone edges (l1, the paper's, default) or on the\n"
          "                       Minkowski sum of the cones (linf)\n"
          "  --evaluator NAME     fast (exact, default) or qhull (the reference)\n"
          "  --no-prune           evaluate every candidate fully (same result, slower)\n"
          "  --torque-scale S     torques (p - c) x f / rho with rho = max_radius (default),\n"
-         "                       mean_radius, unit (rho = 1, mesh units) or a number\n"
+         "                       mean_radius (both about the centre of mass), unit (rho = 1,\n"
+         "                       mesh units) or a number\n"
+         "  --torque-origin C    c: com (default, the centre of mass), mesh-origin (the file's\n"
+         "                       (0, 0, 0)), bbox-min or bbox-centre (of the bounding box)\n"
          "  --seed S             seed of the episode (default 1)\n"
          "  --threads T          threads (default: all cores); the result does not depend on it\n"
          "  --episodes N         run N episodes with seeds S..S+N-1 as JSON Lines, in\n"
@@ -84,6 +95,36 @@ PlanSetup ParsePlanSetup(const Args& args) {
   s.mu = args.Double("--mu", s.mu);
   s.cone_edges = args.Int("--cone-edges", s.cone_edges);
   s.torque_scale = args.String("--torque-scale", s.torque_scale);
+  if (args.Has("--torque-origin")) {
+    s.torque_origin = ParseTorqueOrigin(*args.Value("--torque-origin"));
+  }
+  const std::string step_scope = args.String("--step-scope", "restart");
+  if (step_scope == "episode") {
+    o.step_scope = StepScope::kEpisode;
+  } else if (step_scope != "restart") {
+    throw InputError("--step-scope: expected restart or episode, got '" + step_scope + "'");
+  }
+  const std::string restart_start = args.String("--restart-start", "fresh");
+  if (restart_start == "continue") {
+    o.restart_start = RestartStart::kContinue;
+  } else if (restart_start != "fresh") {
+    throw InputError("--restart-start: expected fresh or continue, got '" + restart_start + "'");
+  }
+  const std::string order = args.String("--finger-order", "random");
+  if (order != "random") {
+    // 1-based on the command line, as the paper numbers its fingers.
+    std::stringstream in(order);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+      char* end = nullptr;
+      const long finger = std::strtol(item.c_str(), &end, 10);
+      if (item.empty() || *end != '\0' || finger < 1 || finger > 1000) {
+        throw InputError("--finger-order: expected random or fingers like 4,1,2,3, got '" + order +
+                         "'");
+      }
+      o.finger_order.push_back(static_cast<int>(finger) - 1);
+    }
+  }
   s.episodes = args.Long("--episodes", 0);
   if (args.Has("--episodes") && s.episodes < 1) {
     throw InputError("--episodes: must be at least 1, got '" + *args.Value("--episodes") + "'");
@@ -135,6 +176,7 @@ std::vector<double> Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}
 
 GraspModel MakeGraspModel(const TriangleMesh& mesh, const PlanSetup& setup) {
   GraspModel model = MeshGraspModel(mesh, setup.mu, setup.cone_edges);
+  model.torque_origin = TorqueOriginOf(mesh, setup.torque_origin);
   model.torque_scale =
       TorqueScale(mesh.vertices(), mesh.center_of_mass(), mesh.max_radius(), setup.torque_scale);
   return model;
@@ -174,6 +216,18 @@ nlohmann::json MeshContactJson(const MeshInput& input, const SurfacePoint& point
   return c;
 }
 
+namespace {
+
+// "random", or the fixed order 1-based as on the command line.
+nlohmann::json FingerOrderJson(const std::vector<int>& order) {
+  if (order.empty()) return "random";
+  nlohmann::json fingers = nlohmann::json::array();
+  for (const int i : order) fingers.push_back(i + 1);
+  return fingers;
+}
+
+}  // namespace
+
 nlohmann::json SettingsJson(const PlanSetup& setup, const PlannerOptions& o) {
   return {{"fingers", o.fingers},
           {"K", o.K},
@@ -188,6 +242,10 @@ nlohmann::json SettingsJson(const PlanSetup& setup, const PlannerOptions& o) {
           {"max_step", o.max_step},
           {"min_step", o.min_step},
           {"torque_scale", setup.torque_scale},
+          {"torque_origin", TorqueOriginName(setup.torque_origin)},
+          {"step_scope", StepScopeName(o.step_scope)},
+          {"restart_start", RestartStartName(o.restart_start)},
+          {"finger_order", FingerOrderJson(o.finger_order)},
           {"threads", o.threads}};
 }
 
@@ -227,6 +285,7 @@ nlohmann::json PlanResultJson(const PlanResult& result, const MeshInput& input,
   nlohmann::json contacts = nlohmann::json::array();
   for (const SurfacePoint& p : result.contacts) contacts.push_back(MeshContactJson(input, p));
   j["contacts"] = contacts;
+  j["termination"] = PlanTerminationName(result.termination);
   j["evaluations"] = result.evaluations;
   j["full_evaluations"] = result.full_evaluations;
   j["pruned_evaluations"] = result.pruned_evaluations;
@@ -256,6 +315,9 @@ nlohmann::json PlanResultJson(const PlanResult& result, const MeshInput& input,
     for (const RestartResult& r : result.restarts) {
       restarts.push_back({{"q", r.q},
                           {"start_q", r.start_q},
+                          {"termination", RestartTerminationName(r.termination)},
+                          {"threshold_reached", r.threshold_reached},
+                          {"move_limit_hits", r.move_limit_hits},
                           {"draws", r.draws},
                           {"rounds", r.rounds},
                           {"evaluations", r.evaluations},
@@ -295,6 +357,7 @@ nlohmann::json SampleResultJson(const SampleResult& result, const MeshInput& inp
   nlohmann::json contacts = nlohmann::json::array();
   for (const SurfacePoint& p : result.contacts) contacts.push_back(MeshContactJson(input, p));
   j["contacts"] = contacts;
+  j["termination"] = SampleTerminationName(result.termination);
   j["evaluations"] = result.evaluations;
   j["full_evaluations"] = result.full_evaluations;
   j["pruned_evaluations"] = result.pruned_evaluations;

@@ -27,6 +27,7 @@ struct PlanSetup {
   double mu = 0.5;
   int cone_edges = 8;
   std::string torque_scale = "max_radius";  // max_radius | mean_radius | unit | a number
+  TorqueOrigin torque_origin = TorqueOrigin::kCentreOfMass;
   long episodes = 0;   // 0: one episode, one JSON object; N: a JSON Lines batch
   bool trace = false;  // paths of every finger
 };
