@@ -124,6 +124,15 @@ PlanSetup ParsePlanSetup(const Args& args) {
       }
       o.finger_order.push_back(static_cast<int>(finger) - 1);
     }
+    // Said here in the command line's 1-based numbers; the library checks the 0-based order.
+    std::vector<int> sorted = o.finger_order;
+    std::sort(sorted.begin(), sorted.end());
+    for (int i = 0; i < static_cast<int>(sorted.size()); ++i) {
+      if (static_cast<int>(sorted.size()) != o.fingers || sorted[i] != i) {
+        throw InputError("--finger-order: expected each of the fingers 1.." +
+                         std::to_string(o.fingers) + " once, got '" + order + "'");
+      }
+    }
   }
   s.episodes = args.Long("--episodes", 0);
   if (args.Has("--episodes") && s.episodes < 1) {
