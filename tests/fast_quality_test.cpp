@@ -10,6 +10,7 @@
 
 #include "trigrasp/error.h"
 #include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/quality/internal/support.h"
 #include "trigrasp/quality/qhull_quality.h"
 #include "trigrasp/quality/quality.h"
 #include "trigrasp/random.h"
@@ -70,7 +71,7 @@ void ExpectAgrees(const Wrenches& W, const QualityResult& fast, const QualityRes
   if (fast.has_facet) {
     // u . w <= offset on the hull, with equality attained, and the offset is Q.
     EXPECT_NEAR(fast.facet_normal.norm(), 1.0, 1e-12);
-    const double support = SupportUpperBound(W, fast.facet_normal);
+    const double support = internal::SupportValue(W, fast.facet_normal, Metric::kL1, 8);
     EXPECT_NEAR(support, fast.facet_offset, 1e-9);
     EXPECT_NEAR(fast.facet_offset, fast.q, 1e-9);
   }

@@ -11,9 +11,13 @@
 #include <vector>
 
 #include "trigrasp/error.h"
+#include "trigrasp/quality/internal/support.h"
 
 namespace trigrasp {
 namespace {
+
+using internal::L1Support;
+using internal::LinfSupport;
 
 // Tolerances, relative to `scale` (the largest norm a hull point can have). The wrench sets are
 // degenerate by construction (each contact's cone edges lie on a 2-flat), so every test that
@@ -33,56 +37,6 @@ constexpr int kMaxFacets = 400000;
 
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
 using Corral = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 7>;
-
-// The support function of conv(W): value h(u) and the point attaining it.
-struct L1Support {
-  const Wrenches& W;
-  double operator()(const Wrench& u, Wrench* point) const {
-    Eigen::Index best = 0;
-    double best_value = W.col(0).dot(u);
-    for (Eigen::Index i = 1; i < W.cols(); ++i) {
-      const double value = W.col(i).dot(u);
-      if (value > best_value) {
-        best_value = value;
-        best = i;
-      }
-    }
-    *point = W.col(best);
-    return best_value;
-  }
-  // The column of W that `point` was copied from, or -1.
-  int ColumnOf(const Wrench& point) const {
-    for (Eigen::Index i = 0; i < W.cols(); ++i) {
-      if (W.col(i) == point) return static_cast<int>(i);
-    }
-    return -1;
-  }
-};
-
-// The support function of the Minkowski sum of the groups: the sum of the groups' supports.
-struct LinfSupport {
-  const Wrenches& W;
-  int group_size;
-  double operator()(const Wrench& u, Wrench* point) const {
-    point->setZero();
-    double total = 0.0;
-    for (Eigen::Index g = 0; g < W.cols(); g += group_size) {
-      Eigen::Index best = g;
-      double best_value = W.col(g).dot(u);
-      for (Eigen::Index i = g + 1; i < g + group_size; ++i) {
-        const double value = W.col(i).dot(u);
-        if (value > best_value) {
-          best_value = value;
-          best = i;
-        }
-      }
-      *point += W.col(best);
-      total += best_value;
-    }
-    return total;
-  }
-  int ColumnOf(const Wrench&) const { return -1; }  // a vertex is a sum of columns
-};
 
 struct Facet {
   // User-provided, so that facets.emplace_back() runs only the member initializers below instead
@@ -711,12 +665,6 @@ void CheckInput(const Wrenches& W, const QualityOptions& options) {
 }
 
 }  // namespace
-
-double SupportUpperBound(const Wrenches& W, const Wrench& u, const QualityOptions& options) {
-  Wrench point;
-  if (options.metric == Metric::kLinf) return LinfSupport{W, options.group_size}(u, &point);
-  return L1Support{W}(u, &point);
-}
 
 QualityResult FastQuality(const Wrenches& W, const QualityOptions& options) {
   CheckInput(W, options);

@@ -22,8 +22,4 @@ namespace trigrasp {
 // number of Minkowski points (max_linf_points is for the enumerating reference).
 QualityResult FastQuality(const Wrenches& W, const QualityOptions& options = {});
 
-// h(u) for a unit direction u: an upper bound on Q (design.md, "Measured facts") for any unit u,
-// the cheap test behind exact pruning. Same metric and group layout as FastQuality; no checks.
-double SupportUpperBound(const Wrenches& W, const Wrench& u, const QualityOptions& options = {});
-
 }  // namespace trigrasp
