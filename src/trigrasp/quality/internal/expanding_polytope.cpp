@@ -1,0 +1,397 @@
+#include "trigrasp/quality/internal/expanding_polytope.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "trigrasp/quality/internal/fast_tolerances.h"
+
+namespace trigrasp::internal {
+namespace {
+
+struct Facet {
+  // User-provided, so that facets.emplace_back() runs only the member initializers below instead
+  // of first zeroing the whole object (value-initialization of an aggregate-like class).
+  Facet() {}
+  Wrench normal = Wrench::Zero();         // unit, outward
+  double offset = 0.0;                    // normal . x on the facet's plane
+  int vertex[6] = {0, 0, 0, 0, 0, 0};     // ascending (the apex of a new facet is the newest)
+  int neighbour[6] = {0, 0, 0, 0, 0, 0};  // across the ridge opposite vertex[i]
+  int seen = 0;                           // BFS stamp
+  double height = 0.0;                    // normal . apex - offset, set when seen
+  bool alive = true;
+  bool visible = false;
+};
+
+// A slot of the ridge-pairing table: a ridge of a new facet, by its key (the ridge's vertices
+// other than the apex), the facet and the facet's slot opposite the ridge. A slot is in use only
+// when its stamp is the table's current one, so the table is never cleared.
+struct TableSlot {
+  std::uint64_t key = 0;
+  std::int32_t facet = -1;
+  std::int16_t slot = 0;
+  bool paired = false;  // the ridge's second facet has been seen
+  std::uint32_t stamp = 0;
+};
+
+struct Horizon {
+  int visible;  // the removed facet
+  int slot;     // its slot opposite the vertex not on the ridge
+  int outside;  // the kept facet across the ridge
+};
+
+// Per-thread buffers, reused by every call so the hot loop does not allocate.
+struct Workspace {
+  std::vector<Wrench> vertices;
+  std::vector<Facet> facets;
+  std::vector<std::pair<double, int>> heap;  // (offset, facet), nearest on top
+  std::vector<int> stack;
+  std::vector<Horizon> horizon;
+  std::vector<TableSlot> table;
+  std::uint32_t table_stamp = 0;
+};
+
+Workspace& ThreadWorkspace() {
+  thread_local Workspace workspace;
+  return workspace;
+}
+
+// Solve a x = e_5 by Gaussian elimination with partial pivoting, unrolled for 6 by 6 (the hot
+// loop creates hundreds of facets per call). False when a pivot vanishes.
+bool SolveForLastUnit(double a[6][6], double x[6]) {
+  double b[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 1.0};
+  for (int c = 0; c < 6; ++c) {
+    int p = c;
+    for (int r = c + 1; r < 6; ++r) {
+      if (std::abs(a[r][c]) > std::abs(a[p][c])) p = r;
+    }
+    if (!(std::abs(a[p][c]) > 0.0)) return false;
+    if (p != c) {
+      for (int k = 0; k < 6; ++k) std::swap(a[p][k], a[c][k]);
+      std::swap(b[p], b[c]);
+    }
+    const double inv = 1.0 / a[c][c];
+    for (int r = c + 1; r < 6; ++r) {
+      const double f = a[r][c] * inv;
+      for (int k = c + 1; k < 6; ++k) a[r][k] -= f * a[c][k];
+      b[r] -= f * b[c];
+    }
+  }
+  for (int c = 5; c >= 0; --c) {
+    double v = b[c];
+    for (int k = c + 1; k < 6; ++k) v -= a[c][k] * x[k];
+    x[c] = v / a[c][c];
+  }
+  return true;
+}
+
+// The polytope: a simplicial 6-polytope inside the hull around the origin, its vertices and
+// facets in the thread's workspace, its facets not yet ruled out in a heap by offset. Counts the
+// facets it creates and says why it failed in *out.
+class Polytope {
+ public:
+  Polytope(double scale, PolytopeResult* out) : scale_(scale), ws_(ThreadWorkspace()), out_(*out) {}
+
+  // The simplex's 7 vertices and facets, all in the heap.
+  bool Start(const SupportSimplex& simplex);
+  // The alive facet of least offset, removed from the heap; -1 when the heap is empty.
+  int PopNearestAlive();
+  // Add `point` (beyond facet `from_facet`): remove the facets it sees, cone it over the horizon.
+  bool AddVertex(int from_facet, const Wrench& point);
+  // Plane of a facet solved from its six vertices.
+  bool MakeFacet(int facet_index);
+  // Q <= bound (a support value): facets farther than the least bound never reach the top.
+  void BoundQ(double bound) { upper_ = std::min(upper_, bound); }
+
+  const Facet& facet(int index) const { return ws_.facets[index]; }
+  const Wrench& vertex(int index) const { return ws_.vertices[index]; }
+
+ private:
+  bool MakeConeFacet(int facet_index, int visible, int outside);
+  bool Fail(const char* why) {
+    out_.failure = why;
+    return false;
+  }
+
+  const double scale_;
+  Workspace& ws_;
+  PolytopeResult& out_;
+  Wrench interior_ = Wrench::Zero();
+  double upper_ = std::numeric_limits<double>::infinity();  // least support value seen
+  int stamp_ = 0;
+};
+
+bool Polytope::Start(const SupportSimplex& simplex) {
+  ws_.vertices.clear();
+  ws_.facets.clear();
+  ws_.heap.clear();
+  interior_.setZero();
+  for (int i = 0; i < 7; ++i) {
+    ws_.vertices.push_back(simplex.col(i));
+    interior_ += simplex.col(i);
+  }
+  interior_ /= 7.0;
+  for (int i = 0; i < 7; ++i) {
+    Facet f;
+    int w = 0;
+    for (int j = 0; j < 7; ++j) {
+      if (j == i) continue;
+      f.vertex[w] = j;
+      f.neighbour[w] = j;  // the facet opposite vertex j shares every vertex but j
+      ++w;
+    }
+    f.seen = 0;
+    f.alive = true;
+    f.visible = false;
+    ws_.facets.push_back(f);
+    if (!MakeFacet(i)) return Fail("ill-conditioned initial simplex");
+    ++out_.facets;
+    ws_.heap.emplace_back(ws_.facets[i].offset, i);
+  }
+  std::make_heap(ws_.heap.begin(), ws_.heap.end(), std::greater<>());
+  return true;
+}
+
+int Polytope::PopNearestAlive() {
+  while (!ws_.heap.empty()) {
+    std::pop_heap(ws_.heap.begin(), ws_.heap.end(), std::greater<>());
+    const int fi = ws_.heap.back().second;
+    ws_.heap.pop_back();
+    if (ws_.facets[fi].alive) return fi;
+  }
+  return -1;
+}
+
+// The normal n solves (v_i - v_0) . n = 0 and (centroid - interior) . n = 1, so it points away
+// from the interior point.
+bool Polytope::MakeFacet(int facet_index) {
+  Facet& f = ws_.facets[facet_index];
+  const std::vector<Wrench>& v = ws_.vertices;
+  const Wrench& v0 = v[f.vertex[0]];
+  Wrench centroid = v0;
+  Eigen::Matrix<double, 5, 6> edges;
+  for (int i = 1; i < 6; ++i) {
+    const Wrench& vi = v[f.vertex[i]];
+    edges.row(i - 1) = (vi - v0).transpose();
+    centroid += vi;
+  }
+  centroid /= 6.0;
+  const Wrench out = centroid - interior_;
+  double a[6][6];
+  for (int r = 0; r < 5; ++r) {
+    for (int k = 0; k < 6; ++k) a[r][k] = edges(r, k);
+  }
+  for (int k = 0; k < 6; ++k) a[5][k] = out(k);
+  Wrench n;
+  if (!SolveForLastUnit(a, n.data())) return false;
+  const double length = n.norm();
+  if (!(length > 0.0) || !std::isfinite(length)) return false;
+  n /= length;
+  const double residual = (edges * n).cwiseAbs().maxCoeff();
+  if (!(residual <= kResidualTol * scale_)) return false;
+  f.normal = n;
+  f.offset = n.dot(centroid);
+  return true;
+}
+
+// Plane of a new facet `facet_index`, the cone of the apex (its vertex[5]) over the horizon ridge
+// between the removed facet `visible` and the kept facet `outside`. The ridge's directions are
+// orthogonal to both old normals, so the new normal is the combination of the two that is also
+// orthogonal to apex - ridge: with heights a = n_v . apex - d_v > 0 and b = n_o . apex - d_o,
+// n = a n_o - b n_v. Six dot products instead of a 6 by 6 solve; when the result is not planar
+// on the facet's vertices to within kConeTol (rounding inherited from the parents) or is not
+// oriented outward, the facet is solved from its vertices instead.
+bool Polytope::MakeConeFacet(int facet_index, int visible, int outside) {
+  Facet& f = ws_.facets[facet_index];
+  const Facet& fv = ws_.facets[visible];
+  const Facet& fo = ws_.facets[outside];
+  Wrench n = fv.height * fo.normal - fo.height * fv.normal;
+  const double length = n.norm();
+  if (length > 0.0 && std::isfinite(length)) {
+    n /= length;
+    const std::vector<Wrench>& v = ws_.vertices;
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    double sum = 0.0;
+    for (int i = 0; i < 6; ++i) {
+      const double d = n.dot(v[f.vertex[i]]);
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+      sum += d;
+    }
+    const double offset = sum / 6.0;
+    if (hi - lo <= kConeTol * scale_ && offset > n.dot(interior_)) {
+      f.normal = n;
+      f.offset = offset;
+      return true;
+    }
+  }
+  return MakeFacet(facet_index);
+}
+
+bool Polytope::AddVertex(int from_facet, const Wrench& point) {
+  if (static_cast<int>(ws_.vertices.size()) >= kMaxVertices) {
+    return Fail("too many polytope vertices");
+  }
+  const int apex = static_cast<int>(ws_.vertices.size());
+  ws_.vertices.push_back(point);
+  const double tol = kEpaTol * scale_;
+  // The facets the point sees, by breadth-first search from `from_facet` over neighbours (the
+  // visible set is connected), and the horizon: each ridge between a visible and a kept facet.
+  ++stamp_;
+  std::vector<Facet>& facets = ws_.facets;
+  ws_.stack.clear();
+  ws_.horizon.clear();
+  facets[from_facet].seen = stamp_;
+  facets[from_facet].visible = true;
+  facets[from_facet].height = facets[from_facet].normal.dot(point) - facets[from_facet].offset;
+  ws_.stack.push_back(from_facet);
+  for (std::size_t i = 0; i < ws_.stack.size(); ++i) {
+    const int fi = ws_.stack[i];
+    for (int j = 0; j < 6; ++j) {
+      const int gi = facets[fi].neighbour[j];
+      Facet& g = facets[gi];
+      if (g.seen != stamp_) {
+        g.seen = stamp_;
+        g.height = g.normal.dot(point) - g.offset;
+        g.visible = g.height > tol;
+        if (g.visible) ws_.stack.push_back(gi);
+      }
+      if (!g.visible) ws_.horizon.push_back({fi, j, gi});
+    }
+  }
+  if (static_cast<int>(facets.size() + ws_.horizon.size()) > kMaxFacets) {
+    return Fail("too many polytope facets");
+  }
+  // Each new ridge through the apex is shared by exactly two new facets: pair them through an
+  // open-addressing table keyed by the ridge's other four vertices, filled as the facets are made,
+  // with Fibonacci hashing (the top bits of key * 2^64 / phi, which depend on every bit of the
+  // key).
+  const std::size_t ridges = 5 * ws_.horizon.size();
+  int bits = 4;
+  while ((std::size_t{1} << bits) < 2 * ridges) ++bits;
+  const std::size_t size = std::size_t{1} << bits;
+  if (ws_.table.size() < size) ws_.table.resize(size);
+  if (++ws_.table_stamp == 0) {  // wrapped around: clear the stamps once
+    for (TableSlot& slot : ws_.table) slot.stamp = 0;
+    ws_.table_stamp = 1;
+  }
+  const std::uint32_t stamp = ws_.table_stamp;
+  std::size_t pairs = 0;
+  const int first_new = static_cast<int>(facets.size());
+  for (const Horizon& h : ws_.horizon) {
+    const int ni = static_cast<int>(facets.size());
+    facets.emplace_back();
+    Facet& n = facets.back();
+    const Facet& f = facets[h.visible];
+    int w = 0;
+    for (int j = 0; j < 6; ++j) {
+      if (j != h.slot) n.vertex[w++] = f.vertex[j];
+    }
+    n.vertex[5] = apex;
+    n.neighbour[5] = h.outside;
+    n.seen = 0;
+    n.alive = true;
+    n.visible = false;
+    Facet& g = facets[h.outside];
+    int back = -1;
+    for (int j = 0; j < 6; ++j) {
+      if (g.neighbour[j] == h.visible) back = j;
+    }
+    if (back < 0) return Fail("inconsistent polytope adjacency");
+    g.neighbour[back] = ni;
+    for (int t = 0; t < 5; ++t) {
+      int ids[4];
+      int c = 0;
+      for (int j = 0; j < 5; ++j) {
+        if (j != t) ids[c++] = n.vertex[j];
+      }
+      const std::uint64_t key =
+          (static_cast<std::uint64_t>(ids[0]) << 48) | (static_cast<std::uint64_t>(ids[1]) << 32) |
+          (static_cast<std::uint64_t>(ids[2]) << 16) | static_cast<std::uint64_t>(ids[3]);
+      std::size_t slot = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> (64 - bits));
+      while (ws_.table[slot].stamp == stamp && ws_.table[slot].key != key)
+        slot = (slot + 1) & (size - 1);
+      TableSlot& entry = ws_.table[slot];
+      if (entry.stamp != stamp) {
+        entry = TableSlot{key, ni, static_cast<std::int16_t>(t), false, stamp};
+        continue;
+      }
+      if (entry.paired) return Fail("horizon is not a closed ridge cycle");
+      entry.paired = true;
+      ++pairs;
+      facets[entry.facet].neighbour[entry.slot] = ni;
+      facets[ni].neighbour[t] = entry.facet;
+    }
+  }
+  if (2 * pairs != ridges) return Fail("horizon is not a closed ridge cycle");
+  for (const int fi : ws_.stack) facets[fi].alive = false;
+  for (std::size_t i = 0; i < ws_.horizon.size(); ++i) {
+    const int ni = first_new + static_cast<int>(i);
+    if (!MakeConeFacet(ni, ws_.horizon[i].visible, ws_.horizon[i].outside)) {
+      return Fail("ill-conditioned facet");
+    }
+    ++out_.facets;
+    // A facet farther than a known upper bound on Q is never the nearest alive one (the polytope,
+    // inside the hull, always has a facet no farther than Q), so it is never popped: leave it out.
+    if (facets[ni].offset > upper_ + tol) continue;
+    ws_.heap.emplace_back(facets[ni].offset, ni);
+    std::push_heap(ws_.heap.begin(), ws_.heap.end(), std::greater<>());
+  }
+  return true;
+}
+
+}  // namespace
+
+// The nearest facet's offset is a lower bound on Q (the polytope is inside the hull and contains
+// the origin), the support value in its normal an upper bound; they meet at a facet of the hull
+// nearest the origin.
+template <class Support>
+PolytopeResult ExpandPolytope(const Support& support, const SupportSimplex& simplex, double scale,
+                              double cutoff) {
+  PolytopeResult result;
+  Polytope polytope(scale, &result);
+  if (!polytope.Start(simplex)) return result;
+  const double tol = kEpaTol * scale;
+  Wrench s;
+  for (int fi; (fi = polytope.PopNearestAlive()) >= 0;) {
+    // Copies: adding a vertex may move the facets.
+    const Wrench normal = polytope.facet(fi).normal;
+    const double offset = polytope.facet(fi).offset;
+    ++result.queries;
+    const double h = support(normal, &s);
+    polytope.BoundQ(h);  // Q <= h(u) for every unit u
+    if (h - offset <= tol) {
+      // The answer's plane is solved from the facet's vertices, not inherited from its parents.
+      if (!polytope.MakeFacet(fi)) {
+        result.failure = "ill-conditioned facet";
+        return result;
+      }
+      const Facet& answer = polytope.facet(fi);
+      result.end = PolytopeResult::End::kNearestFacet;
+      result.normal = answer.normal;
+      result.offset = answer.offset;
+      for (int i = 0; i < 6; ++i)
+        result.columns[i] = support.ColumnOf(polytope.vertex(answer.vertex[i]));
+      return result;
+    }
+    if (h < cutoff - kCutoffMargin) {
+      result.end = PolytopeResult::End::kBelowCutoff;
+      result.bound = h;
+      return result;
+    }
+    if (!polytope.AddVertex(fi, s)) return result;
+  }
+  result.failure = "empty facet queue";
+  return result;
+}
+
+template PolytopeResult ExpandPolytope(const L1Support&, const SupportSimplex&, double, double);
+template PolytopeResult ExpandPolytope(const LinfSupport&, const SupportSimplex&, double, double);
+
+}  // namespace trigrasp::internal
