@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
 
 #include "trigrasp/error.h"
 #include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/quality/internal/fast_evaluation.h"
 #include "trigrasp/quality/internal/support.h"
 #include "trigrasp/quality/qhull_quality.h"
 #include "trigrasp/quality/quality.h"
@@ -248,17 +250,59 @@ TEST(FastQuality, AllZeroWrenchesAreLowerDimensionalWithTheOriginInside) {
   EXPECT_FALSE(r.has_facet);
 }
 
-TEST(FastQuality, RejectsBadInput) {
-  EXPECT_THROW(FastQuality(Wrenches(6, 0)), InputError);
+TEST(FastQualityWithFacet, GivesFastQualitysResultAndTheNearestFacetsColumns) {
+  Rng rng = StreamRng(6, 7);
+  int with_columns = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Wrenches W = RandomGrasp(rng, 3 + trial % 3, 4 + trial % 5, trial % 2 == 1);
+    QualityOptions options;
+    options.metric = trial % 4 == 3 ? Metric::kLinf : Metric::kL1;
+    options.group_size = 4 + trial % 5;
+    const QualityResult checked = FastQuality(W, options);
+    std::array<int, 6> columns = {7, 7, 7, 7, 7, 7};  // overwritten in every case
+    const QualityResult r = internal::FastQualityWithFacet(W, options, &columns);
+    EXPECT_EQ(r.q, checked.q);
+    EXPECT_EQ(r.facet_normal, checked.facet_normal);
+    EXPECT_EQ(r.iterations, checked.iterations);
+    EXPECT_EQ(columns, r.facet_columns);
+    if (options.metric == Metric::kL1 && r.q > 0.0) {
+      // Interior: the six columns are distinct and on the facet's plane (ExpectAgrees).
+      ASSERT_GE(columns[0], 0);
+      ExpectAgrees(W, r, Reference(W));
+      ++with_columns;
+    } else if (options.metric == Metric::kLinf || r.q < 0.0) {
+      // L-infinity (a vertex is a sum of columns) or outside: unknown.
+      EXPECT_EQ(columns, (std::array<int, 6>{-1, -1, -1, -1, -1, -1}));
+    }
+  }
+  EXPECT_GT(with_columns, 20);
+}
+
+TEST(FastQuality, RejectsBadInputInTheWordsOfEvaluateQuality) {
+  EXPECT_THAT([] { FastQuality(Wrenches(6, 0)); },
+              testing::ThrowsMessage<InputError>("no wrenches (N = 0)"));
   Wrenches W = Wrenches::Ones(6, 8);
   W(3, 5) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THAT([&] { FastQuality(W); },
-              testing::ThrowsMessage<InputError>(testing::HasSubstr("non-finite")));
+              testing::ThrowsMessage<InputError>("wrench 5 entry 3 is not finite"));
   QualityOptions options;
   options.metric = Metric::kLinf;
   options.group_size = 3;
   EXPECT_THAT([&] { FastQuality(Wrenches::Ones(6, 8), options); },
-              testing::ThrowsMessage<InputError>(testing::HasSubstr("group_size 3")));
+              testing::ThrowsMessage<InputError>("the L-infinity metric needs whole contacts: 8 "
+                                                 "wrenches are not a multiple of group_size 3"));
+  options.group_size = -2;
+  EXPECT_THAT([&] { FastQuality(Wrenches::Ones(6, 8), options); },
+              testing::ThrowsMessage<InputError>("group_size must be at least 1, got -2"));
+  // The same words through EvaluateQuality, which checks once and calls the unchecked evaluator.
+  EXPECT_THAT([&] { EvaluateQuality(W); },
+              testing::ThrowsMessage<InputError>("wrench 5 entry 3 is not finite"));
+  // The fast evaluator never enumerates the Minkowski sum: max_linf_points does not apply.
+  options.group_size = 8;
+  options.max_linf_points = 1;
+  Rng rng = StreamRng(6, 6);
+  const Wrenches grasp = RandomGrasp(rng, 4, 8, false);
+  EXPECT_TRUE(std::isfinite(FastQuality(grasp, options).q));
 }
 
 }  // namespace

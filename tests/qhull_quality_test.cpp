@@ -356,20 +356,24 @@ TEST(QhullQuality, LInfinityIsTheL1QualityOfTheMinkowskiSum) {
 
 TEST(EvaluateQuality, RejectsBadInput) {
   EXPECT_THAT([] { EvaluateQuality(Wrenches(6, 0), Reference()); },
-              ThrowsMessage<InputError>(HasSubstr("no wrenches (N = 0)")));
+              ThrowsMessage<InputError>("no wrenches (N = 0)"));
   Wrenches W = Wrenches::Ones(6, 16);
   W(4, 3) = std::nan("");
   EXPECT_THAT([&] { EvaluateQuality(W, Reference()); },
-              ThrowsMessage<InputError>(HasSubstr("wrench 3 entry 4 is not finite")));
+              ThrowsMessage<InputError>("wrench 3 entry 4 is not finite"));
   QualityOptions linf = Reference(Metric::kLinf);
   linf.group_size = 3;
-  EXPECT_THAT(
-      [&] { EvaluateQuality(Wrenches::Ones(6, 16), linf); },
-      ThrowsMessage<InputError>(HasSubstr("16 wrenches are not a multiple of the group size 3")));
+  EXPECT_THAT([&] { EvaluateQuality(Wrenches::Ones(6, 16), linf); },
+              ThrowsMessage<InputError>(
+                  "the L-infinity metric needs whole contacts: 16 wrenches are not a multiple of "
+                  "group_size 3"));
+  linf.group_size = 0;
+  EXPECT_THAT([&] { EvaluateQuality(Wrenches::Ones(6, 16), linf); },
+              ThrowsMessage<InputError>("group_size must be at least 1, got 0"));
   linf.group_size = 8;
   EXPECT_THAT([&] { EvaluateQuality(Wrenches::Ones(6, 32), linf); },
-              ThrowsMessage<InputError>(
-                  HasSubstr("would enumerate 8^4 Minkowski points, more than the limit of 2048")));
+              ThrowsMessage<InputError>("the L-infinity metric would enumerate 8^4 Minkowski "
+                                        "points, more than max_linf_points = 2048"));
   EXPECT_THAT([] { ParseMetric("l2"); },
               ThrowsMessage<InputError>(HasSubstr("unknown metric 'l2' (expected l1 or linf)")));
   EXPECT_THAT(
@@ -377,6 +381,20 @@ TEST(EvaluateQuality, RejectsBadInput) {
       ThrowsMessage<InputError>(HasSubstr("unknown evaluator 'gjk' (expected fast or qhull)")));
   EXPECT_EQ(ParseMetric(MetricName(Metric::kLinf)), Metric::kLinf);
   EXPECT_EQ(ParseEvaluator(EvaluatorName(Evaluator::kQhull)), Evaluator::kQhull);
+}
+
+TEST(QhullQuality, RejectsBadInputInTheWordsOfEvaluateQuality) {
+  EXPECT_THAT([] { QhullQuality(Wrenches(6, 0)); },
+              ThrowsMessage<InputError>("no wrenches (N = 0)"));
+  Wrenches W = Wrenches::Ones(6, 16);
+  W(2, 7) = -std::numeric_limits<double>::infinity();
+  EXPECT_THAT([&] { QhullQuality(W); },
+              ThrowsMessage<InputError>("wrench 7 entry 2 is not finite"));
+  // The columns are read as L1 points whatever the metric: no group layout to check.
+  QualityOptions linf = Reference(Metric::kLinf);
+  linf.group_size = 0;
+  Rng rng(3);
+  EXPECT_TRUE(std::isfinite(QhullQuality(SymmetricPoints(rng, 16, 0.1), linf).q));
 }
 
 TEST(QhullQuality, NeverThrowsOnDegenerateGrasps) {

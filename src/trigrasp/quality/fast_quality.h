@@ -18,8 +18,10 @@ namespace trigrasp {
 // the reference evaluator answers and `degeneracy` starts with "fast evaluator fell back".
 //   W        6 by N wrenches (for kLinf: N / options.group_size contacts, consecutive columns)
 //   options  metric, group_size and cutoff; the evaluator field is ignored
-// Throws InputError for N = 0, non-finite entries, or a kLinf layout error. No limit on the
-// number of Minkowski points (max_linf_points is for the enumerating reference).
+// Throws InputError, in the words of EvaluateQuality (quality.h), for N = 0, a non-finite entry,
+// or (kLinf) group_size < 1 or N not a multiple of it. The Minkowski sum is not enumerated, so
+// max_linf_points does not apply, except to a kLinf fallback: the reference enumerates and
+// refuses more points than that.
 QualityResult FastQuality(const Wrenches& W, const QualityOptions& options = {});
 
 }  // namespace trigrasp

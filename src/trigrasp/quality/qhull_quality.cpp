@@ -14,6 +14,8 @@ extern "C" {
 }
 
 #include "trigrasp/error.h"
+#include "trigrasp/quality/internal/reference_quality.h"
+#include "trigrasp/quality/internal/validate_input.h"
 #include "trigrasp/quality/min_norm_point.h"
 
 namespace trigrasp {
@@ -93,30 +95,41 @@ std::string FirstErrorLine(const std::string& message) {
   return message.substr(start, end == std::string::npos ? std::string::npos : end - start);
 }
 
-void Validate(const Wrenches& W) {
-  if (W.cols() == 0) throw InputError("no wrenches (N = 0)");
-  for (Eigen::Index i = 0; i < W.cols(); ++i) {
-    if (!W.col(i).allFinite()) {
-      throw InputError("wrench " + std::to_string(i) + " has a non-finite entry");
+// The Minkowski sum of the contacts' cones: every choice of one column per group, summed.
+// Refuses (InputError) when there would be more than options.max_linf_points points.
+Wrenches MinkowskiSum(const Wrenches& W, const QualityOptions& options) {
+  const int m = options.group_size;
+  const int n = static_cast<int>(W.cols() / m);
+  long count = 1;
+  bool too_many = false;
+  for (int i = 0; i < n && !too_many; ++i) {
+    if (count > options.max_linf_points / m) {
+      too_many = true;
+    } else {
+      count *= m;
     }
   }
+  if (too_many || count > options.max_linf_points) {
+    throw InputError("the L-infinity metric would enumerate " + std::to_string(m) + "^" +
+                     std::to_string(n) + " Minkowski points, more than max_linf_points = " +
+                     std::to_string(options.max_linf_points));
+  }
+  Wrenches sum(6, count);
+  std::vector<int> choice(n, 0);
+  for (long p = 0; p < count; ++p) {
+    Wrench w = Wrench::Zero();
+    for (int i = 0; i < n; ++i) w += W.col(static_cast<Eigen::Index>(i) * m + choice[i]);
+    sum.col(p) = w;
+    for (int i = n - 1; i >= 0; --i) {  // odometer: the last contact turns fastest
+      if (++choice[i] < m) break;
+      choice[i] = 0;
+    }
+  }
+  return sum;
 }
 
-}  // namespace
-
-int AffineRank(const Wrenches& W, double relative_tolerance) {
-  if (W.cols() <= 1) return 0;
-  const Wrenches centred = W.colwise() - W.rowwise().mean();
-  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(centred).singularValues();
-  if (sigma.size() == 0 || sigma[0] == 0.0) return 0;
-  int rank = 0;
-  for (Eigen::Index i = 0; i < sigma.size(); ++i) rank += sigma[i] > relative_tolerance * sigma[0];
-  return rank;
-}
-
-QualityResult QhullQuality(const Wrenches& W, const QualityOptions& options) {
-  (void)options;
-  Validate(W);
+// QhullQuality without the input check.
+QualityResult HullQuality(const Wrenches& W) {
   QualityResult result;
   result.evaluator = Evaluator::kQhull;
   const double scale = W.colwise().norm().maxCoeff();
@@ -178,4 +191,30 @@ QualityResult QhullQuality(const Wrenches& W, const QualityOptions& options) {
   return result;
 }
 
+}  // namespace
+
+int AffineRank(const Wrenches& W, double relative_tolerance) {
+  if (W.cols() <= 1) return 0;
+  const Wrenches centred = W.colwise() - W.rowwise().mean();
+  const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(centred).singularValues();
+  if (sigma.size() == 0 || sigma[0] == 0.0) return 0;
+  int rank = 0;
+  for (Eigen::Index i = 0; i < sigma.size(); ++i) rank += sigma[i] > relative_tolerance * sigma[0];
+  return rank;
+}
+
+QualityResult QhullQuality(const Wrenches& W, const QualityOptions& options) {
+  (void)options;  // the columns are read as given, as L1 points, whatever options.metric says
+  internal::ValidateQualityInput(W, QualityOptions{});
+  return HullQuality(W);
+}
+
+namespace internal {
+
+QualityResult ReferenceQuality(const Wrenches& W, const QualityOptions& options) {
+  if (options.metric == Metric::kLinf) return HullQuality(MinkowskiSum(W, options));
+  return HullQuality(W);
+}
+
+}  // namespace internal
 }  // namespace trigrasp

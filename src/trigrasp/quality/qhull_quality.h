@@ -22,8 +22,10 @@ int AffineRank(const Wrenches& W, double relative_tolerance = 1e-9);
 //     the separating plane through the nearest point x*, u = -x*/|x*|, offset max_i u . w_i
 //     (u . w <= offset; it equals Q to within 1e-12 max_i |w_i|).
 //   - |Q| at most 1e-12 max_i |w_i| is the boundary: Q = 0 (the facet is still returned).
-// options.cutoff is ignored (the result is always exact). Throws InputError for N = 0 or
-// non-finite entries; std::runtime_error with qhull's message if every qhull attempt fails.
+// options are ignored: the columns are L1 points whatever options.metric says, and the cutoff is
+// not used (the result is always exact). Throws InputError, in the words of EvaluateQuality
+// (quality.h), for N = 0 or a non-finite entry; std::runtime_error with qhull's message if every
+// qhull attempt fails.
 QualityResult QhullQuality(const Wrenches& W, const QualityOptions& options = {});
 
 }  // namespace trigrasp

@@ -63,8 +63,16 @@ struct QualityResult {
   int iterations = 0;  // support queries (fast) / qhull attempts
 };
 
-// Q of the wrenches W (6 by N). Throws InputError for non-finite entries, N = 0, or (kLinf) a
-// column count that is not a multiple of group_size or too many Minkowski points.
+// Q of the wrenches W (6 by N) by options.evaluator. Throws InputError when
+//   N = 0:                            "no wrenches (N = 0)"
+//   an entry is NaN or infinite:      "wrench I entry K is not finite"
+//   kLinf, group_size < 1:            "group_size must be at least 1, got G"
+//   kLinf, N % group_size != 0:       "the L-infinity metric needs whole contacts: N wrenches are
+//                                      not a multiple of group_size G"
+//   kLinf, kQhull (or a fast evaluation that fell back), more than max_linf_points Minkowski
+//   points:                           "the L-infinity metric would enumerate M^n Minkowski points,
+//                                      more than max_linf_points = L"
+// and std::runtime_error with qhull's message if every qhull attempt fails (qhull_quality.h).
 QualityResult EvaluateQuality(const Wrenches& W, const QualityOptions& options = {});
 
 }  // namespace trigrasp
