@@ -69,6 +69,8 @@ void ExpectAgrees(const Wrenches& W, const QualityResult& fast, const QualityRes
   EXPECT_EQ(fast.force_closure, fast.q > 0.0);
   // The seeded sets are all answered by the polytope search itself, without the fallback.
   EXPECT_EQ(fast.evaluator, Evaluator::kFast) << fast.degeneracy;
+  EXPECT_EQ(fast.fallback, QualityFallback::kNone) << fast.degeneracy;
+  EXPECT_EQ(ref.fallback, QualityFallback::kNone);
   EXPECT_FALSE(fast.below_cutoff);
   if (fast.has_facet) {
     // u . w <= offset on the hull, with equality attained, and the offset is Q.
@@ -248,6 +250,79 @@ TEST(FastQuality, AllZeroWrenchesAreLowerDimensionalWithTheOriginInside) {
   EXPECT_EQ(r.q, 0.0);
   EXPECT_FALSE(r.force_closure);
   EXPECT_FALSE(r.has_facet);
+}
+
+// 24 points spread over [-1, 1)^5 and only 3e-9 thick in the sixth coordinate, the origin inside:
+// on this seeded set a new vertex sees a set of facets whose horizon is not a closed ridge cycle
+// (visibility decided within rounding on a slab this thin), so the polytope search gives up and
+// the reference answers. Uniform01 is exact in any standard library, so the set is the same
+// everywhere.
+Wrenches ThinSlab() {
+  Rng rng = StreamRng(27517, 1);
+  Wrenches W(6, 24);
+  for (int i = 0; i < 24; ++i) {
+    for (int k = 0; k < 6; ++k) W(k, i) = 2.0 * Uniform01(rng) - 1.0;
+    W(5, i) *= 3e-9;
+  }
+  return W;
+}
+
+TEST(FastQuality, FallsBackToQhullOnADegeneracyItCannotResolve) {
+  const Wrenches W = ThinSlab();
+  const QualityResult ref = Reference(W);
+  ASSERT_GT(ref.q, 0.0);  // a genuine interior case for qhull, not a lower-dimensional one
+  for (const double cutoff : {-std::numeric_limits<double>::infinity(), 0.0}) {
+    QualityOptions options;
+    options.cutoff = cutoff;
+    const QualityResult fast = FastQuality(W, options);
+    EXPECT_EQ(fast.fallback, QualityFallback::kQhull);
+    EXPECT_EQ(fast.evaluator, Evaluator::kQhull);
+    // The reference's exact answer, whatever the cutoff.
+    EXPECT_EQ(fast.q, ref.q);
+    EXPECT_TRUE(fast.force_closure);
+    EXPECT_FALSE(fast.below_cutoff);
+    EXPECT_EQ(fast.facet_normal, ref.facet_normal);
+    EXPECT_EQ(fast.facets, ref.facets);
+    EXPECT_GT(fast.iterations, ref.iterations);  // the fast search's queries are counted too
+    EXPECT_EQ(fast.degeneracy,
+              "fast evaluator fell back to qhull (horizon is not a closed ridge cycle)");
+    EXPECT_EQ(fast.facet_columns[0], -1);
+  }
+  std::array<int, 6> columns = {0, 0, 0, 0, 0, 0};
+  EXPECT_EQ(internal::FastQualityWithFacet(W, {}, &columns).fallback, QualityFallback::kQhull);
+  EXPECT_EQ(columns, (std::array<int, 6>{-1, -1, -1, -1, -1, -1}));
+  EXPECT_EQ(EvaluateQuality(W).BriefReport(),
+            "q 1.83157e-09 (force closure), qhull (fallback), 15 support queries and qhull "
+            "attempts, 479 facets; fast evaluator fell back to qhull (horizon is not a closed "
+            "ridge cycle)");
+}
+
+TEST(QualityResult, BriefReportSaysHowItEnded) {
+  Wrenches W(6, 12);
+  W << Eigen::Matrix<double, 6, 6>::Identity(), -Eigen::Matrix<double, 6, 6>::Identity();
+  EXPECT_EQ(FastQuality(W).BriefReport(),
+            "q 0.408248 (force closure), fast, 18 support queries, 95 facets");
+  QualityOptions reference;
+  reference.evaluator = Evaluator::kQhull;
+  EXPECT_EQ(EvaluateQuality(W, reference).BriefReport(),
+            "q 0.408248 (force closure), qhull, 1 qhull attempt, 64 facets");
+  QualityOptions cutoff;
+  cutoff.cutoff = 2.0;  // the first support value, 1, is below it
+  EXPECT_EQ(FastQuality(W, cutoff).BriefReport(),
+            "q <= 1 (below the cutoff), fast, 1 support query, 0 facets");
+  W.row(0).array() += 2.0;  // the origin is outside, at distance 1
+  EXPECT_EQ(FastQuality(W).BriefReport(),
+            "q -1 (not in force closure), fast, 2 support queries, 0 facets");
+  EXPECT_EQ(FastQuality(Wrenches::Zero(6, 3)).BriefReport(),
+            "q 0 (not in force closure), fast, 0 support queries, 0 facets; lower-dimensional "
+            "hull (rank 0)");
+  W.row(0).setZero();  // flat in the first coordinate, the origin in the flat hull
+  EXPECT_EQ(FastQuality(W).BriefReport(),
+            "q 0 (not in force closure), fast, 3 support queries, 0 facets; lower-dimensional "
+            "hull (rank < 6)");
+  EXPECT_EQ(EvaluateQuality(W, reference).BriefReport(),
+            "q 0 (not in force closure), qhull, 0 qhull attempts, 0 facets; lower-dimensional "
+            "hull (rank 5)");
 }
 
 TEST(FastQualityWithFacet, GivesFastQualitysResultAndTheNearestFacetsColumns) {

@@ -134,7 +134,7 @@ class AgreementTally {
     qhull_us_.push_back(t2 - t1);
     const double diff = std::abs(fast.q - ref.q);
     max_diff_ = std::max(max_diff_, std::isfinite(diff) ? diff : 1e300);
-    fallbacks_ += fast.degeneracy.rfind("fast evaluator fell back", 0) == 0;
+    fallbacks_ += fast.fallback == QualityFallback::kQhull;
     force_closure_ += ref.q > 0;
     lower_dimensional_ += fast.degeneracy.find("lower-dimensional") != std::string::npos;
     sign_mismatch_ += (fast.q > 0) != (ref.q > 0);

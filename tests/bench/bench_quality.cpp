@@ -70,8 +70,8 @@ void BM_Quality(benchmark::State& state, Evaluator evaluator, Metric metric, boo
     const QualityResult r = EvaluateQuality(grasps[i++ % grasps.size()], options);
     benchmark::DoNotOptimize(r.q);
     closures += r.force_closure;
-    retries += r.degeneracy.find("retried") != std::string::npos ||
-               r.degeneracy.find("fell back") != std::string::npos;
+    retries +=
+        r.fallback != QualityFallback::kNone || r.degeneracy.find("retried") != std::string::npos;
     ++evaluations;
     ran = EvaluatorName(r.evaluator);
   }

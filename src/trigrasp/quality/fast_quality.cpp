@@ -142,6 +142,7 @@ QualityResult FastQualityWithFacet(const Wrenches& W, const QualityOptions& opti
   // The reference answers exactly; the cutoff is not used there, so the result is the same with
   // and without one.
   QualityResult exact = ReferenceQuality(W, options);
+  exact.fallback = QualityFallback::kQhull;
   exact.degeneracy = "fast evaluator fell back to qhull (" + result.degeneracy + ")" +
                      (exact.degeneracy.empty() ? "" : "; " + exact.degeneracy);
   exact.iterations += result.iterations;

@@ -14,8 +14,9 @@ namespace trigrasp {
 // queries gives -dist(0, hull); inside, an expanding polytope grows from the final simplex
 // towards the facet nearest the origin, with the facet offsets as lower bounds and h as upper
 // bounds, and stops when both agree. The facet and cutoff conventions are those of quality.h.
-// If the polytope search meets a degeneracy it cannot resolve (rare; counted by the benchmark),
-// the reference evaluator answers and `degeneracy` starts with "fast evaluator fell back".
+// If a stage meets a degeneracy it cannot resolve (rare; counted by the benchmark), the reference
+// evaluator answers: fallback is then QualityFallback::kQhull, evaluator kQhull, and degeneracy
+// says what was met ("fast evaluator fell back to qhull (...)").
 //   W        6 by N wrenches (for kLinf: N / options.group_size contacts, consecutive columns)
 //   options  metric, group_size and cutoff; the evaluator field is ignored
 // Throws InputError, in the words of EvaluateQuality (quality.h), for N = 0, a non-finite entry,

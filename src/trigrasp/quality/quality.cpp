@@ -1,5 +1,6 @@
 #include "trigrasp/quality/quality.h"
 
+#include <cstdio>
 #include <string>
 
 #include "trigrasp/error.h"
@@ -39,6 +40,28 @@ Evaluator ParseEvaluator(const std::string& name) {
   if (name == "fast") return Evaluator::kFast;
   if (name == "qhull") return Evaluator::kQhull;
   throw InputError("unknown evaluator '" + name + "' (expected fast or qhull)");
+}
+
+std::string QualityResult::BriefReport() const {
+  const auto count = [](int n, const char* one, const char* many) {
+    return std::to_string(n) + " " + (n == 1 ? one : many);
+  };
+  char number[32];
+  std::snprintf(number, sizeof number, "%.6g", q);
+  std::string text = below_cutoff    ? std::string("q <= ") + number + " (below the cutoff)"
+                     : force_closure ? std::string("q ") + number + " (force closure)"
+                                     : std::string("q ") + number + " (not in force closure)";
+  text += std::string(", ") + EvaluatorName(evaluator);
+  if (fallback == QualityFallback::kQhull) {
+    text += " (fallback), " + std::to_string(iterations) + " support queries and qhull attempts";
+  } else if (evaluator == Evaluator::kFast) {
+    text += ", " + count(iterations, "support query", "support queries");
+  } else {
+    text += ", " + count(iterations, "qhull attempt", "qhull attempts");
+  }
+  text += ", " + count(facets, "facet", "facets");
+  if (!degeneracy.empty()) text += "; " + degeneracy;
+  return text;
 }
 
 QualityResult EvaluateQuality(const Wrenches& W, const QualityOptions& options) {

@@ -30,8 +30,8 @@ struct QualityOptions {
   Evaluator evaluator = Evaluator::kFast;
   // kLinf only: the wrenches come in consecutive groups of this many columns, one group a contact.
   int group_size = 8;
-  // kLinf with the qhull reference only (the fast evaluator never enumerates): refuse
-  // (InputError) when the Minkowski sum would have more points than this. qhull takes about
+  // kLinf with the qhull reference only (the fast evaluator enumerates only when it falls back):
+  // refuse (InputError) when the Minkowski sum would have more points than this. qhull takes about
   // 2 minutes on the 8^4 = 4096 points of 4 contacts x 8 edges, so the default stops below.
   long max_linf_points = 2048;
   // When finite, the evaluator may stop as soon as it has proved Q < cutoff; it then returns
@@ -40,14 +40,22 @@ struct QualityOptions {
   double cutoff = -std::numeric_limits<double>::infinity();
 };
 
+// Whether the evaluator asked for gave the answer.
+enum class QualityFallback {
+  kNone,   // it did
+  kQhull,  // the fast evaluator met a degeneracy it could not resolve and the qhull reference
+           // answered (exactly; evaluator says kQhull, degeneracy says what was met)
+};
+
 struct QualityResult {
   // Ferrari-Canny Q (design.md): the radius of the largest origin-centred ball inside the hull
   // when the origin is interior; minus the distance from the origin to the hull otherwise; 0 on
   // the boundary or for a lower-dimensional hull containing the origin.
   double q = std::numeric_limits<double>::quiet_NaN();
-  bool force_closure = false;  // q > 0
-  bool below_cutoff = false;   // see QualityOptions::cutoff
-  Evaluator evaluator = Evaluator::kFast;
+  bool force_closure = false;              // q > 0
+  bool below_cutoff = false;               // see QualityOptions::cutoff
+  Evaluator evaluator = Evaluator::kFast;  // the one that answered
+  QualityFallback fallback = QualityFallback::kNone;
   // The facet nearest the origin (interior case) or the separating plane through the nearest
   // point (exterior case): unit normal u and offset d, with u . w <= d on the hull. Valid when
   // has_facet; not set for below_cutoff results or lower-dimensional hulls.
@@ -56,11 +64,21 @@ struct QualityResult {
   double facet_offset = 0.0;
   // kL1 with the fast evaluator, interior case: the columns of W at the six vertices of that
   // facet, so a caller can follow the same facet when some wrenches move; -1 when unknown.
+  // Leaving the public result: internal::FastQualityWithFacet gives the same columns.
   std::array<int, 6> facet_columns = {-1, -1, -1, -1, -1, -1};
-  // Empty, or what was met: e.g. "lower-dimensional hull (rank 5)", "qhull retried with QJ".
+  // Empty, or what was met: e.g. "lower-dimensional hull (rank 5)", "qhull retried with QJ",
+  // "fast evaluator fell back to qhull (horizon is not a closed ridge cycle)".
   std::string degeneracy;
   int facets = 0;      // facets built (qhull) or polytope facets created (fast)
-  int iterations = 0;  // support queries (fast) / qhull attempts
+  int iterations = 0;  // support queries (fast) / qhull attempts; their sum after a fallback
+
+  // One line: Q and how it ended, the evaluator and its counts, then the degeneracy if any, e.g.
+  //   "q 0.408248 (force closure), fast, 19 support queries, 83 facets"
+  //   "q <= -0.0123 (below the cutoff), fast, 3 support queries, 0 facets"
+  //   "q 0 (not in force closure), qhull, 0 qhull attempts, 0 facets; lower-dimensional hull
+  //    (rank 5)"
+  // and after a fallback "..., qhull (fallback), 15 support queries and qhull attempts, ...".
+  std::string BriefReport() const;
 };
 
 // Q of the wrenches W (6 by N) by options.evaluator. Throws InputError when
