@@ -6,9 +6,13 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "trigrasp/error.h"
+#include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/quality/internal/support.h"
+#include "trigrasp/quality/internal/support_min_norm_point.h"
 #include "trigrasp/random.h"
 
 namespace trigrasp {
@@ -187,6 +191,79 @@ TEST(MinNormPoint, ScalesWithThePoints) {
   for (double k : {1e-6, 1e-3, 1e3, 1e6}) {
     EXPECT_NEAR(MinNormPoint(k * P).distance, k * d, 1e-11 * k * d);
   }
+}
+
+// MinNormPoint is the independent oracle of the fast evaluator's first stage, Wolfe's algorithm
+// on support queries (internal/support_min_norm_point.h): on the same hull, given as explicit
+// points here and as a support function there, both find the same nearest distance, and when
+// the origin is inside, the support-query version hands on a simplex of hull points around it.
+template <class Support>
+void ExpectSameNearestPoint(const Support& support, const Points& hull_points, double scale,
+                            int* outside, int* inside, const std::string& what) {
+  const MinNormPointResult oracle = MinNormPoint(hull_points);
+  using End = internal::SupportMinNormResult::End;
+  const internal::SupportMinNormResult r = internal::SupportMinNormPoint(
+      support, Vector6d::UnitX(), scale, -std::numeric_limits<double>::infinity());
+  ASSERT_NE(r.end, End::kFailed) << what << ": " << r.failure;
+  ASSERT_NE(r.end, End::kBelowCutoff) << what;
+  if (r.end == End::kOutside) {
+    EXPECT_FALSE(oracle.origin_inside) << what;
+    EXPECT_NEAR(-r.value, oracle.distance, 1e-10 * scale) << what;
+    EXPECT_LT((r.direction + oracle.point / oracle.distance).norm(), 1e-6) << what;
+    ++*outside;
+    return;
+  }
+  EXPECT_LE(oracle.distance, 1e-10 * scale) << what;
+  ++*inside;
+  if (r.end != End::kFullSimplex) return;  // lower-dimensional: no simplex
+  ASSERT_EQ(r.simplex.cols(), 7) << what;
+  const Points simplex = r.simplex;
+  EXPECT_LE(MinNormPoint(simplex).distance, 1e-10 * scale) << what;
+  const Eigen::Matrix<double, 6, 6> edges = simplex.rightCols<6>().colwise() - simplex.col(0);
+  EXPECT_GT(std::abs(edges.determinant()), 0.0) << what;
+}
+
+TEST(MinNormPoint, IsTheOracleOfTheSupportQueryVersionOnPointSets) {
+  Rng rng(11);
+  int outside = 0, inside = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const Points P = trial % 2 == 0
+                         ? RandomPoints(rng, 7 + UniformInt(rng, 25), 6, 0.4 * (trial % 7))
+                         : SymmetricPoints(rng, 8 + UniformInt(rng, 20), 0.8);
+    const Wrenches W = P;
+    ExpectSameNearestPoint(internal::L1Support{W}, P, P.colwise().norm().maxCoeff(), &outside,
+                           &inside, "trial " + std::to_string(trial));
+  }
+  EXPECT_GT(outside, 150);
+  EXPECT_GT(inside, 150);
+}
+
+TEST(MinNormPoint, IsTheOracleOfTheSupportQueryVersionOnMinkowskiSums) {
+  // L-infinity: the support query sums the contacts' supports; the oracle gets the 3^4 points.
+  Rng rng(12);
+  int outside = 0, inside = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<Contact> contacts(4);
+    for (Contact& c : contacts) {
+      Eigen::Vector3d v;
+      for (int k = 0; k < 3; ++k) v(k) = StandardNormal(rng);
+      c.p = c.n_out = v.normalized();
+    }
+    GraspModel model;
+    model.mu = 0.2 + 0.8 * Uniform01(rng);
+    model.cone_edges = 3;
+    const Wrenches W = ContactWrenches(contacts, model);
+    double scale = 0.0;
+    for (int c = 0; c < 4; ++c) scale += W.middleCols(3 * c, 3).colwise().norm().maxCoeff();
+    Points sum(6, 81);
+    for (int p = 0; p < 81; ++p) {
+      sum.col(p) = W.col(p % 3) + W.col(3 + p / 3 % 3) + W.col(6 + p / 9 % 3) + W.col(9 + p / 27);
+    }
+    ExpectSameNearestPoint(internal::LinfSupport{W, 3}, sum, scale, &outside, &inside,
+                           "trial " + std::to_string(trial));
+  }
+  EXPECT_GT(outside, 20);
+  EXPECT_GT(inside, 20);
 }
 
 TEST(MinNormPoint, RejectsEmptyAndNonFiniteInput) {

@@ -1,5 +1,12 @@
 #pragma once
 
+// Wolfe's minimum-norm point on explicit points. The fast evaluator has its own Wolfe, driven by
+// support queries (internal/support_min_norm_point.h); this one is kept as a separate, independent
+// implementation on purpose: it is the tests' oracle for that one (min_norm_point_test.cpp checks
+// the two against each other, and this one against brute force), and the qhull reference uses it
+// for the distance to a hull that does not contain the origin. Sharing code between the two would
+// let one bug pass both.
+
 #include <Eigen/Core>
 #include <vector>
 
