@@ -353,6 +353,17 @@ TEST(FastQualityWithFacet, GivesFastQualitysResultAndTheNearestFacetsColumns) {
   EXPECT_GT(with_columns, 20);
 }
 
+TEST(FastQualityWithFacetDeathTest, UncheckedInputIsTheCallersInvariant) {
+  // No validation, but a layout that would read outside W or loop forever aborts.
+  EXPECT_DEATH(internal::FastQualityWithFacet(Wrenches(6, 0), {}, nullptr),
+               "needs input that ValidateQualityInput accepts");
+  QualityOptions linf;
+  linf.metric = Metric::kLinf;
+  linf.group_size = 0;
+  EXPECT_DEATH(internal::FastQualityWithFacet(Wrenches::Ones(6, 8), linf, nullptr),
+               "needs input that ValidateQualityInput accepts");
+}
+
 TEST(FastQuality, RejectsBadInputInTheWordsOfEvaluateQuality) {
   EXPECT_THAT([] { FastQuality(Wrenches(6, 0)); },
               testing::ThrowsMessage<InputError>("no wrenches (N = 0)"));

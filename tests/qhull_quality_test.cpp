@@ -1,3 +1,5 @@
+// Longer than one room on purpose: the brute-force oracles (BruteForceQ over every 6-subset,
+// BruteForceDistance over every affinely independent subset) live next to the tests they judge.
 #include "trigrasp/quality/qhull_quality.h"
 
 #include <gmock/gmock.h>
