@@ -15,7 +15,7 @@ enum class Metric {
 };
 
 enum class Evaluator {
-  kFast,   // exact support-function search (GJK outside, expanding polytope inside); default
+  kFast,   // exact support-function search (Wolfe outside, expanding polytope inside); default
   kQhull,  // reference: the full hull with reentrant qhull
 };
 
@@ -73,7 +73,7 @@ struct QualityResult {
   int iterations = 0;  // support queries (fast) / qhull attempts; their sum after a fallback
 
   // One line: Q and how it ended, the evaluator and its counts, then the degeneracy if any, e.g.
-  //   "q 0.408248 (force closure), fast, 19 support queries, 83 facets"
+  //   "q 0.408248 (force closure), fast, 18 support queries, 95 facets"
   //   "q <= -0.0123 (below the cutoff), fast, 3 support queries, 0 facets"
   //   "q 0 (not in force closure), qhull, 0 qhull attempts, 0 facets; lower-dimensional hull
   //    (rank 5)"
