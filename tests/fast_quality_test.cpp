@@ -4,12 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
 
 #include "trigrasp/error.h"
 #include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/quality/internal/fast_evaluation.h"
+#include "trigrasp/quality/internal/support.h"
 #include "trigrasp/quality/qhull_quality.h"
 #include "trigrasp/quality/quality.h"
 #include "trigrasp/random.h"
@@ -66,11 +69,13 @@ void ExpectAgrees(const Wrenches& W, const QualityResult& fast, const QualityRes
   EXPECT_EQ(fast.force_closure, fast.q > 0.0);
   // The seeded sets are all answered by the polytope search itself, without the fallback.
   EXPECT_EQ(fast.evaluator, Evaluator::kFast) << fast.degeneracy;
+  EXPECT_EQ(fast.fallback, QualityFallback::kNone) << fast.degeneracy;
+  EXPECT_EQ(ref.fallback, QualityFallback::kNone);
   EXPECT_FALSE(fast.below_cutoff);
   if (fast.has_facet) {
     // u . w <= offset on the hull, with equality attained, and the offset is Q.
     EXPECT_NEAR(fast.facet_normal.norm(), 1.0, 1e-12);
-    const double support = SupportUpperBound(W, fast.facet_normal);
+    const double support = internal::SupportValue(W, fast.facet_normal, Metric::kL1, 8);
     EXPECT_NEAR(support, fast.facet_offset, 1e-9);
     EXPECT_NEAR(fast.facet_offset, fast.q, 1e-9);
   }
@@ -247,17 +252,143 @@ TEST(FastQuality, AllZeroWrenchesAreLowerDimensionalWithTheOriginInside) {
   EXPECT_FALSE(r.has_facet);
 }
 
-TEST(FastQuality, RejectsBadInput) {
-  EXPECT_THROW(FastQuality(Wrenches(6, 0)), InputError);
+// 24 points spread over [-1, 1)^5 and only 3e-9 thick in the sixth coordinate, the origin inside:
+// on this seeded set a new vertex sees a set of facets whose horizon is not a closed ridge cycle
+// (visibility decided within rounding on a slab this thin), so the polytope search gives up and
+// the reference answers. Uniform01 is exact in any standard library, so the set is the same
+// everywhere.
+Wrenches ThinSlab() {
+  Rng rng = StreamRng(27517, 1);
+  Wrenches W(6, 24);
+  for (int i = 0; i < 24; ++i) {
+    for (int k = 0; k < 6; ++k) W(k, i) = 2.0 * Uniform01(rng) - 1.0;
+    W(5, i) *= 3e-9;
+  }
+  return W;
+}
+
+TEST(FastQuality, FallsBackToQhullOnADegeneracyItCannotResolve) {
+  const Wrenches W = ThinSlab();
+  const QualityResult ref = Reference(W);
+  ASSERT_GT(ref.q, 0.0);  // a genuine interior case for qhull, not a lower-dimensional one
+  for (const double cutoff : {-std::numeric_limits<double>::infinity(), 0.0}) {
+    QualityOptions options;
+    options.cutoff = cutoff;
+    const QualityResult fast = FastQuality(W, options);
+    EXPECT_EQ(fast.fallback, QualityFallback::kQhull);
+    EXPECT_EQ(fast.evaluator, Evaluator::kQhull);
+    // The reference's exact answer, whatever the cutoff.
+    EXPECT_EQ(fast.q, ref.q);
+    EXPECT_TRUE(fast.force_closure);
+    EXPECT_FALSE(fast.below_cutoff);
+    EXPECT_EQ(fast.facet_normal, ref.facet_normal);
+    EXPECT_EQ(fast.facets, ref.facets);
+    EXPECT_GT(fast.iterations, ref.iterations);  // the fast search's queries are counted too
+    EXPECT_EQ(fast.degeneracy,
+              "fast evaluator fell back to qhull (horizon is not a closed ridge cycle)");
+    EXPECT_EQ(fast.facet_columns[0], -1);
+  }
+  std::array<int, 6> columns = {0, 0, 0, 0, 0, 0};
+  EXPECT_EQ(internal::FastQualityWithFacet(W, {}, &columns).fallback, QualityFallback::kQhull);
+  EXPECT_EQ(columns, (std::array<int, 6>{-1, -1, -1, -1, -1, -1}));
+  EXPECT_EQ(EvaluateQuality(W).BriefReport(),
+            "q 1.83157e-09 (force closure), qhull (fallback), 15 support queries and qhull "
+            "attempts, 479 facets; fast evaluator fell back to qhull (horizon is not a closed "
+            "ridge cycle)");
+}
+
+TEST(QualityResult, BriefReportSaysHowItEnded) {
+  Wrenches W(6, 12);
+  W << Eigen::Matrix<double, 6, 6>::Identity(), -Eigen::Matrix<double, 6, 6>::Identity();
+  EXPECT_EQ(FastQuality(W).BriefReport(),
+            "q 0.408248 (force closure), fast, 18 support queries, 95 facets");
+  QualityOptions reference;
+  reference.evaluator = Evaluator::kQhull;
+  EXPECT_EQ(EvaluateQuality(W, reference).BriefReport(),
+            "q 0.408248 (force closure), qhull, 1 qhull attempt, 64 facets");
+  QualityOptions cutoff;
+  cutoff.cutoff = 2.0;  // the first support value, 1, is below it
+  EXPECT_EQ(FastQuality(W, cutoff).BriefReport(),
+            "q <= 1 (below the cutoff), fast, 1 support query, 0 facets");
+  W.row(0).array() += 2.0;  // the origin is outside, at distance 1
+  EXPECT_EQ(FastQuality(W).BriefReport(),
+            "q -1 (not in force closure), fast, 2 support queries, 0 facets");
+  EXPECT_EQ(FastQuality(Wrenches::Zero(6, 3)).BriefReport(),
+            "q 0 (not in force closure), fast, 0 support queries, 0 facets; lower-dimensional "
+            "hull (rank 0)");
+  W.row(0).setZero();  // flat in the first coordinate, the origin in the flat hull
+  EXPECT_EQ(FastQuality(W).BriefReport(),
+            "q 0 (not in force closure), fast, 3 support queries, 0 facets; lower-dimensional "
+            "hull (rank < 6)");
+  EXPECT_EQ(EvaluateQuality(W, reference).BriefReport(),
+            "q 0 (not in force closure), qhull, 0 qhull attempts, 0 facets; lower-dimensional "
+            "hull (rank 5)");
+}
+
+TEST(FastQualityWithFacet, GivesFastQualitysResultAndTheNearestFacetsColumns) {
+  Rng rng = StreamRng(6, 7);
+  int with_columns = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Wrenches W = RandomGrasp(rng, 3 + trial % 3, 4 + trial % 5, trial % 2 == 1);
+    QualityOptions options;
+    options.metric = trial % 4 == 3 ? Metric::kLinf : Metric::kL1;
+    options.group_size = 4 + trial % 5;
+    const QualityResult checked = FastQuality(W, options);
+    std::array<int, 6> columns = {7, 7, 7, 7, 7, 7};  // overwritten in every case
+    const QualityResult r = internal::FastQualityWithFacet(W, options, &columns);
+    EXPECT_EQ(r.q, checked.q);
+    EXPECT_EQ(r.facet_normal, checked.facet_normal);
+    EXPECT_EQ(r.iterations, checked.iterations);
+    EXPECT_EQ(columns, r.facet_columns);
+    if (options.metric == Metric::kL1 && r.q > 0.0) {
+      // Interior: the six columns are distinct and on the facet's plane (ExpectAgrees).
+      ASSERT_GE(columns[0], 0);
+      ExpectAgrees(W, r, Reference(W));
+      ++with_columns;
+    } else if (options.metric == Metric::kLinf || r.q < 0.0) {
+      // L-infinity (a vertex is a sum of columns) or outside: unknown.
+      EXPECT_EQ(columns, (std::array<int, 6>{-1, -1, -1, -1, -1, -1}));
+    }
+  }
+  EXPECT_GT(with_columns, 20);
+}
+
+TEST(FastQualityWithFacetDeathTest, UncheckedInputIsTheCallersInvariant) {
+  // No validation, but a layout that would read outside W or loop forever aborts.
+  EXPECT_DEATH(internal::FastQualityWithFacet(Wrenches(6, 0), {}, nullptr),
+               "needs input that ValidateQualityInput accepts");
+  QualityOptions linf;
+  linf.metric = Metric::kLinf;
+  linf.group_size = 0;
+  EXPECT_DEATH(internal::FastQualityWithFacet(Wrenches::Ones(6, 8), linf, nullptr),
+               "needs input that ValidateQualityInput accepts");
+}
+
+TEST(FastQuality, RejectsBadInputInTheWordsOfEvaluateQuality) {
+  EXPECT_THAT([] { FastQuality(Wrenches(6, 0)); },
+              testing::ThrowsMessage<InputError>("no wrenches (N = 0)"));
   Wrenches W = Wrenches::Ones(6, 8);
   W(3, 5) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THAT([&] { FastQuality(W); },
-              testing::ThrowsMessage<InputError>(testing::HasSubstr("non-finite")));
+              testing::ThrowsMessage<InputError>("wrench 5 entry 3 is not finite"));
   QualityOptions options;
   options.metric = Metric::kLinf;
   options.group_size = 3;
   EXPECT_THAT([&] { FastQuality(Wrenches::Ones(6, 8), options); },
-              testing::ThrowsMessage<InputError>(testing::HasSubstr("group_size 3")));
+              testing::ThrowsMessage<InputError>("the L-infinity metric needs whole contacts: 8 "
+                                                 "wrenches are not a multiple of group_size 3"));
+  options.group_size = -2;
+  EXPECT_THAT([&] { FastQuality(Wrenches::Ones(6, 8), options); },
+              testing::ThrowsMessage<InputError>("group_size must be at least 1, got -2"));
+  // The same words through EvaluateQuality, which checks once and calls the unchecked evaluator.
+  EXPECT_THAT([&] { EvaluateQuality(W); },
+              testing::ThrowsMessage<InputError>("wrench 5 entry 3 is not finite"));
+  // The fast evaluator never enumerates the Minkowski sum: max_linf_points does not apply.
+  options.group_size = 8;
+  options.max_linf_points = 1;
+  Rng rng = StreamRng(6, 6);
+  const Wrenches grasp = RandomGrasp(rng, 4, 8, false);
+  EXPECT_TRUE(std::isfinite(FastQuality(grasp, options).q));
 }
 
 }  // namespace

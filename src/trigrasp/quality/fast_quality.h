@@ -14,16 +14,15 @@ namespace trigrasp {
 // queries gives -dist(0, hull); inside, an expanding polytope grows from the final simplex
 // towards the facet nearest the origin, with the facet offsets as lower bounds and h as upper
 // bounds, and stops when both agree. The facet and cutoff conventions are those of quality.h.
-// If the polytope search meets a degeneracy it cannot resolve (rare; counted by the benchmark),
-// the reference evaluator answers and `degeneracy` starts with "fast evaluator fell back".
+// If a stage meets a degeneracy it cannot resolve (rare; counted by the benchmark), the reference
+// evaluator answers: fallback is then QualityFallback::kQhull, evaluator kQhull, and degeneracy
+// says what was met ("fast evaluator fell back to qhull (...)").
 //   W        6 by N wrenches (for kLinf: N / options.group_size contacts, consecutive columns)
 //   options  metric, group_size and cutoff; the evaluator field is ignored
-// Throws InputError for N = 0, non-finite entries, or a kLinf layout error. No limit on the
-// number of Minkowski points (max_linf_points is for the enumerating reference).
+// Throws InputError, in the words of EvaluateQuality (quality.h), for N = 0, a non-finite entry,
+// or (kLinf) group_size < 1 or N not a multiple of it. The Minkowski sum is not enumerated, so
+// max_linf_points does not apply, except to a kLinf fallback: the reference enumerates and
+// refuses more points than that.
 QualityResult FastQuality(const Wrenches& W, const QualityOptions& options = {});
-
-// h(u) for a unit direction u: an upper bound on Q (design.md, "Measured facts") for any unit u,
-// the cheap test behind exact pruning. Same metric and group layout as FastQuality; no checks.
-double SupportUpperBound(const Wrenches& W, const Wrench& u, const QualityOptions& options = {});
 
 }  // namespace trigrasp
