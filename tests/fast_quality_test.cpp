@@ -80,14 +80,16 @@ void ExpectAgrees(const Wrenches& W, const QualityResult& fast, const QualityRes
     EXPECT_NEAR(fast.facet_offset, fast.q, 1e-9);
   }
   // When the columns at the facet's vertices are given, they lie on its plane and are distinct.
-  if (fast.facet_columns[0] >= 0) {
+  std::array<int, 6> columns;
+  internal::FastQualityWithFacet(W, {}, &columns);
+  if (columns[0] >= 0) {
     ASSERT_TRUE(fast.has_facet);
     for (int k = 0; k < 6; ++k) {
-      const int c = fast.facet_columns[k];
+      const int c = columns[k];
       ASSERT_GE(c, 0);
       ASSERT_LT(c, W.cols());
       EXPECT_NEAR(fast.facet_normal.dot(W.col(c)), fast.facet_offset, 1e-9);
-      for (int j = 0; j < k; ++j) EXPECT_NE(fast.facet_columns[j], c);
+      for (int j = 0; j < k; ++j) EXPECT_NE(columns[j], c);
     }
   }
 }
@@ -104,7 +106,9 @@ TEST(FastQuality, AgreesWithQhullOnRandomSphereAndCubeGrasps) {
     ExpectAgrees(W, fast, ref);
     // Interior L1 answers name the six columns of the nearest facet (the planner follows them).
     if (fast.q > 0.0) {
-      EXPECT_GE(fast.facet_columns[0], 0);
+      std::array<int, 6> columns;
+      internal::FastQualityWithFacet(W, {}, &columns);
+      EXPECT_GE(columns[0], 0);
     }
     (ref.q > 0 ? inside : outside) += 1;
   }
@@ -286,10 +290,11 @@ TEST(FastQuality, FallsBackToQhullOnADegeneracyItCannotResolve) {
     EXPECT_GT(fast.iterations, ref.iterations);  // the fast search's queries are counted too
     EXPECT_EQ(fast.degeneracy,
               "fast evaluator fell back to qhull (horizon is not a closed ridge cycle)");
-    EXPECT_EQ(fast.facet_columns[0], -1);
   }
   std::array<int, 6> columns = {0, 0, 0, 0, 0, 0};
   EXPECT_EQ(internal::FastQualityWithFacet(W, {}, &columns).fallback, QualityFallback::kQhull);
+  // The reference answered: no polytope facet to follow.
+  EXPECT_EQ(columns, (std::array<int, 6>{-1, -1, -1, -1, -1, -1}));
   EXPECT_EQ(columns, (std::array<int, 6>{-1, -1, -1, -1, -1, -1}));
   EXPECT_EQ(EvaluateQuality(W).BriefReport(),
             "q 1.83157e-09 (force closure), qhull (fallback), 15 support queries and qhull "
@@ -334,12 +339,12 @@ TEST(FastQualityWithFacet, GivesFastQualitysResultAndTheNearestFacetsColumns) {
     options.metric = trial % 4 == 3 ? Metric::kLinf : Metric::kL1;
     options.group_size = 4 + trial % 5;
     const QualityResult checked = FastQuality(W, options);
-    std::array<int, 6> columns = {7, 7, 7, 7, 7, 7};  // overwritten in every case
+    std::array<int, 6> columns = {-7, -7, -7, -7, -7, -7};  // overwritten in every case
     const QualityResult r = internal::FastQualityWithFacet(W, options, &columns);
     EXPECT_EQ(r.q, checked.q);
     EXPECT_EQ(r.facet_normal, checked.facet_normal);
     EXPECT_EQ(r.iterations, checked.iterations);
-    EXPECT_EQ(columns, r.facet_columns);
+    EXPECT_NE(columns[0], -7);
     if (options.metric == Metric::kL1 && r.q > 0.0) {
       // Interior: the six columns are distinct and on the facet's plane (ExpectAgrees).
       ASSERT_GE(columns[0], 0);

@@ -135,10 +135,9 @@ QualityResult FastQualityWithFacet(const Wrenches& W, const QualityOptions& opti
           ? Search(LinfSupport{W, options.group_size}, start, options.cutoff, &columns, &failed)
           : Search(L1Support{W}, start, options.cutoff, &columns, &failed);
   if (facet_columns != nullptr) *facet_columns = columns;
-  if (!failed) {
-    result.facet_columns = columns;  // the public field, until the planner reads *facet_columns
-    return result;
-  }
+  if (!failed) return result;
+  // The reference answered: there is no polytope facet to follow.
+  if (facet_columns != nullptr) facet_columns->fill(-1);
   // The reference answers exactly; the cutoff is not used there, so the result is the same with
   // and without one.
   QualityResult exact = ReferenceQuality(W, options);

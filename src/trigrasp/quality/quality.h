@@ -62,10 +62,6 @@ struct QualityResult {
   bool has_facet = false;
   Wrench facet_normal = Wrench::Zero();
   double facet_offset = 0.0;
-  // kL1 with the fast evaluator, interior case: the columns of W at the six vertices of that
-  // facet, so a caller can follow the same facet when some wrenches move; -1 when unknown.
-  // Leaving the public result: internal::FastQualityWithFacet gives the same columns.
-  std::array<int, 6> facet_columns = {-1, -1, -1, -1, -1, -1};
   // Empty, or what was met: e.g. "lower-dimensional hull (rank 5)", "qhull retried with QJ",
   // "fast evaluator fell back to qhull (horizon is not a closed ridge cycle)".
   std::string degeneracy;

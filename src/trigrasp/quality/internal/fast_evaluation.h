@@ -19,7 +19,6 @@ namespace trigrasp::internal {
 //                  (kL1, interior case), so a caller can follow that facet when some wrenches
 //                  move; -1 each when unknown (kLinf, outside, lower-dimensional, below the
 //                  cutoff, or answered by the fallback).
-// The result's public facet_columns field is filled with the same columns for now.
 QualityResult FastQualityWithFacet(const Wrenches& W, const QualityOptions& options,
                                    std::array<int, 6>* facet_columns);
 

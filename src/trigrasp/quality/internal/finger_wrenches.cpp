@@ -1,5 +1,8 @@
 #include "trigrasp/quality/internal/finger_wrenches.h"
 
+#include "trigrasp/quality/internal/fast_evaluation.h"
+#include "trigrasp/quality/internal/reference_quality.h"
+
 namespace trigrasp::internal {
 
 FingerWrenches::FingerWrenches(int fingers, int m, Metric metric, Evaluator evaluator)
@@ -27,10 +30,14 @@ double FingerWrenches::SupportWith(int finger, const Wrenches& block, const Wren
 }
 
 QualityResult FingerWrenches::Evaluate(double cutoff, std::array<int, 6>* facet_columns) const {
+  // The blocks are the wrenches of contacts and a model that the planner validated once at its
+  // boundary, so the evaluators are called without checking them again.
   quality_.cutoff = cutoff;
-  QualityResult r = EvaluateQuality(W_, quality_);
-  if (facet_columns != nullptr) *facet_columns = r.facet_columns;
-  return r;
+  if (quality_.evaluator == Evaluator::kFast) {
+    return FastQualityWithFacet(W_, quality_, facet_columns);
+  }
+  if (facet_columns != nullptr) facet_columns->fill(-1);
+  return ReferenceQuality(W_, quality_);
 }
 
 }  // namespace trigrasp::internal
