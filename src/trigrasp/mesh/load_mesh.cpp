@@ -6,7 +6,6 @@
 #include <CGAL/IO/PLY.h>
 #include <CGAL/IO/STL.h>
 
-#include <unistd.h>
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -25,7 +24,9 @@
 #include <string>
 #include <vector>
 
+#include "trigrasp/atomic_write.h"
 #include "trigrasp/error.h"
+#include "trigrasp/format_number.h"
 
 namespace trigrasp {
 namespace {
@@ -587,34 +588,24 @@ void WriteMesh(const TriangleMesh& mesh, const std::string& path) {
   if (ext != ".off" && ext != ".obj")
     throw InputError(path + ": cannot write mesh format '" + Extension(path) +
                      "' (expected .off or .obj)");
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  std::FILE* out = std::fopen(tmp.c_str(), "wb");
-  if (!out) throw InputError(path + ": cannot write (" + std::strerror(errno) + ")");
   const auto& V = mesh.vertices();
   const auto& F = mesh.faces();
-  bool ok = true;
-  if (ext == ".off") {
-    ok &= std::fprintf(out, "OFF\n%d %d 0\n", mesh.num_vertices(), mesh.num_faces()) > 0;
-    for (int v = 0; v < V.rows(); ++v)
-      ok &= std::fprintf(out, "%.17g %.17g %.17g\n", V(v, 0), V(v, 1), V(v, 2)) > 0;
-    for (int f = 0; f < F.rows(); ++f)
-      ok &= std::fprintf(out, "3 %d %d %d\n", F(f, 0), F(f, 1), F(f, 2)) > 0;
-  } else {
-    for (int v = 0; v < V.rows(); ++v)
-      ok &= std::fprintf(out, "v %.17g %.17g %.17g\n", V(v, 0), V(v, 1), V(v, 2)) > 0;
-    for (int f = 0; f < F.rows(); ++f)
-      ok &= std::fprintf(out, "f %d %d %d\n", F(f, 0) + 1, F(f, 1) + 1, F(f, 2) + 1) > 0;
-  }
-  ok &= std::fflush(out) == 0;
-  ok &= std::fclose(out) == 0;
-  if (!ok) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": cannot rename the temporary file into place");
-  }
+  // 17 significant digits, so that the file reads back to the same vertices.
+  auto vertex = [&](std::ostream& out, int v) {
+    out << FormatFull(V(v, 0)) << ' ' << FormatFull(V(v, 1)) << ' ' << FormatFull(V(v, 2)) << '\n';
+  };
+  WriteFileAtomically(path, [&](std::ostream& out) {
+    if (ext == ".off") {
+      out << "OFF\n" << mesh.num_vertices() << ' ' << mesh.num_faces() << " 0\n";
+      for (int v = 0; v < V.rows(); ++v) vertex(out, v);
+      for (int f = 0; f < F.rows(); ++f)
+        out << "3 " << F(f, 0) << ' ' << F(f, 1) << ' ' << F(f, 2) << '\n';
+    } else {
+      for (int v = 0; v < V.rows(); ++v) vertex(out << "v ", v);
+      for (int f = 0; f < F.rows(); ++f)
+        out << "f " << F(f, 0) + 1 << ' ' << F(f, 1) + 1 << ' ' << F(f, 2) + 1 << '\n';
+    }
+  });
 }
 
 }  // namespace trigrasp
