@@ -1,0 +1,19 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "trigrasp/mesh/surface_point.h"
+#include "trigrasp/mesh/triangle_mesh.h"
+
+namespace trigrasp {
+
+// The point of `mesh` nearest to p (a 3-vector): the nearest of the faces' closest points
+// (ProjectToFace), ties going to the lowest face. Returns face kNoFace for a mesh without faces.
+SurfacePoint ClosestPoint(const TriangleMesh& mesh, const Eigen::Vector3d& p);
+
+// The same over the faces of one patch (mesh.patch_ids()[f] == patch); a mesh without patch ids
+// is one patch that holds every face, whatever its id. Returns face kNoFace when the patch has no
+// faces.
+SurfacePoint ClosestPointOnPatch(const TriangleMesh& mesh, int patch, const Eigen::Vector3d& p);
+
+}  // namespace trigrasp
