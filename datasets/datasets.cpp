@@ -19,7 +19,9 @@
 #include <sstream>
 #include <utility>
 
+#include "trigrasp/atomic_write.h"
 #include "trigrasp/error.h"
+#include "trigrasp/format_number.h"
 
 namespace trigrasp::datasets {
 namespace {
@@ -51,12 +53,7 @@ struct Mesh {
 
 std::string Num(double x) {
   if (x == 0.0) x = 0.0;  // no "-0"
-  char buffer[40];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buffer, sizeof(buffer), "%.*g", precision, x);
-    if (std::strtod(buffer, nullptr) == x) break;
-  }
-  return buffer;
+  return FormatShortest(x);
 }
 
 std::string Vec(const Vec3& v) {
@@ -849,20 +846,9 @@ void WriteDatasets(const std::vector<DatasetFiles>& files, const std::string& ou
   std::error_code error;
   fs::create_directories(out_dir, error);
   if (error) throw InputError(out_dir + ": cannot create the folder: " + error.message());
-  auto write = [&](const std::string& path, const std::string& text) {
-    const std::string temporary = path + ".tmp";
-    {
-      std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-      out << text;
-      out.close();
-      if (!out) throw InputError(temporary + ": cannot write");
-    }
-    fs::rename(temporary, path, error);
-    if (error) throw InputError(path + ": cannot rename into place: " + error.message());
-  };
   for (const DatasetFiles& f : files) {
-    write(out_dir + "/" + f.name + ".off", f.off);
-    write(out_dir + "/" + f.name + ".patches.json", f.patches_json);
+    WriteFileAtomically(out_dir + "/" + f.name + ".off", f.off);
+    WriteFileAtomically(out_dir + "/" + f.name + ".patches.json", f.patches_json);
   }
 }
 
