@@ -125,9 +125,8 @@ TEST(PlanCloudCli, TooFewPointsForTheNeighbourhood) {
   out.close();
   const CliRun r = Cli("plan-cloud " + path);
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err,
-            "trigrasp: error: " + path +
-                ": 10 points, fewer than the 16 neighbours a normal is fitted to (--k 16)\n");
+  EXPECT_EQ(r.err, "trigrasp: error: " + path +
+                       ": 10 points, fewer than the 16 neighbours a normal is fitted to (k 16)\n");
   const CliRun nan = Cli("plan-cloud " + (Dir() / "missing.pcd").string());
   EXPECT_EQ(nan.code, 2);
   EXPECT_EQ(nan.err,

@@ -104,7 +104,7 @@ void ExpectOutwardOnDatasetMesh(const std::string& name) {
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not generated yet";
   const TriangleMesh mesh = LoadMesh(path);
   Rng rng(16);
-  const SampledCloud c = SampleCloud(mesh, 10000, 0.0, rng);
+  const SampledCloud c = SampleCloud(mesh, {10000, 0.0}, rng);
   const NormalError e = CompareNormals(EstimateNormals(c.points), c.true_normals);
   // The teapot is four intersecting open parts (body, lid, spout, handle): samples of the spout
   // and handle inside the body have no outside, and 1.6% of its normals come out flipped.
@@ -120,16 +120,26 @@ TEST(EstimateNormals, TooFewPointsForTheNeighbourhood) {
   const auto s = testing::SampleSphere(10, 1.0, rng);
   EXPECT_THAT([&] { EstimateNormals(s.P); },
               ThrowsMessage<InputError>(
-                  "10 points, fewer than the 16 neighbours a normal is fitted to (--k 16)"));
+                  "10 points, fewer than the 16 neighbours a normal is fitted to (k 16)"));
   NormalOptions o;
   o.radius = 0.01;
   EXPECT_THAT([&] { EstimateNormals(s.P, o); },
               ThrowsMessage<InputError>(
-                  HasSubstr("10 of 10 points have fewer than 3 neighbours within --radius 0.01")));
+                  HasSubstr("10 of 10 points have fewer than 3 neighbours within radius 0.01")));
   o.radius = 0.0;
   o.k = 2;
-  EXPECT_THAT([&] { EstimateNormals(s.P, o); },
-              ThrowsMessage<InputError>(HasSubstr("--k: expected at least 3")));
+  EXPECT_THAT(
+      [&] { EstimateNormals(s.P, o); },
+      ThrowsMessage<InputError>("k must be at least 3 (a plane through the neighbours), got 2"));
+  std::string why;
+  o.k = 16;
+  o.radius = -0.5;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "radius must be finite and >= 0 (0: the k nearest points), got -0.5");
+  o.radius = 0.0;
+  o.orient_k = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "orient_k must be at least 1, got 0");
 }
 
 class CloudFile : public ::testing::Test {

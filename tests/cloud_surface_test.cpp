@@ -13,6 +13,7 @@
 #include "pointcloud_pcl/true_contacts.h"
 #include "trigrasp/error.h"
 #include "trigrasp/grasp/friction_cone.h"
+#include "trigrasp/mesh/closest_point.h"
 #include "trigrasp/planner/planner.h"
 
 namespace trigrasp::cloud {
@@ -136,7 +137,12 @@ TEST(CloudSurface, RefusesBadInput) {
   CloudSurfaceOptions o;
   o.step_radius = 0.0;
   EXPECT_THAT([&] { CloudSurface bad(P, N, o); },
-              ThrowsMessage<InputError>(HasSubstr("--step-radius: expected a number > 0")));
+              ThrowsMessage<InputError>("step_radius must be finite and > 0, got 0"));
+  o.step_radius = 0.1;
+  o.max_normal_turn_deg = 180.5;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "max_normal_turn_deg must be in (0, 180], got 180.5");
 }
 
 TEST(CloudGraspModel, CentroidAndLargestDistance) {
@@ -186,14 +192,14 @@ TriangleMesh Icosphere(int levels) {
   return TriangleMesh(Vm, Fm);
 }
 
-TEST(NearestSurfacePoint, ProjectsOntoTheSphereMesh) {
+TEST(ClosestPoint, ProjectsOntoTheSphereMesh) {
   const TriangleMesh mesh = Icosphere(2);
   Rng rng(5);
   for (int i = 0; i < 20; ++i) {
-    const SampledCloud c = SampleCloud(mesh, 1, 0.0, rng);
+    const SampledCloud c = SampleCloud(mesh, {1, 0.0}, rng);
     const Eigen::Vector3d p = c.points.row(0).transpose();
     const Eigen::Vector3d off = p + 0.01 * c.true_normals.row(0).transpose();
-    const SurfacePoint s = NearestSurfacePoint(mesh, off);
+    const SurfacePoint s = ClosestPoint(mesh, off);
     EXPECT_LT((s.Position(mesh) - p).norm(), 1e-9);
   }
 }
@@ -212,7 +218,7 @@ TEST(PlanGraspOnCloud, SphereCloudMatchesTheMeshPlanner) {
   const PlanResult on_mesh = PlanGrasp(MeshSurface(mesh), model, o);
 
   Rng rng(8);
-  const SampledCloud c = SampleCloud(mesh, 6000, 0.0, rng);
+  const SampledCloud c = SampleCloud(mesh, {6000, 0.0}, rng);
   const Eigen::MatrixX3d N = EstimateNormals(c.points);
   // The truth is the facet normals of a 1280-face icosphere (adjacent facets about 4 degrees
   // apart), which a plane fit across facet edges does not follow exactly: 2.33 measured.

@@ -13,8 +13,8 @@
 #include <tuple>
 #include <vector>
 
-#include "pointcloud_pcl/point_cloud.h"
 #include "trigrasp/error.h"
+#include "trigrasp/format_number.h"
 
 namespace trigrasp::cloud {
 namespace {
@@ -40,13 +40,13 @@ bool NormalOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!std::isfinite(radius) || radius < 0.0) {
-    return fail("--radius: expected a number > 0, got " + FormatNumber(radius));
+    return fail("radius must be finite and >= 0 (0: the k nearest points), got " +
+                FormatShortest(radius));
   }
   if (radius == 0.0 && k < kMinPlanePoints) {
-    return fail("--k: expected at least 3 (a plane through the neighbours), got " +
-                std::to_string(k));
+    return fail("k must be at least 3 (a plane through the neighbours), got " + std::to_string(k));
   }
-  if (orient_k < 1) return fail("orient_k: expected at least 1, got " + std::to_string(orient_k));
+  if (orient_k < 1) return fail("orient_k must be at least 1, got " + std::to_string(orient_k));
   return true;
 }
 
@@ -57,7 +57,7 @@ Eigen::MatrixX3d EstimateNormals(const Eigen::MatrixX3d& P, const NormalOptions&
   if (n == 0) throw InputError("no points");
   if (options.radius == 0.0 && n < options.k) {
     throw InputError(std::to_string(n) + " points, fewer than the " + std::to_string(options.k) +
-                     " neighbours a normal is fitted to (--k " + std::to_string(options.k) + ")");
+                     " neighbours a normal is fitted to (k " + std::to_string(options.k) + ")");
   }
   if (n < kMinPlanePoints) {
     throw InputError(std::to_string(n) + " points, fewer than the 3 a normal is fitted to");
@@ -88,8 +88,8 @@ Eigen::MatrixX3d EstimateNormals(const Eigen::MatrixX3d& P, const NormalOptions&
   }
   if (missing > 0) {
     throw InputError(std::to_string(missing) + " of " + std::to_string(n) +
-                     " points have fewer than 3 neighbours within --radius " +
-                     FormatNumber(options.radius) + " (choose a larger radius)");
+                     " points have fewer than 3 neighbours within radius " +
+                     FormatShortest(options.radius) + " (choose a larger radius)");
   }
   OrientNormalsOutward(P, options.orient_k, &N);
   return N;

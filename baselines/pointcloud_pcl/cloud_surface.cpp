@@ -10,6 +10,7 @@
 
 #include "pointcloud_pcl/point_cloud.h"
 #include "trigrasp/error.h"
+#include "trigrasp/format_number.h"
 #include "trigrasp/grasp/friction_cone.h"
 
 namespace trigrasp::cloud {
@@ -34,12 +35,12 @@ bool CloudSurfaceOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!std::isfinite(step_radius) || step_radius <= 0.0) {
-    return fail("--step-radius: expected a number > 0, got " + FormatNumber(step_radius));
+    return fail("step_radius must be finite and > 0, got " + FormatShortest(step_radius));
   }
   if (!std::isfinite(max_normal_turn_deg) || max_normal_turn_deg <= 0.0 ||
       max_normal_turn_deg > 180.0) {
-    return fail("max_normal_turn_deg: expected a number in (0, 180], got " +
-                FormatNumber(max_normal_turn_deg));
+    return fail("max_normal_turn_deg must be in (0, 180], got " +
+                FormatShortest(max_normal_turn_deg));
   }
   return true;
 }

@@ -11,11 +11,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 
+#include "trigrasp/atomic_write.h"
 #include "trigrasp/error.h"
+#include "trigrasp/format_number.h"
 #include "trigrasp/mesh/sample_surface.h"
 
 namespace trigrasp::cloud {
@@ -116,39 +117,48 @@ void WritePointCloud(const std::string& path, const Eigen::MatrixX3d& P,
                      std::to_string(P.rows()) + " points");
   }
   SilencePcl();
-  const std::string tmp = path + ".tmp";
-  int status = 0;
-  if (N.size() == 0) {
-    pcl::PointCloud<pcl::PointXYZ> cloud;
-    cloud.resize(static_cast<std::size_t>(P.rows()));
-    for (Eigen::Index i = 0; i < P.rows(); ++i) {
-      cloud[static_cast<std::size_t>(i)].getVector3fMap() = P.row(i).transpose().cast<float>();
+  ReplaceFileAtomically(path, [&](const std::string& temporary) {
+    int status = 0;
+    if (N.size() == 0) {
+      pcl::PointCloud<pcl::PointXYZ> cloud;
+      cloud.resize(static_cast<std::size_t>(P.rows()));
+      for (Eigen::Index i = 0; i < P.rows(); ++i) {
+        cloud[static_cast<std::size_t>(i)].getVector3fMap() = P.row(i).transpose().cast<float>();
+      }
+      status = format == Format::kPcd ? pcl::io::savePCDFileBinary(temporary, cloud)
+                                      : pcl::io::savePLYFileBinary(temporary, cloud);
+    } else {
+      pcl::PointCloud<pcl::PointNormal> cloud;
+      cloud.resize(static_cast<std::size_t>(P.rows()));
+      for (Eigen::Index i = 0; i < P.rows(); ++i) {
+        auto& q = cloud[static_cast<std::size_t>(i)];
+        q.getVector3fMap() = P.row(i).transpose().cast<float>();
+        q.getNormalVector3fMap() = N.row(i).transpose().cast<float>();
+      }
+      status = format == Format::kPcd ? pcl::io::savePCDFileBinary(temporary, cloud)
+                                      : pcl::io::savePLYFileBinary(temporary, cloud);
     }
-    status = format == Format::kPcd ? pcl::io::savePCDFileBinary(tmp, cloud)
-                                    : pcl::io::savePLYFileBinary(tmp, cloud);
-  } else {
-    pcl::PointCloud<pcl::PointNormal> cloud;
-    cloud.resize(static_cast<std::size_t>(P.rows()));
-    for (Eigen::Index i = 0; i < P.rows(); ++i) {
-      auto& q = cloud[static_cast<std::size_t>(i)];
-      q.getVector3fMap() = P.row(i).transpose().cast<float>();
-      q.getNormalVector3fMap() = N.row(i).transpose().cast<float>();
-    }
-    status = format == Format::kPcd ? pcl::io::savePCDFileBinary(tmp, cloud)
-                                    : pcl::io::savePLYFileBinary(tmp, cloud);
-  }
-  if (status < 0 || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": cannot write the point cloud");
-  }
+    if (status < 0) throw InputError(path + ": cannot write the point cloud");
+  });
 }
 
-SampledCloud SampleCloud(const TriangleMesh& mesh, int count, double noise, Rng& rng) {
-  if (count < 1) throw InputError("--points: expected at least 1, got " + std::to_string(count));
+bool CloudSampling::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error != nullptr) *error = why;
+    return false;
+  };
+  if (points < 1) return fail("points must be at least 1, got " + std::to_string(points));
   if (!std::isfinite(noise) || noise < 0.0) {
-    throw InputError("--noise: expected a finite number >= 0, got " + FormatNumber(noise));
+    return fail("noise must be finite and >= 0, got " + FormatShortest(noise));
   }
-  const double sigma = noise * (mesh.bbox_max() - mesh.bbox_min()).norm();
+  return true;
+}
+
+SampledCloud SampleCloud(const TriangleMesh& mesh, const CloudSampling& sampling, Rng& rng) {
+  std::string error;
+  if (!sampling.IsValid(&error)) throw InputError(error);
+  const int count = sampling.points;
+  const double sigma = sampling.noise * (mesh.bbox_max() - mesh.bbox_min()).norm();
   SampledCloud out;
   out.points.resize(count, 3);
   out.true_normals.resize(count, 3);
@@ -173,19 +183,6 @@ SampledCloud SampleCloud(const TriangleMesh& mesh, int count, double noise, Rng&
 double BoundingBoxDiagonal(const Eigen::MatrixX3d& P) {
   if (P.rows() == 0) return 0.0;
   return (P.colwise().maxCoeff() - P.colwise().minCoeff()).norm();
-}
-
-std::string FormatNumber(double x) {
-  if (!std::isfinite(x)) return std::isnan(x) ? "nan" : (x > 0 ? "inf" : "-inf");
-  std::string text;
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::ostringstream out;
-    out.precision(digits);
-    out << x;
-    text = out.str();
-    if (std::stod(text) == x) break;
-  }
-  return text;
 }
 
 }  // namespace trigrasp::cloud

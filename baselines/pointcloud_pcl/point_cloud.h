@@ -29,15 +29,22 @@ struct SampledCloud {
   std::vector<SurfacePoint> source;  // #P noise-free mesh points
 };
 
-// `count` points drawn uniformly over the surface (SampleSurfacePoint), each moved by isotropic
-// Gaussian noise of standard deviation noise * (bounding-box diagonal of the mesh) per coordinate.
-// Throws InputError unless count >= 1 and noise is finite and >= 0.
-SampledCloud SampleCloud(const TriangleMesh& mesh, int count, double noise, Rng& rng);
+// How a cloud is drawn from a mesh: `points` points uniformly over the surface
+// (SampleSurfacePoint), each moved by isotropic Gaussian noise of standard deviation
+// noise * (bounding-box diagonal of the mesh) per coordinate.
+struct CloudSampling {
+  int points = 10000;
+  double noise = 0.0;
+
+  // False, with the reason naming the field ("points must be at least 1, got 0"), unless
+  // points >= 1 and noise is finite and >= 0.
+  bool IsValid(std::string* error) const;
+};
+
+// A cloud drawn from the mesh as `sampling` says. Throws InputError for an invalid `sampling`.
+SampledCloud SampleCloud(const TriangleMesh& mesh, const CloudSampling& sampling, Rng& rng);
 
 // The length of the diagonal of P's axis-aligned bounding box.
 double BoundingBoxDiagonal(const Eigen::MatrixX3d& P);
-
-// The shortest decimal text that reads back as x ("0.01", "1e-05", "nan"), for error messages.
-std::string FormatNumber(double x);
 
 }  // namespace trigrasp::cloud

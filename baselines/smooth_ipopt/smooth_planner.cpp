@@ -19,6 +19,8 @@
 
 #include "smooth_ipopt/project.h"
 #include "trigrasp/error.h"
+#include "trigrasp/format_number.h"
+#include "trigrasp/grasp_quality.h"
 #include "trigrasp/mesh/surface_point.h"
 
 namespace trigrasp::smooth {
@@ -120,11 +122,7 @@ class GraspNlp : public Ipopt::TNLP {
       }
     }
     try {
-      QualityOptions qo;
-      qo.metric = options_.metric;
-      qo.evaluator = options_.evaluator;
-      qo.group_size = model_.cone_edges;
-      return EvaluateQuality(ContactWrenches(contacts, model_), qo).q;
+      return GraspQuality(contacts, model_, options_.metric, options_.evaluator).q;
     } catch (const std::exception&) {
       return std::numeric_limits<double>::quiet_NaN();
     }
@@ -371,9 +369,21 @@ bool SmoothOptions::IsValid(std::string* error) const {
   if (max_iterations < 0)
     return fail("max_iterations must be >= 0, got " + std::to_string(max_iterations));
   if (!(tolerance > 0.0))
-    return fail("tolerance must be positive, got " + std::to_string(tolerance));
+    return fail("tolerance must be positive, got " + FormatShortest(tolerance));
   if (!(fd_step > 0.0 && fd_step < 0.1)) {
-    return fail("fd_step must be in (0, 0.1), got " + std::to_string(fd_step));
+    return fail("fd_step must be in (0, 0.1), got " + FormatShortest(fd_step));
+  }
+  return true;
+}
+
+bool SmoothEpisodeOptions::IsValid(std::string* error) const {
+  if (!planner.IsValid(error) || !solver.IsValid(error)) return false;
+  if (!assign.empty() && static_cast<int>(assign.size()) != planner.fingers) {
+    if (error != nullptr) {
+      *error = "assign has " + std::to_string(assign.size()) + " patches for " +
+               std::to_string(planner.fingers) + " fingers";
+    }
+    return false;
   }
   return true;
 }
@@ -391,17 +401,13 @@ double PatchGraspQuality(const PatchSet& patches, const std::vector<PatchContact
                          const GraspModel& model, const SmoothOptions& options) {
   std::vector<Contact> cs;
   for (const PatchContact& c : contacts) cs.push_back(PatchContactAt(patches, c));
-  QualityOptions qo;
-  qo.metric = options.metric;
-  qo.evaluator = options.evaluator;
-  qo.group_size = model.cone_edges;
-  return EvaluateQuality(ContactWrenches(cs, model), qo).q;
+  return GraspQuality(cs, model, options.metric, options.evaluator).q;
 }
 
 SmoothSolveResult OptimizeOnPatches(const PatchSet& patches, const std::vector<PatchContact>& start,
                                     const GraspModel& model, const SmoothOptions& options) {
   std::string error;
-  if (!options.IsValid(&error)) throw InputError("smooth options: " + error);
+  if (!options.IsValid(&error)) throw InputError(error);
   if (start.empty()) throw InputError("smooth: no contacts to optimise");
   for (const PatchContact& c : start) patches.IndexOf(c.patch);
   const auto t0 = std::chrono::steady_clock::now();
@@ -497,18 +503,12 @@ SmoothSolveResult OptimizeOnPatches(const PatchSet& patches, const std::vector<P
 SmoothEpisodeResult RunSmoothEpisode(const TriangleMesh& mesh, const PatchSet& patches,
                                      const GraspModel& model, const SmoothEpisodeOptions& options) {
   std::string error;
-  if (!options.planner.IsValid(&error)) throw InputError(error);
-  if (!options.solver.IsValid(&error)) throw InputError("smooth options: " + error);
-  const int fingers = options.planner.fingers;
+  if (!options.IsValid(&error)) throw InputError(error);
   SmoothEpisodeResult episode;
   std::vector<std::vector<PatchContact>> starts;
   double start_seconds = 0.0;
 
   if (!options.assign.empty()) {
-    if (static_cast<int>(options.assign.size()) != fingers) {
-      throw InputError("--assign: " + std::to_string(options.assign.size()) + " patches for " +
-                       std::to_string(fingers) + " fingers");
-    }
     for (int id : options.assign) patches.IndexOf(id);
     for (int r = 0; r < options.planner.restarts; ++r) {
       Rng rng = StreamRng(options.planner.seed, 1000 + static_cast<std::uint64_t>(r));

@@ -89,7 +89,12 @@ SmoothSolveResult OptimizeOnPatches(const PatchSet& patches, const std::vector<P
 struct SmoothEpisodeOptions {
   PlannerOptions planner;  // fingers, K, restarts, seed, metric, evaluator, threads (walker)
   SmoothOptions solver;
-  std::vector<int> assign;
+  std::vector<int> assign;  // empty, or one patch id per finger
+
+  // planner's and solver's IsValid, and an assign of one id per finger; the reason names the
+  // field ("assign has 3 patches for 4 fingers"). Whether the ids are patches is checked against
+  // the patch set by RunSmoothEpisode.
+  bool IsValid(std::string* error) const;
 };
 
 struct SmoothEpisodeResult {

@@ -22,6 +22,7 @@
 #include "pointcloud_pcl/point_cloud.h"
 #include "pointcloud_pcl/true_contacts.h"
 #include "trigrasp/error.h"
+#include "trigrasp/mesh/closest_point.h"
 #include "trigrasp/planner/planner.h"
 #include "trigrasp/quality/quality.h"
 
@@ -96,7 +97,7 @@ PreparedCloud Prepare(const CloudSetup& cs, const Eigen::MatrixX3d& P,
     } else if (cs.mesh) {
       Eigen::MatrixX3d T(P.rows(), 3);
       for (Eigen::Index i = 0; i < P.rows(); ++i) {
-        const SurfacePoint s = cloud::NearestSurfacePoint(cs.mesh->mesh, P.row(i).transpose());
+        const SurfacePoint s = ClosestPoint(cs.mesh->mesh, P.row(i).transpose());
         T.row(i) = cs.mesh->mesh.face_normals().row(s.face);
       }
       out.normal_error = cloud::CompareNormals(N, T);
@@ -129,8 +130,7 @@ nlohmann::json Record(const CloudSetup& cs, const PlanSetup& setup, const Planne
     nlohmann::json c = {
         {"point", r.contacts[i].face}, {"p", Vec(contacts[i].p)}, {"n", Vec(contacts[i].n_out)}};
     if (cs.mesh) {
-      c["true"] =
-          MeshContactJson(*cs.mesh, cloud::NearestSurfacePoint(cs.mesh->mesh, contacts[i].p));
+      c["true"] = MeshContactJson(*cs.mesh, ClosestPoint(cs.mesh->mesh, contacts[i].p));
     }
     cj.push_back(c);
   }
@@ -281,7 +281,8 @@ int RunPlanCloud(const std::vector<std::string>& argv) {
       return Record(cs, setup, o, *file_cloud, *file_model, r);
     }
     Rng rng = StreamRng(seed, kCloudStream);
-    const cloud::SampledCloud sampled = cloud::SampleCloud(cs.mesh->mesh, cs.points, cs.noise, rng);
+    const cloud::SampledCloud sampled =
+        cloud::SampleCloud(cs.mesh->mesh, {cs.points, cs.noise}, rng);
     const PreparedCloud pc = Prepare(cs, sampled.points, &sampled.true_normals);
     const GraspModel model = model_for(sampled.points);
     const PlanResult r = PlanGrasp(*pc.surface, model, o);
