@@ -2,12 +2,11 @@
 
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
 #include <limits>
 
+#include "trigrasp/atomic_write.h"
 #include "trigrasp/error.h"
 
 namespace trigrasp::cli {
@@ -102,18 +101,7 @@ void WriteOutput(const std::string& path, const std::string& text) {
     std::cout.flush();
     return;
   }
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write");
-    out << text;
-    out.flush();
-    if (!out) throw InputError(path + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": cannot rename the temporary file into place");
-  }
+  WriteFileAtomically(path, text);
 }
 
 }  // namespace trigrasp::cli

@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "trigrasp/atomic_write.h"
 #include "trigrasp/error.h"
 #include "trigrasp/planner/worker_pool.h"
 
@@ -35,17 +36,9 @@ std::map<std::uint64_t, std::string> ReadFinished(const std::string& path) {
 }
 
 void WriteAll(const std::string& path, const std::map<std::uint64_t, std::string>& records) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write");
+  WriteFileAtomically(path, [&](std::ostream& out) {
     for (const auto& [seed, line] : records) out << line << "\n";
-    out.flush();
-    if (!out) throw InputError(path + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw InputError(path + ": cannot rename the temporary file into place");
-  }
+  });
 }
 
 std::string FormatSeconds(double s) {
