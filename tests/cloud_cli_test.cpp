@@ -135,10 +135,33 @@ TEST(PlanCloudCli, TooFewPointsForTheNeighbourhood) {
 
 TEST(PlanCloudCli, OptionErrors) {
   EXPECT_THAT(Cli("plan-cloud").err, ::testing::HasSubstr("expected one CLOUD argument"));
-  EXPECT_THAT(Cli("plan-cloud x.pcd --k 8 --radius 0.1").err,
-              ::testing::HasSubstr("--k and --radius: give one neighbourhood, not both"));
-  EXPECT_THAT(Cli("plan-cloud x.pcd --noise 0.1").err,
-              ::testing::HasSubstr("--noise: only with --from-mesh"));
+  EXPECT_EQ(Cli("plan-cloud x.pcd --k 8 --radius 0.1").err,
+            "trigrasp: error: --k and --radius: give one neighbourhood, not both\n");
+  EXPECT_EQ(Cli("plan-cloud x.pcd --noise 0.1").err,
+            "trigrasp: error: --noise: only with --from-mesh\n");
+}
+
+// The cloud options' own messages name their fields; the command adds the flag. Each is reported
+// before the mesh (which does not exist here) is read.
+TEST(PlanCloudCli, ALibraryMessageGetsTheFlagOfItsField) {
+  const std::string mesh = (Dir() / "missing.off").string();
+  struct Case {
+    std::string args, err;
+  } cases[] = {
+      {"--points 0", "--points: points must be at least 1, got 0"},
+      {"--noise -0.5", "--noise: noise must be finite and >= 0, got -0.5"},
+      {"--k 2", "--k: k must be at least 3 (a plane through the neighbours), got 2"},
+      {"--radius -1", "--radius: radius must be finite and >= 0 (0: the k nearest points), got -1"},
+      {"--orient-k 0", "--orient-k: orient_k must be at least 1, got 0"},
+      {"--step-radius 0", "--step-radius: step_radius must be finite and > 0, got 0"},
+      {"--fingers 1", "--fingers: fingers must be at least 2, got 1"},
+      {"--points x", "--points: expected an integer, got 'x'"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = Cli("plan-cloud --from-mesh " + mesh + " " + c.args);
+    EXPECT_EQ(r.code, 2) << c.args;
+    EXPECT_EQ(r.err, "trigrasp: error: " + c.err + "\n");
+  }
 }
 
 }  // namespace

@@ -242,6 +242,30 @@ TEST(SmoothCommand, MissingPatchFileIsOneClearErrorAndExitCode2) {
   std::filesystem::remove_all(dir);
 }
 
+// The baseline's messages name its fields; the command adds the flag, before reading any file.
+TEST(SmoothCommand, ALibraryMessageGetsTheFlagOfItsField) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "trigrasp_smooth_flags_test";
+  std::filesystem::create_directories(dir);
+  const std::string err = (dir / "err.txt").string();
+  const std::pair<const char*, const char*> cases[] = {
+      {"--assign 10,11", "--assign: assign has 2 patches for 4 fingers"},
+      {"--assign 10,x", "--assign: expected patch ids like 0,3,5,7, got '10,x'"},
+      {"--max-iter -1", "--max-iter: max_iterations must be >= 0, got -1"},
+      {"--tol 0", "--tol: tolerance must be positive, got 0"},
+      {"--fingers 1", "--fingers: fingers must be at least 2, got 1"},
+      {"--curve", "unknown option --curve (see --help)"},
+  };
+  for (const auto& [args, message] : cases) {
+    const int status = std::system(
+        (std::string(TRIGRASP_CLI) + " smooth missing.off " + args + " 2>" + err).c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 2) << args;
+    EXPECT_EQ(Slurp(err), "trigrasp: error: " + std::string(message) + "\n");
+  }
+  std::filesystem::remove_all(dir);
+}
+
 // `smooth` takes the options of `plan`, so its episode pairs with the walker's of the same seed.
 TEST(SmoothCommand, PairsWithPlanOfTheSameOptions) {
   const std::filesystem::path dir =

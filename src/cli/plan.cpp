@@ -10,9 +10,10 @@
 
 #include "cli/args.h"
 #include "cli/command.h"
-#include "cli/episodes.h"
+#include "cli/flags.h"
 #include "cli/mesh_input.h"
 #include "cli/plan_common.h"
+#include "cli/plan_json.h"
 #include "trigrasp/error.h"
 #include "trigrasp/planner/planner.h"
 
@@ -38,53 +39,39 @@ best-so-far curve. Its first K grasps are the planner's K-phase grasps for the s
 )";
 
 int RunPlanOrSample(const std::vector<std::string>& argv, bool sample) {
-  std::set<std::string> value_flags = PlanValueFlags();
-  if (sample) value_flags.insert("--evaluations");
-  const Args args(argv, value_flags, PlanSwitches());
+  PlanSetup setup;
+  const FlagTable flags(PlanFlags(&setup, sample ? PlanCommand::kSample : PlanCommand::kPlan));
+  const Args args = flags.Parse(argv);
   if (args.help()) {
-    std::cout << (sample ? kSampleHelp : kPlanHelp) << PlanOptionsHelp(sample);
+    std::cout << (sample ? kSampleHelp : kPlanHelp) << "options:\n"
+              << flags.Help() << kPlanHelpFooter;
     return 0;
   }
   if (args.positionals().size() != 1) {
     throw InputError(std::string("expected one MESH argument (see trigrasp ") +
                      (sample ? "sample" : "plan") + " --help)");
   }
-  const long evaluations = sample ? args.Long("--evaluations", 0) : 0;
   if (sample && !args.Has("--evaluations")) throw InputError("--evaluations: required");
-  if (sample && evaluations < 1) {
-    throw InputError("--evaluations: must be at least 1, got " + std::to_string(evaluations));
-  }
+  ValidatePlanSetup(setup, flags);
 
-  const PlanSetup setup = ParsePlanSetup(args);
-  const MeshInput input = LoadMeshInput(args.positionals()[0]);
-  const MeshSurface surface(input.mesh);
-  const GraspModel model = MakeGraspModel(input.mesh, setup);
-  const MeshGeometry geometry(input.mesh);
-
-  auto run = [&](std::uint64_t seed, const PlannerOptions& options) {
-    PlannerOptions o = options;
-    o.seed = seed;
-    const PlanResult result =
-        sample ? SampleGrasps(surface, model, o, evaluations) : PlanGrasp(surface, model, o);
-    return PlanResultJson(result, input, geometry, setup, o, sample ? "sample" : "plan",
-                          evaluations);
-  };
-
-  if (setup.episodes > 0) {
-    PlannerOptions per_episode = setup.options;
-    per_episode.threads = 1;  // the batch spreads episodes over the threads instead
-    EpisodeBatch batch;
-    batch.out_path = args.String("--out", "");
-    batch.episodes = setup.episodes;
-    batch.first_seed = setup.options.seed;
-    batch.threads = setup.options.threads;
-    batch.label = std::string(sample ? "sample " : "plan ") + args.positionals()[0];
-    return RunEpisodes(batch, [&](std::uint64_t seed) { return run(seed, per_episode); });
-  }
-  const nlohmann::json record = run(setup.options.seed, setup.options);
-  WriteOutput(args.String("--out", ""), record.dump(2) + "\n");
-  std::cerr << Summary(record) << "\n";
-  return 0;
+  // The library checks what it is given where it is given it (SampleGrasps its evaluations);
+  // its message names the field, which the table turns into the flag.
+  return flags.Run([&] {
+    const MeshInput input = LoadMeshInput(args.positionals()[0]);
+    const MeshSurface surface(input.mesh);
+    const GraspModel model = MakeGraspModel(input.mesh, setup);
+    const MeshGeometry geometry(input.mesh);
+    const std::string planner = sample ? "sample" : "plan";
+    auto episode = [&](std::uint64_t seed, int threads) {
+      PlannerOptions o = setup.options;
+      o.seed = seed;
+      o.threads = threads;
+      const PlanResult result = sample ? SampleGrasps(surface, model, o, setup.evaluations)
+                                       : PlanGrasp(surface, model, o);
+      return PlanResultJson(result, input, geometry, setup, o, planner);
+    };
+    return RunPlanEpisodes(setup, planner + " " + args.positionals()[0], episode, Summary);
+  });
 }
 
 int RunPlan(const std::vector<std::string>& argv) { return RunPlanOrSample(argv, false); }

@@ -6,7 +6,6 @@
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -14,17 +13,18 @@
 
 #include "cli/args.h"
 #include "cli/command.h"
-#include "cli/episodes.h"
+#include "cli/flags.h"
 #include "cli/mesh_input.h"
 #include "cli/plan_common.h"
+#include "cli/plan_json.h"
 #include "pointcloud_pcl/cloud_normals.h"
 #include "pointcloud_pcl/cloud_surface.h"
 #include "pointcloud_pcl/point_cloud.h"
 #include "pointcloud_pcl/true_contacts.h"
 #include "trigrasp/error.h"
+#include "trigrasp/grasp_quality.h"
 #include "trigrasp/mesh/closest_point.h"
 #include "trigrasp/planner/planner.h"
-#include "trigrasp/quality/quality.h"
 
 namespace trigrasp::cli {
 namespace {
@@ -51,34 +51,85 @@ known (so q_belief and q_true differ only by contacts and normals); without a me
 Writes the JSON of `trigrasp plan` with contacts [{point, p, n, true}] and points_visited, plus
 q_belief, q_true, force_closure_true and normal_error {mean_deg, max_deg, flipped_fraction}.
 
-cloud options:
-  --from-mesh MESH     sample the cloud from MESH (area-uniform)
-  --points N           points sampled (default 10000)
-  --noise SIGMA        Gaussian noise per coordinate, SIGMA times the mesh's bounding-box
-                       diagonal (default 0)
-  --mesh MESH          the true surface of a file cloud (for q_true and normal_error)
-  --k K                neighbours per normal (default 16)
-  --radius R           every point within R per normal, instead of --k
-  --orient-k K         neighbours per point in the orientation graph (default 12)
-  --step-radius F      candidate radius per unit S, as a fraction of D (default 0.1)
-  --cloud-torque       torques about the points' centroid even when a mesh is known
 )";
 
 // The episode's cloud comes from its own stream of the seed; the planner uses streams 0..R.
 constexpr std::uint64_t kCloudStream = 0xC10D;
 
-std::vector<double> Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
 struct CloudSetup {
   std::string cloud_path;  // empty with --from-mesh
+  std::string from_mesh;   // --from-mesh
+  std::string mesh_path;   // --mesh
   std::optional<MeshInput> mesh;
   bool sampled = false;
-  int points = 10000;
-  double noise = 0.0;
+  cloud::CloudSampling sampling;
   cloud::NormalOptions normals;
   cloud::CloudSurfaceOptions surface;
   bool cloud_torque = false;
 };
+
+// The flags of the cloud's own options.
+std::vector<Flag> CloudFlags(CloudSetup* setup) {
+  CloudSetup& c = *setup;
+  return {
+      {"--from-mesh",
+       "MESH",
+       {},
+       "sample the cloud from MESH (area-uniform)",
+       [&c](const Args& a, const std::string& f) { c.from_mesh = a.String(f, ""); }},
+      {"--points",
+       "N",
+       {"points"},
+       "points sampled (default 10000)",
+       [&c](const Args& a, const std::string& f) {
+         c.sampling.points = a.Int(f, c.sampling.points);
+       }},
+      {"--noise",
+       "SIGMA",
+       {"noise"},
+       "Gaussian noise per coordinate, SIGMA times the mesh's bounding-box\n"
+       "diagonal (default 0)",
+       [&c](const Args& a, const std::string& f) {
+         c.sampling.noise = a.Double(f, c.sampling.noise);
+       }},
+      {"--mesh",
+       "MESH",
+       {},
+       "the true surface of a file cloud (for q_true and normal_error)",
+       [&c](const Args& a, const std::string& f) { c.mesh_path = a.String(f, ""); }},
+      {"--k",
+       "K",
+       {"k"},
+       "neighbours per normal (default 16)",
+       [&c](const Args& a, const std::string& f) { c.normals.k = a.Int(f, c.normals.k); }},
+      {"--radius",
+       "R",
+       {"radius"},
+       "every point within R per normal, instead of --k",
+       [&c](const Args& a, const std::string& f) {
+         c.normals.radius = a.Double(f, c.normals.radius);
+       }},
+      {"--orient-k",
+       "K",
+       {"orient_k"},
+       "neighbours per point in the orientation graph (default 12)",
+       [&c](const Args& a, const std::string& f) {
+         c.normals.orient_k = a.Int(f, c.normals.orient_k);
+       }},
+      {"--step-radius",
+       "F",
+       {"step_radius"},
+       "candidate radius per unit S, as a fraction of D (default 0.1)",
+       [&c](const Args& a, const std::string& f) {
+         c.surface.step_radius = a.Double(f, c.surface.step_radius);
+       }},
+      {"--cloud-torque",
+       "",
+       {},
+       "torques about the points' centroid even when a mesh is known",
+       [&c](const Args&, const std::string&) { c.cloud_torque = true; }},
+  };
+}
 
 // One cloud with its normals and surface, and what the mesh says about it.
 struct PreparedCloud {
@@ -127,21 +178,16 @@ nlohmann::json Record(const CloudSetup& cs, const PlanSetup& setup, const Planne
   std::vector<Contact> truth;
   if (cs.mesh) truth = cloud::TrueContacts(cs.mesh->mesh, contacts);
   for (size_t i = 0; i < contacts.size(); ++i) {
-    nlohmann::json c = {
-        {"point", r.contacts[i].face}, {"p", Vec(contacts[i].p)}, {"n", Vec(contacts[i].n_out)}};
-    if (cs.mesh) {
-      c["true"] = MeshContactJson(*cs.mesh, ClosestPoint(cs.mesh->mesh, contacts[i].p));
-    }
+    nlohmann::json c = {{"point", r.contacts[i].face},
+                        {"p", Vec3Json(contacts[i].p)},
+                        {"n", Vec3Json(contacts[i].n_out)}};
+    if (cs.mesh) c["true"] = MeshContactJson(*cs.mesh, ClosestPoint(cs.mesh->mesh, contacts[i].p));
     cj.push_back(c);
   }
   j["contacts"] = cj;
   if (cs.mesh) {
     const GraspModel true_model = MakeGraspModel(cs.mesh->mesh, setup);
-    QualityOptions qo;
-    qo.metric = o.metric;
-    qo.evaluator = o.evaluator;
-    qo.group_size = setup.cone_edges;
-    const QualityResult t = EvaluateQuality(ContactWrenches(truth, true_model), qo);
+    const QualityResult t = GraspQuality(truth, true_model, o.metric, o.evaluator);
     j["q_true"] = t.q;
     j["force_closure_true"] = t.force_closure;
   } else {
@@ -163,42 +209,25 @@ nlohmann::json Record(const CloudSetup& cs, const PlanSetup& setup, const Planne
   j["seconds"] = r.seconds;
   j["seed"] = o.seed;
   nlohmann::json settings = SettingsJson(setup, o);
-  settings["points"] = cs.sampled ? cs.points : surface.num_elements();
-  settings["noise"] = cs.noise;
+  settings["points"] = cs.sampled ? cs.sampling.points : surface.num_elements();
+  settings["noise"] = cs.sampling.noise;
   settings["k"] = cs.normals.radius > 0.0 ? nlohmann::json(nullptr) : nlohmann::json(cs.normals.k);
   settings["radius"] =
       cs.normals.radius > 0.0 ? nlohmann::json(cs.normals.radius) : nlohmann::json(nullptr);
   settings["orient_k"] = cs.normals.orient_k;
   settings["step_radius"] = cs.surface.step_radius;
   settings["torque_origin"] = cs.mesh && !cs.cloud_torque ? "mesh" : "cloud";
-  settings["torque"] = {{"origin", Vec(model.torque_origin)}, {"scale", model.torque_scale}};
+  settings["torque"] = {{"origin", Vec3Json(model.torque_origin)}, {"scale", model.torque_scale}};
   j["settings"] = settings;
   j["threshold"] = r.threshold;
   j["best_restart"] = r.best_restart;
   if (r.best_restart >= 0) {
     const RestartResult& best = r.restarts[static_cast<size_t>(r.best_restart)];
     j["start_q"] = best.start_q;
-    nlohmann::json restarts = nlohmann::json::array();
-    for (const RestartResult& x : r.restarts) {
-      restarts.push_back({{"q", x.q},
-                          {"start_q", x.start_q},
-                          {"draws", x.draws},
-                          {"rounds", x.rounds},
-                          {"evaluations", x.evaluations},
-                          {"points_visited", x.triangles_visited}});
-    }
-    j["restarts"] = restarts;
+    j["restarts"] = RestartsJson(r.restarts, "points_visited");
     if (setup.trace) {
-      nlohmann::json paths = nlohmann::json::array();
-      for (const auto& path : best.paths) {
-        nlohmann::json positions = nlohmann::json::array(), ids = nlohmann::json::array();
-        for (const SurfacePoint& s : path) {
-          positions.push_back(Vec(surface.ContactAt(s).p));
-          ids.push_back(s.face);
-        }
-        paths.push_back({{"positions", positions}, {"points", ids}});
-      }
-      j["paths"] = paths;
+      j["paths"] = PathsJson(
+          best, [&](const SurfacePoint& s) { return surface.ContactAt(s).p; }, "points");
     }
   }
   if (!r.message.empty()) j["message"] = r.message;
@@ -207,17 +236,19 @@ nlohmann::json Record(const CloudSetup& cs, const PlanSetup& setup, const Planne
 }
 
 int RunPlanCloud(const std::vector<std::string>& argv) {
-  std::set<std::string> value_flags = PlanValueFlags();
-  value_flags.insert({"--from-mesh", "--points", "--noise", "--mesh", "--k", "--radius",
-                      "--orient-k", "--step-radius"});
-  std::set<std::string> switches = PlanSwitches();
-  switches.insert("--cloud-torque");
-  const Args args(argv, value_flags, switches);
+  PlanSetup setup;
+  CloudSetup cs;
+  const FlagTable plan_flags(PlanFlags(&setup, PlanCommand::kCloud));
+  const FlagTable cloud_flags(CloudFlags(&cs));
+  FlagTable flags = plan_flags;
+  flags.Add(cloud_flags);
+  const Args args = flags.Parse(argv);
   if (args.help()) {
-    std::cout << kHelp << "\n" << PlanOptionsHelp(false);
+    std::cout << kHelp << "cloud options:\n"
+              << cloud_flags.Help() << "\noptions:\n"
+              << plan_flags.Help() << kPlanHelpFooter;
     return 0;
   }
-  CloudSetup cs;
   const bool from_mesh = args.Has("--from-mesh");
   if (from_mesh == (args.positionals().size() == 1) || args.positionals().size() > 1) {
     throw InputError(
@@ -235,78 +266,58 @@ int RunPlanCloud(const std::vector<std::string>& argv) {
     throw InputError("--k and --radius: give one neighbourhood, not both");
   }
   cs.sampled = from_mesh;
-  cs.points = args.Int("--points", cs.points);
-  if (cs.points < 1)
-    throw InputError("--points: must be at least 1, got '" + *args.Value("--points") + "'");
-  cs.noise = args.Double("--noise", cs.noise);
-  if (!(cs.noise >= 0.0))
-    throw InputError("--noise: must be non-negative, got '" + *args.Value("--noise") + "'");
-  cs.normals.k = args.Int("--k", cs.normals.k);
-  cs.normals.radius = args.Double("--radius", cs.normals.radius);
-  if (args.Has("--radius") && !(cs.normals.radius > 0.0)) {
-    throw InputError("--radius: must be positive, got '" + *args.Value("--radius") + "'");
-  }
-  cs.normals.orient_k = args.Int("--orient-k", cs.normals.orient_k);
-  cs.surface.step_radius = args.Double("--step-radius", cs.surface.step_radius);
-  cs.cloud_torque = args.Has("--cloud-torque");
+  ValidatePlanSetup(setup, flags);
   std::string error;
-  if (!cs.normals.IsValid(&error) || !cs.surface.IsValid(&error)) throw InputError(error);
+  flags.Require(cs.sampling.IsValid(&error), error);
+  flags.Require(cs.normals.IsValid(&error), error);
+  flags.Require(cs.surface.IsValid(&error), error);
 
-  const PlanSetup setup = ParsePlanSetup(args);
-  if (from_mesh) {
-    cs.mesh = LoadMeshInput(*args.Value("--from-mesh"));
-  } else {
-    cs.cloud_path = args.positionals()[0];
-    if (args.Has("--mesh")) cs.mesh = LoadMeshInput(*args.Value("--mesh"));
-  }
-
-  // A file cloud is read and prepared once; a sampled one is drawn per episode.
-  std::optional<PreparedCloud> file_cloud;
-  std::optional<GraspModel> file_model;
-  auto model_for = [&](const Eigen::MatrixX3d& P) {
-    return cs.mesh && !cs.cloud_torque ? MakeGraspModel(cs.mesh->mesh, setup)
-                                       : MakeGraspModel(P, setup);
-  };
-  if (!from_mesh) {
-    const Eigen::MatrixX3d P = cloud::LoadPointCloud(cs.cloud_path);
-    file_cloud = Prepare(cs, P, nullptr);
-    file_model = model_for(P);
-  }
-
-  auto run = [&](std::uint64_t seed, const PlannerOptions& options) {
-    PlannerOptions o = options;
-    o.seed = seed;
-    if (file_cloud) {
-      const PlanResult r = PlanGrasp(*file_cloud->surface, *file_model, o);
-      return Record(cs, setup, o, *file_cloud, *file_model, r);
+  return flags.Run([&] {
+    if (from_mesh) {
+      cs.mesh = LoadMeshInput(cs.from_mesh);
+    } else {
+      cs.cloud_path = args.positionals()[0];
+      if (!cs.mesh_path.empty()) cs.mesh = LoadMeshInput(cs.mesh_path);
     }
-    Rng rng = StreamRng(seed, kCloudStream);
-    const cloud::SampledCloud sampled =
-        cloud::SampleCloud(cs.mesh->mesh, {cs.points, cs.noise}, rng);
-    const PreparedCloud pc = Prepare(cs, sampled.points, &sampled.true_normals);
-    const GraspModel model = model_for(sampled.points);
-    const PlanResult r = PlanGrasp(*pc.surface, model, o);
-    return Record(cs, setup, o, pc, model, r);
-  };
 
-  if (setup.episodes > 0) {
-    PlannerOptions per_episode = setup.options;
-    per_episode.threads = 1;  // the batch spreads episodes over the threads instead
-    EpisodeBatch batch;
-    batch.out_path = args.String("--out", "");
-    batch.episodes = setup.episodes;
-    batch.first_seed = setup.options.seed;
-    batch.threads = setup.options.threads;
-    batch.label = "plan-cloud " + (from_mesh ? cs.mesh->path : cs.cloud_path);
-    return RunEpisodes(batch, [&](std::uint64_t seed) { return run(seed, per_episode); });
-  }
-  const nlohmann::json record = run(setup.options.seed, setup.options);
-  WriteOutput(args.String("--out", ""), record.dump(2) + "\n");
-  std::string line = Summary(record);
-  if (!record["q_true"].is_null())
-    line += ", q_true " + std::to_string(record["q_true"].get<double>());
-  std::cerr << line << "\n";
-  return 0;
+    // A file cloud is read and prepared once; a sampled one is drawn per episode.
+    std::optional<PreparedCloud> file_cloud;
+    std::optional<GraspModel> file_model;
+    auto model_for = [&](const Eigen::MatrixX3d& P) {
+      return cs.mesh && !cs.cloud_torque ? MakeGraspModel(cs.mesh->mesh, setup)
+                                         : MakeGraspModel(P, setup);
+    };
+    if (!from_mesh) {
+      const Eigen::MatrixX3d P = cloud::LoadPointCloud(cs.cloud_path);
+      file_cloud = Prepare(cs, P, nullptr);
+      file_model = model_for(P);
+    }
+
+    auto episode = [&](std::uint64_t seed, int threads) {
+      PlannerOptions o = setup.options;
+      o.seed = seed;
+      o.threads = threads;
+      if (file_cloud) {
+        const PlanResult r = PlanGrasp(*file_cloud->surface, *file_model, o);
+        return Record(cs, setup, o, *file_cloud, *file_model, r);
+      }
+      Rng rng = StreamRng(seed, kCloudStream);
+      const cloud::SampledCloud sampled = cloud::SampleCloud(cs.mesh->mesh, cs.sampling, rng);
+      const PreparedCloud pc = Prepare(cs, sampled.points, &sampled.true_normals);
+      const GraspModel model = model_for(sampled.points);
+      const PlanResult r = PlanGrasp(*pc.surface, model, o);
+      return Record(cs, setup, o, pc, model, r);
+    };
+    auto summary = [](const nlohmann::json& record) {
+      std::string line = Summary(record);
+      if (!record["q_true"].is_null()) {
+        line += ", q_true " + std::to_string(record["q_true"].get<double>());
+      }
+      return line;
+    };
+    return RunPlanEpisodes(setup, "plan-cloud " + (from_mesh ? cs.mesh->path : cs.cloud_path),
+                           episode, summary);
+  });
 }
 
 }  // namespace

@@ -1,142 +1,200 @@
 #include "cli/plan_common.h"
 
-#include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
-#include <sstream>
+#include <iostream>
 
+#include "cli/episodes.h"
 #include "trigrasp/error.h"
 
 namespace trigrasp::cli {
-
-std::set<std::string> PlanValueFlags() {
-  return {"--fingers",  "--mu",      "--cone-edges",   "--K",         "--restarts",
-          "--seed",     "--threads", "--metric",       "--evaluator", "--convergence",
-          "--episodes", "--out",     "--torque-scale", "--step",      "--min-step"};
-}
-
-std::set<std::string> PlanSwitches() { return {"--trace", "--curve", "--no-prune"}; }
-
-std::string PlanOptionsHelp(bool sample) {
-  std::ostringstream out;
-  out << "options:\n";
-  if (sample) out << "  --evaluations N      random grasps to draw (required)\n";
-  out << "  --fingers N          contacts n (default 4)\n"
-         "  --mu X               friction coefficient (default 0.5)\n"
-         "  --cone-edges M       edges of each polyhedral friction cone (default 8)\n";
-  if (!sample) {
-    out << "  --K N                random grasps that set the threshold Thr (default 100)\n"
-           "  --restarts R         restarts R (default 10)\n"
-           "  --convergence C      rounds (default): until a whole round over the fingers\n"
-           "                       improves nothing; literal: Algorithm 1 as printed\n"
-           "  --step S             initial (and largest) step S (default 0.5)\n"
-           "  --min-step S         a restart ends when the step falls below S (default 1e-2)\n";
-  }
-  out << "  --metric l1|linf     Q on all cone edges (l1, the paper's, default) or on the\n"
-         "                       Minkowski sum of the cones (linf)\n"
-         "  --evaluator NAME     fast (exact, default) or qhull (the reference)\n"
-         "  --no-prune           evaluate every candidate fully (same result, slower)\n"
-         "  --torque-scale S     torques (p - c) x f / rho with rho = max_radius (default),\n"
-         "                       mean_radius, unit (rho = 1, mesh units) or a number\n"
-         "  --seed S             seed of the episode (default 1)\n"
-         "  --threads T          threads (default: all cores); the result does not depend on it\n"
-         "  --episodes N         run N episodes with seeds S..S+N-1 as JSON Lines, in\n"
-         "                       parallel; with --out, finished episodes are kept and reused\n"
-         "  --curve              add \"curve\": best-so-far Q after every evaluation\n"
-         "  --trace              add \"paths\": every location each finger held\n"
-         "  --out FILE           write to FILE (atomically) instead of stdout\n"
-         "\nBad input: one line 'trigrasp: error: ...' on stderr, exit code 2. A mesh on which\n"
-         "no force-closure grasp was found is not an error: force_closure is false, exit 0.\n";
-  return out.str();
-}
-
-PlanSetup ParsePlanSetup(const Args& args) {
-  PlanSetup s;
-  PlannerOptions& o = s.options;
-  o.fingers = args.Int("--fingers", o.fingers);
-  o.K = args.Int("--K", o.K);
-  o.restarts = args.Int("--restarts", o.restarts);
-  o.seed = args.Seed("--seed", o.seed);
-  o.threads = args.Int("--threads", o.threads);
-  o.metric = ParseMetric(args.String("--metric", "l1"));
-  o.evaluator = ParseEvaluator(args.String("--evaluator", "fast"));
-  o.prune = !args.Has("--no-prune");
-  o.record_curve = args.Has("--curve");
-  const std::string convergence = args.String("--convergence", "rounds");
-  if (convergence == "rounds") {
-    o.convergence = Convergence::kRounds;
-  } else if (convergence == "literal") {
-    o.convergence = Convergence::kLiteral;
-  } else {
-    throw InputError("--convergence: expected rounds or literal, got '" + convergence + "'");
-  }
-  if (args.Has("--step")) {
-    o.initial_step = o.max_step = args.Double("--step", o.initial_step);
-    if (!(o.initial_step > 0.0)) {
-      throw InputError("--step: must be positive, got '" + *args.Value("--step") + "'");
-    }
-  }
-  o.min_step = args.Double("--min-step", o.min_step);
-  if (!(o.min_step >= 0.0)) {
-    throw InputError("--min-step: must be non-negative, got '" + *args.Value("--min-step") + "'");
-  }
-  s.mu = args.Double("--mu", s.mu);
-  s.cone_edges = args.Int("--cone-edges", s.cone_edges);
-  s.torque_scale = args.String("--torque-scale", s.torque_scale);
-  s.episodes = args.Long("--episodes", 0);
-  if (args.Has("--episodes") && s.episodes < 1) {
-    throw InputError("--episodes: must be at least 1, got '" + *args.Value("--episodes") + "'");
-  }
-  s.trace = args.Has("--trace");
-  if (o.fingers < 2) {
-    throw InputError("--fingers: must be at least 2, got '" + *args.Value("--fingers") + "'");
-  }
-  if (o.K < 1) throw InputError("--K: must be at least 1, got '" + *args.Value("--K") + "'");
-  if (o.restarts < 1) {
-    throw InputError("--restarts: must be at least 1, got '" + *args.Value("--restarts") + "'");
-  }
-  if (o.threads < 0) {
-    throw InputError("--threads: must be non-negative, got '" + *args.Value("--threads") + "'");
-  }
-  if (!(s.mu >= 0.0)) {
-    throw InputError("--mu: must be non-negative, got '" + *args.Value("--mu") + "'");
-  }
-  if (s.cone_edges < 3) {
-    throw InputError("--cone-edges: must be at least 3, got '" + *args.Value("--cone-edges") + "'");
-  }
-  return s;
-}
-
 namespace {
 
+// The torque scale's names; anything else must be a number.
+bool IsTorqueScaleName(const std::string& spec) {
+  return spec == "max_radius" || spec == "mean_radius" || spec == "unit";
+}
+
 double TorqueScale(const Eigen::MatrixX3d& points, const Eigen::Vector3d& c, double max_radius,
-                   const std::string& spec) {
-  if (spec == "max_radius") return max_radius;
-  if (spec == "unit") return 1.0;
-  if (spec == "mean_radius") {
+                   const PlanSetup& setup) {
+  if (setup.torque_scale_number) return *setup.torque_scale_number;
+  if (setup.torque_scale == "unit") return 1.0;
+  if (setup.torque_scale == "mean_radius") {
     if (points.rows() == 0) return 1.0;
     return (points.rowwise() - c.transpose()).rowwise().norm().mean();
   }
-  char* end = nullptr;
-  const double x = std::strtod(spec.c_str(), &end);
-  if (spec.empty() || *end != '\0' || !std::isfinite(x) || !(x > 0.0)) {
-    throw InputError(
-        "--torque-scale: expected max_radius, mean_radius, unit or a positive "
-        "number, got '" +
-        spec + "'");
-  }
-  return x;
+  return max_radius;
 }
 
-std::vector<double> Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
 }  // namespace
+
+const char* const kPlanHelpFooter =
+    "\nBad input: one line 'trigrasp: error: ...' on stderr, exit code 2. A mesh on which\n"
+    "no force-closure grasp was found is not an error: force_closure is false, exit 0.\n";
+
+std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
+  PlanSetup& s = *setup;
+  PlannerOptions& o = setup->options;
+  const bool sample = command == PlanCommand::kSample;
+  // The walker's own flags: accepted by sample (its K phase is the planner's), not listed there.
+  auto walker = [&](const char* help) { return sample ? std::string() : std::string(help); };
+  std::vector<Flag> flags;
+  if (sample) {
+    flags.push_back({"--evaluations",
+                     "N",
+                     {"evaluations"},
+                     "random grasps to draw (required)",
+                     [&s](const Args& a, const std::string& f) { s.evaluations = a.Long(f, 0); }});
+  }
+  std::vector<Flag> common = {
+      {"--fingers",
+       "N",
+       {"fingers"},
+       "contacts n (default 4)",
+       [&o](const Args& a, const std::string& f) { o.fingers = a.Int(f, o.fingers); }},
+      {"--mu",
+       "X",
+       {"mu"},
+       "friction coefficient (default 0.5)",
+       [&s](const Args& a, const std::string& f) { s.mu = a.Double(f, s.mu); }},
+      {"--cone-edges",
+       "M",
+       {"cone_edges"},
+       "edges of each polyhedral friction cone (default 8)",
+       [&s](const Args& a, const std::string& f) { s.cone_edges = a.Int(f, s.cone_edges); }},
+      {"--K",
+       "N",
+       {"K"},
+       walker("random grasps that set the threshold Thr (default 100)"),
+       [&o](const Args& a, const std::string& f) { o.K = a.Int(f, o.K); }},
+      {"--restarts",
+       "R",
+       {"restarts"},
+       walker("restarts R (default 10)"),
+       [&o](const Args& a, const std::string& f) { o.restarts = a.Int(f, o.restarts); }},
+      {"--convergence",
+       "C",
+       {"convergence"},
+       walker("rounds (default): until a whole round over the fingers\n"
+              "improves nothing; literal: Algorithm 1 as printed"),
+       [&o](const Args& a, const std::string& f) {
+         const std::string c = a.String(f, "");
+         if (c == "rounds") {
+           o.convergence = Convergence::kRounds;
+         } else if (c == "literal") {
+           o.convergence = Convergence::kLiteral;
+         } else {
+           throw InputError(f + ": expected rounds or literal, got '" + c + "'");
+         }
+       }},
+      // One flag for both: a restart starts at S and S never grows past it.
+      {"--step",
+       "S",
+       {"initial_step", "max_step"},
+       walker("initial (and largest) step S (default 0.5)"),
+       [&o](const Args& a, const std::string& f) {
+         o.initial_step = o.max_step = a.Double(f, o.initial_step);
+       }},
+      {"--min-step",
+       "S",
+       {"min_step"},
+       walker("a restart ends when the step falls below S (default 1e-2)"),
+       [&o](const Args& a, const std::string& f) { o.min_step = a.Double(f, o.min_step); }},
+      {"--metric",
+       "l1|linf",
+       {"metric"},
+       "Q on all cone edges (l1, the paper's, default) or on the\n"
+       "Minkowski sum of the cones (linf)",
+       [&o](const Args& a, const std::string& f) { o.metric = ParseMetric(a.String(f, "")); }},
+      {"--evaluator",
+       "NAME",
+       {"evaluator"},
+       "fast (exact, default) or qhull (the reference)",
+       [&o](const Args& a, const std::string& f) {
+         o.evaluator = ParseEvaluator(a.String(f, ""));
+       }},
+      {"--no-prune",
+       "",
+       {"prune"},
+       "evaluate every candidate fully (same result, slower)",
+       [&o](const Args&, const std::string&) { o.prune = false; }},
+      {"--torque-scale",
+       "S",
+       {"torque_scale"},
+       "torques (p - c) x f / rho with rho = max_radius (default),\n"
+       "mean_radius, unit (rho = 1, mesh units) or a number",
+       [&s](const Args& a, const std::string& f) {
+         s.torque_scale = a.String(f, s.torque_scale);
+         s.torque_scale_number.reset();
+         if (IsTorqueScaleName(s.torque_scale)) return;
+         // Whether the number is usable (positive, finite) is the grasp model's to say.
+         const char* text = s.torque_scale.c_str();
+         char* end = nullptr;
+         const double x = std::strtod(text, &end);
+         if (s.torque_scale.empty() || *end != '\0') {
+           throw InputError(f + ": expected max_radius, mean_radius, unit or a number, got '" +
+                            s.torque_scale + "'");
+         }
+         s.torque_scale_number = x;
+       }},
+      {"--seed",
+       "S",
+       {"seed"},
+       "seed of the episode (default 1)",
+       [&o](const Args& a, const std::string& f) { o.seed = a.Seed(f, o.seed); }},
+      {"--threads",
+       "T",
+       {"threads"},
+       "threads (default: all cores); the result does not depend on it",
+       [&o](const Args& a, const std::string& f) { o.threads = a.Int(f, o.threads); }},
+      {"--episodes",
+       "N",
+       {},
+       "run N episodes with seeds S..S+N-1 as JSON Lines, in\n"
+       "parallel; with --out, finished episodes are kept and reused",
+       [&s](const Args& a, const std::string& f) {
+         s.episodes = a.Long(f, 0);
+         if (s.episodes < 1) {
+           throw InputError(f + ": must be at least 1, got '" + *a.Value(f) + "'");
+         }
+       }},
+  };
+  for (Flag& f : common) flags.push_back(std::move(f));
+  if (command != PlanCommand::kSmooth) {
+    flags.push_back({"--curve",
+                     "",
+                     {"record_curve"},
+                     "add \"curve\": best-so-far Q after every evaluation",
+                     [&o](const Args&, const std::string&) { o.record_curve = true; }});
+  }
+  flags.push_back({"--trace",
+                   "",
+                   {},
+                   "add \"paths\": every location each finger held",
+                   [&s](const Args&, const std::string&) { s.trace = true; }});
+  flags.push_back({"--out",
+                   "FILE",
+                   {},
+                   "write to FILE (atomically) instead of stdout",
+                   [&s](const Args& a, const std::string& f) { s.out = a.String(f, ""); }});
+  return flags;
+}
+
+void ValidatePlanSetup(const PlanSetup& setup, const FlagTable& flags) {
+  std::string error;
+  flags.Require(setup.options.IsValid(&error), error);
+  // The mesh gives the torque origin and the named scales; what the flags set is checked now.
+  GraspModel model;
+  model.mu = setup.mu;
+  model.cone_edges = setup.cone_edges;
+  if (setup.torque_scale_number) model.torque_scale = *setup.torque_scale_number;
+  flags.Require(model.IsValid(&error), error);
+}
 
 GraspModel MakeGraspModel(const TriangleMesh& mesh, const PlanSetup& setup) {
   GraspModel model = MeshGraspModel(mesh, setup.mu, setup.cone_edges);
   model.torque_scale =
-      TorqueScale(mesh.vertices(), mesh.center_of_mass(), mesh.max_radius(), setup.torque_scale);
+      TorqueScale(mesh.vertices(), mesh.center_of_mass(), mesh.max_radius(), setup);
   return model;
 }
 
@@ -150,147 +208,26 @@ GraspModel MakeGraspModel(const Eigen::MatrixX3d& points, const PlanSetup& setup
       points.rows() > 0
           ? (points.rowwise() - model.torque_origin.transpose()).rowwise().norm().maxCoeff()
           : 1.0;
-  model.torque_scale = TorqueScale(points, model.torque_origin, max_radius, setup.torque_scale);
+  model.torque_scale = TorqueScale(points, model.torque_origin, max_radius, setup);
   return model;
 }
 
-MeshGeometry::MeshGeometry(const TriangleMesh& mesh) : mesh_(mesh) {}
-
-double MeshGeometry::DihedralDegrees(int f, int g) const {
-  if (f == g) return 0.0;
-  const double c =
-      std::clamp(mesh_.face_normals().row(f).dot(mesh_.face_normals().row(g)), -1.0, 1.0);
-  return std::acos(c) * 180.0 / M_PI;
-}
-
-nlohmann::json MeshContactJson(const MeshInput& input, const SurfacePoint& point) {
-  const TriangleMesh& mesh = input.mesh;
-  nlohmann::json c;
-  c["face"] = point.face;
-  c["bary"] = {point.alpha1, point.alpha2};
-  c["p"] = Vec(point.Position(mesh));
-  c["n"] = Vec(mesh.face_normals().row(point.face).transpose());
-  if (!mesh.patch_ids().empty()) c["patch"] = mesh.patch_ids()[point.face];
-  return c;
-}
-
-nlohmann::json SettingsJson(const PlanSetup& setup, const PlannerOptions& o) {
-  return {{"fingers", o.fingers},
-          {"K", o.K},
-          {"restarts", o.restarts},
-          {"mu", setup.mu},
-          {"cone_edges", setup.cone_edges},
-          {"metric", MetricName(o.metric)},
-          {"evaluator", EvaluatorName(o.evaluator)},
-          {"convergence", o.convergence == Convergence::kRounds ? "rounds" : "literal"},
-          {"prune", o.prune},
-          {"initial_step", o.initial_step},
-          {"max_step", o.max_step},
-          {"min_step", o.min_step},
-          {"torque_scale", setup.torque_scale},
-          {"threads", o.threads}};
-}
-
-namespace {
-
-struct Crossings {
-  int sharp = 0;
-  int patch = 0;
-};
-
-Crossings CountCrossings(const std::vector<std::vector<SurfacePoint>>& paths,
-                         const TriangleMesh& mesh, const MeshGeometry& geometry) {
-  Crossings c;
-  for (const auto& path : paths) {
-    for (size_t k = 1; k < path.size(); ++k) {
-      const int f = path[k - 1].face, g = path[k].face;
-      if (f == g) continue;
-      if (geometry.DihedralDegrees(f, g) > kSharpEdgeDegrees) ++c.sharp;
-      if (!mesh.patch_ids().empty() && mesh.patch_ids()[f] != mesh.patch_ids()[g]) ++c.patch;
-    }
+int RunPlanEpisodes(const PlanSetup& setup, const std::string& label, const EpisodeFn& episode,
+                    const std::function<std::string(const nlohmann::json&)>& summary) {
+  if (setup.episodes > 0) {
+    EpisodeBatch batch;
+    batch.out_path = setup.out;
+    batch.episodes = setup.episodes;
+    batch.first_seed = setup.options.seed;
+    batch.threads = setup.options.threads;
+    batch.label = label;
+    // The batch spreads the episodes over the threads, so each episode plans on one.
+    return RunEpisodes(batch, [&](std::uint64_t seed) { return episode(seed, 1); });
   }
-  return c;
-}
-
-}  // namespace
-
-nlohmann::json PlanResultJson(const PlanResult& result, const MeshInput& input,
-                              const MeshGeometry& geometry, const PlanSetup& setup,
-                              const PlannerOptions& options, const std::string& planner,
-                              long sample_evaluations) {
-  nlohmann::json j;
-  j["planner"] = planner;
-  j["mesh"] = input.path;
-  j["triangles"] = input.mesh.num_faces();
-  j["q"] = result.q;
-  j["force_closure"] = result.force_closure;
-  nlohmann::json contacts = nlohmann::json::array();
-  for (const SurfacePoint& p : result.contacts) contacts.push_back(MeshContactJson(input, p));
-  j["contacts"] = contacts;
-  j["evaluations"] = result.evaluations;
-  j["full_evaluations"] = result.full_evaluations;
-  j["pruned_evaluations"] = result.pruned_evaluations;
-  j["triangles_visited"] = result.triangles_visited;
-  j["triangles_visited_all"] = result.triangles_visited_all;
-  j["seconds"] = result.seconds;
-  j["seed"] = options.seed;
-  j["settings"] = SettingsJson(setup, options);
-  if (planner == "sample") {
-    j["settings"]["evaluations"] = sample_evaluations;
-  } else {
-    j["threshold"] = result.threshold;
-    j["best_restart"] = result.best_restart;
-    const RestartResult& best = result.restarts[result.best_restart];
-    Crossings in_best = CountCrossings(best.paths, input.mesh, geometry), all;
-    for (const RestartResult& r : result.restarts) {
-      const Crossings c = CountCrossings(r.paths, input.mesh, geometry);
-      all.sharp += c.sharp;
-      all.patch += c.patch;
-    }
-    j["sharp_crossings"] = in_best.sharp;
-    j["sharp_crossings_all"] = all.sharp;
-    j["patch_crossings"] = in_best.patch;
-    j["patch_crossings_all"] = all.patch;
-    j["start_q"] = best.start_q;
-    nlohmann::json restarts = nlohmann::json::array();
-    for (const RestartResult& r : result.restarts) {
-      restarts.push_back({{"q", r.q},
-                          {"start_q", r.start_q},
-                          {"draws", r.draws},
-                          {"rounds", r.rounds},
-                          {"evaluations", r.evaluations},
-                          {"triangles_visited", r.triangles_visited}});
-    }
-    j["restarts"] = restarts;
-    if (setup.trace) {
-      nlohmann::json paths = nlohmann::json::array();
-      for (const auto& path : best.paths) {
-        nlohmann::json positions = nlohmann::json::array(), faces = nlohmann::json::array();
-        for (const SurfacePoint& p : path) {
-          positions.push_back(Vec(p.Position(input.mesh)));
-          faces.push_back(p.face);
-        }
-        paths.push_back({{"positions", positions}, {"faces", faces}});
-      }
-      j["paths"] = paths;
-      nlohmann::json start = nlohmann::json::array();
-      for (const SurfacePoint& p : best.start) start.push_back(MeshContactJson(input, p));
-      j["start"] = start;
-    }
-  }
-  if (!result.message.empty()) j["message"] = result.message;
-  if (options.record_curve) j["curve"] = result.curve;
-  return j;
-}
-
-std::string Summary(const nlohmann::json& record) {
-  char buf[256];
-  const double q = record.value("q", std::nan(""));
-  std::snprintf(buf, sizeof buf, "q %.6g (%s), %ld evaluations, %.1f ms, seed %llu", q,
-                record.value("force_closure", false) ? "force closure" : "no force closure",
-                record.value("evaluations", 0L), 1000.0 * record.value("seconds", 0.0),
-                static_cast<unsigned long long>(record.value("seed", 0ULL)));
-  return buf;
+  const nlohmann::json record = episode(setup.options.seed, setup.options.threads);
+  WriteOutput(setup.out, record.dump(2) + "\n");
+  if (summary) std::cerr << summary(record) << "\n";
+  return 0;
 }
 
 }  // namespace trigrasp::cli

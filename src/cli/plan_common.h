@@ -1,70 +1,64 @@
 #pragma once
 
-// What the planning commands (plan, sample, smooth, plan-cloud) share: their options, the grasp
-// model built from them, and the JSON they write.
+// What the planning commands (plan, sample, smooth, plan-cloud) share: their options, the flags
+// that set them, the grasp model built from them, and how an episode or a batch of them is run.
 
-#include <set>
+#include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/args.h"
-#include "cli/mesh_input.h"
+#include "cli/flags.h"
 #include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/mesh/triangle_mesh.h"
 #include "trigrasp/planner/planner.h"
 
 namespace trigrasp::cli {
-
-// Flags every planning command accepts (add your own to the set before parsing).
-std::set<std::string> PlanValueFlags();
-std::set<std::string> PlanSwitches();
-// The OPTIONS part of --help for these flags.
-std::string PlanOptionsHelp(bool sample);
 
 struct PlanSetup {
   PlannerOptions options;  // seed, threads, K, restarts, fingers, metric, ...
   double mu = 0.5;
   int cone_edges = 8;
-  std::string torque_scale = "max_radius";  // max_radius | mean_radius | unit | a number
+  std::string torque_scale = "max_radius";    // max_radius | mean_radius | unit | a number
+  std::optional<double> torque_scale_number;  // set when torque_scale is a number
+  long evaluations = 0;                       // sample only: random grasps to draw
   long episodes = 0;   // 0: one episode, one JSON object; N: a JSON Lines batch
   bool trace = false;  // paths of every finger
+  std::string out;     // --out; "" for stdout
 };
 
-// Parses the shared flags; throws InputError naming a bad value.
-PlanSetup ParsePlanSetup(const Args& args);
+// Which command the planning flags are for: sample adds --evaluations and lists none of the
+// walker's own flags (it accepts them, as its K phase is the planner's); smooth has no --curve.
+enum class PlanCommand { kPlan, kSample, kSmooth, kCloud };
+
+// The flags of every planning command, each setting its field of *setup.
+std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command);
+
+// The end of every planning command's --help.
+extern const char* const kPlanHelpFooter;
+
+// Checks *setup as the library will (PlannerOptions::IsValid, GraspModel::IsValid with the
+// torque scale when it is a number, and for sample the evaluations), so that bad options are
+// reported before a mesh is read; a library message gets its flag from `flags`.
+void ValidatePlanSetup(const PlanSetup& setup, const FlagTable& flags);
 
 // mu and m from the setup; torques about the mesh's centre of mass, scaled as the setup says.
 GraspModel MakeGraspModel(const TriangleMesh& mesh, const PlanSetup& setup);
 // The same for a set of points (a cloud): centroid and the chosen radius of the points.
 GraspModel MakeGraspModel(const Eigen::MatrixX3d& points, const PlanSetup& setup);
 
-// Per mesh edge: whether it is sharp (dihedral angle above 30 degrees), to count crossings.
-class MeshGeometry {
- public:
-  explicit MeshGeometry(const TriangleMesh& mesh);
-  // The angle in degrees between the outward normals of faces f and g (0 when f == g).
-  double DihedralDegrees(int f, int g) const;
+// One episode's record, for the seed and the planner threads given.
+using EpisodeFn = std::function<nlohmann::json(std::uint64_t seed, int threads)>;
 
- private:
-  const TriangleMesh& mesh_;
-};
-
-inline constexpr double kSharpEdgeDegrees = 30.0;
-
-// {"face", "bary", "p", "n", "patch"?} of a mesh location.
-nlohmann::json MeshContactJson(const MeshInput& input, const SurfacePoint& point);
-
-// The record of one planning episode on a mesh (design of `trigrasp plan --help`).
-nlohmann::json PlanResultJson(const PlanResult& result, const MeshInput& input,
-                              const MeshGeometry& geometry, const PlanSetup& setup,
-                              const PlannerOptions& options, const std::string& planner,
-                              long sample_evaluations);
-
-// One line for stderr: "q 0.4123 (force closure), 2981 evaluations, 12.3 ms, seed 1".
-std::string Summary(const nlohmann::json& record);
-
-// The settings part of a record (everything that affects the result).
-nlohmann::json SettingsJson(const PlanSetup& setup, const PlannerOptions& options);
+// Runs one episode (seed --seed on --threads threads) and writes its record to --out or stdout,
+// with summary(record) on stderr when a summary is given; or, with --episodes N, the batch of
+// seeds S .. S+N-1 as JSON Lines (RunEpisodes: one thread per episode, resumable with --out).
+// `label` names the batch in its progress line. Returns the exit code.
+int RunPlanEpisodes(const PlanSetup& setup, const std::string& label, const EpisodeFn& episode,
+                    const std::function<std::string(const nlohmann::json&)>& summary = nullptr);
 
 }  // namespace trigrasp::cli

@@ -13,6 +13,7 @@
 #include "cli/command.h"
 #include "trigrasp/error.h"
 #include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/grasp_quality.h"
 #include "trigrasp/mesh/load_mesh.h"
 #include "trigrasp/mesh/surface_point.h"
 #include "trigrasp/quality/quality.h"
@@ -168,7 +169,7 @@ json Evaluate(const json& line, const Settings& settings) {
       }
     }
     W = ContactWrenches(contacts, model);
-    options.group_size = model.cone_edges;
+    options = GraspQualityOptions(model, settings.options.metric, settings.options.evaluator);
   }
   const QualityResult r = EvaluateQuality(W, options);
   json out;

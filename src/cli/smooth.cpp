@@ -3,20 +3,22 @@
 
 #include <cstdint>
 #include <iostream>
-#include <limits>
-#include <nlohmann/json.hpp>
-#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "cli/args.h"
 #include "cli/command.h"
-#include "cli/episodes.h"
+#include "cli/flags.h"
 #include "cli/plan_common.h"
+#include "cli/plan_json.h"
 #include "smooth_ipopt/patch.h"
 #include "smooth_ipopt/smooth_planner.h"
 #include "trigrasp/error.h"
+#include "trigrasp/grasp_quality.h"
+#include "trigrasp/mesh/closest_point.h"
 #include "trigrasp/mesh/load_mesh.h"
 #include "trigrasp/mesh/surface_point.h"
 
@@ -40,49 +42,99 @@ constexpr const char* kUsage =
     "With --episodes N, seeds S .. S+N-1 go to the JSON Lines file --out (resumable). The\n"
     "walker's options (K, restarts, convergence, step, torque scale, ...) are those of `plan`,\n"
     "so an episode pairs with `trigrasp plan` of the same options and seed; \"walker\" in the\n"
-    "record gives that episode's q, seconds, evaluations and best_restart.\n\n"
-    "smooth options:\n"
-    "  --patches FILE       the patch file (default: NAME.patches.json beside MESH)\n"
-    "  --assign p1,p2,...   start each finger on this patch (one id per finger)\n"
-    "  --max-iter N         Ipopt iterations per restart (default 100)\n"
-    "  --tol X              Ipopt's tol (default 1e-6; acceptable_tol is 100 times it)\n\n";
+    "record gives that episode's q, seconds, evaluations and best_restart.\n\n";
 
-nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-// The mesh face of the contact's patch nearest to its point, with its coordinates.
-SurfacePoint NearestFaceOnPatch(const TriangleMesh& mesh, int patch, const Eigen::Vector3d& p) {
-  SurfacePoint best;
-  double best_d = std::numeric_limits<double>::infinity();
-  const std::vector<int>& ids = mesh.patch_ids();
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    if (!ids.empty() && ids[f] != patch) continue;
-    const SurfacePoint s = ProjectToFace(mesh, f, p);
-    const double d = (s.Position(mesh) - p).squaredNorm();
-    if (d < best_d) {
-      best_d = d;
-      best = s;
-    }
-  }
-  return best;
-}
+// What smooth adds to the planning commands' setup.
+struct SmoothSetup {
+  std::string patch_path;  // --patches; "" for the file beside the mesh
+  smooth::SmoothEpisodeOptions options;
+};
 
 nlohmann::json ContactJson(const TriangleMesh& mesh, const PatchSet& patches, const PatchContact& c,
                            const PatchContact& initial) {
   const Contact contact = smooth::PatchContactAt(patches, c);
   nlohmann::json j;
-  const SurfacePoint s = NearestFaceOnPatch(mesh, c.patch, contact.p);
+  const SurfacePoint s = ClosestPointOnPatch(mesh, c.patch, contact.p);
   if (s.face != kNoFace) {
     j["face"] = s.face;
     j["bary"] = {s.alpha1, s.alpha2};
   }
-  j["p"] = Vec(contact.p);
-  j["n"] = Vec(contact.n_out);
+  j["p"] = Vec3Json(contact.p);
+  j["n"] = Vec3Json(contact.n_out);
   j["patch"] = c.patch;
   j["initial_patch"] = initial.patch;
   j["uv"] = {c.uv[0], c.uv[1]};
   return j;
 }
 
+// The record of one episode: the fields of `plan` that apply, each contact with its patch, and
+// Ipopt's ending per restart.
+nlohmann::json EpisodeJson(const TriangleMesh& mesh, const std::string& mesh_path,
+                           const PatchSet& patches, const GraspModel& model,
+                           const smooth::SmoothEpisodeOptions& options,
+                           const nlohmann::json& settings, const smooth::SmoothEpisodeResult& r) {
+  nlohmann::json j;
+  j["planner"] = "smooth";
+  j["mesh"] = mesh_path;
+  j["q"] = r.q;
+  j["force_closure"] = r.force_closure;
+  j["contacts"] = nlohmann::json::array();
+  for (size_t i = 0; i < r.contacts.size(); ++i) {
+    j["contacts"].push_back(ContactJson(mesh, patches, r.contacts[i], r.initial[i]));
+  }
+  // The same grasp on the mesh the walker plans on: each contact at the nearest point of its
+  // patch's faces, with that face's normal (equal to q where the patches are the faces).
+  if (!r.contacts.empty()) {
+    std::vector<Contact> on_mesh;
+    for (const PatchContact& c : r.contacts) {
+      const SurfacePoint s =
+          ClosestPointOnPatch(mesh, c.patch, smooth::PatchContactAt(patches, c).p);
+      if (s.face == kNoFace) break;
+      on_mesh.push_back({s.Position(mesh), mesh.face_normals().row(s.face).transpose()});
+    }
+    if (on_mesh.size() == r.contacts.size()) {
+      j["q_mesh"] = GraspQuality(on_mesh, model, options.solver.metric, options.solver.evaluator).q;
+    }
+  }
+  j["best_restart"] = r.best_restart;
+  j["evaluations"] = r.evaluations;
+  j["seconds"] = r.seconds;
+  j["seed"] = options.planner.seed;
+  j["settings"] = settings;
+  if (r.has_walker) {
+    j["walker"] = {{"q", r.walker_q},
+                   {"seconds", r.walker_seconds},
+                   {"evaluations", r.walker_evaluations},
+                   {"best_restart", r.walker_best_restart}};
+    j["max_projection_distance"] = r.max_projection_distance;
+  }
+  j["restarts"] = nlohmann::json::array();
+  for (const smooth::SmoothSolveResult& s : r.restarts) {
+    nlohmann::json rj = {{"status", smooth::SolveStatusName(s.status)},
+                         {"ipopt_status", s.ipopt_status},
+                         {"iterations", s.iterations},
+                         {"evaluations", s.evaluations},
+                         {"start_q", s.start_q},
+                         {"q", s.q},
+                         {"seconds", s.seconds}};
+    if (options.solver.record_path) {
+      nlohmann::json paths = nlohmann::json::array();
+      for (size_t i = 0; i < s.path.size(); ++i) {
+        nlohmann::json path = nlohmann::json::array();
+        for (const Eigen::Vector3d& p : s.path[i]) path.push_back(Vec3Json(p));
+        paths.push_back(path);
+      }
+      rj["paths"] = paths;
+      rj["patches"] = nlohmann::json::array();
+      for (const PatchContact& c : s.start) rj["patches"].push_back(c.patch);
+    }
+    j["restarts"].push_back(rj);
+  }
+  return j;
+}
+
+// "0,3,5,7": the syntax is the command line's; whether they are patches, one per finger, is the
+// library's to say.
 std::vector<int> ParseAssign(const std::string& text) {
   std::vector<int> out;
   std::stringstream in(text);
@@ -102,137 +154,98 @@ std::vector<int> ParseAssign(const std::string& text) {
   return out;
 }
 
+// The flags of smooth's own options.
+std::vector<Flag> SmoothFlags(SmoothSetup* setup) {
+  SmoothSetup& s = *setup;
+  smooth::SmoothOptions& solver = setup->options.solver;
+  return {
+      {"--patches",
+       "FILE",
+       {},
+       "the patch file (default: NAME.patches.json beside MESH)",
+       [&s](const Args& a, const std::string& f) { s.patch_path = a.String(f, ""); }},
+      {"--assign",
+       "p1,p2,...",
+       {"assign"},
+       "start each finger on this patch (one id per finger)",
+       [&s](const Args& a, const std::string& f) {
+         s.options.assign = ParseAssign(a.String(f, ""));
+       }},
+      {"--max-iter",
+       "N",
+       {"max_iterations"},
+       "Ipopt iterations per restart (default 100)",
+       [&solver](const Args& a, const std::string& f) {
+         solver.max_iterations = a.Int(f, solver.max_iterations);
+       }},
+      {"--tol",
+       "X",
+       {"tolerance"},
+       "Ipopt's tol (default 1e-6; acceptable_tol is 100 times it)",
+       [&solver](const Args& a, const std::string& f) {
+         solver.tolerance = a.Double(f, solver.tolerance);
+       }},
+  };
+}
+
 int RunSmooth(const std::vector<std::string>& argv) {
-  std::set<std::string> value_flags = PlanValueFlags();
-  value_flags.insert({"--patches", "--assign", "--max-iter", "--tol"});
-  const Args args(argv, value_flags, {"--trace", "--no-prune", "--help"});
+  PlanSetup setup;
+  SmoothSetup smooth_setup;
+  const FlagTable plan_flags(PlanFlags(&setup, PlanCommand::kSmooth));
+  const FlagTable smooth_flags(SmoothFlags(&smooth_setup));
+  FlagTable flags = plan_flags;
+  flags.Add(smooth_flags);
+  const Args args = flags.Parse(argv);
   if (args.help()) {
-    std::cout << kUsage << PlanOptionsHelp(false);
+    std::cout << kUsage << "smooth options:\n"
+              << smooth_flags.Help() << "\noptions:\n"
+              << plan_flags.Help() << kPlanHelpFooter;
     return 0;
   }
   if (args.positionals().size() != 1) throw InputError("smooth: expected one MESH (see --help)");
   const std::string mesh_path = args.positionals()[0];
-  const std::string patch_path = args.String("--patches", smooth::DefaultPatchPath(mesh_path));
-  const PatchSet patches = smooth::LoadPatches(patch_path);
-  const TriangleMesh mesh = LoadMesh(mesh_path, patches.face_patch);
-  if (!patches.face_patch.empty() &&
-      static_cast<int>(mesh.patch_ids().size()) != mesh.num_faces()) {
-    throw InputError(patch_path + ": \"face_patch\" does not match the faces of " + mesh_path);
-  }
 
-  const PlanSetup setup = ParsePlanSetup(args);
-  smooth::SmoothEpisodeOptions options;
+  smooth::SmoothEpisodeOptions& options = smooth_setup.options;
   options.planner = setup.options;
   options.planner.record_curve = false;
   options.solver.metric = options.planner.metric;
   options.solver.evaluator = options.planner.evaluator;
-  options.solver.max_iterations = args.Int("--max-iter", options.solver.max_iterations);
-  options.solver.tolerance = args.Double("--tol", options.solver.tolerance);
-  options.solver.record_path = args.Has("--trace");
-  if (args.Has("--assign")) options.assign = ParseAssign(*args.Value("--assign"));
-  const GraspModel model = MakeGraspModel(mesh, setup);
+  options.solver.record_path = setup.trace;
+  ValidatePlanSetup(setup, flags);
   std::string error;
-  if (!model.IsValid(&error)) throw InputError(error);
-  if (!options.planner.IsValid(&error)) throw InputError(error);
-  if (!options.solver.IsValid(&error)) throw InputError(error);
-  for (int id : options.assign) patches.IndexOf(id);
-  if (!options.assign.empty() &&
-      static_cast<int>(options.assign.size()) != options.planner.fingers) {
-    throw InputError("--assign: " + std::to_string(options.assign.size()) + " patches for " +
-                     std::to_string(options.planner.fingers) + " fingers");
-  }
+  flags.Require(options.IsValid(&error), error);
 
-  nlohmann::json settings = SettingsJson(setup, options.planner);
-  settings.erase("threads");
-  settings["max_iter"] = options.solver.max_iterations;
-  settings["tol"] = options.solver.tolerance;
-  settings["fd_step"] = options.solver.fd_step;
-  settings["patches"] = patch_path;
-  settings["start"] = options.assign.empty() ? "walker" : "assign";
-  if (!options.assign.empty()) settings["assign"] = options.assign;
+  return flags.Run([&] {
+    const std::string patch_path = smooth_setup.patch_path.empty()
+                                       ? smooth::DefaultPatchPath(mesh_path)
+                                       : smooth_setup.patch_path;
+    const PatchSet patches = smooth::LoadPatches(patch_path);
+    for (int id : options.assign) patches.IndexOf(id);
+    const TriangleMesh mesh = LoadMesh(mesh_path, patches.face_patch);
+    if (!patches.face_patch.empty() &&
+        static_cast<int>(mesh.patch_ids().size()) != mesh.num_faces()) {
+      throw InputError(patch_path + ": \"face_patch\" does not match the faces of " + mesh_path);
+    }
+    const GraspModel model = MakeGraspModel(mesh, setup);
 
-  auto episode = [&](std::uint64_t seed, int threads) {
-    smooth::SmoothEpisodeOptions o = options;
-    o.planner.seed = seed;
-    o.planner.threads = threads;
-    const smooth::SmoothEpisodeResult r = smooth::RunSmoothEpisode(mesh, patches, model, o);
-    nlohmann::json j;
-    j["planner"] = "smooth";
-    j["mesh"] = mesh_path;
-    j["q"] = r.q;
-    j["force_closure"] = r.force_closure;
-    j["contacts"] = nlohmann::json::array();
-    for (size_t i = 0; i < r.contacts.size(); ++i) {
-      j["contacts"].push_back(ContactJson(mesh, patches, r.contacts[i], r.initial[i]));
-    }
-    // The same grasp on the mesh the walker plans on: each contact at the nearest point of its
-    // patch's faces, with that face's normal (equal to q where the patches are the faces).
-    if (!r.contacts.empty()) {
-      std::vector<Contact> on_mesh;
-      for (const PatchContact& c : r.contacts) {
-        const SurfacePoint s =
-            NearestFaceOnPatch(mesh, c.patch, smooth::PatchContactAt(patches, c).p);
-        if (s.face == kNoFace) break;
-        on_mesh.push_back({s.Position(mesh), mesh.face_normals().row(s.face).transpose()});
-      }
-      if (on_mesh.size() == r.contacts.size()) {
-        QualityOptions qo;
-        qo.metric = options.solver.metric;
-        qo.evaluator = options.solver.evaluator;
-        qo.group_size = model.cone_edges;
-        j["q_mesh"] = EvaluateQuality(ContactWrenches(on_mesh, model), qo).q;
-      }
-    }
-    j["best_restart"] = r.best_restart;
-    j["evaluations"] = r.evaluations;
-    j["seconds"] = r.seconds;
-    j["seed"] = seed;
-    j["settings"] = settings;
-    if (r.has_walker) {
-      j["walker"] = {{"q", r.walker_q},
-                     {"seconds", r.walker_seconds},
-                     {"evaluations", r.walker_evaluations},
-                     {"best_restart", r.walker_best_restart}};
-      j["max_projection_distance"] = r.max_projection_distance;
-    }
-    j["restarts"] = nlohmann::json::array();
-    for (const smooth::SmoothSolveResult& s : r.restarts) {
-      nlohmann::json rj = {{"status", smooth::SolveStatusName(s.status)},
-                           {"ipopt_status", s.ipopt_status},
-                           {"iterations", s.iterations},
-                           {"evaluations", s.evaluations},
-                           {"start_q", s.start_q},
-                           {"q", s.q},
-                           {"seconds", s.seconds}};
-      if (options.solver.record_path) {
-        nlohmann::json paths = nlohmann::json::array();
-        for (size_t i = 0; i < s.path.size(); ++i) {
-          nlohmann::json path = nlohmann::json::array();
-          for (const Eigen::Vector3d& p : s.path[i]) path.push_back(Vec(p));
-          paths.push_back(path);
-        }
-        rj["paths"] = paths;
-        rj["patches"] = nlohmann::json::array();
-        for (const PatchContact& c : s.start) rj["patches"].push_back(c.patch);
-      }
-      j["restarts"].push_back(rj);
-    }
-    return j;
-  };
+    nlohmann::json settings = SettingsJson(setup, options.planner);
+    settings.erase("threads");
+    settings["max_iter"] = options.solver.max_iterations;
+    settings["tol"] = options.solver.tolerance;
+    settings["fd_step"] = options.solver.fd_step;
+    settings["patches"] = patch_path;
+    settings["start"] = options.assign.empty() ? "walker" : "assign";
+    if (!options.assign.empty()) settings["assign"] = options.assign;
 
-  if (args.Has("--episodes")) {
-    EpisodeBatch batch;
-    batch.episodes = args.Long("--episodes", 1);
-    if (batch.episodes < 1) throw InputError("--episodes: expected at least 1");
-    batch.out_path = args.String("--out", "");
-    batch.first_seed = setup.options.seed;
-    batch.threads = setup.options.threads;
-    batch.label = "smooth " + mesh_path;
-    return RunEpisodes(batch, [&](std::uint64_t seed) { return episode(seed, 1); });
-  }
-  const nlohmann::json j = episode(setup.options.seed, setup.options.threads);
-  WriteOutput(args.String("--out", ""), j.dump(2) + "\n");
-  return 0;
+    auto episode = [&](std::uint64_t seed, int threads) {
+      smooth::SmoothEpisodeOptions o = options;
+      o.planner.seed = seed;
+      o.planner.threads = threads;
+      return EpisodeJson(mesh, mesh_path, patches, model, o, settings,
+                         smooth::RunSmoothEpisode(mesh, patches, model, o));
+    };
+    return RunPlanEpisodes(setup, "smooth " + mesh_path, episode);
+  });
 }
 
 }  // namespace

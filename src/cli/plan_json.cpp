@@ -1,0 +1,161 @@
+#include "cli/plan_json.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace trigrasp::cli {
+
+nlohmann::json Vec3Json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+MeshGeometry::MeshGeometry(const TriangleMesh& mesh) : mesh_(mesh) {}
+
+double MeshGeometry::DihedralDegrees(int f, int g) const {
+  if (f == g) return 0.0;
+  const double c =
+      std::clamp(mesh_.face_normals().row(f).dot(mesh_.face_normals().row(g)), -1.0, 1.0);
+  return std::acos(c) * 180.0 / M_PI;
+}
+
+nlohmann::json MeshContactJson(const MeshInput& input, const SurfacePoint& point) {
+  const TriangleMesh& mesh = input.mesh;
+  nlohmann::json c;
+  c["face"] = point.face;
+  c["bary"] = {point.alpha1, point.alpha2};
+  c["p"] = Vec3Json(point.Position(mesh));
+  c["n"] = Vec3Json(mesh.face_normals().row(point.face).transpose());
+  if (!mesh.patch_ids().empty()) c["patch"] = mesh.patch_ids()[point.face];
+  return c;
+}
+
+nlohmann::json SettingsJson(const PlanSetup& setup, const PlannerOptions& o) {
+  return {{"fingers", o.fingers},
+          {"K", o.K},
+          {"restarts", o.restarts},
+          {"mu", setup.mu},
+          {"cone_edges", setup.cone_edges},
+          {"metric", MetricName(o.metric)},
+          {"evaluator", EvaluatorName(o.evaluator)},
+          {"convergence", o.convergence == Convergence::kRounds ? "rounds" : "literal"},
+          {"prune", o.prune},
+          {"initial_step", o.initial_step},
+          {"max_step", o.max_step},
+          {"min_step", o.min_step},
+          {"torque_scale", setup.torque_scale},
+          {"threads", o.threads}};
+}
+
+nlohmann::json RestartsJson(const std::vector<RestartResult>& restarts,
+                            const std::string& visited_key) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const RestartResult& r : restarts) {
+    out.push_back({{"q", r.q},
+                   {"start_q", r.start_q},
+                   {"draws", r.draws},
+                   {"rounds", r.rounds},
+                   {"evaluations", r.evaluations},
+                   {visited_key, r.triangles_visited}});
+  }
+  return out;
+}
+
+nlohmann::json PathsJson(const RestartResult& restart,
+                         const std::function<Eigen::Vector3d(const SurfacePoint&)>& position,
+                         const std::string& ids_key) {
+  nlohmann::json paths = nlohmann::json::array();
+  for (const auto& path : restart.paths) {
+    nlohmann::json positions = nlohmann::json::array(), ids = nlohmann::json::array();
+    for (const SurfacePoint& p : path) {
+      positions.push_back(Vec3Json(position(p)));
+      ids.push_back(p.face);
+    }
+    paths.push_back({{"positions", positions}, {ids_key, ids}});
+  }
+  return paths;
+}
+
+namespace {
+
+struct Crossings {
+  int sharp = 0;
+  int patch = 0;
+};
+
+Crossings CountCrossings(const std::vector<std::vector<SurfacePoint>>& paths,
+                         const TriangleMesh& mesh, const MeshGeometry& geometry) {
+  Crossings c;
+  for (const auto& path : paths) {
+    for (size_t k = 1; k < path.size(); ++k) {
+      const int f = path[k - 1].face, g = path[k].face;
+      if (f == g) continue;
+      if (geometry.DihedralDegrees(f, g) > kSharpEdgeDegrees) ++c.sharp;
+      if (!mesh.patch_ids().empty() && mesh.patch_ids()[f] != mesh.patch_ids()[g]) ++c.patch;
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+nlohmann::json PlanResultJson(const PlanResult& result, const MeshInput& input,
+                              const MeshGeometry& geometry, const PlanSetup& setup,
+                              const PlannerOptions& options, const std::string& planner) {
+  nlohmann::json j;
+  j["planner"] = planner;
+  j["mesh"] = input.path;
+  j["triangles"] = input.mesh.num_faces();
+  j["q"] = result.q;
+  j["force_closure"] = result.force_closure;
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const SurfacePoint& p : result.contacts) contacts.push_back(MeshContactJson(input, p));
+  j["contacts"] = contacts;
+  j["evaluations"] = result.evaluations;
+  j["full_evaluations"] = result.full_evaluations;
+  j["pruned_evaluations"] = result.pruned_evaluations;
+  j["triangles_visited"] = result.triangles_visited;
+  j["triangles_visited_all"] = result.triangles_visited_all;
+  j["seconds"] = result.seconds;
+  j["seed"] = options.seed;
+  j["settings"] = SettingsJson(setup, options);
+  if (planner == "sample") {
+    j["settings"]["evaluations"] = setup.evaluations;
+  } else {
+    j["threshold"] = result.threshold;
+    j["best_restart"] = result.best_restart;
+    const RestartResult& best = result.restarts[result.best_restart];
+    Crossings in_best = CountCrossings(best.paths, input.mesh, geometry), all;
+    for (const RestartResult& r : result.restarts) {
+      const Crossings c = CountCrossings(r.paths, input.mesh, geometry);
+      all.sharp += c.sharp;
+      all.patch += c.patch;
+    }
+    j["sharp_crossings"] = in_best.sharp;
+    j["sharp_crossings_all"] = all.sharp;
+    j["patch_crossings"] = in_best.patch;
+    j["patch_crossings_all"] = all.patch;
+    j["start_q"] = best.start_q;
+    j["restarts"] = RestartsJson(result.restarts, "triangles_visited");
+    if (setup.trace) {
+      j["paths"] = PathsJson(
+          best, [&](const SurfacePoint& p) { return p.Position(input.mesh); }, "faces");
+      nlohmann::json start = nlohmann::json::array();
+      for (const SurfacePoint& p : best.start) start.push_back(MeshContactJson(input, p));
+      j["start"] = start;
+    }
+  }
+  if (!result.message.empty()) j["message"] = result.message;
+  if (options.record_curve) j["curve"] = result.curve;
+  return j;
+}
+
+std::string Summary(const nlohmann::json& record) {
+  char buf[256];
+  const double q = record.value("q", std::nan(""));
+  std::snprintf(buf, sizeof buf, "q %.6g (%s), %ld evaluations, %.1f ms, seed %llu", q,
+                record.value("force_closure", false) ? "force closure" : "no force closure",
+                record.value("evaluations", 0L), 1000.0 * record.value("seconds", 0.0),
+                static_cast<unsigned long long>(record.value("seed", 0ULL)));
+  return buf;
+}
+
+}  // namespace trigrasp::cli
