@@ -42,16 +42,14 @@ function(trigrasp_target_defaults target)
 endfunction()
 
 add_subdirectory(src/trigrasp)
-if(TRIGRASP_BUILD_SMOOTH AND EXISTS ${PROJECT_SOURCE_DIR}/baselines/smooth_ipopt/CMakeLists.txt)
+if(TRIGRASP_BUILD_SMOOTH)
   add_subdirectory(baselines/smooth_ipopt)
 endif()
-if(TRIGRASP_BUILD_CLOUD AND EXISTS ${PROJECT_SOURCE_DIR}/baselines/pointcloud_pcl/CMakeLists.txt)
+if(TRIGRASP_BUILD_CLOUD)
   add_subdirectory(baselines/pointcloud_pcl)
 endif()
-add_subdirectory(src/cli)
-if(EXISTS ${PROJECT_SOURCE_DIR}/datasets/CMakeLists.txt)
-  add_subdirectory(datasets)
-endif()
+add_subdirectory(src/cli)  # installs the command executables beside each other
+add_subdirectory(datasets)
 
 if(TRIGRASP_BUILD_TESTS)
   enable_testing()
@@ -60,7 +58,8 @@ if(TRIGRASP_BUILD_TESTS OR TRIGRASP_BUILD_BENCHMARKS)
   add_subdirectory(tests)
 endif()
 
-# Installation: the library, its public headers, the command and a CMake package config.
+# Installation: the library, its public headers and a CMake package config (src/cli installs the
+# commands).
 include(CMakePackageConfigHelpers)
 install(TARGETS trigrasp EXPORT trigraspTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -68,7 +67,6 @@ install(TARGETS trigrasp EXPORT trigraspTargets
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY src/trigrasp/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/trigrasp
         FILES_MATCHING PATTERN "*.h")
-install(TARGETS trigrasp_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT trigraspTargets NAMESPACE trigrasp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trigrasp)
 configure_package_config_file(src/trigrasp/trigraspConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/trigraspConfig.cmake

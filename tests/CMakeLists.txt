@@ -28,8 +28,11 @@ function(trigrasp_add_test source)
   target_compile_definitions(${name} PRIVATE
     TRIGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TRIGRASP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    TRIGRASP_CLI="$<TARGET_FILE:trigrasp_cli>")
-  add_dependencies(${name} trigrasp_cli)
+    TRIGRASP_CLI="$<TARGET_FILE:trigrasp_cli>"
+    TRIGRASP_BUILT_SMOOTH=$<BOOL:${TRIGRASP_BUILD_SMOOTH}>
+    TRIGRASP_BUILT_CLOUD=$<BOOL:${TRIGRASP_BUILD_CLOUD}>)
+  # `trigrasp` runs the commands that are executables of their own.
+  add_dependencies(${name} ${TRIGRASP_CLI_EXECUTABLES})
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()

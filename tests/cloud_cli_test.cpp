@@ -164,4 +164,21 @@ TEST(PlanCloudCli, ALibraryMessageGetsTheFlagOfItsField) {
   }
 }
 
+// `trigrasp plan-cloud` runs the executable trigrasp-plan-cloud beside trigrasp, arguments as
+// given.
+TEST(PlanCloudCli, TrigraspDispatchesToItsOwnExecutable) {
+  const CliRun help = Cli("plan-cloud --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_THAT(help.out,
+              ::testing::StartsWith("usage: trigrasp plan-cloud (CLOUD | --from-mesh MESH)"));
+  EXPECT_THAT(help.out, ::testing::HasSubstr("cloud options:\n  --from-mesh MESH     sample"));
+  EXPECT_THAT(help.out, ::testing::HasSubstr("\noptions:\n  --fingers N          contacts n"));
+  EXPECT_EQ(help.err, "");
+  // An argument with a space reaches it as one argument.
+  const std::string spaced = (Dir() / "a cloud.pcd").string();
+  const CliRun missing = Cli("plan-cloud '" + spaced + "'");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_EQ(missing.err, "trigrasp: error: " + spaced + ": cannot open file\n");
+}
+
 }  // namespace

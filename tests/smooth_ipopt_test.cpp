@@ -242,6 +242,30 @@ TEST(SmoothCommand, MissingPatchFileIsOneClearErrorAndExitCode2) {
   std::filesystem::remove_all(dir);
 }
 
+// `trigrasp smooth` runs the executable trigrasp-smooth beside trigrasp, arguments as given.
+TEST(SmoothCommand, TrigraspDispatchesToItsOwnExecutable) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "trigrasp_smooth_dispatch_test";
+  std::filesystem::create_directories(dir);
+  const std::string out = (dir / "out.txt").string(), err = (dir / "err.txt").string();
+  const int status =
+      std::system((std::string(TRIGRASP_CLI) + " smooth --help >" + out + " 2>" + err).c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(Slurp(out).rfind("usage: trigrasp smooth MESH [--patches FILE]", 0), 0u);
+  EXPECT_NE(Slurp(out).find("smooth options:\n  --patches FILE       the patch file"),
+            std::string::npos);
+  EXPECT_EQ(Slurp(err), "");
+  // A path with a space arrives as one argument.
+  const std::string spaced = (dir / "a box.off").string();
+  const int spaced_status =
+      std::system((std::string(TRIGRASP_CLI) + " smooth '" + spaced + "' 2>" + err).c_str());
+  EXPECT_EQ(WEXITSTATUS(spaced_status), 2);
+  EXPECT_EQ(Slurp(err), "trigrasp: error: " + (dir / "a box.patches.json").string() +
+                            ": cannot open the patches file\n");
+  std::filesystem::remove_all(dir);
+}
+
 // The baseline's messages name its fields; the command adds the flag, before reading any file.
 TEST(SmoothCommand, ALibraryMessageGetsTheFlagOfItsField) {
   const std::filesystem::path dir =

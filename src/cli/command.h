@@ -5,14 +5,17 @@
 
 namespace trigrasp::cli {
 
-// A subcommand of `trigrasp`. Each registers itself from its own .cpp file with
-// TRIGRASP_COMMAND, so adding one touches no shared file.
+// The body of a subcommand. args excludes the program and subcommand names. Returns the exit
+// code; throws InputError for bad input (RunCommandMain prints "trigrasp: error: <what>" and
+// exits 2).
+using CommandFn = int (*)(const std::vector<std::string>& args);
+
+// A subcommand that `trigrasp` runs in its own process. Each registers itself from its own .cpp
+// file with TRIGRASP_COMMAND, so adding one touches no shared file.
 struct Command {
   const char* name;
   const char* summary;  // one line for `trigrasp --help`
-  // args excludes the program and subcommand names. Returns the exit code; throws InputError
-  // for bad input (main prints "trigrasp: error: <what>" and exits 2).
-  int (*run)(const std::vector<std::string>& args);
+  CommandFn run;
 };
 
 std::vector<Command>& Commands();
@@ -20,6 +23,11 @@ std::vector<Command>& Commands();
 struct CommandRegistrar {
   explicit CommandRegistrar(Command command) { Commands().push_back(command); }
 };
+
+// Runs `run` on argv[first..argc) and turns what it throws into one line on stderr,
+// "trigrasp: error: <what>", and exit code 2: for `trigrasp` and for the commands that are
+// executables of their own (trigrasp-smooth, trigrasp-plan-cloud).
+int RunCommandMain(CommandFn run, int argc, char** argv, int first = 1);
 
 }  // namespace trigrasp::cli
 

@@ -1,14 +1,17 @@
-// The `trigrasp` command: a list of subcommands, each in its own file.
+// The `trigrasp` command: a list of subcommands, each in its own file. Those that need PCL or
+// Ipopt are executables of their own beside this one (git-style), so that `trigrasp` itself loads
+// neither and starts in milliseconds.
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <climits>
 #include <cstring>
-#include <exception>
 #include <iostream>
-#include <new>
 #include <string>
 #include <vector>
 
 #include "cli/command.h"
-#include "trigrasp/error.h"
 
 namespace trigrasp::cli {
 
@@ -19,19 +22,90 @@ std::vector<Command>& Commands() {
 
 namespace {
 
+// A subcommand that is an executable of its own, found in the folder of the running `trigrasp`
+// (the build tree's bin/ or the installed bindir, where both are put).
+struct ExternalCommand {
+  const char* name;
+  const char* summary;     // one line for `trigrasp --help`
+  const char* executable;  // its file name
+  bool built;              // its CMake option was on when this `trigrasp` was built
+  const char* option;      // that option
+  const char* needs;       // what the option needs installed
+};
+
+#ifndef TRIGRASP_BUILT_SMOOTH
+#define TRIGRASP_BUILT_SMOOTH 0
+#endif
+#ifndef TRIGRASP_BUILT_CLOUD
+#define TRIGRASP_BUILT_CLOUD 0
+#endif
+
+const ExternalCommand kExternal[] = {
+    {"smooth", "the smooth-surface baseline: contacts held on patches (Ipopt)", "trigrasp-smooth",
+     TRIGRASP_BUILT_SMOOTH != 0, "TRIGRASP_BUILD_SMOOTH", "Ipopt and Ceres"},
+    {"plan-cloud", "plan a grasp on a point cloud (PCL normals), judged on the true mesh",
+     "trigrasp-plan-cloud", TRIGRASP_BUILT_CLOUD != 0, "TRIGRASP_BUILD_CLOUD", "PCL"},
+};
+
 void PrintUsage(std::ostream& out) {
-  auto commands = Commands();
-  std::sort(commands.begin(), commands.end(),
-            [](const Command& a, const Command& b) { return std::strcmp(a.name, b.name) < 0; });
+  struct Line {
+    std::string name, summary;
+  };
+  std::vector<Line> lines;
+  for (const Command& c : Commands()) lines.push_back({c.name, c.summary});
+  for (const ExternalCommand& c : kExternal) {
+    lines.push_back({c.name, std::string(c.summary) + (c.built ? "" : " [not built]")});
+  }
+  std::sort(lines.begin(), lines.end(),
+            [](const Line& a, const Line& b) { return a.name < b.name; });
   out << "usage: trigrasp COMMAND [OPTIONS] [ARGS]\n\n"
          "Force-closure grasp planning on triangle meshes (Ferrari-Canny quality).\n\n"
          "commands:\n";
-  for (const Command& c : commands) {
-    out << "  " << c.name << std::string(std::max<size_t>(2, 14 - std::strlen(c.name)), ' ')
-        << c.summary << "\n";
+  for (const Line& l : lines) {
+    out << "  " << l.name << std::string(std::max<size_t>(2, 14 - l.name.size()), ' ') << l.summary
+        << "\n";
   }
   out << "\n`trigrasp COMMAND --help` describes each command.\n"
          "Bad input: one line 'trigrasp: error: ...' on stderr and exit code 2.\n";
+}
+
+int Fail(const std::string& what) {
+  std::cerr << "trigrasp: error: " << what << "\n";
+  return 2;
+}
+
+// The folder of the running executable, from /proc/self/exe (argv[0] may be a bare name found on
+// PATH, or a symbolic link elsewhere); "" when it cannot be read.
+std::string OwnFolder() {
+  char path[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", path, sizeof path - 1);
+  if (n <= 0) return "";
+  const std::string self(path, static_cast<size_t>(n));
+  return self.substr(0, self.find_last_of('/'));
+}
+
+// Replaces this process with the command's executable, passing on the arguments after the
+// command's name; returns only on failure, with the exit code.
+int Dispatch(const ExternalCommand& c, int argc, char** argv) {
+  if (!c.built) {
+    return Fail(std::string(c.name) + ": not built into this trigrasp (configure with -D" +
+                c.option + "=ON, which needs " + c.needs + ")");
+  }
+  const std::string folder = OwnFolder();
+  if (folder.empty()) {
+    return Fail(std::string(c.name) + ": cannot find the folder of trigrasp (/proc/self/exe: " +
+                std::strerror(errno) + ")");
+  }
+  const std::string path = folder + "/" + c.executable;
+  if (::access(path.c_str(), X_OK) != 0) {
+    return Fail(std::string(c.name) + ": " + path + " is missing (" + c.executable +
+                " is installed beside trigrasp; build or install it again)");
+  }
+  std::vector<char*> args = {const_cast<char*>(path.c_str())};
+  for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+  args.push_back(nullptr);
+  ::execv(path.c_str(), args.data());
+  return Fail(std::string(c.name) + ": cannot run " + path + " (" + std::strerror(errno) + ")");
 }
 
 }  // namespace
@@ -46,17 +120,10 @@ int main(int argc, char** argv) {
   }
   const std::string name = argv[1];
   for (const Command& c : Commands()) {
-    if (name != c.name) continue;
-    try {
-      return c.run(std::vector<std::string>(argv + 2, argv + argc));
-    } catch (const std::bad_alloc&) {
-      std::cerr << "trigrasp: error: out of memory\n";
-      return 2;
-    } catch (const std::exception& e) {
-      std::cerr << "trigrasp: error: " << e.what() << "\n";
-      return 2;
-    }
+    if (name == c.name) return RunCommandMain(c.run, argc, argv, 2);
   }
-  std::cerr << "trigrasp: error: unknown command '" << name << "' (see trigrasp --help)\n";
-  return 2;
+  for (const ExternalCommand& c : kExternal) {
+    if (name == c.name) return Dispatch(c, argc, argv);
+  }
+  return Fail("unknown command '" + name + "' (see trigrasp --help)");
 }

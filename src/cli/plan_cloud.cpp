@@ -1,7 +1,6 @@
-// `trigrasp plan-cloud`: Algorithm 1 on a point cloud with estimated normals, judged on the true
-// surface when a mesh is known.
-#ifdef TRIGRASP_HAVE_CLOUD
-
+// `trigrasp plan-cloud` (the executable trigrasp-plan-cloud, which `trigrasp plan-cloud` runs):
+// Algorithm 1 on a point cloud with estimated normals, judged on the true surface when a mesh is
+// known.
 #include <cstdint>
 #include <iostream>
 #include <memory>
@@ -321,11 +320,8 @@ int RunPlanCloud(const std::vector<std::string>& argv) {
 }
 
 }  // namespace
-
-TRIGRASP_COMMAND(plan_cloud, "plan-cloud",
-                 "plan a grasp on a point cloud (PCL normals), judged on the true mesh",
-                 RunPlanCloud);
-
 }  // namespace trigrasp::cli
 
-#endif  // TRIGRASP_HAVE_CLOUD
+int main(int argc, char** argv) {
+  return trigrasp::cli::RunCommandMain(trigrasp::cli::RunPlanCloud, argc, argv);
+}

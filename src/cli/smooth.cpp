@@ -1,6 +1,5 @@
-// `trigrasp smooth`: the smooth-surface baseline (contacts held on analytic patches, Ipopt).
-#ifdef TRIGRASP_HAVE_SMOOTH
-
+// `trigrasp smooth` (the executable trigrasp-smooth, which `trigrasp smooth` runs): the
+// smooth-surface baseline, contacts held on analytic patches and moved by Ipopt.
 #include <cstdint>
 #include <iostream>
 #include <sstream>
@@ -250,9 +249,8 @@ int RunSmooth(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-TRIGRASP_COMMAND(smooth, "smooth", "the smooth-surface baseline: contacts held on patches (Ipopt)",
-                 RunSmooth);
-
 }  // namespace trigrasp::cli
 
-#endif  // TRIGRASP_HAVE_SMOOTH
+int main(int argc, char** argv) {
+  return trigrasp::cli::RunCommandMain(trigrasp::cli::RunSmooth, argc, argv);
+}
