@@ -4,43 +4,80 @@ if(TRIGRASP_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
-function(trigrasp_add_test source)
-  get_filename_component(name ${source} NAME_WE)
-  # The tests of an optional part (smooth_*: Ipopt and Ceres, cloud_*: PCL, datasets_*: the CGAL
-  # generator) link it, and are left out when it is not built (TRIGRASP_BUILD_SMOOTH, _CLOUD).
-  set(part_library "")
-  foreach(part smooth cloud datasets)
-    if(name MATCHES "^${part}_")
-      if(NOT TARGET trigrasp_${part})
-        return()
-      endif()
-      set(part_library trigrasp_${part})
+# trigrasp_add_test(NAME LINKS library... [RUNS executable...])
+#   LINKS  the libraries the test calls (besides GoogleTest and nlohmann_json)
+#   RUNS   the command executables it runs; TRIGRASP_CLI is then the path of `trigrasp`
+# A test whose libraries or executables are not built (an optional part switched off:
+# TRIGRASP_BUILD_SMOOTH, TRIGRASP_BUILD_CLOUD) is left out.
+set(TRIGRASP_LISTED_TESTS "")
+function(trigrasp_add_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 T "" "" "LINKS;RUNS")
+  set(TRIGRASP_LISTED_TESTS ${TRIGRASP_LISTED_TESTS} ${name} PARENT_SCOPE)
+  foreach(target IN LISTS T_LINKS T_RUNS)
+    if(NOT TARGET ${target})
+      return()
     endif()
   endforeach()
-  add_executable(${name} ${source})
+  add_executable(${name} ${name}.cpp)
   trigrasp_target_defaults(${name})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE trigrasp GTest::gtest GTest::gmock GTest::gtest_main
+  target_link_libraries(${name} PRIVATE ${T_LINKS} GTest::gtest GTest::gmock GTest::gtest_main
                                         nlohmann_json::nlohmann_json)
-  if(part_library)
-    target_link_libraries(${name} PRIVATE ${part_library})
-  endif()
   target_compile_definitions(${name} PRIVATE
     TRIGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TRIGRASP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-    TRIGRASP_CLI="$<TARGET_FILE:trigrasp_cli>"
     TRIGRASP_BUILT_SMOOTH=$<BOOL:${TRIGRASP_BUILD_SMOOTH}>
     TRIGRASP_BUILT_CLOUD=$<BOOL:${TRIGRASP_BUILD_CLOUD}>)
-  # `trigrasp` runs the commands that are executables of their own.
-  add_dependencies(${name} ${TRIGRASP_CLI_EXECUTABLES})
+  if(T_RUNS)
+    target_compile_definitions(${name} PRIVATE TRIGRASP_CLI="$<TARGET_FILE:trigrasp_cli>")
+    add_dependencies(${name} ${T_RUNS})
+  endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 
 if(TRIGRASP_BUILD_TESTS)
-  file(GLOB TRIGRASP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  # The core library's units.
+  trigrasp_add_test(atomic_write_test LINKS trigrasp)
+  trigrasp_add_test(check_test LINKS trigrasp)
+  trigrasp_add_test(closest_point_test LINKS trigrasp)
+  trigrasp_add_test(contact_wrenches_test LINKS trigrasp)
+  trigrasp_add_test(fast_quality_test LINKS trigrasp)
+  trigrasp_add_test(format_number_test LINKS trigrasp)
+  trigrasp_add_test(friction_cone_test LINKS trigrasp)
+  trigrasp_add_test(grasp_quality_test LINKS trigrasp)
+  trigrasp_add_test(load_mesh_test LINKS trigrasp)
+  trigrasp_add_test(min_norm_point_test LINKS trigrasp)
+  trigrasp_add_test(planner_test LINKS trigrasp)
+  trigrasp_add_test(qhull_quality_test LINKS trigrasp)
+  trigrasp_add_test(sample_surface_test LINKS trigrasp)
+  trigrasp_add_test(surface_point_test LINKS trigrasp)
+  trigrasp_add_test(triangle_mesh_test LINKS trigrasp)
+  trigrasp_add_test(worker_pool_test LINKS trigrasp)
+  # The optional parts and the dataset generator.
+  trigrasp_add_test(cloud_normals_test LINKS trigrasp_cloud)
+  trigrasp_add_test(cloud_surface_test LINKS trigrasp_cloud)
+  trigrasp_add_test(datasets_test LINKS trigrasp_datasets)
+  trigrasp_add_test(smooth_patch_test LINKS trigrasp_smooth)
+  trigrasp_add_test(smooth_ipopt_test LINKS trigrasp_smooth RUNS trigrasp_cli trigrasp_smooth_cli)
+  # The commands, run as a user runs them.
+  trigrasp_add_test(flags_test LINKS trigrasp_cli_common)
+  trigrasp_add_test(cli_main_test LINKS trigrasp RUNS trigrasp_cli)
+  trigrasp_add_test(cli_info_test LINKS trigrasp RUNS trigrasp_cli)
+  trigrasp_add_test(cli_plan_test LINKS trigrasp RUNS trigrasp_cli)
+  trigrasp_add_test(cli_quality_test LINKS trigrasp RUNS trigrasp_cli)
+  trigrasp_add_test(cli_golden_test LINKS trigrasp RUNS ${TRIGRASP_CLI_EXECUTABLES})
+  trigrasp_add_test(cloud_cli_test LINKS trigrasp RUNS trigrasp_cli trigrasp_plan_cloud_cli)
+
+  # A test file without a line above would silently not be built.
+  file(GLOB TRIGRASP_TEST_SOURCES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
   foreach(source ${TRIGRASP_TEST_SOURCES})
-    trigrasp_add_test(${source})
+    get_filename_component(name ${source} NAME_WE)
+    if(NOT name IN_LIST TRIGRASP_LISTED_TESTS)
+      message(FATAL_ERROR "tests/${source} has no trigrasp_add_test line in tests/CMakeLists.txt "
+                          "(say there what it links)")
+    endif()
   endforeach()
 endif()
 
