@@ -13,6 +13,7 @@
 #include "cli/command.h"
 #include "trigrasp/error.h"
 #include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/grasp_quality.h"
 #include "trigrasp/mesh/load_mesh.h"
 #include "trigrasp/mesh/surface_point.h"
 #include "trigrasp/quality/quality.h"
@@ -22,11 +23,7 @@ namespace {
 
 using nlohmann::json;
 
-#if __has_include("trigrasp/quality/fast_quality.h")
 constexpr const char* kDefaultEvaluator = "fast";
-#else
-constexpr const char* kDefaultEvaluator = "qhull";
-#endif
 
 const char* const kHelp =
     "usage: trigrasp quality [--mesh MESH] [--metric l1|linf] [--evaluator fast|qhull]\n"
@@ -168,7 +165,7 @@ json Evaluate(const json& line, const Settings& settings) {
       }
     }
     W = ContactWrenches(contacts, model);
-    options.group_size = model.cone_edges;
+    options = GraspQualityOptions(model, settings.options.metric, settings.options.evaluator);
   }
   const QualityResult r = EvaluateQuality(W, options);
   json out;
