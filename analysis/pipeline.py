@@ -216,27 +216,55 @@ def mesh_settings(args, mesh):
 
 def planner_settings(args, obj, mu, cone_edges, torque_scale, K=PAPER_K, restarts=PAPER_R,
                      fingers=PAPER_FINGERS, metric="l1", evaluator="fast", convergence="rounds",
-                     prune=True, trace=False, curve=False, mesh=None):
+                     prune=True, trace=False, curve=False, mesh=None, reading=None):
+    """reading: further `trigrasp plan` options of a reading of the paper (READING_OPTIONS),
+    e.g. {"torque_origin": "mesh-origin", "finger_order": "4,1,2,3"}; part of the key only when
+    given, so the keys of the default setting stay what they were."""
     mesh = mesh or mesh_path(args, obj)
-    return {
+    settings = {
         "command": "plan", "object": obj, **mesh_settings(args, mesh),
         "fingers": fingers, "K": K, "restarts": restarts, "mu": mu, "cone_edges": cone_edges,
         "metric": metric, "evaluator": evaluator, "convergence": convergence,
         "torque_scale": torque_scale, "prune": prune, "trace": trace, "curve": curve,
         "first_seed": args.seed, "quick": bool(args.quick), "code": trigrasp_version(args),
     }
+    if reading:
+        unknown = set(reading) - set(READING_OPTIONS)
+        if unknown:
+            common.fail("unknown reading options %s" % ", ".join(sorted(unknown)))
+        settings["reading"] = dict(reading)
+    return settings
 
 
 def sampler_settings(args, obj, mu, cone_edges, torque_scale, evaluations, fingers=PAPER_FINGERS,
-                     metric="l1", evaluator="fast", prune=True, mesh=None):
+                     metric="l1", evaluator="fast", prune=True, mesh=None, reading=None):
+    """reading: as planner_settings'; the sampler takes only its torque origin."""
     mesh = mesh or mesh_path(args, obj)
-    return {
+    settings = {
         "command": "sample", "object": obj, **mesh_settings(args, mesh),
         "fingers": fingers, "evaluations": evaluations, "mu": mu, "cone_edges": cone_edges,
         "metric": metric, "evaluator": evaluator, "torque_scale": torque_scale, "prune": prune,
         "curve": True, "first_seed": args.seed, "quick": bool(args.quick),
         "code": trigrasp_version(args),
     }
+    origin = (reading or {}).get("torque_origin")
+    if origin:
+        settings["reading"] = {"torque_origin": origin}
+    return settings
+
+
+# The options of the paper's readings that the default setting leaves at trigrasp's defaults:
+# settings key -> `trigrasp plan` option. Their defaults: com, random, restart, fresh.
+READING_OPTIONS = {"torque_origin": "--torque-origin", "finger_order": "--finger-order",
+                   "step_scope": "--step-scope", "restart_start": "--restart-start"}
+
+
+def reading_flags(settings):
+    """The `trigrasp plan` options of settings["reading"] (none for the default setting)."""
+    flags = []
+    for key, value in sorted(settings.get("reading", {}).items()):
+        flags += [READING_OPTIONS[key], str(value)]
+    return flags
 
 
 def settings_key(settings):
@@ -264,6 +292,7 @@ def command_line(args, settings, episodes, out):
             cmd.append("--trace")
         if settings["curve"]:
             cmd.append("--curve")
+    cmd += reading_flags(settings)
     cmd += grasp_flags(settings)
     cmd += ["--seed", str(settings["first_seed"]), "--threads", str(args.threads),
             "--episodes", str(episodes), "--out", out]
@@ -348,12 +377,93 @@ def main_episodes(args, obj, **overrides):
     return episodes(args, "plan", main_settings(args, obj, **overrides), args.episodes)
 
 
+# ----------------------------------------------------------------------------------------------
+# The best-supported reading of the paper (analysis/fidelity.py, paper_figures/fidelity.json)
+
+# `trigrasp plan` options of a reading -> planner_settings keyword (and how to read the value).
+PLAN_OPTIONS = {"--mu": ("mu", float), "--cone-edges": ("cone_edges", int),
+                "--metric": ("metric", str), "--torque-scale": ("torque_scale", str)}
+PLAN_OPTIONS.update({flag: (key, str) for key, flag in READING_OPTIONS.items()})
+# trigrasp plan's own defaults of those options (an option equal to its default is left out).
+PLAN_DEFAULTS = {"mu": 0.5, "cone_edges": 8, "metric": "l1", "torque_scale": "max_radius",
+                 "torque_origin": "com", "finger_order": "random", "step_scope": "restart",
+                 "restart_start": "fresh"}
+
+
+def plan_options(params):
+    """The `trigrasp plan` options of planner_settings keywords: every one that differs from
+    trigrasp plan's defaults (fidelity.json's cli_options)."""
+    flags = []
+    for flag, (key, kind) in PLAN_OPTIONS.items():
+        value = params.get("reading", {}).get(key, params.get(key))
+        if value is not None and kind(value) != kind(PLAN_DEFAULTS[key]):
+            flags += [flag, "%r" % value if kind is float else str(value)]
+    return flags
+
+
+def plan_params(cli_options):
+    """planner_settings keywords of a reading's `trigrasp plan` options (the inverse)."""
+    params = {k: PLAN_DEFAULTS[k] for k in ("mu", "cone_edges", "metric", "torque_scale")}
+    reading = {}
+    if len(cli_options) % 2:
+        common.fail("cli_options %s are not option-value pairs" % cli_options)
+    for flag, value in zip(cli_options[::2], cli_options[1::2]):
+        if flag not in PLAN_OPTIONS:
+            common.fail("cli_options: %s is not a reading option" % flag)
+        key, kind = PLAN_OPTIONS[flag]
+        (reading if key in READING_OPTIONS else params)[key] = kind(value)
+    params["reading"] = reading
+    return params
+
+
+def best_reading(args):
+    """fidelity.json's best reading, {"cli_options", "meshes", "source"}: OUT's copy, then the
+    committed one; None when the fidelity study has not been run. A --quick study's choice
+    never steers a full run."""
+    for path in (os.path.join(args.out_dir, "fidelity.json"),
+                 os.path.join(args.root, "paper_figures", "fidelity.json")):
+        data = common.read_json(path)
+        if data and data.get("quick") and not args.quick:
+            continue
+        if data and "best_reading" in data:
+            best = dict(data["best_reading"])
+            best["source"] = os.path.relpath(path, args.root) if path.startswith(args.root) else path
+            return best
+    return None
+
+
+def best_settings(args, obj, **overrides):
+    """The Tables II-IV experiment under the best reading: its options and its mesh of obj."""
+    best = best_reading(args)
+    if best is None:
+        common.fail("no fidelity.json: run ./reproduce fidelity first")
+    params = plan_params(best["cli_options"])
+    params.update(overrides)
+    return planner_settings(args, obj, mesh=os.path.join(args.root, best["meshes"][obj]), **params)
+
+
+def best_sampler_settings(args, obj, evaluations):
+    """The random sampler under the best reading's Q convention (its mesh, metric, torques)."""
+    params = plan_params(best_reading(args)["cli_options"])
+    return sampler_settings(args, obj, evaluations=evaluations,
+                            mesh=os.path.join(args.root, best_reading(args)["meshes"][obj]),
+                            **params)
+
+
+def best_episodes(args, obj, **overrides):
+    """Episodes of the Tables II-IV experiment under the best reading (results/plan/), cached."""
+    return episodes(args, "plan", best_settings(args, obj, **overrides), args.episodes,
+                    label="best reading %s" % obj)
+
+
 def settings_summary(args, settings):
+    reading = "".join(", %s %s" % (key.replace("_", " "), value)
+                      for key, value in sorted(settings.get("reading", {}).items()))
     return ("n %d, K %d, R %d, mu %g, m %d, torque scale %s, metric %s, evaluator %s, "
-            "convergence %s, seeds %d..%d, code %s"
+            "convergence %s%s, seeds %d..%d, code %s"
             % (settings["fingers"], settings["K"], settings["restarts"], settings["mu"],
                settings["cone_edges"], settings["torque_scale"], settings["metric"],
-               settings["evaluator"], settings["convergence"], settings["first_seed"],
+               settings["evaluator"], settings["convergence"], reading, settings["first_seed"],
                settings["first_seed"] + args.episodes - 1, settings["code"]))
 
 
