@@ -16,14 +16,24 @@ FIG5_OBJECTS = ["joystick", "teapot"]
 
 
 def write(args):
+    data = {obj: pl.main_episodes(args, obj) for obj in FIG5_OBJECTS}
+    draw(args, data, "fig5", "Fig. 5: performance on the joystick and teapot objects (%d episodes)"
+         % args.episodes)
+    if pl.best_reading(args):
+        best = {obj: pl.best_episodes(args, obj) for obj in FIG5_OBJECTS}
+        draw(args, best, "fig5_best", "Fig. 5 under the best-supported reading (%s), %d episodes"
+             % (" ".join(pl.best_reading(args)["cli_options"]), args.episodes))
+
+
+def draw(args, data, name, title):
+    """OUT/NAME.png and OUT/NAME.csv of the episodes data {object: records}."""
     plt = common.matplotlib_pyplot()
     paper = common.paper_values(args.root)["table2"]["rows"]
-    data = {obj: pl.main_episodes(args, obj) for obj in FIG5_OBJECTS}
     rows = []
     for index in range(args.episodes):
         rows.append([index + 1, data[FIG5_OBJECTS[0]][index]["seed"]]
                     + [data[obj][index]["q"] for obj in FIG5_OBJECTS])
-    common.write_csv(os.path.join(args.out_dir, "fig5.csv"),
+    common.write_csv(os.path.join(args.out_dir, name + ".csv"),
                      ["episode", "seed"] + ["q_" + obj for obj in FIG5_OBJECTS], rows)
 
     fig, axes = plt.subplots(1, len(FIG5_OBJECTS), figsize=(10, 3.6), sharey=False)
@@ -43,10 +53,9 @@ def write(args):
         ax.set_xlim(0, len(q) + 1)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="lower right")
-    fig.suptitle("Fig. 5: performance on the joystick and teapot objects (%d episodes)"
-                 % args.episodes, fontsize=10)
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    common.save_figure(fig, os.path.join(args.out_dir, "fig5.png"))
+    common.save_figure(fig, os.path.join(args.out_dir, name + ".png"))
     plt.close(fig)
 
 

@@ -40,6 +40,16 @@ def sampler_records(args, obj, evaluations):
     return pl.episodes(args, "sample", settings, args.episodes, label="fig7 sampler %s" % obj)
 
 
+def best_planner_records(args, obj):
+    settings = pl.best_settings(args, obj, curve=True)
+    return pl.episodes(args, "plan", settings, args.episodes, label="fig7 best planner %s" % obj)
+
+
+def best_sampler_records(args, obj, evaluations):
+    settings = pl.best_sampler_settings(args, obj, evaluations)
+    return pl.episodes(args, "sample", settings, args.episodes, label="fig7 best sampler %s" % obj)
+
+
 def mean_curves(records, length):
     """Mean best-so-far after e = 1..length evaluations (finished curves held) and running share."""
     import numpy as np
@@ -82,13 +92,24 @@ def summarise(args, obj, planner, sampler):
 
 
 def write(args):
+    draw(args, "fig7", planner_records, sampler_records, "planner (K 100, R 10)",
+         "Fig. 7: planner vs random sampler at equal evaluations")
+    best = pl.best_reading(args)
+    if best:
+        draw(args, "fig7_best", best_planner_records, best_sampler_records,
+             "planner, best reading", "Fig. 7 under the best-supported reading (%s)"
+             % " ".join(best["cli_options"]))
+
+
+def draw(args, name, planner_of, sampler_of, planner_label, title):
+    """OUT/NAME.png, NAME.csv and NAME_summary.csv of the planner and sampler episodes."""
     plt = common.matplotlib_pyplot()
     import numpy as np
     data, n_samp = {}, {}
     for obj in FIG7_OBJECTS:
-        planner = planner_records(args, obj)
+        planner = planner_of(args, obj)
         n_samp[obj] = sampler_evaluations(args, planner)
-        data[obj] = (planner, sampler_records(args, obj, n_samp[obj]))
+        data[obj] = (planner, sampler_of(args, obj, n_samp[obj]))
     longest = max(len(r["curve"]) for obj in FIG7_OBJECTS for r in data[obj][0])
     length = max([longest] + list(n_samp.values()))
     columns, header, summaries = [], ["evaluations"], []
@@ -108,9 +129,9 @@ def write(args):
     dense = max(n_samp.values())
     kept = [e for e in range(length) if e < dense or (e + 1) % 50 == 0 or e == length - 1]
     rows = [[e + 1] + [float(c[e]) for c in columns] for e in kept]
-    common.write_csv(os.path.join(args.out_dir, "fig7.csv"), header, rows)
+    common.write_csv(os.path.join(args.out_dir, name + ".csv"), header, rows)
     keys = list(summaries[0].keys())
-    common.write_csv(os.path.join(args.out_dir, "fig7_summary.csv"), keys,
+    common.write_csv(os.path.join(args.out_dir, name + "_summary.csv"), keys,
                      [[s[k] for k in keys] for s in summaries])
 
     fig, axes = plt.subplots(1, len(FIG7_OBJECTS), figsize=(10, 4.2))
@@ -123,7 +144,7 @@ def write(args):
 
         def draw(a, lw):
             a.plot(x, s_mean, color="blue", linewidth=lw, label="random sampler")
-            a.plot(x, p_mean, color="red", linewidth=lw, label="planner (K 100, R 10)")
+            a.plot(x, p_mean, color="red", linewidth=lw, label=planner_label)
             a.axvline(mean_evals, color="red", linestyle=":", linewidth=0.9,
                       label="planner mean evaluations (%.0f)" % mean_evals)
 
@@ -148,9 +169,9 @@ def write(args):
         inset.tick_params(labelsize=6)
         inset.set_title("all %d evaluations (log)" % length, fontsize=6, pad=2)
         inset.grid(alpha=0.3)
-    fig.suptitle("Fig. 7: planner vs random sampler at equal evaluations", fontsize=10)
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    common.save_figure(fig, os.path.join(args.out_dir, "fig7.png"))
+    common.save_figure(fig, os.path.join(args.out_dir, name + ".png"))
     plt.close(fig)
 
 

@@ -12,11 +12,11 @@ import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 
-def rows(args):
+def rows(args, episodes_of=pl.main_episodes):
     paper = common.paper_values(args.root)["table2"]["rows"]
     out = []
     for obj in common.OBJECTS:
-        records = pl.main_episodes(args, obj)
+        records = episodes_of(args, obj)
         q = [r["q"] for r in records]
         fc = sum(1 for r in records if r.get("force_closure", r["q"] > 0)) / len(records)
         p = paper[obj]
@@ -53,6 +53,38 @@ def write(args):
           "\nSettings: %s (calibration: %s).\n"
           % (pl.settings_summary(args, settings), pl.calibration(args)["source"])]
     common.write_text(os.path.join(args.out_dir, "table2.md"), "\n".join(md))
+    if pl.best_reading(args):
+        write_best(args, table)
+
+
+def write_best(args, default):
+    """OUT/table2_best.md|csv: the best-supported reading (fidelity.json) beside the default."""
+    best = pl.best_reading(args)
+    table = rows(args, pl.best_episodes)
+    header = ["object", "paper_mean_q", "paper_std_q", "best_mean_q", "best_std_q", "best_z",
+              "default_mean_q", "default_std_q", "default_z", "best_force_closure", "episodes"]
+    out = []
+    for b, d in zip(table, default):
+        out.append([b["object"], b["paper_mean_q"], b["paper_std_q"], b["mean_q"], b["std_q"],
+                    b["diff_mean_q"] / b["paper_std_q"], d["mean_q"], d["std_q"],
+                    d["diff_mean_q"] / d["paper_std_q"], b["force_closure"], b["episodes"]])
+    common.write_csv(os.path.join(args.out_dir, "table2_best.csv"), header, out)
+    md = ["# Table II under the best-supported reading, beside the default\n",
+          "Mean and sample standard deviation of Q over %d episodes per object under the "
+          "reading that the fidelity study supports (`trigrasp plan MESH %s`, meshes %s; "
+          "from %s, see fidelity.md), beside today's default setting (table2.md). z = (ours - "
+          "paper mean) / paper std. The cube and the sphere identified the reading; the other "
+          "three are predictions.\n"
+          % (args.episodes, " ".join(best["cli_options"]),
+             ", ".join("`%s`" % best["meshes"][o] for o in common.OBJECTS), best["source"]),
+          common.markdown_table(
+              ["Object", "Paper avg. Q", "Best avg. Q", "z", "Default avg. Q", "z",
+               "Paper std. Q", "Best std. Q", "Default std. Q", "Force closure (best)"],
+              [[common.DISPLAY_NAMES[r[0]], common.fmt(r[1]), common.fmt(r[3]), "%+.1f" % r[5],
+                common.fmt(r[6]), "%+.1f" % r[8], common.fmt(r[2]), common.fmt(r[4]),
+                common.fmt(r[7]), common.pct(r[9])] for r in out]),
+          "\nSettings (best): %s.\n" % pl.settings_summary(args, pl.best_settings(args, "joystick"))]
+    common.write_text(os.path.join(args.out_dir, "table2_best.md"), "\n".join(md))
 
 
 if __name__ == "__main__":

@@ -15,11 +15,11 @@ import pipeline as pl  # noqa: E402
 MAX_DRAWS = 1000000  # PlannerOptions::max_draws_per_restart
 
 
-def rows(args):
+def rows(args, episodes_of=pl.main_episodes):
     paper = common.paper_values(args.root)["table3"]["rows"]
     out = []
     for obj in common.OBJECTS:
-        records = pl.main_episodes(args, obj)
+        records = episodes_of(args, obj)
         seconds = [r["seconds"] for r in records]
         evaluations = [r["evaluations"] for r in records]
         full = [r.get("full_evaluations", r["evaluations"]) for r in records]
@@ -84,6 +84,56 @@ def write(args):
                   % paper_evals)
     md.append("Settings: %s.\n" % pl.settings_summary(args, settings))
     common.write_text(os.path.join(args.out_dir, "table3.md"), "\n".join(md))
+    if pl.best_reading(args):
+        write_best(args, table)
+
+
+def best_qhull_ms(args, best):
+    """qhull's ms per evaluation under the best reading, as fidelity.json measured it."""
+    data = common.read_json(os.path.join(args.root, best["source"])) or {}
+    for reading in data.get("readings", []):
+        if reading.get("cli_options") == best["cli_options"]:
+            return reading["qhull"]["ms_per_evaluation"], reading["qhull"]["extrapolated"]
+    return None, False
+
+
+def write_best(args, default):
+    """OUT/table3_best.md|csv: time and evaluations under the best reading beside the default,
+    with the time a qhull-per-evaluation implementation would take on this machine."""
+    best = pl.best_reading(args)
+    table = rows(args, pl.best_episodes)
+    ms, extrapolated = best_qhull_ms(args, best)
+    header = ["object", "paper_mean_s", "best_mean_s", "best_mean_evaluations",
+              "best_median_evaluations", "best_qhull_seconds", "best_qhull_median_seconds",
+              "default_mean_s", "default_mean_evaluations", "default_median_evaluations",
+              "episodes"]
+    out = []
+    for b, d in zip(table, default):
+        out.append([b["object"], b["paper_mean_s"], b["mean_s"], b["mean_evaluations"],
+                    b["median_evaluations"],
+                    ms * b["mean_evaluations"] / 1000.0 if ms else None,
+                    ms * b["median_evaluations"] / 1000.0 if ms else None,
+                    d["mean_s"], d["mean_evaluations"], d["median_evaluations"], b["episodes"]])
+    common.write_csv(os.path.join(args.out_dir, "table3_best.csv"), header, out)
+    md = ["# Table III under the best-supported reading, beside the default\n",
+          "Wall time per episode (our fast evaluator) and evaluations per episode over %d "
+          "episodes under the best-supported reading (`%s`, see fidelity.md) and the default. "
+          "\"qhull time\" = evaluations x qhull's cost per evaluation under that reading on this "
+          "machine (%s ms, fidelity.json%s): what an implementation that runs qhull on every "
+          "evaluation, as the paper's did, would take here.\n"
+          % (args.episodes, " ".join(best["cli_options"]),
+             "%.3f" % ms if ms else "not measured", ", extrapolated" if extrapolated else ""),
+          common.markdown_table(
+              ["Object", "Paper avg. T (s)", "Best avg. T (s)", "Best evaluations (mean / median)",
+               "Best qhull time (s, mean / median)", "Default avg. T (s)",
+               "Default evaluations (mean / median)"],
+              [[common.DISPLAY_NAMES[r[0]], common.fmt(r[1], 2), common.fmt(r[2], 4),
+                "%.0f / %.0f" % (r[3], r[4]),
+                "%s / %s" % (common.fmt(r[5], 2), common.fmt(r[6], 2)), common.fmt(r[7], 4),
+                "%.0f / %.0f" % (r[8], r[9])] for r in out]),
+          "\nThe paper: about 3000 evaluations per episode (Sec. V-A).\n",
+          "Settings (best): %s.\n" % pl.settings_summary(args, pl.best_settings(args, "joystick"))]
+    common.write_text(os.path.join(args.out_dir, "table3_best.md"), "\n".join(md))
 
 
 if __name__ == "__main__":
