@@ -208,10 +208,14 @@ def write(args):
     for name in ("table2", "table3", "table4"):
         md.append(read_md(args, name + ".md") or "*%s not generated (`./reproduce %s`).*\n"
                   % (name, name))
+        md.append(read_md(args, name + "_best.md") or "")
     md.append("### Fig. 5: Q per episode, joystick and teapot\n")
     md.append("The paper's Fig. 5 shows Q of 100 episodes per object; its means and deviations "
               "are Table II's (dashed line and band). Ours: the same episodes as Table II.\n")
     md.append(image(args, "fig5.png", "Fig. 5"))
+    if os.path.isfile(os.path.join(out, "fig5_best.png")):
+        md.append("Under the best-supported reading (fidelity.md):\n")
+        md.append(image(args, "fig5_best.png", "Fig. 5, best reading"))
     md.append("### Fig. 6: contact paths on the joystick\n")
     md.append(image(args, "fig6.png", "Fig. 6"))
     md.append((read_md(args, "fig6.md") or "").replace("### Fig. 6: the episode drawn", ""))
@@ -226,6 +230,10 @@ def write(args):
                                                          num(r, "planner_mean_evaluations"))
                                             for r in f7)))
     md.append(image(args, "fig7.png", "Fig. 7"))
+    if os.path.isfile(os.path.join(out, "fig7_best.png")):
+        md.append("Under the best-supported reading (planner and sampler on its meshes and "
+                  "Q convention):\n")
+        md.append(image(args, "fig7_best.png", "Fig. 7, best reading"))
     md.append("### Beyond the paper: Table V (smooth Ipopt baseline), Table VI (point clouds)\n")
     md.append(read_md(args, "table5.md") or "*Table V (patch-restricted smooth baseline on Ipopt) "
               "has not been generated in this run (`./reproduce table5`).*\n")
@@ -298,8 +306,82 @@ def discussion(args, t2, t3, t4, f7, stats):
                   "implementation): %s." % ", ".join(
                       "%s %.0f" % (L[r["object"]], num(r, "planner_mean_evaluations"))
                       for r in f7))
+    md.append(fidelity_discussion(args))
     md.append("")
     return "\n".join(md) + "\n"
+
+
+def fidelity_discussion(args):
+    """Which reading of the paper the evidence supports (fidelity.json, table2_best.csv,
+    table4_best.csv), how strongly, and what remains unexplained."""
+    L = common.DISPLAY_NAMES
+    data = common.read_json(os.path.join(args.out_dir, "fidelity.json"))
+    if not data:
+        return ("- **Which reading?** The identification study has not been run "
+                "(`./reproduce fidelity`).")
+    readings = data["readings"]
+    best = next(x for x in readings if x["cli_options"] == data["best_reading"]["cli_options"])
+    fitting = [x for x in readings if x["fits_within_one_sigma"]]
+    md = ["- **Which reading of the paper? ([fidelity.md](fidelity.md))** %d readings were fitted "
+          "on the cube and the sphere alone (mu free, %d episodes at the fitted mu); %s fit both "
+          "within one paper sigma%s. The evidence supports **%s** (%s), mu %g: cube %.3f "
+          "(%+.1f sigma), sphere %.3f (%+.1f sigma); `trigrasp plan MESH %s` on %s."
+          % (len(readings), best["fit"]["cube"]["episodes"], len(fitting) or "none",
+             ": " + ", ".join("%s (chi2 %.2f)" % (x["name"], x["fit_chi2"]) for x in fitting)
+             if fitting else "",
+             best["name"], best["label"], best["mu"], best["fit"]["cube"]["mean_q"],
+             best["fit"]["cube"]["z"], best["fit"]["sphere"]["mean_q"], best["fit"]["sphere"]["z"],
+             " ".join(best["cli_options"]), ", ".join("`%s`" % p for p in
+                                                     best["meshes"].values()))]
+    others = [x for x in readings if not x["fits_within_one_sigma"]]
+    if others:
+        md.append("  Not fitting: %s." % "; ".join(
+            "%s cube %+.1f, sphere %+.1f sigma at mu %g" % (x["name"], x["fit"]["cube"]["z"],
+                                                              x["fit"]["sphere"]["z"], x["mu"])
+            for x in others))
+    md.append("  How strongly: the predictions of the other three objects (%d episodes; residuals "
+              "in paper sigmas) are %s under it; the rivals that also fit predict %s. qhull costs "
+              "%.2f ms per evaluation under it here (paper: %.2f ms), %.1f s per episode at our "
+              "mean evaluation count (paper: about 8.5 s)."
+              % (best["predictions"]["joystick"]["episodes"],
+                 ", ".join("%s %.3f (%+.1f)" % (L[o], best["predictions"][o]["mean_q"],
+                                               best["predictions"][o]["z"])
+                           for o in ("joystick", "c_shape", "teapot")),
+                 "; ".join("%s: %s" % (x["name"], ", ".join(
+                     "%+.1f" % x["predictions"][o]["z"] for o in ("joystick", "c_shape", "teapot")))
+                     for x in fitting if x is not best) or "nothing (no rival fits)",
+                 best["qhull"]["ms_per_evaluation"], best["paper_ms_per_evaluation"],
+                 best["qhull_episode_seconds"]))
+    t2 = read_csv(os.path.join(args.out_dir, "table2_best.csv"))
+    if t2:
+        md.append("  Table II under it (100 episodes, table2_best.md): %s."
+                  % ", ".join("%s %.3f (%+.1f sigma; default %+.1f)" % (
+                      L[r["object"]], num(r, "best_mean_q"), num(r, "best_z"), num(r, "default_z"))
+                      for r in t2))
+    curves = best.get("scale_curves")
+    if curves:
+        md.append("  What remains unexplained: the reconstructed objects' Q under this reading "
+                  "depends on the authors' unknown file size and origin; the paper's means are met "
+                  "at file scales %s; the committed native files are one guess among these."
+                  % "; ".join("%s %s" % (name, ", ".join("%g" % v for v in c["matching_scales"])
+                                         or "none tested")
+                              for name, c in curves.items()
+                              if c["object"] in ("joystick", "c_shape", "teapot")))
+    t4 = read_csv(os.path.join(args.out_dir, "table4_best.csv"))
+    if t4:
+        verdict = []
+        for obj in common.OBJECTS:
+            rows = {int(r["contact"]): num(r, "best_mean") for r in t4 if r["object"] == obj}
+            verdict.append((obj, rows[4], max(v for k, v in rows.items() if k != 4)))
+        above = [o for o, a, b in verdict if a > b]
+        md.append("  Table IV under its fixed finger order: finger 4's mean is above fingers 1-3 "
+                  "on %d of 5 objects (%s); the paper's finger 4 explores about 3x the others, "
+                  "ours %s." % (len(above), ", ".join("%s %.2f vs %.2f" % (L[o], a, b)
+                                                     for o, a, b in verdict),
+                                "too" if len(above) == 5 else
+                                "not: starting each round with finger 4 does not by itself make "
+                                "it the explorer"))
+    return "\n".join(md)
 
 
 AMBIGUITIES = """## Paper ambiguities, and the reading taken
