@@ -98,6 +98,7 @@ PAPER_SECONDS, PAPER_EVALUATIONS = 8.5, 3000
 TIMING_FACTOR = 3.0
 QHULL_LINF_LIMIT = 2048
 TIMING_GRASPS = 100
+TIMING_POINTS = 2500
 
 
 def paper_row(args, obj):
@@ -241,7 +242,7 @@ def quality_lines(r, records, mu, cone_edges):
 def qhull_seconds(args, r, mesh, lines, cone_edges):
     """Wall seconds of `trigrasp quality --evaluator qhull` on the lines (one process)."""
     with tempfile.NamedTemporaryFile("w", suffix=".jsonl", delete=False) as handle:
-        handle.write("\n".join(lines) + "\n")
+        handle.write("".join(line + "\n" for line in lines))
     cmd = [args.trigrasp, "quality", "--mesh", os.path.join(args.root, mesh), "--metric",
            r["metric"], "--evaluator", "qhull", "--cone-edges", str(cone_edges), handle.name]
     try:
@@ -256,16 +257,24 @@ def qhull_seconds(args, r, mesh, lines, cone_edges):
 
 
 def ms_per_evaluation(args, r, mu, grasps, cone_edges):
-    """qhull ms per grasp on the reading's cube and sphere grasps (start-up subtracted)."""
+    """qhull ms per grasp on the reading's cube and sphere grasps, process start-up subtracted.
+
+    About TIMING_POINTS hull points in all per object (2 to 200 grasps): a hull of 1296
+    Minkowski points costs qhull seconds, so the largest are timed on the cube alone."""
+    points = cone_edges ** 4 if r["metric"] == "linf" else 4 * cone_edges
+    wanted = 2 if args.quick else max(2, min(200, TIMING_POINTS // points))
+    objects = FIT_OBJECTS if points <= 256 else FIT_OBJECTS[:1]
     per_object = {}
-    for obj in FIT_OBJECTS:
+    for obj in objects:
         lines = quality_lines(r, grasps[obj], mu, cone_edges)
-        repeat = max(1, 200 // len(lines)) if not args.quick else 1
-        lines = lines * repeat
-        one = qhull_seconds(args, r, r["meshes"][obj], lines[:1], cone_edges)
-        many = qhull_seconds(args, r, r["meshes"][obj], lines, cone_edges)
-        per_object[obj] = 1000.0 * max(many - one, 0.0) / max(len(lines) - 1, 1)
+        lines = (lines * (1 + wanted // len(lines)))[:wanted]
+        startup = qhull_seconds(args, r, r["meshes"][obj], [], cone_edges)
+        elapsed = qhull_seconds(args, r, r["meshes"][obj], lines, cone_edges)
+        per_object[obj] = 1000.0 * max(elapsed - startup, 0.0) / len(lines)
     return pl.mean(per_object.values()), per_object
+
+
+MEASURED = {}  # (metric, m) -> qhull ms per evaluation, for the extrapolation
 
 
 def qhull_cost(args, r, mu, grasps):
@@ -274,9 +283,13 @@ def qhull_cost(args, r, mu, grasps):
         ms, per_object = ms_per_evaluation(args, r, mu, grasps, r["cone_edges"])
         return {"ms_per_evaluation": ms, "per_object": per_object, "extrapolated": False,
                 "hull_points": points if r["metric"] == "linf" else 4 * r["cone_edges"]}
+    # The hull's cost depends on its points, not on the reading of Algorithm 1: measured once
+    # per metric and m in a run (A8 and A8-printed share it).
     measured = {}
     for m in (4, 5, 6):
-        measured[m] = ms_per_evaluation(args, r, mu, grasps, m)[0]
+        if (r["metric"], m) not in MEASURED:
+            MEASURED[r["metric"], m] = ms_per_evaluation(args, r, mu, grasps, m)[0]
+        measured[m] = MEASURED[r["metric"], m]
     import numpy as np
     xs = np.log([m ** 4 for m in measured])
     ys = np.log([max(v, 1e-6) for v in measured.values()])
@@ -504,6 +517,8 @@ def figure(args, results, best):
             ax.axhline(value, color=colour, linewidth=0.9, alpha=0.8,
                        label="%s, mu %g (scale-free)" % (x["name"], x["mu"]))
         ax.set_xscale("log")
+        ax.set_xticks([0.25, 0.5, 1, 2, 4])
+        ax.set_xticklabels(["0.25", "0.5", "1", "2", "4"])
         ax.set_title("%s%s" % (common.DISPLAY_NAMES[obj],
                                " (fitted)" if obj in FIT_OBJECTS else " (predicted)"))
         ax.set_xlabel("scale s of the native file")
