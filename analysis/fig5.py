@@ -2,7 +2,8 @@
 
 The episodes are those of the Tables II-IV experiment (cached, shared). Writes OUT/fig5.png and
 OUT/fig5.csv (episode, seed, Q per object). The paper's mean +- std (Table II) is drawn as a
-dashed line and band for reference; the paper's figure itself shows only its points.
+dashed line and band for reference; the paper's figure itself shows only its points. With
+fidelity.json, also OUT/fig5_best.png|csv under the best-supported reading.
 """
 
 import os

@@ -9,6 +9,8 @@ its final value in the mean (it has returned its grasp). The main axes show the 
 evaluations, where the paper's figure lives; an inset shows the whole range on a log axis, out to
 the longest planner episode, and a dotted line marks the planner's mean evaluation count. Writes OUT/fig7.png, OUT/fig7.csv (the two mean curves per object, and the
 fraction of planner episodes still running) and OUT/fig7_summary.csv (equal-evaluation comparison).
+With fidelity.json, the same under the best-supported reading (planner and sampler on its meshes
+and Q convention): OUT/fig7_best.png, fig7_best.csv, fig7_best_summary.csv.
 """
 
 import os

@@ -333,6 +333,9 @@ def fidelity_discussion(args):
              best["fit"]["cube"]["z"], best["fit"]["sphere"]["mean_q"], best["fit"]["sphere"]["z"],
              " ".join(best["cli_options"]), ", ".join("`%s`" % p for p in
                                                      best["meshes"].values()))]
+    linf = [x for x in readings if "--metric" in x["cli_options"]
+            and x["cli_options"][x["cli_options"].index("--metric") + 1] == "linf"]
+    printed = [x for x in readings if "--step-scope" in x["cli_options"]]
     others = [x for x in readings if not x["fits_within_one_sigma"]]
     if others:
         md.append("  Not fitting: %s." % "; ".join(
@@ -342,7 +345,10 @@ def fidelity_discussion(args):
     md.append("  How strongly: the predictions of the other three objects (%d episodes; residuals "
               "in paper sigmas) are %s under it; the rivals that also fit predict %s. qhull costs "
               "%.2f ms per evaluation under it here (paper: %.2f ms), %.1f s per episode at our "
-              "mean evaluation count (paper: about 8.5 s)."
+              "mean evaluation count, %.1f s at the median (paper: about 8.5 s for about 3000). "
+              "The Minkowski-sum readings cost qhull %s ms per evaluation here, %s times the "
+              "paper's, which its Table III rules out; Algorithm 1 as printed needs only %s "
+              "evaluations per episode (median), against the paper's about 3000."
               % (best["predictions"]["joystick"]["episodes"],
                  ", ".join("%s %.3f (%+.1f)" % (L[o], best["predictions"][o]["mean_q"],
                                                best["predictions"][o]["z"])
@@ -351,7 +357,14 @@ def fidelity_discussion(args):
                      "%+.1f" % x["predictions"][o]["z"] for o in ("joystick", "c_shape", "teapot")))
                      for x in fitting if x is not best) or "nothing (no rival fits)",
                  best["qhull"]["ms_per_evaluation"], best["paper_ms_per_evaluation"],
-                 best["qhull_episode_seconds"]))
+                 best["qhull_episode_seconds"], best["qhull_median_episode_seconds"],
+                 ", ".join("%s %.0f%s" % (x["name"], x["qhull"]["ms_per_evaluation"],
+                                          " (extrapolated)" if x["qhull"]["extrapolated"] else "")
+                           for x in linf),
+                 ", ".join("%.0f" % (1.0 / x["timing_ratio"]) for x in linf),
+                 ", ".join("%s %.0f" % (x["name"], pl.mean(
+                     [x["fit"][o]["median_evaluations"] for o in ("cube", "sphere")]))
+                     for x in printed)))
     t2 = read_csv(os.path.join(args.out_dir, "table2_best.csv"))
     if t2:
         md.append("  Table II under it (100 episodes, table2_best.md): %s."

@@ -1,7 +1,8 @@
 """Table II: mean and standard deviation of Q per object over 100 episodes (K 100, R 10, n 4).
 
 Writes OUT/table2.md and OUT/table2.csv: the paper's value, ours and the difference side by side,
-with the fraction of episodes that ended in force closure (Q > 0).
+with the fraction of episodes that ended in force closure (Q > 0). When fidelity.json names a
+best-supported reading, also OUT/table2_best.md|csv: that reading beside the default, in sigmas.
 """
 
 import os

@@ -3,6 +3,8 @@
 Writes OUT/table3.md and OUT/table3.csv: the paper's seconds, ours, the difference and the
 speed-up (paper / ours; different machines and an optimised evaluator, see the notes), and our
 mean and standard deviation of evaluations (the paper gives only "around 3000", Sec. V-A).
+With fidelity.json, also OUT/table3_best.md|csv: the best-supported reading beside the default,
+with the time qhull on every evaluation would take under it on this machine.
 """
 
 import os

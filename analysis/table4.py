@@ -6,6 +6,8 @@ values, ours by finger index, and ours by rank: in each episode the fingers are 
 triangles they explored, so rank 4 is the most-explored finger of the episode. The paper's finger
 4 explores most "because the exploration starts from that finger"; here every round visits the
 fingers in a random permutation, so no index is special and the rank is the comparable quantity.
+With fidelity.json, also OUT/table4_best.md|csv: by finger index under the best-supported
+reading's fixed finger order (4 first), and whether finger 4's mean is above fingers 1-3.
 """
 
 import os
