@@ -365,6 +365,18 @@ def fidelity_discussion(args):
                  ", ".join("%s %.0f" % (x["name"], pl.mean(
                      [x["fit"][o]["median_evaluations"] for o in ("cube", "sphere")]))
                      for x in printed)))
+    rivals = [x for x in fitting if x is not best]
+    if rivals:
+        md.append("  In short: the cube and the sphere alone do not separate %s from %s (chi2 "
+                  "%.2f vs %s); %s. The support for %s is therefore by elimination, and its "
+                  "predictions for the reconstructed objects are only as good as the guessed "
+                  "native frames (below)."
+                  % (best["name"], ", ".join(x["name"] for x in rivals), best["fit_chi2"],
+                     ", ".join("%.2f" % x["fit_chi2"] for x in rivals),
+                     "timing rules out %s" % ", ".join(x["name"] for x in rivals
+                                                       if not x["timing_consistent"])
+                     if any(not x["timing_consistent"] for x in rivals)
+                     else "no rival is ruled out by timing", best["name"]))
     t2 = read_csv(os.path.join(args.out_dir, "table2_best.csv"))
     if t2:
         md.append("  Table II under it (100 episodes, table2_best.md): %s."
