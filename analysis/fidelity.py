@@ -92,7 +92,8 @@ FINE_STEP = 0.08  # the fine points: the coarse optimum times 1 -+ FINE_STEP
 HOPELESS_CHI2 = 9.0  # no fine stage when the coarse optimum's z_cube^2 + z_sphere^2 exceeds it
 SCALES = [0.25, 0.354, 0.5, 0.707, 1.0, 1.41, 2.0, 2.83, 4.0]
 OTHER_ORIGINS = ["com", "bbox-centre", "bbox-min"]
-QUICK = {"grid": 2, "coarse": 1, "fine": 1, "predict": 1, "curve": 1, "scales": [1.0]}
+QUICK = {"grid": 2, "coarse": 1, "fine": 1, "predict": 1, "curve": 1, "scales": [1.0],
+         "origins": []}
 # Table III: about 8.5 s per episode for about 3000 evaluations (Sec. V-A).
 PAPER_SECONDS, PAPER_EVALUATIONS = 8.5, 3000
 TIMING_FACTOR = 3.0
@@ -199,7 +200,7 @@ def scale_curves(args, r, mu, counts):
             points.append({"scale": s, "mean_q": pl.mean([x["q"] for x in records]),
                            "std_q": pl.std([x["q"] for x in records])})
         origins = {}
-        for origin in OTHER_ORIGINS:
+        for origin in counts["origins"]:
             records = run(args, r, obj, mu, counts["curve"], "origin %s" % origin, mesh=mesh,
                           reading=dict(r["reading"], torque_origin=origin))
             origins[origin] = pl.mean([x["q"] for x in records])
@@ -357,7 +358,7 @@ def choose(results):
 
 def write(args):
     counts = {"coarse": COARSE_EPISODES, "fine": FINE_EPISODES, "predict": PREDICT_EPISODES,
-              "curve": CURVE_EPISODES, "scales": SCALES, "grid": None}
+              "curve": CURVE_EPISODES, "scales": SCALES, "origins": OTHER_ORIGINS, "grid": None}
     if args.quick:
         counts = dict(QUICK)
     readings = READINGS[-1:] if args.quick else READINGS  # quick: the cheapest reading
@@ -478,6 +479,25 @@ def verdict_text(args, results, best):
     for x in not_fitting:
         lines.append("%s does not fit: cube %+.1f sigma, sphere %+.1f sigma at its best mu %g."
                      % (x["name"], x["fit"]["cube"]["z"], x["fit"]["sphere"]["z"], x["mu"]))
+    inconsistent = [x for x in results if not x["timing_consistent"]]
+    if inconsistent:
+        lines.append("Timing rules out %s: qhull would need %s times the paper's %.2f ms per "
+                     "evaluation on this machine (the paper's 2012 machine would have to be that "
+                     "much faster)." % (", ".join(x["name"] for x in inconsistent),
+                                        ", ".join("%.1f" % (1.0 / x["timing_ratio"])
+                                                  for x in inconsistent),
+                                        best["paper_ms_per_evaluation"]))
+    printed = [x for x in results if "--step-scope" in x["cli_options"]]
+    if printed and len(printed) < len(results):
+        lines.append("Algorithm 1 as printed (S and Best per episode, restarts continue) needs "
+                     "a median of %s evaluations per episode on the cube and the sphere, against "
+                     "the paper's about %d; the per-restart reading needs %s."
+                     % (", ".join("%.0f (%s)" % (pl.mean([x["fit"][o]["median_evaluations"]
+                                                          for o in FIT_OBJECTS]), x["name"])
+                                  for x in printed), PAPER_EVALUATIONS,
+                        ", ".join("%.0f (%s)" % (pl.mean([x["fit"][o]["median_evaluations"]
+                                                          for o in FIT_OBJECTS]), x["name"])
+                                  for x in results if x not in printed)))
     lines.append("Predictions of the best reading (residual in paper sigmas): %s."
                  % ", ".join("%s %.3f (%+.1f)" % (L[o], best["predictions"][o]["mean_q"],
                                                   best["predictions"][o]["z"])
@@ -485,9 +505,10 @@ def verdict_text(args, results, best):
     if "scale_curves" in best:
         for name, c in best["scale_curves"].items():
             if c["object"] in PREDICT_OBJECTS:
-                lines.append("%s (%s) meets the paper's mean at scale %s of the file."
-                             % (name, c["mesh"], ", ".join("%g" % s for s in c["matching_scales"])
-                                or "no tested"))
+                lines.append("%s (%s) meets the paper's mean at %s of the file."
+                             % (name, c["mesh"], "scale " + ", ".join(
+                                 "%g" % s for s in c["matching_scales"])
+                                if c["matching_scales"] else "no tested scale"))
     return "\n".join("- " + line for line in lines) + "\n"
 
 
