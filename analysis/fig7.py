@@ -96,15 +96,19 @@ def summarise(args, obj, planner, sampler):
 def write(args):
     draw(args, "fig7", planner_records, sampler_records, "planner (K 100, R 10)",
          "Fig. 7: planner vs random sampler at equal evaluations")
+    # The best reading's planner averages about 10^5 evaluations (a heavy tail), so its CSV
+    # keeps every evaluation only over the paper's axis, then about 4000 rows.
     best = pl.best_reading(args)
     if best:
         draw(args, "fig7_best", best_planner_records, best_sampler_records,
              "planner, best reading", "Fig. 7 under the best-supported reading (%s)"
-             % " ".join(best["cli_options"]))
+             % " ".join(best["cli_options"]), dense=SAMPLER_EVALUATIONS, thin=4000)
 
 
-def draw(args, name, planner_of, sampler_of, planner_label, title):
-    """OUT/NAME.png, NAME.csv and NAME_summary.csv of the planner and sampler episodes."""
+def draw(args, name, planner_of, sampler_of, planner_label, title, dense=None, thin=None):
+    """OUT/NAME.png, NAME.csv and NAME_summary.csv of the planner and sampler episodes; the CSV
+    has every evaluation up to `dense` (default: the sampler's range), then every 50th (with
+    `thin`: about `thin` rows over the whole tail)."""
     plt = common.matplotlib_pyplot()
     import numpy as np
     data, n_samp = {}, {}
@@ -128,8 +132,9 @@ def draw(args, name, planner_of, sampler_of, planner_label, title):
         summaries.append(summarise(args, obj, planner, sampler))
     # Every evaluation up to the sampler's range (the paper's x axis), then every 50th: the long
     # tail of the planner's slowest episodes would otherwise make the file megabytes.
-    dense = max(n_samp.values())
-    kept = [e for e in range(length) if e < dense or (e + 1) % 50 == 0 or e == length - 1]
+    dense = dense or max(n_samp.values())
+    step = 50 if thin is None else max(50, length // thin)
+    kept = [e for e in range(length) if e < dense or (e + 1) % step == 0 or e == length - 1]
     rows = [[e + 1] + [float(c[e]) for c in columns] for e in kept]
     common.write_csv(os.path.join(args.out_dir, name + ".csv"), header, rows)
     keys = list(summaries[0].keys())
