@@ -9,6 +9,8 @@ its final value in the mean (it has returned its grasp). The main axes show the 
 evaluations, where the paper's figure lives; an inset shows the whole range on a log axis, out to
 the longest planner episode, and a dotted line marks the planner's mean evaluation count. Writes OUT/fig7.png, OUT/fig7.csv (the two mean curves per object, and the
 fraction of planner episodes still running) and OUT/fig7_summary.csv (equal-evaluation comparison).
+With fidelity.json, the same under the best-supported reading (planner and sampler on its meshes
+and Q convention): OUT/fig7_best.png, fig7_best.csv, fig7_best_summary.csv.
 """
 
 import os
@@ -38,6 +40,16 @@ def planner_records(args, obj):
 def sampler_records(args, obj, evaluations):
     settings = pl.sampler_settings(args, obj, evaluations=evaluations, **pl.calibrated(args))
     return pl.episodes(args, "sample", settings, args.episodes, label="fig7 sampler %s" % obj)
+
+
+def best_planner_records(args, obj):
+    settings = pl.best_settings(args, obj, curve=True)
+    return pl.episodes(args, "plan", settings, args.episodes, label="fig7 best planner %s" % obj)
+
+
+def best_sampler_records(args, obj, evaluations):
+    settings = pl.best_sampler_settings(args, obj, evaluations)
+    return pl.episodes(args, "sample", settings, args.episodes, label="fig7 best sampler %s" % obj)
 
 
 def mean_curves(records, length):
@@ -82,13 +94,28 @@ def summarise(args, obj, planner, sampler):
 
 
 def write(args):
+    draw(args, "fig7", planner_records, sampler_records, "planner (K 100, R 10)",
+         "Fig. 7: planner vs random sampler at equal evaluations")
+    # The best reading's planner averages about 10^5 evaluations (a heavy tail), so its CSV
+    # keeps every evaluation only over the paper's axis, then about 4000 rows.
+    best = pl.best_reading(args)
+    if best:
+        draw(args, "fig7_best", best_planner_records, best_sampler_records,
+             "planner, best reading", "Fig. 7 under the best-supported reading (%s)"
+             % " ".join(best["cli_options"]), dense=SAMPLER_EVALUATIONS, thin=4000)
+
+
+def draw(args, name, planner_of, sampler_of, planner_label, title, dense=None, thin=None):
+    """OUT/NAME.png, NAME.csv and NAME_summary.csv of the planner and sampler episodes; the CSV
+    has every evaluation up to `dense` (default: the sampler's range), then every 50th (with
+    `thin`: about `thin` rows over the whole tail)."""
     plt = common.matplotlib_pyplot()
     import numpy as np
     data, n_samp = {}, {}
     for obj in FIG7_OBJECTS:
-        planner = planner_records(args, obj)
+        planner = planner_of(args, obj)
         n_samp[obj] = sampler_evaluations(args, planner)
-        data[obj] = (planner, sampler_records(args, obj, n_samp[obj]))
+        data[obj] = (planner, sampler_of(args, obj, n_samp[obj]))
     longest = max(len(r["curve"]) for obj in FIG7_OBJECTS for r in data[obj][0])
     length = max([longest] + list(n_samp.values()))
     columns, header, summaries = [], ["evaluations"], []
@@ -105,12 +132,13 @@ def write(args):
         summaries.append(summarise(args, obj, planner, sampler))
     # Every evaluation up to the sampler's range (the paper's x axis), then every 50th: the long
     # tail of the planner's slowest episodes would otherwise make the file megabytes.
-    dense = max(n_samp.values())
-    kept = [e for e in range(length) if e < dense or (e + 1) % 50 == 0 or e == length - 1]
+    dense = dense or max(n_samp.values())
+    step = 50 if thin is None else max(50, length // thin)
+    kept = [e for e in range(length) if e < dense or (e + 1) % step == 0 or e == length - 1]
     rows = [[e + 1] + [float(c[e]) for c in columns] for e in kept]
-    common.write_csv(os.path.join(args.out_dir, "fig7.csv"), header, rows)
+    common.write_csv(os.path.join(args.out_dir, name + ".csv"), header, rows)
     keys = list(summaries[0].keys())
-    common.write_csv(os.path.join(args.out_dir, "fig7_summary.csv"), keys,
+    common.write_csv(os.path.join(args.out_dir, name + "_summary.csv"), keys,
                      [[s[k] for k in keys] for s in summaries])
 
     fig, axes = plt.subplots(1, len(FIG7_OBJECTS), figsize=(10, 4.2))
@@ -123,7 +151,7 @@ def write(args):
 
         def draw(a, lw):
             a.plot(x, s_mean, color="blue", linewidth=lw, label="random sampler")
-            a.plot(x, p_mean, color="red", linewidth=lw, label="planner (K 100, R 10)")
+            a.plot(x, p_mean, color="red", linewidth=lw, label=planner_label)
             a.axvline(mean_evals, color="red", linestyle=":", linewidth=0.9,
                       label="planner mean evaluations (%.0f)" % mean_evals)
 
@@ -148,9 +176,9 @@ def write(args):
         inset.tick_params(labelsize=6)
         inset.set_title("all %d evaluations (log)" % length, fontsize=6, pad=2)
         inset.grid(alpha=0.3)
-    fig.suptitle("Fig. 7: planner vs random sampler at equal evaluations", fontsize=10)
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    common.save_figure(fig, os.path.join(args.out_dir, "fig7.png"))
+    common.save_figure(fig, os.path.join(args.out_dir, name + ".png"))
     plt.close(fig)
 
 
