@@ -82,11 +82,10 @@ Crossings CountCrossings(const std::vector<std::vector<SurfacePoint>>& paths,
   return c;
 }
 
-}  // namespace
-
-nlohmann::json PlanResultJson(const PlanResult& result, const MeshInput& input,
-                              const MeshGeometry& geometry, const PlanSetup& setup,
-                              const PlannerOptions& options, const std::string& planner) {
+// The fields that a plan record and a sample record share.
+template <typename Result>
+nlohmann::json RecordHead(const Result& result, const MeshInput& input, const PlanSetup& setup,
+                          const PlannerOptions& options, const std::string& planner) {
   nlohmann::json j;
   j["planner"] = planner;
   j["mesh"] = input.path;
@@ -96,15 +95,24 @@ nlohmann::json PlanResultJson(const PlanResult& result, const MeshInput& input,
   nlohmann::json contacts = nlohmann::json::array();
   for (const SurfacePoint& p : result.contacts) contacts.push_back(MeshContactJson(input, p));
   j["contacts"] = contacts;
-  j["termination"] = PlanTerminationName(result.termination);
   j["evaluations"] = result.evaluations;
   j["full_evaluations"] = result.full_evaluations;
   j["pruned_evaluations"] = result.pruned_evaluations;
-  j["triangles_visited"] = result.triangles_visited;
-  j["triangles_visited_all"] = result.triangles_visited_all;
   j["seconds"] = result.seconds;
   j["seed"] = options.seed;
   j["settings"] = SettingsJson(setup, options);
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json PlanResultJson(const PlanResult& result, const MeshInput& input,
+                              const MeshGeometry& geometry, const PlanSetup& setup,
+                              const PlannerOptions& options, const std::string& planner) {
+  nlohmann::json j = RecordHead(result, input, setup, options, planner);
+  j["termination"] = PlanTerminationName(result.termination);
+  j["triangles_visited"] = result.triangles_visited;
+  j["triangles_visited_all"] = result.triangles_visited_all;
   j["threshold"] = result.threshold;
   j["best_restart"] = result.best_restart;
   const RestartResult& best = result.restarts[result.best_restart];
@@ -134,25 +142,11 @@ nlohmann::json PlanResultJson(const PlanResult& result, const MeshInput& input,
 
 nlohmann::json SampleResultJson(const SampleResult& result, const MeshInput& input,
                                 const PlanSetup& setup, const PlannerOptions& options) {
-  nlohmann::json j;
-  j["planner"] = "sample";
-  j["mesh"] = input.path;
-  j["triangles"] = input.mesh.num_faces();
-  j["q"] = result.q;
-  j["force_closure"] = result.force_closure;
-  nlohmann::json contacts = nlohmann::json::array();
-  for (const SurfacePoint& p : result.contacts) contacts.push_back(MeshContactJson(input, p));
-  j["contacts"] = contacts;
+  nlohmann::json j = RecordHead(result, input, setup, options, "sample");
   j["termination"] = SampleTerminationName(result.termination);
-  j["evaluations"] = result.evaluations;
-  j["full_evaluations"] = result.full_evaluations;
-  j["pruned_evaluations"] = result.pruned_evaluations;
   const std::vector<int> one_each(options.fingers, 1);
   j["triangles_visited"] = one_each;
   j["triangles_visited_all"] = one_each;
-  j["seconds"] = result.seconds;
-  j["seed"] = options.seed;
-  j["settings"] = SettingsJson(setup, options);
   j["settings"]["evaluations"] = setup.evaluations;
   if (!result.message.empty()) j["message"] = result.message;
   if (options.record_curve) j["curve"] = result.curve;
