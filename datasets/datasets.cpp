@@ -1,3 +1,6 @@
+// The five paper objects, one builder each, with the text output and patch geometry they share.
+// Longer than one room: each builder is a self-contained construction (read it alone), and the
+// shared helpers are small; splitting per object would spread one generator over five files.
 #include "datasets/datasets.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

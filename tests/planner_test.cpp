@@ -1,3 +1,6 @@
+// Algorithms 1 and 2 through the public API. Longer than one room: every property is a short test
+// of its own (local optimality, rounds, readings, safeguards, thread independence, replay), and
+// they share the small meshes and option helpers at the top.
 #include "trigrasp/planner/planner.h"
 
 #include <gmock/gmock.h>

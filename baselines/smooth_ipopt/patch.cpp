@@ -1,3 +1,5 @@
+// The four analytic patch kinds (plane, cylinder, sphere, bicubic Bezier): evaluation, derivatives
+// and parsing. Longer than one room: one short section per kind, each readable alone.
 #include "smooth_ipopt/patch.h"
 
 #include <Eigen/Geometry>

@@ -1,3 +1,6 @@
+// Reading the four mesh formats, repairing the polygon soup, and writing OFF/OBJ. Longer than one
+// room: reading, repair and writing are to become units of their own with the fast readers (the
+// mesh-core issue); until then each format's precheck stands beside its reader.
 #include "trigrasp/mesh/load_mesh.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
