@@ -82,6 +82,11 @@ class CliGolden : public ::testing::TestWithParam<GoldenCase> {};
 
 TEST_P(CliGolden, OutputIsBitIdentical) {
   const GoldenCase& c = GetParam();
+  const std::string args = c.args;
+  if ((!TRIGRASP_BUILT_SMOOTH && args.rfind("smooth ", 0) == 0) ||
+      (!TRIGRASP_BUILT_CLOUD && args.rfind("plan-cloud ", 0) == 0)) {
+    GTEST_SKIP() << "part not built: " << args;
+  }
   const std::string dir = TempDir();
   const testing_cli::CliRun run = RunTrigrasp(dir, c.args, TRIGRASP_SOURCE_DIR);
   ASSERT_EQ(run.exit_code, 0) << run.err;
