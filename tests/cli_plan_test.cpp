@@ -105,12 +105,13 @@ TEST(CliPlan, SyntaxErrorsNameTheFlagAndTheText) {
       {"--frobnicate 3", "unknown option --frobnicate (see --help)"},
       {"--step-scope run", "--step-scope: expected restart or episode, got 'run'"},
       {"--restart-start warm", "--restart-start: expected fresh or continue, got 'warm'"},
-      {"--finger-order 4,x", "--finger-order: expected random or fingers like 4,1,2,3, got '4,x'"},
+      {"--finger-order 4,x",
+       "--finger-order: expected random or fingers like 4 or 4,1,2,3, got '4,x'"},
       {"--finger-order 4,1,1,3",
-       "--finger-order: expected each of the fingers 1..4 once, got "
-       "'4,1,1,3'"},
+       "--finger-order: expected distinct fingers of 1..4, got '4,1,1,3'"},
+      {"--finger-order 5", "--finger-order: expected distinct fingers of 1..4, got '5'"},
       {"--fingers 3 --finger-order 4,1,2,3",
-       "--finger-order: expected each of the fingers 1..3 once, got '4,1,2,3'"},
+       "--finger-order: expected distinct fingers of 1..3, got '4,1,2,3'"},
       {"--torque-origin centre",
        "unknown torque origin 'centre' (expected com, mesh-origin, bbox-min or bbox-centre)"},
   };

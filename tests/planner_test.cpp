@@ -15,6 +15,7 @@
 #include "test_meshes.h"
 #include "trigrasp/error.h"
 #include "trigrasp/mesh/triangle_mesh.h"
+#include "trigrasp/planner/internal/random_grasp.h"
 #include "trigrasp/quality/quality.h"
 #include "trigrasp/random.h"
 
@@ -437,7 +438,31 @@ TEST(PlanGrasp, FixedFingerOrderStartsEachWalkWithItsFirstFinger) {
   bad.finger_order = {0, 1, 1, 3};
   std::string error;
   EXPECT_FALSE(bad.IsValid(&error));
-  EXPECT_EQ(error, "finger_order must be empty or hold each finger 0..3 once, got [0, 1, 1, 3]");
+  EXPECT_EQ(error, "finger_order must hold distinct fingers of 0..3, got [0, 1, 1, 3]");
+  bad.finger_order = {0, 1, 2, 3, 0};
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_EQ(error, "finger_order must hold distinct fingers of 0..3, got [0, 1, 2, 3, 0]");
+}
+
+// A first finger only: every round starts with it, and the others follow in an order that
+// varies from round to round (a random permutation of the rest, from the restart's generator).
+TEST(RoundOrder, PutsThePrefixFirstAndPermutesTheRest) {
+  Rng rng(7);
+  std::set<std::vector<int>> tails;
+  for (int round = 0; round < 200; ++round) {
+    const std::vector<int> order = internal::RoundOrder({3}, 4, rng);
+    ASSERT_EQ(order.size(), 4u);
+    EXPECT_EQ(order[0], 3);
+    std::vector<int> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_EQ(sorted, (std::vector<int>{0, 1, 2, 3}));
+    tails.insert(std::vector<int>(order.begin() + 1, order.end()));
+  }
+  EXPECT_EQ(tails.size(), 6u);  // all 3! orders of fingers 0, 1, 2 occur
+  Rng a(7), b(7);
+  EXPECT_EQ(internal::RoundOrder({}, 4, a), internal::RandomPermutation(4, b));
+  EXPECT_EQ(internal::RoundOrder({2, 0, 3, 1}, 4, a), (std::vector<int>{2, 0, 3, 1}));
+  EXPECT_EQ(a(), b());  // a full order draws nothing
 }
 
 // RestartStart::kContinue: every restart after the first walks on from the previous optimum, so
@@ -490,7 +515,9 @@ TEST(PlanGrasp, EpisodeStepScopeCarriesSAndBestAcrossRestarts) {
       }
       // Best only grows over the episode; a restart's improvements count only above it.
       for (int improved : rr.improved_fingers) {
-        if (improved > 0) EXPECT_GT(rr.q, best);
+        if (improved > 0) {
+          EXPECT_GT(rr.q, best);
+        }
       }
       best = std::max(best, rr.q);
     }

@@ -40,12 +40,12 @@ std::vector<int> ParseFingerOrder(const Args& a, const std::string& flag) {
     char* end = nullptr;
     const long finger = std::strtol(item.c_str(), &end, 10);
     if (item.empty() || *end != '\0' || finger < 1 || finger > 1000000) {
-      throw InputError(flag + ": expected random or fingers like 4,1,2,3, got '" + text + "'");
+      throw InputError(flag + ": expected random or fingers like 4 or 4,1,2,3, got '" + text + "'");
     }
     order.push_back(static_cast<int>(finger) - 1);
   }
   if (order.empty()) {
-    throw InputError(flag + ": expected random or fingers like 4,1,2,3, got '" + text + "'");
+    throw InputError(flag + ": expected random or fingers like 4 or 4,1,2,3, got '" + text + "'");
   }
   return order;
 }
@@ -151,8 +151,9 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
       {"--finger-order",
        "O",
        {"finger_order"},
-       walker("random (default): a random permutation per round; or a fixed\n"
-              "order of the fingers 1..n, e.g. 4,1,2,3"),
+       walker("random (default): a random permutation per round; or these\n"
+              "fingers first, the others after them in a random order:\n"
+              "4 (finger 4 first), 4,1,2,3 (fixed)"),
        [&o](const Args& a, const std::string& f) { o.finger_order = ParseFingerOrder(a, f); }},
       {"--metric",
        "l1|linf",
@@ -244,24 +245,23 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
 }
 
 void ValidatePlanSetup(const PlanSetup& setup, const FlagTable& flags) {
-  // The fixed finger order is said in the command line's 1-based numbers (the library, which
-  // checks it too, counts from 0).
+  // The finger order is said in the command line's 1-based numbers (the library, which checks it
+  // too, counts from 0).
   const std::vector<int>& order = setup.options.finger_order;
-  if (!order.empty()) {
-    std::vector<int> sorted = order;
-    std::sort(sorted.begin(), sorted.end());
-    bool permutation = static_cast<int>(sorted.size()) == setup.options.fingers;
-    for (int i = 0; permutation && i < static_cast<int>(sorted.size()); ++i) {
-      permutation = sorted[i] == i;
+  const int n = setup.options.fingers;
+  std::vector<bool> seen(std::max(n, 0), false);
+  bool valid = static_cast<int>(order.size()) <= n;
+  for (const int i : order) {
+    valid = valid && i < n && !seen[i];
+    if (valid) seen[i] = true;
+  }
+  if (!valid) {
+    std::string text;
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      text += (i ? "," : "") + std::to_string(order[i] + 1);
     }
-    if (!permutation) {
-      std::string text;
-      for (std::size_t i = 0; i < order.size(); ++i) {
-        text += (i ? "," : "") + std::to_string(order[i] + 1);
-      }
-      throw InputError("--finger-order: expected each of the fingers 1.." +
-                       std::to_string(setup.options.fingers) + " once, got '" + text + "'");
-    }
+    throw InputError("--finger-order: expected distinct fingers of 1.." + std::to_string(n) +
+                     ", got '" + text + "'");
   }
   std::string error;
   flags.Require(setup.options.IsValid(&error), error);

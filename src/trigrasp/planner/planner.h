@@ -46,9 +46,11 @@ struct PlannerOptions {
   Convergence convergence = Convergence::kRounds;
   StepScope step_scope = StepScope::kRestart;
   RestartStart restart_start = RestartStart::kFresh;
-  // The order in which each round visits the fingers (line 15): empty, a random permutation per
-  // round (default); otherwise this fixed order, every finger 0..n-1 once (0-based; the paper's
-  // "the exploration starts from [the fourth] finger" is {3, 0, 1, 2} or {3, 2, 1, 0}).
+  // The order in which each round visits the fingers (line 15), 0-based: empty, a random
+  // permutation per round (default); otherwise these fingers first, in this order, and the others
+  // after them in a random permutation per round. All n fingers give a fixed order ({3, 0, 1, 2});
+  // one finger ({3}) is the paper's "the exploration starts from [the fourth] finger" with the
+  // rest as line 15's random permutation.
   std::vector<int> finger_order;
   double initial_step = 0.5;  // S at the start of every restart (Sec. IV)
   // S' = S (v - b) / |v| can grow when the best value crosses from negative to positive (v small,

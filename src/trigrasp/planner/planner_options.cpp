@@ -10,10 +10,9 @@
 namespace trigrasp {
 namespace {
 
-// Empty, or a permutation of 0 .. fingers-1.
+// At most `fingers` distinct fingers of 0 .. fingers-1.
 bool IsFingerOrder(const std::vector<int>& order, int fingers) {
-  if (order.empty()) return true;
-  if (static_cast<int>(order.size()) != fingers) return false;
+  if (static_cast<int>(order.size()) > fingers) return false;
   std::vector<bool> seen(fingers, false);
   for (const int i : order) {
     if (i < 0 || i >= fingers || seen[i]) return false;
@@ -54,7 +53,7 @@ bool PlannerOptions::IsValid(std::string* error) const {
   else if (threads < 0)
     why << "threads must be non-negative, got " << threads;
   else if (!IsFingerOrder(finger_order, fingers))
-    why << "finger_order must be empty or hold each finger 0.." << fingers - 1 << " once, got "
+    why << "finger_order must hold distinct fingers of 0.." << fingers - 1 << ", got "
         << Join(finger_order);
   else
     return true;

@@ -39,12 +39,11 @@ void Restart<Location>::Walk(StepState* episode) {
   const bool carried = episode != nullptr && episode->set;
   double best = carried ? episode->best : value;
   double step = carried ? episode->step : options_.initial_step;
-  const std::vector<int>& fixed_order = options_.finger_order;
   for (;;) {
     ++out_->rounds;
     int improved = 0;
     bool some_finger_failed = false;
-    for (const int finger : fixed_order.empty() ? RandomPermutation(n, rng_) : fixed_order) {
+    for (const int finger : RoundOrder(options_.finger_order, n, rng_)) {
       value = Improve(finger, step, value);
       if (value > best + options_.min_improvement) {
         step = std::min(options_.max_step, step * (value - best) / std::abs(value));
