@@ -3,8 +3,8 @@
 Candidate readings (READINGS): a Q convention (the metric, m, the torque origin and scale, the
 mesh frames) combined with a reading of Algorithm 1 (finger order, step and best scope, restart
 start). The paper's sentence "the highest number is always recorded for the fourth contact
-point, because the exploration starts from that finger" implies a fixed finger order that starts
-with finger 4 (FOUR_FIRST); "printed" adds S and Best set once per episode (lines 8-9 as
+point, because the exploration starts from that finger" implies rounds that start with finger 4,
+the others following in line 15's random permutation (FOUR_FIRST, `--finger-order 4`); "printed" adds S and Best set once per episode (lines 8-9 as
 printed) and restarts that go on from the previous optimum (line 12 as printed).
 
 For each reading, mu is fitted on the cube and the sphere ONLY (they have no reconstruction
@@ -42,7 +42,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
-FOUR_FIRST = "4,1,2,3"
+FOUR_FIRST = "4"
 FIXED = {"finger_order": FOUR_FIRST}
 PRINTED = {"finger_order": FOUR_FIRST, "step_scope": "episode", "restart_start": "continue"}
 RAW = {"torque_origin": "mesh-origin"}
@@ -70,16 +70,16 @@ def reading(name, label, metric="l1", cone_edges=8, torque_scale="max_radius", o
 READINGS = [
     reading("default", "today's default: L1, torques about the centre of mass / largest radius, "
             "m 8, random finger order"),
-    reading("default-4first", "the default with the fixed finger order 4,1,2,3", options=FIXED),
-    reading("default-printed", "the default with Algorithm 1 as printed (4,1,2,3, S and Best "
+    reading("default-4first", "the default with finger 4 first in every round", options=FIXED),
+    reading("default-printed", "the default with Algorithm 1 as printed (finger 4 first, S and Best "
             "per episode, restarts continue)", options=PRINTED),
-    reading("A8", "A: Minkowski sum (L-infinity), m 8, centre of mass / largest radius, 4,1,2,3",
+    reading("A8", "A: Minkowski sum (L-infinity), m 8, centre of mass / largest radius, 4 first",
             metric="linf", options=FIXED),
     reading("A8-printed", "A with m 8 and Algorithm 1 as printed", metric="linf", options=PRINTED),
-    reading("A4", "A: Minkowski sum (L-infinity), m 4, centre of mass / largest radius, 4,1,2,3",
+    reading("A4", "A: Minkowski sum (L-infinity), m 4, centre of mass / largest radius, 4 first",
             metric="linf", cone_edges=4, options=FIXED),
     reading("B", "B: raw torques in the file's units about the file's origin, L1, m 8, native "
-            "frames, 4,1,2,3", torque_scale="unit", options=dict(RAW, **FIXED),
+            "frames, 4 first", torque_scale="unit", options=dict(RAW, **FIXED),
             meshes=NATIVE_MESHES),
     reading("B-printed", "B with Algorithm 1 as printed", torque_scale="unit",
             options=dict(RAW, **PRINTED), meshes=NATIVE_MESHES),

@@ -399,13 +399,15 @@ def fidelity_discussion(args):
             rows = {int(r["contact"]): num(r, "best_mean") for r in t4 if r["object"] == obj}
             verdict.append((obj, rows[4], max(v for k, v in rows.items() if k != 4)))
         above = [o for o, a, b in verdict if a > b]
-        md.append("  Table IV under its fixed finger order: finger 4's mean is above fingers 1-3 "
-                  "on %d of 5 objects (%s); the paper's finger 4 explores about 3x the others, "
-                  "ours %s." % (len(above), ", ".join("%s %.2f vs %.2f" % (L[o], a, b)
-                                                     for o, a, b in verdict),
-                                "too" if len(above) == 5 else
-                                "not: starting each round with finger 4 does not by itself make "
-                                "it the explorer"))
+        md.append("  Table IV with finger 4 first in every round: finger 4's mean is above "
+                  "fingers 1-3 on %d of 5 objects (%s); the paper's finger 4 explores about 3x "
+                  "the others, ours less (table4_best.md). What makes the first finger the "
+                  "explorer is the step schedule: only it walks with S = 0.5, S shrinks with "
+                  "each improvement, and most restarts end in their first round by the step; "
+                  "under the fixed order 4,1,2,3 finger 1, second in every round, explores more "
+                  "than fingers 2 and 3."
+                  % (len(above), ", ".join("%s %.2f vs %.2f" % (L[o], a, b)
+                                           for o, a, b in verdict)))
     return "\n".join(md)
 
 
