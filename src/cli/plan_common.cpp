@@ -224,6 +224,14 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
        }},
   };
   for (Flag& f : common) flags.push_back(std::move(f));
+  if (command == PlanCommand::kPlan) {
+    flags.push_back({"--polish",
+                     "",
+                     {"polish"},
+                     "after each restart's walk, move all contacts together to a\n"
+                     "local optimum of Q on the mesh (off: the paper's walk alone)",
+                     [&o](const Args&, const std::string&) { o.polish = true; }});
+  }
   if (command != PlanCommand::kSmooth) {
     flags.push_back({"--curve",
                      "",

@@ -41,24 +41,26 @@ nlohmann::json FingerOrderJson(const std::vector<int>& order) {
 }  // namespace
 
 nlohmann::json SettingsJson(const PlanSetup& setup, const PlannerOptions& o) {
-  return {{"fingers", o.fingers},
-          {"K", o.K},
-          {"restarts", o.restarts},
-          {"mu", setup.mu},
-          {"cone_edges", setup.cone_edges},
-          {"metric", MetricName(o.metric)},
-          {"evaluator", EvaluatorName(o.evaluator)},
-          {"convergence", o.convergence == Convergence::kRounds ? "rounds" : "literal"},
-          {"prune", o.prune},
-          {"initial_step", o.initial_step},
-          {"max_step", o.max_step},
-          {"min_step", o.min_step},
-          {"torque_scale", setup.torque_scale},
-          {"torque_origin", TorqueOriginName(setup.torque_origin)},
-          {"step_scope", StepScopeName(o.step_scope)},
-          {"restart_start", RestartStartName(o.restart_start)},
-          {"finger_order", FingerOrderJson(o.finger_order)},
-          {"threads", o.threads}};
+  nlohmann::json j = {{"fingers", o.fingers},
+                      {"K", o.K},
+                      {"restarts", o.restarts},
+                      {"mu", setup.mu},
+                      {"cone_edges", setup.cone_edges},
+                      {"metric", MetricName(o.metric)},
+                      {"evaluator", EvaluatorName(o.evaluator)},
+                      {"convergence", o.convergence == Convergence::kRounds ? "rounds" : "literal"},
+                      {"prune", o.prune},
+                      {"initial_step", o.initial_step},
+                      {"max_step", o.max_step},
+                      {"min_step", o.min_step},
+                      {"torque_scale", setup.torque_scale},
+                      {"torque_origin", TorqueOriginName(setup.torque_origin)},
+                      {"step_scope", StepScopeName(o.step_scope)},
+                      {"restart_start", RestartStartName(o.restart_start)},
+                      {"finger_order", FingerOrderJson(o.finger_order)},
+                      {"threads", o.threads}};
+  if (o.polish) j["polish"] = true;  // only when on, so that records without it keep their bytes
+  return j;
 }
 
 namespace {

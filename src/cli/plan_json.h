@@ -38,7 +38,8 @@ nlohmann::json MeshContactJson(const MeshInput& input, const SurfacePoint& point
 
 // The "restarts" array: per restart q, start_q, how it ended, whether its draws reached Thr, how
 // often the move limit stopped a finger, draws, rounds, evaluations, and the elements each finger
-// visited under `visited_key` ("triangles_visited" on a mesh, "points_visited" on a cloud).
+// visited under `visited_key` ("triangles_visited" on a mesh, "points_visited" on a cloud);
+// after a polish also walk_q (where the walk ended) and how the polish went.
 template <typename Location>
 nlohmann::json RestartsJson(const std::vector<BasicRestartResult<Location>>& restarts,
                             const std::string& visited_key) {
@@ -53,6 +54,14 @@ nlohmann::json RestartsJson(const std::vector<BasicRestartResult<Location>>& res
                    {"rounds", r.rounds},
                    {"evaluations", r.evaluations},
                    {visited_key, r.triangles_visited}});
+    if (r.polished) {
+      out.back()["walk_q"] = r.walk_q;
+      out.back()["polish"] = {{"termination", PolishTerminationName(r.polish.termination)},
+                              {"steps", r.polish.iterations},
+                              {"accepted", r.polish.accepted},
+                              {"evaluations", r.polish.evaluations},
+                              {"crossings", r.polish.crossings}};
+    }
   }
   return out;
 }

@@ -36,6 +36,9 @@ class BasicGraspSurface {
                           std::vector<Location>* out) const = 0;
   // The contact (position, outward normal) at a location.
   virtual Contact ContactAt(const Location& location) const = 0;
+  // The triangle mesh the locations lie on, or null (a cloud; a surface that does not say):
+  // what PlannerOptions::polish moves the contacts over.
+  virtual const TriangleMesh* triangle_mesh() const { return nullptr; }
 };
 
 using GraspSurface = BasicGraspSurface<SurfacePoint>;     // a mesh's faces
@@ -52,6 +55,7 @@ class MeshSurface final : public GraspSurface {
   void Candidates(const SurfacePoint& from, double step, Rng& rng,
                   std::vector<SurfacePoint>* out) const override;
   Contact ContactAt(const SurfacePoint& location) const override;
+  const TriangleMesh* triangle_mesh() const override { return &mesh_; }
   const TriangleMesh& mesh() const { return mesh_; }
 
  private:

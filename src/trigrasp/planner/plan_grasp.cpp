@@ -207,6 +207,9 @@ template <typename Location>
 BasicPlanResult<Location> Plan(const BasicGraspSurface<Location>& surface, const GraspModel& model,
                                const PlannerOptions& options) {
   internal::ValidatePlanInput(surface.num_elements(), model, options);
+  if (options.polish && surface.triangle_mesh() == nullptr) {
+    throw InputError("polish moves the contacts over a triangle mesh, and this surface has none");
+  }
   const auto t0 = std::chrono::steady_clock::now();
 
   const int threads = ThreadCount(options.threads, options.restarts);

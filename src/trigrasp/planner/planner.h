@@ -6,6 +6,7 @@
 
 #include "trigrasp/grasp/contact_wrenches.h"
 #include "trigrasp/planner/grasp_surface.h"
+#include "trigrasp/planner/polish.h"
 #include "trigrasp/quality/quality.h"
 
 namespace trigrasp {
@@ -79,6 +80,11 @@ struct PlannerOptions {
   int threads = 0;
   std::uint64_t seed = 1;
   bool record_curve = false;  // best-so-far Q after every evaluation, for Fig. 7
+  // After each restart's walk, move all contacts together to a local optimum of Q on the mesh
+  // (PolishGrasp, polish.h; its metric is this one's). Off by default: the paper's algorithm is
+  // the walk alone. Meshes only: a point cloud has no faces to move in.
+  bool polish = false;
+  PolishOptions polish_options;
 
   // False, and says why in *error (naming the field: "fingers must be at least 2, got 1"), when
   // an option is out of range.
@@ -138,6 +144,9 @@ struct BasicRestartResult {
   std::vector<std::vector<Location>> paths;
   // record_curve: Q of each evaluation in order, NaN where pruned (proved below the best).
   std::vector<double> evaluated_q;
+  double walk_q = 0.0;    // Q where the walk ended (q after a polish)
+  bool polished = false;  // PlannerOptions::polish: `polish` says how it went
+  PolishResult polish;    // its contacts are `contacts`, its evaluations are in `evaluations`
 
   // One line: "q 0.3796 from 0.2011, 3 rounds, 212 evaluations (31 full), no improvement".
   std::string BriefReport() const;

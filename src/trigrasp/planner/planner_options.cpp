@@ -30,6 +30,7 @@ std::string Join(const std::vector<int>& v) {
 }  // namespace
 
 bool PlannerOptions::IsValid(std::string* error) const {
+  std::string polish_error;
   std::ostringstream why;
   why.precision(17);
   if (fingers < 2)
@@ -52,6 +53,8 @@ bool PlannerOptions::IsValid(std::string* error) const {
     why << "max_moves_per_improve must be at least 1, got " << max_moves_per_improve;
   else if (threads < 0)
     why << "threads must be non-negative, got " << threads;
+  else if (polish && !polish_options.IsValid(&polish_error))
+    why << "polish_options: " << polish_error;
   else if (!IsFingerOrder(finger_order, fingers))
     why << "finger_order must hold distinct fingers of 0.." << fingers - 1 << ", got "
         << Join(finger_order);

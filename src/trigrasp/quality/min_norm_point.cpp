@@ -10,7 +10,23 @@
 namespace trigrasp {
 namespace {
 
-using Vector6d = Eigen::Matrix<double, 6, 1>;
+// The algorithm for points of Rows dimensions (6 for wrenches, Eigen::Dynamic for any).
+template <int Rows>
+using Points = Eigen::Matrix<double, Rows, Eigen::Dynamic>;
+template <int Rows>
+using Point = Eigen::Matrix<double, Rows, 1>;
+
+template <int Rows>
+struct Solution {
+  Point<Rows> point;
+  double distance = 0.0;
+  double lower_bound = 0.0;
+  std::vector<int> active;
+  std::vector<double> weights;
+  bool origin_inside = false;
+  bool converged = true;
+  int iterations = 0;
+};
 
 // Columns of the difference matrix whose QR pivot falls below this fraction of the largest one
 // are treated as dependent: the active set is then affinely dependent and the minimiser puts no
@@ -19,9 +35,9 @@ constexpr double kAffineRankThreshold = 1e-11;
 
 // Weights mu (summing to 1) of the point of aff{P_S} nearest to the origin. The differences are
 // taken from the column that currently carries the most weight, the one least likely to leave.
-std::vector<double> AffineMinimizer(
-    const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& P, const std::vector<int>& S,
-    const std::vector<double>& lambda) {
+template <int Rows>
+std::vector<double> AffineMinimizer(const Eigen::Ref<const Points<Rows>>& P,
+                                    const std::vector<int>& S, const std::vector<double>& lambda) {
   const int k = static_cast<int>(S.size());
   std::vector<double> mu(k, 0.0);
   if (k == 1) {
@@ -30,12 +46,12 @@ std::vector<double> AffineMinimizer(
   }
   const int base =
       static_cast<int>(std::max_element(lambda.begin(), lambda.end()) - lambda.begin());
-  const Vector6d p_b = P.col(S[base]);
-  Eigen::Matrix<double, 6, Eigen::Dynamic> D(6, k - 1);
+  const Point<Rows> p_b = P.col(S[base]);
+  Points<Rows> D(P.rows(), k - 1);
   for (int i = 0, c = 0; i < k; ++i) {
     if (i != base) D.col(c++) = P.col(S[i]) - p_b;
   }
-  Eigen::ColPivHouseholderQR<Eigen::Matrix<double, 6, Eigen::Dynamic>> qr(D);
+  Eigen::ColPivHouseholderQR<Points<Rows>> qr(D);
   qr.setThreshold(kAffineRankThreshold);
   const Eigen::VectorXd a = qr.solve(-p_b);
   double rest = 1.0;
@@ -48,17 +64,16 @@ std::vector<double> AffineMinimizer(
   return mu;
 }
 
-Vector6d Combine(const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& P,
-                 const std::vector<int>& S, const std::vector<double>& w) {
-  Vector6d x = Vector6d::Zero();
+template <int Rows>
+Point<Rows> Combine(const Eigen::Ref<const Points<Rows>>& P, const std::vector<int>& S,
+                    const std::vector<double>& w) {
+  Point<Rows> x = Point<Rows>::Zero(P.rows());
   for (size_t i = 0; i < S.size(); ++i) x += w[i] * P.col(S[i]);
   return x;
 }
 
-}  // namespace
-
-MinNormPointResult MinNormPoint(const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& P,
-                                const MinNormPointOptions& options) {
+template <int Rows>
+Solution<Rows> Solve(const Eigen::Ref<const Points<Rows>>& P, const MinNormPointOptions& options) {
   const Eigen::Index n = P.cols();
   if (n == 0) throw InputError("minimum-norm point of an empty point set");
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -66,7 +81,8 @@ MinNormPointResult MinNormPoint(const Eigen::Ref<const Eigen::Matrix<double, 6, 
       throw InputError("minimum-norm point: column " + std::to_string(i) + " is not finite");
     }
   }
-  MinNormPointResult result;
+  Solution<Rows> result;
+  result.point = Point<Rows>::Zero(P.rows());
   Eigen::Index start = 0;
   const double s = P.colwise().norm().maxCoeff(&start);
   P.colwise().squaredNorm().minCoeff(&start);
@@ -81,7 +97,7 @@ MinNormPointResult MinNormPoint(const Eigen::Ref<const Eigen::Matrix<double, 6, 
 
   std::vector<int> S = {static_cast<int>(start)};
   std::vector<double> lambda = {1.0};
-  Vector6d x = P.col(start);
+  Point<Rows> x = P.col(start);
   Eigen::VectorXd dots;
   bool converged = false;
   while (result.iterations < max_iterations) {
@@ -112,7 +128,7 @@ MinNormPointResult MinNormPoint(const Eigen::Ref<const Eigen::Matrix<double, 6, 
     // Minor steps: move towards the affine minimiser of S until it lies inside the simplex.
     while (result.iterations < max_iterations) {
       ++result.iterations;
-      const std::vector<double> mu = AffineMinimizer(P, S, lambda);
+      const std::vector<double> mu = AffineMinimizer<Rows>(P, S, lambda);
       const bool inside_simplex =
           std::all_of(mu.begin(), mu.end(), [&](double m) { return m > options.weight_tolerance; });
       if (inside_simplex) {
@@ -145,7 +161,7 @@ MinNormPointResult MinNormPoint(const Eigen::Ref<const Eigen::Matrix<double, 6, 
       lambda.resize(write);
       for (double& w : lambda) w /= sum;
     }
-    const Vector6d next = Combine(P, S, lambda);
+    const Point<Rows> next = Combine<Rows>(P, S, lambda);
     // Each major step strictly decreases |x| in exact arithmetic; when rounding stops that, x is
     // as good as this arithmetic can make it.
     if (next.squaredNorm() >= xx) {
@@ -167,6 +183,33 @@ MinNormPointResult MinNormPoint(const Eigen::Ref<const Eigen::Matrix<double, 6, 
   result.active = S;
   result.weights = lambda;
   return result;
+}
+
+template <typename Result, int Rows>
+Result Copy(Solution<Rows>&& s) {
+  Result r;
+  r.point = s.point;
+  r.distance = s.distance;
+  r.lower_bound = s.lower_bound;
+  r.active = std::move(s.active);
+  r.weights = std::move(s.weights);
+  r.origin_inside = s.origin_inside;
+  r.converged = s.converged;
+  r.iterations = s.iterations;
+  return r;
+}
+
+}  // namespace
+
+MinNormPointResult MinNormPoint(const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& P,
+                                const MinNormPointOptions& options) {
+  return Copy<MinNormPointResult>(Solve<6>(P, options));
+}
+
+MinNormPointResultN MinNormPointN(const Eigen::Ref<const Eigen::MatrixXd>& P,
+                                  const MinNormPointOptions& options) {
+  if (P.rows() == 0) throw InputError("minimum-norm point of points with no coordinates");
+  return Copy<MinNormPointResultN>(Solve<Eigen::Dynamic>(P, options));
 }
 
 }  // namespace trigrasp

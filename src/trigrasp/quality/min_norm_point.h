@@ -38,7 +38,7 @@ struct MinNormPointResult {
 };
 
 // The exact minimum-norm point of conv(P), P 6 by N (N >= 1, finite), by Wolfe's algorithm
-// (1976): an active set of at most 7 affinely independent columns; each major step adds the
+// (1976): an active set of at most 7 (d + 1) affinely independent columns; each major step adds the
 // column most opposed to the current point, each minor step moves to the minimiser of the
 // active set's affine hull (least squares on differences from the best-weighted column, by
 // column-pivoting QR, so affinely dependent sets are handled) or, when that minimiser leaves the
@@ -46,5 +46,20 @@ struct MinNormPointResult {
 // InputError for N = 0 or non-finite entries.
 MinNormPointResult MinNormPoint(const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& P,
                                 const MinNormPointOptions& options = {});
+
+// The same algorithm on points of any dimension d (P d by N, d >= 1): the direction problems of
+// PolishGrasp, whose gradients live in R^(3n), use it.
+struct MinNormPointResultN {
+  Eigen::VectorXd point;
+  double distance = 0.0;
+  double lower_bound = 0.0;
+  std::vector<int> active;
+  std::vector<double> weights;
+  bool origin_inside = false;
+  bool converged = true;
+  int iterations = 0;
+};
+MinNormPointResultN MinNormPointN(const Eigen::Ref<const Eigen::MatrixXd>& P,
+                                  const MinNormPointOptions& options = {});
 
 }  // namespace trigrasp

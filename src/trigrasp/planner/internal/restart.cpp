@@ -4,6 +4,7 @@
 #include <cmath>
 #include <utility>
 
+#include "trigrasp/check.h"
 #include "trigrasp/planner/internal/random_grasp.h"
 
 namespace trigrasp::internal {
@@ -13,6 +14,7 @@ Restart<Location>::Restart(const BasicGraspSurface<Location>& surface, const Gra
                            const PlannerOptions& options, std::vector<Location> start, Rng& rng,
                            BasicRestartResult<Location>* out)
     : surface_(surface),
+      model_(model),
       options_(options),
       evaluator_(surface, model, options),
       grasp_(std::move(start)),
@@ -66,12 +68,48 @@ void Restart<Location>::Walk(StepState* episode) {
     }
   }
   if (episode != nullptr) *episode = StepState{true, best, step};
+  out_->walk_q = value;
+  if (options_.polish) value = Polish(value);
   tally_.AddTo(out_);
   out_->final_step = step;
   out_->contacts = grasp_;
   out_->q = value;
   out_->triangles_visited.resize(n);
   for (int i = 0; i < n; ++i) out_->triangles_visited[i] = static_cast<int>(visited_[i].size());
+}
+
+template <>
+double Restart<SurfacePoint>::Polish(double value) {
+  const TriangleMesh* mesh = surface_.triangle_mesh();
+  TRIGRASP_CHECK(mesh != nullptr, "polish on a surface without a mesh passed validation");
+  PolishOptions o = options_.polish_options;
+  o.metric = options_.metric;
+  PolishResult r = PolishGrasp(*mesh, model_, grasp_, o);
+  tally_.evaluations += r.evaluations;
+  tally_.full += r.evaluations;
+  out_->polished = true;
+  if (r.q > value) {
+    value = r.q;
+    for (int i = 0; i < options_.fingers; ++i) {
+      if (r.contacts[i].face == grasp_[i].face && r.contacts[i].alpha1 == grasp_[i].alpha1 &&
+          r.contacts[i].alpha2 == grasp_[i].alpha2) {
+        continue;
+      }
+      grasp_[i] = r.contacts[i];
+      visited_[i].insert(ElementOf(grasp_[i]));
+      out_->paths[i].push_back(grasp_[i]);
+    }
+    out_->accepted_q.push_back(value);
+  }
+  r.contacts.clear();
+  out_->polish = std::move(r);
+  return value;
+}
+
+template <>
+double Restart<CloudPoint>::Polish(double value) {
+  TRIGRASP_CHECK(false, "polish on a point cloud passed validation");
+  return value;
 }
 
 template class Restart<SurfacePoint>;

@@ -44,7 +44,11 @@ class Restart {
   // Algorithm 2: moves `finger` while a candidate at step S beats `value`; returns the new value.
   double Improve(int finger, double step, double value);
 
+  // PlannerOptions::polish: PolishGrasp from the walk's end; keeps its grasp if Q rose.
+  double Polish(double value);
+
   const BasicGraspSurface<Location>& surface_;
+  const GraspModel& model_;
   const PlannerOptions& options_;
   GraspEvaluator<Location> evaluator_;
   std::vector<Location> grasp_;

@@ -1,0 +1,67 @@
+#pragma once
+
+// Joint refinement of a grasp on the mesh: every contact moves at once, towards a local optimum
+// of Q, each within its face's plane and straight on across the edges it meets (TraceOnMesh).
+
+#include <string>
+#include <vector>
+
+#include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/mesh/surface_point.h"
+#include "trigrasp/mesh/triangle_mesh.h"
+#include "trigrasp/quality/quality.h"
+
+namespace trigrasp {
+
+struct PolishOptions {
+  Metric metric = Metric::kL1;
+  // The trust region: how far (the largest contact's move) a step may go, in units of the mesh's
+  // largest radius; it doubles after a step that gains at least half of what the linear model
+  // promised, and halves after a step that does not raise Q.
+  double initial_radius = 0.02;
+  double max_radius = 0.2;
+  // The polish stops when no step can promise a gain in Q of at least this: the trust region
+  // times the length of the ascent direction is below it.
+  double min_gain = 1e-9;
+  int max_iterations = 2000;  // a safeguard; reaching it is said in the termination
+  // At most this many facets (the nearest, then those within the trust region's reach) shape
+  // the ascent direction; a local optimum of n contacts has up to 2n + 1 active facets.
+  int bundle_size = 24;
+
+  // False, and says why in *error (naming the field), when an option is out of range.
+  bool IsValid(std::string* error) const;
+};
+
+enum class PolishTermination {
+  kConverged,       // no step of at least min_gain in Q exists within the trust region
+  kIterationLimit,  // max_iterations steps were tried
+  kNoGradient,      // Q has no facet to follow (a lower-dimensional hull): the grasp stays
+};
+const char* PolishTerminationName(PolishTermination t);  // "converged", ...
+
+struct PolishResult {
+  std::vector<SurfacePoint> contacts;  // never worse than the start: Q only rises
+  double start_q = 0.0;
+  double q = 0.0;
+  PolishTermination termination = PolishTermination::kConverged;
+  std::string message;     // what the termination means, in words
+  int iterations = 0;      // steps tried
+  int accepted = 0;        // of which raised Q
+  long evaluations = 0;    // Q evaluations, the start's included
+  int crossings = 0;       // edges the contacts crossed in accepted steps
+  int boundary_stops = 0;  // accepted steps in which a contact stopped on a boundary edge
+
+  // One line: "q 0.4123 from 0.3951, 37 steps (21 accepted), 38 evaluations, 4 edge crossings,
+  // converged".
+  std::string BriefReport() const;
+};
+
+// Refines `start` (n contacts on `mesh`) to a local optimum of Q under `model` and
+// options.metric. The ascent direction is the smallest vector in the convex hull of the
+// gradients of the nearly active facets (the steepest ascent of their minimum); each step is
+// tried with the exact Q and kept only when it raises Q. Deterministic (no random choices).
+// Throws InputError when the model, the options or a start point is invalid.
+PolishResult PolishGrasp(const TriangleMesh& mesh, const GraspModel& model,
+                         const std::vector<SurfacePoint>& start, const PolishOptions& options = {});
+
+}  // namespace trigrasp

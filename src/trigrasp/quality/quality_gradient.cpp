@@ -1,0 +1,122 @@
+#include "trigrasp/quality/quality_gradient.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "trigrasp/error.h"
+#include "trigrasp/quality/internal/validate_input.h"
+#include "trigrasp/quality/min_norm_point.h"
+
+namespace trigrasp {
+
+namespace {
+
+// Wrenches whose support value is within this (times the wrenches' scale) of their group's
+// largest count as on the facet.
+constexpr double kActiveTolerance = 1e-9;
+// The weights must reproduce the nearest point to this (times the scale).
+constexpr double kResidualTolerance = 1e-7;
+// kLinf: at most this many Minkowski points on one facet (the product of the contacts' ties).
+constexpr std::size_t kMaxFacetPoints = 4096;
+
+}  // namespace
+
+QualityGradient QualityGradientOf(const Wrenches& W, const QualityResult& result,
+                                  const QualityOptions& options) {
+  internal::ValidateQualityInput(W, options);
+  QualityGradient g;
+  g.dq_dw = Wrenches::Zero(6, W.cols());
+  if (!result.has_facet) {
+    g.why = "the result has no facet (lower-dimensional hull or below the cutoff)";
+    return g;
+  }
+  const Wrench& u = result.facet_normal;
+  const int n = static_cast<int>(W.cols());
+  const int group = options.metric == Metric::kLinf ? options.group_size : n;
+  const int groups = n / group;
+  const double scale = std::max(W.colwise().norm().maxCoeff(), 1e-300);
+  const Eigen::RowVectorXd s = u.transpose() * W;
+
+  // The active wrenches of each group: those that attain the group's support value.
+  std::vector<int> active;
+  std::vector<int> group_of;
+  for (int k = 0; k < groups; ++k) {
+    const double top = s.segment(k * group, group).maxCoeff();
+    for (int j = k * group; j < (k + 1) * group; ++j) {
+      if (s(j) >= top - kActiveTolerance * scale) {
+        active.push_back(j);
+        group_of.push_back(k);
+      }
+    }
+  }
+  // The nearest point d u is a convex combination of the facet's points: the active wrenches
+  // (kL1) or the sums of one active wrench per contact (kLinf, the facet's Minkowski points).
+  // MinNormPoint of those points shifted by -d u finds the weights (>= 0, summing to 1) whatever
+  // the number of ties: its minimum-norm point is then the origin.
+  std::vector<std::vector<int>> members;  // the columns each point sums
+  if (options.metric == Metric::kL1) {
+    for (const int k : active) members.push_back({k});
+  } else {
+    members.push_back({});
+    for (int k = 0; k < groups; ++k) {
+      std::vector<std::vector<int>> next;
+      for (const std::vector<int>& m : members) {
+        for (std::size_t j = 0; j < active.size(); ++j) {
+          if (group_of[j] != k) continue;
+          next.push_back(m);
+          next.back().push_back(active[j]);
+        }
+      }
+      members.swap(next);
+      if (members.size() > kMaxFacetPoints) {
+        g.why = "the facet has more than " + std::to_string(kMaxFacetPoints) + " points";
+        return g;
+      }
+    }
+  }
+  const int a = static_cast<int>(members.size());
+  Eigen::Matrix<double, 6, Eigen::Dynamic> P(6, a);
+  for (int j = 0; j < a; ++j) {
+    Wrench point = -result.facet_offset * u;
+    for (const int k : members[j]) point += W.col(k);
+    P.col(j) = point / scale;
+  }
+  const MinNormPointResult mnp = MinNormPoint(P);
+  if (!(mnp.distance <= kResidualTolerance)) {
+    g.why = "the facet's points do not reach the nearest point (by " +
+            std::to_string(mnp.distance * scale) + ")";
+    return g;
+  }
+  Eigen::VectorXd weight = Eigen::VectorXd::Zero(W.cols());
+  for (std::size_t j = 0; j < mnp.active.size(); ++j) {
+    for (const int k : members[mnp.active[j]]) weight(k) += mnp.weights[j];
+    g.facet_points.push_back(members[mnp.active[j]]);
+  }
+  for (int k = 0; k < W.cols(); ++k) {
+    if (weight(k) == 0.0) continue;
+    g.dq_dw.col(k) = weight(k) * u;
+    g.active.push_back(k);
+  }
+  g.valid = true;
+  return g;
+}
+
+std::vector<Eigen::Vector3d> ContactPositionGradient(const Wrenches& W, const Wrenches& dq_dw,
+                                                     int cone_edges, double torque_scale) {
+  if (cone_edges < 1 || W.cols() % cone_edges != 0 || dq_dw.cols() != W.cols()) {
+    throw InputError("ContactPositionGradient: " + std::to_string(W.cols()) +
+                     " wrenches are not whole contacts of " + std::to_string(cone_edges) +
+                     " cone edges");
+  }
+  const int contacts = static_cast<int>(W.cols()) / cone_edges;
+  std::vector<Eigen::Vector3d> grad(contacts, Eigen::Vector3d::Zero());
+  for (int k = 0; k < W.cols(); ++k) {
+    const Eigen::Vector3d f = W.col(k).head<3>();
+    const Eigen::Vector3d g = dq_dw.col(k).tail<3>();
+    grad[k / cone_edges] += f.cross(g) / torque_scale;
+  }
+  return grad;
+}
+
+}  // namespace trigrasp

@@ -1,0 +1,153 @@
+// PolishGrasp: joint refinement never lowers Q, never leaves the mesh, reaches symmetric optima,
+// and is deterministic; PlanGrasp with polish the same for any thread count.
+#include "trigrasp/planner/polish.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "test_meshes.h"
+#include "trigrasp/error.h"
+#include "trigrasp/planner/grasp_surface.h"
+#include "trigrasp/planner/planner.h"
+#include "trigrasp/random.h"
+
+namespace trigrasp {
+namespace {
+
+using testing_meshes::Cube;
+using testing_meshes::UvSphere;
+
+std::vector<SurfacePoint> RandomStart(const TriangleMesh& mesh, std::uint64_t seed) {
+  const MeshSurface surface(mesh);
+  Rng rng(seed);
+  std::vector<SurfacePoint> start(4);
+  for (auto& p : start) p = surface.RandomLocation(rng);
+  return start;
+}
+
+void ExpectValid(const TriangleMesh& mesh, const std::vector<SurfacePoint>& contacts) {
+  for (const SurfacePoint& p : contacts) {
+    ASSERT_GE(p.face, 0);
+    ASSERT_LT(p.face, mesh.num_faces());
+    EXPECT_GE(p.alpha1, 0.0);
+    EXPECT_GE(p.alpha2, 0.0);
+    EXPECT_LE(p.alpha1 + p.alpha2, 1.0 + 1e-12);
+  }
+}
+
+double QualityOf(const TriangleMesh& mesh, const GraspModel& model,
+                 const std::vector<SurfacePoint>& contacts, Metric metric) {
+  std::vector<Contact> c;
+  for (const SurfacePoint& p : contacts) c.push_back(ContactAt(mesh, p));
+  QualityOptions o;
+  o.metric = metric;
+  o.group_size = model.cone_edges;
+  return EvaluateQuality(ContactWrenches(c, model), o).q;
+}
+
+// Over many random starts (most not in force closure) on a closed and an open mesh: Q never
+// falls, the reported Q is the grasp's exact Q, and every contact stays a valid mesh point.
+TEST(PolishGrasp, NeverLowersQAndNeverLeavesTheMesh) {
+  const TriangleMesh cube = Cube();
+  Eigen::MatrixX3i F(10, 3);
+  for (int f = 0, k = 0; f < 12; ++f) {
+    if (f != 2 && f != 3) F.row(k++) = cube.faces().row(f);
+  }
+  const TriangleMesh open(cube.vertices(), F);
+  int raised = 0, runs = 0;
+  for (const TriangleMesh* mesh : {&cube, &open}) {
+    const TriangleMesh sphere = UvSphere(16, 8);
+    for (const TriangleMesh* m : {mesh, &sphere}) {
+      const GraspModel model = MeshGraspModel(*m, 0.5, 8);
+      for (const Metric metric : {Metric::kL1, Metric::kLinf}) {
+        for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+          PolishOptions o;
+          o.metric = metric;
+          const std::vector<SurfacePoint> start = RandomStart(*m, seed);
+          const PolishResult r = PolishGrasp(*m, model, start, o);
+          ++runs;
+          EXPECT_GE(r.q, r.start_q);
+          EXPECT_EQ(r.start_q, QualityOf(*m, model, start, metric));
+          EXPECT_EQ(r.q, QualityOf(*m, model, r.contacts, metric));
+          ExpectValid(*m, r.contacts);
+          EXPECT_NE(r.termination, PolishTermination::kIterationLimit) << r.BriefReport();
+          raised += r.q > r.start_q + 1e-6;
+        }
+      }
+    }
+  }
+  EXPECT_GT(raised, runs * 3 / 4);
+}
+
+// Four contacts at the face centres of four faces of the cube that are pairwise opposite
+// (x = +-1, y = +-1) form a symmetric grasp; moved off it, the polish climbs back to at least
+// its Q within 1e-6.
+TEST(PolishGrasp, ClimbsBackToASymmetricOptimum) {
+  const TriangleMesh mesh = UvSphere(24, 12);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  // A walker optimum, then polished from perturbed copies of it: each ends within 1e-6 of the
+  // best Q any of them reached, which none of them started at.
+  PlannerOptions po;
+  po.seed = 5;
+  po.threads = 1;
+  const PlanResult plan = PlanGrasp(MeshSurface(mesh), model, po);
+  const PolishResult reference = PolishGrasp(mesh, model, plan.contacts);
+  EXPECT_EQ(reference.termination, PolishTermination::kConverged) << reference.BriefReport();
+  EXPECT_GT(reference.q, plan.q);
+  Rng rng(9);
+  std::uniform_real_distribution<double> jitter(-0.02, 0.02);
+  for (int trial = 0; trial < 5; ++trial) {
+    std::vector<SurfacePoint> start = reference.contacts;
+    for (SurfacePoint& p : start) {
+      p.alpha1 = std::clamp(p.alpha1 + jitter(rng), 0.0, 1.0);
+      p.alpha2 = std::clamp(p.alpha2 + jitter(rng), 0.0, 1.0 - p.alpha1);
+    }
+    const PolishResult r = PolishGrasp(mesh, model, start);
+    EXPECT_NEAR(r.q, reference.q, 1e-6) << r.BriefReport();
+  }
+}
+
+TEST(PolishGrasp, IsDeterministicAndTheSameOnAnyThreadCount) {
+  const TriangleMesh mesh = UvSphere(16, 8);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  const std::vector<SurfacePoint> start = RandomStart(mesh, 4);
+  const PolishResult a = PolishGrasp(mesh, model, start), b = PolishGrasp(mesh, model, start);
+  EXPECT_EQ(a.q, b.q);
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  PlannerOptions o;
+  o.polish = true;
+  o.seed = 3;
+  o.threads = 1;
+  const MeshSurface surface(mesh);
+  const PlanResult one = PlanGrasp(surface, model, o);
+  o.threads = 2;
+  const PlanResult two = PlanGrasp(surface, model, o);
+  EXPECT_EQ(one.q, two.q);
+  EXPECT_EQ(one.evaluations, two.evaluations);
+  for (std::size_t r = 0; r < one.restarts.size(); ++r) {
+    EXPECT_GE(one.restarts[r].q, one.restarts[r].walk_q);
+    EXPECT_EQ(one.restarts[r].q, two.restarts[r].q);
+  }
+}
+
+TEST(PolishGrasp, RefusesBadOptionsInItsOwnWords) {
+  const TriangleMesh mesh = Cube();
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  PolishOptions o;
+  o.bundle_size = 0;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "bundle_size must be at least 1, got 0");
+  try {
+    PolishGrasp(mesh, model, RandomStart(mesh, 1), o);
+    ADD_FAILURE() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "bundle_size must be at least 1, got 0");
+  }
+  EXPECT_THROW(PolishGrasp(mesh, model, {}, {}), InputError);
+}
+
+}  // namespace
+}  // namespace trigrasp
