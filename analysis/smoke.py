@@ -36,6 +36,7 @@ ARTIFACTS = {
              "fig7_best_summary.csv"],
     "fig_scaling": ["fig_scaling.png", "fig_scaling.csv"],
     "table5": ["table5.md"],
+    "best_known": ["best_known.md", "best_known.json"],
     "fig6b": ["fig6b*.png"],
     "table6": ["table6.md"],
     "report": ["REPORT.md"],

@@ -92,14 +92,34 @@ def episode_count(args):
     return count
 
 
+def best_known(args):
+    """best_known.json's objects: OUT's copy, then the committed one; None when not run. A
+    --quick file never serves a full run."""
+    for path in (os.path.join(args.out_dir, "best_known.json"),
+                 os.path.join(args.root, "paper_figures", "best_known.json")):
+        data = common.read_json(path)
+        if data and (args.quick or data.get("episodes", 0) >= 100):
+            return data["objects"]
+    return None
+
+
+def gap(mean_q, best):
+    """The mean gap to the best known Q, in % of it."""
+    return 100.0 * (best - mean_q) / best if best else float("nan")
+
+
 def rows(args):
     count = episode_count(args)
+    known = best_known(args)
     calibrated = pl.calibrated(args)
     out = []
     for obj in common.OBJECTS:
         # The walker: Table II's episodes (the first `count` seeds of its cache).
         walker = pl.episodes(args, "plan", pl.main_settings(args, obj), count)
         smooth = smooth_episodes(args, smooth_settings(args, obj), count)
+        # The walker + polish: the same seeds, hence the same restart starts and walks.
+        polished = pl.episodes(args, "plan", pl.main_settings(args, obj, polish=True), count,
+                               label="table5 walker + polish %s" % obj)
         for w, s in zip(walker, smooth):
             if int(w["seed"]) != int(s["seed"]) or abs(w["q"] - s["walker"]["q"]) > 1e-12:
                 common.fail("%s seed %s: the smooth run's walker has q %r, the cached walker %r: "
@@ -111,6 +131,9 @@ def rows(args):
             pl.sampler_settings(args, obj, evaluations=evaluations, **calibrated), count,
             label="table5 sampler %s" % obj)
         wq = [r["q"] for r in walker]
+        pq = [r["q"] for r in polished]
+        pdiff = [a - b for a, b in zip(pq, [r["q"] for r in smooth])]
+        pdiff_mesh = [a - b for a, b in zip(pq, [r.get("q_mesh", float("nan")) for r in smooth])]
         sq = [r["q"] for r in smooth]
         sm = [r.get("q_mesh", float("nan")) for r in smooth]
         diff_mesh = [a - b for a, b in zip(wq, sm)]
@@ -127,6 +150,15 @@ def rows(args):
             "walker_mean_s": pl.mean(r["seconds"] for r in walker),
             "walker_std_s": pl.std(r["seconds"] for r in walker),
             "walker_mean_evaluations": pl.mean(r["evaluations"] for r in walker),
+            "polish_mean_q": pl.mean(pq), "polish_std_q": pl.std(pq),
+            "polish_mean_s": pl.mean(r["seconds"] for r in polished),
+            "polish_std_s": pl.std(r["seconds"] for r in polished),
+            "polish_mean_evaluations": pl.mean(r["evaluations"] for r in polished),
+            "polish_diff_mean_q": pl.mean(pdiff), "polish_diff_std_q": pl.std(pdiff),
+            "polish_diff_mesh_mean_q": pl.mean(pdiff_mesh),
+            "polish_ahead": sum(1 for d in pdiff if d > TIE) / count,
+            "polish_level": sum(1 for d in pdiff if abs(d) <= TIE) / count,
+            "polish_behind": sum(1 for d in pdiff if d < -TIE) / count,
             "smooth_mean_q": pl.mean(sq), "smooth_std_q": pl.std(sq),
             "smooth_mean_q_mesh": pl.mean(sm), "smooth_std_q_mesh": pl.std(sm),
             "diff_mesh_mean_q": pl.mean(diff_mesh), "diff_mesh_std_q": pl.std(diff_mesh),
@@ -151,17 +183,27 @@ def rows(args):
             "walker_behind": sum(1 for d in diff if d < -TIE) / count,
             "max_projection_distance": max(r.get("max_projection_distance", 0.0) for r in smooth),
         })
+        best = known[obj]["q"] if known and obj in known else float("nan")
+        best = max(best, max(pq), max(sq)) if known else best
+        row = out[-1]
+        row["best_known_q"] = best
+        for method in ("walker", "polish", "smooth", "sampler"):
+            row[method + "_gap"] = gap(row[method + "_mean_q"], best)
+        row["smooth_mesh_gap"] = gap(row["smooth_mean_q_mesh"], best)
     return out
 
 
 HEADER = ["object", "episodes", "walker_mean_q", "walker_std_q", "walker_mean_s", "walker_std_s",
-          "walker_mean_evaluations", "smooth_mean_q", "smooth_std_q", "smooth_mean_q_mesh",
+          "walker_mean_evaluations", "polish_mean_q", "polish_std_q", "polish_mean_s",
+          "polish_std_s", "polish_mean_evaluations", "polish_diff_mean_q", "polish_diff_std_q",
+          "polish_diff_mesh_mean_q", "polish_ahead", "polish_level", "polish_behind", "smooth_mean_q", "smooth_std_q", "smooth_mean_q_mesh",
           "smooth_std_q_mesh", "diff_mesh_mean_q", "diff_mesh_std_q", "smooth_mean_s",
           "smooth_std_s", "smooth_mean_evaluations", "smooth_mean_start_q",
           "smooth_mean_iterations", "smooth_converged", "smooth_stalled",
           "smooth_iteration_limit", "smooth_failed", "sampler_evaluations", "sampler_mean_q",
           "sampler_std_q", "sampler_mean_s", "sampler_std_s", "diff_mean_q", "diff_std_q",
-          "walker_ahead", "level", "walker_behind", "max_projection_distance"]
+          "walker_ahead", "level", "walker_behind", "max_projection_distance", "best_known_q",
+          "walker_gap", "polish_gap", "smooth_gap", "smooth_mesh_gap", "sampler_gap"]
 
 
 def finding(table):
@@ -175,7 +217,15 @@ def finding(table):
     ahead_mesh = [r for r in table if r["diff_mesh_mean_q"] > TIE]
     over_sampler = sum(1 for r in table if r["walker_mean_q"] > r["sampler_mean_q"])
     speed = pl.mean(r["smooth_mean_s"] / r["walker_mean_s"] for r in table if r["walker_mean_s"] > 0)
-    return ("From the same starting grasps, the triangle walker ends with a higher mean Q than the "
+    polish_ahead = [r for r in table if r["polish_diff_mean_q"] >= -TIE]
+    polish_mesh = [r for r in table if r["polish_diff_mesh_mean_q"] >= -TIE]
+    polish_cost = pl.mean(r["polish_mean_s"] / r["walker_mean_s"] for r in table
+                          if r["walker_mean_s"] > 0)
+    return ("With the joint polish (`--polish`), the walker's mean Q is level with or above the "
+            "smooth baseline's on %d of %d objects (%s) and above the smooth grasps moved onto the "
+            "mesh on %d of %d; its episodes take %.1f times the walk alone. "
+            % (len(polish_ahead), len(table), names(polish_ahead), len(polish_mesh), len(table),
+               polish_cost) +"From the same starting grasps, the triangle walker ends with a higher mean Q than the "
             "patch-restricted smooth optimiser on %d of %d objects (%s; behind on %s) and is ahead "
             "in %d of %d paired episodes (behind in %d); with the smooth grasps moved onto the mesh "
             "the walker's mean is higher on %d of %d objects; it beats the random sampler at equal "
@@ -183,6 +233,24 @@ def finding(table):
             "the walker's on average."
             % (len(ahead), len(table), names(ahead), names(behind), wins, pairs, losses,
                len(ahead_mesh), len(table), over_sampler, len(table), speed))
+
+
+def gap_table(table):
+    """Every method's mean gap to the best known Q (best_known.md), in % of it."""
+    if all(r["best_known_q"] != r["best_known_q"] for r in table):
+        return ("\n*No best known Q (`./reproduce best_known` writes paper_figures/"
+                "best_known.json).*\n")
+    rows_md = [[common.DISPLAY_NAMES[r["object"]], common.fmt(r["best_known_q"])]
+               + ["%.1f%%" % r[m + "_gap"] for m in ("walker", "polish", "smooth", "smooth_mesh",
+                                                     "sampler")] for r in table]
+    mean = lambda key: pl.mean(r[key] for r in table)
+    rows_md.append(["Mean", ""] + ["%.1f%%" % mean(m + "_gap") for m in (
+        "walker", "polish", "smooth", "smooth_mesh", "sampler")])
+    return ("\n## Gap to the best known Q\n\nMean Q below the best known Q of the object (the "
+            "best of 1000 polished restarts and the smooth baseline, best_known.md; an upper "
+            "reference, not the proven optimum), in %% of it.\n\n"
+            + common.markdown_table(["Object", "Best known Q", "Walker", "Walker + polish",
+                                     "Smooth", "Smooth on mesh", "Sampler"], rows_md) + "\n")
 
 
 def write(args):
@@ -196,6 +264,9 @@ def write(args):
         md_rows.append([
             common.DISPLAY_NAMES[r["object"]],
             "%s ± %s" % (common.fmt(r["walker_mean_q"]), common.fmt(r["walker_std_q"])),
+            "%s ± %s" % (common.fmt(r["polish_mean_q"]), common.fmt(r["polish_std_q"])),
+            "%+.4f (%s / %s / %s)" % (r["polish_diff_mean_q"], common.pct(r["polish_ahead"]),
+                                      common.pct(r["polish_level"]), common.pct(r["polish_behind"])),
             "%s ± %s" % (common.fmt(r["smooth_mean_q"]), common.fmt(r["smooth_std_q"])),
             "%s ± %s" % (common.fmt(r["smooth_mean_q_mesh"]), common.fmt(r["smooth_std_q_mesh"])),
             "%s ± %s" % (common.fmt(r["sampler_mean_q"]), common.fmt(r["sampler_std_q"])),
@@ -207,6 +278,7 @@ def write(args):
             else "%+.4f" % r["diff_mesh_mean_q"],
             "%.3f ± %.3f" % (r["walker_mean_s"], r["walker_std_s"]) if count > 1
             else "%.3f" % r["walker_mean_s"],
+            "%.3f" % r["polish_mean_s"],
             "%.3f ± %.3f" % (r["smooth_mean_s"], r["smooth_std_s"]) if count > 1
             else "%.3f" % r["smooth_mean_s"],
             "%.3f ± %.3f" % (r["sampler_mean_s"], r["sampler_std_s"]) if count > 1
@@ -219,7 +291,9 @@ def write(args):
           "paper)\n",
           "Per object, mean ± sample standard deviation over %d episodes (seeds %d..%d%s) of Q "
           "(L1 Ferrari-Canny) and of the time per episode in seconds. Walker: the triangle walker "
-          "(Table II's setting and episodes). Smooth: `trigrasp smooth`, each of the R restarts "
+          "(Table II's setting and episodes). Walker + polish: the same episodes with `--polish`, "
+          "every restart's walk followed by a joint refinement of all contacts on the mesh; "
+          "polish - smooth is its paired difference with the smooth baseline. Smooth: `trigrasp smooth`, each of the R restarts "
           "started from the walker's restart start of the same seed, every contact projected "
           "onto the analytic patch of its face and held on it while Ipopt (L-BFGS, central "
           "finite-difference gradients of the exact Q, at most %d iterations per restart) "
@@ -239,10 +313,12 @@ def write(args):
              "" if count >= 100 else "; fewer than the 100 of Tables II-IV to keep the smooth "
              "baseline's run to minutes on two cores", SMOOTH_MAX_ITER, TIE),
           common.markdown_table(
-              ["Object", "Walker Q", "Smooth Q", "Smooth Q on mesh", "Sampler Q", "Walker - smooth",
-               "Ahead/level/behind", "Walker - smooth on mesh", "Walker s", "Smooth s", "Sampler s", "Evaluations", "Ipopt conv/stall/limit"],
+              ["Object", "Walker Q", "Walker + polish Q", "Polish - smooth (ahead/level/behind)",
+               "Smooth Q", "Smooth Q on mesh", "Sampler Q", "Walker - smooth",
+               "Ahead/level/behind", "Walker - smooth on mesh", "Walker s", "Walker + polish s", "Smooth s", "Sampler s", "Evaluations", "Ipopt conv/stall/limit"],
               md_rows),
           "\n" + finding(table) + "\n",
+          gap_table(table),
           "\nSettings: %s; Ipopt max_iter %d, tol %g (calibration: %s). Largest distance from a "
           "walker start to its projection on the patch: %.2g m.\n"
           % (pl.settings_summary(args, walker).replace(
