@@ -40,12 +40,17 @@ std::vector<PatchContact> Tetrahedron() {
           {0, {polar, 4.0 * kPi / 3.0}}};
 }
 
-TEST(OptimizeOnPatches, GradientPassesIpoptsDerivativeChecker) {
+// Both gradients (Danskin's through the patch Jacobian, and central differences of Q) against
+// Ipopt's own finite differences.
+class SmoothGradients : public ::testing::TestWithParam<SmoothGradient> {};
+
+TEST_P(SmoothGradients, PassIpoptsDerivativeChecker) {
   const PatchSet set = ParsePatches(testing::SpherePatchesJson(), "sphere");
   // A generic (non-symmetric) force-closure grasp, where Q is smooth.
   std::vector<PatchContact> start = {
       {0, {0.3, 0.2}}, {0, {1.7, 0.4}}, {0, {2.0, 2.3}}, {0, {1.9, 4.4}}};
   SmoothOptions options;
+  options.gradient = GetParam();
   options.derivative_test = true;
   options.max_iterations = 0;
   const SmoothSolveResult r = OptimizeOnPatches(set, start, SphereModel(), options);
@@ -61,6 +66,13 @@ TEST(OptimizeOnPatches, GradientPassesIpoptsDerivativeChecker) {
       OptimizeOnPatches(cube, on_cube, MeshGraspModel(testing::CubeMesh(), 0.5, 8), options);
   EXPECT_TRUE(rc.derivative_ok) << rc.derivative_report;
 }
+
+INSTANTIATE_TEST_SUITE_P(BothGradients, SmoothGradients,
+                         ::testing::Values(SmoothGradient::kAnalytic,
+                                           SmoothGradient::kFiniteDifference),
+                         [](const auto& info) {
+                           return std::string(SmoothGradientName(info.param));
+                         });
 
 TEST(OptimizeOnPatches, ReachesTheTetrahedronOnASphereFromAPerturbedStart) {
   const PatchSet set = ParsePatches(testing::SpherePatchesJson(), "sphere");

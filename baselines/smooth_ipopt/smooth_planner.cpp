@@ -25,6 +25,7 @@
 #include "trigrasp/format_number.h"
 #include "trigrasp/grasp_quality.h"
 #include "trigrasp/mesh/surface_point.h"
+#include "trigrasp/quality/quality_gradient.h"
 
 namespace trigrasp::smooth {
 
@@ -32,15 +33,15 @@ namespace {
 
 constexpr double kIpoptInf = 1e20;  // beyond Ipopt's nlp_{lower,upper}_bound_inf (1e19)
 
-// Why finite differences of the exact Q, not a smooth surrogate: Q is the minimum over the
+// Why the gradient of the exact Q, not a smooth surrogate: Q is the minimum over the
 // hull's facets of their distance to the origin, so it is smooth wherever one facet (with a fixed
 // vertex set) is nearest, with a kink where facets tie -- and the optimum of a max-min problem
 // usually sits on such a tie. A soft-min surrogate needs every facet (the fast evaluator builds
 // only those near the origin) and optimises a different function, whose optimum must then be
-// re-evaluated; finite differences of the exact Q give the true gradient of the active piece
-// (error O(h^2)), make every value Ipopt sees the value the walker would compute, and show the
-// baseline exactly the non-smoothness a gradient method on patches ([18]) faces. The price is
-// 4n evaluations per gradient, cheap next to the evaluator's speed.
+// re-evaluated; the exact Q's gradient (Danskin's, SmoothGradient::kAnalytic, or central
+// differences of Q, kFiniteDifference) is the true gradient of the active piece, makes every
+// value Ipopt sees the value the walker would compute, and shows the baseline exactly the
+// non-smoothness a gradient method on patches ([18]) faces.
 
 // Collects Ipopt's journal output (the derivative checker's report) in a string.
 class StringJournal : public Ipopt::Journal {
@@ -175,8 +176,70 @@ class GraspNlp : public Ipopt::TNLP {
     return true;
   }
 
+  // The contact at parameters uv of contact i's patch (clamped into its domain).
+  Contact ContactOf(int i, const Eigen::Vector2d& uv) const {
+    const Eigen::Vector2d c = patch_of_[i]->Clamp(uv);
+    return Contact{patch_of_[i]->Point(c), patch_of_[i]->Normal(c)};
+  }
+
+  // SmoothGradient::kAnalytic: dQ/duv = sum_k dQ/dw_k . dw_k/duv. False when Q has no facet to
+  // follow at x (the caller then falls back to finite differences of Q).
+  bool AnalyticGradient(const Ipopt::Number* x, Ipopt::Number* grad_f) {
+    std::vector<Contact> contacts(n_);
+    for (int i = 0; i < n_; ++i) {
+      contacts[i] = ContactOf(i, Eigen::Vector2d(x[2 * i], x[2 * i + 1]));
+      if (!(std::abs(contacts[i].n_out.norm() - 1.0) < 1e-9)) return false;
+    }
+    QualityOptions q;
+    q.metric = options_.metric;
+    q.evaluator = options_.evaluator;
+    q.group_size = model_.cone_edges;
+    Wrenches W, plus, minus;
+    QualityGradient g;
+    try {
+      W = ContactWrenches(contacts, model_);
+      ++evaluations_;
+      g = QualityGradientOf(W, EvaluateQuality(W, q), q);
+    } catch (const std::exception&) {
+      return false;
+    }
+    if (!g.valid) return false;
+    const int m = model_.cone_edges;
+    for (int i = 0; i < n_; ++i) {
+      const Patch& patch = *patch_of_[i];
+      for (int c = 0; c < 2; ++c) {
+        const int k = 2 * i + c;
+        const double h = options_.fd_step * patch.scale[c];
+        const double hi = std::min(x[k] + h, patch.upper[c]);
+        const double lo = std::max(x[k] - h, patch.lower[c]);
+        if (!(hi > lo)) {
+          grad_f[k] = 0.0;
+          continue;
+        }
+        Eigen::Vector2d uv(x[2 * i], x[2 * i + 1]);
+        uv[c] = hi;
+        const Contact up = ContactOf(i, uv);
+        uv[c] = lo;
+        const Contact down = ContactOf(i, uv);
+        if (!(std::abs(up.n_out.norm() - 1.0) < 1e-9 && std::abs(down.n_out.norm() - 1.0) < 1e-9)) {
+          return false;
+        }
+        ContactWrenchesOf(up, model_, &plus);
+        ContactWrenchesOf(down, model_, &minus);
+        const Wrenches dW = (plus - minus) / (hi - lo);
+        double dq = 0.0;
+        for (int e = 0; e < m; ++e) dq += g.dq_dw.col(i * m + e).dot(dW.col(e));
+        grad_f[k] = -dq;
+      }
+    }
+    return true;
+  }
+
   bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* grad_f) override {
     const Unlocked unlocked(lock_);
+    if (options_.gradient == SmoothGradient::kAnalytic && AnalyticGradient(x, grad_f)) {
+      return true;
+    }
     std::vector<double> y(x, x + n);
     for (int k = 0; k < n; ++k) {
       const Patch& patch = *patch_of_[k / 2];
@@ -362,6 +425,10 @@ const char* SolveStatusName(SolveStatus status) {
       return "failure";
   }
   return "failure";
+}
+
+const char* SmoothGradientName(SmoothGradient g) {
+  return g == SmoothGradient::kAnalytic ? "analytic" : "fd";
 }
 
 bool SmoothOptions::IsValid(std::string* error) const {

@@ -28,8 +28,20 @@ struct PatchContact {
 enum class SolveStatus { kConverged, kStalled, kIterationLimit, kInfeasible, kFailure };
 const char* SolveStatusName(SolveStatus status);  // "converged", "stalled", ...
 
+// How Ipopt gets Q's gradient over the patch parameters.
+enum class SmoothGradient {
+  // Danskin's gradient of Q with respect to the wrenches (QualityGradientOf: one evaluation of
+  // Q), times the derivative of each contact's wrenches with respect to its (u, v), taken by
+  // central differences of the patch's point and normal (geometry only, no Q evaluations).
+  kAnalytic,
+  // Central differences of Q itself: 4n evaluations per gradient (the first Table V's column).
+  kFiniteDifference,
+};
+const char* SmoothGradientName(SmoothGradient g);  // "analytic", "fd"
+
 struct SmoothOptions {
   Metric metric = Metric::kL1;
+  SmoothGradient gradient = SmoothGradient::kAnalytic;
   Evaluator evaluator = Evaluator::kFast;
   int max_iterations = 100;  // Ipopt max_iter
   double tolerance = 1e-6;   // Ipopt tol (acceptable_tol is 100 times this)

@@ -177,6 +177,19 @@ std::vector<Flag> SmoothFlags(SmoothSetup* setup) {
        [&solver](const Args& a, const std::string& f) {
          solver.max_iterations = a.Int(f, solver.max_iterations);
        }},
+      {"--gradient",
+       "G",
+       {"gradient"},
+       "analytic (default): Q's gradient from its nearest facet, one\n"
+       "evaluation; fd: central differences of Q, 4n evaluations",
+       [&solver](const Args& a, const std::string& f) {
+         const std::string v = a.String(f, "");
+         if (v != "analytic" && v != "fd") {
+           throw InputError(f + ": expected analytic or fd, got '" + v + "'");
+         }
+         solver.gradient = v == "fd" ? smooth::SmoothGradient::kFiniteDifference
+                                     : smooth::SmoothGradient::kAnalytic;
+       }},
       {"--tol",
        "X",
        {"tolerance"},
@@ -232,6 +245,7 @@ int RunSmooth(const std::vector<std::string>& argv) {
     settings["max_iter"] = options.solver.max_iterations;
     settings["tol"] = options.solver.tolerance;
     settings["fd_step"] = options.solver.fd_step;
+    settings["gradient"] = smooth::SmoothGradientName(options.solver.gradient);
     settings["patches"] = patch_path;
     settings["start"] = options.assign.empty() ? "walker" : "assign";
     if (!options.assign.empty()) settings["assign"] = options.assign;
