@@ -42,6 +42,17 @@ def sampler_records(args, obj, evaluations):
     return pl.episodes(args, "sample", settings, args.episodes, label="fig7 sampler %s" % obj)
 
 
+POLISHED_EPISODES = 20
+
+
+def polished_records(args, obj):
+    """The planner with --polish (its first POLISHED_EPISODES seeds): the polish's evaluations
+    follow each restart's in the curve."""
+    settings = pl.main_settings(args, obj, curve=True, polish=True)
+    return pl.episodes(args, "plan", settings, min(args.episodes, POLISHED_EPISODES),
+                       label="fig7 planner + polish %s" % obj)
+
+
 def best_planner_records(args, obj):
     settings = pl.best_settings(args, obj, curve=True)
     return pl.episodes(args, "plan", settings, args.episodes, label="fig7 best planner %s" % obj)
@@ -95,7 +106,7 @@ def summarise(args, obj, planner, sampler):
 
 def write(args):
     draw(args, "fig7", planner_records, sampler_records, "planner (K 100, R 10)",
-         "Fig. 7: planner vs random sampler at equal evaluations")
+         "Fig. 7: planner vs random sampler at equal evaluations", polished_of=polished_records)
     # The best reading's planner averages about 10^5 evaluations (a heavy tail), so its CSV
     # keeps every evaluation only over the paper's axis, then about 4000 rows.
     best = pl.best_reading(args)
@@ -105,7 +116,8 @@ def write(args):
              % " ".join(best["cli_options"]), dense=SAMPLER_EVALUATIONS, thin=4000)
 
 
-def draw(args, name, planner_of, sampler_of, planner_label, title, dense=None, thin=None):
+def draw(args, name, planner_of, sampler_of, planner_label, title, dense=None, thin=None,
+         polished_of=None):
     """OUT/NAME.png, NAME.csv and NAME_summary.csv of the planner and sampler episodes; the CSV
     has every evaluation up to `dense` (default: the sampler's range), then every 50th (with
     `thin`: about `thin` rows over the whole tail)."""
@@ -116,9 +128,13 @@ def draw(args, name, planner_of, sampler_of, planner_label, title, dense=None, t
         planner = planner_of(args, obj)
         n_samp[obj] = sampler_evaluations(args, planner)
         data[obj] = (planner, sampler_of(args, obj, n_samp[obj]))
+    polished = {obj: polished_of(args, obj) for obj in FIG7_OBJECTS} if polished_of else {}
     longest = max(len(r["curve"]) for obj in FIG7_OBJECTS for r in data[obj][0])
+    if polished:
+        longest = max([longest] + [len(r["curve"]) for v in polished.values() for r in v])
     length = max([longest] + list(n_samp.values()))
     columns, header, summaries = [], ["evaluations"], []
+    columns_polished, header_polished = [], []
     for obj in FIG7_OBJECTS:
         planner, sampler = data[obj]
         p_mean, p_running = mean_curves(planner, length)
@@ -129,14 +145,20 @@ def draw(args, name, planner_of, sampler_of, planner_label, title, dense=None, t
         columns += [p_mean, s_mean, p_running]
         header += ["%s_planner_mean_q" % obj, "%s_sampler_mean_q" % obj,
                    "%s_planner_running_fraction" % obj]
+        if polished:
+            c_mean, _ = mean_curves(polished[obj], length)
+            c_mean[max(len(r["curve"]) for r in polished[obj]):] = np.nan
+            polished[obj] = (polished[obj], c_mean)
+            columns_polished.append(c_mean)
+            header_polished.append("%s_planner_polish_mean_q" % obj)
         summaries.append(summarise(args, obj, planner, sampler))
     # Every evaluation up to the sampler's range (the paper's x axis), then every 50th: the long
     # tail of the planner's slowest episodes would otherwise make the file megabytes.
     dense = dense or max(n_samp.values())
     step = 50 if thin is None else max(50, length // thin)
     kept = [e for e in range(length) if e < dense or (e + 1) % step == 0 or e == length - 1]
-    rows = [[e + 1] + [float(c[e]) for c in columns] for e in kept]
-    common.write_csv(os.path.join(args.out_dir, name + ".csv"), header, rows)
+    rows = [[e + 1] + [float(c[e]) for c in columns + columns_polished] for e in kept]
+    common.write_csv(os.path.join(args.out_dir, name + ".csv"), header + header_polished, rows)
     keys = list(summaries[0].keys())
     common.write_csv(os.path.join(args.out_dir, name + "_summary.csv"), keys,
                      [[s[k] for k in keys] for s in summaries])
@@ -152,6 +174,9 @@ def draw(args, name, planner_of, sampler_of, planner_label, title, dense=None, t
         def draw(a, lw):
             a.plot(x, s_mean, color="blue", linewidth=lw, label="random sampler")
             a.plot(x, p_mean, color="red", linewidth=lw, label=planner_label)
+            if polished:
+                a.plot(x, polished[obj][1], color="green", linewidth=lw,
+                       label="planner + polish (%d trials)" % len(polished[obj][0]))
             a.axvline(mean_evals, color="red", linestyle=":", linewidth=0.9,
                       label="planner mean evaluations (%.0f)" % mean_evals)
 
@@ -159,7 +184,7 @@ def draw(args, name, planner_of, sampler_of, planner_label, title, dense=None, t
         shown = np.concatenate([p_mean[:window][np.isfinite(p_mean[:window])],
                                 s_mean[:window][np.isfinite(s_mean[:window])]])
         lo = max(np.percentile(shown, 1), 0.0)
-        hi = np.nanmax(np.concatenate([p_mean, s_mean]))
+        hi = np.nanmax(np.concatenate([p_mean, s_mean] + ([polished[obj][1]] if polished else [])))
         ax.set_ylim(lo - 0.05 * (hi - lo), hi + 0.45 * (hi - lo))
         ax.set_xlim(0, window)
         ax.set_title(common.DISPLAY_NAMES[obj])

@@ -8,10 +8,13 @@ Per object, over the same episodes (seeds S..S+M-1):
   R 10, 4 fingers), the episodes Table II uses (shared cache results/plan/);
 - smooth: `trigrasp smooth` (baselines/smooth_ipopt): each restart starts from the walker's restart
   start of the same seed (the random grasp that passed Thr), each contact projected onto its face's
-  patch and held there while Ipopt maximises Q (finite-difference gradients, L-BFGS), at most
-  SMOOTH_MAX_ITER Ipopt iterations per restart; its episode is the best of the R restarts. The
+  patch and held there while Ipopt maximises Q (L-BFGS; Danskin's gradient of Q through the
+  patch's Jacobian, or with --smooth-gradient fd central differences of Q), at most
+  --smooth-max-iter Ipopt iterations per restart (default SMOOTH_MAX_ITER, where Ipopt has
+  stalled at Q's kink in most restarts); its episode is the best of the R restarts. The
   record carries the walker's q of the same seed, which must equal the cached walker episode (the
   pairing is checked, not assumed);
+- walker + polish: `trigrasp plan --polish`, the same seeds (so the same restart starts and walks);
 - sampler: `trigrasp sample --evaluations E`, E the walker's mean evaluation count on the object
   over these episodes.
 Mean and sample standard deviation of Q and of the time per episode; the paired difference walker
@@ -19,11 +22,13 @@ minus smooth (mean and standard deviation of the per-episode difference, and how
 is ahead, level, behind). Times: the walker's and the sampler's whole episode; the smooth
 baseline's projection and Ipopt solves (its starts come from the walker's K phase, not counted).
 
-M is --smooth-episodes, by default min(--episodes, SMOOTH_EPISODES): Ipopt with finite-difference
-gradients costs 4n + 1 = 17 Q evaluations per gradient, so a smooth episode costs far more than a
-walker episode, and the full table must run in a few minutes on two cores. The caption says M.
+M is --smooth-episodes, by default min(--episodes, SMOOTH_EPISODES): Ipopt run to its stall costs
+about 10 s per episode, far more than a walker episode, and the full table must run in minutes
+on two cores. `--smooth-gradient fd --smooth-max-iter 20 --smooth-episodes 20` regenerates the
+first Table V's smooth column. The caption says M.
 Raw smooth episodes are cached in RESULTS/smooth/<object>-<settings-hash>.jsonl (`trigrasp smooth
---episodes N --out FILE` resumes them). Writes OUT/table5.md and OUT/table5.csv.
+--episodes N --out FILE` resumes them). With best_known.json (OUT's, else the committed one), every
+method's mean gap to the best known Q. Writes OUT/table5.md and OUT/table5.csv.
 """
 
 import os
@@ -33,9 +38,12 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
-SMOOTH_EPISODES = 20
-SMOOTH_MAX_ITER = 20
+SMOOTH_EPISODES = 10
+# Ipopt runs until it stalls at Q's non-smooth optimum or converges: with the analytic gradient a
+# restart stalls after 120-320 iterations on the joystick; MAX_ITER is the safeguard.
+SMOOTH_MAX_ITER = 300
 SMOOTH_TOL = 1e-6
+SMOOTH_GRADIENT = "analytic"
 # Two Q values closer than this count as level in the paired comparison.
 TIE = 1e-9
 
@@ -44,6 +52,12 @@ def extra_options(parser):
     parser.add_argument("--smooth-episodes", type=int, default=None,
                         help="episodes per object for all three methods (default: min(--episodes, "
                              "%d))" % SMOOTH_EPISODES)
+    parser.add_argument("--smooth-gradient", choices=["analytic", "fd"], default=SMOOTH_GRADIENT,
+                        help="the smooth baseline's gradient (default %s; fd with "
+                             "--smooth-max-iter 20 is the first Table V's column)"
+                             % SMOOTH_GRADIENT)
+    parser.add_argument("--smooth-max-iter", type=int, default=SMOOTH_MAX_ITER,
+                        help="Ipopt iterations per restart (default %d)" % SMOOTH_MAX_ITER)
 
 
 def smooth_settings(args, obj):
@@ -55,8 +69,12 @@ def smooth_settings(args, obj):
         "quick", "code")}
     if settings["patches_sha256"] is None:
         common.fail("%s has no patch file: the smooth baseline needs one" % settings["mesh"])
-    settings.update({"command": "smooth", "max_iter": SMOOTH_MAX_ITER, "tol": SMOOTH_TOL,
-                     "trace": False})
+    settings.update({"command": "smooth",
+                     "max_iter": getattr(args, "smooth_max_iter", SMOOTH_MAX_ITER),
+                     "tol": SMOOTH_TOL, "trace": False})
+    gradient = getattr(args, "smooth_gradient", SMOOTH_GRADIENT)
+    if gradient != "fd":  # part of the key only when not the first table's fd
+        settings["gradient"] = gradient
     return settings
 
 
@@ -66,6 +84,7 @@ def smooth_command(args, settings, count, out, trace=False):
            "--K", str(settings["K"]), "--restarts", str(settings["restarts"]),
            "--convergence", settings["convergence"]]
     cmd += pl.grasp_flags(settings)
+    cmd += ["--gradient", settings.get("gradient", "fd")]
     cmd += ["--max-iter", str(settings["max_iter"]), "--tol", repr(float(settings["tol"])),
             "--seed", str(settings["first_seed"]), "--threads", str(args.threads)]
     if count is not None:
@@ -295,9 +314,8 @@ def write(args):
           "every restart's walk followed by a joint refinement of all contacts on the mesh; "
           "polish - smooth is its paired difference with the smooth baseline. Smooth: `trigrasp smooth`, each of the R restarts "
           "started from the walker's restart start of the same seed, every contact projected "
-          "onto the analytic patch of its face and held on it while Ipopt (L-BFGS, central "
-          "finite-difference gradients of the exact Q, at most %d iterations per restart) "
-          "maximises Q; best of the R restarts. Smooth Q is Q on the analytic patches; \"on mesh\" "
+          "onto the analytic patch of its face and held on it while Ipopt (L-BFGS, %s gradients "
+          "of the exact Q, at most %d iterations per restart) maximises Q; best of the R restarts. Smooth Q is Q on the analytic patches; \"on mesh\" "
           "is the same grasp with each contact moved to the nearest point of its patch's mesh "
           "faces, with the face's normal (the object the walker plans on; equal to Smooth Q on "
           "the cube and the C shape, whose patches are their faces). Sampler: the best of E "
@@ -311,7 +329,9 @@ def write(args):
           "/ hit the iteration limit.\n"
           % (count, args.seed, args.seed + count - 1,
              "" if count >= 100 else "; fewer than the 100 of Tables II-IV to keep the smooth "
-             "baseline's run to minutes on two cores", SMOOTH_MAX_ITER, TIE),
+             "baseline's run to minutes on two cores",
+             "Danskin's (analytic)" if args.smooth_gradient == "analytic"
+             else "central finite-difference", args.smooth_max_iter, TIE),
           common.markdown_table(
               ["Object", "Walker Q", "Walker + polish Q", "Polish - smooth (ahead/level/behind)",
                "Smooth Q", "Smooth Q on mesh", "Sampler Q", "Walker - smooth",
@@ -324,7 +344,7 @@ def write(args):
           % (pl.settings_summary(args, walker).replace(
               "seeds %d..%d" % (args.seed, args.seed + args.episodes - 1),
               "seeds %d..%d" % (args.seed, args.seed + count - 1)),
-             SMOOTH_MAX_ITER, SMOOTH_TOL, pl.calibration(args)["source"],
+             args.smooth_max_iter, SMOOTH_TOL, pl.calibration(args)["source"],
              max(r["max_projection_distance"] for r in table))]
     common.write_text(os.path.join(args.out_dir, "table5.md"), "\n".join(md))
 

@@ -69,6 +69,7 @@ class Polisher {
     }
     const QualityResult r = EvaluateQuality(W, quality_);
     ++*evaluations;
+    if (values_ != nullptr) values_->push_back(r.q);
     e.q = r.q;
     const QualityGradient g = QualityGradientOf(W, r, quality_);
     if (!g.valid) return e;
@@ -144,8 +145,9 @@ class Polisher {
     return MinNormPointN(G).point;
   }
 
-  PolishResult Run(const std::vector<SurfacePoint>& start) const {
+  PolishResult Run(const std::vector<SurfacePoint>& start) {
     PolishResult out;
+    values_ = options_.record_values ? &out.evaluated_q : nullptr;
     Evaluated x = Evaluate(start, &out.evaluations);
     out.contacts = start;
     out.start_q = out.q = x.q;
@@ -323,6 +325,7 @@ class Polisher {
   const GraspModel& model_;
   const PolishOptions& options_;
   QualityOptions quality_;
+  std::vector<double>* values_ = nullptr;  // record_values: where Evaluate appends each Q
 };
 
 }  // namespace

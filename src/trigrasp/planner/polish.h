@@ -27,6 +27,7 @@ struct PolishOptions {
   // At most this many facets (the nearest, then those within the trust region's reach) shape
   // the ascent direction; a local optimum of n contacts has up to 2n + 1 active facets.
   int bundle_size = 24;
+  bool record_values = false;  // PolishResult::evaluated_q: Q of every evaluation, in order
 
   // False, and says why in *error (naming the field), when an option is out of range.
   bool IsValid(std::string* error) const;
@@ -44,12 +45,13 @@ struct PolishResult {
   double start_q = 0.0;
   double q = 0.0;
   PolishTermination termination = PolishTermination::kConverged;
-  std::string message;     // what the termination means, in words
-  int iterations = 0;      // steps tried
-  int accepted = 0;        // of which raised Q
-  long evaluations = 0;    // Q evaluations, the start's included
-  int crossings = 0;       // edges the contacts crossed in accepted steps
-  int boundary_stops = 0;  // accepted steps in which a contact stopped on a boundary edge
+  std::string message;              // what the termination means, in words
+  int iterations = 0;               // steps tried
+  int accepted = 0;                 // of which raised Q
+  long evaluations = 0;             // Q evaluations, the start's included
+  int crossings = 0;                // edges the contacts crossed in accepted steps
+  int boundary_stops = 0;           // accepted steps in which a contact stopped on a boundary edge
+  std::vector<double> evaluated_q;  // record_values: Q of each evaluation, the start's first
 
   // One line: "q 0.4123 from 0.3951, 37 steps (21 accepted), 38 evaluations, 4 edge crossings,
   // converged".

@@ -84,7 +84,10 @@ double Restart<SurfacePoint>::Polish(double value) {
   TRIGRASP_CHECK(mesh != nullptr, "polish on a surface without a mesh passed validation");
   PolishOptions o = options_.polish_options;
   o.metric = options_.metric;
+  o.record_values = options_.record_curve;
   PolishResult r = PolishGrasp(*mesh, model_, grasp_, o);
+  for (const double q : r.evaluated_q) out_->evaluated_q.push_back(q);
+  r.evaluated_q.clear();
   tally_.evaluations += r.evaluations;
   tally_.full += r.evaluations;
   out_->polished = true;
