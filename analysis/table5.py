@@ -44,6 +44,7 @@ SMOOTH_EPISODES = 10
 SMOOTH_MAX_ITER = 300
 SMOOTH_TOL = 1e-6
 SMOOTH_GRADIENT = "analytic"
+QUICK_MAX_ITER = 20
 # Two Q values closer than this count as level in the paired comparison.
 TIE = 1e-9
 
@@ -69,8 +70,10 @@ def smooth_settings(args, obj):
         "quick", "code")}
     if settings["patches_sha256"] is None:
         common.fail("%s has no patch file: the smooth baseline needs one" % settings["mesh"])
-    settings.update({"command": "smooth",
-                     "max_iter": getattr(args, "smooth_max_iter", SMOOTH_MAX_ITER),
+    max_iter = getattr(args, "smooth_max_iter", SMOOTH_MAX_ITER)
+    if args.quick:  # a smoke run checks the plumbing, not Ipopt's stall
+        max_iter = min(max_iter, QUICK_MAX_ITER)
+    settings.update({"command": "smooth", "max_iter": max_iter,
                      "tol": SMOOTH_TOL, "trace": False})
     gradient = getattr(args, "smooth_gradient", SMOOTH_GRADIENT)
     if gradient != "fd":  # part of the key only when not the first table's fd
@@ -331,7 +334,7 @@ def write(args):
              "" if count >= 100 else "; fewer than the 100 of Tables II-IV to keep the smooth "
              "baseline's run to minutes on two cores",
              "Danskin's (analytic)" if args.smooth_gradient == "analytic"
-             else "central finite-difference", args.smooth_max_iter, TIE),
+             else "central finite-difference", smooth_settings(args, "joystick")["max_iter"], TIE),
           common.markdown_table(
               ["Object", "Walker Q", "Walker + polish Q", "Polish - smooth (ahead/level/behind)",
                "Smooth Q", "Smooth Q on mesh", "Sampler Q", "Walker - smooth",
@@ -344,7 +347,8 @@ def write(args):
           % (pl.settings_summary(args, walker).replace(
               "seeds %d..%d" % (args.seed, args.seed + args.episodes - 1),
               "seeds %d..%d" % (args.seed, args.seed + count - 1)),
-             args.smooth_max_iter, SMOOTH_TOL, pl.calibration(args)["source"],
+             smooth_settings(args, "joystick")["max_iter"], SMOOTH_TOL,
+             pl.calibration(args)["source"],
              max(r["max_projection_distance"] for r in table))]
     common.write_text(os.path.join(args.out_dir, "table5.md"), "\n".join(md))
 

@@ -542,6 +542,19 @@ SmoothSolveResult OptimizeOnPatches(const PatchSet& patches, const std::vector<P
       best_x = nlp->final_x_;
     }
   }
+  if (!best_x.empty() && std::isfinite(best_q) && best_q > result.start_q &&
+      options.evaluator == Evaluator::kFast && options.metric == Metric::kL1) {
+    std::vector<Contact> contacts;
+    for (const PatchContact& c : ToContacts(result.start, best_x.data())) {
+      contacts.push_back(
+          PatchContactAt(patches, PatchContact{c.patch, patches.ById(c.patch).Clamp(c.uv)}));
+    }
+    const double reference = GraspQuality(contacts, model, Metric::kL1, Evaluator::kQhull).q;
+    if (std::abs(reference - best_q) > 1e-6 * std::max(1.0, std::abs(best_q))) {
+      result.overstated_q = best_q;
+      best_q = reference;
+    }
+  }
   if (best_x.empty() || !(best_q >= result.start_q) || !std::isfinite(best_q)) {
     result.contacts = result.start;
     result.q = result.start_q;

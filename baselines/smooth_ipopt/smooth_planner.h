@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,11 @@ struct SmoothSolveResult {
   int ipopt_code = 0;        // Ipopt::ApplicationReturnStatus
   int iterations = 0;
   long evaluations = 0;  // Q evaluations, including those of the finite differences
+  // The optimum Ipopt reached is re-evaluated with the qhull reference (L1, fast evaluator):
+  // an optimiser drives contacts into degenerate configurations (corners, symmetric grasps)
+  // where the fast evaluator has been seen to overstate Q. When the two differ, q is qhull's
+  // (or the start's, when that is higher) and this is the fast evaluator's value; NaN otherwise.
+  double overstated_q = std::numeric_limits<double>::quiet_NaN();
   double seconds = 0.0;
   // record_path: per contact, its position at the start and after every Ipopt iterate (on the
   // patch: after Patch::Clamp), and Ipopt's raw parameters there (inside the box; a convex

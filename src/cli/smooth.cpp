@@ -1,5 +1,6 @@
 // `trigrasp smooth` (the executable trigrasp-smooth, which `trigrasp smooth` runs): the
 // smooth-surface baseline, contacts held on analytic patches and moved by Ipopt.
+#include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <sstream>
@@ -116,6 +117,7 @@ nlohmann::json EpisodeJson(const TriangleMesh& mesh, const std::string& mesh_pat
                          {"start_q", s.start_q},
                          {"q", s.q},
                          {"seconds", s.seconds}};
+    if (!std::isnan(s.overstated_q)) rj["fast_evaluator_overstated_q"] = s.overstated_q;
     if (options.solver.record_path) {
       nlohmann::json paths = nlohmann::json::array();
       for (size_t i = 0; i < s.path.size(); ++i) {
