@@ -3,6 +3,7 @@
 // The JSON records of the planning commands: the pieces that plan, sample, smooth and plan-cloud
 // write alike.
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -61,6 +62,9 @@ nlohmann::json RestartsJson(const std::vector<BasicRestartResult<Location>>& res
                               {"accepted", r.polish.accepted},
                               {"evaluations", r.polish.evaluations},
                               {"crossings", r.polish.crossings}};
+      if (!std::isnan(r.polish.overstated_q)) {
+        out.back()["polish"]["fast_evaluator_overstated_q"] = r.polish.overstated_q;
+      }
     }
   }
   return out;

@@ -304,6 +304,7 @@ class Polisher {
 
  private:
   PolishResult Finish(PolishTermination t, PolishResult* out) const {
+    Verify(out);
     out->termination = t;
     switch (t) {
       case PolishTermination::kConverged:
@@ -319,6 +320,32 @@ class Polisher {
         break;
     }
     return std::move(*out);
+  }
+
+  // The ascent ends where many facets tie, the kind of degenerate grasp at which the fast
+  // evaluator has been seen to overstate Q. The end is evaluated again at positions moved by
+  // 1e-9 of the mesh's size; when that disagrees with its Q, the qhull reference (kL1) decides,
+  // and an end that the reference puts below the start gives way to the start.
+  void Verify(PolishResult* out) const {
+    if (out->accepted == 0) return;
+    const int n = static_cast<int>(out->contacts.size());
+    std::vector<Contact> contacts(n), moved(n);
+    const double size = mesh_.max_radius() > 0.0 ? mesh_.max_radius() : 1.0;
+    for (int i = 0; i < n; ++i) {
+      contacts[i] = moved[i] = ContactAt(mesh_, out->contacts[i]);
+      moved[i].p += 1e-9 * size * Eigen::Vector3d(1.0, 2.0, 3.0).normalized();
+    }
+    ++out->evaluations;
+    const double check = EvaluateQuality(ContactWrenches(moved, model_), quality_).q;
+    if (std::abs(check - out->q) <= 1e-6 * std::max(1.0, std::abs(out->q))) return;
+    if (quality_.metric != Metric::kL1) return;
+    QualityOptions reference = quality_;
+    reference.evaluator = Evaluator::kQhull;
+    ++out->evaluations;
+    const double q = EvaluateQuality(ContactWrenches(contacts, model_), reference).q;
+    if (std::abs(q - out->q) <= 1e-6 * std::max(1.0, std::abs(out->q))) return;
+    out->overstated_q = out->q;
+    out->q = q;
   }
 
   const TriangleMesh& mesh_;

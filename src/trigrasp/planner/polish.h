@@ -3,6 +3,7 @@
 // Joint refinement of a grasp on the mesh: every contact moves at once, towards a local optimum
 // of Q, each within its face's plane and straight on across the edges it meets (TraceOnMesh).
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,9 @@ struct PolishResult {
   int crossings = 0;                // edges the contacts crossed in accepted steps
   int boundary_stops = 0;           // accepted steps in which a contact stopped on a boundary edge
   std::vector<double> evaluated_q;  // record_values: Q of each evaluation, the start's first
+  // NaN, or the fast evaluator's Q of the end when the qhull reference disagreed with it (q is
+  // then the reference's; see polish.cpp, Verify).
+  double overstated_q = std::numeric_limits<double>::quiet_NaN();
 
   // One line: "q 0.4123 from 0.3951, 37 steps (21 accepted), 38 evaluations, 4 edge crossings,
   // converged".
