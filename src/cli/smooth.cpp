@@ -1,5 +1,6 @@
 // `trigrasp smooth` (the executable trigrasp-smooth, which `trigrasp smooth` runs): the
 // smooth-surface baseline, contacts held on analytic patches and moved by Ipopt.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <iostream>
@@ -93,7 +94,17 @@ nlohmann::json EpisodeJson(const TriangleMesh& mesh, const std::string& mesh_pat
       on_mesh.push_back({s.Position(mesh), mesh.face_normals().row(s.face).transpose()});
     }
     if (on_mesh.size() == r.contacts.size()) {
-      j["q_mesh"] = GraspQuality(on_mesh, model, options.solver.metric, options.solver.evaluator).q;
+      // Checked against the qhull reference (L1, fast evaluator), as the optimum itself is
+      // (smooth_planner.h, overstated_q): these grasps are often degenerate.
+      double q = GraspQuality(on_mesh, model, options.solver.metric, options.solver.evaluator).q;
+      if (options.solver.metric == Metric::kL1 && options.solver.evaluator == Evaluator::kFast) {
+        const double reference = GraspQuality(on_mesh, model, Metric::kL1, Evaluator::kQhull).q;
+        if (std::abs(reference - q) > 1e-6 * std::max(1.0, std::abs(q))) {
+          j["q_mesh_fast_evaluator_overstated"] = q;
+          q = reference;
+        }
+      }
+      j["q_mesh"] = q;
     }
   }
   j["best_restart"] = r.best_restart;
