@@ -169,7 +169,7 @@ def write_best(args, default):
                                 md_rows, ["l", "r", "r", "r", "r", "r", "r"]),
           "\n**Finger 4's mean above fingers 1-3 on %s of %d objects%s.** Finger 4 vs the "
           "largest of fingers 1-3: %s. Finger 4 over the mean of fingers 1-3: %s (paper %s).\n"
-          % (*names(above, verdict), len(verdict),
+          % (names(above, verdict)[0], len(verdict), names(above, verdict)[1],
              ", ".join("%s %.2f vs %.2f" % (common.DISPLAY_NAMES[o], v[0], v[1])
                        for o, v in verdict.items()),
              ", ".join("%s %.2fx" % (common.DISPLAY_NAMES[o], ratio[o]) for o in common.OBJECTS),
@@ -186,7 +186,8 @@ def write_best(args, default):
           % (", ".join("%s %.0f%%" % (common.DISPLAY_NAMES[o], 100 * share[o][0])
                        for o in common.OBJECTS),
              ", ".join("%.0f%%" % (100 * share[o][1]) for o in common.OBJECTS), FIXED_ORDER,
-             *names(fixed_above, fixed_verdict), len(fixed_verdict),
+             names(fixed_above, fixed_verdict)[0], len(fixed_verdict),
+             names(fixed_above, fixed_verdict)[1],
              ", ".join("%s %.2f vs %.2f" % (common.DISPLAY_NAMES[o], v[0], v[1])
                        for o, v in fixed_verdict.items())),
           "What remains: our finger 4 explores %.1f-%.1fx the others, the paper's %.1f-%.1fx; "
@@ -194,7 +195,9 @@ def write_best(args, default):
           % (min(ratio.values()), max(ratio.values()), min(paper_ratio.values()),
              max(paper_ratio.values())),
           "Settings (best): %s.\n" % pl.settings_summary(args, pl.best_settings(args, "joystick"))]
-    common.write_text(os.path.join(args.out_dir, "table4_best.md"), "\n".join(md))
+    text = "\n".join(md).replace("on all of %d objects" % len(verdict),
+                                   "on all %d objects" % len(verdict))
+    common.write_text(os.path.join(args.out_dir, "table4_best.md"), text)
 
 
 if __name__ == "__main__":

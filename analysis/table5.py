@@ -270,7 +270,7 @@ def gap_table(table):
         "walker", "polish", "smooth", "smooth_mesh", "sampler")])
     return ("\n## Gap to the best known Q\n\nMean Q below the best known Q of the object (the "
             "best of 1000 polished restarts and the smooth baseline, best_known.md; an upper "
-            "reference, not the proven optimum), in %% of it.\n\n"
+            "reference, not the proven optimum), in % of it.\n\n"
             + common.markdown_table(["Object", "Best known Q", "Walker", "Walker + polish",
                                      "Smooth", "Smooth on mesh", "Sampler"], rows_md) + "\n")
 
