@@ -11,6 +11,7 @@
 
 #include "trigrasp/error.h"
 #include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/mesh/triangle_mesh.h"
 #include "trigrasp/quality/internal/fast_evaluation.h"
 #include "trigrasp/quality/internal/support.h"
 #include "trigrasp/quality/qhull_quality.h"
@@ -131,6 +132,28 @@ TEST(FastQuality, AgreesWithQhullOnRandomPointSets) {
     W.colwise() += (0.6 * (trial % 5)) * shift.normalized();
     ExpectAgrees(W, FastQuality(W), Reference(W));
   }
+}
+
+// A grasp an optimiser drove to four corners of a cube of half-size 0.025 (mu 1, m 8): the
+// nearest facet's vertices lie in a lower-dimensional flat, and re-solving its plane from them
+// once gave another plane through them, Q = 1.0 against qhull's 0.649216.
+TEST(FastQuality, ADegenerateNearestFacetKeepsTheCertifiedPlane) {
+  Eigen::MatrixX3d V(8, 3);
+  V << -1, -1, -1, 1, -1, -1, 1, 1, -1, -1, 1, -1, -1, -1, 1, 1, -1, 1, 1, 1, 1, -1, 1, 1;
+  V *= 0.025;
+  Eigen::MatrixX3i F(12, 3);
+  F << 0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 2, 3, 7, 2, 7, 6, 1, 2, 6, 1, 6, 5, 0,
+      4, 7, 0, 7, 3;
+  const GraspModel model = MeshGraspModel(TriangleMesh(V, F), 1.0, 8);
+  const std::vector<Contact> contacts = {
+      {{-0.024999966797584025, -0.024999966915548157, 0.025}, {0.0, 0.0, 1.0}},
+      {{0.024999966882367268, -0.024999966965553237, -0.025}, {0.0, 0.0, -1.0}},
+      {{-0.024999966945862956, 0.024999966913257773, -0.025}, {0.0, 0.0, -1.0}},
+      {{0.024999966976254735, 0.024999967007295273, 0.025}, {0.0, 0.0, 1.0}}};
+  const Wrenches W = ContactWrenches(contacts, model);
+  const QualityResult ref = Reference(W);
+  EXPECT_NEAR(ref.q, 0.649216, 1e-6);
+  ExpectAgrees(W, FastQuality(W), ref);
 }
 
 TEST(FastQuality, TwelveUnitWrenchesGiveOneOverSqrtSix) {

@@ -367,15 +367,20 @@ PolytopeResult ExpandPolytope(const Support& support, const SupportSimplex& simp
     const double h = support(normal, &s);
     polytope.BoundQ(h);  // Q <= h(u) for every unit u
     if (h - offset <= tol) {
-      // The answer's plane is solved from the facet's vertices, not inherited from its parents.
+      // The answer's plane is solved from the facet's vertices, not inherited from its parents,
+      // unless the vertices do not fix it: on a degenerate facet (its vertices in a lower-
+      // dimensional flat, as at symmetric grasps with contacts on cube corners) the solve can
+      // return another plane through them, with another offset (1.0 against 0.6492). The
+      // inherited plane is the one the support query certified, so it is kept then.
       if (!polytope.MakeFacet(fi)) {
         result.failure = "ill-conditioned facet";
         return result;
       }
       const Facet& answer = polytope.facet(fi);
+      const bool resolved = std::abs(answer.offset - offset) <= tol;
       result.end = PolytopeResult::End::kNearestFacet;
-      result.normal = answer.normal;
-      result.offset = answer.offset;
+      result.normal = resolved ? answer.normal : normal;
+      result.offset = resolved ? answer.offset : offset;
       for (int i = 0; i < 6; ++i)
         result.columns[i] = support.ColumnOf(polytope.vertex(answer.vertex[i]));
       return result;
