@@ -182,6 +182,17 @@ class GraspNlp : public Ipopt::TNLP {
     return Contact{patch_of_[i]->Point(c), patch_of_[i]->Normal(c)};
   }
 
+  // The central-difference bracket [lo, hi] of parameter k at x: central where both sides are
+  // in the box, one-sided at a bound; false (and no bracket) when the box is a point there.
+  bool Bracket(const Ipopt::Number* x, int k, double* lo, double* hi) const {
+    const Patch& patch = *patch_of_[k / 2];
+    const int c = k % 2;
+    const double h = options_.fd_step * patch.scale[c];
+    *hi = std::min(x[k] + h, patch.upper[c]);
+    *lo = std::max(x[k] - h, patch.lower[c]);
+    return *hi > *lo;
+  }
+
   // SmoothGradient::kAnalytic: dQ/duv = sum_k dQ/dw_k . dw_k/duv. False when Q has no facet to
   // follow at x (the caller then falls back to finite differences of Q).
   bool AnalyticGradient(const Ipopt::Number* x, Ipopt::Number* grad_f) {
@@ -206,13 +217,10 @@ class GraspNlp : public Ipopt::TNLP {
     if (!g.valid) return false;
     const int m = model_.cone_edges;
     for (int i = 0; i < n_; ++i) {
-      const Patch& patch = *patch_of_[i];
       for (int c = 0; c < 2; ++c) {
         const int k = 2 * i + c;
-        const double h = options_.fd_step * patch.scale[c];
-        const double hi = std::min(x[k] + h, patch.upper[c]);
-        const double lo = std::max(x[k] - h, patch.lower[c]);
-        if (!(hi > lo)) {
+        double lo, hi;
+        if (!Bracket(x, k, &lo, &hi)) {
           grad_f[k] = 0.0;
           continue;
         }
@@ -242,13 +250,8 @@ class GraspNlp : public Ipopt::TNLP {
     }
     std::vector<double> y(x, x + n);
     for (int k = 0; k < n; ++k) {
-      const Patch& patch = *patch_of_[k / 2];
-      const int c = k % 2;
-      const double h = options_.fd_step * patch.scale[c];
-      // Central where both sides are in the box, one-sided at a bound.
-      const double hi = std::min(x[k] + h, patch.upper[c]);
-      const double lo = std::max(x[k] - h, patch.lower[c]);
-      if (!(hi > lo)) {
+      double lo, hi;
+      if (!Bracket(x, k, &lo, &hi)) {
         grad_f[k] = 0.0;
         continue;
       }
