@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 
 #include "test_meshes.h"
@@ -70,6 +72,29 @@ TEST(TraceOnMesh, StopsAtABoundaryEdge) {
   EXPECT_NEAR(t.travelled, 0.4, 1e-12);
   EXPECT_NEAR((t.end.Position(open) - Eigen::Vector3d(1.0, 0.2, 1.0)).norm(), 0.0, 1e-12);
   EXPECT_NO_THROW(t.end.Validate(open));
+}
+
+// Along a crease from its end vertex, on cubes turned so that rounding makes the direction leave
+// the edge by a hair: the walk follows the edge (it once crossed back and forth between the
+// crease's two faces, 100000 times, without advancing).
+TEST(TraceOnMesh, FollowsACreaseFromItsVertex) {
+  const TriangleMesh cube = Cube();
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(0.1 + 0.37 * k, Eigen::Vector3d(1.0, 2.0 + k, 3.0).normalized())
+            .toRotationMatrix();
+    const Eigen::MatrixX3d V = cube.vertices() * R.transpose();
+    const TriangleMesh mesh(V, cube.faces());
+    // Face 2 is (4, 5, 6) on z = +1; its edge 1, from vertex 5 (1, -1, 1) to 6 (1, 1, 1), is the
+    // crease with the face x = +1. From vertex 5 (alpha1 = 1), 1.5 along it.
+    const SurfacePoint from{2, 1.0, 0.0};
+    const Eigen::Vector3d along = R * Eigen::Vector3d(0.0, 1.0, 0.0);
+    const TraceResult t = TraceOnMesh(mesh, from, along, 1.5);
+    EXPECT_LE(t.crossings, 4) << "turn " << k;
+    EXPECT_NEAR(t.travelled, 1.5, 1e-9) << "turn " << k;
+    EXPECT_NEAR((t.end.Position(mesh) - R * Eigen::Vector3d(1.0, 0.5, 1.0)).norm(), 0.0, 1e-9)
+        << "turn " << k;
+  }
 }
 
 TEST(TraceOnMesh, ZeroMovesStayAndBadInputIsRefused) {

@@ -17,6 +17,9 @@ namespace {
 
 // A walk crosses at most this many edges (a safeguard against a cycle on a degenerate mesh).
 constexpr int kMaxCrossings = 100000;
+// A walk that crosses this many edges in a row without advancing is circling a vertex
+// (rounding in a fan of faces) and stops there.
+constexpr int kMaxStalledCrossings = 64;
 
 }  // namespace
 
@@ -41,6 +44,7 @@ TraceResult TraceOnMesh(const TriangleMesh& mesh, const SurfacePoint& from,
   t.normalize();
   bool sliding = false;
   int slide_edge = -1;
+  int stalled = 0;  // edges crossed in a row without advancing
   for (;;) {
     const Eigen::Vector3d v0 = V.row(F(face, 0)), v1 = V.row(F(face, 1)), v2 = V.row(F(face, 2));
     const Eigen::Vector3d e1 = v1 - v0, e2 = v2 - v0;
@@ -54,8 +58,12 @@ TraceResult TraceOnMesh(const TriangleMesh& mesh, const SurfacePoint& from,
     int edge = -1;
     const double rate[3] = {-d(1), d(0) + d(1), -d(0)};
     const double room[3] = {a2, 1.0 - a1 - a2, a1};
+    // A rate this small against the others is a direction along the edge (zero up to
+    // rounding): the walk does not leave through it. Taken as leaving, a walk along a crease
+    // through a vertex would cross back and forth between the crease's two faces forever.
+    const double along_edge = 1e-12 * std::max({std::abs(d(0)), std::abs(d(1)), 1e-300});
     for (int e = 0; e < 3; ++e) {
-      if (e == slide_edge || rate[e] <= 0.0) continue;
+      if (e == slide_edge || rate[e] <= along_edge) continue;
       const double s = std::max(room[e], 0.0) / rate[e];
       if (s < hit) hit = s, edge = e;
     }
@@ -91,6 +99,8 @@ TraceResult TraceOnMesh(const TriangleMesh& mesh, const SurfacePoint& from,
       break;
     }
     if (++out.crossings > kMaxCrossings) break;
+    stalled = hit > 0.0 ? 0 : stalled + 1;
+    if (stalled > kMaxStalledCrossings) break;
     // Unfold: the component along the edge stays, the one across it turns into the next face.
     const Eigen::Vector3d p = v0 + a1 * e1 + a2 * e2;
     const Eigen::Vector3d pa = V.row(F(face, edge)), pb = V.row(F(face, (edge + 1) % 3));

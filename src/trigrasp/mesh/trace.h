@@ -21,7 +21,9 @@ struct TraceResult {
 // straight within each face and, at an edge, on into the neighbour across it with the direction
 // unfolded about the edge (it keeps its angle to the edge, as on the flattened pair of faces).
 // At a boundary edge of an open mesh it stops on the edge. Through a vertex exactly, it takes
-// the edge of the lower local index (deterministic). A zero direction or length stays put.
+// the edge of the lower local index (deterministic); a direction along an edge (to rounding)
+// follows the edge, and a walk that keeps crossing edges at one vertex without advancing stops
+// there. A zero direction or length stays put.
 // Throws InputError for an invalid `from` or a non-finite direction or negative length.
 //
 // With `within_face`, the walk never leaves its face: at an edge it slides on along the edge
