@@ -1,0 +1,177 @@
+// The loader's output, bit for bit: every mesh of datasets/meshes, and the five paper meshes
+// written in each format the loader reads, load to the vertices, faces and derived quantities
+// recorded here (a 64-bit FNV-1a hash of all of them). The hashes were recorded with the loader
+// built on CGAL's readers and a CGAL Surface_mesh; the fast readers and the plain adjacency that
+// replaced them must not change a bit.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "trigrasp/mesh/load_mesh.h"
+
+namespace trigrasp {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Fnv {
+ public:
+  void Bytes(const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h_ = (h_ ^ p[i]) * 1099511628211ull;
+  }
+  template <typename T>
+  void Value(const T& x) {
+    Bytes(&x, sizeof(T));
+  }
+  template <typename Matrix>
+  void Matrix_(const Matrix& m) {
+    Value(static_cast<std::int64_t>(m.rows()));
+    Value(static_cast<std::int64_t>(m.cols()));
+    Bytes(m.data(), sizeof(typename Matrix::Scalar) * m.size());
+  }
+  std::uint64_t value() const { return h_; }
+
+ private:
+  std::uint64_t h_ = 1469598103934665603ull;
+};
+
+std::uint64_t Hash(const TriangleMesh& mesh) {
+  Fnv h;
+  h.Matrix_(mesh.vertices());
+  h.Matrix_(mesh.faces());
+  h.Matrix_(mesh.face_normals());
+  h.Matrix_(mesh.face_areas());
+  h.Matrix_(mesh.area_cdf());
+  h.Bytes(mesh.area_guide().data(), sizeof(int) * mesh.area_guide().size());
+  h.Matrix_(mesh.neighbours());
+  h.Bytes(mesh.patch_ids().data(), sizeof(int) * mesh.patch_ids().size());
+  h.Value(mesh.area());
+  h.Value(mesh.volume().value_or(-1.0));
+  h.Matrix_(mesh.center_of_mass());
+  h.Value(mesh.max_radius());
+  h.Matrix_(mesh.bbox_min());
+  h.Matrix_(mesh.bbox_max());
+  const MeshDiagnostics& d = mesh.diagnostics();
+  for (const int x :
+       {d.input_vertices, d.input_polygons, d.polygons_triangulated, d.degenerate_faces_dropped,
+        d.duplicate_vertices_merged, d.non_manifold_vertices, d.boundary_edges, d.components,
+        static_cast<int>(d.reoriented), d.duplicate_faces_dropped})
+    h.Value(x);
+  return h.value();
+}
+
+std::string TempDir() {
+  const fs::path dir = fs::path(::testing::TempDir()) / "trigrasp_load_golden";
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+template <typename T>
+void Append(std::string& s, T x) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &x, sizeof(T));  // little-endian host
+  s.append(bytes, sizeof(T));
+}
+
+std::string Full(double x) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.17g", x);
+  return text;
+}
+
+// The mesh in the other encodings: ASCII and binary PLY (double coordinates, shared vertices),
+// ASCII and binary STL (float coordinates, one triangle per facet).
+void WriteEncodings(const TriangleMesh& mesh, const std::string& stem) {
+  const auto& V = mesh.vertices();
+  const auto& F = mesh.faces();
+  const std::string header = "ply\nformat %s 1.0\nelement vertex " + std::to_string(V.rows()) +
+                             "\nproperty double x\nproperty double y\nproperty double z\n"
+                             "element face " +
+                             std::to_string(F.rows()) +
+                             "\nproperty list uchar int vertex_indices\nend_header\n";
+  auto ply_header = [&](const std::string& format) {
+    std::string h = header;
+    h.replace(h.find("%s"), 2, format);
+    return h;
+  };
+  std::string ascii = ply_header("ascii"), binary = ply_header("binary_little_endian");
+  for (int v = 0; v < V.rows(); ++v) {
+    ascii += Full(V(v, 0)) + " " + Full(V(v, 1)) + " " + Full(V(v, 2)) + "\n";
+    for (int k = 0; k < 3; ++k) Append<double>(binary, V(v, k));
+  }
+  for (int f = 0; f < F.rows(); ++f) {
+    ascii += "3 " + std::to_string(F(f, 0)) + " " + std::to_string(F(f, 1)) + " " +
+             std::to_string(F(f, 2)) + "\n";
+    Append<std::uint8_t>(binary, 3);
+    for (int k = 0; k < 3; ++k) Append<std::int32_t>(binary, F(f, k));
+  }
+  std::ofstream(stem + "_ascii.ply", std::ios::binary) << ascii;
+  std::ofstream(stem + "_binary.ply", std::ios::binary) << binary;
+  std::string stl_ascii = "solid mesh\n", stl_binary(80, ' ');
+  Append<std::uint32_t>(stl_binary, static_cast<std::uint32_t>(F.rows()));
+  for (int f = 0; f < F.rows(); ++f) {
+    stl_ascii += "facet normal 0 0 0\nouter loop\n";
+    for (int k = 0; k < 3; ++k) Append<float>(stl_binary, 0.0f);
+    for (int k = 0; k < 3; ++k) {
+      stl_ascii += "vertex";
+      for (int j = 0; j < 3; ++j) {
+        const float x = static_cast<float>(V(F(f, k), j));
+        stl_ascii += " " + Full(x);
+        Append<float>(stl_binary, x);
+      }
+      stl_ascii += "\n";
+    }
+    stl_ascii += "endloop\nendfacet\n";
+    Append<std::uint16_t>(stl_binary, 0);
+  }
+  std::ofstream(stem + "_ascii.stl", std::ios::binary) << stl_ascii + "endsolid mesh\n";
+  std::ofstream(stem + "_binary.stl", std::ios::binary) << stl_binary;
+  WriteMesh(mesh, stem + ".obj");
+}
+
+const std::map<std::string, std::uint64_t>& Golden() {
+  static const std::map<std::string, std::uint64_t> kGolden = {
+#include "load_golden.inc"
+  };
+  return kGolden;
+}
+
+TEST(LoadMesh, EveryDatasetMeshAndEveryEncodingLoadsBitIdentically) {
+  const std::string dir = TempDir();
+  std::map<std::string, std::uint64_t> got;
+  const fs::path meshes = fs::path(TRIGRASP_SOURCE_DIR) / "datasets" / "meshes";
+  for (const fs::path folder : {meshes, meshes / "native"}) {
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      if (entry.path().extension() != ".off") continue;
+      const std::string name = fs::relative(entry.path(), meshes).string();
+      const TriangleMesh mesh = LoadMesh(entry.path().string());
+      got[name] = Hash(mesh);
+      if (folder != meshes) continue;
+      const std::string stem = dir + "/" + entry.path().stem().string();
+      WriteEncodings(mesh, stem);
+      for (const char* suffix :
+           {".obj", "_ascii.ply", "_binary.ply", "_ascii.stl", "_binary.stl"}) {
+        got[entry.path().stem().string() + suffix] = Hash(LoadMesh(stem + suffix));
+      }
+    }
+  }
+  if (std::getenv("TRIGRASP_PRINT_GOLDEN") != nullptr) {
+    for (const auto& [name, hash] : got)
+      std::printf("{\"%s\", 0x%016llxull},\n", name.c_str(), static_cast<unsigned long long>(hash));
+  }
+  EXPECT_EQ(got.size(), Golden().size());
+  for (const auto& [name, hash] : Golden()) {
+    ASSERT_TRUE(got.count(name)) << name;
+    EXPECT_EQ(got[name], hash) << name;
+  }
+}
+
+}  // namespace
+}  // namespace trigrasp
