@@ -147,7 +147,7 @@ TEST(LoadMesh, EveryDatasetMeshAndEveryEncodingLoadsBitIdentically) {
   const std::string dir = TempDir();
   std::map<std::string, std::uint64_t> got;
   const fs::path meshes = fs::path(TRIGRASP_SOURCE_DIR) / "datasets" / "meshes";
-  for (const fs::path folder : {meshes, meshes / "native"}) {
+  for (const fs::path& folder : {meshes, meshes / "native"}) {
     for (const auto& entry : fs::directory_iterator(folder)) {
       if (entry.path().extension() != ".off") continue;
       const std::string name = fs::relative(entry.path(), meshes).string();

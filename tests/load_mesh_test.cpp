@@ -8,11 +8,14 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "trigrasp/error.h"
+#include "trigrasp/mesh/read_soup.h"
 #include "trigrasp/random.h"
 
 namespace trigrasp {
@@ -331,9 +334,69 @@ TEST(LoadMesh, ExactErrorTextForEachKindOfBadInput) {
       ThrowsMessage<InputError>(dir + "/quads.off: 2 patch ids for 12 polygons"));
 }
 
+std::string FormatOfPath(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return ext.empty() ? "" : ext.substr(1);
+}
+
+// The one-pass reader either gives up on the file or reads exactly what the reference (the line
+// check and CGAL's reader) reads from it; returns whether it read it.
+bool ExpectFastAgreesWithReference(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::optional<PolygonSoup> fast = internal::ReadPolygonSoupFast(bytes, FormatOfPath(path));
+  if (!fast) return false;
+  try {
+    const PolygonSoup reference = internal::ReadPolygonSoupReference(path);
+    EXPECT_EQ(fast->points, reference.points) << path;
+    EXPECT_EQ(fast->starts, reference.starts) << path;
+    EXPECT_EQ(fast->indices, reference.indices) << path;
+    EXPECT_EQ(fast->format, reference.format) << path;
+  } catch (const InputError& e) {
+    ADD_FAILURE() << path << ": the one pass read it, the reference refused it: " << e.what();
+  }
+  return true;
+}
+
+// The plain layouts of every format are read in one pass, and read as the reference reads them.
+TEST(ReadPolygonSoup, TheOnePassReadsThePlainLayoutsAsTheReferenceDoes) {
+  const std::string dir = TempDir();
+  std::string off = CubeOff();
+  off.erase(off.find("# unit cube\n"), 12);
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"cube.off", off},
+      {"cube.obj", CubeObj()},
+      {"cube_ascii.stl", CubeStlAscii()},
+      {"cube_binary.stl", CubeStlBinary()},
+      {"cube_ascii.ply", CubePlyAscii()},
+      {"cube_binary.ply", CubePlyBinary()},
+      {"quads.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nf 1 2 3 4\nf 1 2 5\n"},
+      {"float.ply",
+       "ply\nformat ascii 1.0\ncomment c\nelement vertex 3\nproperty float x\n"
+       "property float y\nproperty float z\nelement face 1\n"
+       "property list uchar uint vertex_index\nend_header\n0.1 0.2 0.3\n1 0 0\n"
+       "0 1 0\n3 0 1 2\n"},
+      {"solid_named_binary.stl", "solid" + CubeStlBinary().substr(5)},
+  };
+  for (const auto& [name, bytes] : files)
+    EXPECT_TRUE(ExpectFastAgreesWithReference(Write(dir, name, bytes))) << name;
+  // What it leaves to the reference: a comment between the counts, Windows line ends, extra
+  // vertex properties, big-endian PLY.
+  EXPECT_FALSE(ExpectFastAgreesWithReference(Write(dir, "comment.off", CubeOff())));
+  std::string crlf;
+  for (const char c : CubeObj()) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  EXPECT_FALSE(ExpectFastAgreesWithReference(Write(dir, "crlf.obj", crlf)));
+  EXPECT_FALSE(
+      ExpectFastAgreesWithReference(Write(dir, "big.ply", PlyHeader("binary_big_endian", 8, 12))));
+}
+
 // Whatever the bytes, LoadMesh returns a mesh or throws InputError naming the file; it never
-// crashes (run under AddressSanitizer by ./reproduce test).
-void ExpectLoadsOrInputError(const std::string& path) {
+// crashes (run under AddressSanitizer by ./reproduce test). The one pass agrees with the
+// reference on each of them.
+// Returns whether the one pass read it.
+bool ExpectLoadsOrInputError(const std::string& path) {
+  const bool fast = ExpectFastAgreesWithReference(path);
   try {
     const TriangleMesh mesh = LoadMesh(path);
     EXPECT_GT(mesh.num_faces(), 0);
@@ -342,6 +405,7 @@ void ExpectLoadsOrInputError(const std::string& path) {
   } catch (const std::exception& e) {
     ADD_FAILURE() << path << ": unexpected exception " << e.what();
   }
+  return fast;
 }
 
 TEST(LoadMesh, TruncationsAndRandomBytesNeverCrash) {
@@ -350,11 +414,11 @@ TEST(LoadMesh, TruncationsAndRandomBytesNeverCrash) {
       {"off", CubeOff()},       {"obj", CubeObj()},      {"stl", CubeStlAscii()},
       {"stl", CubeStlBinary()}, {"ply", CubePlyAscii()}, {"ply", CubePlyBinary()}};
   Rng rng(20240601);
-  int n = 0;
+  int n = 0, fast = 0;
   for (const auto& [ext, good] : files) {
     // Every 7th truncation point, and all of the last bytes.
     for (size_t len = 0; len < good.size(); len += (len + 40 < good.size() ? 7 : 1))
-      ExpectLoadsOrInputError(
+      fast += ExpectLoadsOrInputError(
           Write(dir, "t" + std::to_string(n++) + "." + ext, good.substr(0, len)));
     // Random byte flips of a valid file.
     for (int trial = 0; trial < 40; ++trial) {
@@ -363,7 +427,7 @@ TEST(LoadMesh, TruncationsAndRandomBytesNeverCrash) {
       for (int k = 0; k < flips; ++k)
         bad[UniformInt(rng, static_cast<int>(bad.size()))] =
             static_cast<char>(UniformInt(rng, 256));
-      ExpectLoadsOrInputError(Write(dir, "f" + std::to_string(n++) + "." + ext, bad));
+      fast += ExpectLoadsOrInputError(Write(dir, "f" + std::to_string(n++) + "." + ext, bad));
     }
     // Random bytes, and random bytes after a valid-looking header.
     for (int trial = 0; trial < 20; ++trial) {
@@ -374,6 +438,9 @@ TEST(LoadMesh, TruncationsAndRandomBytesNeverCrash) {
           Write(dir, "h" + std::to_string(n++) + "." + ext, good.substr(0, 60) + bytes));
     }
   }
+  // The one pass read some of the damaged files (and agreed with the reference on each).
+  EXPECT_GT(fast, 0) << "of " << n;
+  std::printf("the one pass read %d of %d damaged files\n", fast, n);
   // Headers promising absurd counts.
   ExpectLoadsOrInputError(Write(dir, "huge.off", "OFF\n2000000000 2000000000 0\n0 0 0\n"));
   ExpectLoadsOrInputError(Write(dir, "huge.ply", PlyHeader("binary_little_endian", 2000000000, 5)));

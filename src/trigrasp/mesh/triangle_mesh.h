@@ -4,25 +4,13 @@
 #include <optional>
 #include <vector>
 
+#include "trigrasp/mesh/mesh_diagnostics.h"
+
 namespace trigrasp {
 
 inline constexpr int kNoFace = -1;
 
-// What was found and done while a mesh was built. Everything here is accepted by the planner;
-// what it cannot walk on (non-manifold edges, non-finite coordinates, no faces) is refused with an
-// InputError before a TriangleMesh exists.
-struct MeshDiagnostics {
-  int input_vertices = 0;
-  int input_polygons = 0;
-  int polygons_triangulated = 0;     // input polygons with more than 3 sides
-  int degenerate_faces_dropped = 0;  // zero-area triangles removed
-  int duplicate_vertices_merged = 0;
-  int non_manifold_vertices = 0;  // vertices whose faces form more than one fan (split apart)
-  int boundary_edges = 0;
-  int components = 0;
-  bool reoriented = false;          // some faces were flipped to make orientation consistent
-  int duplicate_faces_dropped = 0;  // repeated triangles (same three vertices) removed
-};
+struct CleanTriangles;  // repair_soup.h
 
 // A triangle mesh as the planner reads it: flat arrays, built once.
 //
@@ -33,12 +21,19 @@ struct MeshDiagnostics {
 class TriangleMesh {
  public:
   // V  #V by 3 vertex positions
-  // F  #F by 3 vertex indices, consistently oriented
+  // F  #F by 3 vertex indices
   // patch_ids  empty, or #F patch ids (one per face)
-  // Throws InputError for what the planner cannot use (see MeshDiagnostics); the neighbour
-  // structure comes from a CGAL Surface_mesh built from these arrays.
+  // RepairTriangles (repair_soup.h) first, then the mesh of the clean triangles: degenerate
+  // faces are dropped, the orientation made consistent and outward. Throws InputError for what
+  // the planner cannot use (see MeshDiagnostics).
   TriangleMesh(Eigen::MatrixX3d V, Eigen::MatrixX3i F, std::vector<int> patch_ids = {},
                MeshDiagnostics diagnostics = {});
+  // The mesh of triangles that are clean already (RepairPolygonSoup, RepairTriangles): it only
+  // validates them and derives the rest (neighbours, normals, areas, centre of mass, radius).
+  // Throws InputError when they are not clean: no faces, a non-finite coordinate, an index out
+  // of range, a degenerate face, a non-manifold edge, an inconsistent orientation or a closed
+  // mesh facing inward.
+  explicit TriangleMesh(CleanTriangles clean);
 
   int num_vertices() const { return static_cast<int>(V_.rows()); }
   int num_faces() const { return static_cast<int>(F_.rows()); }
@@ -59,6 +54,8 @@ class TriangleMesh {
   const Eigen::MatrixX3i& neighbours() const { return adj_; }
   // Empty, or one patch id per face.
   const std::vector<int>& patch_ids() const { return patch_ids_; }
+  // Empty, or per face the polygon of the input it came from (RepairPolygonSoup's face map).
+  const std::vector<int>& source_polygons() const { return source_polygons_; }
 
   bool closed() const { return diagnostics_.boundary_edges == 0; }
   double area() const { return area_; }
@@ -81,6 +78,7 @@ class TriangleMesh {
   std::vector<int> guide_;
   Eigen::MatrixX3i adj_;
   std::vector<int> patch_ids_;
+  std::vector<int> source_polygons_;
   double area_ = 0.0;
   std::optional<double> volume_;
   Eigen::Vector3d com_ = Eigen::Vector3d::Zero();

@@ -1,0 +1,68 @@
+#include "trigrasp/mesh/internal/mesh_checks.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "trigrasp/error.h"
+
+namespace trigrasp::internal {
+namespace {
+
+// A face is degenerate when twice its area is below this fraction of its longest edge squared,
+// i.e. its height over the longest edge is below 1e-12 of that edge.
+constexpr double kDegenerateRelativeHeight = 1e-12;
+
+std::string FormatDouble(double x) {
+  std::ostringstream s;
+  s.precision(17);
+  s << x;
+  return s.str();
+}
+
+}  // namespace
+
+void ValidateTriangleArrays(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F,
+                            const std::vector<int>& patch_ids) {
+  const int nv = static_cast<int>(V.rows());
+  if (F.rows() == 0) throw InputError("no faces");
+  if (!patch_ids.empty() && patch_ids.size() != static_cast<size_t>(F.rows()))
+    throw InputError(std::to_string(patch_ids.size()) + " patch ids for " +
+                     std::to_string(F.rows()) + " faces");
+  for (int v = 0; v < nv; ++v)
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(V(v, k)))
+        throw InputError("vertex " + std::to_string(v) + " has a non-finite coordinate (" +
+                         FormatDouble(V(v, k)) + ")");
+  for (int f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (F(f, k) < 0 || F(f, k) >= nv)
+        throw InputError("face " + std::to_string(f) + " has vertex index " +
+                         std::to_string(F(f, k)) + " out of range (" + std::to_string(nv) +
+                         " vertices)");
+}
+
+bool IsDegenerateFace(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int f) {
+  if (F(f, 0) == F(f, 1) || F(f, 1) == F(f, 2) || F(f, 2) == F(f, 0)) return true;
+  double longest2 = 0.0;
+  for (int e = 0; e < 3; ++e)
+    longest2 = std::max(longest2, (V.row(F(f, (e + 1) % 3)) - V.row(F(f, e))).squaredNorm());
+  const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+  return !((b - a).cross(c - a).norm() > kDegenerateRelativeHeight * longest2);
+}
+
+double SignedVolume(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
+  const Eigen::Vector3d ref = V.colwise().mean();
+  double vol = 0.0;
+  for (int f = 0; f < F.rows(); ++f) {
+    const Eigen::Vector3d a = V.row(F(f, 0)) - ref.transpose(),
+                          b = V.row(F(f, 1)) - ref.transpose(),
+                          c = V.row(F(f, 2)) - ref.transpose();
+    vol += a.dot(b.cross(c)) / 6.0;
+  }
+  return vol;
+}
+
+}  // namespace trigrasp::internal

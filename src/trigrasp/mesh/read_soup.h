@@ -1,0 +1,37 @@
+#pragma once
+
+// Reading a mesh file into a polygon soup: the first of the loader's three units (read, repair,
+// the TriangleMesh itself; load_mesh.h joins them).
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "trigrasp/mesh/polygon_soup.h"
+
+namespace trigrasp {
+
+// Reads OFF, OBJ, STL or PLY (by extension, case-insensitive) into a polygon soup: every point
+// finite, every polygon at least 3 indices into the points, at least one polygon. Throws
+// InputError "PATH: reason" for a missing or empty file, an unknown extension, a parse error, a
+// truncated file, an index out of range, a non-finite coordinate or no faces.
+//
+// The common layouts (ASCII OFF; OBJ; ASCII and binary STL; ASCII and little-endian PLY with x,
+// y, z and one face list) are parsed in one pass over the bytes. Anything else, and every file
+// that pass is unsure of, goes to CGAL's readers behind a line-by-line check, which decide
+// acceptance and give the reason; the one pass accepts only what they accept, with the same
+// points and polygons (internal::ReadPolygonSoupReference; a test compares the two on a corpus).
+PolygonSoup ReadPolygonSoup(const std::string& path);
+
+namespace internal {
+
+// The one-pass parse of `bytes` as `format` ("OFF", "OBJ", "STL", "PLY"); nothing when the file
+// is not in a layout it reads or is not valid, which is then for the reference to judge.
+std::optional<PolygonSoup> ReadPolygonSoupFast(std::string_view bytes, const std::string& format);
+
+// The check and CGAL's reader alone (what ReadPolygonSoup falls back to).
+PolygonSoup ReadPolygonSoupReference(const std::string& path);
+
+}  // namespace internal
+
+}  // namespace trigrasp

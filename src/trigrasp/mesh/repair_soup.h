@@ -1,0 +1,55 @@
+#pragma once
+
+// Repairing a polygon soup into clean triangles: the loader's second unit, between reading
+// (read_soup.h) and the TriangleMesh, which only validates and derives.
+
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "trigrasp/mesh/polygon_soup.h"
+#include "trigrasp/mesh/triangle_mesh.h"
+
+namespace trigrasp {
+
+// A triangle array the TriangleMesh accepts as it is: finite, no degenerate face, no repeated
+// triangle, no unused vertex, every edge on at most two faces, consistently oriented, and a
+// closed mesh facing outward. `diagnostics` reports what the repair did (its counts of the input,
+// merges, drops, triangulations, splits and flips); the mesh adds what it derives.
+struct CleanTriangles {
+  Eigen::MatrixX3d V;
+  Eigen::MatrixX3i F;
+  std::vector<int> patch_ids;       // empty, or one per face
+  std::vector<int> source_polygon;  // per face, the input polygon it came from (empty when the
+                                    // repair started from triangles: RepairTriangles)
+  MeshDiagnostics diagnostics;
+};
+
+// The whole repair of a soup: identical points merged (first appearance kept), repeated corners
+// removed, polygons with fewer than 3 distinct corners dropped, polygons ear-clipped, repeated
+// triangles dropped (the first kept), unused vertices dropped, then RepairTriangles. When
+// `patch_ids` is not empty it holds one id per polygon, and the ids follow their polygons.
+// Throws InputError (without a path) for a wrong number of patch ids, no faces left, non-finite
+// coordinates, indices out of range or non-manifold edges.
+CleanTriangles RepairPolygonSoup(const PolygonSoup& soup, const std::vector<int>& patch_ids = {});
+
+// The triangle part of the repair: degenerate triangles (height below 1e-12 of the longest edge)
+// dropped; non-manifold edges refused; non-manifold vertices split and an inconsistent
+// orientation made consistent (CGAL's orient_polygon_soup); a closed mesh turned outward (one
+// shell by the sign of its volume, several by CGAL's orient_to_bound_a_volume). Throws
+// InputError for no faces, a wrong number of patch ids, a non-finite coordinate, an index out of
+// range, or a non-manifold edge.
+CleanTriangles RepairTriangles(Eigen::MatrixX3d V, Eigen::MatrixX3i F,
+                               std::vector<int> patch_ids = {}, MeshDiagnostics diagnostics = {});
+
+namespace internal {
+
+// Merges points with identical coordinates (== on each, so -0 and 0 are one), numbering the
+// distinct ones in the order of their first appearance, into *unique; returns the new index of
+// every input point.
+std::vector<int> MergeIdenticalPoints(const std::vector<std::array<double, 3>>& points,
+                                      std::vector<std::array<double, 3>>* unique);
+
+}  // namespace internal
+
+}  // namespace trigrasp
