@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/mesh_encodings.h"
 #include "trigrasp/mesh/load_mesh.h"
 
 namespace trigrasp {
@@ -73,69 +74,6 @@ std::string TempDir() {
   return dir.string();
 }
 
-template <typename T>
-void Append(std::string& s, T x) {
-  char bytes[sizeof(T)];
-  std::memcpy(bytes, &x, sizeof(T));  // little-endian host
-  s.append(bytes, sizeof(T));
-}
-
-std::string Full(double x) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.17g", x);
-  return text;
-}
-
-// The mesh in the other encodings: ASCII and binary PLY (double coordinates, shared vertices),
-// ASCII and binary STL (float coordinates, one triangle per facet).
-void WriteEncodings(const TriangleMesh& mesh, const std::string& stem) {
-  const auto& V = mesh.vertices();
-  const auto& F = mesh.faces();
-  const std::string header = "ply\nformat %s 1.0\nelement vertex " + std::to_string(V.rows()) +
-                             "\nproperty double x\nproperty double y\nproperty double z\n"
-                             "element face " +
-                             std::to_string(F.rows()) +
-                             "\nproperty list uchar int vertex_indices\nend_header\n";
-  auto ply_header = [&](const std::string& format) {
-    std::string h = header;
-    h.replace(h.find("%s"), 2, format);
-    return h;
-  };
-  std::string ascii = ply_header("ascii"), binary = ply_header("binary_little_endian");
-  for (int v = 0; v < V.rows(); ++v) {
-    ascii += Full(V(v, 0)) + " " + Full(V(v, 1)) + " " + Full(V(v, 2)) + "\n";
-    for (int k = 0; k < 3; ++k) Append<double>(binary, V(v, k));
-  }
-  for (int f = 0; f < F.rows(); ++f) {
-    ascii += "3 " + std::to_string(F(f, 0)) + " " + std::to_string(F(f, 1)) + " " +
-             std::to_string(F(f, 2)) + "\n";
-    Append<std::uint8_t>(binary, 3);
-    for (int k = 0; k < 3; ++k) Append<std::int32_t>(binary, F(f, k));
-  }
-  std::ofstream(stem + "_ascii.ply", std::ios::binary) << ascii;
-  std::ofstream(stem + "_binary.ply", std::ios::binary) << binary;
-  std::string stl_ascii = "solid mesh\n", stl_binary(80, ' ');
-  Append<std::uint32_t>(stl_binary, static_cast<std::uint32_t>(F.rows()));
-  for (int f = 0; f < F.rows(); ++f) {
-    stl_ascii += "facet normal 0 0 0\nouter loop\n";
-    for (int k = 0; k < 3; ++k) Append<float>(stl_binary, 0.0f);
-    for (int k = 0; k < 3; ++k) {
-      stl_ascii += "vertex";
-      for (int j = 0; j < 3; ++j) {
-        const float x = static_cast<float>(V(F(f, k), j));
-        stl_ascii += " " + Full(x);
-        Append<float>(stl_binary, x);
-      }
-      stl_ascii += "\n";
-    }
-    stl_ascii += "endloop\nendfacet\n";
-    Append<std::uint16_t>(stl_binary, 0);
-  }
-  std::ofstream(stem + "_ascii.stl", std::ios::binary) << stl_ascii + "endsolid mesh\n";
-  std::ofstream(stem + "_binary.stl", std::ios::binary) << stl_binary;
-  WriteMesh(mesh, stem + ".obj");
-}
-
 const std::map<std::string, std::uint64_t>& Golden() {
   static const std::map<std::string, std::uint64_t> kGolden = {
 #include "load_golden.inc"
@@ -155,7 +93,7 @@ TEST(LoadMesh, EveryDatasetMeshAndEveryEncodingLoadsBitIdentically) {
       got[name] = Hash(mesh);
       if (folder != meshes) continue;
       const std::string stem = dir + "/" + entry.path().stem().string();
-      WriteEncodings(mesh, stem);
+      testing_meshes::WriteEncodings(mesh, stem);
       for (const char* suffix :
            {".obj", "_ascii.ply", "_binary.ply", "_ascii.stl", "_binary.stl"}) {
         got[entry.path().stem().string() + suffix] = Hash(LoadMesh(stem + suffix));

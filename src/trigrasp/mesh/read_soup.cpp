@@ -548,7 +548,8 @@ std::optional<PolygonSoup> FastBinaryStl(std::string_view bytes) {
   return soup;
 }
 
-bool IsSpace(char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; }
+// std::isspace in the "C" locale, which the streams CGAL reads with use.
+bool IsSpace(char c) { return c == ' ' || (c >= '\t' && c <= '\r'); }
 
 // ASCII STL: CGAL's token machine (solid, facet, vertex, endfacet, endsolid; every other word
 // ignored), with whitespace as std::isspace has it.
