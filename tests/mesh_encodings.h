@@ -28,8 +28,10 @@ inline std::string Full(double x) {
 }
 
 // Writes STEM.off, STEM.obj, STEM_ascii.ply, STEM_binary.ply, STEM_ascii.stl and
-// STEM_binary.stl.
-inline void WriteEncodings(const TriangleMesh& mesh, const std::string& stem) {
+// STEM_binary.stl. The ASCII STL has `stl_digits` significant digits: 17 give the float
+// coordinates exactly (as the binary one has them), 9 the shortest text that reads back to the
+// same floats.
+inline void WriteEncodings(const TriangleMesh& mesh, const std::string& stem, int stl_digits = 17) {
   const auto& V = mesh.vertices();
   const auto& F = mesh.faces();
   const std::string header = "ply\nformat %s 1.0\nelement vertex " + std::to_string(V.rows()) +
@@ -65,7 +67,7 @@ inline void WriteEncodings(const TriangleMesh& mesh, const std::string& stem) {
       for (int j = 0; j < 3; ++j) {
         const float x = static_cast<float>(V(F(f, k), j));
         char text[24];
-        std::snprintf(text, sizeof(text), " %.9g", x);  // exact for a float
+        std::snprintf(text, sizeof(text), " %.*g", stl_digits, x);
         stl_ascii += text;
         Append<float>(stl_binary, x);
       }

@@ -50,8 +50,8 @@ std::string SpherePath(int size, int encoding) {
   auto it = stems.find(size);
   if (it == stems.end()) {
     const std::string stem = (Folder() / ("sphere" + std::to_string(size))).string();
-    testing_meshes::WriteEncodings(testing_meshes::UvSphere(kSizes[size][0], kSizes[size][1]),
-                                   stem);
+    testing_meshes::WriteEncodings(testing_meshes::UvSphere(kSizes[size][0], kSizes[size][1]), stem,
+                                   9);
     it = stems.emplace(size, stem).first;
   }
   return it->second + kEncodings[encoding];
@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
   if (argc == 3 && std::strcmp(argv[1], "--write") == 0) {
     trigrasp::fs::create_directories(argv[2]);
     trigrasp::testing_meshes::WriteEncodings(trigrasp::testing_meshes::UvSphere(1024, 512),
-                                             std::string(argv[2]) + "/sphere_1046528");
+                                             std::string(argv[2]) + "/sphere_1046528", 9);
     return 0;
   }
   benchmark::Initialize(&argc, argv);
