@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -332,6 +333,76 @@ TEST(LoadMesh, ExactErrorTextForEachKindOfBadInput) {
         LoadMesh(Write(dir, "quads.off", CubeOff()), {1, 2});
       },
       ThrowsMessage<InputError>(dir + "/quads.off: 2 patch ids for 12 polygons"));
+}
+
+// One file per reason the check, CGAL's readers or the repair give, each with its exact text
+// (beside the kinds above): the one-pass readers must leave every one of them to the reference.
+TEST(LoadMesh, ExactErrorTextForEveryRefusalReason) {
+  const std::string dir = TempDir();
+  const std::vector<std::array<std::string, 3>> cases = {
+      {"off_after_keyword.off", "OFF\n", "cannot parse OFF: truncated after the keyword"},
+      {"off_counts.off", "OFF\nabc 1 0\n",
+       "cannot parse OFF: line 2: expected the vertex and face counts, got 'abc'"},
+      {"off_coordinate.off", "OFF\n3 1 0\n0 0 0\n1 x 0\n0 1 0\n3 0 1 2\n",
+       "cannot parse OFF: line 4: vertex 1: expected 3 coordinates, got 'x'"},
+      {"off_short_vertex.off", "OFF\n3 1 0\n0 0 0\n1 0\n0 1 0\n3 0 1 2\n",
+       "cannot parse OFF: line 4: vertex 1: expected 3 coordinates, got ''"},
+      {"off_face_count.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\nthree 0 1 2\n",
+       "cannot parse OFF: line 6: face 0: expected a vertex count, got 'three'"},
+      {"off_two_sided.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n",
+       "cannot parse OFF: line 6: face 0 has 2 vertices (at least 3 needed)"},
+      {"off_index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 one 2\n",
+       "cannot parse OFF: line 6: face 0: expected a vertex index, got 'one'"},
+      {"off_negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n",
+       "face 0 has vertex index -1 out of range (3 vertices)"},
+      {"obj_short_vertex.obj", "v 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+       "cannot parse OBJ: line 1: a vertex needs 3 coordinates"},
+      {"obj_coordinate.obj", "v 0 0 zero\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+       "cannot parse OBJ: line 1: expected a coordinate, got 'zero'"},
+      {"obj_two_sided.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n",
+       "cannot parse OBJ: line 4: face 0 has 2 vertices (at least 3 needed)"},
+      {"obj_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 x 3\n",
+       "cannot parse OBJ: line 4: expected a vertex index, got 'x'"},
+      {"obj_negative.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n",
+       "face 0 has vertex index -4 out of range (3 vertices)"},
+      {"stl_promise.stl",
+       std::string(80, 'x') + std::string("\x05\0\0\0", 4) + std::string(60, '\0'),
+       "cannot parse STL: truncated: the header promises 5 triangles (334 bytes), the file has 144 "
+       "bytes"},
+      {"ply_no_end.ply", "ply\nformat ascii 1.0\n", "cannot parse PLY: no end_header"},
+      {"ply_first_line.ply", "ply extra\nformat ascii 1.0\nend_header\n",
+       "cannot parse PLY: line 1: expected 'ply'"},
+      {"ply_format.ply", "ply\nformat utf8 1.0\nend_header\n",
+       "cannot parse PLY: line 2: unknown format 'utf8'"},
+      {"ply_count.ply", "ply\nformat ascii 1.0\nelement vertex many\nend_header\n",
+       "cannot parse PLY: line 3: element 'vertex' has count 'many'"},
+      {"ply_orphan.ply", "ply\nformat ascii 1.0\nproperty float x\nend_header\n",
+       "cannot parse PLY: line 3: a property before any element"},
+      {"ply_type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n",
+       "cannot parse PLY: unknown property type 'quad'"},
+      {"ply_list_type.ply",
+       "ply\nformat ascii 1.0\nelement face 1\nproperty list byte int vertex_indices\nend_header\n",
+       "cannot parse PLY: unknown property type 'byte'"},
+      {"ply_nameless.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float\nend_header\n",
+       "cannot parse PLY: line 4: a property without a name"},
+      {"ply_unexpected.ply", "ply\nformat ascii 1.0\nvertices 3\nend_header\n",
+       "cannot parse PLY: line 3: unexpected 'vertices' in the header"},
+      {"ply_no_format.ply", "ply\nelement vertex 1\nproperty float x\nend_header\n0\n",
+       "cannot parse PLY: no format line"},
+      {"ply_lines.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty "
+       "float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 "
+       "0\n",
+       "cannot parse PLY: truncated: the header promises 4 lines of elements, the file has 2"},
+      {"ply_no_indices.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty "
+       "float z\nelement face 1\nproperty list uchar int corners\nend_header\n0 0 0\n1 0 0\n0 1 "
+       "0\n3 0 1 2\n",
+       "cannot parse PLY file"},
+      {"off_all_degenerate.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 0 0\n3 0 1 2\n",
+       "no faces (all polygons are degenerate)"},
+  };
+  for (const auto& [name, bytes, reason] : cases) ExpectError(Write(dir, name, bytes), reason);
 }
 
 std::string FormatOfPath(const std::string& path) {
