@@ -1,7 +1,6 @@
 // The loader: read (read_soup.h), repair (repair_soup.h), then the TriangleMesh; and the writer.
 #include "trigrasp/mesh/load_mesh.h"
 
-#include <cctype>
 #include <new>
 #include <ostream>
 #include <string>
@@ -10,25 +9,13 @@
 #include "trigrasp/atomic_write.h"
 #include "trigrasp/error.h"
 #include "trigrasp/format_number.h"
+#include "trigrasp/mesh/internal/line_checks.h"
 #include "trigrasp/mesh/read_soup.h"
 #include "trigrasp/mesh/repair_soup.h"
 
 namespace trigrasp {
-namespace {
-
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-std::string Extension(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  const auto dot = path.find_last_of('.');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-  return path.substr(dot);
-}
-
-}  // namespace
+using internal::Extension;
+using internal::Lower;
 
 TriangleMesh LoadMesh(const std::string& path, const std::vector<int>& patch_ids) {
   const PolygonSoup soup = ReadPolygonSoup(path);  // its errors name the path already

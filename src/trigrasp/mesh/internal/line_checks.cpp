@@ -1,0 +1,322 @@
+// The line-by-line checks before CGAL's readers.
+#include "trigrasp/mesh/internal/line_checks.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace trigrasp::internal {
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string Extension(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  const auto dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  return path.substr(dot);
+}
+
+// A token from a possibly binary file, safe to print: at most 24 characters, non-printable
+// bytes shown as '?'.
+std::string Quote(const std::string& token) {
+  std::string out = "'";
+  for (size_t i = 0; i < token.size() && i < 24; ++i) {
+    const unsigned char c = static_cast<unsigned char>(token[i]);
+    out += std::isprint(c) ? static_cast<char>(c) : '?';
+  }
+  if (token.size() > 24) out += "...";
+  return out + "'";
+}
+
+bool ParseDouble(const std::string& token, double* x) {
+  if (token.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  *x = std::strtod(token.c_str(), &end);
+  return *end == '\0';  // ERANGE gives +-inf or a denormal; the finiteness check reports inf
+}
+
+bool ParseInt(const std::string& token, long long* x) {
+  if (token.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  *x = std::strtoll(token.c_str(), &end, 10);
+  return *end == '\0' && errno != ERANGE;
+}
+
+struct Line {
+  int number;  // 1-based
+  std::vector<std::string> tokens;
+};
+
+// Non-empty lines with comments ('#' to the end of the line) removed.
+std::vector<Line> TokenLines(const std::string& text) {
+  std::vector<Line> lines;
+  int number = 0;
+  size_t pos = 0;
+  while (pos <= text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    ++number;
+    std::string line = text.substr(pos, end - pos);
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    std::istringstream in(line);
+    Line l{number, {}};
+    std::string token;
+    while (in >> token) l.tokens.push_back(token);
+    if (!l.tokens.empty()) lines.push_back(std::move(l));
+    pos = end + 1;
+  }
+  return lines;
+}
+
+std::string NonFinite(long long vertex, const std::string& token) {
+  return "vertex " + std::to_string(vertex) + " has a non-finite coordinate (" + token + ")";
+}
+
+std::string OutOfRange(long long face, long long index, long long num_vertices) {
+  return "face " + std::to_string(face) + " has vertex index " + std::to_string(index) +
+         " out of range (" + std::to_string(num_vertices) + " vertices)";
+}
+
+// CGAL's OFF reader accepts a file with fewer faces than its header promises and says nothing
+// about why it fails otherwise, so an ASCII OFF is checked here first, line by line.
+void PrecheckOff(const std::string& text) {
+  const std::vector<Line> lines = TokenLines(text);
+  if (lines.empty()) throw ReadError("empty file");
+  const std::string keyword = lines[0].tokens[0];
+  const bool is_off_keyword =
+      keyword.size() >= 3 && keyword.compare(keyword.size() - 3, 3, "OFF") == 0;
+  if (!is_off_keyword)
+    throw ReadError("cannot parse OFF: line " + std::to_string(lines[0].number) +
+                    ": expected the keyword OFF, got " + Quote(keyword));
+  // Binary OFF and the n-dimensional variants are left to CGAL.
+  if (keyword.find('4') != std::string::npos || keyword.find('n') != std::string::npos) return;
+  std::vector<std::string> counts(lines[0].tokens.begin() + 1, lines[0].tokens.end());
+  if (!counts.empty() && counts[0] == "BINARY") return;
+  size_t next = 1;
+  int counts_line = lines[0].number;
+  if (counts.empty()) {
+    if (lines.size() < 2) throw ReadError("cannot parse OFF: truncated after the keyword");
+    counts = lines[1].tokens;
+    counts_line = lines[1].number;
+    next = 2;
+  }
+  long long nv = 0, nf = 0;
+  if (counts.size() < 2 || !ParseInt(counts[0], &nv) || !ParseInt(counts[1], &nf) || nv < 0 ||
+      nf < 0)
+    throw ReadError("cannot parse OFF: line " + std::to_string(counts_line) +
+                    ": expected the vertex and face counts, got " + Quote(counts[0]));
+  const long long remaining = static_cast<long long>(lines.size() - next);
+  if (nv > remaining)
+    throw ReadError("cannot parse OFF: truncated: the header promises " + std::to_string(nv) +
+                    " vertices, the file has " + std::to_string(remaining) + " more lines");
+  for (long long v = 0; v < nv; ++v, ++next) {
+    const Line& l = lines[next];
+    for (int k = 0; k < 3; ++k) {
+      double x = 0.0;
+      if (static_cast<int>(l.tokens.size()) <= k || !ParseDouble(l.tokens[k], &x))
+        throw ReadError("cannot parse OFF: line " + std::to_string(l.number) + ": vertex " +
+                        std::to_string(v) + ": expected 3 coordinates, got " +
+                        Quote(static_cast<int>(l.tokens.size()) <= k ? "" : l.tokens[k]));
+      if (!std::isfinite(x)) throw ReadError(NonFinite(v, l.tokens[k]));
+    }
+  }
+  for (long long f = 0; f < nf; ++f, ++next) {
+    if (next >= lines.size())
+      throw ReadError("cannot parse OFF: truncated: the header promises " + std::to_string(nf) +
+                      " faces, the file has " + std::to_string(f));
+    const Line& l = lines[next];
+    long long k = 0;
+    if (!ParseInt(l.tokens[0], &k))
+      throw ReadError("cannot parse OFF: line " + std::to_string(l.number) + ": face " +
+                      std::to_string(f) + ": expected a vertex count, got " + Quote(l.tokens[0]));
+    if (k < 3)
+      throw ReadError("cannot parse OFF: line " + std::to_string(l.number) + ": face " +
+                      std::to_string(f) + " has " + std::to_string(k) +
+                      " vertices (at least 3 needed)");
+    if (static_cast<long long>(l.tokens.size()) - 1 < k)
+      throw ReadError("cannot parse OFF: line " + std::to_string(l.number) + ": face " +
+                      std::to_string(f) + " lists fewer than " + std::to_string(k) +
+                      " vertex indices");
+    for (long long i = 1; i <= k; ++i) {
+      long long index = 0;
+      if (!ParseInt(l.tokens[i], &index))
+        throw ReadError("cannot parse OFF: line " + std::to_string(l.number) + ": face " +
+                        std::to_string(f) + ": expected a vertex index, got " + Quote(l.tokens[i]));
+      if (index < 0 || index >= nv) throw ReadError(OutOfRange(f, index, nv));
+    }
+  }
+}
+
+// CGAL's OBJ reader wraps an index 0 around and gives no reason on failure; this gives one.
+void PrecheckObj(const std::string& text) {
+  static const std::set<std::string> kIgnored = {"vt", "vn", "vp",     "g",
+                                                 "o",  "s",  "usemtl", "mtllib"};
+  const std::vector<Line> lines = TokenLines(text);
+  if (lines.empty()) throw ReadError("empty file");
+  long long nv = 0, nf = 0;
+  std::vector<std::pair<long long, long long>> positive;  // (face, 1-based index), checked at end
+  for (const Line& l : lines) {
+    const std::string& tag = l.tokens[0];
+    const std::string at = "cannot parse OBJ: line " + std::to_string(l.number) + ": ";
+    if (tag == "v") {
+      if (l.tokens.size() < 4) throw ReadError(at + "a vertex needs 3 coordinates");
+      for (int k = 1; k <= 3; ++k) {
+        double x = 0.0;
+        if (!ParseDouble(l.tokens[k], &x))
+          throw ReadError(at + "expected a coordinate, got " + Quote(l.tokens[k]));
+        if (!std::isfinite(x)) throw ReadError(NonFinite(nv, l.tokens[k]));
+      }
+      ++nv;
+    } else if (tag == "f") {
+      if (l.tokens.size() < 4)
+        throw ReadError(at + "face " + std::to_string(nf) + " has " +
+                        std::to_string(l.tokens.size() - 1) + " vertices (at least 3 needed)");
+      for (size_t i = 1; i < l.tokens.size(); ++i) {
+        const std::string index_text = l.tokens[i].substr(0, l.tokens[i].find('/'));
+        long long index = 0;
+        if (!ParseInt(index_text, &index))
+          throw ReadError(at + "expected a vertex index, got " + Quote(l.tokens[i]));
+        if (index < 0) {
+          if (-index > nv) throw ReadError(OutOfRange(nf, index, nv));
+        } else if (index == 0) {
+          throw ReadError(OutOfRange(nf, index, nv) + "; OBJ indices start at 1");
+        } else {
+          positive.emplace_back(nf, index);
+        }
+      }
+      ++nf;
+    } else if (!kIgnored.count(tag)) {
+      throw ReadError(at + "unsupported element " + Quote(tag));
+    }
+  }
+  for (const auto& [face, index] : positive)
+    if (index > nv) throw ReadError(OutOfRange(face, index, nv));
+  if (nf == 0) throw ReadError("no faces");  // CGAL's reader fails without saying why
+}
+
+std::uint32_t ReadU32(const std::string& text, size_t offset) {
+  std::uint32_t x = 0;
+  for (int i = 3; i >= 0; --i) x = (x << 8) | static_cast<unsigned char>(text[offset + i]);
+  return x;
+}
+
+bool LooksBinaryStl(const std::string& text) {
+  return text.size() >= 84 && text.size() == 84 + 50ull * ReadU32(text, 80);
+}
+
+// CGAL accepts an ASCII STL cut short after the last complete facet.
+void PrecheckStl(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t\r\n");
+  const bool ascii = text.compare(first, 5, "solid") == 0 && !LooksBinaryStl(text);
+  if (ascii) {
+    if (text.find("endsolid") == std::string::npos)
+      throw ReadError("cannot parse STL: truncated ASCII STL (no 'endsolid')");
+    return;
+  }
+  if (text.size() < 84)
+    throw ReadError("cannot parse STL: truncated: " + std::to_string(text.size()) +
+                    " bytes, a binary STL has at least 84");
+  const std::uint64_t n = ReadU32(text, 80);
+  if (text.size() < 84 + 50 * n)
+    throw ReadError("cannot parse STL: truncated: the header promises " + std::to_string(n) +
+                    " triangles (" + std::to_string(84 + 50 * n) + " bytes), the file has " +
+                    std::to_string(text.size()) + " bytes");
+}
+
+size_t PlyTypeSize(const std::string& type) {
+  static const std::map<std::string, size_t> kSizes = {
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+  const auto it = kSizes.find(type);
+  if (it == kSizes.end()) throw ReadError("cannot parse PLY: unknown property type " + Quote(type));
+  return it->second;
+}
+
+// Checks the header strictly (CGAL's reader dereferences a missing element when a property
+// comes first) and that the body is long enough for the element counts it declares, so that
+// garbage counts cannot make CGAL's reader allocate or loop for long.
+void PrecheckPly(const std::string& text) {
+  if (text.compare(0, 3, "ply") != 0) throw ReadError("cannot parse PLY: no 'ply' magic word");
+  const auto header_end = text.find("end_header");
+  if (header_end == std::string::npos) throw ReadError("cannot parse PLY: no end_header");
+  const auto body_start = text.find('\n', header_end);
+  const size_t body_bytes = body_start == std::string::npos ? 0 : text.size() - body_start - 1;
+  std::istringstream header(text.substr(0, header_end));
+  std::string line, format;
+  unsigned long long min_bytes = 0, min_lines = 0, current_count = 0;
+  bool in_element = false;
+  int number = 0;
+  while (std::getline(header, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::string at = "cannot parse PLY: line " + std::to_string(number) + ": ";
+    std::istringstream in(line);
+    std::string word;
+    in >> word;
+    if (number == 1) {
+      if (word != "ply" || (in >> word)) throw ReadError(at + "expected 'ply'");
+    } else if (word == "format") {
+      in >> format;
+      if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
+        throw ReadError(at + "unknown format " + Quote(format));
+    } else if (word == "comment" || word == "obj_info" || word.empty()) {
+      continue;
+    } else if (word == "element") {
+      std::string name, count_text;
+      in >> name >> count_text;
+      long long count = 0;
+      if (name.empty() || !ParseInt(count_text, &count) || count < 0)
+        throw ReadError(at + "element " + Quote(name) + " has count " + Quote(count_text));
+      current_count = static_cast<unsigned long long>(count);
+      in_element = true;
+      min_lines = std::min<unsigned long long>(min_lines + current_count, 1ull << 62);
+    } else if (word == "property") {
+      if (!in_element) throw ReadError(at + "a property before any element");
+      std::string type, name;
+      in >> type;
+      if (type == "list") {
+        std::string index_type;
+        in >> type >> index_type;  // the count type; a list has at least its count
+        PlyTypeSize(index_type);
+      }
+      in >> name;
+      if (name.empty()) throw ReadError(at + "a property without a name");
+      const unsigned long long size = PlyTypeSize(type);
+      min_bytes = std::min<unsigned long long>(min_bytes + current_count * size, 1ull << 62);
+    } else {
+      throw ReadError(at + "unexpected " + Quote(word) + " in the header");
+    }
+  }
+  if (format.empty()) throw ReadError("cannot parse PLY: no format line");
+  if (format == "ascii") {
+    unsigned long long lines = 0;
+    for (size_t i = body_start == std::string::npos ? text.size() : body_start + 1; i < text.size();
+         ++i)
+      lines += text[i] == '\n';
+    if (!text.empty() && text.back() != '\n') ++lines;
+    if (lines < min_lines)
+      throw ReadError("cannot parse PLY: truncated: the header promises " +
+                      std::to_string(min_lines) + " lines of elements, the file has " +
+                      std::to_string(lines));
+  } else if (body_bytes < min_bytes) {
+    throw ReadError("cannot parse PLY: truncated: the header promises at least " +
+                    std::to_string(min_bytes) + " bytes of elements, the file has " +
+                    std::to_string(body_bytes));
+  }
+}
+
+}  // namespace trigrasp::internal
