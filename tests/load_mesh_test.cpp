@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
+
 #include "trigrasp/error.h"
 #include "trigrasp/mesh/read_soup.h"
 #include "trigrasp/random.h"
@@ -403,6 +405,72 @@ TEST(LoadMesh, ExactErrorTextForEveryRefusalReason) {
        "no faces (all polygons are degenerate)"},
   };
   for (const auto& [name, bytes, reason] : cases) ExpectError(Write(dir, name, bytes), reason);
+}
+
+template <typename T>
+void AppendBigEndian(std::string& s, T x) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &x, sizeof(T));
+  for (int i = static_cast<int>(sizeof(T)) - 1; i >= 0; --i) s += bytes[i];
+}
+
+// Counts beyond what the file holds are refused before anything is allocated for them (they
+// once took 2 GB and 10 s to fail), and only regular files are read (a pipe once waited
+// forever, /dev/zero read without end).
+TEST(LoadMesh, RefusesCountsBeyondTheFileAndWhatIsNotARegularFile) {
+  const std::string dir = TempDir();
+  auto binary_off = [](std::int32_t nv, std::int32_t nf, std::int32_t corners) {
+    std::string s = "OFF BINARY\n";
+    for (const std::int32_t x : {nv, nf, 0}) AppendBigEndian(s, x);
+    for (const float x : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) AppendBigEndian(s, x);
+    for (const std::int32_t x : {corners, 0, 1, 2, 0}) AppendBigEndian(s, x);
+    return s;
+  };
+  ExpectError(Write(dir, "faces.off", binary_off(3, 100000000, 3)),
+              "cannot parse OFF: truncated: the header promises 3 vertices and 100000000 faces "
+              "(at least 800000036 bytes), the file has 56");
+  ExpectError(Write(dir, "corners.off", binary_off(3, 1, 1 << 30)),
+              "cannot parse OFF: face 0 has 1073741824 vertex indices, more than the file holds");
+  ExpectError(Write(dir, "negative.off", binary_off(-3, 1, 3)),
+              "cannot parse OFF: the binary counts must be >= 0, got -3 vertices and 1 faces");
+  const std::string header =
+      "ply\nformat %s 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\n"
+      "property list uint int vertex_indices\nend_header\n";
+  auto ply = [&](const std::string& format, std::uint32_t count, bool big) {
+    std::string s = header;
+    s.replace(s.find("%s"), 2, format);
+    for (int k = 0; k < 9; ++k) big ? AppendBigEndian(s, 0.5f) : Append(s, 0.5f);
+    big ? AppendBigEndian(s, count) : Append(s, count);
+    for (const std::int32_t x : {0, 1, 2}) big ? AppendBigEndian(s, x) : Append(s, x);
+    return s;
+  };
+  const std::string huge =
+      "cannot parse PLY: element 'face' item 0 has a list of 536870912 values, "
+      "more than the file holds";
+  ExpectError(Write(dir, "list_le.ply", ply("binary_little_endian", 1u << 29, false)), huge);
+  ExpectError(Write(dir, "list_be.ply", ply("binary_big_endian", 1u << 29, true)), huge);
+  std::string ascii = header;
+  ascii.replace(ascii.find("%s"), 2, "ascii");
+  ExpectError(Write(dir, "list_ascii.ply", ascii + "0 0 0\n1 0 0\n0 1 0\n536870912 0 1 2\n"), huge);
+  ExpectError(Write(dir, "hollow.ply",
+                    "ply\nformat binary_little_endian 1.0\nelement nothing "
+                    "2000000000\nend_header\n"),
+              "cannot parse PLY: element 'nothing' has 2000000000 items and no properties");
+  // A non-finite corner of a binary STL, which CGAL's merge of equal corners could swallow.
+  std::string stl = CubeStlBinary();
+  const float nan = std::nanf("");
+  std::memcpy(&stl[84 + 3 * 50 + 12 + 12 + 4], &nan, 4);  // corner 1 of triangle 3
+  ExpectError(Write(dir, "corner.stl", stl), "vertex 10 has a non-finite coordinate (nan)");
+  // Not regular files.
+  const std::string fifo = dir + "/pipe.off";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  ExpectError(fifo, "not a regular file (a pipe, a device or a socket)");
+  const std::string zero = dir + "/zero.off";
+  fs::create_symlink("/dev/zero", zero);
+  ExpectError(zero, "not a regular file (a pipe, a device or a socket)");
+  fs::create_directory(dir + "/folder.stl");
+  ExpectError(dir + "/folder.stl", "is a directory, not a mesh file");
 }
 
 std::string FormatOfPath(const std::string& path) {

@@ -13,6 +13,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <new>
@@ -50,6 +51,12 @@ class SilenceCerr {
 };
 
 std::string ReadWholeFile(const std::string& path) {
+  // Opening a pipe would wait for a writer, and a device may never end.
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (std::filesystem::is_directory(status)) throw ReadError("is a directory, not a mesh file");
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw ReadError("not a regular file (a pipe, a device or a socket)");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw ReadError("cannot open file");
   const std::streamoff size = in.tellg();

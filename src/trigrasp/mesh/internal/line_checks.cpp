@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <set>
 #include <sstream>
@@ -90,6 +91,48 @@ std::string OutOfRange(long long face, long long index, long long num_vertices) 
          " out of range (" + std::to_string(num_vertices) + " vertices)";
 }
 
+// Binary OFF (Geomview's: big-endian int32 counts, float32 coordinates, each face an int32
+// count, its indices and an int32 colour count with that many floats). CGAL's reader allocates
+// what the counts say, so every count is checked against the bytes that are left first; the
+// faces are walked only for the plain "OFF" keyword, whose vertices are 12 bytes.
+std::int64_t BigEndianI32(const std::string& text, std::size_t offset) {
+  std::uint32_t x = 0;
+  for (int i = 0; i < 4; ++i) x = (x << 8) | static_cast<unsigned char>(text[offset + i]);
+  return static_cast<std::int32_t>(x);
+}
+
+void PrecheckBinaryOff(const std::string& text, bool walk_faces) {
+  const std::size_t binary = text.find("BINARY");
+  const std::size_t body = text.find('\n', binary);
+  if (body == std::string::npos || text.size() - body - 1 < 12)
+    throw ReadError("cannot parse OFF: truncated: a binary OFF needs 12 bytes of counts");
+  std::size_t p = body + 1;
+  const std::int64_t nv = BigEndianI32(text, p), nf = BigEndianI32(text, p + 4);
+  p += 12;
+  if (nv < 0 || nf < 0)
+    throw ReadError("cannot parse OFF: the binary counts must be >= 0, got " + std::to_string(nv) +
+                    " vertices and " + std::to_string(nf) + " faces");
+  const std::uint64_t need = 12ull * nv + 8ull * nf, left = text.size() - p;
+  if (left < need)
+    throw ReadError("cannot parse OFF: truncated: the header promises " + std::to_string(nv) +
+                    " vertices and " + std::to_string(nf) + " faces (at least " +
+                    std::to_string(need) + " bytes), the file has " + std::to_string(left));
+  if (!walk_faces) return;
+  p += 12 * static_cast<std::size_t>(nv);
+  for (std::int64_t f = 0; f < nf; ++f) {
+    for (const char* what : {"vertex indices", "colour components"}) {
+      if (text.size() - p < 4)
+        throw ReadError("cannot parse OFF: truncated: face " + std::to_string(f) + " is cut short");
+      const std::int64_t k = BigEndianI32(text, p);
+      p += 4;
+      if (k < 0 || static_cast<std::uint64_t>(k) > (text.size() - p) / 4)
+        throw ReadError("cannot parse OFF: face " + std::to_string(f) + " has " +
+                        std::to_string(k) + " " + what + ", more than the file holds");
+      p += 4 * static_cast<std::size_t>(k);
+    }
+  }
+}
+
 // CGAL's OFF reader accepts a file with fewer faces than its header promises and says nothing
 // about why it fails otherwise, so an ASCII OFF is checked here first, line by line.
 void PrecheckOff(const std::string& text) {
@@ -104,7 +147,10 @@ void PrecheckOff(const std::string& text) {
   // Binary OFF and the n-dimensional variants are left to CGAL.
   if (keyword.find('4') != std::string::npos || keyword.find('n') != std::string::npos) return;
   std::vector<std::string> counts(lines[0].tokens.begin() + 1, lines[0].tokens.end());
-  if (!counts.empty() && counts[0] == "BINARY") return;
+  if (!counts.empty() && counts[0] == "BINARY") {
+    PrecheckBinaryOff(text, keyword == "OFF");
+    return;
+  }
   size_t next = 1;
   int counts_line = lines[0].number;
   if (counts.empty()) {
@@ -234,6 +280,16 @@ void PrecheckStl(const std::string& text) {
     throw ReadError("cannot parse STL: truncated: the header promises " + std::to_string(n) +
                     " triangles (" + std::to_string(84 + 50 * n) + " bytes), the file has " +
                     std::to_string(text.size()) + " bytes");
+  // CGAL merges equal corners through an ordered map, in which a NaN is "equal" to whatever it
+  // meets: a non-finite corner could vanish into another point instead of being refused.
+  for (std::uint64_t t = 0; t < n; ++t)
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 3; ++j) {
+        float x;
+        std::memcpy(&x, text.data() + 84 + 50 * t + 12 * (k + 1) + 4 * j, sizeof x);
+        if (!std::isfinite(x))
+          throw ReadError(NonFinite(static_cast<long long>(3 * t + k), std::to_string(x)));
+      }
 }
 
 size_t PlyTypeSize(const std::string& type) {
@@ -244,6 +300,93 @@ size_t PlyTypeSize(const std::string& type) {
   const auto it = kSizes.find(type);
   if (it == kSizes.end()) throw ReadError("cannot parse PLY: unknown property type " + Quote(type));
   return it->second;
+}
+
+struct PlyProperty {
+  bool list = false;
+  std::string count_type;  // a list's
+  std::size_t value_size = 0;
+};
+
+struct PlyElement {
+  std::string name;
+  unsigned long long count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+// Walks the elements as the header lays them out, so that no list count asks CGAL's reader for
+// more values than the file holds (it allocates the count first), and no element of many items
+// with nothing in them makes it loop.
+void WalkPlyBody(const std::string& text, std::size_t p, const std::string& format,
+                 const std::vector<PlyElement>& elements) {
+  const bool ascii = format == "ascii", big_endian = format == "binary_big_endian";
+  auto too_many = [&](const PlyElement& e, unsigned long long item, long double count) {
+    throw ReadError("cannot parse PLY: element " + Quote(e.name) + " item " + std::to_string(item) +
+                    " has a list of " + std::to_string(static_cast<long long>(count)) +
+                    " values, more than the file holds");
+  };
+  auto truncated = [&](const PlyElement& e, unsigned long long item) {
+    throw ReadError("cannot parse PLY: truncated: element " + Quote(e.name) + " item " +
+                    std::to_string(item) + " is cut short");
+  };
+  for (const PlyElement& e : elements) {
+    if (e.count > 0 && e.properties.empty())
+      throw ReadError("cannot parse PLY: element " + Quote(e.name) + " has " +
+                      std::to_string(e.count) + " items and no properties");
+    for (unsigned long long item = 0; item < e.count; ++item) {
+      for (const PlyProperty& property : e.properties) {
+        if (ascii) {
+          // A token, then for a list as many as its count says.
+          auto token = [&]() {
+            while (p < text.size() && std::isspace(static_cast<unsigned char>(text[p]))) ++p;
+            const std::size_t begin = p;
+            while (p < text.size() && !std::isspace(static_cast<unsigned char>(text[p]))) ++p;
+            return text.substr(begin, p - begin);
+          };
+          const std::string first = token();
+          if (first.empty()) return;  // short: CGAL's reader says so
+          if (!property.list) continue;
+          long long count = 0;
+          if (!ParseInt(first, &count) || count < 0) return;  // CGAL's reader refuses it
+          if (static_cast<unsigned long long>(count) > (text.size() - p) / 2 + 1)
+            too_many(e, item, count);
+          for (long long k = 0; k < count; ++k) token();
+          continue;
+        }
+        if (!property.list) {
+          if (text.size() - p < property.value_size) truncated(e, item);
+          p += property.value_size;
+          continue;
+        }
+        const std::size_t size = PlyTypeSize(property.count_type);
+        if (text.size() - p < size) truncated(e, item);
+        unsigned char bytes[8] = {0};
+        for (std::size_t i = 0; i < size; ++i)
+          bytes[big_endian ? size - 1 - i : i] = static_cast<unsigned char>(text[p + i]);
+        p += size;
+        long double count = 0;
+        const std::string& type = property.count_type;
+        if (type == "float" || type == "float32" || type == "double" || type == "float64")
+          throw ReadError("cannot parse PLY: element " + Quote(e.name) + ": a list count of type " +
+                          Quote(type));
+        const bool is_signed = type == "char" || type == "int8" || type == "short" ||
+                               type == "int16" || type == "int" || type == "int32";
+        std::uint64_t raw = 0;
+        std::memcpy(&raw, bytes, size);  // little-endian host, as the readers assume
+        if (is_signed && (raw >> (8 * size - 1)) & 1) {
+          count = -1;
+        } else {
+          count = static_cast<long double>(raw);
+        }
+        if (count < 0)
+          throw ReadError("cannot parse PLY: element " + Quote(e.name) + " item " +
+                          std::to_string(item) + " has a list with a negative count");
+        if (count > static_cast<long double>((text.size() - p) / property.value_size))
+          too_many(e, item, count);
+        p += static_cast<std::size_t>(count) * property.value_size;
+      }
+    }
+  }
 }
 
 // Checks the header strictly (CGAL's reader dereferences a missing element when a property
@@ -259,6 +402,7 @@ void PrecheckPly(const std::string& text) {
   std::string line, format;
   unsigned long long min_bytes = 0, min_lines = 0, current_count = 0;
   bool in_element = false;
+  std::vector<PlyElement> elements;
   int number = 0;
   while (std::getline(header, line)) {
     ++number;
@@ -283,19 +427,26 @@ void PrecheckPly(const std::string& text) {
         throw ReadError(at + "element " + Quote(name) + " has count " + Quote(count_text));
       current_count = static_cast<unsigned long long>(count);
       in_element = true;
+      elements.push_back({name, current_count, {}});
       min_lines = std::min<unsigned long long>(min_lines + current_count, 1ull << 62);
     } else if (word == "property") {
       if (!in_element) throw ReadError(at + "a property before any element");
       std::string type, name;
       in >> type;
+      PlyProperty property;
       if (type == "list") {
         std::string index_type;
         in >> type >> index_type;  // the count type; a list has at least its count
         PlyTypeSize(index_type);
+        property.list = true;
+        property.count_type = type;
+        property.value_size = PlyTypeSize(index_type);
       }
       in >> name;
       if (name.empty()) throw ReadError(at + "a property without a name");
       const unsigned long long size = PlyTypeSize(type);
+      if (!property.list) property.value_size = size;
+      elements.back().properties.push_back(property);
       min_bytes = std::min<unsigned long long>(min_bytes + current_count * size, 1ull << 62);
     } else {
       throw ReadError(at + "unexpected " + Quote(word) + " in the header");
@@ -317,6 +468,8 @@ void PrecheckPly(const std::string& text) {
                     std::to_string(min_bytes) + " bytes of elements, the file has " +
                     std::to_string(body_bytes));
   }
+  WalkPlyBody(text, body_start == std::string::npos ? text.size() : body_start + 1, format,
+              elements);
 }
 
 }  // namespace trigrasp::internal
