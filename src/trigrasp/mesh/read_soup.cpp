@@ -13,14 +13,17 @@
 #include <climits>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <new>
 #include <sstream>
 #include <streambuf>
 #include <string>
 #include <vector>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "trigrasp/error.h"
 #include "trigrasp/mesh/internal/line_checks.h"
@@ -50,22 +53,37 @@ class SilenceCerr {
   std::streambuf* old_;
 };
 
-std::string ReadWholeFile(const std::string& path) {
-  // Opening a pipe would wait for a writer, and a device may never end.
-  std::error_code error;
-  const std::filesystem::file_status status = std::filesystem::status(path, error);
-  if (std::filesystem::is_directory(status)) throw ReadError("is a directory, not a mesh file");
-  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
-    throw ReadError("not a regular file (a pipe, a device or a socket)");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw ReadError("cannot open file");
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw ReadError("cannot read file");
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  in.seekg(0);
-  if (!in.read(bytes.data(), size)) throw ReadError("cannot read file");
-  return bytes;
-}
+// A regular file's bytes, mapped read-only (no copy, no zeroing); empty for an empty file.
+class MappedFile {
+ public:
+  explicit MappedFile(const std::string& path) {
+    // O_NONBLOCK: opening a pipe would otherwise wait for a writer (and a device may never end).
+    fd_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd_ < 0) throw ReadError("cannot open file");
+    struct stat st;
+    if (::fstat(fd_, &st) != 0) throw ReadError("cannot read file");
+    if (S_ISDIR(st.st_mode)) throw ReadError("is a directory, not a mesh file");
+    if (!S_ISREG(st.st_mode)) throw ReadError("not a regular file (a pipe, a device or a socket)");
+    size_ = static_cast<std::size_t>(st.st_size);
+    if (size_ == 0) return;
+    void* data = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd_, 0);
+    if (data == MAP_FAILED) throw ReadError("cannot read file");
+    data_ = static_cast<const char*>(data);
+  }
+  ~MappedFile() {
+    if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
+    if (fd_ >= 0) ::close(fd_);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+
+  std::string_view bytes() const { return {data_ == nullptr ? "" : data_, size_}; }
+
+ private:
+  int fd_ = -1;
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
 
 // The format named by the path's extension; a Reason for another one.
 std::string FormatOf(const std::string& path) {
@@ -137,13 +155,14 @@ PolygonSoup ReferenceOrReadError(const std::string& text, const std::string& for
 
 PolygonSoup ReadOrReadError(const std::string& path, bool fast) {
   const std::string format = FormatOf(path);
-  const std::string text = ReadWholeFile(path);
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw ReadError("empty file");
+  const MappedFile file(path);
+  const std::string_view bytes = file.bytes();
+  if (bytes.find_first_not_of(" \t\r\n") == std::string_view::npos) throw ReadError("empty file");
   if (fast) {
-    std::optional<PolygonSoup> soup = internal::ReadPolygonSoupFast(text, format);
+    std::optional<PolygonSoup> soup = internal::ReadPolygonSoupFast(bytes, format);
     if (soup) return std::move(*soup);
   }
-  return ReferenceOrReadError(text, format);
+  return ReferenceOrReadError(std::string(bytes), format);
 }
 
 // Runs `read`, turning whatever it throws into InputError "PATH: reason".
