@@ -72,6 +72,7 @@ if(TRIGRASP_BUILD_TESTS)
   trigrasp_add_test(cli_info_test LINKS trigrasp RUNS trigrasp_cli)
   trigrasp_add_test(cli_plan_test LINKS trigrasp RUNS trigrasp_cli)
   trigrasp_add_test(cli_quality_test LINKS trigrasp RUNS trigrasp_cli)
+  trigrasp_add_test(cli_out_test LINKS trigrasp RUNS trigrasp_cli)
   trigrasp_add_test(cli_golden_test LINKS trigrasp RUNS ${TRIGRASP_CLI_EXECUTABLES})
   trigrasp_add_test(cloud_cli_test LINKS trigrasp RUNS trigrasp_cli trigrasp_plan_cloud_cli)
 

@@ -73,14 +73,34 @@ TEST(WriteFileAtomically, AMissingFolderIsOneClearError) {
               ThrowsMessage<InputError>(path + ": cannot write (No such file or directory)"));
 }
 
-TEST(WriteFileAtomically, RenameOntoAFolderFailsAndRemovesTheTemporary) {
+TEST(WriteFileAtomically, AFolderOrALinkToOneIsRefusedBeforeAnythingIsWritten) {
   const fs::path dir = Folder();
   fs::create_directories(dir / "taken" / "inside");
-  const std::string path = (dir / "taken").string();
+  fs::create_directory_symlink("taken", dir / "link");
+  const std::string path = (dir / "taken").string(), link = (dir / "link").string();
   EXPECT_THAT([&] { WriteFileAtomically(path, std::string("x")); },
-              ThrowsMessage<InputError>(
-                  StartsWith(path + ": cannot rename the temporary file into place (")));
-  EXPECT_EQ(Names(dir), std::vector<std::string>{"taken"});
+              ThrowsMessage<InputError>(path + ": is a directory"));
+  EXPECT_THAT([&] { WriteFileAtomically(link, std::string("x")); },
+              ThrowsMessage<InputError>(link + ": links to a directory"));
+  EXPECT_EQ(Names(dir), (std::vector<std::string>{"link", "taken"}));
+}
+
+TEST(WriteFileAtomically, WritesThroughChainsOfLinksAndStopsAtALoop) {
+  const fs::path dir = Folder();
+  fs::create_symlink("b", dir / "a");
+  fs::create_symlink("c.txt", dir / "b");
+  WriteFileAtomically((dir / "a").string(), std::string("through"));
+  EXPECT_TRUE(fs::is_symlink(dir / "a"));
+  EXPECT_TRUE(fs::is_symlink(dir / "b"));
+  std::ifstream in(dir / "c.txt");
+  std::string text;
+  in >> text;
+  EXPECT_EQ(text, "through");
+  fs::create_symlink("loop2", dir / "loop1");
+  fs::create_symlink("loop1", dir / "loop2");
+  const std::string loop = (dir / "loop1").string();
+  EXPECT_THAT([&] { WriteFileAtomically(loop, std::string("x")); },
+              ThrowsMessage<InputError>(loop + ": too many levels of symbolic links"));
 }
 
 TEST(ReplaceFileAtomically, TheWriterGetsATemporaryInTheSameFolder) {

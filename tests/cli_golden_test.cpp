@@ -61,6 +61,7 @@ const GoldenCase kCases[] = {
 nlohmann::json WithoutTimes(nlohmann::json j) {
   if (j.is_object()) {
     j.erase("seconds");
+    j.erase("provenance");  // the build of trigrasp is in it
     for (auto& [key, value] : j.items()) value = WithoutTimes(value);
   } else if (j.is_array()) {
     for (auto& value : j) value = WithoutTimes(value);

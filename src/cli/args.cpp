@@ -1,8 +1,11 @@
 #include "cli/args.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <limits>
 
@@ -100,6 +103,20 @@ void WriteOutput(const std::string& path, const std::string& text) {
     std::cout << text;
     std::cout.flush();
     return;
+  }
+  // Only a file that holds a result (or nothing) is replaced.
+  std::ifstream in(ResolveOutputPath(path), std::ios::binary);
+  std::string line;
+  if (in && std::getline(in, line) && line.find_first_not_of(" \t\r") != std::string::npos) {
+    in.seekg(0);
+    const auto whole = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    const auto first = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+    const bool result = (whole.is_object() && whole.contains("planner")) ||
+                        (first.is_object() && first.contains("seed"));
+    if (!result)
+      throw InputError(path +
+                       ": is not a trigrasp result; refusing to overwrite it (use another "
+                       "--out)");
   }
   WriteFileAtomically(path, text);
 }

@@ -81,7 +81,8 @@ int RunPlanOrSample(const std::vector<std::string>& argv, bool sample) {
     auto summary = [&](const nlohmann::json& record) {
       return brief + ", seed " + std::to_string(record.value("seed", 0ULL));
     };
-    return RunPlanEpisodes(setup, planner + " " + args.positionals()[0], episode, summary);
+    return RunPlanEpisodes(setup, planner + " " + args.positionals()[0], {args.positionals()[0]},
+                           episode, summary);
   });
 }
 

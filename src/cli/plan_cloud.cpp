@@ -315,8 +315,11 @@ int RunPlanCloud(const std::vector<std::string>& argv) {
       }
       return line;
     };
+    std::vector<std::string> inputs;
+    if (!cs.cloud_path.empty()) inputs.push_back(cs.cloud_path);
+    if (cs.mesh) inputs.push_back(cs.mesh->path);
     return RunPlanEpisodes(setup, "plan-cloud " + (from_mesh ? cs.mesh->path : cs.cloud_path),
-                           episode, summary);
+                           inputs, episode, summary);
   });
 }
 

@@ -215,7 +215,8 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
        "N",
        {},
        "run N episodes with seeds S..S+N-1 as JSON Lines, in\n"
-       "parallel; with --out, finished episodes are kept and reused",
+       "parallel; with --out, finished episodes of the same run\n"
+       "(planner, settings, inputs, build) are kept and reused",
        [&s](const Args& a, const std::string& f) {
          s.episodes = a.Long(f, 0);
          if (s.episodes < 1) {
@@ -247,8 +248,15 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
   flags.push_back({"--out",
                    "FILE",
                    {},
-                   "write to FILE (atomically) instead of stdout",
+                   "write to FILE (atomically, through links; never over a file\n"
+                   "that is not a trigrasp result) instead of stdout",
                    [&s](const Args& a, const std::string& f) { s.out = a.String(f, ""); }});
+  flags.push_back({"--force",
+                   "",
+                   {},
+                   "with --episodes and --out: recompute every episode, even those\n"
+                   "FILE holds (without it, FILE's episodes of another run are refused)",
+                   [&s](const Args&, const std::string&) { s.force = true; }});
   return flags;
 }
 
@@ -303,7 +311,8 @@ GraspModel MakeGraspModel(const Eigen::MatrixX3d& points, const PlanSetup& setup
   return model;
 }
 
-int RunPlanEpisodes(const PlanSetup& setup, const std::string& label, const EpisodeFn& episode,
+int RunPlanEpisodes(const PlanSetup& setup, const std::string& label,
+                    const std::vector<std::string>& inputs, const EpisodeFn& episode,
                     const std::function<std::string(const nlohmann::json&)>& summary) {
   if (setup.episodes > 0) {
     EpisodeBatch batch;
@@ -312,6 +321,8 @@ int RunPlanEpisodes(const PlanSetup& setup, const std::string& label, const Epis
     batch.first_seed = setup.options.seed;
     batch.threads = setup.options.threads;
     batch.label = label;
+    batch.inputs = inputs;
+    batch.force = setup.force;
     // The batch spreads the episodes over the threads, so each episode plans on one.
     return RunEpisodes(batch, [&](std::uint64_t seed) { return episode(seed, 1); });
   }

@@ -30,6 +30,7 @@ struct PlanSetup {
   long episodes = 0;     // 0: one episode, one JSON object; N: a JSON Lines batch
   bool trace = false;    // paths of every finger
   std::string out;       // --out; "" for stdout
+  bool force = false;    // --force: recompute the episodes --out holds
 };
 
 // Which command the planning flags are for: sample adds --evaluations and lists none of the
@@ -59,7 +60,8 @@ using EpisodeFn = std::function<nlohmann::json(std::uint64_t seed, int threads)>
 // with summary(record) on stderr when a summary is given; or, with --episodes N, the batch of
 // seeds S .. S+N-1 as JSON Lines (RunEpisodes: one thread per episode, resumable with --out).
 // `label` names the batch in its progress line. Returns the exit code.
-int RunPlanEpisodes(const PlanSetup& setup, const std::string& label, const EpisodeFn& episode,
+int RunPlanEpisodes(const PlanSetup& setup, const std::string& label,
+                    const std::vector<std::string>& inputs, const EpisodeFn& episode,
                     const std::function<std::string(const nlohmann::json&)>& summary = nullptr);
 
 }  // namespace trigrasp::cli

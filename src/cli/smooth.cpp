@@ -270,7 +270,7 @@ int RunSmooth(const std::vector<std::string>& argv) {
       return EpisodeJson(mesh, mesh_path, patches, model, o, settings,
                          smooth::RunSmoothEpisode(mesh, patches, model, o));
     };
-    return RunPlanEpisodes(setup, "smooth " + mesh_path, episode);
+    return RunPlanEpisodes(setup, "smooth " + mesh_path, {mesh_path, patch_path}, episode);
   });
 }
 

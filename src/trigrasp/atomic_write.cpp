@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 #include "trigrasp/error.h"
@@ -19,8 +20,24 @@ std::string Why(int error) {
 
 }  // namespace
 
-void ReplaceFileAtomically(const std::string& path,
+std::string ResolveOutputPath(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  fs::path p = path;
+  for (int hops = 0; fs::is_symlink(p, error); ++hops) {
+    if (hops == 40) throw InputError(path + ": too many levels of symbolic links");
+    const fs::path target = fs::read_symlink(p, error);
+    if (error) throw InputError(path + ": cannot follow the symbolic link");
+    p = target.is_relative() ? p.parent_path() / target : target;
+  }
+  if (fs::is_directory(p, error))
+    throw InputError(path + (p == fs::path(path) ? ": is a directory" : ": links to a directory"));
+  return p.string();
+}
+
+void ReplaceFileAtomically(const std::string& requested,
                            const std::function<void(const std::string& temporary)>& write) {
+  const std::string path = ResolveOutputPath(requested);
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
   try {
     write(temporary);

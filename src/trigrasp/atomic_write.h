@@ -13,6 +13,12 @@ namespace trigrasp {
 // InputError "PATH: why" is thrown (an exception from the caller's writer is rethrown as it is).
 // The data is not fsync'ed: this guards against a crashed or killed run, not a power cut.
 
+// A write to `path` goes through symbolic links: the file it replaces is the final target
+// (created if absent). Writing to a directory, or to a link to one, is refused.
+
+// The file a write to `path` replaces; throws InputError for a directory or a loop of links.
+std::string ResolveOutputPath(const std::string& path);
+
 // Writes `text` to `path`.
 void WriteFileAtomically(const std::string& path, const std::string& text);
 
