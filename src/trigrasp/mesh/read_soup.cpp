@@ -66,9 +66,11 @@ class MappedFile {
     if (!S_ISREG(st.st_mode)) throw ReadError("not a regular file (a pipe, a device or a socket)");
     size_ = static_cast<std::size_t>(st.st_size);
     if (size_ == 0) return;
-    void* data = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd_, 0);
+    void* data = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd_, 0);
     if (data == MAP_FAILED) throw ReadError("cannot read file");
     data_ = static_cast<const char*>(data);
+    ::madvise(data, size_, MADV_SEQUENTIAL);  // read ahead, and let read pages go
+    ::madvise(data, size_, MADV_WILLNEED);
   }
   ~MappedFile() {
     if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
@@ -78,6 +80,12 @@ class MappedFile {
   MappedFile& operator=(const MappedFile&) = delete;
 
   std::string_view bytes() const { return {data_ == nullptr ? "" : data_, size_}; }
+  // The pages before `offset` leave memory (read again from the file if touched again).
+  void Release(std::size_t offset) const {
+    const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+    const std::size_t length = offset / page * page;
+    if (data_ != nullptr && length > 0) ::madvise(const_cast<char*>(data_), length, MADV_DONTNEED);
+  }
 
  private:
   int fd_ = -1;
@@ -159,7 +167,8 @@ PolygonSoup ReadOrReadError(const std::string& path, bool fast) {
   const std::string_view bytes = file.bytes();
   if (bytes.find_first_not_of(" \t\r\n") == std::string_view::npos) throw ReadError("empty file");
   if (fast) {
-    std::optional<PolygonSoup> soup = internal::ReadPolygonSoupFast(bytes, format);
+    std::optional<PolygonSoup> soup = internal::ReadPolygonSoupFast(
+        bytes, format, [&file](std::size_t offset) { file.Release(offset); });
     if (soup) return std::move(*soup);
   }
   return ReferenceOrReadError(std::string(bytes), format);

@@ -3,6 +3,8 @@
 // Reading a mesh file into a polygon soup: the first of the loader's three units (read, repair,
 // the TriangleMesh itself; load_mesh.h joins them).
 
+#include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -25,9 +27,13 @@ PolygonSoup ReadPolygonSoup(const std::string& path);
 
 namespace internal {
 
+// Told, now and then, that the one pass will not read bytes before this offset again.
+using ReleaseFn = std::function<void(std::size_t offset)>;
+
 // The one-pass parse of `bytes` as `format` ("OFF", "OBJ", "STL", "PLY"); nothing when the file
 // is not in a layout it reads or is not valid, which is then for the reference to judge.
-std::optional<PolygonSoup> ReadPolygonSoupFast(std::string_view bytes, const std::string& format);
+std::optional<PolygonSoup> ReadPolygonSoupFast(std::string_view bytes, const std::string& format,
+                                               const ReleaseFn& release = nullptr);
 
 // The check and CGAL's reader alone (what ReadPolygonSoup falls back to).
 PolygonSoup ReadPolygonSoupReference(const std::string& path);

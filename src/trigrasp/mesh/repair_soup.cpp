@@ -51,28 +51,6 @@ std::uint64_t Bits(double x) {
   return b;
 }
 
-// An open-addressing set of keys given by an index into the caller's array: Insert returns the
-// index of the equal key already present, or the new one.
-class IndexSet {
- public:
-  explicit IndexSet(std::size_t n) {
-    std::size_t capacity = 16;
-    while (capacity < 2 * n) capacity <<= 1;
-    slots_.assign(capacity, -1);
-  }
-  template <typename Equal>
-  int Insert(std::uint64_t hash, int candidate, Equal equal) {
-    const std::size_t mask = slots_.size() - 1;
-    for (std::size_t h = Mix(hash) & mask;; h = (h + 1) & mask) {
-      if (slots_[h] < 0) return slots_[h] = candidate;
-      if (equal(slots_[h])) return slots_[h];
-    }
-  }
-
- private:
-  std::vector<int> slots_;
-};
-
 std::string NonFinite(int vertex, double x) {
   return "vertex " + std::to_string(vertex) + " has a non-finite coordinate (" + std::to_string(x) +
          ")";
@@ -343,21 +321,53 @@ CleanTriangles RepairTrianglesOf(CleanTriangles in) {
 
 namespace internal {
 
+PointMerger::PointMerger(std::size_t expected) {
+  std::size_t capacity = 16;
+  while (capacity < 2 * expected) capacity <<= 1;
+  points_.reserve(expected);
+  slots_.assign(capacity, -1);
+}
+
+int PointMerger::Add(const std::array<double, 3>& p) {
+  if (2 * (points_.size() + 1) > slots_.size()) Rehash(2 * slots_.size());
+  const std::size_t mask = slots_.size() - 1;
+  const std::uint64_t hash = Bits(p[0]) ^ Mix(Bits(p[1]) ^ Mix(Bits(p[2])));
+  for (std::size_t h = Mix(hash) & mask;; h = (h + 1) & mask) {
+    if (slots_[h] < 0) {
+      slots_[h] = static_cast<int>(points_.size());
+      points_.push_back(p);
+      return slots_[h];
+    }
+    const auto& q = points_[slots_[h]];
+    if (q[0] == p[0] && q[1] == p[1] && q[2] == p[2]) return slots_[h];
+  }
+}
+
+void PointMerger::Rehash(std::size_t capacity) {
+  slots_.assign(capacity, -1);
+  const std::size_t mask = capacity - 1;
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const auto& p = points_[i];
+    const std::uint64_t hash = Bits(p[0]) ^ Mix(Bits(p[1]) ^ Mix(Bits(p[2])));
+    std::size_t h = Mix(hash) & mask;
+    while (slots_[h] >= 0) h = (h + 1) & mask;
+    slots_[h] = static_cast<int>(i);
+  }
+}
+
+std::vector<std::array<double, 3>> PointMerger::TakePoints() {
+  std::vector<std::array<double, 3>> out = std::move(points_);
+  points_.clear();
+  slots_.assign(16, -1);
+  return out;
+}
+
 std::vector<int> MergeIdenticalPoints(const std::vector<std::array<double, 3>>& points,
                                       std::vector<std::array<double, 3>>* unique) {
-  unique->clear();
+  PointMerger merger(points.size());
   std::vector<int> remap(points.size());
-  IndexSet set(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const auto& p = points[i];
-    const std::uint64_t hash = Bits(p[0]) ^ Mix(Bits(p[1]) ^ Mix(Bits(p[2])));
-    const int index = set.Insert(hash, static_cast<int>(unique->size()), [&](int j) {
-      const auto& q = (*unique)[j];
-      return q[0] == p[0] && q[1] == p[1] && q[2] == p[2];
-    });
-    if (index == static_cast<int>(unique->size())) unique->push_back(p);
-    remap[i] = index;
-  }
+  for (std::size_t i = 0; i < points.size(); ++i) remap[i] = merger.Add(points[i]);
+  *unique = merger.TakePoints();
   return remap;
 }
 

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstddef>
 #include <vector>
 
 #include "trigrasp/mesh/polygon_soup.h"
@@ -44,9 +45,26 @@ CleanTriangles RepairTriangles(Eigen::MatrixX3d V, Eigen::MatrixX3i F,
 
 namespace internal {
 
-// Merges points with identical coordinates (== on each, so -0 and 0 are one), numbering the
-// distinct ones in the order of their first appearance, into *unique; returns the new index of
-// every input point.
+// Numbers points one at a time, identical coordinates (== on each, so -0 and 0 are one) as one
+// point, in the order of their first appearance (an open-addressing hash table that grows).
+class PointMerger {
+ public:
+  explicit PointMerger(std::size_t expected = 0);
+  // The index of p among the distinct points added so far (a new one when p is new).
+  int Add(const std::array<double, 3>& p);
+  std::size_t size() const { return points_.size(); }
+  // The distinct points, in order; the merger is empty afterwards.
+  std::vector<std::array<double, 3>> TakePoints();
+
+ private:
+  void Rehash(std::size_t capacity);
+
+  std::vector<std::array<double, 3>> points_;
+  std::vector<int> slots_;
+};
+
+// Merges points with identical coordinates, numbering the distinct ones in the order of their
+// first appearance (PointMerger), into *unique; returns the new index of every input point.
 std::vector<int> MergeIdenticalPoints(const std::vector<std::array<double, 3>>& points,
                                       std::vector<std::array<double, 3>>* unique);
 

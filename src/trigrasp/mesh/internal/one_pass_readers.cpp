@@ -17,6 +17,8 @@
 namespace trigrasp {
 namespace {
 
+using internal::ReleaseFn;
+
 // ---------------------------------------------------------------------------------------------
 // The one pass. Each parser accepts a strict form of its format, in which CGAL's reader and the
 // checks above agree with it on every byte, and gives up (nothing) on anything else: a '\r', a
@@ -183,30 +185,33 @@ T Load(const char* p) {
 std::optional<PolygonSoup> FastBinaryStl(std::string_view bytes) {
   const std::uint64_t n = Load<std::uint32_t>(bytes.data() + 80);
   if (n == 0 || n > static_cast<std::uint64_t>(INT_MAX / 3)) return std::nullopt;
-  std::vector<std::array<double, 3>> corners(3 * n);
+  internal::PointMerger merger(n / 2 + 16);  // a closed mesh has about half as many vertices
+  PolygonSoup soup;
+  soup.format = "STL";
+  soup.indices.reserve(3 * n);
   for (std::uint64_t f = 0; f < n; ++f) {
     const char* facet = bytes.data() + 84 + 50 * f + 12;  // after the normal
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 3; ++k) {
+      std::array<double, 3> corner;
       for (int j = 0; j < 3; ++j) {
         const float x = Load<float>(facet + 12 * k + 4 * j);
         if (!std::isfinite(x)) return std::nullopt;
-        corners[3 * f + k][j] = x;
+        corner[j] = x;
       }
+      soup.indices.push_back(merger.Add(corner));
+    }
   }
-  PolygonSoup soup;
-  soup.format = "STL";
-  soup.indices = internal::MergeIdenticalPoints(corners, &soup.points);
+  soup.points = merger.TakePoints();
   soup.starts.resize(n + 1);
   for (std::uint64_t f = 0; f <= n; ++f) soup.starts[f] = static_cast<int>(3 * f);
   return soup;
 }
 
-// std::isspace in the "C" locale, which the streams CGAL reads with use.
 bool IsSpace(char c) { return c == ' ' || (c >= '\t' && c <= '\r'); }
 
 // ASCII STL: CGAL's token machine (solid, facet, vertex, endfacet, endsolid; every other word
 // ignored), with whitespace as std::isspace has it.
-std::optional<PolygonSoup> FastAsciiStl(std::string_view bytes) {
+std::optional<PolygonSoup> FastAsciiStl(std::string_view bytes, const ReleaseFn& release) {
   const char* p = bytes.data();
   const char* end = p + bytes.size();
   auto word = [&]() {
@@ -215,7 +220,12 @@ std::optional<PolygonSoup> FastAsciiStl(std::string_view bytes) {
     while (p < end && !IsSpace(*p)) ++p;
     return std::string_view(begin, static_cast<std::size_t>(p - begin));
   };
-  std::vector<std::array<double, 3>> corners;
+  // The text is about 180 bytes per triangle: what has been read is let go every 16 MB.
+  constexpr std::size_t kReleaseEvery = std::size_t{1} << 24;
+  std::size_t released = 0;
+  internal::PointMerger merger(bytes.size() / 400 + 16);
+  std::vector<int> indices;
+  indices.reserve(bytes.size() / 60);
   bool in_solid = false, solid_found = false;
   for (std::string_view s = word(); !s.empty(); s = word()) {
     if (s == "solid") {
@@ -236,28 +246,30 @@ std::optional<PolygonSoup> FastAsciiStl(std::string_view bytes) {
           std::array<double, 3> c;
           for (double& x : c)
             if (!Number(word(), &x) || !std::isfinite(x)) return std::nullopt;
-          corners.push_back(c);
+          if (indices.size() >= static_cast<std::size_t>(INT_MAX)) return std::nullopt;
+          indices.push_back(merger.Add(c));
           ++count;
         }
       }
+      const std::size_t done = static_cast<std::size_t>(p - bytes.data());
+      if (release && done - released >= kReleaseEvery) release(released = done);
     } else if (s == "endsolid") {
       in_solid = false;
       solid_found = true;
     }
   }
-  if (in_solid || !solid_found || corners.empty() ||
-      corners.size() / 3 > static_cast<std::size_t>(INT_MAX / 3))
-    return std::nullopt;
+  if (in_solid || !solid_found || indices.empty()) return std::nullopt;
   PolygonSoup soup;
   soup.format = "STL";
-  soup.indices = internal::MergeIdenticalPoints(corners, &soup.points);
-  const std::size_t n = corners.size() / 3;
+  soup.points = merger.TakePoints();
+  soup.indices = std::move(indices);
+  const std::size_t n = soup.indices.size() / 3;
   soup.starts.resize(n + 1);
   for (std::size_t f = 0; f <= n; ++f) soup.starts[f] = static_cast<int>(3 * f);
   return soup;
 }
 
-std::optional<PolygonSoup> FastStl(std::string_view bytes) {
+std::optional<PolygonSoup> FastStl(std::string_view bytes, const ReleaseFn& release) {
   // CGAL skips leading whitespace (std::isspace), reads 6 characters and takes the file for
   // ASCII when they are "solid" and a separator; the check skips " \t\r\n" only.
   std::size_t first = 0;
@@ -270,7 +282,7 @@ std::optional<PolygonSoup> FastStl(std::string_view bytes) {
   const bool binary_size =
       bytes.size() >= 84 && bytes.size() == 84 + 50ull * Load<std::uint32_t>(bytes.data() + 80);
   if (!solid) return binary_size && LittleEndianHost() ? FastBinaryStl(bytes) : std::nullopt;
-  if (!binary_size) return FastAsciiStl(bytes);
+  if (!binary_size) return FastAsciiStl(bytes, release);
   // "solid" and the size of a binary file: CGAL tries ASCII first, which finds nothing when
   // neither word is in the file; then it reads the binary.
   if (bytes.find("facet") != std::string_view::npos ||
@@ -414,10 +426,11 @@ std::optional<PolygonSoup> FastPly(std::string_view bytes) {
 
 namespace internal {
 
-std::optional<PolygonSoup> ReadPolygonSoupFast(std::string_view bytes, const std::string& format) {
+std::optional<PolygonSoup> ReadPolygonSoupFast(std::string_view bytes, const std::string& format,
+                                               const ReleaseFn& release) {
   if (format == "OFF") return FastOff(bytes);
   if (format == "OBJ") return FastObj(bytes);
-  if (format == "STL") return FastStl(bytes);
+  if (format == "STL") return FastStl(bytes, release);
   if (format == "PLY") return FastPly(bytes);
   return std::nullopt;
 }
