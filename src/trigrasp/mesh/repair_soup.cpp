@@ -271,12 +271,7 @@ CleanTriangles RepairTrianglesOf(CleanTriangles in) {
   const int nf = static_cast<int>(F.rows());
 
   internal::EdgeTable edges = internal::BuildEdgeTable(F, nv);
-  if (edges.non_manifold > 0)
-    throw InputError(std::to_string(edges.non_manifold) +
-                     " non-manifold edge(s) (shared by more than two faces), e.g. the edge "
-                     "between vertices " +
-                     std::to_string(edges.example.first) + " and " +
-                     std::to_string(edges.example.second));
+  internal::RefuseNonManifoldEdges(edges);
   diagnostics.non_manifold_vertices = internal::CountNonManifoldVertices(F, edges, nv);
 
   // Inconsistent orientation or non-manifold vertices: let CGAL orient the soup. It keeps the

@@ -47,12 +47,7 @@ TriangleMesh::TriangleMesh(CleanTriangles clean)
     if (internal::IsDegenerateFace(V, F, f))
       throw InputError("face " + std::to_string(f) + " is degenerate (RepairTriangles drops it)");
   const internal::EdgeTable edges = internal::BuildEdgeTable(F, static_cast<int>(V.rows()));
-  if (edges.non_manifold > 0)
-    throw InputError(std::to_string(edges.non_manifold) +
-                     " non-manifold edge(s) (shared by more than two faces), e.g. the edge "
-                     "between vertices " +
-                     std::to_string(edges.example.first) + " and " +
-                     std::to_string(edges.example.second));
+  internal::RefuseNonManifoldEdges(edges);
   if (!edges.consistent)
     throw InputError("the faces are not consistently oriented (RepairTriangles orients them)");
   diagnostics_.boundary_edges = edges.boundary;

@@ -3,10 +3,11 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 
 #include "trigrasp/error.h"
+#include "trigrasp/format_number.h"
+#include "trigrasp/mesh/internal/edge_table.h"
 
 namespace trigrasp::internal {
 namespace {
@@ -14,13 +15,6 @@ namespace {
 // A face is degenerate when twice its area is below this fraction of its longest edge squared,
 // i.e. its height over the longest edge is below 1e-12 of that edge.
 constexpr double kDegenerateRelativeHeight = 1e-12;
-
-std::string FormatDouble(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
 
 }  // namespace
 
@@ -35,7 +29,7 @@ void ValidateTriangleArrays(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite(V(v, k)))
         throw InputError("vertex " + std::to_string(v) + " has a non-finite coordinate (" +
-                         FormatDouble(V(v, k)) + ")");
+                         FormatFull(V(v, k)) + ")");
   for (int f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k)
       if (F(f, k) < 0 || F(f, k) >= nv)
@@ -51,6 +45,15 @@ bool IsDegenerateFace(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int 
     longest2 = std::max(longest2, (V.row(F(f, (e + 1) % 3)) - V.row(F(f, e))).squaredNorm());
   const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
   return !((b - a).cross(c - a).norm() > kDegenerateRelativeHeight * longest2);
+}
+
+void RefuseNonManifoldEdges(const EdgeTable& edges) {
+  if (edges.non_manifold == 0) return;
+  throw InputError(std::to_string(edges.non_manifold) +
+                   " non-manifold edge(s) (shared by more than two faces), e.g. the edge "
+                   "between vertices " +
+                   std::to_string(edges.example.first) + " and " +
+                   std::to_string(edges.example.second));
 }
 
 double SignedVolume(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {

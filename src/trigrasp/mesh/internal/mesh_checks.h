@@ -16,6 +16,12 @@ void ValidateTriangleArrays(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F
 // so it has no reliable normal (and a contact on it no friction cone).
 bool IsDegenerateFace(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int f);
 
+struct EdgeTable;
+
+// Throws InputError "N non-manifold edge(s) (shared by more than two faces), e.g. the edge
+// between vertices A and B" when the table has such edges.
+void RefuseNonManifoldEdges(const EdgeTable& edges);
+
 // The volume the faces enclose, signed (positive when they face outward), from signed tetrahedra
 // on the mean of the vertices.
 double SignedVolume(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);

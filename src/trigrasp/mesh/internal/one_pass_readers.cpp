@@ -85,6 +85,25 @@ class Text {
   const char* end_;
 };
 
+// nf lines "k i1 .. ik" (3 <= k <= max_corners, each index in [0, nv)), then only whitespace:
+// the faces of ASCII OFF and ASCII PLY.
+bool ReadFaceLines(Text& t, long long nf, long long nv, long long max_corners, PolygonSoup* soup) {
+  soup->starts.reserve(static_cast<std::size_t>(nf) + 1);
+  soup->indices.reserve(3 * static_cast<std::size_t>(nf));
+  for (long long f = 0; f < nf; ++f) {
+    long long k = 0;
+    if (!t.Int(&k) || k < 3 || k > max_corners) return false;
+    for (long long i = 0; i < k; ++i) {
+      long long index = 0;
+      if (!t.Int(&index) || index < 0 || index >= nv) return false;
+      soup->indices.push_back(static_cast<int>(index));
+    }
+    if (!t.EndOfLine()) return false;
+    soup->starts.push_back(static_cast<int>(soup->indices.size()));
+  }
+  return t.OnlyWhitespaceLeft();
+}
+
 // ASCII OFF: "OFF", then "nv nf ne", nv lines of 3 coordinates, nf lines "k i1 .. ik".
 std::optional<PolygonSoup> FastOff(std::string_view bytes) {
   Text t(bytes);
@@ -101,20 +120,7 @@ std::optional<PolygonSoup> FastOff(std::string_view bytes) {
   for (auto& p : soup.points)
     if (!t.Finite(&p[0]) || !t.Finite(&p[1]) || !t.Finite(&p[2]) || !t.EndOfLine())
       return std::nullopt;
-  soup.starts.reserve(static_cast<std::size_t>(nf) + 1);
-  soup.indices.reserve(3 * static_cast<std::size_t>(nf));
-  for (long long f = 0; f < nf; ++f) {
-    long long k = 0;
-    if (!t.Int(&k) || k < 3 || k > nv) return std::nullopt;
-    for (long long i = 0; i < k; ++i) {
-      long long index = 0;
-      if (!t.Int(&index) || index < 0 || index >= nv) return std::nullopt;
-      soup.indices.push_back(static_cast<int>(index));
-    }
-    if (!t.EndOfLine()) return std::nullopt;
-    soup.starts.push_back(static_cast<int>(soup.indices.size()));
-  }
-  if (!t.OnlyWhitespaceLeft()) return std::nullopt;
+  if (!ReadFaceLines(t, nf, nv, nv, &soup)) return std::nullopt;
   return soup;
 }
 
@@ -380,18 +386,7 @@ std::optional<PolygonSoup> FastPly(std::string_view bytes) {
           return std::nullopt;
       if (!t.EndOfLine()) return std::nullopt;
     }
-    for (long long f = 0; f < nf; ++f) {
-      long long k = 0;
-      if (!t.Int(&k) || k < 3 || k > 255) return std::nullopt;
-      for (long long i = 0; i < k; ++i) {
-        long long index = 0;
-        if (!t.Int(&index) || index < 0 || index >= nv) return std::nullopt;
-        soup.indices.push_back(static_cast<int>(index));
-      }
-      if (!t.EndOfLine()) return std::nullopt;
-      soup.starts.push_back(static_cast<int>(soup.indices.size()));
-    }
-    if (!t.OnlyWhitespaceLeft()) return std::nullopt;
+    if (!ReadFaceLines(t, nf, nv, 255, &soup)) return std::nullopt;
     return soup;
   }
   if (!LittleEndianHost()) return std::nullopt;
