@@ -202,6 +202,25 @@ TEST_F(CliQuality, MalformedLinesGetAnErrorAndTheBatchGoesOn) {
   EXPECT_TRUE(run.err.empty()) << run.err;
 }
 
+// Invalid UTF-8, a NUL byte and an overlong line are bad lines like any other: the batch goes
+// on (a message quoting an invalid byte once ended it with no output at all).
+TEST_F(CliQuality, BadBytesAndOverlongLinesCostOnlyTheirLine) {
+  const std::string input = std::string("{\"wrenches\":[[\xff]]}\n") +                      // 1
+                            std::string("{\"wrenches\":[[1,\0,0]]}\n", 23) +                // 2
+                            "{\"wrenches\": [" + std::string((1 << 24) + 10, ' ') + "\n" +  // 3
+                            kCrossPolytope + "\n";                                          // 4
+  const CliRun run = RunQuality("--evaluator qhull -", input);
+  EXPECT_EQ(run.code, 1);
+  ASSERT_EQ(run.lines.size(), 4u) << run.err;
+  std::vector<json> out;
+  for (const std::string& l : run.lines) out.push_back(json::parse(l));
+  EXPECT_THAT(out[0]["error"].get<std::string>(), HasSubstr("line 1: invalid JSON"));
+  EXPECT_THAT(out[1]["error"].get<std::string>(), HasSubstr("line 2: invalid JSON"));
+  EXPECT_EQ(out[2]["error"], "line 3: longer than 16777216 bytes");
+  EXPECT_NEAR(out[3]["q"].get<double>(), 1.0 / std::sqrt(6.0), 1e-14);
+  EXPECT_TRUE(run.err.empty()) << run.err;
+}
+
 TEST_F(CliQuality, ExitCodes) {
   EXPECT_EQ(RunQuality("--evaluator qhull", std::string(kCrossPolytope) + "\n").code, 0);
   EXPECT_EQ(RunQuality("--evaluator qhull", "").code, 0);

@@ -183,6 +183,30 @@ json Evaluate(const json& line, const Settings& settings) {
   return out;
 }
 
+// A line of a batch is at most this long; a longer one is one bad line, skipped unread.
+constexpr std::size_t kMaxLineBytes = std::size_t{1} << 24;
+
+enum class LineRead { kLine, kTooLong, kEnd };
+
+// The next line (without its '\n') into *text, reading no more than kMaxLineBytes of it.
+LineRead ReadLine(std::istream& in, std::string* text) {
+  text->clear();
+  std::streambuf* buffer = in.rdbuf();
+  bool any = false, too_long = false;
+  for (int c = buffer->sbumpc(); c != std::char_traits<char>::eof(); c = buffer->sbumpc()) {
+    any = true;
+    if (c == '\n') return too_long ? LineRead::kTooLong : LineRead::kLine;
+    if (text->size() < kMaxLineBytes) {
+      text->push_back(static_cast<char>(c));
+    } else {
+      too_long = true;
+    }
+  }
+  in.setstate(std::ios::eofbit);
+  if (!any) return LineRead::kEnd;
+  return too_long ? LineRead::kTooLong : LineRead::kLine;
+}
+
 int RunQuality(const std::vector<std::string>& argv) {
   const Args args(argv, {"--mesh", "--metric", "--evaluator", "--mu", "--cone-edges"}, {});
   if (args.help()) {
@@ -221,18 +245,27 @@ int RunQuality(const std::vector<std::string>& argv) {
   }
   bool failed = false;
   std::string text;
-  for (long number = 1; std::getline(*in, text); ++number) {
-    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
+  for (long number = 1;; ++number) {
+    const LineRead read = ReadLine(*in, &text);
+    if (read == LineRead::kEnd) break;
     json out;
-    try {
-      out = Evaluate(json::parse(text), settings);
-    } catch (const json::parse_error& e) {
-      out = {{"error", "line " + std::to_string(number) + ": invalid JSON: " + e.what()}};
-    } catch (const std::exception& e) {
-      out = {{"error", "line " + std::to_string(number) + ": " + e.what()}};
+    if (read == LineRead::kTooLong) {
+      out = {{"error", "line " + std::to_string(number) + ": longer than " +
+                           std::to_string(kMaxLineBytes) + " bytes"}};
+    } else if (text.find_first_not_of(" \t\r") == std::string::npos) {
+      continue;
+    } else {
+      try {
+        out = Evaluate(json::parse(text), settings);
+      } catch (const json::parse_error& e) {
+        out = {{"error", "line " + std::to_string(number) + ": invalid JSON: " + e.what()}};
+      } catch (const std::exception& e) {
+        out = {{"error", "line " + std::to_string(number) + ": " + e.what()}};
+      }
     }
     failed = failed || out.contains("error");
-    std::cout << out.dump() << "\n";
+    // A message may quote the line's bytes: invalid UTF-8 in it is replaced, not fatal.
+    std::cout << out.dump(-1, ' ', false, json::error_handler_t::replace) << "\n";
   }
   if (in->bad()) throw InputError(path + ": read error");
   std::cout.flush();
