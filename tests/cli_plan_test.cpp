@@ -122,6 +122,27 @@ TEST(CliPlan, SyntaxErrorsNameTheFlagAndTheText) {
   }
 }
 
+// A flag given twice is refused (the last once won silently), and seeds that would pass the
+// largest 64-bit number are refused (they once wrapped to 0).
+TEST(CliPlan, RepeatedFlagsAndWrappingSeedsAreRefused) {
+  const std::string dir = TempDir();
+  auto run = RunTrigrasp(dir, "plan '" + kCube + "' --mu 1 --mu 2");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err, "trigrasp: error: --mu: given twice ('1', then '2')\n");
+  run = RunTrigrasp(dir, "sample '" + kCube + "' --evaluations 10 --curve --curve");
+  EXPECT_EQ(run.err, "trigrasp: error: --curve: given twice\n");
+  run = RunTrigrasp(dir, "plan '" + kCube + "' --seed 18446744073709551615 --episodes 3");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err,
+            "trigrasp: error: --seed 18446744073709551615 --episodes 3: the seeds would pass "
+            "18446744073709551615\n");
+  EXPECT_EQ(RunTrigrasp(dir, "plan '" + kCube +
+                                 "' --seed 18446744073709551614 --episodes 2 --K 5 "
+                                 "--restarts 1")
+                .exit_code,
+            0);
+}
+
 TEST(CliPlan, HelpListsTheFlagsOfEachCommand) {
   const CliRun plan = RunTrigrasp(TempDir(), "plan --help");
   EXPECT_EQ(plan.exit_code, 0);

@@ -149,7 +149,13 @@ TEST(PlanCloudCli, ALibraryMessageGetsTheFlagOfItsField) {
     std::string args, err;
   } cases[] = {
       {"--points 0", "--points: points must be at least 1, got 0"},
-      {"--noise -0.5", "--noise: noise must be finite and >= 0, got -0.5"},
+      {"--noise -0.5",
+       "--noise: noise must be in [0, 10] (times the bounding-box diagonal), got -0.5"},
+      // 1e40 once aborted inside PCL, 1e20 gave another cause.
+      {"--noise 1e40",
+       "--noise: noise must be in [0, 10] (times the bounding-box diagonal), got 1e+40"},
+      {"--noise 1e20",
+       "--noise: noise must be in [0, 10] (times the bounding-box diagonal), got 1e+20"},
       {"--k 2", "--k: k must be at least 3 (a plane through the neighbours), got 2"},
       {"--radius -1", "--radius: radius must be finite and >= 0 (0: the k nearest points), got -1"},
       {"--orient-k 0", "--orient-k: orient_k must be at least 1, got 0"},

@@ -148,8 +148,11 @@ bool CloudSampling::IsValid(std::string* error) const {
     return false;
   };
   if (points < 1) return fail("points must be at least 1, got " + std::to_string(points));
-  if (!std::isfinite(noise) || noise < 0.0) {
-    return fail("noise must be finite and >= 0, got " + FormatShortest(noise));
+  // Beyond ten times the object's size the cloud is no longer of the object (and coordinates
+  // of 1e40 once reached an assertion inside PCL).
+  if (!std::isfinite(noise) || noise < 0.0 || noise > kMaxNoise) {
+    return fail("noise must be in [0, " + std::to_string(static_cast<int>(kMaxNoise)) +
+                "] (times the bounding-box diagonal), got " + FormatShortest(noise));
   }
   return true;
 }

@@ -36,8 +36,10 @@ struct CloudSampling {
   int points = 10000;
   double noise = 0.0;
 
+  static constexpr double kMaxNoise = 10.0;
+
   // False, with the reason naming the field ("points must be at least 1, got 0"), unless
-  // points >= 1 and noise is finite and >= 0.
+  // points >= 1 and noise is in [0, kMaxNoise].
   bool IsValid(std::string* error) const;
 };
 

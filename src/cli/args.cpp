@@ -28,12 +28,16 @@ Args::Args(const std::vector<std::string>& args, const std::set<std::string>& va
       }
       if (flag == "--help" || switches.count(flag)) {
         if (has_inline) throw InputError(flag + ": takes no value");
-        switches_given_.insert(flag);
+        if (!switches_given_.insert(flag).second && flag != "--help")
+          throw InputError(flag + ": given twice");
       } else if (value_flags.count(flag)) {
         if (!has_inline) {
           if (i + 1 >= args.size()) throw InputError(flag + ": missing value");
           value = args[++i];
         }
+        // The last of two would win silently; which one was meant is the user's to say.
+        if (const auto it = values_.find(flag); it != values_.end())
+          throw InputError(flag + ": given twice ('" + it->second + "', then '" + value + "')");
         values_[flag] = value;
       } else {
         throw InputError("unknown option " + flag + " (see --help)");

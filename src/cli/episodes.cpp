@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -182,6 +183,12 @@ int RunEpisodes(const EpisodeBatch& batch,
                 const std::function<nlohmann::json(std::uint64_t seed)>& run_episode) {
   if (batch.episodes < 1) {
     throw InputError("--episodes: must be at least 1, got " + std::to_string(batch.episodes));
+  }
+  if (batch.first_seed >
+      std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(batch.episodes - 1)) {
+    throw InputError("--seed " + std::to_string(batch.first_seed) + " --episodes " +
+                     std::to_string(batch.episodes) + ": the seeds would pass " +
+                     std::to_string(std::numeric_limits<std::uint64_t>::max()));
   }
   const bool to_stdout = batch.out_path.empty() || batch.out_path == "-";
   const std::string out_path = to_stdout ? batch.out_path : ResolveOutputPath(batch.out_path);
