@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli_run.h"
 
@@ -30,6 +31,44 @@ const char* kCube =
     "OFF\n8 6 0\n"
     "-1 -1 -1\n1 -1 -1\n-1 1 -1\n1 1 -1\n-1 -1 1\n1 -1 1\n-1 1 1\n1 1 1\n"
     "4 0 2 3 1\n4 4 5 7 6\n4 0 1 5 4\n4 2 6 7 3\n4 0 4 6 2\n4 1 3 7 5\n";
+
+// The cube scaled by 10^e: lengths scale, area and volume too while they fit in a double, and
+// beyond that they are null and named in out_of_range (they were null or NaN with no word, and
+// the mesh was refused as degenerate from 1e200 and below 1e-100).
+TEST(CliInfo, ScaledMeshesSayWhatIsOutOfRange) {
+  const std::string dir = TempDir();
+  struct Case {
+    const char* scale;
+    double factor;
+    std::vector<std::string> out_of_range;
+  } cases[] = {{"1e-300", 1e-300, {"area", "volume"}},
+               {"1e-120", 1e-120, {"volume"}},
+               {"1e100", 1e100, {}},
+               {"1e120", 1e120, {"volume"}},
+               {"1e200", 1e200, {"area", "volume"}}};
+  for (const Case& c : cases) {
+    std::string text = "OFF\n8 6 0\n";
+    for (int v = 0; v < 8; ++v)
+      for (int k = 0; k < 3; ++k)
+        text += std::string((v >> k) & 1 ? "" : "-") + "1" + std::string(c.scale).substr(1) +
+                (k < 2 ? " " : "\n");
+    text += "4 0 2 3 1\n4 4 5 7 6\n4 0 1 5 4\n4 2 6 7 3\n4 0 4 6 2\n4 1 3 7 5\n";
+    const std::string path = dir + "/cube" + c.scale + ".off";
+    std::ofstream(path) << text;
+    const CliRun run = Trigrasp(dir, "info '" + path + "'");
+    ASSERT_EQ(run.exit_code, 0) << c.scale << ": " << run.err;
+    const nlohmann::json j = nlohmann::json::parse(run.out);
+    EXPECT_NEAR(j["max_radius"].get<double>() / c.factor, std::sqrt(3.0), 1e-12) << c.scale;
+    EXPECT_NEAR(j["bbox"]["max"][0].get<double>() / c.factor, 1.0, 1e-15);
+    if (c.out_of_range.empty()) {
+      EXPECT_FALSE(j.contains("out_of_range"));
+      EXPECT_NEAR(j["area"].get<double>() / (c.factor * c.factor), 24.0, 1e-9);
+    } else {
+      EXPECT_EQ(j["out_of_range"].get<std::vector<std::string>>(), c.out_of_range) << c.scale;
+      for (const std::string& name : c.out_of_range) EXPECT_TRUE(j[name].is_null());
+    }
+  }
+}
 
 TEST(CliInfo, PrintsTheMeshAsJson) {
   const std::string dir = TempDir();

@@ -1,4 +1,5 @@
 // `trigrasp info MESH`: what the mesh core sees in a mesh file, as one JSON object.
+#include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -26,6 +27,9 @@ degenerate faces dropped, faces oriented consistently and outward) and prints on
   non_manifold_vertices   vertices whose faces form several fans (split apart)
   degenerate_faces        zero-area faces dropped
   area, volume            surface area; enclosed volume (null when the mesh is open)
+  out_of_range            present when area or volume is beyond double's range (a mesh
+                          with coordinates beyond about 1e154 or below 1e-154): the
+                          names of those fields, which are then null
   center_of_mass          volume centroid when closed, area centroid otherwise
   max_radius              largest vertex distance from center_of_mass
   bbox                    {"min": [x, y, z], "max": [x, y, z]}
@@ -58,12 +62,21 @@ int RunInfo(const std::vector<std::string>& raw_args) {
   out["non_manifold_edges"] = 0;
   out["non_manifold_vertices"] = d.non_manifold_vertices;
   out["degenerate_faces"] = d.degenerate_faces_dropped;
-  out["area"] = mesh.area();
-  out["volume"] = mesh.volume() ? nlohmann::ordered_json(*mesh.volume()) : nullptr;
+  // A mesh with coordinates near the ends of double's range is planned on (Q is scale-free), but
+  // its area and volume may not be representable: say so rather than print 0 or infinity.
+  std::vector<std::string> out_of_range;
+  const auto value = [&](const char* name, double x) -> nlohmann::ordered_json {
+    if (std::isfinite(x) && x != 0.0) return x;
+    out_of_range.push_back(name);
+    return nullptr;
+  };
+  out["area"] = value("area", mesh.area());
+  out["volume"] = mesh.volume() ? value("volume", *mesh.volume()) : nullptr;
   out["center_of_mass"] = Vec(mesh.center_of_mass());
   out["max_radius"] = mesh.max_radius();
   out["bbox"] = {{"min", Vec(mesh.bbox_min())}, {"max", Vec(mesh.bbox_max())}};
 
+  if (!out_of_range.empty()) out["out_of_range"] = out_of_range;
   if (input.patches_path) out["patches"] = input.patches.size();
   std::cout << out.dump(2) << "\n";
   return 0;

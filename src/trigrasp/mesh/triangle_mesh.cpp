@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "trigrasp/error.h"
+#include "trigrasp/format_number.h"
 #include "trigrasp/mesh/internal/edge_table.h"
 #include "trigrasp/mesh/internal/mesh_checks.h"
 #include "trigrasp/mesh/repair_soup.h"
@@ -20,10 +21,9 @@ namespace {
 // nothing (e.g. two coincident sheets); its centre of mass falls back to the area centroid.
 constexpr double kZeroVolumeRelative = 1e-12;
 
-Eigen::Vector3d FaceCross(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int f) {
-  const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-  return (b - a).cross(c - a);
-}
+// Coordinates within 2^+-100 keep every area and volume in double's range, and are used as they
+// are; beyond, the mesh is derived at a power-of-two scale.
+constexpr int kScaleFreeExponent = 100;
 
 }  // namespace
 
@@ -57,69 +57,98 @@ TriangleMesh::TriangleMesh(CleanTriangles clean)
     throw InputError("the closed mesh faces inward (RepairTriangles turns it outward)");
   Eigen::MatrixX3i adj = edges.neighbours;
 
-  // Normals, areas, CDF.
+  // Every quantity is derived from Vs = V 2^-k, with k = 0 unless the coordinates are so large or
+  // small that areas or volumes would leave double's range. A power of two scales every
+  // operation exactly, so the results are those of V itself, bit for bit, scaled back at the end.
+  const int K = internal::CoordinateExponent(V);
+  const int k = K < -kScaleFreeExponent || K > kScaleFreeExponent ? K : 0;
+  Eigen::MatrixX3d scaled;
+  if (k != 0) scaled = internal::ScaledByPowerOfTwo(V, k);
+  const Eigen::MatrixX3d& Vs = k != 0 ? scaled : V;
+
+  // Normals, areas, CDF. Each face's cross product is taken at its own scale (EdgesOfFace): a
+  // face small next to the mesh's largest coordinate keeps its normal.
   Eigen::MatrixX3d N(nf, 3);
-  Eigen::VectorXd A(nf);
+  Eigen::VectorXd A(nf);  // in units of 2^(2k)
   for (int f = 0; f < nf; ++f) {
-    const Eigen::Vector3d cross = FaceCross(V, F, f);
+    const internal::FaceEdges e = internal::EdgesOfFace(V, F, f);
+    const Eigen::Vector3d cross = e.ab.cross(e.ac);
     const double norm = cross.norm();
-    A(f) = 0.5 * norm;
+    A(f) = e.scale == k ? 0.5 * norm : std::ldexp(0.5 * norm, 2 * (e.scale - k));
     N.row(f) = cross / norm;
   }
-  area_ = A.sum();
+  const double area = A.sum();
   Eigen::VectorXd cdf(nf);
   double running = 0.0;
   for (int f = 0; f < nf; ++f) {
     running += A(f);
-    cdf(f) = running / area_;
+    cdf(f) = running / area;
   }
   cdf(nf - 1) = 1.0;
   guide_.resize(nf);
-  for (int k = 0, f = 0; k < nf; ++k) {
-    const double u = static_cast<double>(k) / nf;
+  for (int i = 0, f = 0; i < nf; ++i) {
+    const double u = static_cast<double>(i) / nf;
     while (f < nf - 1 && cdf(f) <= u) ++f;
-    guide_[k] = f;
+    guide_[i] = f;
   }
 
   // Bounding box and radius over the vertices the faces use (unreferenced vertices are not part
   // of the object).
   std::vector<char> used(V.rows(), 0);
   for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) used[F(f, k)] = 1;
-  bbox_min_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  bbox_max_ = -bbox_min_;
-  for (int v = 0; v < V.rows(); ++v) {
+    for (int c = 0; c < 3; ++c) used[F(f, c)] = 1;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (int v = 0; v < Vs.rows(); ++v) {
     if (!used[v]) continue;
-    bbox_min_ = bbox_min_.cwiseMin(V.row(v).transpose());
-    bbox_max_ = bbox_max_.cwiseMax(V.row(v).transpose());
+    lo = lo.cwiseMin(Vs.row(v).transpose());
+    hi = hi.cwiseMax(Vs.row(v).transpose());
   }
-  const Eigen::Vector3d ref = 0.5 * (bbox_min_ + bbox_max_);
+  const Eigen::Vector3d ref = 0.5 * (lo + hi);
 
   // Area centroid, and for a closed mesh the volume centroid by the divergence theorem (signed
   // tetrahedra from a reference point inside the box, which keeps the sums well conditioned).
   Eigen::Vector3d area_centroid = Eigen::Vector3d::Zero();
   for (int f = 0; f < nf; ++f)
-    area_centroid += A(f) * (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).transpose() / 3.0;
-  area_centroid /= area_;
-  com_ = area_centroid;
+    area_centroid += A(f) * (Vs.row(F(f, 0)) + Vs.row(F(f, 1)) + Vs.row(F(f, 2))).transpose() / 3.0;
+  area_centroid /= area;
+  Eigen::Vector3d com = area_centroid;
   if (border_halfedges == 0) {
     double vol = 0.0;
     Eigen::Vector3d moment = Eigen::Vector3d::Zero();
     for (int f = 0; f < nf; ++f) {
-      const Eigen::Vector3d a = V.row(F(f, 0)).transpose() - ref,
-                            b = V.row(F(f, 1)).transpose() - ref,
-                            c = V.row(F(f, 2)).transpose() - ref;
+      const Eigen::Vector3d a = Vs.row(F(f, 0)).transpose() - ref,
+                            b = Vs.row(F(f, 1)).transpose() - ref,
+                            c = Vs.row(F(f, 2)).transpose() - ref;
       const double tet = a.dot(b.cross(c)) / 6.0;
       vol += tet;
       moment += tet * (a + b + c) / 4.0;
     }
-    volume_ = vol;
-    const double diag = (bbox_max_ - bbox_min_).norm();
-    if (std::abs(vol) > kZeroVolumeRelative * diag * diag * diag) com_ = ref + moment / vol;
+    volume_ = std::ldexp(vol, 3 * k);
+    const double diag = (hi - lo).norm();
+    if (std::abs(vol) > kZeroVolumeRelative * diag * diag * diag) com = ref + moment / vol;
   }
-  max_radius_ = 0.0;
-  for (int v = 0; v < V.rows(); ++v)
-    if (used[v]) max_radius_ = std::max(max_radius_, (V.row(v).transpose() - com_).norm());
+  double radius = 0.0;
+  for (int v = 0; v < Vs.rows(); ++v)
+    if (used[v]) radius = std::max(radius, (Vs.row(v).transpose() - com).norm());
+
+  // Back to the file's units. Lengths fit whenever the extent does; an area or a volume beyond
+  // double's range is infinite (and zero below it): face_areas() says so, area_cdf() is exact.
+  const auto unscale = [k](const Eigen::Vector3d& x) {
+    return Eigen::Vector3d(std::ldexp(x.x(), k), std::ldexp(x.y(), k), std::ldexp(x.z(), k));
+  };
+  bbox_min_ = unscale(lo);
+  bbox_max_ = unscale(hi);
+  com_ = unscale(com);
+  max_radius_ = std::ldexp(radius, k);
+  if (!std::isfinite(max_radius_) || !(bbox_max_ - bbox_min_).allFinite())
+    throw InputError(
+        "the mesh is larger than double's range: its extent overflows (coordinates "
+        "up to " +
+        FormatFull(V.cwiseAbs().maxCoeff()) + ")");
+  area_ = std::ldexp(area, 2 * k);
+  if (k != 0)
+    for (int f = 0; f < nf; ++f) A(f) = std::ldexp(A(f), 2 * k);
 
   V_ = std::move(V);
   F_ = std::move(F);

@@ -31,8 +31,8 @@ class TriangleMesh {
   // The mesh of triangles that are clean already (RepairPolygonSoup, RepairTriangles): it only
   // validates them and derives the rest (neighbours, normals, areas, centre of mass, radius).
   // Throws InputError when they are not clean: no faces, a non-finite coordinate, an index out
-  // of range, a degenerate face, a non-manifold edge, an inconsistent orientation or a closed
-  // mesh facing inward.
+  // of range, a degenerate face, a non-manifold edge, an inconsistent orientation, a closed
+  // mesh facing inward, or an extent beyond double's range.
   explicit TriangleMesh(CleanTriangles clean);
 
   int num_vertices() const { return static_cast<int>(V_.rows()); }
@@ -42,7 +42,9 @@ class TriangleMesh {
   const Eigen::MatrixX3i& faces() const { return F_; }
   // #F by 3 outward unit normals.
   const Eigen::MatrixX3d& face_normals() const { return N_; }
-  // #F face areas.
+  // #F face areas; infinite (or zero) where an area is beyond double's range, which only
+  // coordinates beyond about 2^+-510 reach. Everything else the mesh derives is computed at a
+  // power-of-two scale and is exact for any finite coordinates.
   const Eigen::VectorXd& face_areas() const { return A_; }
   // #F cumulative area fractions: area_cdf()(f) is the share of the area in faces 0..f; the last
   // entry is 1.
@@ -58,8 +60,9 @@ class TriangleMesh {
   const std::vector<int>& source_polygons() const { return source_polygons_; }
 
   bool closed() const { return diagnostics_.boundary_edges == 0; }
+  // Infinite or zero beyond double's range, as face_areas().
   double area() const { return area_; }
-  // Enclosed volume, for a closed mesh only.
+  // Enclosed volume, for a closed mesh only; infinite or zero beyond double's range.
   std::optional<double> volume() const { return volume_; }
   // Volume centroid of a closed mesh, area centroid of an open one.
   const Eigen::Vector3d& center_of_mass() const { return com_; }

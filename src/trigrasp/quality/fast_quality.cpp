@@ -154,7 +154,9 @@ namespace trigrasp {
 
 QualityResult FastQuality(const Wrenches& W, const QualityOptions& options) {
   internal::ValidateQualityInput(W, options);
-  return internal::FastQualityWithFacet(W, options, nullptr);
+  const internal::UnitScaled unit(W);
+  return unit.Restore(
+      internal::FastQualityWithFacet(unit.wrenches(), unit.Scale(options), nullptr));
 }
 
 }  // namespace trigrasp

@@ -128,6 +128,16 @@ Wrenches MinkowskiSum(const Wrenches& W, const QualityOptions& options) {
   return sum;
 }
 
+// Refuses more points than qhull can take in bounded memory: a full 6-D hull of N points in
+// general position has O(N^3) facets (512 random cone edges take 0.6 GB and 2.4 s, 1024 take
+// 3.6 GB).
+void CheckHullSize(const Wrenches& W, const QualityOptions& options) {
+  if (W.cols() <= options.max_hull_points) return;
+  throw InputError("the qhull reference takes at most max_hull_points = " +
+                   std::to_string(options.max_hull_points) + " wrenches, got " +
+                   std::to_string(W.cols()));
+}
+
 // QhullQuality without the input check.
 QualityResult HullQuality(const Wrenches& W) {
   QualityResult result;
@@ -204,15 +214,18 @@ int AffineRank(const Wrenches& W, double relative_tolerance) {
 }
 
 QualityResult QhullQuality(const Wrenches& W, const QualityOptions& options) {
-  (void)options;  // the columns are read as given, as L1 points, whatever options.metric says
+  // The columns are read as given, as L1 points, whatever options.metric says.
   internal::ValidateQualityInput(W, QualityOptions{});
-  return HullQuality(W);
+  CheckHullSize(W, options);
+  const internal::UnitScaled unit(W);
+  return unit.Restore(HullQuality(unit.wrenches()));
 }
 
 namespace internal {
 
 QualityResult ReferenceQuality(const Wrenches& W, const QualityOptions& options) {
   if (options.metric == Metric::kLinf) return HullQuality(MinkowskiSum(W, options));
+  CheckHullSize(W, options);
   return HullQuality(W);
 }
 

@@ -66,11 +66,13 @@ std::string QualityResult::BriefReport() const {
 
 QualityResult EvaluateQuality(const Wrenches& W, const QualityOptions& options) {
   internal::ValidateQualityInput(W, options);
+  const internal::UnitScaled unit(W);
   // The fast evaluator handles kLinf itself, through the support function of the sum.
   if (options.evaluator == Evaluator::kFast) {
-    return internal::FastQualityWithFacet(W, options, nullptr);
+    return unit.Restore(
+        internal::FastQualityWithFacet(unit.wrenches(), unit.Scale(options), nullptr));
   }
-  return internal::ReferenceQuality(W, options);
+  return unit.Restore(internal::ReferenceQuality(unit.wrenches(), unit.Scale(options)));
 }
 
 }  // namespace trigrasp

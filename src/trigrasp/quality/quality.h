@@ -9,6 +9,10 @@
 
 namespace trigrasp {
 
+// The most wrenches one evaluation takes: the fast evaluator's polytope packs vertex ids in 16
+// bits and stops at 400000 facets, which 600 contacts of 8 edges on a sphere nearly reach.
+inline constexpr long kMaxWrenches = 4096;
+
 enum class Metric {
   kL1,    // the paper's: the convex hull of all n m elementary wrenches
   kLinf,  // the Minkowski sum of the contacts' cones (m^n points)
@@ -34,6 +38,10 @@ struct QualityOptions {
   // refuse (InputError) when the Minkowski sum would have more points than this. qhull takes about
   // 2 minutes on the 8^4 = 4096 points of 4 contacts x 8 edges, so the default stops below.
   long max_linf_points = 2048;
+  // kL1 with the qhull reference (or a fast evaluation that fell back): refuse (InputError) more
+  // wrenches than this. A full 6-D hull of N points has O(N^3) facets; 512 points in general
+  // position take about 0.6 GB and 2.4 s, 1024 take 3.6 GB.
+  long max_hull_points = 512;
   // When finite, the evaluator may stop as soon as it has proved Q < cutoff; it then returns
   // below_cutoff = true and q is an upper bound (< cutoff), not the exact value. When Q >= cutoff
   // the result is exactly what it would be without a cutoff.
@@ -83,9 +91,16 @@ struct QualityResult {
 //   kLinf, group_size < 1:            "group_size must be at least 1, got G"
 //   kLinf, N % group_size != 0:       "the L-infinity metric needs whole contacts: N wrenches are
 //                                      not a multiple of group_size G"
+//   more than kMaxWrenches wrenches: "at most 4096 wrenches (e.g. 512 contacts of 8 cone edges),
+//                                      got N"
 //   kLinf, kQhull (or a fast evaluation that fell back), more than max_linf_points Minkowski
 //   points:                           "the L-infinity metric would enumerate M^n Minkowski points,
 //                                      more than max_linf_points = L"
+//   kL1, kQhull (or a fast evaluation that fell back), more than max_hull_points wrenches:
+//                                     "the qhull reference takes at most max_hull_points = P
+//                                      wrenches, got N"
+// Q is exact and scale-equivariant over the whole finite range: Q(s W) = s Q(W) to rounding for
+// any s that keeps W finite, exactly for a power of two (the input is scaled by one first).
 // and std::runtime_error with qhull's message if every qhull attempt fails (qhull_quality.h).
 QualityResult EvaluateQuality(const Wrenches& W, const QualityOptions& options = {});
 

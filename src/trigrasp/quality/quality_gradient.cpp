@@ -20,11 +20,9 @@ constexpr double kResidualTolerance = 1e-7;
 // kLinf: at most this many Minkowski points on one facet (the product of the contacts' ties).
 constexpr std::size_t kMaxFacetPoints = 4096;
 
-}  // namespace
-
-QualityGradient QualityGradientOf(const Wrenches& W, const QualityResult& result,
-                                  const QualityOptions& options) {
-  internal::ValidateQualityInput(W, options);
+// QualityGradientOf on validated wrenches whose largest entry is about 1.
+QualityGradient GradientOf(const Wrenches& W, const QualityResult& result,
+                           const QualityOptions& options) {
   QualityGradient g;
   g.dq_dw = Wrenches::Zero(6, W.cols());
   if (!result.has_facet) {
@@ -100,6 +98,16 @@ QualityGradient QualityGradientOf(const Wrenches& W, const QualityResult& result
   }
   g.valid = true;
   return g;
+}
+
+}  // namespace
+
+QualityGradient QualityGradientOf(const Wrenches& W, const QualityResult& result,
+                                  const QualityOptions& options) {
+  internal::ValidateQualityInput(W, options);
+  // dQ/dW is homogeneous of degree 0: the gradient of the scaled set is the gradient of W.
+  const internal::UnitScaled unit(W);
+  return GradientOf(unit.wrenches(), unit.Scale(result), options);
 }
 
 std::vector<Eigen::Vector3d> ContactPositionGradient(const Wrenches& W, const Wrenches& dq_dw,

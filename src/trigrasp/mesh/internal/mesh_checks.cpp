@@ -38,13 +38,44 @@ void ValidateTriangleArrays(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F
                          " vertices)");
 }
 
+FaceEdges EdgesOfFace(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int f) {
+  const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+  FaceEdges e{b - a, c - a, c - b, 0};
+  if (!(e.ab.allFinite() && e.ac.allFinite() && e.bc.allFinite())) {
+    // Coordinates of opposite signs beyond 8.9e307: the halves' differences are finite.
+    e = FaceEdges{0.5 * b - 0.5 * a, 0.5 * c - 0.5 * a, 0.5 * c - 0.5 * b, 1};
+  }
+  const double largest = std::max(
+      {e.ab.cwiseAbs().maxCoeff(), e.ac.cwiseAbs().maxCoeff(), e.bc.cwiseAbs().maxCoeff()});
+  int K = 0;
+  if (largest > 0.0) std::frexp(largest, &K);
+  if (K >= -200 && K <= 200) return e;
+  // In two halves: 2^-K alone overflows for subnormal edges.
+  const double first = std::ldexp(1.0, -K / 2), second = std::ldexp(1.0, K / 2 - K);
+  e.ab = e.ab * first * second;
+  e.ac = e.ac * first * second;
+  e.bc = e.bc * first * second;
+  e.scale += K;
+  return e;
+}
+
 bool IsDegenerateFace(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int f) {
   if (F(f, 0) == F(f, 1) || F(f, 1) == F(f, 2) || F(f, 2) == F(f, 0)) return true;
-  double longest2 = 0.0;
-  for (int e = 0; e < 3; ++e)
-    longest2 = std::max(longest2, (V.row(F(f, (e + 1) % 3)) - V.row(F(f, e))).squaredNorm());
-  const Eigen::Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-  return !((b - a).cross(c - a).norm() > kDegenerateRelativeHeight * longest2);
+  const FaceEdges e = EdgesOfFace(V, F, f);
+  const double longest2 = std::max({e.ab.squaredNorm(), e.bc.squaredNorm(), e.ac.squaredNorm()});
+  return !(e.ab.cross(e.ac).norm() > kDegenerateRelativeHeight * longest2);
+}
+
+int CoordinateExponent(const Eigen::MatrixX3d& V) {
+  const double largest = V.size() == 0 ? 0.0 : V.cwiseAbs().maxCoeff();
+  int K = 0;
+  if (largest > 0.0 && std::isfinite(largest)) std::frexp(largest, &K);
+  return K;
+}
+
+Eigen::MatrixX3d ScaledByPowerOfTwo(const Eigen::MatrixX3d& V, int K) {
+  // 2^-K is finite for every K of a finite double but the subnormal range: two halves there.
+  return (V * std::ldexp(1.0, -K / 2)) * std::ldexp(1.0, K / 2 - K);
 }
 
 void RefuseNonManifoldEdges(const EdgeTable& edges) {
@@ -56,7 +87,9 @@ void RefuseNonManifoldEdges(const EdgeTable& edges) {
                    std::to_string(edges.example.second));
 }
 
-double SignedVolume(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
+double SignedVolume(const Eigen::MatrixX3d& V_in, const Eigen::MatrixX3i& F) {
+  const int K = CoordinateExponent(V_in);
+  const Eigen::MatrixX3d V = ScaledByPowerOfTwo(V_in, K);
   const Eigen::Vector3d ref = V.colwise().mean();
   double vol = 0.0;
   for (int f = 0; f < F.rows(); ++f) {

@@ -9,6 +9,10 @@ namespace trigrasp::internal {
 
 void ValidateQualityInput(const Wrenches& W, const QualityOptions& options) {
   if (W.cols() == 0) throw InputError("no wrenches (N = 0)");
+  if (W.cols() > kMaxWrenches)
+    throw InputError("at most " + std::to_string(kMaxWrenches) +
+                     " wrenches (e.g. 512 contacts of 8 cone edges), got " +
+                     std::to_string(W.cols()));
   // 0 x is 0 unless x is infinite or NaN, so the sum is 0 exactly when every entry is finite;
   // unlike allFinite() this has no branch per entry.
   if (!((W.array() * 0.0).sum() == 0.0)) {
@@ -30,6 +34,35 @@ void ValidateQualityInput(const Wrenches& W, const QualityOptions& options) {
                      " wrenches are not a multiple of group_size " +
                      std::to_string(options.group_size));
   }
+}
+
+UnitScaled::UnitScaled(const Wrenches& W) : original_(W) {
+  const double largest = W.size() == 0 ? 0.0 : W.cwiseAbs().maxCoeff();
+  if (!(largest > 0.0) || !std::isfinite(largest)) return;  // all zero: nothing to scale
+  std::frexp(largest, &e_);                                 // largest = f 2^e with f in [0.5, 1)
+  // 2^-e is a finite double except for subnormal entries (e < -1021), scaled in two halves.
+  if (e_ < -1000) {
+    scaled_ = (W * std::ldexp(1.0, -e_ / 2)) * std::ldexp(1.0, -e_ + e_ / 2);
+  } else if (e_ != 0) {
+    scaled_ = W * std::ldexp(1.0, -e_);
+  }
+}
+
+QualityOptions UnitScaled::Scale(QualityOptions options) const {
+  options.cutoff = std::ldexp(options.cutoff, -e_);
+  return options;
+}
+
+QualityResult UnitScaled::Scale(QualityResult result) const {
+  result.q = std::ldexp(result.q, -e_);
+  result.facet_offset = std::ldexp(result.facet_offset, -e_);
+  return result;
+}
+
+QualityResult UnitScaled::Restore(QualityResult result) const {
+  result.q = std::ldexp(result.q, e_);
+  result.facet_offset = std::ldexp(result.facet_offset, e_);
+  return result;
 }
 
 }  // namespace trigrasp::internal

@@ -19,4 +19,27 @@ namespace trigrasp::internal {
 // Minkowski sum is enumerated (ReferenceQuality), the one place that needs it.
 void ValidateQualityInput(const Wrenches& W, const QualityOptions& options);
 
+// W scaled by the power of two 2^-e that brings its largest |entry| into [0.5, 1). Q is
+// positively homogeneous (Q(s W) = s Q(W)) and a power of two scales every double exactly, so
+// evaluating the scaled set and scaling back is exact and keeps the evaluators' squared norms
+// and tolerances in range for any finite input, from subnormal entries to 1.7e308.
+class UnitScaled {
+ public:
+  explicit UnitScaled(const Wrenches& W);
+  // The scaled wrenches (W itself when e = 0, without a copy).
+  const Wrenches& wrenches() const { return e_ == 0 ? original_ : scaled_; }
+  int exponent() const { return e_; }
+  // options with the cutoff in the scaled units.
+  QualityOptions Scale(QualityOptions options) const;
+  // A result of W as the result of the scaled wrenches (q and the facet offset times 2^-e), and
+  // back (times 2^e).
+  QualityResult Scale(QualityResult result) const;
+  QualityResult Restore(QualityResult result) const;
+
+ private:
+  const Wrenches& original_;
+  Wrenches scaled_;
+  int e_ = 0;
+};
+
 }  // namespace trigrasp::internal
