@@ -13,6 +13,8 @@
 namespace trigrasp {
 namespace {
 
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
 using testing_cli::CliRun;
 using testing_cli::RunTrigrasp;
 using testing_cli::TempDir;
@@ -52,14 +54,23 @@ const OptionCase kCases[] = {
      [] { return PlannerSays([](PlannerOptions& o) { o.restarts = 0; }); }},
     {"--threads -1", "--threads", "threads must be non-negative, got -1",
      [] { return PlannerSays([](PlannerOptions& o) { o.threads = -1; }); }},
-    {"--step 0", "--step", "initial_step must be positive and finite, got 0",
+    {"--step 0", "--step", "initial_step must be in (0, 1], got 0",
      [] { return PlannerSays([](PlannerOptions& o) { o.initial_step = o.max_step = 0; }); }},
-    {"--min-step -1", "--min-step", "min_step must be non-negative and finite, got -1",
+    {"--step 1e300", "--step", "initial_step must be in (0, 1], got 1.0000000000000001e+300",
+     [] { return PlannerSays([](PlannerOptions& o) { o.initial_step = o.max_step = 1e300; }); }},
+    {"--min-step -1", "--min-step", "min_step must be in [0, initial_step = 0.5], got -1",
      [] { return PlannerSays([](PlannerOptions& o) { o.min_step = -1; }); }},
-    {"--mu -1", "--mu", "mu must be finite and >= 0, got -1",
+    {"--min-step 1e300", "--min-step",
+     "min_step must be in [0, initial_step = 0.5], got 1.0000000000000001e+300",
+     [] { return PlannerSays([](PlannerOptions& o) { o.min_step = 1e300; }); }},
+    {"--mu -1", "--mu", "mu must be in [0, 100], got -1",
      [] { return ModelSays([](GraspModel& m) { m.mu = -1; }); }},
-    {"--cone-edges 2", "--cone-edges", "cone_edges must be at least 3, got 2",
+    {"--mu 1e300", "--mu", "mu must be in [0, 100], got 1.0000000000000001e+300",
+     [] { return ModelSays([](GraspModel& m) { m.mu = 1e300; }); }},
+    {"--cone-edges 2", "--cone-edges", "cone_edges must be in [3, 256], got 2",
      [] { return ModelSays([](GraspModel& m) { m.cone_edges = 2; }); }},
+    {"--cone-edges 1000000", "--cone-edges", "cone_edges must be in [3, 256], got 1000000",
+     [] { return ModelSays([](GraspModel& m) { m.cone_edges = 1000000; }); }},
     {"--torque-scale -1", "--torque-scale", "torque_scale must be finite and > 0, got -1",
      [] { return ModelSays([](GraspModel& m) { m.torque_scale = -1; }); }},
 };
@@ -74,6 +85,41 @@ TEST(CliPlan, ALibraryMessageGetsTheFlagOfItsField) {
     EXPECT_EQ(run.out, "");
     EXPECT_EQ(run.err, "trigrasp: error: " + std::string(c.flag) + ": " + c.message + "\n");
   }
+}
+
+// rho far from the object's size makes the torques rounding next to the forces (or the other
+// way round): refused, whether given as a number or as `unit` on a mesh in other units.
+TEST(CliPlan, TorqueScaleMustBeWithinAMillionOfTheObjectsSize) {
+  const std::string dir = TempDir();
+  for (const char* scale : {"1e-300", "4e-8", "5e4", "1e300"}) {  // the radius is 0.0433
+    const CliRun run =
+        RunTrigrasp(dir, "plan '" + kCube + "' --K 5 --restarts 1 --torque-scale " + scale);
+    EXPECT_EQ(run.exit_code, 2) << scale;
+    EXPECT_THAT(run.err, StartsWith("trigrasp: error: --torque-scale: rho = "));
+    EXPECT_THAT(run.err,
+                HasSubstr(" must be within 1e-6 to 1e6 times the object's largest radius "));
+  }
+  const CliRun ok = RunTrigrasp(dir, "plan '" + kCube + "' --K 5 --restarts 1 --torque-scale 1e-3");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+}
+
+// sample draws random grasps: the walker's options would be ignored, so they are refused.
+TEST(CliPlan, SampleRefusesTheWalkersOptions) {
+  const std::string dir = TempDir();
+  for (const char* flag :
+       {"--K 5", "--restarts 3", "--step 0.2", "--min-step 0.1", "--convergence literal",
+        "--step-scope episode", "--restart-start continue", "--finger-order 2"}) {
+    const CliRun run =
+        RunTrigrasp(dir, "sample '" + kCube + "' --evaluations 10 " + std::string(flag));
+    EXPECT_EQ(run.exit_code, 2) << flag;
+    const std::string name = std::string(flag).substr(0, std::string(flag).find(' '));
+    EXPECT_EQ(run.err, "trigrasp: error: " + name +
+                           ": does not apply to sample (it draws --evaluations random grasps and "
+                           "walks nowhere)\n");
+  }
+  EXPECT_EQ(RunTrigrasp(dir, "sample '" + kCube + "' --evaluations 10 --torque-origin bbox-min")
+                .exit_code,
+            0);
 }
 
 TEST(CliPlan, SampleEvaluationsAreTheLibrarysToCheck) {
@@ -147,7 +193,7 @@ TEST(CliPlan, HelpListsTheFlagsOfEachCommand) {
   const CliRun plan = RunTrigrasp(TempDir(), "plan --help");
   EXPECT_EQ(plan.exit_code, 0);
   EXPECT_THAT(plan.out, ::testing::HasSubstr("  --K N                random grasps that set the "
-                                             "threshold Thr (default 100)\n"));
+                                             "threshold Thr, at least 1 (default 100)\n"));
   EXPECT_THAT(plan.out, ::testing::HasSubstr("  --convergence C      rounds (default): until a "
                                              "whole round over the fingers\n"
                                              "                       improves nothing; literal: "

@@ -197,7 +197,7 @@ TEST_F(CliQuality, MalformedLinesGetAnErrorAndTheBatchGoesOn) {
   EXPECT_THAT(out[5]["error"].get<std::string>(), HasSubstr("line 6: contact 0: "));
   EXPECT_THAT(out[5]["error"].get<std::string>(), HasSubstr("12"));
   EXPECT_EQ(out[6]["error"], "line 7: contact 0: \"bary\": expected 2 numbers");
-  EXPECT_EQ(out[7]["error"], "line 8: mu must be finite and >= 0, got -1");
+  EXPECT_EQ(out[7]["error"], "line 8: mu must be in [0, 100], got -1");
   EXPECT_EQ(out[8], out[0]);
   EXPECT_TRUE(run.err.empty()) << run.err;
 }
@@ -245,7 +245,7 @@ TEST_F(CliQuality, ExitCodes) {
 
   const CliRun edges = RunQuality("--cone-edges 2", "");
   EXPECT_EQ(edges.code, 2);
-  EXPECT_EQ(edges.err, "trigrasp: error: cone_edges must be at least 3, got 2\n");
+  EXPECT_EQ(edges.err, "trigrasp: error: cone_edges must be in [3, 256], got 2\n");
 
   EXPECT_EQ(RunQuality("--help").code, 0);
 }

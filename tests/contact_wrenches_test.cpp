@@ -94,7 +94,7 @@ TEST(ContactWrenches, RejectsBadModelsAndContacts) {
   model = GraspModel{};
   model.cone_edges = 2;
   EXPECT_FALSE(model.IsValid(&why));
-  EXPECT_EQ(why, "cone_edges must be at least 3, got 2");
+  EXPECT_EQ(why, "cone_edges must be in [3, 256], got 2");
   model = GraspModel{};
   model.torque_origin.x() = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(model.IsValid(&why));

@@ -106,11 +106,11 @@ TEST(FrictionCone, WritesTheSameEdgesIntoABlock) {
 TEST(FrictionCone, RejectsBadArguments) {
   const Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
   EXPECT_THAT([&] { FrictionCone(n, -0.1, 8); },
-              ThrowsMessage<InputError>(HasSubstr("mu must be finite and >= 0, got -0.1")));
+              ThrowsMessage<InputError>(HasSubstr("mu must be in [0, 100], got -0.1")));
   EXPECT_THAT([&] { FrictionCone(n, std::nan(""), 8); },
-              ThrowsMessage<InputError>(HasSubstr("mu must be finite and >= 0, got nan")));
+              ThrowsMessage<InputError>(HasSubstr("mu must be in [0, 100], got nan")));
   EXPECT_THAT([&] { FrictionCone(n, 0.5, 2); },
-              ThrowsMessage<InputError>(HasSubstr("m must be at least 3, got 2")));
+              ThrowsMessage<InputError>(HasSubstr("m must be in [3, 256], got 2")));
   EXPECT_THAT([&] { FrictionCone(Eigen::Vector3d(0, 0, 2), 0.5, 8); },
               ThrowsMessage<InputError>(HasSubstr("normal must have unit length, got [0, 0, 2]")));
 }

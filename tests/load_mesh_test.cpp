@@ -403,6 +403,32 @@ TEST(LoadMesh, ExactErrorTextForEveryRefusalReason) {
        "cannot parse PLY file"},
       {"off_all_degenerate.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 0 0\n3 0 1 2\n",
        "no faces (all polygons are degenerate)"},
+      // Positions missing: every vertex read as the origin, every face "degenerate".
+      {"ply_no_xyz.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float a\nproperty float b\nproperty "
+       "float c\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 "
+       "0\n0 1 0\n3 0 1 2\n",
+       "cannot parse PLY: the vertex element has no property x"},
+      {"ply_no_z.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nelement "
+       "face 1\nproperty list uchar int vertex_indices\nend_header\n0 0\n1 0\n0 1\n3 0 1 2\n",
+       "cannot parse PLY: the vertex element has no property z"},
+      {"ply_no_vertex.ply",
+       "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\n"
+       "end_header\n3 0 1 2\n",
+       "cannot parse PLY: no vertex element"},
+      // The homogeneous and n-dimensional OFF variants: counts held against the numbers there
+      // are (a 30-byte file once allocated 2.3 GB).
+      {"off4_counts.off", "4OFF\n300000000 100000000 0\n0 0 0 1\n",
+       "cannot parse OFF: truncated: the header promises 300000000 vertices of 4 coordinates and "
+       "100000000 faces, the file has 7 numbers"},
+      {"offn_counts.off", "nOFF\n4\n300000000 100000000 0\n0 0 0 1\n",
+       "cannot parse OFF: truncated: the header promises 300000000 vertices of 4 coordinates and "
+       "100000000 faces, the file has 8 numbers"},
+      {"offn_dimension.off", "nOFF\n100000000\n3 1 0\n0 0 0 1\n",
+       "cannot parse OFF: truncated: the header promises 3 vertices of 100000000 coordinates and 1 "
+       "faces, the file has 8 numbers"},
+      {"off4n_no_dimension.off", "4nOFF\n", "cannot parse OFF: expected the dimension after 4nOFF"},
   };
   for (const auto& [name, bytes, reason] : cases) ExpectError(Write(dir, name, bytes), reason);
 }

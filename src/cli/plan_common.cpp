@@ -8,6 +8,7 @@
 
 #include "cli/episodes.h"
 #include "trigrasp/error.h"
+#include "trigrasp/format_number.h"
 
 namespace trigrasp::cli {
 namespace {
@@ -17,15 +18,26 @@ bool IsTorqueScaleName(const std::string& spec) {
   return spec == "max_radius" || spec == "mean_radius" || spec == "unit";
 }
 
+// rho, within kTorqueScaleRange of the object's largest radius either way: beyond it the torques
+// are rounding next to the forces (or the forces next to the torques), and Q says nothing.
+constexpr double kTorqueScaleRange = 1e6;
+
 double TorqueScale(const Eigen::MatrixX3d& points, const Eigen::Vector3d& c, double max_radius,
                    const PlanSetup& setup) {
-  if (setup.torque_scale_number) return *setup.torque_scale_number;
-  if (setup.torque_scale == "unit") return 1.0;
-  if (setup.torque_scale == "mean_radius") {
-    if (points.rows() == 0) return 1.0;
-    return (points.rowwise() - c.transpose()).rowwise().norm().mean();
+  double rho = max_radius;
+  if (setup.torque_scale_number) {
+    rho = *setup.torque_scale_number;
+  } else if (setup.torque_scale == "unit") {
+    rho = 1.0;
+  } else if (setup.torque_scale == "mean_radius" && points.rows() > 0) {
+    rho = (points.rowwise() - c.transpose()).rowwise().norm().mean();
   }
-  return max_radius;
+  if (!(rho >= max_radius / kTorqueScaleRange && rho <= max_radius * kTorqueScaleRange)) {
+    throw InputError("--torque-scale: rho = " + FormatFull(rho) +
+                     " must be within 1e-6 to 1e6 times the object's largest radius " +
+                     FormatFull(max_radius));
+  }
+  return rho;
 }
 
 // --finger-order: "random" (empty), or the fingers 1..n in a fixed order, as 0-based indices.
@@ -60,7 +72,8 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
   PlanSetup& s = *setup;
   PlannerOptions& o = setup->options;
   const bool sample = command == PlanCommand::kSample;
-  // The walker's own flags: accepted by sample (its K phase is the planner's), not listed there.
+  // The walker's own flags: not listed by sample, and refused there (it draws random grasps and
+  // walks nowhere), since a run that silently ignored them would not be the run asked for.
   auto walker = [&](const char* help) { return sample ? std::string() : std::string(help); };
   std::vector<Flag> flags;
   if (sample) {
@@ -74,27 +87,27 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
       {"--fingers",
        "N",
        {"fingers"},
-       "contacts n (default 4)",
+       "contacts n, at least 2 (default 4)",
        [&o](const Args& a, const std::string& f) { o.fingers = a.Int(f, o.fingers); }},
       {"--mu",
        "X",
        {"mu"},
-       "friction coefficient (default 0.5)",
+       "friction coefficient in [0, 100] (default 0.5)",
        [&s](const Args& a, const std::string& f) { s.mu = a.Double(f, s.mu); }},
       {"--cone-edges",
        "M",
        {"cone_edges"},
-       "edges of each polyhedral friction cone (default 8)",
+       "edges of each polyhedral friction cone, 3 to 256 (default 8)",
        [&s](const Args& a, const std::string& f) { s.cone_edges = a.Int(f, s.cone_edges); }},
       {"--K",
        "N",
        {"K"},
-       walker("random grasps that set the threshold Thr (default 100)"),
+       walker("random grasps that set the threshold Thr, at least 1 (default 100)"),
        [&o](const Args& a, const std::string& f) { o.K = a.Int(f, o.K); }},
       {"--restarts",
        "R",
        {"restarts"},
-       walker("restarts R (default 10)"),
+       walker("restarts R, at least 1 (default 10)"),
        [&o](const Args& a, const std::string& f) { o.restarts = a.Int(f, o.restarts); }},
       {"--convergence",
        "C",
@@ -115,14 +128,16 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
       {"--step",
        "S",
        {"initial_step", "max_step"},
-       walker("initial (and largest) step S (default 0.5)"),
+       walker("initial (and largest) step S in (0, 1], in barycentric\n"
+              "coordinates (default 0.5)"),
        [&o](const Args& a, const std::string& f) {
          o.initial_step = o.max_step = a.Double(f, o.initial_step);
        }},
       {"--min-step",
        "S",
        {"min_step"},
-       walker("a restart ends when the step falls below S (default 1e-2)"),
+       walker("a restart ends when the step falls below this, in [0, S]\n"
+              "(default 1e-2)"),
        [&o](const Args& a, const std::string& f) { o.min_step = a.Double(f, o.min_step); }},
       {"--step-scope",
        "SCOPE",
@@ -178,7 +193,7 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
        {"torque_scale"},
        "torques (p - c) x f / rho with rho = max_radius (default),\n"
        "mean_radius (both about the centre of mass), unit (rho = 1,\n"
-       "mesh units) or a number",
+       "mesh units) or a number; within 1e-6..1e6 max_radius",
        [&s](const Args& a, const std::string& f) {
          s.torque_scale = a.String(f, s.torque_scale);
          s.torque_scale_number.reset();
@@ -224,7 +239,16 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
          }
        }},
   };
-  for (Flag& f : common) flags.push_back(std::move(f));
+  for (Flag& f : common) {
+    if (sample && f.help.empty()) {
+      f.set = [](const Args&, const std::string& name) {
+        throw InputError(name +
+                         ": does not apply to sample (it draws --evaluations random grasps "
+                         "and walks nowhere)");
+      };
+    }
+    flags.push_back(std::move(f));
+  }
   if (command == PlanCommand::kPlan) {
     flags.push_back({"--polish",
                      "",

@@ -41,13 +41,16 @@ const char* const kHelp =
     "\"metric\", \"facets\"} plus \"degeneracy\" when one was met and \"facet\": {\"normal\",\n"
     "\"offset\"} (u . w <= offset on the hull) when there is one. Numbers are written in the\n"
     "shortest form that reads back to the same double. Blank lines are skipped. A malformed\n"
-    "line gets {\"error\": \"line N: ...\"} and the batch goes on; the exit code is then 1.\n\n"
+    "line gets {\"error\": \"line N: ...\"} and the batch goes on; the exit code is then 1.\n"
+    "Limits: a line of at most 16 MB and 4096 wrenches (512 contacts of 8 edges); with\n"
+    "--evaluator qhull at most 512 wrenches (a full 6-D hull grows as N^3). Q is exact and\n"
+    "scales with the wrenches over the whole finite range of double.\n\n"
     "options:\n"
     "  --mesh MESH         OFF/OBJ/STL/PLY mesh for face/bary contacts and c, rho\n"
     "  --metric NAME       l1 (default, the paper's) or linf\n"
     "  --evaluator NAME    fast or qhull (the reference); default fast when built\n"
-    "  --mu X              friction coefficient (default 0.5)\n"
-    "  --cone-edges M      friction cone edges (default 8)\n";
+    "  --mu X              friction coefficient in [0, 100] (default 0.5)\n"
+    "  --cone-edges M      friction cone edges, 3 to 256 (default 8)\n";
 
 Eigen::Vector3d Vector3(const json& value, const std::string& what) {
   if (!value.is_array() || value.size() != 3) throw InputError(what + ": expected 3 numbers");

@@ -17,15 +17,16 @@ constexpr double kUnitTolerance = 1e-6;
 
 bool GraspModel::IsValid(std::string* error) const {
   // The planner checks its model for every contact it builds: the stream is made only to say why.
-  const bool mu_ok = std::isfinite(mu) && mu >= 0.0;
+  const bool mu_ok = mu >= 0.0 && mu <= kMaxMu;
+  const bool edges_ok = cone_edges >= 3 && cone_edges <= kMaxConeEdges;
   const bool scale_ok = std::isfinite(torque_scale) && torque_scale > 0.0;
-  if (mu_ok && cone_edges >= 3 && torque_origin.allFinite() && scale_ok) return true;
+  if (mu_ok && edges_ok && torque_origin.allFinite() && scale_ok) return true;
   std::ostringstream why;
   why.precision(17);
   if (!mu_ok) {
-    why << "mu must be finite and >= 0, got " << mu;
-  } else if (cone_edges < 3) {
-    why << "cone_edges must be at least 3, got " << cone_edges;
+    why << "mu must be in [0, " << kMaxMu << "], got " << mu;
+  } else if (!edges_ok) {
+    why << "cone_edges must be in [3, " << kMaxConeEdges << "], got " << cone_edges;
   } else if (!torque_origin.allFinite()) {
     why << "torque_origin must be finite, got [" << torque_origin.x() << ", " << torque_origin.y()
         << ", " << torque_origin.z() << "]";

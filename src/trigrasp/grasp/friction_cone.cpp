@@ -60,13 +60,15 @@ Eigen::Matrix3Xd FrictionCone(const Eigen::Vector3d& n_in, double mu, int m) {
 
 void FrictionCone(const Eigen::Vector3d& n_in, double mu, int m,
                   Eigen::Ref<Eigen::Matrix3Xd, 0, Eigen::OuterStride<>> edges) {
-  if (!(std::isfinite(mu) && mu >= 0.0)) {
+  if (!(mu >= 0.0 && mu <= kMaxMu)) {
     std::ostringstream out;
     out.precision(17);
-    out << "mu must be finite and >= 0, got " << mu;
+    out << "mu must be in [0, " << kMaxMu << "], got " << mu;
     throw InputError(out.str());
   }
-  if (m < 3) throw InputError("m must be at least 3, got " + std::to_string(m));
+  if (m < 3 || m > kMaxConeEdges)
+    throw InputError("m must be in [3, " + std::to_string(kMaxConeEdges) + "], got " +
+                     std::to_string(m));
   if (!n_in.allFinite() || std::abs(n_in.norm() - 1.0) > kUnitTolerance) {
     throw InputError("contact normal must have unit length, got " + Format(n_in));
   }

@@ -38,6 +38,8 @@ enum class RestartStart {
   kContinue,
 };
 
+inline constexpr double kMaxStep = 1.0;
+
 struct PlannerOptions {
   int fingers = 4;    // n
   int K = 100;        // random grasps that set the threshold Thr (Sec. V; Sec. IV says 90)
@@ -53,13 +55,17 @@ struct PlannerOptions {
   // one finger ({3}) is the paper's "the exploration starts from [the fourth] finger" with the
   // rest as line 15's random permutation.
   std::vector<int> finger_order;
-  double initial_step = 0.5;  // S at the start of every restart (Sec. IV)
+  // S at the start of every restart (Sec. IV), in (0, kMaxStep]. A step moves a barycentric
+  // coordinate by S, so from any point of a triangle a step of 1 leaves it; a larger one would
+  // mean the same moves.
+  double initial_step = 0.5;
   // S' = S (v - b) / |v| can grow when the best value crosses from negative to positive (v small,
   // b < 0); the step is capped here. The paper says only that S "decreases".
   double max_step = 0.5;
-  // A restart ends when S falls below this (S -> 0 as v -> b, Sec. IV). The paper does not say
-  // when it stops; 1e-2 gives about the paper's 3000 evaluations per episode (Sec. V-A) on its
-  // objects, and smaller values change Q by about 1% for 2-5 times the evaluations.
+  // A restart ends when S falls below this, in [0, initial_step] (S -> 0 as v -> b, Sec. IV).
+  // The paper does not say when it stops; 1e-2 gives about the paper's 3000 evaluations per episode
+  // (Sec. V-A) on its objects, and smaller values change Q by about 1% for 2-5 times the
+  // evaluations.
   double min_step = 1e-2;
   // A move counts as an improvement only when it raises Q by more than this. Without it a finger
   // whose moves leave the nearest facet unchanged can trade rounding-level gains forever. Being

@@ -39,12 +39,12 @@ bool PlannerOptions::IsValid(std::string* error) const {
     why << "K must be at least 1, got " << K;
   else if (restarts < 1)
     why << "restarts must be at least 1, got " << restarts;
-  else if (!(initial_step > 0.0) || !std::isfinite(initial_step))
-    why << "initial_step must be positive and finite, got " << initial_step;
-  else if (!(max_step >= initial_step) || !std::isfinite(max_step))
-    why << "max_step must be finite and at least initial_step, got " << max_step;
-  else if (!(min_step >= 0.0) || !std::isfinite(min_step))
-    why << "min_step must be non-negative and finite, got " << min_step;
+  else if (!(initial_step > 0.0 && initial_step <= kMaxStep))
+    why << "initial_step must be in (0, " << kMaxStep << "], got " << initial_step;
+  else if (!(max_step >= initial_step && max_step <= kMaxStep))
+    why << "max_step must be in [initial_step, " << kMaxStep << "], got " << max_step;
+  else if (!(min_step >= 0.0 && min_step <= initial_step))
+    why << "min_step must be in [0, initial_step = " << initial_step << "], got " << min_step;
   else if (!(min_improvement >= 0.0) || !std::isfinite(min_improvement))
     why << "min_improvement must be non-negative and finite, got " << min_improvement;
   else if (max_draws_per_restart < 1)

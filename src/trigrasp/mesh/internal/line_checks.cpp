@@ -144,11 +144,33 @@ void PrecheckOff(const std::string& text) {
   if (!is_off_keyword)
     throw ReadError("cannot parse OFF: line " + std::to_string(lines[0].number) +
                     ": expected the keyword OFF, got " + Quote(keyword));
-  // Binary OFF and the n-dimensional variants are left to CGAL.
-  if (keyword.find('4') != std::string::npos || keyword.find('n') != std::string::npos) return;
   std::vector<std::string> counts(lines[0].tokens.begin() + 1, lines[0].tokens.end());
   if (!counts.empty() && counts[0] == "BINARY") {
     PrecheckBinaryOff(text, keyword == "OFF");
+    return;
+  }
+  // The homogeneous (4OFF) and n-dimensional (nOFF) variants are read by CGAL; here only their
+  // counts are held against the numbers the file has, so that a short file cannot make it
+  // allocate for a billion vertices.
+  if (keyword.find('4') != std::string::npos || keyword.find('n') != std::string::npos) {
+    std::vector<std::string> numbers = counts;
+    for (size_t i = 1; i < lines.size(); ++i)
+      numbers.insert(numbers.end(), lines[i].tokens.begin(), lines[i].tokens.end());
+    size_t at = 0;
+    long long dim = 3, nv = 0, nf = 0;
+    if (keyword.find('n') != std::string::npos &&
+        !(at < numbers.size() && ParseInt(numbers[at++], &dim) && dim >= 1))
+      throw ReadError("cannot parse OFF: expected the dimension after " + keyword);
+    if (keyword.find('4') != std::string::npos) ++dim;
+    if (!(at + 1 < numbers.size() && ParseInt(numbers[at], &nv) && ParseInt(numbers[at + 1], &nf) &&
+          nv >= 0 && nf >= 0))
+      throw ReadError("cannot parse OFF: expected the vertex and face counts after " + keyword);
+    const double needed = static_cast<double>(nv) * static_cast<double>(dim) + 4.0 * nf;
+    if (needed > static_cast<double>(numbers.size()))
+      throw ReadError("cannot parse OFF: truncated: the header promises " + std::to_string(nv) +
+                      " vertices of " + std::to_string(dim) + " coordinates and " +
+                      std::to_string(nf) + " faces, the file has " +
+                      std::to_string(numbers.size()) + " numbers");
     return;
   }
   size_t next = 1;
@@ -403,6 +425,7 @@ void PrecheckPly(const std::string& text) {
   unsigned long long min_bytes = 0, min_lines = 0, current_count = 0;
   bool in_element = false;
   std::vector<PlyElement> elements;
+  std::set<std::string> vertex_properties;
   int number = 0;
   while (std::getline(header, line)) {
     ++number;
@@ -444,6 +467,7 @@ void PrecheckPly(const std::string& text) {
       }
       in >> name;
       if (name.empty()) throw ReadError(at + "a property without a name");
+      if (elements.back().name == "vertex") vertex_properties.insert(name);
       const unsigned long long size = PlyTypeSize(type);
       if (!property.list) property.value_size = size;
       elements.back().properties.push_back(property);
@@ -470,6 +494,13 @@ void PrecheckPly(const std::string& text) {
   }
   WalkPlyBody(text, body_start == std::string::npos ? text.size() : body_start + 1, format,
               elements);
+  // Without positions every vertex would read as the origin (and every face as degenerate).
+  const bool has_vertices = std::any_of(elements.begin(), elements.end(),
+                                        [](const PlyElement& e) { return e.name == "vertex"; });
+  if (!has_vertices) throw ReadError("cannot parse PLY: no vertex element");
+  for (const char* axis : {"x", "y", "z"})
+    if (!vertex_properties.count(axis))
+      throw ReadError(std::string("cannot parse PLY: the vertex element has no property ") + axis);
 }
 
 }  // namespace trigrasp::internal
