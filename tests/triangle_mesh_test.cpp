@@ -148,8 +148,10 @@ TEST(TriangleMesh, InwardTetrahedronIsFlippedOutward) {
   EXPECT_NEAR(*mesh.volume(), 1.0 / 6.0, 1e-15);
   ExpectNormalsOutward(mesh, Eigen::Vector3d(0.25, 0.25, 0.25));
   ExpectNeighboursConsistent(mesh);
-  // The first vertex of each face stays in place.
-  for (int f = 0; f < 4; ++f) EXPECT_EQ(mesh.faces()(f, 0), F(f, 0));
+  // Each face's corners are reversed, (a, b, c) to (c, b, a): a file written with every face
+  // reversed so reads as the original exactly.
+  for (int f = 0; f < 4; ++f)
+    EXPECT_EQ(mesh.faces().row(f), Eigen::RowVector3i(F(f, 2), F(f, 1), F(f, 0)));
 }
 
 TEST(TriangleMesh, CubeKeepsFaceOrderAndHasAnalyticMeasures) {

@@ -26,6 +26,8 @@ degenerate faces dropped, faces oriented consistently and outward) and prints on
   non_manifold_edges      always 0 (a mesh with such edges is refused)
   non_manifold_vertices   vertices whose faces form several fans (split apart)
   degenerate_faces        zero-area faces dropped
+  orientation_ambiguous   open components (sheets) with no inside to face away from:
+                          oriented along their summed area vector instead
   area, volume            surface area; enclosed volume (null when the mesh is open)
   out_of_range            present when area or volume is beyond double's range (a mesh
                           with coordinates beyond about 1e154 or below 1e-154): the
@@ -62,6 +64,7 @@ int RunInfo(const std::vector<std::string>& raw_args) {
   out["non_manifold_edges"] = 0;
   out["non_manifold_vertices"] = d.non_manifold_vertices;
   out["degenerate_faces"] = d.degenerate_faces_dropped;
+  out["orientation_ambiguous"] = d.orientation_ambiguous;
   // A mesh with coordinates near the ends of double's range is planned on (Q is scale-free), but
   // its area and volume may not be representable: say so rather than print 0 or infinity.
   std::vector<std::string> out_of_range;

@@ -14,7 +14,10 @@ struct MeshDiagnostics {
   int non_manifold_vertices = 0;  // vertices whose faces form more than one fan (split apart)
   int boundary_edges = 0;
   int components = 0;
-  bool reoriented = false;          // some faces were flipped to make orientation consistent
+  bool reoriented = false;  // some faces were flipped (consistency, or to face outward)
+  // Open components whose outward side the volume rule could not tell (sheets): oriented by
+  // their summed area vector instead, or left as the file has them when that is zero too.
+  int orientation_ambiguous = 0;
   int duplicate_faces_dropped = 0;  // repeated triangles (same three vertices) removed
 };
 

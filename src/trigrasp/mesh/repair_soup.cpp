@@ -189,17 +189,100 @@ std::vector<char> RepeatedTriangles(const std::vector<std::array<int, 3>>& trian
   return repeated;
 }
 
-// Orientation of face f as stored in the Surface_mesh, written back into F with F(f, 0) kept in
-// place (a flipped face (a, b, c) becomes (a, c, b)). Returns true when the face was flipped.
+// Every flip reverses the corner list, (a, b, c) to (c, b, a), as CGAL's orient_polygon_soup
+// does: a file whose faces were all written reversed so becomes the original exactly, and plans
+// the same.
+void FlipFace(Eigen::MatrixX3i& F, int f) { std::swap(F(f, 0), F(f, 2)); }
+
+// Orientation of face f as stored in the Surface_mesh, written back into F (FlipFace when it was
+// flipped). Returns true when the face was flipped.
 bool SyncFaceOrientation(const SurfaceMesh& sm, int f, Eigen::MatrixX3i& F) {
   const FaceIndex fi(static_cast<SurfaceMesh::size_type>(f));
   for (auto h : CGAL::halfedges_around_face(sm.halfedge(fi), sm)) {
     if (static_cast<int>(sm.source(h)) != F(f, 0)) continue;
     if (static_cast<int>(sm.target(h)) == F(f, 1)) return false;
-    std::swap(F(f, 1), F(f, 2));
+    FlipFace(F, f);
     return true;
   }
   return false;
+}
+
+// A component of an open mesh has no inside, so a rule says which side is out: the side from
+// which the component, closed by the cone from its area centroid p to its boundary, encloses a
+// positive volume (the sum of the signed tetrahedra (a - p, b - p, c - p) over its faces; a head
+// scan open at the neck, a bowl, a tube). When that volume is below kFlatVolume times the cube
+// of the component's bounding-box diagonal (a sheet, which encloses nothing), the side is the one
+// its summed area vector points along on its largest axis; when that vector is zero as well, the
+// file's winding stays. Both undecided cases are counted in *ambiguous.
+//
+// Each face's terms are computed from its corners in increasing index order, with the sign of
+// the permutation, so that reversing a face negates them exactly: the decision for a component
+// written reversed is exactly the opposite one, and the result the same mesh.
+constexpr double kFlatVolume = 1e-6;
+
+bool OrientOpenComponents(const Eigen::MatrixX3d& V_in, Eigen::MatrixX3i& F,
+                          const internal::EdgeTable& edges, int* ambiguous) {
+  const Eigen::MatrixX3d V = internal::ScaledByPowerOfTwo(V_in, internal::CoordinateExponent(V_in));
+  int count = 0;
+  const std::vector<int> label = internal::ComponentLabels(edges, &count);
+  const int nf = static_cast<int>(F.rows());
+  // The corners of face f in increasing index order, and whether that order reverses the face.
+  const auto sorted = [&](int f, std::array<int, 3>* c) {
+    *c = {F(f, 0), F(f, 1), F(f, 2)};
+    bool odd = false;
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2 - i; ++j)
+        if ((*c)[j] > (*c)[j + 1]) {
+          std::swap((*c)[j], (*c)[j + 1]);
+          odd = !odd;
+        }
+    return odd ? -1.0 : 1.0;
+  };
+  std::vector<double> area(count, 0.0);
+  std::vector<Eigen::Vector3d> moment(count, Eigen::Vector3d::Zero());
+  std::vector<Eigen::Vector3d> lo(count, Eigen::Vector3d::Constant(HUGE_VAL));
+  std::vector<Eigen::Vector3d> hi(count, Eigen::Vector3d::Constant(-HUGE_VAL));
+  std::array<int, 3> c;
+  for (int f = 0; f < nf; ++f) {
+    sorted(f, &c);
+    const Eigen::Vector3d a = V.row(c[0]), b = V.row(c[1]), d = V.row(c[2]);
+    const double w = (b - a).cross(d - a).norm();
+    const int k = label[f];
+    area[k] += w;
+    moment[k] += w * (a + b + d);
+    lo[k] = lo[k].cwiseMin(a).cwiseMin(b).cwiseMin(d);
+    hi[k] = hi[k].cwiseMax(a).cwiseMax(b).cwiseMax(d);
+  }
+  std::vector<double> volume(count, 0.0);
+  std::vector<Eigen::Vector3d> normal(count, Eigen::Vector3d::Zero());
+  for (int f = 0; f < nf; ++f) {
+    const double sign = sorted(f, &c);
+    const int k = label[f];
+    const Eigen::Vector3d p = moment[k] / (3.0 * area[k]);
+    const Eigen::Vector3d a = V.row(c[0]).transpose() - p, b = V.row(c[1]).transpose() - p,
+                          d = V.row(c[2]).transpose() - p;
+    volume[k] += sign * a.dot(b.cross(d));
+    normal[k] += sign * (b - a).cross(d - a);
+  }
+  std::vector<char> flip(count, 0);
+  bool flipped_any = false;
+  for (int k = 0; k < count; ++k) {
+    const double diag = (hi[k] - lo[k]).norm();
+    if (std::abs(volume[k]) > 6.0 * kFlatVolume * diag * diag * diag) {
+      flip[k] = volume[k] < 0.0;
+      continue;
+    }
+    ++*ambiguous;
+    Eigen::Index axis = 0;
+    normal[k].cwiseAbs().maxCoeff(&axis);
+    flip[k] = normal[k](axis) < 0.0;
+  }
+  for (int f = 0; f < nf; ++f) {
+    if (!flip[label[f]]) continue;
+    FlipFace(F, f);
+    flipped_any = true;
+  }
+  return flipped_any;
 }
 
 Eigen::Vector3d FaceCross(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int f) {
@@ -300,14 +383,17 @@ CleanTriangles RepairTrianglesOf(CleanTriangles in) {
     edges = internal::BuildEdgeTable(F, static_cast<int>(V.rows()));
   }
 
-  // A closed mesh faces outward: one shell by the sign of its volume, several by CGAL.
+  // A closed mesh faces outward: one shell by the sign of its volume, several by CGAL. An open
+  // one faces outward by OrientOpenComponents' rule, each component on its own.
   if (edges.boundary == 0) {
     if (internal::CountComponents(edges) > 1) {
       diagnostics.reoriented |= OrientShells(V, F);
     } else if (internal::SignedVolume(V, F) < 0.0) {
-      for (int f = 0; f < nf; ++f) std::swap(F(f, 1), F(f, 2));
+      for (int f = 0; f < nf; ++f) FlipFace(F, f);
       diagnostics.reoriented = true;
     }
+  } else {
+    diagnostics.reoriented |= OrientOpenComponents(V, F, edges, &diagnostics.orientation_ambiguous);
   }
   return in;
 }

@@ -37,7 +37,12 @@ CleanTriangles RepairPolygonSoup(const PolygonSoup& soup, const std::vector<int>
 // The triangle part of the repair: degenerate triangles (height below 1e-12 of the longest edge)
 // dropped; non-manifold edges refused; non-manifold vertices split and an inconsistent
 // orientation made consistent (CGAL's orient_polygon_soup); a closed mesh turned outward (one
-// shell by the sign of its volume, several by CGAL's orient_to_bound_a_volume). Throws
+// shell by the sign of its volume, several by CGAL's orient_to_bound_a_volume), an open one
+// component by component: out is the side from which the component, closed by the cone from its
+// area centroid to its boundary, encloses a positive volume, and for a sheet (no volume) the side
+// its summed area vector points along on its largest axis (counted in orientation_ambiguous).
+// A flipped face (a, b, c) becomes (c, b, a), so reversing every face of the input changes
+// nothing. Throws
 // InputError for no faces, a wrong number of patch ids, a non-finite coordinate, an index out of
 // range, or a non-manifold edge.
 CleanTriangles RepairTriangles(Eigen::MatrixX3d V, Eigen::MatrixX3i F,

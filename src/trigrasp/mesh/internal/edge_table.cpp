@@ -94,16 +94,28 @@ int CountNonManifoldVertices(const Eigen::MatrixX3i& F, const EdgeTable& edges, 
   return static_cast<int>(std::count_if(fans.begin(), fans.end(), [](int n) { return n > 1; }));
 }
 
-int CountComponents(const EdgeTable& edges) {
+std::vector<int> ComponentLabels(const EdgeTable& edges, int* count) {
   const int nf = static_cast<int>(edges.neighbours.rows());
   std::vector<int> parent(static_cast<std::size_t>(nf));
   std::iota(parent.begin(), parent.end(), 0);
   for (int f = 0; f < nf; ++f)
     for (int e = 0; e < 3; ++e)
       if (edges.neighbours(f, e) != kNoFace) Union(parent, f, edges.neighbours(f, e));
+  std::vector<int> label(static_cast<std::size_t>(nf), -1);
   int components = 0;
-  for (int f = 0; f < nf; ++f) components += Find(parent, f) == f;
-  return components;
+  for (int f = 0; f < nf; ++f) {
+    const int root = Find(parent, f);
+    if (label[root] < 0) label[root] = components++;
+    label[f] = label[root];
+  }
+  if (count != nullptr) *count = components;
+  return label;
+}
+
+int CountComponents(const EdgeTable& edges) {
+  int count = 0;
+  ComponentLabels(edges, &count);
+  return count;
 }
 
 }  // namespace trigrasp::internal

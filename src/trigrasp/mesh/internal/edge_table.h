@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <utility>
+#include <vector>
 
 namespace trigrasp::internal {
 
@@ -28,5 +29,7 @@ int CountNonManifoldVertices(const Eigen::MatrixX3i& F, const EdgeTable& edges, 
 
 // Edge-connected components of the faces.
 int CountComponents(const EdgeTable& edges);
+// The component of each face, numbered 0, 1, ... in the order of their first faces.
+std::vector<int> ComponentLabels(const EdgeTable& edges, int* count);
 
 }  // namespace trigrasp::internal
