@@ -13,6 +13,11 @@ option(TRIGRASP_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ON
 option(TRIGRASP_BUILD_SMOOTH "Build the Ipopt smooth-surface baseline" ON)
 option(TRIGRASP_BUILD_CLOUD "Build the PCL point-cloud variant" ON)
 option(TRIGRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TRIGRASP_FUZZ "Build the libFuzzer harnesses (clang; ASan and UBSan on everything)" OFF)
+if(TRIGRASP_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "TRIGRASP_FUZZ needs clang (libFuzzer): configure with "
+                      "-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+endif()
 
 include(GNUInstallDirs)
 
@@ -39,6 +44,11 @@ function(trigrasp_target_defaults target)
                                              -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
+  if(TRIGRASP_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                                             -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
 endfunction()
 
 add_subdirectory(src/trigrasp)
@@ -54,7 +64,7 @@ add_subdirectory(datasets)
 if(TRIGRASP_BUILD_TESTS)
   enable_testing()
 endif()
-if(TRIGRASP_BUILD_TESTS OR TRIGRASP_BUILD_BENCHMARKS)
+if(TRIGRASP_BUILD_TESTS OR TRIGRASP_BUILD_BENCHMARKS OR TRIGRASP_FUZZ)
   add_subdirectory(tests)
 endif()
 

@@ -36,6 +36,10 @@ function(trigrasp_add_test name)
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 
+# The fuzzing harnesses: a library for fuzz_regression_test, libFuzzer executables with
+# TRIGRASP_FUZZ.
+add_subdirectory(fuzz)
+
 if(TRIGRASP_BUILD_TESTS)
   # The core library's units.
   trigrasp_add_test(atomic_write_test LINKS trigrasp)
@@ -77,6 +81,7 @@ if(TRIGRASP_BUILD_TESTS)
   trigrasp_add_test(cli_out_test LINKS trigrasp RUNS trigrasp_cli)
   trigrasp_add_test(cli_golden_test LINKS trigrasp RUNS ${TRIGRASP_CLI_EXECUTABLES})
   trigrasp_add_test(cloud_cli_test LINKS trigrasp RUNS trigrasp_cli trigrasp_plan_cloud_cli)
+  trigrasp_add_test(fuzz_regression_test LINKS trigrasp_fuzz_harnesses)
 
   # A test file without a line above would silently not be built.
   file(GLOB TRIGRASP_TEST_SOURCES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS

@@ -11,6 +11,7 @@
 
 #include "cli/args.h"
 #include "cli/command.h"
+#include "cli/quality_lines.h"
 #include "trigrasp/error.h"
 #include "trigrasp/grasp/contact_wrenches.h"
 #include "trigrasp/grasp_quality.h"
@@ -52,140 +53,6 @@ const char* const kHelp =
     "  --mu X              friction coefficient in [0, 100] (default 0.5)\n"
     "  --cone-edges M      friction cone edges, 3 to 256 (default 8)\n";
 
-Eigen::Vector3d Vector3(const json& value, const std::string& what) {
-  if (!value.is_array() || value.size() != 3) throw InputError(what + ": expected 3 numbers");
-  Eigen::Vector3d v;
-  for (int k = 0; k < 3; ++k) {
-    if (!value[k].is_number()) throw InputError(what + ": expected 3 numbers");
-    v[k] = value[k].get<double>();
-  }
-  return v;
-}
-
-double Number(const json& value, const std::string& what) {
-  if (!value.is_number()) throw InputError(what + ": expected a number");
-  return value.get<double>();
-}
-
-int Integer(const json& value, const std::string& what) {
-  if (!value.is_number_integer()) throw InputError(what + ": expected an integer");
-  const auto x = value.get<long long>();
-  if (x < -(1LL << 30) || x > (1LL << 30)) throw InputError(what + ": out of range");
-  return static_cast<int>(x);
-}
-
-Wrenches ParseWrenches(const json& value) {
-  if (!value.is_array() || value.empty()) {
-    throw InputError("\"wrenches\": expected a non-empty array of 6-vectors");
-  }
-  Wrenches W(6, static_cast<Eigen::Index>(value.size()));
-  for (size_t i = 0; i < value.size(); ++i) {
-    const json& w = value[i];
-    const std::string what = "wrench " + std::to_string(i);
-    if (!w.is_array() || w.size() != 6) throw InputError(what + ": expected 6 numbers");
-    for (int k = 0; k < 6; ++k) {
-      if (!w[k].is_number()) throw InputError(what + ": expected 6 numbers");
-      W(k, static_cast<Eigen::Index>(i)) = w[k].get<double>();
-    }
-  }
-  return W;
-}
-
-struct Settings {
-  const TriangleMesh* mesh = nullptr;
-  QualityOptions options;
-  double mu = 0.5;
-  int cone_edges = 8;
-};
-
-json Evaluate(const json& line, const Settings& settings) {
-  if (!line.is_object()) throw InputError("expected a JSON object");
-  const bool has_wrenches = line.contains("wrenches");
-  const bool has_contacts = line.contains("contacts");
-  if (has_wrenches == has_contacts) {
-    throw InputError("expected exactly one of \"wrenches\" and \"contacts\"");
-  }
-  QualityOptions options = settings.options;
-  Wrenches W;
-  if (has_wrenches) {
-    W = ParseWrenches(line["wrenches"]);
-    options.group_size = line.contains("group_size") ? Integer(line["group_size"], "\"group_size\"")
-                                                     : settings.cone_edges;
-  } else {
-    GraspModel model;
-    model.mu = settings.mu;
-    model.cone_edges = settings.cone_edges;
-    if (settings.mesh) {
-      model.torque_origin = settings.mesh->center_of_mass();
-      model.torque_scale = settings.mesh->max_radius();
-    }
-    if (line.contains("mu")) model.mu = Number(line["mu"], "\"mu\"");
-    if (line.contains("cone_edges")) {
-      model.cone_edges = Integer(line["cone_edges"], "\"cone_edges\"");
-    }
-    if (line.contains("torque_origin")) {
-      model.torque_origin = Vector3(line["torque_origin"], "\"torque_origin\"");
-    }
-    if (line.contains("torque_scale")) {
-      model.torque_scale = Number(line["torque_scale"], "\"torque_scale\"");
-    }
-    std::string why;
-    if (!model.IsValid(&why)) throw InputError(why);
-    const json& list = line["contacts"];
-    if (!list.is_array() || list.empty()) {
-      throw InputError("\"contacts\": expected a non-empty array");
-    }
-    std::vector<Contact> contacts;
-    for (size_t i = 0; i < list.size(); ++i) {
-      const json& c = list[i];
-      const std::string what = "contact " + std::to_string(i);
-      if (!c.is_object()) throw InputError(what + ": expected an object");
-      try {
-        if (c.contains("face") || c.contains("bary")) {
-          if (!settings.mesh) throw InputError("\"face\"/\"bary\" contacts need --mesh");
-          if (!c.contains("face") || !c.contains("bary")) {
-            throw InputError("expected both \"face\" and \"bary\"");
-          }
-          const json& bary = c["bary"];
-          if (!bary.is_array() || bary.size() != 2 || !bary[0].is_number() ||
-              !bary[1].is_number()) {
-            throw InputError("\"bary\": expected 2 numbers");
-          }
-          SurfacePoint point;
-          point.face = Integer(c["face"], "\"face\"");
-          point.alpha1 = bary[0].get<double>();
-          point.alpha2 = bary[1].get<double>();
-          contacts.push_back(ContactAt(*settings.mesh, point));
-        } else {
-          if (!c.contains("p") || !c.contains("n")) throw InputError("expected \"p\" and \"n\"");
-          Contact contact;
-          contact.p = Vector3(c["p"], "\"p\"");
-          contact.n_out = Vector3(c["n"], "\"n\"");
-          contacts.push_back(contact);
-        }
-      } catch (const InputError& e) {
-        throw InputError(what + ": " + e.what());
-      }
-    }
-    W = ContactWrenches(contacts, model);
-    options = GraspQualityOptions(model, settings.options.metric, settings.options.evaluator);
-  }
-  const QualityResult r = EvaluateQuality(W, options);
-  json out;
-  out["q"] = r.q;
-  out["force_closure"] = r.force_closure;
-  out["evaluator"] = EvaluatorName(r.evaluator);
-  out["metric"] = MetricName(options.metric);
-  out["facets"] = r.facets;
-  if (!r.degeneracy.empty()) out["degeneracy"] = r.degeneracy;
-  if (r.has_facet) {
-    out["facet"] = {
-        {"normal", std::vector<double>(r.facet_normal.data(), r.facet_normal.data() + 6)},
-        {"offset", r.facet_offset}};
-  }
-  return out;
-}
-
 // A line of a batch is at most this long; a longer one is one bad line, skipped unread.
 constexpr std::size_t kMaxLineBytes = std::size_t{1} << 24;
 
@@ -220,7 +87,7 @@ int RunQuality(const std::vector<std::string>& argv) {
     throw InputError("expected at most one input FILE, got " +
                      std::to_string(args.positionals().size()));
   }
-  Settings settings;
+  QualitySettings settings;
   settings.options.metric = ParseMetric(args.String("--metric", "l1"));
   settings.options.evaluator = ParseEvaluator(args.String("--evaluator", kDefaultEvaluator));
   settings.mu = args.Double("--mu", 0.5);
@@ -258,13 +125,7 @@ int RunQuality(const std::vector<std::string>& argv) {
     } else if (text.find_first_not_of(" \t\r") == std::string::npos) {
       continue;
     } else {
-      try {
-        out = Evaluate(json::parse(text), settings);
-      } catch (const json::parse_error& e) {
-        out = {{"error", "line " + std::to_string(number) + ": invalid JSON: " + e.what()}};
-      } catch (const std::exception& e) {
-        out = {{"error", "line " + std::to_string(number) + ": " + e.what()}};
-      }
+      out = QualityOfLine(text, number, settings);
     }
     failed = failed || out.contains("error");
     // A message may quote the line's bytes: invalid UTF-8 in it is replaced, not fatal.

@@ -1,0 +1,157 @@
+// One line of a `trigrasp quality` batch, from its text to its output object.
+#include "cli/quality_lines.h"
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "trigrasp/error.h"
+#include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/grasp_quality.h"
+#include "trigrasp/mesh/surface_point.h"
+
+namespace trigrasp::cli {
+namespace {
+
+using nlohmann::json;
+
+Eigen::Vector3d Vector3(const json& value, const std::string& what) {
+  if (!value.is_array() || value.size() != 3) throw InputError(what + ": expected 3 numbers");
+  Eigen::Vector3d v;
+  for (int k = 0; k < 3; ++k) {
+    if (!value[k].is_number()) throw InputError(what + ": expected 3 numbers");
+    v[k] = value[k].get<double>();
+  }
+  return v;
+}
+
+double Number(const json& value, const std::string& what) {
+  if (!value.is_number()) throw InputError(what + ": expected a number");
+  return value.get<double>();
+}
+
+int Integer(const json& value, const std::string& what) {
+  if (!value.is_number_integer()) throw InputError(what + ": expected an integer");
+  const auto x = value.get<long long>();
+  if (x < -(1LL << 30) || x > (1LL << 30)) throw InputError(what + ": out of range");
+  return static_cast<int>(x);
+}
+
+Wrenches ParseWrenches(const json& value) {
+  if (!value.is_array() || value.empty()) {
+    throw InputError("\"wrenches\": expected a non-empty array of 6-vectors");
+  }
+  Wrenches W(6, static_cast<Eigen::Index>(value.size()));
+  for (size_t i = 0; i < value.size(); ++i) {
+    const json& w = value[i];
+    const std::string what = "wrench " + std::to_string(i);
+    if (!w.is_array() || w.size() != 6) throw InputError(what + ": expected 6 numbers");
+    for (int k = 0; k < 6; ++k) {
+      if (!w[k].is_number()) throw InputError(what + ": expected 6 numbers");
+      W(k, static_cast<Eigen::Index>(i)) = w[k].get<double>();
+    }
+  }
+  return W;
+}
+
+json Evaluate(const json& line, const QualitySettings& settings) {
+  if (!line.is_object()) throw InputError("expected a JSON object");
+  const bool has_wrenches = line.contains("wrenches");
+  const bool has_contacts = line.contains("contacts");
+  if (has_wrenches == has_contacts) {
+    throw InputError("expected exactly one of \"wrenches\" and \"contacts\"");
+  }
+  QualityOptions options = settings.options;
+  Wrenches W;
+  if (has_wrenches) {
+    W = ParseWrenches(line["wrenches"]);
+    options.group_size = line.contains("group_size") ? Integer(line["group_size"], "\"group_size\"")
+                                                     : settings.cone_edges;
+  } else {
+    GraspModel model;
+    model.mu = settings.mu;
+    model.cone_edges = settings.cone_edges;
+    if (settings.mesh) {
+      model.torque_origin = settings.mesh->center_of_mass();
+      model.torque_scale = settings.mesh->max_radius();
+    }
+    if (line.contains("mu")) model.mu = Number(line["mu"], "\"mu\"");
+    if (line.contains("cone_edges")) {
+      model.cone_edges = Integer(line["cone_edges"], "\"cone_edges\"");
+    }
+    if (line.contains("torque_origin")) {
+      model.torque_origin = Vector3(line["torque_origin"], "\"torque_origin\"");
+    }
+    if (line.contains("torque_scale")) {
+      model.torque_scale = Number(line["torque_scale"], "\"torque_scale\"");
+    }
+    std::string why;
+    if (!model.IsValid(&why)) throw InputError(why);
+    const json& list = line["contacts"];
+    if (!list.is_array() || list.empty()) {
+      throw InputError("\"contacts\": expected a non-empty array");
+    }
+    std::vector<Contact> contacts;
+    for (size_t i = 0; i < list.size(); ++i) {
+      const json& c = list[i];
+      const std::string what = "contact " + std::to_string(i);
+      if (!c.is_object()) throw InputError(what + ": expected an object");
+      try {
+        if (c.contains("face") || c.contains("bary")) {
+          if (!settings.mesh) throw InputError("\"face\"/\"bary\" contacts need --mesh");
+          if (!c.contains("face") || !c.contains("bary")) {
+            throw InputError("expected both \"face\" and \"bary\"");
+          }
+          const json& bary = c["bary"];
+          if (!bary.is_array() || bary.size() != 2 || !bary[0].is_number() ||
+              !bary[1].is_number()) {
+            throw InputError("\"bary\": expected 2 numbers");
+          }
+          SurfacePoint point;
+          point.face = Integer(c["face"], "\"face\"");
+          point.alpha1 = bary[0].get<double>();
+          point.alpha2 = bary[1].get<double>();
+          contacts.push_back(ContactAt(*settings.mesh, point));
+        } else {
+          if (!c.contains("p") || !c.contains("n")) throw InputError("expected \"p\" and \"n\"");
+          Contact contact;
+          contact.p = Vector3(c["p"], "\"p\"");
+          contact.n_out = Vector3(c["n"], "\"n\"");
+          contacts.push_back(contact);
+        }
+      } catch (const InputError& e) {
+        throw InputError(what + ": " + e.what());
+      }
+    }
+    W = ContactWrenches(contacts, model);
+    options = GraspQualityOptions(model, settings.options.metric, settings.options.evaluator);
+  }
+  const QualityResult r = EvaluateQuality(W, options);
+  json out;
+  out["q"] = r.q;
+  out["force_closure"] = r.force_closure;
+  out["evaluator"] = EvaluatorName(r.evaluator);
+  out["metric"] = MetricName(options.metric);
+  out["facets"] = r.facets;
+  if (!r.degeneracy.empty()) out["degeneracy"] = r.degeneracy;
+  if (r.has_facet) {
+    out["facet"] = {
+        {"normal", std::vector<double>(r.facet_normal.data(), r.facet_normal.data() + 6)},
+        {"offset", r.facet_offset}};
+  }
+  return out;
+}
+
+}  // namespace
+
+json QualityOfLine(const std::string& text, long number, const QualitySettings& settings) {
+  try {
+    return Evaluate(json::parse(text), settings);
+  } catch (const json::parse_error& e) {
+    return {{"error", "line " + std::to_string(number) + ": invalid JSON: " + e.what()}};
+  } catch (const std::exception& e) {
+    return {{"error", "line " + std::to_string(number) + ": " + e.what()}};
+  }
+}
+
+}  // namespace trigrasp::cli
