@@ -11,8 +11,10 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "trigrasp/atomic_write.h"
 #include "trigrasp/error.h"
@@ -34,25 +36,76 @@ Format FormatOf(const std::string& path) {
   throw InputError(path + ": unknown point-cloud extension '" + ext + "' (expected .pcd or .ply)");
 }
 
-// PCL's PCD reader can crash on a file without a PCD header, so the header is checked first:
-// FIELDS naming x, y and z, and DATA, before the first data line. Returns what is missing, or "".
-std::string PcdHeaderProblem(std::ifstream& in) {
-  bool fields = false;
+// PCL's PCD reader can crash on a file without a PCD header, index past the ends of its
+// SIZE/TYPE/COUNT lists when they are shorter than FIELDS, and allocates what POINTS says, so the
+// header is checked first: FIELDS naming x, y and z; SIZE (1, 2, 4 or 8), TYPE (I, U or F) and
+// COUNT (1 or more) with one entry a field; POINTS (or WIDTH x HEIGHT) within what the
+// file's bytes can hold; and DATA. Returns what is wrong, or "".
+std::string PcdHeaderProblem(std::ifstream& in, std::uintmax_t file_bytes) {
+  std::vector<std::string> fields, sizes, types, counts;
+  unsigned long long width = 1, height = 1, points = 0;
+  bool has_points = false;
+  const auto number = [](const std::string& text, unsigned long long* x) {
+    if (text.empty() || text.size() > 18 ||
+        text.find_first_not_of("0123456789") != std::string::npos)
+      return false;
+    *x = std::stoull(text);
+    return true;
+  };
   std::string line;
   for (int n = 0; n < 64 && std::getline(in, line); ++n) {
     std::istringstream words(line);
     std::string key;
     if (!(words >> key) || key[0] == '#') continue;
+    std::vector<std::string> values;
+    for (std::string w; words >> w;) values.push_back(w);
     if (key == "FIELDS") {
-      std::string f;
+      fields = values;
       int xyz = 0;
-      while (words >> f) xyz |= f == "x" ? 1 : f == "y" ? 2 : f == "z" ? 4 : 0;
+      for (const std::string& f : fields) xyz |= f == "x" ? 1 : f == "y" ? 2 : f == "z" ? 4 : 0;
       if (xyz != 7) return "its FIELDS line does not name x, y and z";
-      fields = true;
+    } else if (key == "SIZE" || key == "TYPE" || key == "COUNT") {
+      (key == "SIZE" ? sizes : key == "TYPE" ? types : counts) = values;
+    } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+      unsigned long long x = 0;
+      if (values.size() != 1 || !number(values[0], &x))
+        return key + " is not a whole number: '" + line.substr(0, 40) + "'";
+      (key == "WIDTH" ? width : key == "HEIGHT" ? height : points) = x;
+      has_points |= key == "POINTS";
     } else if (key == "DATA") {
-      return fields ? "" : "no FIELDS line before DATA";
-    } else if (key != "VERSION" && key != "SIZE" && key != "TYPE" && key != "COUNT" &&
-               key != "WIDTH" && key != "HEIGHT" && key != "VIEWPOINT" && key != "POINTS") {
+      if (fields.empty()) return "no FIELDS line before DATA";
+      if (sizes.size() != fields.size() || types.size() != fields.size() ||
+          (!counts.empty() && counts.size() != fields.size()))
+        return "SIZE, TYPE and COUNT need one entry for each of the " +
+               std::to_string(fields.size()) + " FIELDS";
+      unsigned long long point_bytes = 0, point_values = 0;
+      for (std::size_t i = 0; i < fields.size(); ++i) {
+        unsigned long long size = 0, count = 1;
+        if (!number(sizes[i], &size) || (size != 1 && size != 2 && size != 4 && size != 8))
+          return "SIZE '" + sizes[i] + "' is not 1, 2, 4 or 8";
+        if (types[i] != "I" && types[i] != "U" && types[i] != "F")
+          return "TYPE '" + types[i] + "' is not I, U or F";
+        if (!counts.empty() && (!number(counts[i], &count) || count < 1 || count > 1000000))
+          return "COUNT '" + counts[i] + "' is not in 1..1000000";
+        point_bytes += size * count;
+        point_values += count;
+      }
+      if (!has_points) points = width * height;
+      if (width > (1ull << 40) || height > (1ull << 40) || points != width * height)
+        return "POINTS is not WIDTH x HEIGHT";
+      const std::string data = values.empty() ? "" : values[0];
+      if (data != "ascii" && data != "binary" && data != "binary_compressed")
+        return "DATA is not ascii, binary or binary_compressed";
+      // ASCII needs at least 2 bytes a value, binary point_bytes a point; compressed data is
+      // held to 1 GB unpacked.
+      const double need = data == "ascii"    ? 2.0 * static_cast<double>(points) * point_values
+                          : data == "binary" ? static_cast<double>(points) * point_bytes
+                                             : 0.0;
+      if (need > static_cast<double>(file_bytes) || static_cast<double>(points) * point_bytes > 1e9)
+        return "its header promises " + std::to_string(points) + " points, more than the file " +
+               "holds";
+      return "";
+    } else if (key != "VERSION" && key != "VIEWPOINT") {
       return "not a PCD header line: '" + line.substr(0, 40) + "'";
     }
   }
@@ -71,7 +124,7 @@ Eigen::MatrixX3d LoadPointCloud(const std::string& path) {
     if (!probe) throw InputError(path + ": cannot open file");
     if (probe.peek() == std::ifstream::traits_type::eof()) throw InputError(path + ": empty file");
     if (format == Format::kPcd) {
-      const std::string problem = PcdHeaderProblem(probe);
+      const std::string problem = PcdHeaderProblem(probe, std::filesystem::file_size(path));
       if (!problem.empty()) {
         throw InputError(path + ": cannot read the point cloud (not a PCD file: " + problem + ")");
       }
@@ -81,8 +134,14 @@ Eigen::MatrixX3d LoadPointCloud(const std::string& path) {
   // Read the untyped blob first: PCL's conversion to typed points indexes data[0] even when
   // the cloud is empty (undefined behaviour), so an empty cloud is refused before converting.
   pcl::PCLPointCloud2 blob;
-  const int status =
-      format == Format::kPcd ? pcl::io::loadPCDFile(path, blob) : pcl::io::loadPLYFile(path, blob);
+  int status = 0;
+  try {
+    status = format == Format::kPcd ? pcl::io::loadPCDFile(path, blob)
+                                    : pcl::io::loadPLYFile(path, blob);
+  } catch (const std::exception& e) {
+    // PCL's readers throw on some malformed files (an index past a list's end, a bad number).
+    throw InputError(path + ": cannot read the point cloud (" + e.what() + ")");
+  }
   if (status < 0) {
     throw InputError(path + ": cannot read the point cloud (PCL's " +
                      std::string(format == Format::kPcd ? "PCD" : "PLY") +

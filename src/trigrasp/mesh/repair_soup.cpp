@@ -222,7 +222,8 @@ constexpr double kFlatVolume = 1e-6;
 
 bool OrientOpenComponents(const Eigen::MatrixX3d& V_in, Eigen::MatrixX3i& F,
                           const internal::EdgeTable& edges, int* ambiguous) {
-  const Eigen::MatrixX3d V = internal::ScaledByPowerOfTwo(V_in, internal::CoordinateExponent(V_in));
+  const Eigen::MatrixX3d V =
+      internal::ScaledByPowerOfTwo(V_in, internal::CoordinateExponent(V_in, F));
   int count = 0;
   const std::vector<int> label = internal::ComponentLabels(edges, &count);
   const int nf = static_cast<int>(F.rows());

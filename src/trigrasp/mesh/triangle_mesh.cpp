@@ -60,7 +60,7 @@ TriangleMesh::TriangleMesh(CleanTriangles clean)
   // Every quantity is derived from Vs = V 2^-k, with k = 0 unless the coordinates are so large or
   // small that areas or volumes would leave double's range. A power of two scales every
   // operation exactly, so the results are those of V itself, bit for bit, scaled back at the end.
-  const int K = internal::CoordinateExponent(V);
+  const int K = internal::CoordinateExponent(V, F);
   const int k = K < -kScaleFreeExponent || K > kScaleFreeExponent ? K : 0;
   Eigen::MatrixX3d scaled;
   if (k != 0) scaled = internal::ScaledByPowerOfTwo(V, k);

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -101,6 +102,15 @@ std::int64_t BigEndianI32(const std::string& text, std::size_t offset) {
   return static_cast<std::int32_t>(x);
 }
 
+// The third count of an OFF header (edges) is not used, but CGAL's header reader doubles it in
+// an int: one beyond INT_MAX / 2 is undefined behaviour there.
+void CheckEdgeCount(long long ne, const std::string& where) {
+  if (ne >= 0 && ne <= std::numeric_limits<int>::max() / 2) return;
+  throw ReadError("cannot parse OFF: " + where + "the edge count must be in [0, " +
+                  std::to_string(std::numeric_limits<int>::max() / 2) + "], got " +
+                  std::to_string(ne));
+}
+
 void PrecheckBinaryOff(const std::string& text, bool walk_faces) {
   const std::size_t binary = text.find("BINARY");
   const std::size_t body = text.find('\n', binary);
@@ -108,10 +118,12 @@ void PrecheckBinaryOff(const std::string& text, bool walk_faces) {
     throw ReadError("cannot parse OFF: truncated: a binary OFF needs 12 bytes of counts");
   std::size_t p = body + 1;
   const std::int64_t nv = BigEndianI32(text, p), nf = BigEndianI32(text, p + 4);
+  const std::int64_t ne = BigEndianI32(text, p + 8);
   p += 12;
   if (nv < 0 || nf < 0)
     throw ReadError("cannot parse OFF: the binary counts must be >= 0, got " + std::to_string(nv) +
                     " vertices and " + std::to_string(nf) + " faces");
+  CheckEdgeCount(ne, "");
   const std::uint64_t need = 12ull * nv + 8ull * nf, left = text.size() - p;
   if (left < need)
     throw ReadError("cannot parse OFF: truncated: the header promises " + std::to_string(nv) +
@@ -149,54 +161,67 @@ void PrecheckOff(const std::string& text) {
     PrecheckBinaryOff(text, keyword == "OFF");
     return;
   }
-  // The homogeneous (4OFF) and n-dimensional (nOFF) variants are read by CGAL; here only their
-  // counts are held against the numbers the file has, so that a short file cannot make it
-  // allocate for a billion vertices.
-  if (keyword.find('4') != std::string::npos || keyword.find('n') != std::string::npos) {
+  // The homogeneous (4OFF) and n-dimensional (nOFF) variants: their counts are first held
+  // against the numbers the file has (a short file cannot make CGAL allocate for a billion
+  // vertices), then their lines are checked as a plain OFF's, with dim coordinates a vertex.
+  const bool homogeneous = keyword.find('4') != std::string::npos;
+  const bool n_dimensional = keyword.find('n') != std::string::npos;
+  long long dim = 3, nv = 0, nf = 0;
+  size_t next = 1;
+  int counts_line = lines[0].number;
+  if (homogeneous || n_dimensional) {
     std::vector<std::string> numbers = counts;
     for (size_t i = 1; i < lines.size(); ++i)
       numbers.insert(numbers.end(), lines[i].tokens.begin(), lines[i].tokens.end());
     size_t at = 0;
-    long long dim = 3, nv = 0, nf = 0;
-    if (keyword.find('n') != std::string::npos &&
-        !(at < numbers.size() && ParseInt(numbers[at++], &dim) && dim >= 1))
+    if (n_dimensional && !(at < numbers.size() && ParseInt(numbers[at++], &dim) && dim >= 1))
       throw ReadError("cannot parse OFF: expected the dimension after " + keyword);
-    if (keyword.find('4') != std::string::npos) ++dim;
+    if (homogeneous) ++dim;
     if (!(at + 1 < numbers.size() && ParseInt(numbers[at], &nv) && ParseInt(numbers[at + 1], &nf) &&
           nv >= 0 && nf >= 0))
       throw ReadError("cannot parse OFF: expected the vertex and face counts after " + keyword);
+    long long ne = 0;
+    if (at + 2 < numbers.size() && ParseInt(numbers[at + 2], &ne)) CheckEdgeCount(ne, "");
     const double needed = static_cast<double>(nv) * static_cast<double>(dim) + 4.0 * nf;
     if (needed > static_cast<double>(numbers.size()))
       throw ReadError("cannot parse OFF: truncated: the header promises " + std::to_string(nv) +
                       " vertices of " + std::to_string(dim) + " coordinates and " +
                       std::to_string(nf) + " faces, the file has " +
                       std::to_string(numbers.size()) + " numbers");
-    return;
+    if (dim != (homogeneous ? 4 : 3))
+      throw ReadError("cannot parse OFF: only points in 3 dimensions are read, " + keyword +
+                      " has " + std::to_string(homogeneous ? dim - 1 : dim));
+    // The vertices start on the line after the one holding the face count.
+    size_t seen = counts.size(), line = 0;
+    while (seen < at + 2 && line + 1 < lines.size()) seen += lines[++line].tokens.size();
+    next = line + 1;
+  } else {
+    if (counts.empty()) {
+      if (lines.size() < 2) throw ReadError("cannot parse OFF: truncated after the keyword");
+      counts = lines[1].tokens;
+      counts_line = lines[1].number;
+      next = 2;
+    }
+    if (counts.size() < 2 || !ParseInt(counts[0], &nv) || !ParseInt(counts[1], &nf) || nv < 0 ||
+        nf < 0)
+      throw ReadError("cannot parse OFF: line " + std::to_string(counts_line) +
+                      ": expected the vertex and face counts, got " + Quote(counts[0]));
+    long long ne = 0;
+    if (counts.size() > 2 && ParseInt(counts[2], &ne))
+      CheckEdgeCount(ne, "line " + std::to_string(counts_line) + ": ");
   }
-  size_t next = 1;
-  int counts_line = lines[0].number;
-  if (counts.empty()) {
-    if (lines.size() < 2) throw ReadError("cannot parse OFF: truncated after the keyword");
-    counts = lines[1].tokens;
-    counts_line = lines[1].number;
-    next = 2;
-  }
-  long long nv = 0, nf = 0;
-  if (counts.size() < 2 || !ParseInt(counts[0], &nv) || !ParseInt(counts[1], &nf) || nv < 0 ||
-      nf < 0)
-    throw ReadError("cannot parse OFF: line " + std::to_string(counts_line) +
-                    ": expected the vertex and face counts, got " + Quote(counts[0]));
   const long long remaining = static_cast<long long>(lines.size() - next);
   if (nv > remaining)
     throw ReadError("cannot parse OFF: truncated: the header promises " + std::to_string(nv) +
                     " vertices, the file has " + std::to_string(remaining) + " more lines");
   for (long long v = 0; v < nv; ++v, ++next) {
     const Line& l = lines[next];
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < dim; ++k) {
       double x = 0.0;
       if (static_cast<int>(l.tokens.size()) <= k || !ParseDouble(l.tokens[k], &x))
         throw ReadError("cannot parse OFF: line " + std::to_string(l.number) + ": vertex " +
-                        std::to_string(v) + ": expected 3 coordinates, got " +
+                        std::to_string(v) + ": expected " + std::to_string(dim) +
+                        " coordinates, got " +
                         Quote(static_cast<int>(l.tokens.size()) <= k ? "" : l.tokens[k]));
       if (!std::isfinite(x)) throw ReadError(NonFinite(v, l.tokens[k]));
     }

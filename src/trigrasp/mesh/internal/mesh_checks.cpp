@@ -73,6 +73,15 @@ int CoordinateExponent(const Eigen::MatrixX3d& V) {
   return K;
 }
 
+int CoordinateExponent(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
+  double largest = 0.0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) largest = std::max(largest, V.row(F(f, k)).cwiseAbs().maxCoeff());
+  int K = 0;
+  if (largest > 0.0 && std::isfinite(largest)) std::frexp(largest, &K);
+  return K;
+}
+
 Eigen::MatrixX3d ScaledByPowerOfTwo(const Eigen::MatrixX3d& V, int K) {
   // 2^-K is finite for every K of a finite double but the subnormal range: two halves there.
   return (V * std::ldexp(1.0, -K / 2)) * std::ldexp(1.0, K / 2 - K);
@@ -88,9 +97,12 @@ void RefuseNonManifoldEdges(const EdgeTable& edges) {
 }
 
 double SignedVolume(const Eigen::MatrixX3d& V_in, const Eigen::MatrixX3i& F) {
-  const int K = CoordinateExponent(V_in);
+  const int K = CoordinateExponent(V_in, F);
   const Eigen::MatrixX3d V = ScaledByPowerOfTwo(V_in, K);
-  const Eigen::Vector3d ref = V.colwise().mean();
+  Eigen::Vector3d ref = Eigen::Vector3d::Zero();
+  for (int f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) ref += V.row(F(f, k)).transpose();
+  if (F.rows() > 0) ref /= 3.0 * static_cast<double>(F.rows());
   double vol = 0.0;
   for (int f = 0; f < F.rows(); ++f) {
     const Eigen::Vector3d a = V.row(F(f, 0)) - ref.transpose(),

@@ -31,6 +31,9 @@ bool IsDegenerateFace(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, int 
 // The exponent K with max |V| = x 2^K, x in [0.5, 1) (0 when V is zero or empty). V 2^-K has
 // the same arithmetic as V, exactly scaled, with no product of coordinates out of range.
 int CoordinateExponent(const Eigen::MatrixX3d& V);
+// The same over the vertices the faces F use (unused vertices, e.g. of dropped faces, can be of
+// any size and are not part of the object).
+int CoordinateExponent(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
 // V 2^-K, exactly (a power of two scales every double exactly, bar underflow of entries below
 // 2^-1074 of the largest).
 Eigen::MatrixX3d ScaledByPowerOfTwo(const Eigen::MatrixX3d& V, int K);
@@ -42,7 +45,7 @@ struct EdgeTable;
 void RefuseNonManifoldEdges(const EdgeTable& edges);
 
 // The volume the faces enclose, signed (positive when they face outward), from signed tetrahedra
-// on the mean of the vertices, in units of 2^(3K) for K = CoordinateExponent(V): its sign is
+// on the mean of the faces' corners, in units of 2^(3K) for K = CoordinateExponent(V, F): its sign is
 // right for any finite coordinates (the volume itself may be beyond double's range).
 double SignedVolume(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
 
