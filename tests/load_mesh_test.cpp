@@ -429,6 +429,19 @@ TEST(LoadMesh, ExactErrorTextForEveryRefusalReason) {
        "cannot parse OFF: truncated: the header promises 3 vertices of 100000000 coordinates and 1 "
        "faces, the file has 8 numbers"},
       {"off4n_no_dimension.off", "4nOFF\n", "cannot parse OFF: expected the dimension after 4nOFF"},
+      {"offn_dimension_2.off", "nOFF\n2\n3 1 0\n0 0\n1 0\n0 1\n3 0 1 2\n",
+       "cannot parse OFF: only points in 3 dimensions are read, nOFF has 2"},
+      {"off4_float_index.off", "4OFF\n3 1 0\n0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 -1.0 2\n",
+       "cannot parse OFF: line 6: face 0: expected a vertex index, got '-1.0'"},
+      {"off_edge_count.off", "OFF\n3 1 2000000000\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+       "cannot parse OFF: line 2: the edge count must be in [0, 1073741823], got 2000000000"},
+      {"off_binary_n.off", "nOFF BINARY\n",
+       "cannot parse OFF: a binary nOFF (n-dimensional) is not read"},
+      {"ply_integer_y.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty uint32 y\nproperty "
+       "float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 "
+       "0\n0 1 0\n3 0 1 2\n",
+       "cannot parse PLY: vertex property y has type 'uint32'; x, y and z must be float or double"},
   };
   for (const auto& [name, bytes, reason] : cases) ExpectError(Write(dir, name, bytes), reason);
 }

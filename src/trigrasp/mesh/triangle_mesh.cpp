@@ -82,7 +82,7 @@ TriangleMesh::TriangleMesh(CleanTriangles clean)
   double running = 0.0;
   for (int f = 0; f < nf; ++f) {
     running += A(f);
-    cdf(f) = running / area;
+    cdf(f) = std::min(running / area, 1.0);  // area sums the same terms in another order
   }
   cdf(nf - 1) = 1.0;
   guide_.resize(nf);

@@ -94,8 +94,8 @@ std::string OutOfRange(long long face, long long index, long long num_vertices) 
 
 // Binary OFF (Geomview's: big-endian int32 counts, float32 coordinates, each face an int32
 // count, its indices and an int32 colour count with that many floats). CGAL's reader allocates
-// what the counts say, so every count is checked against the bytes that are left first; the
-// faces are walked only for the plain "OFF" keyword, whose vertices are 12 bytes.
+// what the counts say, so every count is checked against the bytes that are left first, and
+// every face is walked (a 4OFF's face count once asked for gigabytes).
 std::int64_t BigEndianI32(const std::string& text, std::size_t offset) {
   std::uint32_t x = 0;
   for (int i = 0; i < 4; ++i) x = (x << 8) | static_cast<unsigned char>(text[offset + i]);
@@ -111,7 +111,20 @@ void CheckEdgeCount(long long ne, const std::string& where) {
                   std::to_string(ne));
 }
 
-void PrecheckBinaryOff(const std::string& text, bool walk_faces) {
+void PrecheckBinaryOff(const std::string& text, const std::string& keyword) {
+  // [ST][C][N][4]OFF: texture coordinates (2 floats), a colour (4), a normal (3) and a
+  // homogeneous coordinate (1) beside x, y, z. The n-dimensional variant is not read in binary.
+  const std::string prefix = keyword.substr(0, keyword.size() - 3);
+  if (prefix.find('n') != std::string::npos)
+    throw ReadError("cannot parse OFF: a binary " + keyword + " (n-dimensional) is not read");
+  std::size_t vertex_bytes = 12;
+  std::string rest = prefix;
+  if (rest.rfind("ST", 0) == 0) vertex_bytes += 8, rest = rest.substr(2);
+  if (!rest.empty() && rest[0] == 'C') vertex_bytes += 16, rest = rest.substr(1);
+  if (!rest.empty() && rest[0] == 'N') vertex_bytes += 12, rest = rest.substr(1);
+  if (!rest.empty() && rest[0] == '4') vertex_bytes += 4, rest = rest.substr(1);
+  if (!rest.empty())
+    throw ReadError("cannot parse OFF: unknown keyword " + Quote(keyword) + " for a binary OFF");
   const std::size_t binary = text.find("BINARY");
   const std::size_t body = text.find('\n', binary);
   if (body == std::string::npos || text.size() - body - 1 < 12)
@@ -124,13 +137,12 @@ void PrecheckBinaryOff(const std::string& text, bool walk_faces) {
     throw ReadError("cannot parse OFF: the binary counts must be >= 0, got " + std::to_string(nv) +
                     " vertices and " + std::to_string(nf) + " faces");
   CheckEdgeCount(ne, "");
-  const std::uint64_t need = 12ull * nv + 8ull * nf, left = text.size() - p;
+  const std::uint64_t need = vertex_bytes * nv + 8ull * nf, left = text.size() - p;
   if (left < need)
     throw ReadError("cannot parse OFF: truncated: the header promises " + std::to_string(nv) +
                     " vertices and " + std::to_string(nf) + " faces (at least " +
                     std::to_string(need) + " bytes), the file has " + std::to_string(left));
-  if (!walk_faces) return;
-  p += 12 * static_cast<std::size_t>(nv);
+  p += vertex_bytes * static_cast<std::size_t>(nv);
   for (std::int64_t f = 0; f < nf; ++f) {
     for (const char* what : {"vertex indices", "colour components"}) {
       if (text.size() - p < 4)
@@ -158,7 +170,7 @@ void PrecheckOff(const std::string& text) {
                     ": expected the keyword OFF, got " + Quote(keyword));
   std::vector<std::string> counts(lines[0].tokens.begin() + 1, lines[0].tokens.end());
   if (!counts.empty() && counts[0] == "BINARY") {
-    PrecheckBinaryOff(text, keyword == "OFF");
+    PrecheckBinaryOff(text, keyword);
     return;
   }
   // The homogeneous (4OFF) and n-dimensional (nOFF) variants: their counts are first held
@@ -450,7 +462,7 @@ void PrecheckPly(const std::string& text) {
   unsigned long long min_bytes = 0, min_lines = 0, current_count = 0;
   bool in_element = false;
   std::vector<PlyElement> elements;
-  std::set<std::string> vertex_properties;
+  std::map<std::string, std::string> vertex_properties;  // name -> type
   int number = 0;
   while (std::getline(header, line)) {
     ++number;
@@ -492,7 +504,7 @@ void PrecheckPly(const std::string& text) {
       }
       in >> name;
       if (name.empty()) throw ReadError(at + "a property without a name");
-      if (elements.back().name == "vertex") vertex_properties.insert(name);
+      if (elements.back().name == "vertex") vertex_properties[name] = property.list ? "list" : type;
       const unsigned long long size = PlyTypeSize(type);
       if (!property.list) property.value_size = size;
       elements.back().properties.push_back(property);
@@ -523,9 +535,16 @@ void PrecheckPly(const std::string& text) {
   const bool has_vertices = std::any_of(elements.begin(), elements.end(),
                                         [](const PlyElement& e) { return e.name == "vertex"; });
   if (!has_vertices) throw ReadError("cannot parse PLY: no vertex element");
-  for (const char* axis : {"x", "y", "z"})
-    if (!vertex_properties.count(axis))
+  for (const char* axis : {"x", "y", "z"}) {
+    const auto it = vertex_properties.find(axis);
+    if (it == vertex_properties.end())
       throw ReadError(std::string("cannot parse PLY: the vertex element has no property ") + axis);
+    // CGAL reads positions as float or double only (another type reached a null reader).
+    static const std::set<std::string> kReal = {"float", "float32", "double", "float64"};
+    if (!kReal.count(it->second))
+      throw ReadError(std::string("cannot parse PLY: vertex property ") + axis + " has type " +
+                      Quote(it->second) + "; x, y and z must be float or double");
+  }
 }
 
 }  // namespace trigrasp::internal

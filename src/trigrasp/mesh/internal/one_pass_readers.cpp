@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <limits>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -111,6 +112,8 @@ std::optional<PolygonSoup> FastOff(std::string_view bytes) {
   long long nv = 0, nf = 0, ne = 0;
   if (!t.Int(&nv) || !t.Int(&nf) || !t.Int(&ne) || !t.EndOfLine()) return std::nullopt;
   // A vertex line has at least 6 bytes ("0 0 0\n"), a face line at least 8.
+  // An edge count beyond INT_MAX / 2 is refused by the reference (CGAL doubles it in an int).
+  if (ne < 0 || ne > std::numeric_limits<int>::max() / 2) return std::nullopt;
   if (nv < 1 || nf < 1 || nv > static_cast<long long>(t.remaining() / 6) ||
       nf > static_cast<long long>(t.remaining() / 8))
     return std::nullopt;

@@ -8,8 +8,12 @@
 
 namespace trigrasp::internal {
 
-constexpr double kZeroTol = 1e-12;     // |x| below this: the origin is in the hull
-constexpr double kGapTol = 1e-13;      // Wolfe: x.x - x.s below this * scale^2: x is optimal
+constexpr double kZeroTol = 1e-12;  // |x| below this: the origin is in the hull
+constexpr double kGapTol = 1e-13;   // Wolfe: x.x - x.s below this * scale^2: x is optimal,
+// provided the distance itself is settled too: |x| + h (|x| minus its lower bound -h) below
+// this * scale. The squared test alone lets a distance far below the scale stop early (a point
+// at distance 0.5 beside a wrench of norm 9e6 once stopped at 1).
+constexpr double kGapDistanceTol = 1e-9;
 constexpr double kBaryTol = 1e-12;     // Wolfe: a barycentric weight this small counts as zero
 constexpr double kFlatTol = 1e-10;     // hull width below this: lower-dimensional
 constexpr double kEpaTol = 1e-10;      // support above a facet by more: a new vertex; else done

@@ -143,7 +143,8 @@ End Search<Support>::Wolfe(const Wrench& start_direction) {
     const Wrench u = -x / norm;
     if (Query(u, &s, &h)) return BelowCutoff(h);
     // h = -x.s / |x|: optimal when x.s >= x.x up to rounding.
-    if (x.squaredNorm() + h * norm <= kGapTol * scale_ * scale_) {
+    if (x.squaredNorm() + h * norm <= kGapTol * scale_ * scale_ &&
+        norm + h <= kGapDistanceTol * scale_) {
       out_.value = -norm;
       out_.direction = u;
       return End::kOutside;
