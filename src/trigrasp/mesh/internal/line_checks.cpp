@@ -111,20 +111,41 @@ void CheckEdgeCount(long long ne, const std::string& where) {
                   std::to_string(ne));
 }
 
+// The prefixes of an OFF keyword, [ST][C][N][4][n]OFF: texture coordinates, a colour, a normal,
+// a homogeneous coordinate and a dimension. Texture coordinates are refused (CGAL's scanner
+// reads them past the end of a short line, and a grasp has no use for them), and so is anything
+// else before "OFF".
+struct OffKeyword {
+  bool colour = false, normal = false, homogeneous = false, n_dimensional = false;
+};
+
+OffKeyword ParseOffKeyword(const std::string& keyword) {
+  std::string rest = keyword.substr(0, keyword.size() - 3);
+  OffKeyword k;
+  if (rest.rfind("ST", 0) == 0)
+    throw ReadError("cannot parse OFF: " + keyword +
+                    " has texture coordinates, which are not read");
+  const auto take = [&rest](char c) {
+    if (rest.empty() || rest[0] != c) return false;
+    rest = rest.substr(1);
+    return true;
+  };
+  k.colour = take('C');
+  k.normal = take('N');
+  k.homogeneous = take('4');
+  k.n_dimensional = take('n');
+  if (!rest.empty()) throw ReadError("cannot parse OFF: unknown keyword " + Quote(keyword));
+  return k;
+}
+
 void PrecheckBinaryOff(const std::string& text, const std::string& keyword) {
-  // [ST][C][N][4]OFF: texture coordinates (2 floats), a colour (4), a normal (3) and a
-  // homogeneous coordinate (1) beside x, y, z. The n-dimensional variant is not read in binary.
-  const std::string prefix = keyword.substr(0, keyword.size() - 3);
-  if (prefix.find('n') != std::string::npos)
+  // Beside x, y, z a vertex has a colour (4 floats), a normal (3) and a homogeneous coordinate
+  // (1) as the keyword says. The n-dimensional variant is not read in binary.
+  const OffKeyword k = ParseOffKeyword(keyword);
+  if (k.n_dimensional)
     throw ReadError("cannot parse OFF: a binary " + keyword + " (n-dimensional) is not read");
-  std::size_t vertex_bytes = 12;
-  std::string rest = prefix;
-  if (rest.rfind("ST", 0) == 0) vertex_bytes += 8, rest = rest.substr(2);
-  if (!rest.empty() && rest[0] == 'C') vertex_bytes += 16, rest = rest.substr(1);
-  if (!rest.empty() && rest[0] == 'N') vertex_bytes += 12, rest = rest.substr(1);
-  if (!rest.empty() && rest[0] == '4') vertex_bytes += 4, rest = rest.substr(1);
-  if (!rest.empty())
-    throw ReadError("cannot parse OFF: unknown keyword " + Quote(keyword) + " for a binary OFF");
+  const std::size_t vertex_bytes =
+      12 + (k.colour ? 16 : 0) + (k.normal ? 12 : 0) + (k.homogeneous ? 4 : 0);
   const std::size_t binary = text.find("BINARY");
   const std::size_t body = text.find('\n', binary);
   if (body == std::string::npos || text.size() - body - 1 < 12)
@@ -176,8 +197,12 @@ void PrecheckOff(const std::string& text) {
   // The homogeneous (4OFF) and n-dimensional (nOFF) variants: their counts are first held
   // against the numbers the file has (a short file cannot make CGAL allocate for a billion
   // vertices), then their lines are checked as a plain OFF's, with dim coordinates a vertex.
-  const bool homogeneous = keyword.find('4') != std::string::npos;
-  const bool n_dimensional = keyword.find('n') != std::string::npos;
+  const OffKeyword parsed = ParseOffKeyword(keyword);
+  const bool homogeneous = parsed.homogeneous;
+  const bool n_dimensional = parsed.n_dimensional;
+  // A vertex line also holds a normal (3 numbers) and a colour (at least 1) when the keyword
+  // says so; CGAL's scanner reads them without looking at the line's length.
+  const int extra = (parsed.normal ? 3 : 0) + (parsed.colour ? 1 : 0);
   long long dim = 3, nv = 0, nf = 0;
   size_t next = 1;
   int counts_line = lines[0].number;
@@ -228,6 +253,11 @@ void PrecheckOff(const std::string& text) {
                     " vertices, the file has " + std::to_string(remaining) + " more lines");
   for (long long v = 0; v < nv; ++v, ++next) {
     const Line& l = lines[next];
+    if (static_cast<long long>(l.tokens.size()) < dim + extra && extra > 0)
+      throw ReadError("cannot parse OFF: line " + std::to_string(l.number) + ": vertex " +
+                      std::to_string(v) + ": " + keyword + " needs at least " +
+                      std::to_string(dim + extra) + " numbers, got " +
+                      std::to_string(l.tokens.size()));
     for (int k = 0; k < dim; ++k) {
       double x = 0.0;
       if (static_cast<int>(l.tokens.size()) <= k || !ParseDouble(l.tokens[k], &x))
