@@ -19,6 +19,7 @@
 #include "trigrasp/atomic_write.h"
 #include "trigrasp/error.h"
 #include "trigrasp/format_number.h"
+#include "trigrasp/mesh/internal/line_checks.h"
 #include "trigrasp/mesh/sample_surface.h"
 
 namespace trigrasp::cloud {
@@ -127,6 +128,16 @@ Eigen::MatrixX3d LoadPointCloud(const std::string& path) {
       const std::string problem = PcdHeaderProblem(probe, std::filesystem::file_size(path));
       if (!problem.empty()) {
         throw InputError(path + ": cannot read the point cloud (not a PCD file: " + problem + ")");
+      }
+    } else {
+      // PCL's PLY reader takes a negative count for a huge one and allocates it: the mesh
+      // loader's PLY check (the header, every count against the bytes, x, y, z) comes first.
+      std::ostringstream bytes;
+      bytes << probe.rdbuf();
+      try {
+        internal::PrecheckPly(bytes.str());
+      } catch (const internal::ReadError& e) {
+        throw InputError(path + ": cannot read the point cloud (" + e.what() + ")");
       }
     }
   }

@@ -483,7 +483,13 @@ void WalkPlyBody(const std::string& text, std::size_t p, const std::string& form
 // garbage counts cannot make CGAL's reader allocate or loop for long.
 void PrecheckPly(const std::string& text) {
   if (text.compare(0, 3, "ply") != 0) throw ReadError("cannot parse PLY: no 'ply' magic word");
-  const auto header_end = text.find("end_header");
+  // The header ends at the line "end_header" (a comment may hold the words).
+  std::size_t header_end = text.find("end_header");
+  while (header_end != std::string::npos &&
+         !((header_end > 0 && text[header_end - 1] == '\n') &&
+           (header_end + 10 == text.size() || text[header_end + 10] == '\n' ||
+            text[header_end + 10] == '\r' || text[header_end + 10] == ' ')))
+    header_end = text.find("end_header", header_end + 1);
   if (header_end == std::string::npos) throw ReadError("cannot parse PLY: no end_header");
   const auto body_start = text.find('\n', header_end);
   const size_t body_bytes = body_start == std::string::npos ? 0 : text.size() - body_start - 1;
