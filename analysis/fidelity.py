@@ -21,7 +21,7 @@ origins at s = 1 give that sensitivity, for the teapot in both native frames.
 Timing: qhull's cost per evaluation under each reading on this machine (`trigrasp quality
 --evaluator qhull` on the reading's cube and sphere grasps) against the paper's Table III (about
 8.5 s per episode for about 3000 evaluations: 2.8 ms per evaluation). The L-infinity reference
-refuses m = 8 (8^4 = 4096 Minkowski points > 2048): m = 4, 5, 6 are measured and the power law
+refuses m = 8 (8^4 = 4096 Minkowski points > 1296): m = 4, 5, 6 are measured and the power law
 in the number of points extrapolated (marked as an extrapolation).
 
 Best reading: among the readings whose cube and sphere are both within one paper sigma and
@@ -97,7 +97,7 @@ QUICK = {"grid": 2, "coarse": 1, "fine": 1, "predict": 1, "curve": 1, "scales": 
 # Table III: about 8.5 s per episode for about 3000 evaluations (Sec. V-A).
 PAPER_SECONDS, PAPER_EVALUATIONS = 8.5, 3000
 TIMING_FACTOR = 3.0
-QHULL_LINF_LIMIT = 2048
+QHULL_LINF_LIMIT = 1296
 TIMING_GRASPS = 100
 TIMING_POINTS = 2500
 

@@ -375,7 +375,7 @@ TEST(EvaluateQuality, RejectsBadInput) {
   linf.group_size = 8;
   EXPECT_THAT([&] { EvaluateQuality(Wrenches::Ones(6, 32), linf); },
               ThrowsMessage<InputError>("the L-infinity metric would enumerate 8^4 Minkowski "
-                                        "points, more than max_linf_points = 2048"));
+                                        "points, more than max_linf_points = 1296"));
   EXPECT_THAT([] { ParseMetric("l2"); },
               ThrowsMessage<InputError>(HasSubstr("unknown metric 'l2' (expected l1 or linf)")));
   EXPECT_THAT(

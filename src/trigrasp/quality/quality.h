@@ -36,8 +36,9 @@ struct QualityOptions {
   int group_size = 8;
   // kLinf with the qhull reference only (the fast evaluator enumerates only when it falls back):
   // refuse (InputError) when the Minkowski sum would have more points than this. qhull takes about
-  // 2 minutes on the 8^4 = 4096 points of 4 contacts x 8 edges, so the default stops below.
-  long max_linf_points = 2048;
+  // 2 minutes on the 8^4 = 4096 points of 4 contacts x 8 edges; the 6^4 = 1296 of 4 contacts x 6
+  // edges take 2.8 s and 1.2 GB, the default, within a 2 GB bound.
+  long max_linf_points = 1296;
   // kL1 with the qhull reference (or a fast evaluation that fell back): refuse (InputError) more
   // wrenches than this. A full 6-D hull of N points has O(N^3) facets; 512 points in general
   // position take about 0.6 GB and 2.4 s, 1024 take 3.6 GB.
