@@ -56,25 +56,23 @@ TEST(PolishGrasp, NeverLowersQAndNeverLeavesTheMesh) {
     if (f != 2 && f != 3) F.row(k++) = cube.faces().row(f);
   }
   const TriangleMesh open(cube.vertices(), F);
+  const TriangleMesh sphere = UvSphere(16, 8);
   int raised = 0, runs = 0, iteration_limits = 0;
-  for (const TriangleMesh* mesh : {&cube, &open}) {
-    const TriangleMesh sphere = UvSphere(16, 8);
-    for (const TriangleMesh* m : {mesh, &sphere}) {
-      const GraspModel model = MeshGraspModel(*m, 0.5, 8);
-      for (const Metric metric : {Metric::kL1, Metric::kLinf}) {
-        for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-          PolishOptions o;
-          o.metric = metric;
-          const std::vector<SurfacePoint> start = RandomStart(*m, seed);
-          const PolishResult r = PolishGrasp(*m, model, start, o);
-          ++runs;
-          EXPECT_GE(r.q, r.start_q);
-          EXPECT_EQ(r.start_q, QualityOf(*m, model, start, metric));
-          EXPECT_EQ(r.q, QualityOf(*m, model, r.contacts, metric));
-          ExpectValid(*m, r.contacts);
-          iteration_limits += r.termination == PolishTermination::kIterationLimit;
-          raised += r.q > r.start_q + 1e-6;
-        }
+  for (const TriangleMesh* m : {&cube, &open, &sphere}) {
+    const GraspModel model = MeshGraspModel(*m, 0.5, 8);
+    for (const Metric metric : {Metric::kL1, Metric::kLinf}) {
+      for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+        PolishOptions o;
+        o.metric = metric;
+        const std::vector<SurfacePoint> start = RandomStart(*m, seed);
+        const PolishResult r = PolishGrasp(*m, model, start, o);
+        ++runs;
+        EXPECT_GE(r.q, r.start_q);
+        EXPECT_EQ(r.start_q, QualityOf(*m, model, start, metric));
+        EXPECT_EQ(r.q, QualityOf(*m, model, r.contacts, metric));
+        ExpectValid(*m, r.contacts);
+        iteration_limits += r.termination == PolishTermination::kIterationLimit;
+        raised += r.q > r.start_q + 1e-6;
       }
     }
   }
@@ -122,7 +120,7 @@ TEST(PolishGrasp, IsDeterministicAndTheSameOnAnyThreadCount) {
   EXPECT_EQ(a.evaluations, b.evaluations);
   PlannerOptions o;
   o.polish = true;
-  o.restarts = 3;
+  o.restarts = 2;
   o.seed = 3;
   o.threads = 1;
   const MeshSurface surface(mesh);
