@@ -222,8 +222,11 @@ constexpr double kFlatVolume = 1e-6;
 
 bool OrientOpenComponents(const Eigen::MatrixX3d& V_in, Eigen::MatrixX3i& F,
                           const internal::EdgeTable& edges, int* ambiguous) {
-  const Eigen::MatrixX3d V =
-      internal::ScaledByPowerOfTwo(V_in, internal::CoordinateExponent(V_in, F));
+  // Scaled (a copy) only when products of three coordinates could leave double's range.
+  const int K = internal::CoordinateExponent(V_in, F);
+  Eigen::MatrixX3d scaled;
+  if (K < -100 || K > 100) scaled = internal::ScaledByPowerOfTwo(V_in, K);
+  const Eigen::MatrixX3d& V = scaled.size() > 0 ? scaled : V_in;
   int count = 0;
   const std::vector<int> label = internal::ComponentLabels(edges, &count);
   const int nf = static_cast<int>(F.rows());

@@ -97,8 +97,11 @@ void RefuseNonManifoldEdges(const EdgeTable& edges) {
 }
 
 double SignedVolume(const Eigen::MatrixX3d& V_in, const Eigen::MatrixX3i& F) {
+  // Scaled (a copy) only when products of three coordinates could leave double's range.
   const int K = CoordinateExponent(V_in, F);
-  const Eigen::MatrixX3d V = ScaledByPowerOfTwo(V_in, K);
+  Eigen::MatrixX3d scaled;
+  if (K < -100 || K > 100) scaled = ScaledByPowerOfTwo(V_in, K);
+  const Eigen::MatrixX3d& V = scaled.size() > 0 ? scaled : V_in;
   Eigen::Vector3d ref = Eigen::Vector3d::Zero();
   for (int f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k) ref += V.row(F(f, k)).transpose();
