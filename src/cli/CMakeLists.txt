@@ -7,11 +7,12 @@
 # What the commands share: argument parsing, the flag table, planning set-up, episode batches,
 # mesh input and the JSON records.
 add_library(trigrasp_cli_common STATIC
-  args.cpp command.cpp episodes.cpp flags.cpp mesh_input.cpp plan_common.cpp plan_json.cpp
+  args.cpp command.cpp episodes.cpp flags.cpp info_json.cpp mesh_episode.cpp mesh_input.cpp plan_common.cpp plan_json.cpp
   quality_lines.cpp)
 trigrasp_target_defaults(trigrasp_cli_common)
 target_include_directories(trigrasp_cli_common PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(trigrasp_cli_common PUBLIC trigrasp nlohmann_json::nlohmann_json)
+set_target_properties(trigrasp_cli_common PROPERTIES POSITION_INDEPENDENT_CODE ON)  # the Python module links it
 
 add_executable(trigrasp_cli main.cpp info.cpp plan.cpp quality.cpp)
 set_target_properties(trigrasp_cli PROPERTIES OUTPUT_NAME trigrasp)

@@ -1,12 +1,11 @@
 // `trigrasp info MESH`: what the mesh core sees in a mesh file, as one JSON object.
-#include <cmath>
 #include <iostream>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "cli/args.h"
 #include "cli/command.h"
+#include "cli/info_json.h"
 #include "cli/mesh_input.h"
 #include "trigrasp/error.h"
 #include "trigrasp/mesh/load_mesh.h"
@@ -40,8 +39,6 @@ degenerate faces dropped, faces oriented consistently and outward) and prints on
 Bad input: one line 'trigrasp: error: FILE: reason' on stderr, exit code 2.
 )";
 
-nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
 int RunInfo(const std::vector<std::string>& raw_args) {
   const Args args(raw_args, {}, {});
   if (args.help()) {
@@ -51,37 +48,7 @@ int RunInfo(const std::vector<std::string>& raw_args) {
   if (args.positionals().size() != 1)
     throw InputError("info: expected one mesh file, got " +
                      std::to_string(args.positionals().size()) + " (see trigrasp info --help)");
-  const MeshInput input = LoadMeshInput(args.positionals()[0]);
-  const TriangleMesh& mesh = input.mesh;
-  const MeshDiagnostics& d = mesh.diagnostics();
-
-  nlohmann::ordered_json out;
-  out["vertices"] = mesh.num_vertices();
-  out["triangles"] = mesh.num_faces();
-  out["closed"] = mesh.closed();
-  out["boundary_edges"] = d.boundary_edges;
-  out["components"] = d.components;
-  out["non_manifold_edges"] = 0;
-  out["non_manifold_vertices"] = d.non_manifold_vertices;
-  out["degenerate_faces"] = d.degenerate_faces_dropped;
-  out["orientation_ambiguous"] = d.orientation_ambiguous;
-  // A mesh with coordinates near the ends of double's range is planned on (Q is scale-free), but
-  // its area and volume may not be representable: say so rather than print 0 or infinity.
-  std::vector<std::string> out_of_range;
-  const auto value = [&](const char* name, double x) -> nlohmann::ordered_json {
-    if (std::isfinite(x) && x != 0.0) return x;
-    out_of_range.push_back(name);
-    return nullptr;
-  };
-  out["area"] = value("area", mesh.area());
-  out["volume"] = mesh.volume() ? value("volume", *mesh.volume()) : nullptr;
-  out["center_of_mass"] = Vec(mesh.center_of_mass());
-  out["max_radius"] = mesh.max_radius();
-  out["bbox"] = {{"min", Vec(mesh.bbox_min())}, {"max", Vec(mesh.bbox_max())}};
-
-  if (!out_of_range.empty()) out["out_of_range"] = out_of_range;
-  if (input.patches_path) out["patches"] = input.patches.size();
-  std::cout << out.dump(2) << "\n";
+  std::cout << MeshInfoJson(LoadMeshInput(args.positionals()[0])).dump(2) << "\n";
   return 0;
 }
 

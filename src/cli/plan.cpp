@@ -11,6 +11,7 @@
 #include "cli/args.h"
 #include "cli/command.h"
 #include "cli/flags.h"
+#include "cli/mesh_episode.h"
 #include "cli/mesh_input.h"
 #include "cli/plan_common.h"
 #include "cli/plan_json.h"
@@ -58,31 +59,18 @@ int RunPlanOrSample(const std::vector<std::string>& argv, bool sample) {
   // its message names the field, which the table turns into the flag.
   return flags.Run([&] {
     const MeshInput input = LoadMeshInput(args.positionals()[0]);
-    const MeshSurface surface(input.mesh);
-    const GraspModel model = MakeGraspModel(input.mesh, setup);
-    const MeshGeometry geometry(input.mesh);
-    const std::string planner = sample ? "sample" : "plan";
+    const MeshEpisodes episodes(input, setup, sample);
     // A single episode (no --episodes) runs on this thread; its result's BriefReport is the
     // summary line on stderr.
     std::string brief;
     auto episode = [&](std::uint64_t seed, int threads) {
-      PlannerOptions o = setup.options;
-      o.seed = seed;
-      o.threads = threads;
-      if (sample) {
-        const SampleResult result = SampleGrasps(surface, model, o, setup.evaluations);
-        if (setup.episodes == 0) brief = result.BriefReport();
-        return SampleResultJson(result, input, setup, o);
-      }
-      const PlanResult result = PlanGrasp(surface, model, o);
-      if (setup.episodes == 0) brief = result.BriefReport();
-      return PlanResultJson(result, input, geometry, setup, o, planner);
+      return episodes.Run(seed, threads, setup.episodes == 0 ? &brief : nullptr);
     };
     auto summary = [&](const nlohmann::json& record) {
       return brief + ", seed " + std::to_string(record.value("seed", 0ULL));
     };
-    return RunPlanEpisodes(setup, planner + " " + args.positionals()[0], {args.positionals()[0]},
-                           episode, summary);
+    return RunPlanEpisodes(setup, episodes.planner() + " " + args.positionals()[0],
+                           {args.positionals()[0]}, episode, summary);
   });
 }
 
