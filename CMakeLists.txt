@@ -12,6 +12,7 @@ option(TRIGRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TRIGRASP_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ON)
 option(TRIGRASP_BUILD_SMOOTH "Build the Ipopt smooth-surface baseline" ON)
 option(TRIGRASP_BUILD_CLOUD "Build the PCL point-cloud variant" ON)
+option(TRIGRASP_BUILD_PYTHON "Build the Python module (when pybind11 is found)" ON)
 option(TRIGRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TRIGRASP_FUZZ "Build the libFuzzer harnesses (clang; ASan and UBSan on everything)" OFF)
 if(TRIGRASP_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -40,7 +41,12 @@ function(trigrasp_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_17)
   target_compile_options(${target} PRIVATE -Wall -Wextra)
   if(TRIGRASP_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+    # UBSan's null and alignment checks are left out: ASan reports a null or misaligned access
+    # that faults (x86-64 faults only on aligned SIMD loads), and the two checks, put before
+    # every access of Eigen's inlined code, more than double the build (81 s against 37 s for
+    # qhull_quality_test.cpp). Every other UBSan check stays.
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined
+                                             -fno-sanitize=null,alignment -fno-omit-frame-pointer
                                              -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
@@ -59,6 +65,20 @@ if(TRIGRASP_BUILD_CLOUD)
   add_subdirectory(baselines/pointcloud_pcl)
 endif()
 add_subdirectory(src/cli)  # installs the command executables beside each other
+if(TRIGRASP_BUILD_PYTHON)
+  # Debian's /usr/bin/python3 unless told otherwise (another python3 may come first on PATH).
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.10 CONFIG QUIET)
+  if(pybind11_FOUND AND Python_FOUND)
+    add_subdirectory(src/python)
+  else()
+    message(STATUS "pybind11 or the Python headers not found: the Python module is not built")
+  endif()
+endif()
 add_subdirectory(datasets)
 
 if(TRIGRASP_BUILD_TESTS)

@@ -43,6 +43,15 @@ ARTIFACTS = {
 }
 
 
+# Beyond --quick, for the two targets that take most of a smoke run under the sanitizers (the
+# polished restarts and the smooth baseline of best_known, the clouds of table6): one episode
+# per object exercises every step of them.
+SMOKE_OPTIONS = {
+    "best_known": ["--episodes", "1", "--smooth-episodes", "1"],
+    "table6": ["--episodes", "1"],
+}
+
+
 def takes_out_dir(script):
     """Whether the script's --help lists --out-dir (and so can write into a temporary folder)."""
     result = subprocess.run([sys.executable, script, "--help"], stdout=subprocess.PIPE,
@@ -75,9 +84,12 @@ def main():
             continue
         started = time.time() - 1.0
         cmd = [sys.executable, script, "--root", root, "--trigrasp", trigrasp, "--quick",
-               "--threads", str(args.threads), "--out-dir", out_dir, "--results-dir", results_dir]
+               "--threads", str(args.threads), "--out-dir", out_dir, "--results-dir", results_dir,
+               *SMOKE_OPTIONS.get(target, [])]
         print("[smoke] %s" % target, file=sys.stderr, flush=True)
         result = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        print("[smoke] %s: %.1f s" % (target, time.time() - 1.0 - started), file=sys.stderr,
+              flush=True)
         ran.append(target)
         if result.returncode != 0:
             failures.append("%s exited %d:\n%s" % (target, result.returncode, result.stdout[-3000:]))

@@ -15,4 +15,4 @@ target_include_directories(trigrasp PUBLIC
 target_link_libraries(trigrasp
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE CGAL::CGAL Qhull::qhull_r)
-set_target_properties(trigrasp PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(trigrasp PROPERTIES POSITION_INDEPENDENT_CODE ON)  # for the Python module

@@ -1,0 +1,30 @@
+// The `trigrasp` Python module: the library on numpy arrays (README, "Python").
+#include <pybind11/pybind11.h>
+
+#include "bindings.h"
+#include "trigrasp/error.h"
+
+PYBIND11_MODULE(trigrasp, m) {
+  namespace py = pybind11;
+  m.doc() = R"(Global grasp planning on triangle meshes.
+
+    mesh = trigrasp.load("part.stl")              # or trigrasp.Mesh(V, F)
+    r = trigrasp.plan(mesh, fingers=4, mu=0.5, seed=1)
+    r.q, r.force_closure, r.faces, r.bary, r.points, r.normals, r.to_dict()
+    q = trigrasp.quality(mesh, faces, bary)       # (B, n), (B, n, 2) -> (B,)
+    q = trigrasp.quality_of_wrenches(W)           # (6, k) -> float, (B, 6, k) -> (B,)
+
+The same planner, defaults and results as the `trigrasp` command line; bad input raises
+ValueError with the command's message.)";
+  m.attr("__version__") = TRIGRASP_VERSION;
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const trigrasp::InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  trigrasp::python::BindMesh(m);
+  trigrasp::python::BindPlan(m);
+  trigrasp::python::BindQuality(m);
+}
