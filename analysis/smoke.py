@@ -43,11 +43,12 @@ ARTIFACTS = {
 }
 
 
-# Beyond --quick, for the two targets that take most of a smoke run under the sanitizers (the
-# polished restarts and the smooth baseline of best_known, the clouds of table6): one episode
-# per object exercises every step of them.
+# Beyond --quick, for the targets that take most of a smoke run under the sanitizers (the
+# polished restarts and the smooth baseline of best_known and table5, the clouds of table6): one
+# episode per object exercises every step of them.
 SMOKE_OPTIONS = {
     "best_known": ["--episodes", "1", "--smooth-episodes", "1"],
+    "table5": ["--smooth-episodes", "1"],
     "table6": ["--episodes", "1"],
 }
 

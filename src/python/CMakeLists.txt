@@ -10,6 +10,10 @@ set_target_properties(trigrasp_python PROPERTIES
 trigrasp_target_defaults(trigrasp_python)
 target_compile_definitions(trigrasp_python PRIVATE TRIGRASP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(trigrasp_python PRIVATE trigrasp_cli_common)
+# The static libraries' symbols stay inside the module: not exported, so their calls bind
+# directly instead of through the PLT: batch quality per grasp went from 1.01-1.14x the C++
+# loop to 1.00-1.06x (tests/bench/bench_python_quality.py).
+target_link_options(trigrasp_python PRIVATE -Wl,--exclude-libs,ALL)
 
 # site-packages under the install prefix: the prefix scheme's path, named dist-packages when
 # this Python is Debian's (whose sys.path lists /usr/local/lib/python3.X/dist-packages).

@@ -145,7 +145,9 @@ The same planner, defaults and result as `trigrasp plan MESH` (see `trigrasp pla
 option of the command is a keyword, its name the flag's without the dashes and with '_' for '-'
 (--cone-edges is cone_edges, --no-prune is prune=False, --curve is curve=True); --out and --force
 belong to the command's result files and have no keyword. For the same mesh and seed, q and the
-contacts are bit for bit the command's, on any number of threads.
+contacts are bit for bit the command's, on any number of threads. The Result holds q,
+force_closure, evaluations, seconds, the contacts as faces (n,), bary (n, 2), points (n, 3) and
+normals (n, 3), and to_dict(), the command's record.
 
     mesh           a Mesh (trigrasp.load or trigrasp.Mesh)
     fingers        contacts n, at least 2
@@ -204,37 +206,54 @@ void BindPlan(py::module_& m) {
     normals        (n, 3) float64: the outward unit normal there
     curve          (E,) float64 best-so-far Q after every evaluation (curve=True), else None
     to_dict()      the record exactly as the command writes it (json.loads of its output))")
-      .def_property_readonly("q", [](const Result& r) { return r.record["q"].get<double>(); })
-      .def_property_readonly("force_closure",
-                             [](const Result& r) { return r.record["force_closure"].get<bool>(); })
-      .def_property_readonly("evaluations",
-                             [](const Result& r) { return r.record["evaluations"].get<long>(); })
-      .def_property_readonly("seconds",
-                             [](const Result& r) { return r.record["seconds"].get<double>(); })
-      .def_property_readonly("seed",
-                             [](const Result& r) { return r.record["seed"].get<std::uint64_t>(); })
-      .def_property_readonly("planner",
-                             [](const Result& r) { return r.record["planner"].get<std::string>(); })
       .def_property_readonly(
-          "termination", [](const Result& r) { return r.record["termination"].get<std::string>(); })
-      .def_property_readonly("faces",
-                             [](const Result& r) {
-                               std::vector<std::int64_t> faces;
-                               for (const auto& c : r.contacts())
-                                 faces.push_back(c["face"].get<std::int64_t>());
-                               return NewIndexArray(faces, {r.n()});
-                             })
-      .def_property_readonly("bary", [](const Result& r) { return r.Vectors("bary", 2); })
-      .def_property_readonly("points", [](const Result& r) { return r.Vectors("p", 3); })
-      .def_property_readonly("normals", [](const Result& r) { return r.Vectors("n", 3); })
-      .def_property_readonly("curve",
-                             [](const Result& r) -> py::object {
-                               if (!r.record.contains("curve")) return py::none();
-                               std::vector<double> curve;
-                               for (const auto& q : r.record["curve"])
-                                 curve.push_back(q.is_number() ? q.get<double>() : std::nan(""));
-                               return NewArray(curve, {static_cast<py::ssize_t>(curve.size())});
-                             })
+          "q", [](const Result& r) { return r.record["q"].get<double>(); },
+          "Ferrari-Canny quality of the grasp found (float)")
+      .def_property_readonly(
+          "force_closure", [](const Result& r) { return r.record["force_closure"].get<bool>(); },
+          "q > 0 (bool)")
+      .def_property_readonly(
+          "evaluations", [](const Result& r) { return r.record["evaluations"].get<long>(); },
+          "Q evaluations the paper would count (int)")
+      .def_property_readonly(
+          "seconds", [](const Result& r) { return r.record["seconds"].get<double>(); },
+          "wall time of planning (float)")
+      .def_property_readonly(
+          "seed", [](const Result& r) { return r.record["seed"].get<std::uint64_t>(); },
+          "the episode's seed (int)")
+      .def_property_readonly(
+          "planner", [](const Result& r) { return r.record["planner"].get<std::string>(); },
+          "\"plan\" or \"sample\"")
+      .def_property_readonly(
+          "termination", [](const Result& r) { return r.record["termination"].get<std::string>(); },
+          "how it ended: \"completed\", \"safeguard_reached\" or \"evaluations_spent\"")
+      .def_property_readonly(
+          "faces",
+          [](const Result& r) {
+            std::vector<std::int64_t> faces;
+            for (const auto& c : r.contacts()) faces.push_back(c["face"].get<std::int64_t>());
+            return NewIndexArray(faces, {r.n()});
+          },
+          "(n,) int64: the face of each contact")
+      .def_property_readonly(
+          "bary", [](const Result& r) { return r.Vectors("bary", 2); },
+          "(n, 2) float64: barycentric coordinates (alpha1, alpha2) of each contact")
+      .def_property_readonly(
+          "points", [](const Result& r) { return r.Vectors("p", 3); },
+          "(n, 3) float64: the contacts' positions")
+      .def_property_readonly(
+          "normals", [](const Result& r) { return r.Vectors("n", 3); },
+          "(n, 3) float64: the outward unit normals at the contacts")
+      .def_property_readonly(
+          "curve",
+          [](const Result& r) -> py::object {
+            if (!r.record.contains("curve")) return py::none();
+            std::vector<double> curve;
+            for (const auto& q : r.record["curve"])
+              curve.push_back(q.is_number() ? q.get<double>() : std::nan(""));
+            return NewArray(curve, {static_cast<py::ssize_t>(curve.size())});
+          },
+          "(E,) float64: best-so-far Q after every evaluation (curve=True), else None")
       .def(
           "to_dict", [](const Result& r) { return ToPython(r.record); },
           "to_dict() -> dict: the record exactly as the command writes it")
