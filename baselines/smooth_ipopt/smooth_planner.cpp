@@ -204,7 +204,7 @@ class GraspNlp : public Ipopt::TNLP {
     QualityOptions q;
     q.metric = options_.metric;
     q.evaluator = options_.evaluator;
-    q.group_size = model_.cone_edges;
+    q.group_size = model_.wrenches_per_contact();
     Wrenches W, plus, minus;
     QualityGradient g;
     try {
@@ -215,7 +215,7 @@ class GraspNlp : public Ipopt::TNLP {
       return false;
     }
     if (!g.valid) return false;
-    const int m = model_.cone_edges;
+    const int m = model_.wrenches_per_contact();
     for (int i = 0; i < n_; ++i) {
       for (int c = 0; c < 2; ++c) {
         const int k = 2 * i + c;

@@ -20,7 +20,11 @@ bool GraspModel::IsValid(std::string* error) const {
   const bool mu_ok = mu >= 0.0 && mu <= kMaxMu;
   const bool edges_ok = cone_edges >= 3 && cone_edges <= kMaxConeEdges;
   const bool scale_ok = std::isfinite(torque_scale) && torque_scale > 0.0;
-  if (mu_ok && edges_ok && torque_origin.allFinite() && scale_ok) return true;
+  const bool torsion_ok =
+      contact == ContactType::kHard
+          ? torsion == 0.0
+          : std::isfinite(torsion) && torsion > 0.0 && torsion <= kMaxTorsionScale * torque_scale;
+  if (mu_ok && edges_ok && torque_origin.allFinite() && scale_ok && torsion_ok) return true;
   std::ostringstream why;
   why.precision(17);
   if (!mu_ok) {
@@ -30,11 +34,26 @@ bool GraspModel::IsValid(std::string* error) const {
   } else if (!torque_origin.allFinite()) {
     why << "torque_origin must be finite, got [" << torque_origin.x() << ", " << torque_origin.y()
         << ", " << torque_origin.z() << "]";
-  } else {
+  } else if (!scale_ok) {
     why << "torque_scale must be finite and > 0, got " << torque_scale;
+  } else if (contact == ContactType::kHard) {
+    why << "torsion applies to soft contacts only, got " << torsion << " for a hard contact";
+  } else {
+    why << "torsion must be > 0 and at most " << kMaxTorsionScale << " times the torque scale "
+        << torque_scale << ", got " << torsion;
   }
   if (error) *error = why.str();
   return false;
+}
+
+const char* ContactTypeName(ContactType type) {
+  return type == ContactType::kSoft ? "soft" : "hard";
+}
+
+ContactType ParseContactType(const std::string& name) {
+  if (name == "hard") return ContactType::kHard;
+  if (name == "soft") return ContactType::kSoft;
+  throw InputError("unknown contact type '" + name + "' (expected hard or soft)");
 }
 
 const char* TorqueOriginName(TorqueOrigin origin) {
@@ -104,15 +123,20 @@ void CheckContact(const Contact& contact) {
   }
 }
 
-// The wrenches of a checked contact under a valid model, into the 6 by m block `out`.
+// The wrenches of a checked contact under a valid model, into the 6 by w block `out`.
 template <typename Block>
 void WriteContactWrenches(const Contact& contact, const GraspModel& model, Block&& out) {
-  internal::WriteFrictionCone(-contact.n_out, model.mu, model.cone_edges,
-                              out.template topRows<3>());
+  const int m = model.cone_edges;
+  internal::WriteFrictionCone(-contact.n_out, model.mu, m, out.leftCols(m).template topRows<3>());
   const Eigen::Vector3d r = (contact.p - model.torque_origin) / model.torque_scale;
-  for (Eigen::Index j = 0; j < out.cols(); ++j) {
+  for (Eigen::Index j = 0; j < m; ++j) {
     const Eigen::Vector3d d = out.col(j).template head<3>();
     out.col(j).template tail<3>() = r.cross(d);
+  }
+  if (model.contact == ContactType::kSoft) {
+    const Eigen::Vector3d t = (model.torsion / model.torque_scale) * contact.n_out;
+    out.col(m) << 0.0, 0.0, 0.0, t;
+    out.col(m + 1) << 0.0, 0.0, 0.0, -t;
   }
 }
 
@@ -123,7 +147,7 @@ void ContactWrenchesOf(const Contact& contact, const GraspModel& model, Wrenches
   // The model's checks are a handful of comparisons, next to the cone's arithmetic.
   std::string error;
   if (!model.IsValid(&error)) throw InputError(error);
-  out->resize(6, model.cone_edges);
+  out->resize(6, model.wrenches_per_contact());
   WriteContactWrenches(contact, model, *out);
 }
 
@@ -131,7 +155,7 @@ namespace internal {
 
 void ContactWrenchesOfValidModel(const Contact& contact, const GraspModel& model, Wrenches* out) {
   CheckContact(contact);
-  out->resize(6, model.cone_edges);
+  out->resize(6, model.wrenches_per_contact());
   WriteContactWrenches(contact, model, *out);
 }
 
@@ -140,7 +164,7 @@ void ContactWrenchesOfValidModel(const Contact& contact, const GraspModel& model
 Wrenches ContactWrenches(const std::vector<Contact>& contacts, const GraspModel& model) {
   std::string error;
   if (!model.IsValid(&error)) throw InputError(error);
-  const int m = model.cone_edges;
+  const int m = model.wrenches_per_contact();
   Wrenches W(6, static_cast<Eigen::Index>(contacts.size()) * m);
   for (size_t i = 0; i < contacts.size(); ++i) {
     try {

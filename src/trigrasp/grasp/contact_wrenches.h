@@ -18,12 +18,35 @@ struct Contact {
   Eigen::Vector3d n_out = Eigen::Vector3d::UnitZ();
 };
 
-// The friction model and the torque convention: w = [d ; (p - torque_origin) x d / torque_scale].
+// A soft contact's torsion is at most this many times the torque scale (torques are divided by
+// it: beyond, the torsional wrenches would dwarf every other column).
+inline constexpr double kMaxTorsionScale = 1e6;
+
+// How a fingertip touches the object.
+enum class ContactType {
+  kHard,  // a point contact with friction: the m edges of its friction cone (the paper's)
+  // A soft finger: the cone's edges and the torsional friction wrenches +-[0; gamma n / rho],
+  // the moment about the contact normal n that the contact patch resists (GraspModel::torsion).
+  kSoft,
+};
+const char* ContactTypeName(ContactType type);  // "hard", "soft"
+// Throws InputError naming the bad value and the accepted ones.
+ContactType ParseContactType(const std::string& name);
+
+// The friction model and the torque convention: w = [d ; (p - torque_origin) x d / torque_scale]
+// for each cone edge d, and for a soft contact also w = [0 ; +-torsion n / torque_scale].
 struct GraspModel {
   double mu = 0.5;                                          // friction coefficient
   int cone_edges = 8;                                       // m
   Eigen::Vector3d torque_origin = Eigen::Vector3d::Zero();  // c, the centre of mass by default
   double torque_scale = 1.0;                                // rho, the largest radius by default
+  ContactType contact = ContactType::kHard;
+  // kSoft only: gamma, the largest torsional moment per unit normal force, a length in mesh
+  // units (the torsional friction coefficient times the contact patch's radius); > 0.
+  double torsion = 0.0;
+
+  // The wrench columns of one contact: m, and 2 more for a soft contact.
+  int wrenches_per_contact() const { return cone_edges + (contact == ContactType::kSoft ? 2 : 0); }
 
   // False, and says why in *error (naming the field: "cone_edges must be at least 3, got 2"),
   // when an option is out of range.
@@ -49,11 +72,12 @@ Eigen::Vector3d TorqueOriginOf(const TriangleMesh& mesh, TorqueOrigin origin);
 // change when the object is scaled.
 GraspModel MeshGraspModel(const TriangleMesh& mesh, double mu, int cone_edges);
 
-// 6 by (n m) elementary wrenches: column i m + j is edge j of contact i's cone. The cone opens
+// 6 by (n w) elementary wrenches, w = model.wrenches_per_contact(): column i w + j is edge j of
+// contact i's cone (j < m), then for a soft contact its two torsional wrenches. The cone opens
 // around the inward normal -n_out. Throws InputError for an invalid model or a non-unit normal.
 Wrenches ContactWrenches(const std::vector<Contact>& contacts, const GraspModel& model);
 
-// 6 by m: the wrenches of one contact, written into `out` (resized when needed).
+// 6 by w: the wrenches of one contact, written into `out` (resized when needed).
 void ContactWrenchesOf(const Contact& contact, const GraspModel& model, Wrenches* out);
 
 namespace internal {

@@ -46,12 +46,12 @@ class Polisher {
   Polisher(const TriangleMesh& mesh, const GraspModel& model, const PolishOptions& options)
       : mesh_(mesh), model_(model), options_(options) {
     quality_.metric = options.metric;
-    quality_.group_size = model.cone_edges;
+    quality_.group_size = model.wrenches_per_contact();
   }
 
   Evaluated Evaluate(const std::vector<SurfacePoint>& contacts, long* evaluations) const {
     const int n = static_cast<int>(contacts.size());
-    const int m = model_.cone_edges;
+    const int m = model_.wrenches_per_contact();
     Evaluated e;
     e.contacts = contacts;
     Wrenches& W = e.W;
@@ -83,7 +83,7 @@ class Polisher {
   Eigen::VectorXd TangentGradient(const Evaluated& e, const Wrenches& dq_dw) const {
     const int n = static_cast<int>(e.normals.size());
     const std::vector<Eigen::Vector3d> dp =
-        ContactPositionGradient(e.W, dq_dw, model_.cone_edges, model_.torque_scale);
+        ContactPositionGradient(e.W, dq_dw, model_.wrenches_per_contact(), model_.torque_scale);
     Eigen::VectorXd out(3 * n);
     for (int i = 0; i < n; ++i) {
       out.segment<3>(3 * i) = dp[i] - dp[i].dot(e.normals[i]) * e.normals[i];
@@ -121,8 +121,9 @@ class Polisher {
     if (quality_.metric == Metric::kL1) {
       support = s.maxCoeff();
     } else {
-      for (int i = 0; i * model_.cone_edges < s.size(); ++i) {
-        support += s.segment(i * model_.cone_edges, model_.cone_edges).maxCoeff();
+      const int w = model_.wrenches_per_contact();
+      for (int i = 0; i * w < s.size(); ++i) {
+        support += s.segment(i * w, w).maxCoeff();
       }
     }
     if (support > f.offset + 1e-9 * scale) return f;  // no longer a facet

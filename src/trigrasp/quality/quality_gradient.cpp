@@ -111,18 +111,18 @@ QualityGradient QualityGradientOf(const Wrenches& W, const QualityResult& result
 }
 
 std::vector<Eigen::Vector3d> ContactPositionGradient(const Wrenches& W, const Wrenches& dq_dw,
-                                                     int cone_edges, double torque_scale) {
-  if (cone_edges < 1 || W.cols() % cone_edges != 0 || dq_dw.cols() != W.cols()) {
+                                                     int per_contact, double torque_scale) {
+  if (per_contact < 1 || W.cols() % per_contact != 0 || dq_dw.cols() != W.cols()) {
     throw InputError("ContactPositionGradient: " + std::to_string(W.cols()) +
-                     " wrenches are not whole contacts of " + std::to_string(cone_edges) +
-                     " cone edges");
+                     " wrenches are not whole contacts of " + std::to_string(per_contact) +
+                     " wrenches");
   }
-  const int contacts = static_cast<int>(W.cols()) / cone_edges;
+  const int contacts = static_cast<int>(W.cols()) / per_contact;
   std::vector<Eigen::Vector3d> grad(contacts, Eigen::Vector3d::Zero());
   for (int k = 0; k < W.cols(); ++k) {
     const Eigen::Vector3d f = W.col(k).head<3>();
     const Eigen::Vector3d g = dq_dw.col(k).tail<3>();
-    grad[k / cone_edges] += f.cross(g) / torque_scale;
+    grad[k / per_contact] += f.cross(g) / torque_scale;
   }
   return grad;
 }

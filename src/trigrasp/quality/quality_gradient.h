@@ -36,10 +36,12 @@ struct QualityGradient {
 QualityGradient QualityGradientOf(const Wrenches& W, const QualityResult& result,
                                   const QualityOptions& options = {});
 
-// dQ / dp_i of each of the n contacts whose m = cone_edges wrenches are consecutive columns of
-// W: the position enters only the torques (p - c) x f / rho, so dQ/dp = sum_k f_k x g_k / rho,
-// with g_k the torque rows of dq_dw's column k.
+// dQ / dp_i of each of the n contacts whose per_contact wrenches (GraspModel::
+// wrenches_per_contact()) are consecutive columns of W: the position enters only the torques
+// (p - c) x f / rho, so dQ/dp = sum_k f_k x g_k / rho, with g_k the torque rows of dq_dw's column
+// k (a soft contact's torsional wrenches, with f = 0, add nothing: they depend on the face's
+// normal alone).
 std::vector<Eigen::Vector3d> ContactPositionGradient(const Wrenches& W, const Wrenches& dq_dw,
-                                                     int cone_edges, double torque_scale);
+                                                     int per_contact, double torque_scale);
 
 }  // namespace trigrasp

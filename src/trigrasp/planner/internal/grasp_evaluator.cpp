@@ -17,8 +17,9 @@ GraspEvaluator<Location>::GraspEvaluator(const BasicGraspSurface<Location>& surf
     : surface_(surface),
       model_(model),
       options_(options),
-      current_(options.fingers, model.cone_edges, options.metric, options.evaluator),
-      candidate_(options.fingers, model.cone_edges, options.metric, options.evaluator) {}
+      current_(options.fingers, model.wrenches_per_contact(), options.metric, options.evaluator),
+      candidate_(options.fingers, model.wrenches_per_contact(), options.metric, options.evaluator) {
+}
 
 template <typename Location>
 void GraspEvaluator<Location>::FillGrasp(const std::vector<Location>& grasp, FingerWrenches* out) {
