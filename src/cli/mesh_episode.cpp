@@ -1,5 +1,10 @@
 #include "cli/mesh_episode.h"
 
+#include <cmath>
+#include <vector>
+
+#include "trigrasp/grasp_quality.h"
+
 namespace trigrasp::cli {
 
 MeshEpisodes::MeshEpisodes(const MeshInput& input, const PlanSetup& setup, bool sample)
@@ -15,14 +20,26 @@ nlohmann::json MeshEpisodes::Run(std::uint64_t seed, int threads, std::string* b
   PlannerOptions o = setup_.options;
   o.seed = seed;
   o.threads = threads;
+  nlohmann::json record;
+  std::vector<SurfacePoint> grasp;
   if (sample_) {
-    const SampleResult result = SampleGrasps(surface_, model_, o, setup_.evaluations);
+    SampleResult result = SampleGrasps(surface_, model_, o, setup_.evaluations);
     if (brief) *brief = result.BriefReport();
-    return SampleResultJson(result, input_, setup_, o);
+    record = SampleResultJson(result, input_, setup_, o);
+    grasp = std::move(result.contacts);
+  } else {
+    PlanResult result = PlanGrasp(surface_, model_, o);
+    if (brief) *brief = result.BriefReport();
+    record = PlanResultJson(result, input_, geometry_, setup_, o, planner_);
+    grasp = std::move(result.contacts);
   }
-  const PlanResult result = PlanGrasp(surface_, model_, o);
-  if (brief) *brief = result.BriefReport();
-  return PlanResultJson(result, input_, geometry_, setup_, o, planner_);
+  if (setup_.min_mu) {
+    std::vector<Contact> contacts;
+    for (const SurfacePoint& p : grasp) contacts.push_back(surface_.ContactAt(p));
+    const double mu = MinimumFriction(contacts, model_, o.metric, o.evaluator);
+    record["min_mu"] = std::isfinite(mu) ? nlohmann::json(mu) : nlohmann::json(nullptr);
+  }
+  return record;
 }
 
 }  // namespace trigrasp::cli

@@ -64,6 +64,19 @@ std::vector<int> ParseFingerOrder(const Args& a, const std::string& flag) {
 
 }  // namespace
 
+double TorsionOf(const std::string& torsion, double rho) {
+  const std::string text = torsion.empty() ? kDefaultTorsion : torsion;
+  const bool relative = text.size() > 3 && text.compare(text.size() - 3, 3, "rho") == 0;
+  const std::string number = relative ? text.substr(0, text.size() - 3) : text;
+  char* end = nullptr;
+  const double x = std::strtod(number.c_str(), &end);
+  if (number.empty() || *end != '\0' || !std::isfinite(x)) {
+    throw InputError("--torsion: expected a length or a multiple of rho like 0.05rho, got '" +
+                     text + "'");
+  }
+  return relative ? x * rho : x;
+}
+
 const char* const kPlanHelpFooter =
     "\nBad input: one line 'trigrasp: error: ...' on stderr, exit code 2. A mesh on which\n"
     "no force-closure grasp was found is not an error: force_closure is false, exit 0.\n";
@@ -249,6 +262,34 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
     }
     flags.push_back(std::move(f));
   }
+  if (command != PlanCommand::kSmooth) {
+    flags.push_back({"--contact",
+                     "hard|soft",
+                     {"contact"},
+                     "hard (default): point contacts with friction, the paper's;\n"
+                     "soft: each contact also resists a torsion about its normal\n"
+                     "of up to gamma times its normal force (--torsion)",
+                     [&s](const Args& a, const std::string& f) {
+                       s.contact = ParseContactType(a.String(f, ""));
+                     }});
+    flags.push_back({"--torsion",
+                     "G",
+                     {"torsion"},
+                     "soft contacts: gamma, a length in mesh units or a multiple\n"
+                     "of rho such as 0.02rho (default 0.05rho)",
+                     [&s](const Args& a, const std::string& f) {
+                       s.torsion = a.String(f, "");
+                       TorsionOf(s.torsion, 1.0);  // the syntax now, the range once rho is known
+                     }});
+  }
+  if (command == PlanCommand::kPlan || command == PlanCommand::kSample) {
+    flags.push_back({"--min-mu",
+                     "",
+                     {},
+                     "add \"min_mu\": the smallest mu at which the grasp found is in\n"
+                     "force closure (to 1e-4; null when no mu up to 10 is)",
+                     [&s](const Args&, const std::string&) { s.min_mu = true; }});
+  }
   if (command == PlanCommand::kPlan) {
     flags.push_back({"--polish",
                      "",
@@ -303,6 +344,9 @@ void ValidatePlanSetup(const PlanSetup& setup, const FlagTable& flags) {
     throw InputError("--finger-order: expected distinct fingers of 1.." + std::to_string(n) +
                      ", got '" + text + "'");
   }
+  if (!setup.torsion.empty() && setup.contact != ContactType::kSoft) {
+    throw InputError("--torsion: applies to soft contacts only (--contact soft)");
+  }
   std::string error;
   flags.Require(setup.options.IsValid(&error), error);
   // The mesh gives the torque origin and the named scales; what the flags set is checked now.
@@ -313,11 +357,25 @@ void ValidatePlanSetup(const PlanSetup& setup, const FlagTable& flags) {
   flags.Require(model.IsValid(&error), error);
 }
 
+namespace {
+
+// The contact type and its torsion, once rho is known; the model as a whole is checked where it
+// is used (a torsion out of range names the field).
+void SetContact(const PlanSetup& setup, GraspModel* model) {
+  model->contact = setup.contact;
+  if (setup.contact == ContactType::kSoft) {
+    model->torsion = TorsionOf(setup.torsion, model->torque_scale);
+  }
+}
+
+}  // namespace
+
 GraspModel MakeGraspModel(const TriangleMesh& mesh, const PlanSetup& setup) {
   GraspModel model = MeshGraspModel(mesh, setup.mu, setup.cone_edges);
   model.torque_origin = TorqueOriginOf(mesh, setup.torque_origin);
   model.torque_scale =
       TorqueScale(mesh.vertices(), mesh.center_of_mass(), mesh.max_radius(), setup);
+  SetContact(setup, &model);
   return model;
 }
 
@@ -332,6 +390,7 @@ GraspModel MakeGraspModel(const Eigen::MatrixX3d& points, const PlanSetup& setup
           ? (points.rowwise() - model.torque_origin.transpose()).rowwise().norm().maxCoeff()
           : 1.0;
   model.torque_scale = TorqueScale(points, model.torque_origin, max_radius, setup);
+  SetContact(setup, &model);
   return model;
 }
 

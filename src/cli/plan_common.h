@@ -26,12 +26,26 @@ struct PlanSetup {
   std::string torque_scale = "max_radius";    // max_radius | mean_radius | unit | a number
   std::optional<double> torque_scale_number;  // set when torque_scale is a number
   TorqueOrigin torque_origin = TorqueOrigin::kCentreOfMass;
+  ContactType contact = ContactType::kHard;
+  // --torsion as given: a length in mesh units, or a multiple of rho ("0.05rho"); "" when not
+  // given (a soft contact then takes kDefaultTorsion).
+  std::string torsion;
+  bool min_mu = false;   // --min-mu: the record gets the grasp's smallest friction for closure
   long evaluations = 0;  // sample only: random grasps to draw
   long episodes = 0;     // 0: one episode, one JSON object; N: a JSON Lines batch
   bool trace = false;    // paths of every finger
   std::string out;       // --out; "" for stdout
   bool force = false;    // --force: recompute the episodes --out holds
 };
+
+// A soft contact's torsion when --torsion is not given: 5% of rho (a pad of a tenth of the
+// object's radius with torsional friction 0.5).
+inline constexpr const char* kDefaultTorsion = "0.05rho";
+
+// The torsion gamma in mesh units, for torque scale rho, of --torsion's text (kDefaultTorsion
+// when empty): a length, or a multiple of rho. Throws InputError "--torsion: ..." for a text that
+// is neither.
+double TorsionOf(const std::string& torsion, double rho);
 
 // Which command the planning flags are for: sample adds --evaluations and lists none of the
 // walker's own flags (it accepts them, as its K phase is the planner's); smooth has no --curve.

@@ -11,6 +11,7 @@
 
 #include "cli/args.h"
 #include "cli/command.h"
+#include "cli/plan_common.h"
 #include "cli/quality_lines.h"
 #include "trigrasp/error.h"
 #include "trigrasp/grasp/contact_wrenches.h"
@@ -51,7 +52,13 @@ const char* const kHelp =
     "  --metric NAME       l1 (default, the paper's) or linf\n"
     "  --evaluator NAME    fast or qhull (the reference); default fast when built\n"
     "  --mu X              friction coefficient in [0, 100] (default 0.5)\n"
-    "  --cone-edges M      friction cone edges, 3 to 256 (default 8)\n";
+    "  --cone-edges M      friction cone edges, 3 to 256 (default 8)\n"
+    "  --contact hard|soft contacts lines: point contacts (default) or soft fingers, which\n"
+    "                      also resist a torsion of up to gamma times the normal force\n"
+    "  --torsion G         soft: gamma, a length or a multiple of rho like 0.02rho\n"
+    "                      (default 0.05rho; rho the line's or mesh's torque scale)\n"
+    "  --min-mu            contacts lines also get \"min_mu\": the smallest mu in force\n"
+    "                      closure, by bisection to 1e-4 (null when no mu up to 10 is)\n";
 
 // A line of a batch is at most this long; a longer one is one bad line, skipped unread.
 constexpr std::size_t kMaxLineBytes = std::size_t{1} << 24;
@@ -78,7 +85,9 @@ LineRead ReadLine(std::istream& in, std::string* text) {
 }
 
 int RunQuality(const std::vector<std::string>& argv) {
-  const Args args(argv, {"--mesh", "--metric", "--evaluator", "--mu", "--cone-edges"}, {});
+  const Args args(
+      argv, {"--mesh", "--metric", "--evaluator", "--mu", "--cone-edges", "--contact", "--torsion"},
+      {"--min-mu"});
   if (args.help()) {
     std::cout << kHelp;
     return 0;
@@ -92,6 +101,13 @@ int RunQuality(const std::vector<std::string>& argv) {
   settings.options.evaluator = ParseEvaluator(args.String("--evaluator", kDefaultEvaluator));
   settings.mu = args.Double("--mu", 0.5);
   settings.cone_edges = args.Int("--cone-edges", 8);
+  settings.contact = ParseContactType(args.String("--contact", "hard"));
+  settings.torsion = args.String("--torsion", "");
+  settings.min_mu = args.Has("--min-mu");
+  if (!settings.torsion.empty() && settings.contact != ContactType::kSoft) {
+    throw InputError("--torsion: applies to soft contacts only (--contact soft)");
+  }
+  TorsionOf(settings.torsion, 1.0);  // its syntax; its range once a line's rho is known
   {
     GraspModel check;
     check.mu = settings.mu;

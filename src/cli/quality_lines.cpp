@@ -2,9 +2,12 @@
 #include "cli/quality_lines.h"
 
 #include <Eigen/Core>
+#include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "cli/plan_common.h"
 #include "trigrasp/error.h"
 #include "trigrasp/grasp/contact_wrenches.h"
 #include "trigrasp/grasp_quality.h"
@@ -63,6 +66,7 @@ json Evaluate(const json& line, const QualitySettings& settings) {
   }
   QualityOptions options = settings.options;
   Wrenches W;
+  std::optional<double> min_mu;  // --min-mu, for a contacts line
   if (has_wrenches) {
     W = ParseWrenches(line["wrenches"]);
     options.group_size = line.contains("group_size") ? Integer(line["group_size"], "\"group_size\"")
@@ -84,6 +88,10 @@ json Evaluate(const json& line, const QualitySettings& settings) {
     }
     if (line.contains("torque_scale")) {
       model.torque_scale = Number(line["torque_scale"], "\"torque_scale\"");
+    }
+    model.contact = settings.contact;
+    if (model.contact == ContactType::kSoft) {
+      model.torsion = TorsionOf(settings.torsion, model.torque_scale);
     }
     std::string why;
     if (!model.IsValid(&why)) throw InputError(why);
@@ -125,6 +133,10 @@ json Evaluate(const json& line, const QualitySettings& settings) {
     }
     W = ContactWrenches(contacts, model);
     options = GraspQualityOptions(model, settings.options.metric, settings.options.evaluator);
+    if (settings.min_mu) {
+      min_mu =
+          MinimumFriction(contacts, model, settings.options.metric, settings.options.evaluator);
+    }
   }
   const QualityResult r = EvaluateQuality(W, options);
   json out;
@@ -139,6 +151,7 @@ json Evaluate(const json& line, const QualitySettings& settings) {
         {"normal", std::vector<double>(r.facet_normal.data(), r.facet_normal.data() + 6)},
         {"offset", r.facet_offset}};
   }
+  if (min_mu) out["min_mu"] = std::isfinite(*min_mu) ? json(*min_mu) : json(nullptr);
   return out;
 }
 

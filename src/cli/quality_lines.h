@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "trigrasp/grasp/contact_wrenches.h"
 #include "trigrasp/mesh/triangle_mesh.h"
 #include "trigrasp/quality/quality.h"
 
@@ -19,6 +20,9 @@ struct QualitySettings {
   QualityOptions options;
   double mu = 0.5;
   int cone_edges = 8;
+  ContactType contact = ContactType::kHard;  // --contact
+  std::string torsion;                       // --torsion ("" for the default)
+  bool min_mu = false;                       // --min-mu: contacts lines also get "min_mu"
 };
 
 // The output object of line `number` (1-based) with text `text`: {"q", "force_closure", ...}, or

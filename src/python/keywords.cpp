@@ -37,6 +37,17 @@ std::string TorqueScaleText(const py::handle& value) {
                    py::repr(value).cast<std::string>());
 }
 
+std::string TorsionText(const py::handle& value) {
+  if (value.is_none()) return "";
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if ((py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value)) &&
+      !py::isinstance<py::bool_>(value)) {
+    return py::repr(value).cast<std::string>();
+  }
+  throw InputError("torsion: expected None, a length or a multiple of rho like \"0.05rho\", got " +
+                   py::repr(value).cast<std::string>());
+}
+
 std::string FingerOrderText(const py::handle& value) {
   const std::string expected =
       "finger_order: expected \"random\" or 1-based fingers like [4] or [4, 1, 2, 3], got " +

@@ -30,6 +30,10 @@ std::string KeywordMessage(const std::string& message);
 // (the record keeps the text: 0.7 is "0.7"). Throws InputError otherwise.
 std::string TorqueScaleText(const py::handle& value);
 
+// torsion as the flag spells it: None (the default, ""), a length (a number, as repr spells it)
+// or a multiple of rho ("0.05rho"). Throws InputError otherwise.
+std::string TorsionText(const py::handle& value);
+
 // finger_order as the flag spells it: "random", "4,1,2,3", or a sequence of 1-based fingers.
 // Throws InputError otherwise.
 std::string FingerOrderText(const py::handle& value);

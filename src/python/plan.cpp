@@ -2,6 +2,8 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -84,7 +86,8 @@ py::object Run(const Mesh& mesh, const Setup& call, bool sample) {
 // The keywords both functions share, as flags.
 void AddCommon(Argv* argv, int fingers, double mu, int cone_edges, const std::string& metric,
                const std::string& evaluator, bool prune, const py::handle& torque_scale,
-               const std::string& torque_origin, std::uint64_t seed, int threads, bool curve,
+               const std::string& torque_origin, const std::string& contact,
+               const py::object& torsion, bool min_mu, std::uint64_t seed, int threads, bool curve,
                const py::object& episodes) {
   argv->Add("--fingers", static_cast<long long>(fingers));
   argv->Add("--mu", mu);
@@ -94,6 +97,9 @@ void AddCommon(Argv* argv, int fingers, double mu, int cone_edges, const std::st
   argv->Switch("--no-prune", !prune);
   argv->Add("--torque-scale", TorqueScaleText(torque_scale));
   argv->Add("--torque-origin", torque_origin);
+  argv->Add("--contact", contact);
+  if (!torsion.is_none()) argv->Add("--torsion", TorsionText(torsion));
+  argv->Switch("--min-mu", min_mu);
   argv->Add("--seed", std::to_string(seed));
   argv->Add("--threads", static_cast<long long>(threads));
   argv->Switch("--curve", curve);
@@ -105,11 +111,12 @@ py::object Plan(const Mesh& mesh, int fingers, double mu, int cone_edges, int K,
                 const std::string& step_scope, const std::string& restart_start,
                 const py::object& finger_order, const std::string& metric,
                 const std::string& evaluator, bool prune, const py::object& torque_scale,
-                const std::string& torque_origin, std::uint64_t seed, int threads, bool polish,
-                bool curve, bool trace, const py::object& episodes) {
+                const std::string& torque_origin, const std::string& contact,
+                const py::object& torsion, bool min_mu, std::uint64_t seed, int threads,
+                bool polish, bool curve, bool trace, const py::object& episodes) {
   Argv argv;
   AddCommon(&argv, fingers, mu, cone_edges, metric, evaluator, prune, torque_scale, torque_origin,
-            seed, threads, curve, episodes);
+            contact, torsion, min_mu, seed, threads, curve, episodes);
   argv.Add("--K", static_cast<long long>(K));
   argv.Add("--restarts", static_cast<long long>(restarts));
   argv.Add("--convergence", convergence);
@@ -127,11 +134,12 @@ py::object Plan(const Mesh& mesh, int fingers, double mu, int cone_edges, int K,
 py::object Sample(const Mesh& mesh, long evaluations, int fingers, double mu, int cone_edges,
                   const std::string& metric, const std::string& evaluator, bool prune,
                   const py::object& torque_scale, const std::string& torque_origin,
+                  const std::string& contact, const py::object& torsion, bool min_mu,
                   std::uint64_t seed, int threads, bool curve, const py::object& episodes) {
   Argv argv;
   argv.Add("--evaluations", static_cast<long long>(evaluations));
   AddCommon(&argv, fingers, mu, cone_edges, metric, evaluator, prune, torque_scale, torque_origin,
-            seed, threads, curve, episodes);
+            contact, torsion, min_mu, seed, threads, curve, episodes);
   const Setup call(argv, cli::PlanCommand::kSample);
   return Run(mesh, call, true);
 }
@@ -166,6 +174,12 @@ normals (n, 3), and to_dict(), the command's record.
     prune          False evaluates every candidate fully (same result, slower)
     torque_scale   "max_radius", "mean_radius", "unit" or a number rho
     torque_origin  "com", "mesh-origin", "bbox-min" or "bbox-centre"
+    contact        "hard" (point contacts, the paper's) or "soft" (also a torsion about the
+                   normal of up to gamma times the normal force)
+    torsion        soft: gamma, a length in mesh units or a multiple of rho such as "0.02rho";
+                   None: "0.05rho"
+    min_mu         add the smallest mu at which the grasp found is in force closure
+                   (Result.min_mu; inf when no mu up to 10 is)
     seed           seed of the episode (the first of a batch)
     threads        0: all cores; the result does not depend on it
     polish         after each walk, move all contacts together to a local optimum of Q
@@ -185,7 +199,7 @@ sample(mesh, evaluations, *, fingers=4, ...) -> Result; with episodes=N a list o
 As `trigrasp sample MESH --evaluations N`: uniform random grasps of the surface, each evaluated,
 the best kept; its first K grasps are plan's K-phase grasps for the same seed. The keywords are
 plan's that a sampler has (fingers, mu, cone_edges, metric, evaluator, prune, torque_scale,
-torque_origin, seed, threads, curve, episodes), with the same meaning and defaults. Raises
+torque_origin, contact, torsion, min_mu, seed, threads, curve, episodes), with the same meaning and defaults. Raises
 ValueError with the command's message.)";
 
 }  // namespace
@@ -254,6 +268,16 @@ void BindPlan(py::module_& m) {
             return NewArray(curve, {static_cast<py::ssize_t>(curve.size())});
           },
           "(E,) float64: best-so-far Q after every evaluation (curve=True), else None")
+      .def_property_readonly(
+          "min_mu",
+          [](const Result& r) -> py::object {
+            if (!r.record.contains("min_mu")) return py::none();
+            const auto& mu = r.record["min_mu"];
+            return py::float_(mu.is_null() ? std::numeric_limits<double>::infinity()
+                                           : mu.get<double>());
+          },
+          "min_mu=True: the smallest mu at which the grasp is in force closure (inf when no mu "
+          "up to 10 is); else None")
       .def(
           "to_dict", [](const Result& r) { return ToPython(r.record); },
           "to_dict() -> dict: the record exactly as the command writes it")
@@ -273,7 +297,9 @@ void BindPlan(py::module_& m) {
         py::arg("evaluator") = std::string(EvaluatorName(o.evaluator)), py::arg("prune") = o.prune,
         py::arg("torque_scale") = d.torque_scale,
         py::arg("torque_origin") = std::string(TorqueOriginName(d.torque_origin)),
-        py::arg("seed") = o.seed, py::arg("threads") = o.threads, py::arg("polish") = o.polish,
+        py::arg("contact") = std::string(ContactTypeName(d.contact)),
+        py::arg("torsion") = py::none(), py::arg("min_mu") = d.min_mu, py::arg("seed") = o.seed,
+        py::arg("threads") = o.threads, py::arg("polish") = o.polish,
         py::arg("curve") = o.record_curve, py::arg("trace") = d.trace,
         py::arg("episodes") = py::none());
   m.def("sample", &Sample, kSampleDoc, py::arg("mesh"), py::arg("evaluations"), py::kw_only(),
@@ -282,7 +308,9 @@ void BindPlan(py::module_& m) {
         py::arg("evaluator") = std::string(EvaluatorName(o.evaluator)), py::arg("prune") = o.prune,
         py::arg("torque_scale") = d.torque_scale,
         py::arg("torque_origin") = std::string(TorqueOriginName(d.torque_origin)),
-        py::arg("seed") = o.seed, py::arg("threads") = o.threads, py::arg("curve") = o.record_curve,
+        py::arg("contact") = std::string(ContactTypeName(d.contact)),
+        py::arg("torsion") = py::none(), py::arg("min_mu") = d.min_mu, py::arg("seed") = o.seed,
+        py::arg("threads") = o.threads, py::arg("curve") = o.record_curve,
         py::arg("episodes") = py::none());
 }
 

@@ -26,10 +26,14 @@ constexpr long kChunk = 32;
 // "grasp 17: " before a message about one grasp of a batch; nothing for a single grasp.
 std::string Where(bool batch, long b) { return batch ? "grasp " + std::to_string(b) + ": " : ""; }
 
-py::object Quality(const Mesh& mesh, const py::handle& faces_in, const py::handle& bary_in,
-                   double mu, int cone_edges, const std::string& metric,
-                   const std::string& evaluator, const py::handle& torque_scale,
-                   const std::string& torque_origin, int threads) {
+// What quality() and min_mu() compute per grasp.
+enum class Score { kQuality, kMinimumFriction };
+
+py::object Scores(Score score, const Mesh& mesh, const py::handle& faces_in,
+                  const py::handle& bary_in, double mu, int cone_edges, const std::string& metric,
+                  const std::string& evaluator, const py::handle& torque_scale,
+                  const std::string& torque_origin, const std::string& contact,
+                  const py::handle& torsion, int threads) {
   const IndexArray faces = AsIndexArray(faces_in, "faces");
   const DoubleArray bary = AsDoubleArray(bary_in, "bary");
   const bool batch = faces.ndim() == 2;
@@ -54,6 +58,8 @@ py::object Quality(const Mesh& mesh, const py::handle& faces_in, const py::handl
     argv.Add("--evaluator", evaluator);
     argv.Add("--torque-scale", TorqueScaleText(torque_scale));
     argv.Add("--torque-origin", torque_origin);
+    argv.Add("--contact", contact);
+    if (!torsion.is_none()) argv.Add("--torsion", TorsionText(torsion));
     argv.Add("--threads", static_cast<long long>(threads));
     flags.Parse(argv.items);
     cli::ValidatePlanSetup(setup, flags);
@@ -100,7 +106,9 @@ py::object Quality(const Mesh& mesh, const py::handle& faces_in, const py::handl
       contacts[i].n_out = tm.face_normals().row(p.face).transpose();
     }
     try {
-      out[b] = EvaluateQuality(ContactWrenches(contacts, model), options).q;
+      out[b] = score == Score::kQuality
+                   ? EvaluateQuality(ContactWrenches(contacts, model), options).q
+                   : MinimumFriction(contacts, model, options.metric, options.evaluator);
     } catch (const InputError& e) {
       throw InputError(Where(batch, b) + e.what());
     }
@@ -145,14 +153,22 @@ py::object QualityOfWrenches(const py::handle& W_in, const std::string& metric,
 
 void BindQuality(py::module_& m) {
   const cli::PlanSetup d;
-  m.def("quality", &Quality,
-        R"(Ferrari-Canny Q of grasps given by their faces and barycentric coordinates.
+  m.def(
+      "quality",
+      [](const Mesh& mesh, const py::handle& faces, const py::handle& bary, double mu,
+         int cone_edges, const std::string& metric, const std::string& evaluator,
+         const py::handle& torque_scale, const std::string& torque_origin,
+         const std::string& contact, const py::handle& torsion, int threads) {
+        return Scores(Score::kQuality, mesh, faces, bary, mu, cone_edges, metric, evaluator,
+                      torque_scale, torque_origin, contact, torsion, threads);
+      },
+      R"(Ferrari-Canny Q of grasps given by their faces and barycentric coordinates.
 
 quality(mesh, faces, bary, *, mu=0.5, cone_edges=8, ...) -> (B,) float64, or a float
 
     faces          (B, n) integer: grasp b's contact i lies on face faces[b, i]; or (n,)
     bary           (B, n, 2): its barycentric coordinates (alpha1, alpha2); or (n, 2)
-    mu, cone_edges, metric, evaluator, torque_scale, torque_origin
+    mu, cone_edges, metric, evaluator, torque_scale, torque_origin, contact, torsion
                    as in plan(): the same model, so Q of plan()'s contacts is its q
     threads        0: all cores; the values do not depend on it
 
@@ -160,13 +176,39 @@ Q is what `trigrasp quality --mesh MESH` computes for {"contacts": [{"face", "ba
 lines. Every point is checked first (face in range, coordinates finite and inside the triangle
 to 1e-4): ValueError "grasp b: contact i: ..." otherwise. The GIL is released; Ctrl-C raises
 KeyboardInterrupt within a few grasps.)",
-        py::arg("mesh"), py::arg("faces"), py::arg("bary"), py::kw_only(), py::arg("mu") = d.mu,
-        py::arg("cone_edges") = d.cone_edges,
-        py::arg("metric") = std::string(MetricName(d.options.metric)),
-        py::arg("evaluator") = std::string(EvaluatorName(d.options.evaluator)),
-        py::arg("torque_scale") = d.torque_scale,
-        py::arg("torque_origin") = std::string(TorqueOriginName(d.torque_origin)),
-        py::arg("threads") = d.options.threads);
+      py::arg("mesh"), py::arg("faces"), py::arg("bary"), py::kw_only(), py::arg("mu") = d.mu,
+      py::arg("cone_edges") = d.cone_edges,
+      py::arg("metric") = std::string(MetricName(d.options.metric)),
+      py::arg("evaluator") = std::string(EvaluatorName(d.options.evaluator)),
+      py::arg("torque_scale") = d.torque_scale,
+      py::arg("torque_origin") = std::string(TorqueOriginName(d.torque_origin)),
+      py::arg("contact") = std::string(ContactTypeName(d.contact)), py::arg("torsion") = py::none(),
+      py::arg("threads") = d.options.threads);
+  m.def(
+      "min_mu",
+      [mu = d.mu](const Mesh& mesh, const py::handle& faces, const py::handle& bary, int cone_edges,
+                  const std::string& metric, const std::string& evaluator,
+                  const py::handle& torque_scale, const std::string& torque_origin,
+                  const std::string& contact, const py::handle& torsion, int threads) {
+        return Scores(Score::kMinimumFriction, mesh, faces, bary, mu, cone_edges, metric, evaluator,
+                      torque_scale, torque_origin, contact, torsion, threads);
+      },
+      R"(The smallest friction coefficient at which each grasp is in force closure.
+
+min_mu(mesh, faces, bary, *, cone_edges=8, ...) -> (B,) float64, or a float
+
+The score GraspNet-1Billion labels grasps with: for each grasp of faces (B, n) and bary
+(B, n, 2) (or (n,) and (n, 2)), the smallest mu in [0, 10] with Q > 0 under the model of
+quality() with that mu, by bisection on the exact evaluator to 1e-4; 0 when the grasp closes
+without friction, inf when no mu up to 10 closes it. As `trigrasp quality --min-mu`.)",
+      py::arg("mesh"), py::arg("faces"), py::arg("bary"), py::kw_only(),
+      py::arg("cone_edges") = d.cone_edges,
+      py::arg("metric") = std::string(MetricName(d.options.metric)),
+      py::arg("evaluator") = std::string(EvaluatorName(d.options.evaluator)),
+      py::arg("torque_scale") = d.torque_scale,
+      py::arg("torque_origin") = std::string(TorqueOriginName(d.torque_origin)),
+      py::arg("contact") = std::string(ContactTypeName(d.contact)), py::arg("torsion") = py::none(),
+      py::arg("threads") = d.options.threads);
   const QualityOptions q;
   m.def("quality_of_wrenches", &QualityOfWrenches,
         R"(Ferrari-Canny Q of the convex hull of wrenches.

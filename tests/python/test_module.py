@@ -5,7 +5,7 @@ import sys
 
 import trigrasp
 
-PUBLIC = ["Mesh", "Result", "load", "plan", "sample", "quality", "quality_of_wrenches"]
+PUBLIC = ["Mesh", "Result", "load", "plan", "sample", "quality", "quality_of_wrenches", "min_mu"]
 
 
 def test_import_needs_nothing_beyond_numpy():

@@ -74,6 +74,9 @@ OPTION_SETS = [
     {"torque_scale": "unit", "torque_origin": "bbox-min", "polish": True},
     {"curve": True, "trace": True},
     {"evaluator": "qhull", "K": 5, "restarts": 1},
+    {"fingers": 2, "contact": "soft"},
+    {"contact": "soft", "torsion": "0.02rho", "min_mu": True},
+    {"fingers": 3, "contact": "soft", "torsion": 0.004, "metric": "linf", "cone_edges": 4},
 ]
 
 
@@ -83,6 +86,10 @@ def test_options_are_the_commands(meshes, options):
     r = trigrasp.plan(meshes["joystick"], **kwargs)
     cli = cli_json("plan", mesh_path("joystick"), *flags_of(kwargs))
     assert without_time(r.to_dict()) == without_time(cli)
+    if options.get("min_mu"):
+        assert r.min_mu == cli["min_mu"] and 0 < r.min_mu <= 0.5 + 1e-4
+    else:
+        assert r.min_mu is None
     if options.get("curve"):
         assert r.curve.shape == (len(cli["curve"]),)
         assert np.array_equal(r.curve, np.array(cli["curve"], dtype=float), equal_nan=True)
@@ -166,6 +173,8 @@ BAD_OPTIONS = [
     {"finger_order": "first"}, {"metric": "l2"}, {"evaluator": "slow"},
     {"torque_scale": "huge"}, {"torque_scale": 1e-9}, {"torque_scale": -1.0},
     {"torque_origin": "centre"}, {"threads": -1}, {"episodes": 0},
+    {"contact": "firm"}, {"torsion": "abc"}, {"torsion": 0.01},
+    {"contact": "soft", "torsion": -1.0}, {"contact": "soft", "torsion": "1e9rho"},
 ]
 
 

@@ -170,3 +170,22 @@ def test_bad_wrenches_raise_the_librarys_message():
         with pytest.raises(ValueError) as raised:
             trigrasp.quality_of_wrenches(w, **kwargs)
         assert str(raised.value) == message
+
+
+def test_soft_contacts_and_min_mu_are_the_commands(meshes):
+    mesh = meshes["c_shape"]
+    faces, bary = random_grasps(mesh, 200, n=2, seed=9)
+    lines = contact_lines(faces, bary)
+    flags = ("--mesh", mesh_path("c_shape"), "--contact", "soft", "--torsion", "0.03rho")
+    cli = cli_qualities(lines, *flags, "--min-mu")
+    q = trigrasp.quality(mesh, faces, bary, contact="soft", torsion="0.03rho")
+    assert np.max(np.abs(q - np.array([r["q"] for r in cli]))) <= 1e-12
+    assert np.all(q > trigrasp.quality(mesh, faces, bary))  # the torsion only adds wrenches
+    mu = trigrasp.min_mu(mesh, faces, bary, contact="soft", torsion="0.03rho")
+    expected = np.array([np.inf if r["min_mu"] is None else r["min_mu"] for r in cli])
+    assert np.array_equal(mu, expected)
+    assert np.isinf(mu).any() and np.isfinite(mu).any()
+    # A grasp that closes at mu 0.5 has its threshold at most there (the bracket's upper end,
+    # 1e-4 wide), one that does not has it above.
+    assert np.all(mu[q > 0] <= 0.5 + 1e-4) and np.all(mu[q <= 0] > 0.5)
+    assert np.all(np.isinf(trigrasp.min_mu(mesh, faces, bary)))  # two hard fingers never close
