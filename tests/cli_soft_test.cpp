@@ -29,6 +29,19 @@ nlohmann::json Plan(const std::string& args) {
   return nlohmann::json::parse(run.out);
 }
 
+// The contacts of a plan record on its mesh.
+std::vector<Contact> ContactsOf(const nlohmann::json& record, const TriangleMesh& mesh) {
+  std::vector<Contact> contacts;
+  for (const auto& c : record["contacts"]) {
+    SurfacePoint p;
+    p.face = c["face"];
+    p.alpha1 = c["bary"][0];
+    p.alpha2 = c["bary"][1];
+    contacts.push_back(ContactAt(mesh, p));
+  }
+  return contacts;
+}
+
 // The paper's point contacts cannot hold an object with two fingers; soft fingers can.
 TEST(CliSoft, TwoSoftFingersCloseWhereTwoHardOnesCannot) {
   const nlohmann::json hard = Plan("--fingers 2");
@@ -43,15 +56,8 @@ TEST(CliSoft, TwoSoftFingersCloseWhereTwoHardOnesCannot) {
   GraspModel model = MeshGraspModel(mesh, 0.5, 8);
   model.contact = ContactType::kSoft;
   model.torsion = 0.05 * model.torque_scale;
-  std::vector<Contact> contacts;
-  for (const auto& c : soft["contacts"]) {
-    SurfacePoint p;
-    p.face = c["face"];
-    p.alpha1 = c["bary"][0];
-    p.alpha2 = c["bary"][1];
-    contacts.push_back(ContactAt(mesh, p));
-  }
-  EXPECT_EQ(GraspQuality(contacts, model, Metric::kL1, Evaluator::kFast).q, soft["q"]);
+  EXPECT_EQ(GraspQuality(ContactsOf(soft, mesh), model, Metric::kL1, Evaluator::kFast).q,
+            soft["q"]);
   // The two contacts face each other: opposite normals.
   const Eigen::Vector3d n0(soft["contacts"][0]["n"][0], soft["contacts"][0]["n"][1],
                            soft["contacts"][0]["n"][2]);
@@ -72,14 +78,7 @@ TEST(CliSoft, MinMuIsTheThresholdOfTheGraspFound) {
   EXPECT_GT(min_mu, 0.0);
   EXPECT_LE(min_mu, 0.5 + 1e-4);  // the grasp closes at the planning mu
   const TriangleMesh mesh = LoadMesh(kCube);
-  std::vector<Contact> contacts;
-  for (const auto& c : r["contacts"]) {
-    SurfacePoint p;
-    p.face = c["face"];
-    p.alpha1 = c["bary"][0];
-    p.alpha2 = c["bary"][1];
-    contacts.push_back(ContactAt(mesh, p));
-  }
+  const std::vector<Contact> contacts = ContactsOf(r, mesh);
   GraspModel model = MeshGraspModel(mesh, min_mu, 8);
   EXPECT_GT(GraspQuality(contacts, model, Metric::kL1, Evaluator::kFast).q, 0.0);
   model.mu = min_mu - 2e-4;

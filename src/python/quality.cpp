@@ -64,6 +64,8 @@ py::object Scores(Score score, const Mesh& mesh, const py::handle& faces_in,
     flags.Parse(argv.items);
     cli::ValidatePlanSetup(setup, flags);
     model = cli::MakeGraspModel(mesh.mesh(), setup);
+    std::string why;  // checked once here, not per grasp (a torsion out of range for this rho)
+    flags.Require(model.IsValid(&why), why);
   } catch (const InputError& e) {
     throw InputError(KeywordMessage(e.what()));
   }

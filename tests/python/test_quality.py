@@ -189,3 +189,6 @@ def test_soft_contacts_and_min_mu_are_the_commands(meshes):
     # 1e-4 wide), one that does not has it above.
     assert np.all(mu[q > 0] <= 0.5 + 1e-4) and np.all(mu[q <= 0] > 0.5)
     assert np.all(np.isinf(trigrasp.min_mu(mesh, faces, bary)))  # two hard fingers never close
+    with pytest.raises(ValueError) as raised:
+        trigrasp.quality(mesh, faces, bary, contact="soft", torsion="2e6rho")
+    assert str(raised.value).startswith("torsion: torsion must be > 0 and at most 1000000 times")
