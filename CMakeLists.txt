@@ -57,6 +57,16 @@ function(trigrasp_target_defaults target)
   endif()
 endfunction()
 
+# In the sanitizer build, targets whose speed the suite does not feel (the dataset generator,
+# which the suite runs in under a second, the commands' JSON layer and the Python bindings) are
+# compiled without optimisation: the generator's one CGAL file takes 144 s at -O1 and 70 s at
+# -O0. The planner and the quality code (the trigrasp library) stay at the build type's level.
+function(trigrasp_sanitizer_build_unoptimised target)
+  if(TRIGRASP_SANITIZE)
+    target_compile_options(${target} PRIVATE -O0)
+  endif()
+endfunction()
+
 add_subdirectory(src/trigrasp)
 if(TRIGRASP_BUILD_SMOOTH)
   add_subdirectory(baselines/smooth_ipopt)

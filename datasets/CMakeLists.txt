@@ -2,6 +2,7 @@
 # with the tests, and the command build_meshes).
 add_library(trigrasp_datasets STATIC datasets.cpp datasets.h)
 trigrasp_target_defaults(trigrasp_datasets)
+trigrasp_sanitizer_build_unoptimised(trigrasp_datasets)
 target_include_directories(trigrasp_datasets PUBLIC ${PROJECT_SOURCE_DIR})
 # From the core library: InputError, the atomic file writer and the number formatting.
 target_link_libraries(trigrasp_datasets

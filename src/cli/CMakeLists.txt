@@ -10,6 +10,7 @@ add_library(trigrasp_cli_common STATIC
   args.cpp command.cpp episodes.cpp flags.cpp info_json.cpp mesh_episode.cpp mesh_input.cpp plan_common.cpp plan_json.cpp
   quality_lines.cpp)
 trigrasp_target_defaults(trigrasp_cli_common)
+trigrasp_sanitizer_build_unoptimised(trigrasp_cli_common)
 target_include_directories(trigrasp_cli_common PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(trigrasp_cli_common PUBLIC trigrasp nlohmann_json::nlohmann_json)
 set_target_properties(trigrasp_cli_common PROPERTIES POSITION_INDEPENDENT_CODE ON)  # the Python module links it

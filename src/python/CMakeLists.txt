@@ -8,6 +8,7 @@ set_target_properties(trigrasp_python PROPERTIES
   OUTPUT_NAME trigrasp
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 trigrasp_target_defaults(trigrasp_python)
+trigrasp_sanitizer_build_unoptimised(trigrasp_python)
 target_compile_definitions(trigrasp_python PRIVATE TRIGRASP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(trigrasp_python PRIVATE trigrasp_cli_common)
 # The static libraries' symbols stay inside the module: not exported, so their calls bind
