@@ -89,6 +89,8 @@ TEST(CliMain, HelpListsEveryCommandWithItsSummary) {
                         "the true mesh" +
                         cloud_state +
                         "\n"
+                        "  plan-jaw      plan a parallel-jaw grasp (two soft contacts, box "
+                        "fingers)\n"
                         "  quality       Ferrari-Canny Q of grasps given as JSON Lines\n"
                         "  sample        the random-sampling baseline (best of N random grasps)\n"
                         "  smooth        the smooth-surface baseline: contacts held on patches "

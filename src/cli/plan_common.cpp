@@ -252,6 +252,7 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
          }
        }},
   };
+  if (command == PlanCommand::kJaw) common.erase(common.begin());  // --fingers: a jaw has two
   for (Flag& f : common) {
     if (sample && f.help.empty()) {
       f.set = [](const Args&, const std::string& name) {
@@ -262,7 +263,59 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
     }
     flags.push_back(std::move(f));
   }
-  if (command != PlanCommand::kSmooth) {
+  if (command == PlanCommand::kJaw) {
+    JawOptions& j = s.jaw;
+    auto length = [](double* field) {
+      return [field](const Args& a, const std::string& f) { *field = a.Double(f, *field); };
+    };
+    flags.push_back({"--max-width",
+                     "W",
+                     {"max_width"},
+                     "the jaw's largest opening, > 0, in mesh units (required)",
+                     length(&j.max_width)});
+    flags.push_back({"--min-width",
+                     "w",
+                     {"min_width"},
+                     "the smallest opening it holds, in [0, W] (default 0)",
+                     length(&j.min_width)});
+    flags.push_back({"--finger-depth",
+                     "D",
+                     {"finger_depth"},
+                     "each finger box's depth along the approach (default 0.04)",
+                     length(&j.finger_depth)});
+    flags.push_back({"--finger-width",
+                     "A",
+                     {"finger_width"},
+                     "its width across the axis and the approach (default 0.02)",
+                     length(&j.finger_width)});
+    flags.push_back({"--finger-thickness",
+                     "T",
+                     {"finger_thickness"},
+                     "its thickness along the closing axis (default 0.01)",
+                     length(&j.finger_thickness)});
+    flags.push_back({"--no-polish",
+                     "",
+                     {"polish"},
+                     "the walk alone, without the joint polish of each restart's\n"
+                     "pair (on by default: the walk moves one contact at a time)",
+                     [&o](const Args&, const std::string&) { o.polish = false; }});
+    flags.push_back(
+        {"--approaches",
+         "N",
+         {"approaches"},
+         "approach directions tried about the axis, 1 to 360 (default 8)",
+         [&j](const Args& a, const std::string& f) { j.approaches = a.Int(f, j.approaches); }});
+  }
+  if (command == PlanCommand::kPlan || command == PlanCommand::kSample) {
+    flags.push_back(
+        {"--max-span",
+         "D",
+         {"max_span"},
+         "a hand's reach: every pair of contacts at most D apart\n"
+         "(mesh units; default: no bound)",
+         [&o](const Args& a, const std::string& f) { o.max_span = a.Double(f, o.max_span); }});
+  }
+  if (command != PlanCommand::kSmooth && command != PlanCommand::kJaw) {
     flags.push_back({"--contact",
                      "hard|soft",
                      {"contact"},
@@ -282,7 +335,8 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
                        TorsionOf(s.torsion, 1.0);  // the syntax now, the range once rho is known
                      }});
   }
-  if (command == PlanCommand::kPlan || command == PlanCommand::kSample) {
+  if (command == PlanCommand::kPlan || command == PlanCommand::kSample ||
+      command == PlanCommand::kJaw) {
     flags.push_back({"--min-mu",
                      "",
                      {},

@@ -15,6 +15,7 @@
 #include "cli/flags.h"
 #include "trigrasp/grasp/contact_wrenches.h"
 #include "trigrasp/mesh/triangle_mesh.h"
+#include "trigrasp/planner/jaw.h"
 #include "trigrasp/planner/planner.h"
 
 namespace trigrasp::cli {
@@ -31,6 +32,7 @@ struct PlanSetup {
   // given (a soft contact then takes kDefaultTorsion).
   std::string torsion;
   bool min_mu = false;   // --min-mu: the record gets the grasp's smallest friction for closure
+  JawOptions jaw;        // plan-jaw only: the opening range and the fingers
   long evaluations = 0;  // sample only: random grasps to draw
   long episodes = 0;     // 0: one episode, one JSON object; N: a JSON Lines batch
   bool trace = false;    // paths of every finger
@@ -48,8 +50,9 @@ inline constexpr const char* kDefaultTorsion = "0.05rho";
 double TorsionOf(const std::string& torsion, double rho);
 
 // Which command the planning flags are for: sample adds --evaluations and lists none of the
-// walker's own flags (it accepts them, as its K phase is the planner's); smooth has no --curve.
-enum class PlanCommand { kPlan, kSample, kSmooth, kCloud };
+// walker's own flags (it accepts them, as its K phase is the planner's); smooth has no --curve;
+// plan-jaw has two soft contacts (no --fingers, --contact), the jaw's flags and no --polish.
+enum class PlanCommand { kPlan, kSample, kSmooth, kCloud, kJaw };
 
 // The flags of every planning command, each setting its field of *setup.
 std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command);

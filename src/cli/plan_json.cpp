@@ -65,6 +65,7 @@ nlohmann::json SettingsJson(const PlanSetup& setup, const PlannerOptions& o) {
     j["torsion"] = setup.torsion.empty() ? kDefaultTorsion : setup.torsion;
   }
   if (setup.min_mu) j["min_mu"] = true;
+  if (!std::isinf(o.max_span)) j["max_span"] = o.max_span;
   return j;
 }
 
@@ -122,6 +123,17 @@ nlohmann::json PlanResultJson(const PlanResult& result, const MeshInput& input,
   j["triangles_visited_all"] = result.triangles_visited_all;
   j["threshold"] = result.threshold;
   j["best_restart"] = result.best_restart;
+  if (result.best_restart < 0) {  // no grasp obeyed the rules: nothing was walked
+    for (const char* key :
+         {"sharp_crossings", "sharp_crossings_all", "patch_crossings", "patch_crossings_all"}) {
+      j[key] = 0;
+    }
+    j["start_q"] = nullptr;
+    j["restarts"] = RestartsJson(result.restarts, "triangles_visited");
+    if (!result.message.empty()) j["message"] = result.message;
+    if (options.record_curve) j["curve"] = result.curve;
+    return j;
+  }
   const RestartResult& best = result.restarts[result.best_restart];
   Crossings in_best = CountCrossings(best.paths, input.mesh, geometry), all;
   for (const RestartResult& r : result.restarts) {
@@ -155,6 +167,7 @@ nlohmann::json SampleResultJson(const SampleResult& result, const MeshInput& inp
   j["triangles_visited"] = one_each;
   j["triangles_visited_all"] = one_each;
   j["settings"]["evaluations"] = setup.evaluations;
+  if (result.failed_draws > 0) j["failed_draws"] = result.failed_draws;
   if (!result.message.empty()) j["message"] = result.message;
   if (options.record_curve) j["curve"] = result.curve;
   return j;

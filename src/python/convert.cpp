@@ -1,5 +1,6 @@
 #include "convert.h"
 
+#include <cmath>
 #include <limits>
 
 #include "trigrasp/error.h"
@@ -30,8 +31,12 @@ py::object JsonToPython(const Json& value) {
       return py::int_(value.template get<std::int64_t>());
     case nlohmann::json::value_t::number_unsigned:
       return py::int_(value.template get<std::uint64_t>());
-    case nlohmann::json::value_t::number_float:
-      return py::float_(value.template get<double>());
+    case nlohmann::json::value_t::number_float: {
+      // As the command writes it: JSON has no infinity or NaN, a record's -inf q is null.
+      const double x = value.template get<double>();
+      if (!std::isfinite(x)) return py::none();
+      return py::float_(x);
+    }
     case nlohmann::json::value_t::string:
       return py::str(value.template get_ref<const std::string&>());
     case nlohmann::json::value_t::array: {

@@ -87,8 +87,8 @@ py::object Run(const Mesh& mesh, const Setup& call, bool sample) {
 void AddCommon(Argv* argv, int fingers, double mu, int cone_edges, const std::string& metric,
                const std::string& evaluator, bool prune, const py::handle& torque_scale,
                const std::string& torque_origin, const std::string& contact,
-               const py::object& torsion, bool min_mu, std::uint64_t seed, int threads, bool curve,
-               const py::object& episodes) {
+               const py::object& torsion, bool min_mu, const py::object& max_span,
+               std::uint64_t seed, int threads, bool curve, const py::object& episodes) {
   argv->Add("--fingers", static_cast<long long>(fingers));
   argv->Add("--mu", mu);
   argv->Add("--cone-edges", static_cast<long long>(cone_edges));
@@ -100,6 +100,7 @@ void AddCommon(Argv* argv, int fingers, double mu, int cone_edges, const std::st
   argv->Add("--contact", contact);
   if (!torsion.is_none()) argv->Add("--torsion", TorsionText(torsion));
   argv->Switch("--min-mu", min_mu);
+  if (!max_span.is_none()) argv->Add("--max-span", max_span.cast<double>());
   argv->Add("--seed", std::to_string(seed));
   argv->Add("--threads", static_cast<long long>(threads));
   argv->Switch("--curve", curve);
@@ -112,11 +113,12 @@ py::object Plan(const Mesh& mesh, int fingers, double mu, int cone_edges, int K,
                 const py::object& finger_order, const std::string& metric,
                 const std::string& evaluator, bool prune, const py::object& torque_scale,
                 const std::string& torque_origin, const std::string& contact,
-                const py::object& torsion, bool min_mu, std::uint64_t seed, int threads,
-                bool polish, bool curve, bool trace, const py::object& episodes) {
+                const py::object& torsion, bool min_mu, const py::object& max_span,
+                std::uint64_t seed, int threads, bool polish, bool curve, bool trace,
+                const py::object& episodes) {
   Argv argv;
   AddCommon(&argv, fingers, mu, cone_edges, metric, evaluator, prune, torque_scale, torque_origin,
-            contact, torsion, min_mu, seed, threads, curve, episodes);
+            contact, torsion, min_mu, max_span, seed, threads, curve, episodes);
   argv.Add("--K", static_cast<long long>(K));
   argv.Add("--restarts", static_cast<long long>(restarts));
   argv.Add("--convergence", convergence);
@@ -135,11 +137,12 @@ py::object Sample(const Mesh& mesh, long evaluations, int fingers, double mu, in
                   const std::string& metric, const std::string& evaluator, bool prune,
                   const py::object& torque_scale, const std::string& torque_origin,
                   const std::string& contact, const py::object& torsion, bool min_mu,
-                  std::uint64_t seed, int threads, bool curve, const py::object& episodes) {
+                  const py::object& max_span, std::uint64_t seed, int threads, bool curve,
+                  const py::object& episodes) {
   Argv argv;
   argv.Add("--evaluations", static_cast<long long>(evaluations));
   AddCommon(&argv, fingers, mu, cone_edges, metric, evaluator, prune, torque_scale, torque_origin,
-            contact, torsion, min_mu, seed, threads, curve, episodes);
+            contact, torsion, min_mu, max_span, seed, threads, curve, episodes);
   const Setup call(argv, cli::PlanCommand::kSample);
   return Run(mesh, call, true);
 }
@@ -180,6 +183,9 @@ normals (n, 3), and to_dict(), the command's record.
                    None: "0.05rho"
     min_mu         add the smallest mu at which the grasp found is in force closure
                    (Result.min_mu; inf when no mu up to 10 is)
+    max_span       a hand's reach: every pair of contacts at most this far apart (mesh
+                   units); None: no bound. When no random draw finds a grasp within it the
+                   Result has no contacts, q is -inf, termination "no_admissible_grasp"
     seed           seed of the episode (the first of a batch)
     threads        0: all cores; the result does not depend on it
     polish         after each walk, move all contacts together to a local optimum of Q
@@ -199,7 +205,7 @@ sample(mesh, evaluations, *, fingers=4, ...) -> Result; with episodes=N a list o
 As `trigrasp sample MESH --evaluations N`: uniform random grasps of the surface, each evaluated,
 the best kept; its first K grasps are plan's K-phase grasps for the same seed. The keywords are
 plan's that a sampler has (fingers, mu, cone_edges, metric, evaluator, prune, torque_scale,
-torque_origin, contact, torsion, min_mu, seed, threads, curve, episodes), with the same meaning and defaults. Raises
+torque_origin, contact, torsion, min_mu, max_span, seed, threads, curve, episodes), with the same meaning and defaults. Raises
 ValueError with the command's message.)";
 
 }  // namespace
@@ -207,7 +213,7 @@ ValueError with the command's message.)";
 void BindPlan(py::module_& m) {
   py::class_<Result>(m, "Result", R"(One planning episode: the command's JSON record and its arrays.
 
-    q              Ferrari-Canny quality of the grasp found
+    q              Ferrari-Canny quality of the grasp found (-inf when none: no contacts)
     force_closure  q > 0
     evaluations    Q evaluations the paper would count
     seconds        wall time of planning
@@ -221,8 +227,12 @@ void BindPlan(py::module_& m) {
     curve          (E,) float64 best-so-far Q after every evaluation (curve=True), else None
     to_dict()      the record exactly as the command writes it (json.loads of its output))")
       .def_property_readonly(
-          "q", [](const Result& r) { return r.record["q"].get<double>(); },
-          "Ferrari-Canny quality of the grasp found (float)")
+          "q",
+          [](const Result& r) {
+            const auto& q = r.record["q"];
+            return q.is_null() ? -std::numeric_limits<double>::infinity() : q.get<double>();
+          },
+          "Ferrari-Canny quality of the grasp found (float; -inf when none was found)")
       .def_property_readonly(
           "force_closure", [](const Result& r) { return r.record["force_closure"].get<bool>(); },
           "q > 0 (bool)")
@@ -240,7 +250,8 @@ void BindPlan(py::module_& m) {
           "\"plan\" or \"sample\"")
       .def_property_readonly(
           "termination", [](const Result& r) { return r.record["termination"].get<std::string>(); },
-          "how it ended: \"completed\", \"safeguard_reached\" or \"evaluations_spent\"")
+          "how it ended: \"completed\", \"safeguard_reached\", \"evaluations_spent\" or\n"
+          "\"no_admissible_grasp\"")
       .def_property_readonly(
           "faces",
           [](const Result& r) {
@@ -298,9 +309,9 @@ void BindPlan(py::module_& m) {
         py::arg("torque_scale") = d.torque_scale,
         py::arg("torque_origin") = std::string(TorqueOriginName(d.torque_origin)),
         py::arg("contact") = std::string(ContactTypeName(d.contact)),
-        py::arg("torsion") = py::none(), py::arg("min_mu") = d.min_mu, py::arg("seed") = o.seed,
-        py::arg("threads") = o.threads, py::arg("polish") = o.polish,
-        py::arg("curve") = o.record_curve, py::arg("trace") = d.trace,
+        py::arg("torsion") = py::none(), py::arg("min_mu") = d.min_mu,
+        py::arg("max_span") = py::none(), py::arg("seed") = o.seed, py::arg("threads") = o.threads,
+        py::arg("polish") = o.polish, py::arg("curve") = o.record_curve, py::arg("trace") = d.trace,
         py::arg("episodes") = py::none());
   m.def("sample", &Sample, kSampleDoc, py::arg("mesh"), py::arg("evaluations"), py::kw_only(),
         py::arg("fingers") = o.fingers, py::arg("mu") = d.mu, py::arg("cone_edges") = d.cone_edges,
@@ -309,9 +320,9 @@ void BindPlan(py::module_& m) {
         py::arg("torque_scale") = d.torque_scale,
         py::arg("torque_origin") = std::string(TorqueOriginName(d.torque_origin)),
         py::arg("contact") = std::string(ContactTypeName(d.contact)),
-        py::arg("torsion") = py::none(), py::arg("min_mu") = d.min_mu, py::arg("seed") = o.seed,
-        py::arg("threads") = o.threads, py::arg("curve") = o.record_curve,
-        py::arg("episodes") = py::none());
+        py::arg("torsion") = py::none(), py::arg("min_mu") = d.min_mu,
+        py::arg("max_span") = py::none(), py::arg("seed") = o.seed, py::arg("threads") = o.threads,
+        py::arg("curve") = o.record_curve, py::arg("episodes") = py::none());
 }
 
 }  // namespace trigrasp::python

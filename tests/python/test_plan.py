@@ -77,6 +77,7 @@ OPTION_SETS = [
     {"fingers": 2, "contact": "soft"},
     {"contact": "soft", "torsion": "0.02rho", "min_mu": True},
     {"fingers": 3, "contact": "soft", "torsion": 0.004, "metric": "linf", "cone_edges": 4},
+    {"max_span": 0.09, "polish": True},
 ]
 
 
@@ -175,6 +176,7 @@ BAD_OPTIONS = [
     {"torque_origin": "centre"}, {"threads": -1}, {"episodes": 0},
     {"contact": "firm"}, {"torsion": "abc"}, {"torsion": 0.01},
     {"contact": "soft", "torsion": -1.0}, {"contact": "soft", "torsion": "1e9rho"},
+    {"max_span": 0.0}, {"max_span": -0.5},
 ]
 
 
@@ -203,3 +205,21 @@ def test_wrong_types_raise():
         trigrasp.plan(trigrasp.load(mesh_path("cube")), torque_scale=True)
     with pytest.raises(TypeError):
         trigrasp.plan("cube.off")
+
+
+def test_a_reach_nothing_fits_gives_no_contacts(meshes):
+    r = trigrasp.plan(meshes["cube"], K=10, restarts=1, max_span=1e-9)
+    cli = cli_json("plan", mesh_path("cube"), "--K", 10, "--restarts", 1, "--max-span", 1e-9)
+    assert without_time(r.to_dict()) == without_time(cli)
+    assert r.q == -np.inf and not r.force_closure
+    assert r.termination == "no_admissible_grasp"
+    assert r.faces.shape == (0,) and r.points.shape == (0, 3) and r.bary.shape == (0, 2)
+    s = trigrasp.sample(meshes["cube"], 10, max_span=1e-9)
+    assert s.q == -np.inf and s.termination == "no_admissible_grasp"
+
+
+def test_max_span_bounds_every_pair(meshes):
+    for name in ("joystick", "teapot"):
+        r = trigrasp.plan(meshes[name], K=20, restarts=2, max_span=0.08)
+        d = np.linalg.norm(r.points[:, None, :] - r.points[None, :, :], axis=-1)
+        assert d.max() <= 0.08

@@ -14,7 +14,8 @@
 #include "trigrasp/error.h"
 #include "trigrasp/planner/internal/draw_search.h"
 #include "trigrasp/planner/internal/grasp_evaluator.h"
-#include "trigrasp/planner/internal/random_grasp.h"
+#include "trigrasp/planner/internal/grasp_rules.h"
+#include "trigrasp/planner/internal/plan_with_rules.h"
 #include "trigrasp/planner/internal/restart.h"
 #include "trigrasp/planner/internal/validate.h"
 #include "trigrasp/planner/planner.h"
@@ -29,29 +30,44 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // number of threads.
 constexpr int kThresholdBlock = 50;
 
+// A restart whose start search drew no grasp under the rules: no contacts, q -infinity.
+template <typename Location>
+void NoStart(BasicRestartResult<Location>* out) {
+  out->q = out->start_q = out->walk_q = -kInf;
+  out->threshold_reached = false;
+}
+
 // The K phase (Algorithm 1, lines 3-7): the best Q of K random grasps, drawn from stream 0, the
 // same stream as the random sampler, so both start from the same grasps. The grasps are evaluated
 // in blocks of kThresholdBlock, each with the best Q of its own block so far as the cutoff, so the
 // blocks can run on any threads and the counts do not depend on how many there are. Thr is that
-// of evaluating the K grasps one by one.
+// of evaluating the K grasps one by one. A draw that found no grasp under the rules is not
+// evaluated; when none found one, Thr stays -infinity.
 struct ThresholdPhase {
   double thr = -kInf;
+  int admissible = 0;  // draws that found a grasp under the rules
   Tally tally;
   std::vector<double> evaluated_q;  // record_curve
 };
 
 template <typename Location>
 ThresholdPhase Threshold(const BasicGraspSurface<Location>& surface, const GraspModel& model,
-                         const PlannerOptions& options, int threads) {
+                         const PlannerOptions& options, const internal::GraspRules<Location>& rules,
+                         int threads) {
   Rng rng = StreamRng(options.seed, 0);
   std::vector<std::vector<Location>> grasps(options.K);
-  for (auto& g : grasps) internal::RandomGrasp(surface, options.fingers, rng, &g);
+  ThresholdPhase phase;
+  for (auto& g : grasps) phase.admissible += rules.Draw(surface, options.fingers, rng, &g) ? 1 : 0;
 
   struct Block {
     Tally tally;
     double best = -kInf;
     std::vector<double> q;
   };
+  // Draws the rules must still admit are evaluated in full: the threshold is the best of those
+  // they admit, which need not be the best Q.
+  const bool exact = !rules.draws_admitted();
+  std::vector<double> q_of(exact ? options.K : 0, -kInf);
   const int blocks = (options.K + kThresholdBlock - 1) / kThresholdBlock;
   std::vector<Block> results(blocks);
   ParallelFor(blocks, threads, [&](int b) {
@@ -59,17 +75,33 @@ ThresholdPhase Threshold(const BasicGraspSurface<Location>& surface, const Grasp
     Block& block = results[b];
     const int end = std::min(options.K, (b + 1) * kThresholdBlock);
     for (int k = b * kThresholdBlock; k < end; ++k) {
-      const double q = evaluator.EvaluateGrasp(grasps[k], block.best, &block.tally);
+      if (grasps[k].empty()) continue;
+      const double q = evaluator.EvaluateGrasp(grasps[k], exact ? -kInf : block.best, &block.tally);
+      if (exact) q_of[k] = q;
       if (options.record_curve) block.q.push_back(q);
       if (!std::isnan(q)) block.best = std::max(block.best, q);
     }
   });
 
-  ThresholdPhase phase;
   for (const Block& block : results) {
     phase.tally.Add(block.tally);
     phase.evaluated_q.insert(phase.evaluated_q.end(), block.q.begin(), block.q.end());
     phase.thr = std::max(phase.thr, block.best);
+  }
+  if (exact) {
+    // The best admitted draw, in the order of Q (the earliest on a tie).
+    std::vector<int> order(options.K);
+    for (int k = 0; k < options.K; ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return q_of[a] > q_of[b]; });
+    phase.thr = -kInf;
+    phase.admissible = 0;
+    for (const int k : order) {
+      if (!grasps[k].empty() && rules.AdmitsGrasp(grasps[k])) {
+        phase.thr = q_of[k];
+        phase.admissible = 1;
+        break;
+      }
+    }
   }
   return phase;
 }
@@ -79,14 +111,15 @@ ThresholdPhase Threshold(const BasicGraspSurface<Location>& surface, const Grasp
 // that has drawn the most so far (the one likely to need the most more, the draws being
 // heavy-tailed). The thread whose block ends a search goes on with that restart's walk.
 template <typename Location>
-std::vector<BasicRestartResult<Location>> RunRestarts(double thr,
-                                                      const BasicGraspSurface<Location>& surface,
-                                                      const GraspModel& model,
-                                                      const PlannerOptions& options, int threads) {
+std::vector<BasicRestartResult<Location>> RunRestarts(
+    double thr, const BasicGraspSurface<Location>& surface, const GraspModel& model,
+    const PlannerOptions& options, const internal::GraspRules<Location>& rules, int threads) {
   using DrawSearch = internal::DrawSearch<Location>;
   const int R = options.restarts;
   std::vector<std::unique_ptr<DrawSearch>> searches(R);
-  for (int r = 0; r < R; ++r) searches[r] = std::make_unique<DrawSearch>(r, thr, surface, options);
+  for (int r = 0; r < R; ++r) {
+    searches[r] = std::make_unique<DrawSearch>(r, thr, surface, options, rules);
+  }
   std::vector<BasicRestartResult<Location>> results(R);
   std::atomic<int> next{0};
   std::atomic<bool> failed{false};
@@ -113,9 +146,13 @@ std::vector<BasicRestartResult<Location>> RunRestarts(double thr,
           search.Evaluate(&draws, &block);
           if (search.Finish(block)) {
             results[r] = std::move(*search.result());
-            internal::Restart<Location>(surface, model, options, search.start(), search.rng(),
-                                        &results[r])
-                .Walk();
+            if (!search.start().empty()) {
+              internal::Restart<Location>(surface, model, options, rules, search.start(),
+                                          search.rng(), &results[r])
+                  .Walk();
+            } else {
+              NoStart(&results[r]);
+            }
             break;
           }
         }
@@ -135,7 +172,7 @@ std::vector<BasicRestartResult<Location>> RunRestarts(double thr,
 template <typename Location>
 std::vector<BasicRestartResult<Location>> RunRestartsInOrder(
     double thr, const BasicGraspSurface<Location>& surface, const GraspModel& model,
-    const PlannerOptions& options) {
+    const PlannerOptions& options, const internal::GraspRules<Location>& rules) {
   using DrawSearch = internal::DrawSearch<Location>;
   const int R = options.restarts;
   std::vector<BasicRestartResult<Location>> results(R);
@@ -143,16 +180,17 @@ std::vector<BasicRestartResult<Location>> RunRestartsInOrder(
   internal::StepState episode;
   internal::StepState* carried = options.step_scope == StepScope::kEpisode ? &episode : nullptr;
   for (int r = 0; r < R; ++r) {
-    if (r > 0 && options.restart_start == RestartStart::kContinue) {
+    if (r > 0 && options.restart_start == RestartStart::kContinue &&
+        !results[r - 1].contacts.empty()) {
       // The previous optimum reaches Thr (every walk ends at or above its start), so line 12's
       // loop draws nothing; the walk draws from the restart's own stream.
       Rng rng = StreamRng(options.seed, static_cast<std::uint64_t>(r) + 1);
-      internal::Restart<Location>(surface, model, options, results[r - 1].contacts, rng,
+      internal::Restart<Location>(surface, model, options, rules, results[r - 1].contacts, rng,
                                   &results[r])
           .Walk(carried);
       continue;
     }
-    DrawSearch search(r, thr, surface, options);
+    DrawSearch search(r, thr, surface, options, rules);
     search.Start();
     typename DrawSearch::Block block;
     bool found = false;
@@ -162,7 +200,12 @@ std::vector<BasicRestartResult<Location>> RunRestartsInOrder(
     }
     TRIGRASP_CHECK(found, "a start search ended without a start");
     results[r] = std::move(*search.result());
-    internal::Restart<Location>(surface, model, options, search.start(), search.rng(), &results[r])
+    if (search.start().empty()) {
+      NoStart(&results[r]);
+      continue;
+    }
+    internal::Restart<Location>(surface, model, options, rules, search.start(), search.rng(),
+                                &results[r])
         .Walk(carried);
   }
   return results;
@@ -203,9 +246,14 @@ std::string SafeguardMessage(const BasicPlanResult<Location>& result,
   return message;
 }
 
+}  // namespace
+
+namespace internal {
+
 template <typename Location>
-BasicPlanResult<Location> Plan(const BasicGraspSurface<Location>& surface, const GraspModel& model,
-                               const PlannerOptions& options) {
+BasicPlanResult<Location> PlanWithRules(const BasicGraspSurface<Location>& surface,
+                                        const GraspModel& model, const PlannerOptions& options,
+                                        const GraspRules<Location>& rules) {
   internal::ValidatePlanInput(surface.num_elements(), model, options);
   if (options.polish && surface.triangle_mesh() == nullptr) {
     throw InputError("polish moves the contacts over a triangle mesh, and this surface has none");
@@ -213,13 +261,30 @@ BasicPlanResult<Location> Plan(const BasicGraspSurface<Location>& surface, const
   const auto t0 = std::chrono::steady_clock::now();
 
   const int threads = ThreadCount(options.threads, options.restarts);
-  const ThresholdPhase k_phase = Threshold(surface, model, options, threads);
+  const ThresholdPhase k_phase = Threshold(surface, model, options, rules, threads);
   BasicPlanResult<Location> result;
   result.threshold = k_phase.thr;
+  auto no_grasp = [&](const std::string& message) {
+    result.contacts.clear();
+    result.q = -kInf;
+    result.force_closure = false;
+    result.best_restart = -1;
+    result.termination = PlanTermination::kNoAdmissibleGrasp;
+    result.message = message;
+    result.triangles_visited.assign(options.fingers, 0);
+    result.triangles_visited_all.assign(options.fingers, 0);
+    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return result;
+  };
+  if (k_phase.admissible == 0) {
+    result.evaluations = result.full_evaluations = result.pruned_evaluations = 0;
+    return no_grasp("none of the K = " + std::to_string(options.K) +
+                    " random draws found a grasp with " + rules.Describe());
+  }
   const bool in_order =
       options.step_scope == StepScope::kEpisode || options.restart_start == RestartStart::kContinue;
-  result.restarts = in_order ? RunRestartsInOrder(k_phase.thr, surface, model, options)
-                             : RunRestarts(k_phase.thr, surface, model, options, threads);
+  result.restarts = in_order ? RunRestartsInOrder(k_phase.thr, surface, model, options, rules)
+                             : RunRestarts(k_phase.thr, surface, model, options, rules, threads);
 
   const int n = options.fingers;
   std::vector<std::set<int>> visited_all(n);
@@ -240,6 +305,11 @@ BasicPlanResult<Location> Plan(const BasicGraspSurface<Location>& surface, const
     }
   }
   TRIGRASP_CHECK(result.best_restart >= 0, "a plan without a best restart");
+  if (result.restarts[result.best_restart].contacts.empty()) {
+    // Every restart's search came out empty (the K phase found some, the draws after it none).
+    return no_grasp("no restart drew a grasp with " + rules.Describe() + " in " +
+                    std::to_string(options.max_draws_per_restart) + " draws");
+  }
   const BasicRestartResult<Location>& best = result.restarts[result.best_restart];
   result.contacts = best.contacts;
   result.force_closure = result.q > 0.0;
@@ -258,6 +328,26 @@ BasicPlanResult<Location> Plan(const BasicGraspSurface<Location>& surface, const
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
+}
+
+template PlanResult PlanWithRules(const GraspSurface&, const GraspModel&, const PlannerOptions&,
+                                  const GraspRules<SurfacePoint>&);
+template CloudPlanResult PlanWithRules(const CloudGraspSurface&, const GraspModel&,
+                                       const PlannerOptions&, const GraspRules<CloudPoint>&);
+
+}  // namespace internal
+
+namespace {
+
+// The rules PlannerOptions sets: a reach, or none.
+template <typename Location>
+BasicPlanResult<Location> Plan(const BasicGraspSurface<Location>& surface, const GraspModel& model,
+                               const PlannerOptions& options) {
+  if (std::isinf(options.max_span) || !(options.max_span > 0.0)) {
+    return internal::PlanWithRules(surface, model, options, internal::FreeRules<Location>());
+  }
+  return internal::PlanWithRules(surface, model, options,
+                                 internal::SpanRules<Location>(surface, options.max_span));
 }
 
 }  // namespace

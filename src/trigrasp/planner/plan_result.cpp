@@ -48,6 +48,8 @@ const char* PlanTerminationName(PlanTermination t) {
       return "completed";
     case PlanTermination::kSafeguardReached:
       return "safeguard_reached";
+    case PlanTermination::kNoAdmissibleGrasp:
+      return "no_admissible_grasp";
   }
   return "?";
 }
@@ -56,6 +58,8 @@ const char* SampleTerminationName(SampleTermination t) {
   switch (t) {
     case SampleTermination::kEvaluationsSpent:
       return "evaluations_spent";
+    case SampleTermination::kNoAdmissibleGrasp:
+      return "no_admissible_grasp";
   }
   return "?";
 }

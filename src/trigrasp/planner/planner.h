@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,11 @@ struct PlannerOptions {
   int threads = 0;
   std::uint64_t seed = 1;
   bool record_curve = false;  // best-so-far Q after every evaluation, for Fig. 7
+  // A hand's reach: every pair of contacts at most this far apart (mesh units), > 0; infinity,
+  // the default, is no bound. Random grasps are drawn within it (grasp_rules.h: rejection, contact
+  // by contact), the walk and the polish take no move beyond it, and a plan whose K draws found
+  // no grasp within it ends with PlanTermination::kNoAdmissibleGrasp.
+  double max_span = std::numeric_limits<double>::infinity();
   // After each restart's walk, move all contacts together to a local optimum of Q on the mesh
   // (PolishGrasp, polish.h; its metric is this one's). Off by default: the paper's algorithm is
   // the walk alone. Meshes only: a point cloud has no faces to move in.
@@ -112,19 +118,25 @@ enum class PlanTermination {
   // A safeguard of PlannerOptions stopped a search or a walk early (max_draws_per_restart,
   // max_moves_per_improve); `message` says which and in which restarts. The result is valid.
   kSafeguardReached,
+  // No random grasp obeyed the rules (PlannerOptions::max_span, a jaw's opening and room): the
+  // result has no contacts, q is -infinity and `message` says what was asked.
+  kNoAdmissibleGrasp,
 };
 
 // How the random sampler ended.
 enum class SampleTermination {
   kEvaluationsSpent,  // every one of the requested random grasps was evaluated
+  // No draw obeyed the rules (PlannerOptions::max_span): no contacts, q is -infinity.
+  kNoAdmissibleGrasp,
 };
 
 const char* RestartTerminationName(RestartTermination t);  // "no_improvement", ...
-const char* PlanTerminationName(PlanTermination t);        // "completed", "safeguard_reached"
-const char* SampleTerminationName(SampleTermination t);    // "evaluations_spent"
-const char* ConvergenceName(Convergence c);                // "rounds", "literal"
-const char* StepScopeName(StepScope s);                    // "restart", "episode"
-const char* RestartStartName(RestartStart s);              // "fresh", "continue"
+// "completed", "safeguard_reached", "no_admissible_grasp"
+const char* PlanTerminationName(PlanTermination t);
+const char* SampleTerminationName(SampleTermination t);  // "evaluations_spent", ...
+const char* ConvergenceName(Convergence c);              // "rounds", "literal"
+const char* StepScopeName(StepScope s);                  // "restart", "episode"
+const char* RestartStartName(RestartStart s);            // "fresh", "continue"
 
 // One restart of Algorithm 1, its locations of type Location (grasp_surface.h).
 template <typename Location>
@@ -182,7 +194,8 @@ struct BasicPlanResult {
   std::string BriefReport() const;
 };
 
-// The random sampler's result: the best of `evaluations` uniform random grasps.
+// The random sampler's result: the best of `evaluations` uniform random grasps (under
+// PlannerOptions::max_span, the best of those of the draws that found a grasp within it).
 template <typename Location>
 struct BasicSampleResult {
   std::vector<Location> contacts;  // the best grasp drawn (the earliest on a tie)
@@ -191,6 +204,7 @@ struct BasicSampleResult {
   SampleTermination termination = SampleTermination::kEvaluationsSpent;
   std::string message;
   long evaluations = 0;         // grasps drawn and evaluated
+  long failed_draws = 0;        // draws that found no grasp within PlannerOptions::max_span
   long full_evaluations = 0;    // of which fully evaluated
   long pruned_evaluations = 0;  // of which proved below the best so far without a hull
   double seconds = 0.0;

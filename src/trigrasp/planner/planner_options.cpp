@@ -53,6 +53,8 @@ bool PlannerOptions::IsValid(std::string* error) const {
     why << "max_moves_per_improve must be at least 1, got " << max_moves_per_improve;
   else if (threads < 0)
     why << "threads must be non-negative, got " << threads;
+  else if (!(max_span > 0.0))
+    why << "max_span must be > 0 (infinity: no bound), got " << max_span;
   else if (polish && !polish_options.IsValid(&polish_error))
     why << "polish_options: " << polish_error;
   else if (!IsFingerOrder(finger_order, fingers))

@@ -225,6 +225,11 @@ class Polisher {
           crossings += t.crossings;
           boundary = boundary || t.stopped_at_boundary;
         }
+        if (options_.admissible && !options_.admissible(trial)) {  // refused: a step that failed
+          y = Evaluated{};
+          y.q = -std::numeric_limits<double>::infinity();
+          break;
+        }
         y = Evaluate(trial, &out.evaluations);
         if (y.has_gradient && y.q > 0.0) AddFacet(y.facet, &facets);
         if (y.q > x.q || within_face || crossings == 0) break;

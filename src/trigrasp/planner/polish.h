@@ -3,6 +3,7 @@
 // Joint refinement of a grasp on the mesh: every contact moves at once, towards a local optimum
 // of Q, each within its face's plane and straight on across the edges it meets (TraceOnMesh).
 
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -29,6 +30,10 @@ struct PolishOptions {
   // the ascent direction; a local optimum of n contacts has up to 2n + 1 active facets.
   int bundle_size = 24;
   bool record_values = false;  // PolishResult::evaluated_q: Q of every evaluation, in order
+  // What a grasp must obey besides lying on the mesh (a hand's reach, a jaw's room; the planner
+  // sets it from its rules): a step to contacts it refuses is not evaluated and counts as a step
+  // that failed. Empty: every grasp is admitted. The start must be admitted.
+  std::function<bool(const std::vector<SurfacePoint>&)> admissible;
 
   // False, and says why in *error (naming the field), when an option is out of range.
   bool IsValid(std::string* error) const;

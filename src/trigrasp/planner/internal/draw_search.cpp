@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "trigrasp/planner/internal/random_grasp.h"
 
@@ -18,7 +19,7 @@ bool DrawSearch<Location>::Claim(Block* block) {
   pending_.push_back(Pending{generated, false, rng_, {}});
   block->first = generated;
   block->grasps.resize(count);
-  for (auto& grasp : block->grasps) RandomGrasp(surface_, options_.fingers, rng_, &grasp);
+  for (auto& grasp : block->grasps) rules_.Draw(surface_, options_.fingers, rng_, &grasp);
   block->q.clear();
   block->tally = Tally{};
   block->pass = -1;
@@ -31,9 +32,14 @@ void DrawSearch<Location>::Evaluate(GraspEvaluator<Location>* evaluator, Block* 
   for (std::size_t i = 0; i < block->grasps.size(); ++i) {
     const long index = block->first + static_cast<long>(i);
     if (pass_.load(std::memory_order_relaxed) < index) return;
+    if (block->grasps[i].empty()) {  // no grasp under the rules: a draw, not an evaluation
+      block->q.push_back(-std::numeric_limits<double>::infinity());
+      continue;
+    }
     const double q = evaluator->EvaluateGrasp(block->grasps[i], thr_, &block->tally);
     block->q.push_back(q);
-    if (!std::isnan(q) && q >= thr_) {
+    if (!std::isnan(q) && q >= thr_ &&
+        (rules_.draws_admitted() || rules_.AdmitsGrasp(block->grasps[i]))) {
       block->pass = static_cast<int>(i);
       long known = pass_.load();
       while (index < known && !pass_.compare_exchange_weak(known, index)) {
@@ -65,7 +71,7 @@ bool DrawSearch<Location>::Finish(const Block& block) {
       // The generator as it was right after this draw.
       rng_ = p.rng;
       std::vector<Location> replay;
-      for (int i = 0; i <= b.pass; ++i) RandomGrasp(surface_, options_.fingers, rng_, &replay);
+      for (int i = 0; i <= b.pass; ++i) rules_.Draw(surface_, options_.fingers, rng_, &replay);
       done_ = true;
       pending_.clear();
       return true;
@@ -74,13 +80,16 @@ bool DrawSearch<Location>::Finish(const Block& block) {
       best_draw_q_ = b.best_q;
       best_draw_ = b.best_grasp;
     }
-    last_draw_ = b.last_grasp;
+    if (!b.last_grasp.empty()) last_draw_ = b.last_grasp;
     pending_.pop_front();
   }
   if (pending_.empty() && generated_.load() >= options_.max_draws_per_restart) {
     // The safeguard: no draw reached Thr; the walk starts from the best draw.
     out_.threshold_reached = false;
     start_ = best_draw_.empty() ? last_draw_ : best_draw_;
+    if (!start_.empty() && !rules_.draws_admitted() && !rules_.AdmitsGrasp(start_)) {
+      start_.clear();  // the rules refuse it: the restart has no start
+    }
     done_ = true;
     return true;
   }
@@ -92,7 +101,12 @@ void DrawSearch<Location>::Summarize(const Block& block, Summary* summary) const
   summary->tally = block.tally;
   summary->pass = block.pass;
   summary->evaluated = static_cast<long>(block.q.size());
-  if (options_.record_curve) summary->q = block.q;
+  if (options_.record_curve) {
+    summary->q.clear();
+    for (const double q : block.q) {
+      if (q != -std::numeric_limits<double>::infinity()) summary->q.push_back(q);
+    }
+  }
   if (block.pass >= 0) {
     summary->pass_grasp = block.grasps[block.pass];
     return;
@@ -105,7 +119,9 @@ void DrawSearch<Location>::Summarize(const Block& block, Summary* summary) const
     }
   }
   if (best >= 0) summary->best_grasp = block.grasps[best];
-  summary->last_grasp = block.grasps.back();
+  for (const auto& grasp : block.grasps) {
+    if (!grasp.empty()) summary->last_grasp = grasp;
+  }
 }
 template class DrawSearch<SurfacePoint>;
 template class DrawSearch<CloudPoint>;

@@ -11,6 +11,7 @@
 
 #include "trigrasp/planner/grasp_surface.h"
 #include "trigrasp/planner/internal/grasp_evaluator.h"
+#include "trigrasp/planner/internal/grasp_rules.h"
 #include "trigrasp/planner/internal/tally.h"
 #include "trigrasp/planner/planner.h"
 #include "trigrasp/random.h"
@@ -22,7 +23,8 @@ namespace trigrasp::internal {
 // kDrawBlock in the stream's order, any thread evaluates a block, and the search ends at the
 // first draw in that order that reaches Thr. Its start, counts and curve, and the generator's
 // state that the walk goes on with, are those of drawing one by one on one thread; the draws some
-// thread evaluated past that first one are left out of all of them.
+// thread evaluated past that first one are left out of all of them. The draws obey the rules; one
+// that found no grasp under them counts as a draw and is not evaluated (its q is -infinity).
 template <typename Location>
 class DrawSearch {
  public:
@@ -32,17 +34,18 @@ class DrawSearch {
 
   struct Block {
     long first = 0;                             // index of the block's first draw
-    std::vector<std::vector<Location>> grasps;  // the block's draws
-    std::vector<double> q;                      // Q of those evaluated, NaN when pruned
+    std::vector<std::vector<Location>> grasps;  // the block's draws, empty where one failed
+    std::vector<double> q;  // Q of those evaluated, NaN when pruned, -infinity when failed
     Tally tally;
     int pass = -1;  // offset of the first draw that reached Thr, if any
   };
 
   DrawSearch(int r, double thr, const BasicGraspSurface<Location>& surface,
-             const PlannerOptions& options)
+             const PlannerOptions& options, const GraspRules<Location>& rules)
       : thr_(thr),
         surface_(surface),
         options_(options),
+        rules_(rules),
         rng_(StreamRng(options.seed, static_cast<std::uint64_t>(r) + 1)) {}
 
   // Hands out the next block of draws; false when the search needs no more.
@@ -57,8 +60,8 @@ class DrawSearch {
   // with the walk from start() and rng().
   bool Finish(const Block& block);
 
-  // After the Finish that returned true: the start, the restart's counts so far and the
-  // generator to go on with.
+  // After the Finish that returned true: the start (empty when no draw obeyed the rules), the
+  // restart's counts so far and the generator to go on with.
   BasicRestartResult<Location>* result() { return &out_; }
   const std::vector<Location>& start() const { return start_; }
   Rng& rng() { return rng_; }
@@ -96,6 +99,7 @@ class DrawSearch {
   const double thr_;
   const BasicGraspSurface<Location>& surface_;
   const PlannerOptions& options_;
+  const GraspRules<Location>& rules_;
   std::mutex mutex_;
   Rng rng_;
   std::atomic<long> generated_{0};

@@ -26,22 +26,38 @@ double Restart<Location>::Improve(int finger, double step, double value) {
       std::stable_sort(order_.begin(), order_.end(),
                        [&](int a, int b) { return evaluator_.bound(a) > evaluator_.bound(b); });
     }
-    int best = -1;
-    double best_q = value + options_.min_improvement;
-    for (const int j : order_) {
-      double q;
-      if (options_.prune && evaluator_.bound(j) < best_q - GraspEvaluator<Location>::kPruneMargin) {
-        GraspEvaluator<Location>::CountPruned(&tally_);
-        q = std::numeric_limits<double>::quiet_NaN();
-      } else {
-        q = evaluator_.EvaluateCandidate(finger, j, best_q, &tally_);
+    // The batch's best that beats the grasp, or -1; candidates the rules refused are skipped.
+    auto choose = [&](double* best_q) {
+      int best = -1;
+      *best_q = value + options_.min_improvement;
+      for (const int j : order_) {
+        if (refused_[j]) continue;
+        double q;
+        if (options_.prune &&
+            evaluator_.bound(j) < *best_q - GraspEvaluator<Location>::kPruneMargin) {
+          GraspEvaluator<Location>::CountPruned(&tally_);
+          q = std::numeric_limits<double>::quiet_NaN();
+        } else {
+          q = evaluator_.EvaluateCandidate(finger, j, *best_q, &tally_);
+        }
+        if (options_.record_curve) out_->evaluated_q.push_back(q);
+        if (!std::isnan(q) && (q > *best_q || (best >= 0 && q == *best_q && j < best))) {
+          best = j;
+          *best_q = q;
+          evaluator_.KeepLastAsBest(j);
+        }
       }
-      if (options_.record_curve) out_->evaluated_q.push_back(q);
-      if (!std::isnan(q) && (q > best_q || (best >= 0 && q == best_q && j < best))) {
-        best = j;
-        best_q = q;
-        evaluator_.KeepLastAsBest(j);
-      }
+      return best;
+    };
+    // Under rules, the batch's best is checked only once chosen (a rule's check costs more than
+    // a Q): when the rules refuse it, it is set aside and the best of the rest is chosen. The
+    // move is the best candidate the rules admit, as if the refused ones had not been drawn.
+    refused_.assign(count, 0);
+    double best_q;
+    int best = choose(&best_q);
+    while (best >= 0 && !rules_.free() && !rules_.Admits(grasp_, finger, candidates_[best])) {
+      refused_[best] = 1;
+      best = choose(&best_q);
     }
     if (best < 0) return value;  // no candidate beats the grasp: the finger stays
     grasp_[finger] = candidates_[best];

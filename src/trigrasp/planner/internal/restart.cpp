@@ -11,11 +11,12 @@ namespace trigrasp::internal {
 
 template <typename Location>
 Restart<Location>::Restart(const BasicGraspSurface<Location>& surface, const GraspModel& model,
-                           const PlannerOptions& options, std::vector<Location> start, Rng& rng,
-                           BasicRestartResult<Location>* out)
+                           const PlannerOptions& options, const GraspRules<Location>& rules,
+                           std::vector<Location> start, Rng& rng, BasicRestartResult<Location>* out)
     : surface_(surface),
       model_(model),
       options_(options),
+      rules_(rules),
       evaluator_(surface, model, options),
       grasp_(std::move(start)),
       visited_(options.fingers),
@@ -85,6 +86,9 @@ double Restart<SurfacePoint>::Polish(double value) {
   PolishOptions o = options_.polish_options;
   o.metric = options_.metric;
   o.record_values = options_.record_curve;
+  if (!rules_.free()) {
+    o.admissible = [this](const std::vector<SurfacePoint>& g) { return rules_.AdmitsGrasp(g); };
+  }
   PolishResult r = PolishGrasp(*mesh, model_, grasp_, o);
   for (const double q : r.evaluated_q) out_->evaluated_q.push_back(q);
   r.evaluated_q.clear();

@@ -8,6 +8,7 @@
 
 #include "trigrasp/planner/grasp_surface.h"
 #include "trigrasp/planner/internal/grasp_evaluator.h"
+#include "trigrasp/planner/internal/grasp_rules.h"
 #include "trigrasp/planner/internal/tally.h"
 #include "trigrasp/planner/planner.h"
 #include "trigrasp/random.h"
@@ -31,9 +32,10 @@ class Restart {
  public:
   // `rng` is the restart's generator as the start search left it; `out` already holds the
   // search's counts (draws, evaluations, curve) and gets the rest.
+  // Candidates that break `rules` are not taken.
   Restart(const BasicGraspSurface<Location>& surface, const GraspModel& model,
-          const PlannerOptions& options, std::vector<Location> start, Rng& rng,
-          BasicRestartResult<Location>* out);
+          const PlannerOptions& options, const GraspRules<Location>& rules,
+          std::vector<Location> start, Rng& rng, BasicRestartResult<Location>* out);
 
   // Algorithm 1, lines 14-23: rounds over the fingers until the restart ends (out->termination).
   // With `episode` null, S and Best start afresh (StepScope::kRestart); otherwise they start from
@@ -50,6 +52,7 @@ class Restart {
   const BasicGraspSurface<Location>& surface_;
   const GraspModel& model_;
   const PlannerOptions& options_;
+  const GraspRules<Location>& rules_;
   GraspEvaluator<Location> evaluator_;
   std::vector<Location> grasp_;
   std::vector<std::set<int>> visited_;  // per finger, the elements it has stood on
@@ -58,6 +61,7 @@ class Restart {
   BasicRestartResult<Location>* out_;
   std::vector<Location> candidates_;  // scratch of Improve
   std::vector<int> order_;            // scratch of Improve
+  std::vector<char> refused_;         // scratch of Improve: candidates the rules refused
 };
 
 }  // namespace trigrasp::internal

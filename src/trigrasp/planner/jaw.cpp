@@ -1,0 +1,317 @@
+// The parallel-jaw gripper (jaw.h): the scene of the mesh's triangles in CGAL's AABB tree, the
+// jaw's rules for Algorithm 1, and the planner.
+#include "trigrasp/planner/jaw.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <limits>
+#include <numeric>
+#include <sstream>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include "trigrasp/check.h"
+#include "trigrasp/error.h"
+#include "trigrasp/format_number.h"
+#include "trigrasp/planner/internal/grasp_rules.h"
+#include "trigrasp/planner/internal/plan_with_rules.h"
+
+namespace trigrasp {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point3 = Kernel::Point_3;
+using Triangle3 = Kernel::Triangle_3;
+using Triangles = std::vector<Triangle3>;
+using Primitive = CGAL::AABB_triangle_primitive<Kernel, Triangles::const_iterator>;
+using AabbTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+
+namespace {
+
+Point3 ToCgal(const Eigen::Vector3d& v) { return Point3(v.x(), v.y(), v.z()); }
+Eigen::Vector3d ToEigen(const Point3& p) { return Eigen::Vector3d(p.x(), p.y(), p.z()); }
+
+// One vertex of each connected part of the mesh (parts joined by a shared vertex are one).
+std::vector<int> PartRepresentatives(const TriangleMesh& mesh) {
+  std::vector<int> parent(mesh.num_vertices());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    for (int k = 1; k < 3; ++k) {
+      const int a = find(mesh.faces()(f, 0)), b = find(mesh.faces()(f, k));
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  std::vector<bool> used(mesh.num_vertices(), false);
+  for (int f = 0; f < mesh.num_faces(); ++f) used[mesh.faces()(f, 0)] = true;
+  std::vector<int> out;
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    if (used[v] && find(v) == v) out.push_back(v);
+  }
+  return out;
+}
+
+}  // namespace
+
+struct JawScene::Tree {
+  Triangles triangles;
+  AabbTree tree;
+  std::vector<Eigen::Vector3d> part_points;  // a vertex of each connected part
+};
+
+bool JawOptions::IsValid(std::string* error) const {
+  std::ostringstream why;
+  why.precision(17);
+  if (!(max_width > 0.0) || !std::isfinite(max_width))
+    why << "max_width must be finite and > 0, got " << max_width;
+  else if (!(min_width >= 0.0 && min_width <= max_width))
+    why << "min_width must be in [0, max_width = " << max_width << "], got " << min_width;
+  else if (!(finger_depth > 0.0) || !std::isfinite(finger_depth))
+    why << "finger_depth must be finite and > 0, got " << finger_depth;
+  else if (!(finger_width > 0.0) || !std::isfinite(finger_width))
+    why << "finger_width must be finite and > 0, got " << finger_width;
+  else if (!(finger_thickness > 0.0) || !std::isfinite(finger_thickness))
+    why << "finger_thickness must be finite and > 0, got " << finger_thickness;
+  else if (approaches < 1 || approaches > 360)
+    why << "approaches must be in [1, 360], got " << approaches;
+  else
+    return true;
+  if (error) *error = why.str();
+  return false;
+}
+
+JawScene::JawScene(const TriangleMesh& mesh, const JawOptions& options)
+    : mesh_(mesh), options_(options), tree_(std::make_unique<Tree>()) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError(error);
+  if (mesh.num_faces() == 0) throw InputError("the mesh has no faces");
+  size_ = (mesh.bbox_max() - mesh.bbox_min()).norm();
+  const auto& V = mesh.vertices();
+  const auto& F = mesh.faces();
+  tree_->triangles.reserve(mesh.num_faces());
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    tree_->triangles.emplace_back(ToCgal(V.row(F(f, 0)).transpose()),
+                                  ToCgal(V.row(F(f, 1)).transpose()),
+                                  ToCgal(V.row(F(f, 2)).transpose()));
+  }
+  tree_->tree.insert(tree_->triangles.begin(), tree_->triangles.end());
+  tree_->tree.build();
+  for (const int v : PartRepresentatives(mesh)) tree_->part_points.push_back(V.row(v).transpose());
+}
+
+JawScene::~JawScene() = default;
+
+std::optional<std::pair<SurfacePoint, SurfacePoint>> JawScene::LineContacts(
+    const Eigen::Vector3d& p, const Eigen::Vector3d& d) const {
+  const Eigen::Vector3d u = d.normalized();
+  const Kernel::Line_3 line(ToCgal(p), ToCgal(p + u));
+  using Hit = AabbTree::Intersection_and_primitive_id<Kernel::Line_3>::Type;
+  std::vector<Hit> hits;
+  tree_->tree.all_intersections(line, std::back_inserter(hits));
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  int lo_face = -1, hi_face = -1;
+  Eigen::Vector3d lo_point, hi_point;
+  auto take = [&](const Point3& q, int face) {
+    const Eigen::Vector3d x = ToEigen(q);
+    const double t = (x - p).dot(u);
+    if (t < lo) lo = t, lo_face = face, lo_point = x;
+    if (t > hi) hi = t, hi_face = face, hi_point = x;
+  };
+  for (const Hit& hit : hits) {
+    const int face = static_cast<int>(std::distance(
+        tree_->triangles.cbegin(), static_cast<Triangles::const_iterator>(hit.second)));
+    if (const Point3* q = boost::get<Point3>(&hit.first)) {
+      take(*q, face);
+    } else if (const Kernel::Segment_3* s = boost::get<Kernel::Segment_3>(&hit.first)) {
+      take(s->source(), face);
+      take(s->target(), face);
+    }
+  }
+  if (lo_face < 0 || !(hi - lo > 0.0)) return std::nullopt;
+  return std::make_pair(ProjectToFace(mesh_, lo_face, lo_point),
+                        ProjectToFace(mesh_, hi_face, hi_point));
+}
+
+bool JawScene::FingersCollide(const JawPose& pose) const {
+  const JawOptions& o = options_;
+  const Eigen::Matrix3d R = pose.pose.topLeftCorner<3, 3>();
+  const Eigen::Vector3d origin = pose.pose.topRightCorner<3, 1>();
+  const double reach = size_;  // the path in: back along -z past the bounding box
+  for (const double side : {-1.0, 1.0}) {
+    const double x0 = o.max_width / 2, x1 = o.max_width / 2 + o.finger_thickness;
+    const Eigen::Vector3d lo(side > 0 ? x0 : -x1, -o.finger_width / 2,
+                             -(o.finger_depth / 2 + reach));
+    const Eigen::Vector3d hi(side > 0 ? x1 : -x0, o.finger_width / 2, o.finger_depth / 2);
+    // A part of the mesh wholly inside the box meets none of its faces.
+    for (const Eigen::Vector3d& v : tree_->part_points) {
+      const Eigen::Vector3d local = R.transpose() * (v - origin);
+      if ((local.array() >= lo.array()).all() && (local.array() <= hi.array()).all()) return true;
+    }
+    Point3 c[8];
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d local((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(),
+                                  (k & 4) ? hi.z() : lo.z());
+      c[k] = ToCgal(origin + R * local);
+    }
+    // The box's six faces, two triangles each (corner k has bit 0 for x, 1 for y, 2 for z).
+    static constexpr int kFaces[6][4] = {{0, 2, 6, 4}, {1, 3, 7, 5}, {0, 1, 5, 4},
+                                         {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 5, 7, 6}};
+    for (const auto& q : kFaces) {
+      if (tree_->tree.do_intersect(Triangle3(c[q[0]], c[q[1]], c[q[2]])) ||
+          tree_->tree.do_intersect(Triangle3(c[q[0]], c[q[2]], c[q[3]]))) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+std::optional<JawPose> JawScene::Pose(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  const JawOptions& o = options_;
+  const double width = (b - a).norm();
+  if (!(width > 0.0) || width < o.min_width || width > o.max_width) return std::nullopt;
+  const Eigen::Vector3d x = (b - a) / width;
+  const Eigen::Vector3d mid = (a + b) / 2;
+  // The line of action: each finger, open at max_width / 2 from the midpoint, closes onto its
+  // contact through nothing but air.
+  const double eps = 1e-7 * size_;
+  if (o.max_width / 2 - width / 2 > eps) {
+    const Kernel::Segment_3 to_a(ToCgal(a - eps * x), ToCgal(mid - (o.max_width / 2) * x));
+    const Kernel::Segment_3 to_b(ToCgal(b + eps * x), ToCgal(mid + (o.max_width / 2) * x));
+    if (tree_->tree.do_intersect(to_a) || tree_->tree.do_intersect(to_b)) return std::nullopt;
+  }
+  // The preferred approach: from outside towards the centre of mass, square to the axis.
+  Eigen::Vector3d z0 = mesh_.center_of_mass() - mid;
+  z0 -= z0.dot(x) * x;
+  if (z0.norm() < 1e-9 * size_) {
+    Eigen::Index least;
+    x.cwiseAbs().minCoeff(&least);
+    z0 = x.cross(Eigen::Vector3d::Unit(least));
+  }
+  z0.normalize();
+  const Eigen::Vector3d w0 = x.cross(z0);
+  const double step = 2 * M_PI / o.approaches;
+  // 0, +1, -1, +2, -2, ...: nearest to the preferred direction first.
+  for (int k = 0; k < o.approaches; ++k) {
+    const int index = (k + 1) / 2 * (k % 2 == 1 ? 1 : -1);
+    const double angle = index * step;
+    JawPose pose;
+    pose.width = width;
+    pose.axis = x;
+    pose.approach = std::cos(angle) * z0 + std::sin(angle) * w0;
+    pose.approach_index = (index + o.approaches) % o.approaches;
+    pose.pose.setIdentity();
+    pose.pose.block<3, 1>(0, 0) = x;
+    pose.pose.block<3, 1>(0, 1) = pose.approach.cross(x);
+    pose.pose.block<3, 1>(0, 2) = pose.approach;
+    pose.pose.block<3, 1>(0, 3) = mid;
+    if (!FingersCollide(pose)) return pose;
+  }
+  return std::nullopt;
+}
+
+namespace internal {
+namespace {
+
+// A jaw's rules for Algorithm 1 (grasp_rules.h): antipodal draws within the opening range, and
+// only pairs the jaw admits (JawScene::Pose) kept.
+class JawRules final : public GraspRules<SurfacePoint> {
+ public:
+  JawRules(const JawScene& scene, const GraspSurface& surface, double mu)
+      : scene_(scene), surface_(surface), cone_cos_(1.0 / std::sqrt(1.0 + mu * mu)) {}
+
+  bool Draw(const GraspSurface& surface, int fingers, Rng& rng,
+            std::vector<SurfacePoint>* grasp) const override {
+    TRIGRASP_CHECK(fingers == 2, "a jaw has two contacts");
+    for (int attempt = 0; attempt < kJawDrawAttempts; ++attempt) {
+      const Contact c = surface.ContactAt(surface.RandomLocation(rng));
+      // A closing direction uniform in the friction cone about the inward normal.
+      const double cos_t = 1.0 - Uniform01(rng) * (1.0 - cone_cos_);
+      const double phi = 2 * M_PI * Uniform01(rng);
+      const Eigen::Vector3d n = -c.n_out;
+      Eigen::Index least;
+      n.cwiseAbs().minCoeff(&least);
+      const Eigen::Vector3d e1 = n.cross(Eigen::Vector3d::Unit(least)).normalized();
+      const Eigen::Vector3d e2 = n.cross(e1);
+      const double sin_t = std::sqrt(std::max(0.0, 1.0 - cos_t * cos_t));
+      const Eigen::Vector3d d = cos_t * n + sin_t * (std::cos(phi) * e1 + std::sin(phi) * e2);
+      const auto pair = scene_.LineContacts(c.p, d);
+      if (!pair) continue;
+      // The opening only; the fingers' room is asked of the draws the planner keeps.
+      const double width =
+          (surface_.ContactAt(pair->first).p - surface_.ContactAt(pair->second).p).norm();
+      if (width < scene_.options().min_width || width > scene_.options().max_width) continue;
+      *grasp = {pair->first, pair->second};
+      return true;
+    }
+    grasp->clear();
+    return false;
+  }
+
+  bool draws_admitted() const override { return false; }
+
+  bool Admits(const std::vector<SurfacePoint>& grasp, int finger,
+              const SurfacePoint& candidate) const override {
+    return finger == 0 ? Admitted(candidate, grasp[1]) : Admitted(grasp[0], candidate);
+  }
+  bool AdmitsGrasp(const std::vector<SurfacePoint>& grasp) const override {
+    return Admitted(grasp[0], grasp[1]);
+  }
+
+  std::string Describe() const override {
+    const JawOptions& o = scene_.options();
+    return "a jaw opening " + FormatShortest(o.min_width) + " to " + FormatShortest(o.max_width) +
+           " with room for its fingers";
+  }
+
+ private:
+  bool Admitted(const SurfacePoint& a, const SurfacePoint& b) const {
+    return scene_.Pose(surface_.ContactAt(a).p, surface_.ContactAt(b).p).has_value();
+  }
+
+  const JawScene& scene_;
+  const GraspSurface& surface_;
+  double cone_cos_;  // cos of the friction cone's half angle, atan(mu)
+};
+
+}  // namespace
+}  // namespace internal
+
+JawPlanResult PlanJawGrasp(const TriangleMesh& mesh, const GraspModel& model, const JawOptions& jaw,
+                           const PlannerOptions& options) {
+  std::string error;
+  if (!model.IsValid(&error)) throw InputError(error);
+  if (!std::isinf(options.max_span)) {
+    throw InputError("max_span: a jaw's reach is its max_width");
+  }
+  PlannerOptions o = options;
+  o.fingers = 2;
+  const JawScene scene(mesh, jaw);
+  const MeshSurface surface(mesh);
+  const internal::JawRules rules(scene, surface, model.mu);
+  JawPlanResult result;
+  result.plan = internal::PlanWithRules<SurfacePoint>(surface, model, o, rules);
+  if (!result.plan.contacts.empty()) {
+    result.pose =
+        scene.Pose(result.plan.contacts[0].Position(mesh), result.plan.contacts[1].Position(mesh));
+    TRIGRASP_CHECK(result.pose.has_value(), "the jaw admitted a pair it has no pose for");
+  }
+  return result;
+}
+
+std::string JawPlanResult::BriefReport() const {
+  std::string report = plan.BriefReport();
+  if (pose) report += ", width " + FormatShortest(pose->width);
+  return report;
+}
+
+}  // namespace trigrasp

@@ -1,0 +1,118 @@
+#pragma once
+
+// The parallel-jaw gripper: two soft contacts on the line the jaw closes along, an opening range,
+// and two box fingers that must have room around the object.
+//
+// The model. The jaw closes along the axis x through its two contacts a and b (x from a to b), so
+// each finger presses along the axis; the contacts are where the closing line first meets the
+// surface from either side (the segments from the open fingers to the contacts are clear of the
+// mesh). Each finger is a box, `finger_thickness` along x (outward from the opening),
+// `finger_width` along y and `finger_depth` along the approach direction z, its inner face at the
+// open jaw's half width max_width / 2 from the midpoint, the contact at the middle of its depth.
+// The gripper reaches its pose along +z from outside the object: each box extends back along -z
+// past the object's bounding box (its path in), and neither may meet the mesh (CGAL's AABB tree
+// on the triangles; a whole part of the mesh inside a box counts too). The palm is not modelled.
+// Of `approaches` directions evenly spaced about the axis, the one nearest to the direction from
+// the midpoint towards the object's centre of mass (from outside inwards) that has room is taken.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include <Eigen/Core>
+
+#include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/mesh/surface_point.h"
+#include "trigrasp/mesh/triangle_mesh.h"
+#include "trigrasp/planner/planner.h"
+
+namespace trigrasp {
+
+struct JawOptions {
+  // The opening range: the contacts' distance must lie in [min_width, max_width] (mesh units;
+  // metres for a mesh in metres). max_width > 0 is required.
+  double max_width = 0.0;
+  double min_width = 0.0;
+  // The fingers' boxes (mesh units), each > 0. The defaults are a common research gripper's.
+  double finger_depth = 0.04;
+  double finger_width = 0.02;
+  double finger_thickness = 0.01;
+  int approaches = 8;  // approach directions tried about the axis, at least 1
+
+  // False, and says why in *error (naming the field), when an option is out of range.
+  bool IsValid(std::string* error) const;
+};
+
+// Where the gripper is for a contact pair.
+struct JawPose {
+  double width = 0.0;                                   // |b - a|, the jaw's opening at the grasp
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();      // x: from contact a to contact b
+  Eigen::Vector3d approach = Eigen::Vector3d::UnitZ();  // z: the direction the gripper moves in
+  // The gripper frame: origin midway between the contacts, columns x, y = z cross x, z; in the
+  // mesh's units (metres for a mesh in metres).
+  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();
+  int approach_index = 0;  // which of JawOptions::approaches (0: the preferred direction)
+};
+
+// The mesh as the jaw meets it: an AABB tree of its triangles (CGAL, built once), for the line
+// of action and the fingers' room. Immutable after construction; any threads may use it at once.
+class JawScene {
+ public:
+  // Throws InputError when the options are invalid (JawOptions::IsValid).
+  JawScene(const TriangleMesh& mesh, const JawOptions& options);
+  ~JawScene();
+  JawScene(const JawScene&) = delete;
+  JawScene& operator=(const JawScene&) = delete;
+
+  // The pose of the jaw closing on the points a and b of the surface when the grasp is one the
+  // model admits (opening in range, line of action clear, some approach with room); otherwise
+  // none.
+  std::optional<JawPose> Pose(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+
+  // Where the line through p with direction d meets the surface first and last (the contacts of
+  // a jaw closing along it), or none when it meets the surface in fewer than two points.
+  std::optional<std::pair<SurfacePoint, SurfacePoint>> LineContacts(const Eigen::Vector3d& p,
+                                                                    const Eigen::Vector3d& d) const;
+
+  // Whether the fingers' boxes at this pose (with their paths in) meet the mesh.
+  bool FingersCollide(const JawPose& pose) const;
+
+  const JawOptions& options() const { return options_; }
+
+ private:
+  struct Tree;
+  const TriangleMesh& mesh_;
+  JawOptions options_;
+  double size_ = 0.0;  // the bounding box's diagonal
+  std::unique_ptr<Tree> tree_;
+};
+
+struct JawPlanResult {
+  // The walker's result on two soft contacts (PlanGrasp's fields). No contacts, with termination
+  // PlanTermination::kNoAdmissibleGrasp, when no random antipodal draw gave a pair the jaw admits.
+  PlanResult plan;
+  std::optional<JawPose> pose;  // the gripper's pose for plan.contacts, when there are contacts
+
+  // PlanResult::BriefReport, with the width when there is a grasp.
+  std::string BriefReport() const;
+};
+
+// Plans a parallel-jaw grasp: Algorithm 1 on two contacts under the jaw's rules. The K phase and
+// every start search draw antipodal pairs (a uniform point of the surface, a closing direction
+// uniform in its friction cone about the inward normal, the contacts where that line meets the
+// surface first and last; redrawn until their distance is within the opening range, at most
+// kJawDrawAttempts times per draw). The fingers' room, the costly check, is asked only of the
+// pairs kept: the best K-phase pair it admits sets Thr, a start must pass Thr and have room, and
+// a move of the walk, Algorithm 2's one contact at a time, is the best candidate with room; with
+// options.polish each restart's walk is then polished with every step admitted by the jaw
+// (PolishGrasp: the contacts move together, which the walk's one-at-a-time moves do poorly on a
+// pair). options.fingers is taken as 2. The model's contact type is used as given: a jaw's contacts
+// are soft (GraspModel::contact), and with hard ones no pair is in force closure.
+// @throws InputError for invalid model, jaw or planner options.
+JawPlanResult PlanJawGrasp(const TriangleMesh& mesh, const GraspModel& model, const JawOptions& jaw,
+                           const PlannerOptions& options);
+
+inline constexpr int kJawDrawAttempts = 100;
+
+}  // namespace trigrasp
