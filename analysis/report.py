@@ -4,7 +4,7 @@ Reads the artifacts the other targets wrote into OUT (tables as .md/.csv, figure
 the cached episodes of the Tables II-IV experiment (for force closure and crossings; it runs only
 what is missing) and RESULTS/timings.json (elapsed seconds of each target of the last run).
 Tables V (smooth Ipopt baseline) and VI (point clouds) are included from OUT/table5.md and
-OUT/table6.md when their targets have written them.
+OUT/table6.md, and the grippers table from OUT/grippers.md, when their targets have written them.
 """
 
 import csv
@@ -234,13 +234,16 @@ def write(args):
         md.append("Under the best-supported reading (planner and sampler on its meshes and "
                   "Q convention):\n")
         md.append(image(args, "fig7_best.png", "Fig. 7, best reading"))
-    md.append("### Beyond the paper: Table V (smooth Ipopt baseline), Table VI (point clouds)\n")
+    md.append("### Beyond the paper: Table V (smooth Ipopt baseline), Table VI (point clouds), "
+              "grippers (a parallel jaw)\n")
     md.append(read_md(args, "table5.md") or "*Table V (patch-restricted smooth baseline on Ipopt) "
               "has not been generated in this run (`./reproduce table5`).*\n")
     if os.path.isfile(os.path.join(out, "fig6b.png")):
         md.append("![Fig. 6b](fig6b.png)\n")
     md.append(read_md(args, "table6.md") or "*Table VI (the planner on point clouds) has not been "
               "generated in this run (`./reproduce table6`).*\n")
+    md.append(read_md(args, "grippers.md") or "*The grippers table (plan-jaw beside the 4-finger "
+              "planner) has not been generated in this run (`./reproduce grippers`).*\n")
 
     # Calibration
     md.append("## Calibration (mu, m, torque scaling)\n")

@@ -39,6 +39,7 @@ ARTIFACTS = {
     "best_known": ["best_known.md", "best_known.json"],
     "fig6b": ["fig6b*.png"],
     "table6": ["table6.md"],
+    "grippers": ["grippers.md", "grippers.csv"],
     "report": ["REPORT.md"],
 }
 

@@ -3,6 +3,7 @@
 // separating-axis test of its own (not CGAL's tree).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -261,17 +262,37 @@ TEST(Jaw, BadOptionsAreRefusedByName) {
 
 const char* const kDemoMeshes[] = {"elephant", "anchor", "cactus", "couplingdown", "dragknob"};
 
+// The meshes, extracted into a folder of this process's own (removed by the caller).
 std::string DemoMeshDir() {
   const std::string archive = "/usr/share/doc/libcgal-dev/data.tar.gz";
-  // ctest runs the tests in the build's tests/ folder; the meshes are extracted there once.
-  const std::string dir = (std::filesystem::current_path() / "cgal_demo_meshes").string();
-  if (std::filesystem::exists(dir + "/data/meshes/dragknob.off")) return dir;
+  const std::string dir = (std::filesystem::path(::testing::TempDir()) /
+                           ("trigrasp-cgal-demo-" + std::to_string(::getpid())))
+                              .string();
   std::filesystem::create_directories(dir);
   std::string command = "tar -xzf " + archive + " -C '" + dir + "'";
   for (const char* name : kDemoMeshes) command += std::string(" data/meshes/") + name + ".off";
   EXPECT_EQ(std::system(command.c_str()), 0)
       << "could not read " << archive << " (Debian's libcgal-demo, in ./reproduce's packages)";
   return dir;
+}
+
+// The paper's three non-convex objects in an 8 cm jaw: every pose checked triangle by triangle.
+TEST(Jaw, EveryPoseOnThePaperObjectsHasRoomWhenCheckedTriangleByTriangle) {
+  JawOptions jaw;
+  jaw.max_width = 0.08;
+  for (const char* name : {"joystick", "c_shape", "teapot"}) {
+    SCOPED_TRACE(name);
+    const TriangleMesh mesh = PaperMesh(name);
+    for (const std::uint64_t seed : {1, 2, 3}) {
+      const JawPlanResult r = PlanJawGrasp(mesh, SoftModel(mesh), jaw, Small(seed));
+      ASSERT_TRUE(r.pose.has_value()) << r.plan.message;
+      EXPECT_TRUE(r.plan.force_closure);
+      EXPECT_EQ(CheckPose(mesh, jaw, r.plan.contacts[0].Position(mesh),
+                          r.plan.contacts[1].Position(mesh), *r.pose),
+                "")
+          << "seed " << seed;
+    }
+  }
 }
 
 TEST(Jaw, EveryPoseOnRealMeshesHasRoomWhenCheckedTriangleByTriangle) {
@@ -296,6 +317,7 @@ TEST(Jaw, EveryPoseOnRealMeshesHasRoomWhenCheckedTriangleByTriangle) {
     }
   }
   EXPECT_GE(found, 8);  // the check ran on poses, not on nothing
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -325,6 +325,8 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
                      [&s](const Args& a, const std::string& f) {
                        s.contact = ParseContactType(a.String(f, ""));
                      }});
+  }
+  if (command != PlanCommand::kSmooth) {
     flags.push_back({"--torsion",
                      "G",
                      {"torsion"},
