@@ -31,7 +31,7 @@ ARTIFACTS = {
     "table3": ["table3.md", "table3.csv", "table3_best.md", "table3_best.csv"],
     "table4": ["table4.md", "table4.csv", "table4_best.md", "table4_best.csv"],
     "fig5": ["fig5.png", "fig5.csv", "fig5_best.png", "fig5_best.csv"],
-    "fig6": ["fig6.png", "fig6.csv", "fig6.md"],
+    "fig6": ["fig6.png", "fig6.csv", "fig6.md", "fig6.html"],
     "fig7": ["fig7.png", "fig7.csv", "fig7_summary.csv", "fig7_best.png", "fig7_best.csv",
              "fig7_best_summary.csv"],
     "fig_scaling": ["fig_scaling.png", "fig_scaling.csv"],
@@ -51,6 +51,7 @@ SMOKE_OPTIONS = {
     "best_known": ["--episodes", "1", "--smooth-episodes", "1"],
     "table5": ["--smooth-episodes", "1"],
     "table6": ["--episodes", "1"],
+    "grippers": ["--episodes", "1"],
 }
 
 
