@@ -25,11 +25,7 @@
 #include "trigrasp/planner/worker_pool.h"
 
 namespace trigrasp::cli {
-namespace {
 
-using Clock = std::chrono::steady_clock;
-
-// FNV-1a (64 bits) of a file's bytes as 16 hex digits; "" when it cannot be read.
 std::string FileHash(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return "";
@@ -44,6 +40,10 @@ std::string FileHash(const std::string& path) {
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
   return text;
 }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
 
 // The build of trigrasp that runs: the hash of this executable.
 const std::string& CodeHash() {

@@ -9,6 +9,10 @@
 
 namespace trigrasp::cli {
 
+// FNV-1a (64 bits) of a file's bytes as 16 hex digits; "" when it cannot be read. What a batch's
+// provenance and a record's mesh_hash say of an input file.
+std::string FileHash(const std::string& path);
+
 // A batch of independent episodes, one per seed: seeds first_seed .. first_seed + episodes - 1.
 struct EpisodeBatch {
   std::string out_path;  // JSON Lines, one record per episode; "" or "-" for stdout

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "cli/episodes.h"
 #include "trigrasp/error.h"
 #include "trigrasp/mesh/load_mesh.h"
 
@@ -45,7 +46,8 @@ MeshInput LoadMeshInput(const std::string& mesh_path, const std::string& explici
     }
   }
   TriangleMesh mesh = LoadMesh(mesh_path, face_patch);
-  return MeshInput{mesh_path, std::move(mesh), patches_path, std::move(patches)};
+  return MeshInput{mesh_path, FileHash(mesh_path), std::move(mesh), patches_path,
+                   std::move(patches)};
 }
 
 }  // namespace trigrasp::cli

@@ -15,6 +15,7 @@ namespace trigrasp::cli {
 // face its patch id.
 struct MeshInput {
   std::string path;
+  std::string hash;  // FileHash of the mesh file: a record's "mesh_hash"
   TriangleMesh mesh;
   std::optional<std::string> patches_path;
   nlohmann::json patches;  // the patch file's "patches" array (null when absent)

@@ -166,6 +166,7 @@ nlohmann::json Record(const CloudSetup& cs, const PlanSetup& setup, const Planne
   j["planner"] = "plan-cloud";
   j["cloud"] = cs.sampled ? nlohmann::json(nullptr) : nlohmann::json(cs.cloud_path);
   j["mesh"] = cs.mesh ? nlohmann::json(cs.mesh->path) : nlohmann::json(nullptr);
+  if (cs.mesh) j["mesh_hash"] = cs.mesh->hash;  // what `view` checks
   j["points"] = surface.num_elements();
   j["q"] = r.q;
   j["force_closure"] = r.force_closure;

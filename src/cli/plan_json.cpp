@@ -97,6 +97,7 @@ nlohmann::json RecordHead(const Result& result, const MeshInput& input, const Pl
   nlohmann::json j;
   j["planner"] = planner;
   j["mesh"] = input.path;
+  if (!input.hash.empty()) j["mesh_hash"] = input.hash;  // FileHash: what `view` checks
   j["triangles"] = input.mesh.num_faces();
   j["q"] = result.q;
   j["force_closure"] = result.force_closure;

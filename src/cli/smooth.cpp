@@ -12,6 +12,7 @@
 
 #include "cli/args.h"
 #include "cli/command.h"
+#include "cli/episodes.h"
 #include "cli/flags.h"
 #include "cli/plan_common.h"
 #include "cli/plan_json.h"
@@ -77,6 +78,7 @@ nlohmann::json EpisodeJson(const TriangleMesh& mesh, const std::string& mesh_pat
   nlohmann::json j;
   j["planner"] = "smooth";
   j["mesh"] = mesh_path;
+  j["mesh_hash"] = FileHash(mesh_path);  // what `view` checks
   j["q"] = r.q;
   j["force_closure"] = r.force_closure;
   j["contacts"] = nlohmann::json::array();

@@ -67,7 +67,7 @@ Mesh MeshOfArrays(const py::handle& vertices, const py::handle& faces,
   }
   py::gil_scoped_release release;
   auto input = std::make_shared<cli::MeshInput>(
-      cli::MeshInput{"", TriangleMesh(RepairPolygonSoup(soup, patches)), std::nullopt, {}});
+      cli::MeshInput{"", "", TriangleMesh(RepairPolygonSoup(soup, patches)), std::nullopt, {}});
   return Mesh{std::move(input)};
 }
 
