@@ -75,6 +75,7 @@ if(TRIGRASP_BUILD_CLOUD)
   add_subdirectory(baselines/pointcloud_pcl)
 endif()
 add_subdirectory(src/cli)  # installs the command executables beside each other
+add_subdirectory(src/viewer)  # the browser view's asset (three.js, npm), when Node.js is found
 if(TRIGRASP_BUILD_PYTHON)
   # Debian's /usr/bin/python3 unless told otherwise (another python3 may come first on PATH).
   if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)

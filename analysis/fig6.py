@@ -10,10 +10,12 @@ or sphere (the knob). Episodes are ranked by
 (1) the number of parts the paths touch, (2) the number of contacts whose own path spans two or
 more parts, (3) the number of moves between parts, (4) the number of moves between patches; the
 first-ranked episode is drawn, the lowest seed on a tie. Writes OUT/fig6.png and OUT/fig6.csv
-(finger, step, x, y, z, face, patch, part) and names the episode in OUT/fig6.md.
+(finger, step, x, y, z, face, patch, part), names the episode in OUT/fig6.md, and writes the same
+episode as a page to turn in a browser, OUT/fig6.html (`trigrasp view`, self-contained).
 """
 
 import os
+import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -155,6 +157,22 @@ def write(args):
           % (record["seed"], len(records), pl.settings_summary(args, settings), record["q"],
              "\n".join("- " + s for s in part_sequences)))
     common.write_text(os.path.join(args.out_dir, "fig6.md"), md)
+    write_page(args, mesh, record)
+
+
+def write_page(args, mesh, record):
+    """OUT/fig6.html: the episode in `trigrasp view`'s page (offline, three.js inlined)."""
+    folder = os.path.join(args.results_dir, "fig6")
+    os.makedirs(folder, exist_ok=True)
+    result = os.path.join(folder, "fig6-seed%d.json" % record["seed"])
+    common.write_json(result, record)
+    # The mesh as the repository names it (the page shows the name).
+    cmd = [args.trigrasp, "view", os.path.relpath(mesh, args.root), result,
+           "--out", os.path.join(args.out_dir, "fig6.html")]
+    done = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                          cwd=args.root)
+    if done.returncode != 0:
+        common.fail("fig6.html: %s" % (done.stderr.strip() or "exit code %d" % done.returncode))
 
 
 if __name__ == "__main__":

@@ -218,6 +218,10 @@ def write(args):
         md.append(image(args, "fig5_best.png", "Fig. 5, best reading"))
     md.append("### Fig. 6: contact paths on the joystick\n")
     md.append(image(args, "fig6.png", "Fig. 6"))
+    if os.path.isfile(os.path.join(out, "fig6.html")):
+        md.append("The same episode to turn in a browser: [fig6.html](fig6.html) (one file, "
+                  "offline: the mesh, the contacts with their normals and friction cones, the "
+                  "paths; drag to orbit, w / c / p toggle wireframe, cones, paths).\n")
     md.append((read_md(args, "fig6.md") or "").replace("### Fig. 6: the episode drawn", ""))
     md.append("### Fig. 7: planner vs random sampler\n")
     fig7_paper = paper.get("fig7", {})

@@ -95,7 +95,10 @@ TEST(CliMain, HelpListsEveryCommandWithItsSummary) {
                         "  sample        the random-sampling baseline (best of N random grasps)\n"
                         "  smooth        the smooth-surface baseline: contacts held on patches "
                         "(Ipopt)" +
-                        smooth_state + "\n\n"));
+                        smooth_state +
+                        "\n"
+                        "  view          a result as one self-contained web page (three.js, "
+                        "offline)\n\n"));
   EXPECT_EQ(RunTrigrasp(TempDir(), "").exit_code, 2);  // no command: the list, and exit 2
 }
 

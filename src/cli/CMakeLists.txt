@@ -15,7 +15,7 @@ target_include_directories(trigrasp_cli_common PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(trigrasp_cli_common PUBLIC trigrasp nlohmann_json::nlohmann_json)
 set_target_properties(trigrasp_cli_common PROPERTIES POSITION_INDEPENDENT_CODE ON)  # the Python module links it
 
-add_executable(trigrasp_cli main.cpp info.cpp plan.cpp plan_jaw.cpp quality.cpp)
+add_executable(trigrasp_cli main.cpp info.cpp plan.cpp plan_jaw.cpp quality.cpp view.cpp)
 set_target_properties(trigrasp_cli PROPERTIES OUTPUT_NAME trigrasp)
 trigrasp_target_defaults(trigrasp_cli)
 target_link_libraries(trigrasp_cli PRIVATE trigrasp_cli_common)

@@ -1,0 +1,192 @@
+// The browser view of a trigrasp result. `trigrasp view` writes one HTML page that holds this
+// script (bundled with three.js by build.mjs) and the data of one result in
+// <script type="application/json" id="trigrasp-data">: the mesh (base64 float32 vertices and
+// uint32 faces), the contacts, the friction coefficient, the paths, the panel's facts and the
+// initial camera. Nothing is fetched: the page works offline, from a file:// URL.
+//
+// The page reports how it went in <body data-status="...">: "rendered" after the first frame,
+// "error: ..." when something threw or logged an error; and in data-requests, how many resources
+// it fetched (the Resource Timing entries: 0, it fetches none). A test reads both with
+// --dump-dom.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+
+const errors = [];
+function fail(message) {
+  errors.push(String(message));
+  document.body.dataset.status = 'error: ' + errors.join('; ');
+}
+window.addEventListener('error', (e) => fail(e.message));
+const consoleError = console.error.bind(console);
+console.error = (...args) => {
+  fail(args.join(' '));
+  consoleError(...args);
+};
+
+// The colours, shared with the test: the mesh, the contact markers, Fig. 6's path colours.
+export const COLOURS = {
+  mesh: 0xc8b48c,
+  background: 0xffffff,
+  marker: 0x0000ff,   // a contact: the end of its path, Fig. 6's blue
+  start: 0x00ffff,    // the start of a path, Fig. 6's cyan
+  path: 0xff0000,     // a path, Fig. 6's red
+  normal: 0x202020,
+  cone: 0xff9900,
+  finger: 0x7a7a7a,
+};
+
+function decode(base64, Type) {
+  const bytes = Uint8Array.from(atob(base64), (c) => c.charCodeAt(0));
+  return new Type(bytes.buffer);
+}
+
+function vec(a) {
+  return new THREE.Vector3(a[0], a[1], a[2]);
+}
+
+// A friction cone of half angle atan(mu), its apex at the contact, opening outward along n.
+function frictionCone(p, n, mu, length) {
+  const radius = mu * length;
+  const geometry = new THREE.ConeGeometry(radius, length, 32, 1, true);
+  geometry.translate(0, -length / 2, 0);  // apex at the origin, base along -y
+  geometry.rotateX(Math.PI);              // base along +y
+  const material = new THREE.MeshBasicMaterial({
+    color: COLOURS.cone, transparent: true, opacity: 0.3, side: THREE.DoubleSide,
+    depthWrite: false,
+  });
+  const cone = new THREE.Mesh(geometry, material);
+  cone.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), n.clone().normalize());
+  cone.position.copy(p);
+  return cone;
+}
+
+// A marker drawn over everything (a contact on the far side stays visible); a higher order is
+// drawn over a lower one (a contact over the start of its path).
+function marker(p, radius, colour, order) {
+  const m = new THREE.Mesh(new THREE.SphereGeometry(radius, 16, 12),
+                           new THREE.MeshBasicMaterial({ color: colour, depthTest: false }));
+  m.position.copy(p);
+  m.renderOrder = order;
+  return m;
+}
+
+function text(value) {
+  const span = document.createElement('span');
+  span.textContent = typeof value === 'object' ? JSON.stringify(value) : String(value);
+  return span.innerHTML;
+}
+
+// The panel beside the view: the result's facts, the settings folded.
+function panel(data) {
+  const div = document.getElementById('panel');
+  const rows = Object.entries(data.panel).filter(([k]) => k !== 'settings').map(([k, v]) =>
+    '<tr><td>' + text(k) + '</td><td>' + text(v) + '</td></tr>');
+  const settings = Object.entries(data.panel.settings || {}).map(([k, v]) =>
+    '<tr><td>' + text(k) + '</td><td>' + text(v) + '</td></tr>');
+  div.innerHTML = '<b>' + text(data.title) + '</b><table>' + rows.join('') + '</table>' +
+                  '<details><summary>settings</summary><table>' + settings.join('') +
+                  '</table></details>' +
+                  '<div class="keys">drag: orbit, wheel: zoom, right drag: pan<br>' +
+                  'w: wireframe, c: cones, p: paths, f: fingers</div>';
+}
+
+function main() {
+  const data = JSON.parse(document.getElementById('trigrasp-data').textContent);
+  const view = document.getElementById('view');
+  const width = view.clientWidth, height = view.clientHeight;
+  const renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(1);
+  renderer.setSize(width, height);
+  renderer.setClearColor(COLOURS.background);
+  view.appendChild(renderer.domElement);
+
+  const scene = new THREE.Scene();
+  scene.add(new THREE.AmbientLight(0xffffff, 0.55));
+  const light = new THREE.DirectionalLight(0xffffff, 1.6);
+  scene.add(light);
+
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position',
+                        new THREE.BufferAttribute(decode(data.vertices, Float32Array), 3));
+  geometry.setIndex(new THREE.BufferAttribute(decode(data.faces, Uint32Array), 1));
+  geometry.computeVertexNormals();
+  // Pushed back a little in depth, so that the paths and the wireframe on it are not hidden.
+  const shaded = new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({
+    color: COLOURS.mesh, flatShading: true, side: THREE.DoubleSide, polygonOffset: true,
+    polygonOffsetFactor: 1, polygonOffsetUnits: 1,
+  }));
+  scene.add(shaded);
+  const wireframe = new THREE.LineSegments(new THREE.WireframeGeometry(geometry),
+                                           new THREE.LineBasicMaterial({ color: 0x555555 }));
+  wireframe.visible = false;
+  scene.add(wireframe);
+
+  const cones = new THREE.Group(), paths = new THREE.Group(), fingers = new THREE.Group();
+  for (const c of data.contacts) {
+    const p = vec(c.p), n = vec(c.n);
+    scene.add(marker(p, data.marker_radius, COLOURS.marker, 11));
+    scene.add(new THREE.ArrowHelper(n.clone().normalize(), p, data.cone_length * 1.3,
+                                    COLOURS.normal, data.cone_length * 0.3,
+                                    data.cone_length * 0.15));
+    cones.add(frictionCone(p, n, data.mu, data.cone_length));
+  }
+  scene.add(cones);
+  for (const path of data.paths || []) {
+    const points = path.map(vec);
+    paths.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(points),
+                             new THREE.LineBasicMaterial({ color: COLOURS.path })));
+    paths.add(marker(points[0], data.marker_radius * 0.8, COLOURS.start, 10));
+  }
+  scene.add(paths);
+  for (const box of (data.jaw && data.jaw.fingers) || []) {
+    const m = new THREE.Mesh(new THREE.BoxGeometry(box.size[0], box.size[1], box.size[2]),
+                             new THREE.MeshLambertMaterial({
+                               color: COLOURS.finger, transparent: true, opacity: 0.45,
+                               depthWrite: false,
+                             }));
+    const pose = new THREE.Matrix4().fromArray(box.matrix).transpose();  // row-major in the data
+    m.applyMatrix4(pose);
+    fingers.add(m);
+  }
+  scene.add(fingers);
+
+  const cam = data.camera;
+  const camera = new THREE.PerspectiveCamera(cam.fov, width / height, cam.near, cam.far);
+  camera.up.copy(vec(cam.up));
+  camera.position.copy(vec(cam.position));
+  camera.lookAt(vec(cam.target));
+  const controls = new OrbitControls(camera, renderer.domElement);
+  controls.target.copy(vec(cam.target));
+  controls.update();
+
+  window.addEventListener('keydown', (e) => {
+    const toggles = { w: wireframe, c: cones, p: paths, f: fingers };
+    const object = toggles[e.key];
+    if (object) object.visible = !object.visible;
+  });
+  window.addEventListener('resize', () => {
+    camera.aspect = view.clientWidth / view.clientHeight;
+    camera.updateProjectionMatrix();
+    renderer.setSize(view.clientWidth, view.clientHeight);
+  });
+
+  panel(data);
+  let first = true;
+  function frame() {
+    light.position.copy(camera.position);
+    renderer.render(scene, camera);
+    if (first) {
+      document.body.dataset.requests = String(performance.getEntriesByType('resource').length);
+      if (errors.length === 0) document.body.dataset.status = 'rendered';
+    }
+    first = false;
+    requestAnimationFrame(frame);
+  }
+  frame();
+}
+
+try {
+  main();
+} catch (e) {
+  fail(e && e.stack ? e.stack : e);
+}
