@@ -205,3 +205,21 @@ def test_a_malformed_result_gives_one_line(tmp_path, text, message):
     refused = run("view", mesh_path("cube"), result, check=False)
     assert refused.returncode == 2
     assert refused.stderr == "trigrasp: error: %s: %s\n" % (result, message)
+
+
+def test_without_the_asset_view_says_what_to_install(tmp_path):
+    """A trigrasp whose share/trigrasp/viewer.js is absent (built without Node.js and npm)."""
+    (tmp_path / "bin").mkdir()
+    alone = tmp_path / "bin" / "trigrasp"
+    shutil.copy(CLI, alone)
+    result = tmp_path / "grasp.json"
+    result.write_text(run("plan", mesh_path("cube"), "--K", 5, "--restarts", 1).stdout)
+    refused = subprocess.run([str(alone), "view", mesh_path("cube"), str(result)],
+                             capture_output=True, text=True)
+    assert refused.returncode == 2
+    assert refused.stderr == (
+        "trigrasp: error: the viewer asset %s/share/trigrasp/viewer.js is missing: it is built "
+        "from three.js when Node.js and npm are installed (apt-get install nodejs npm), then "
+        "cmake --build again\n" % tmp_path)
+    # Every other command works without it.
+    assert subprocess.run([str(alone), "info", mesh_path("cube")], capture_output=True).returncode == 0
