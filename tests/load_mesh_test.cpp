@@ -4,15 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <optional>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <sys/stat.h>
@@ -632,6 +635,37 @@ TEST(LoadMesh, TruncationsAndRandomBytesNeverCrash) {
   std::string huge_stl(80, ' ');
   Append<std::uint32_t>(huge_stl, 0xFFFFFFFFu);
   ExpectLoadsOrInputError(Write(dir, "huge.stl", huge_stl));
+}
+
+}  // namespace
+}  // namespace trigrasp
+
+namespace trigrasp {
+namespace {
+
+// CGAL's readers run with std::cerr silenced; readers on several threads at once leave it as it
+// was (each used to save and restore it alone, so that the last restored a buffer of a reader
+// already gone, and the next write to std::cerr crashed).
+TEST(ReadPolygonSoup, ReadersOnManyThreadsLeaveStdCerrAsItWas) {
+  const std::string dir = TempDir();
+  const std::string path = dir + "/comment.off";  // a comment: the reference path, CGAL's reader
+  {
+    std::ifstream sphere(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/sphere.off");
+    std::ofstream(path) << "# a sphere\n" << sphere.rdbuf();
+  }
+  std::streambuf* const original = std::cerr.rdbuf();
+  std::atomic<int> ready{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 8; ++t) {
+    threads.emplace_back([&] {
+      ++ready;
+      while (ready.load() < 8) {
+      }
+      for (int i = 0; i < 10; ++i) internal::ReadPolygonSoupReference(path);
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(std::cerr.rdbuf(), original);
 }
 
 }  // namespace

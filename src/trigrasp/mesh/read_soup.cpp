@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <mutex>
 #include <new>
 #include <sstream>
 #include <streambuf>
@@ -38,10 +39,18 @@ using Polygon = std::vector<std::size_t>;
 
 // CGAL's readers report some failures on std::cerr; the command line promises one error line,
 // so their chatter is swallowed while they run and our own message says what went wrong.
+// std::cerr is one for the process and meshes may be read on several threads at once: the first
+// reader to start silences it and the last to end restores it.
 class SilenceCerr {
  public:
-  SilenceCerr() : old_(std::cerr.rdbuf(&null_)) {}
-  ~SilenceCerr() { std::cerr.rdbuf(old_); }
+  SilenceCerr() {
+    std::lock_guard<std::mutex> lock(state().mutex);
+    if (state().readers++ == 0) state().old = std::cerr.rdbuf(&state().null);
+  }
+  ~SilenceCerr() {
+    std::lock_guard<std::mutex> lock(state().mutex);
+    if (--state().readers == 0) std::cerr.rdbuf(state().old);
+  }
   SilenceCerr(const SilenceCerr&) = delete;
   SilenceCerr& operator=(const SilenceCerr&) = delete;
 
@@ -49,8 +58,16 @@ class SilenceCerr {
   struct NullBuffer : std::streambuf {
     int overflow(int c) override { return c == EOF ? 0 : c; }
   };
-  NullBuffer null_;
-  std::streambuf* old_;
+  struct State {
+    std::mutex mutex;
+    int readers = 0;
+    std::streambuf* old = nullptr;
+    NullBuffer null;
+  };
+  static State& state() {
+    static State s;
+    return s;
+  }
 };
 
 // A regular file's bytes, mapped read-only (no copy, no zeroing); empty for an empty file.
