@@ -40,6 +40,7 @@ ARTIFACTS = {
     "fig6b": ["fig6b*.png"],
     "table6": ["table6.md"],
     "grippers": ["grippers.md", "grippers.csv"],
+    "label_bench": ["label_bench.md", "label_bench.csv"],
     "report": ["REPORT.md"],
 }
 

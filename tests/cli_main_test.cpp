@@ -60,7 +60,7 @@ void ExpectNoHeavyLibrary(const std::string& args) {
       << args << ": no libraries listed";
   for (const std::string& name : names) {
     for (const char* heavy : {"libpcl", "libvtk", "libipopt", "libceres", "libboost", "libflann",
-                              "libdmumps", "libglog"}) {
+                              "libdmumps", "libglog", "libhdf5"}) {
       EXPECT_NE(name.rfind(heavy, 0), 0u) << args << " loads " << name;
     }
   }
@@ -80,9 +80,14 @@ TEST(CliMain, HelpListsEveryCommandWithItsSummary) {
   EXPECT_EQ(run.exit_code, 0);
   const std::string smooth_state = TRIGRASP_BUILT_SMOOTH ? "" : " [not built]";
   const std::string cloud_state = TRIGRASP_BUILT_CLOUD ? "" : " [not built]";
+  const std::string label_state = TRIGRASP_BUILT_LABEL ? "" : " [not built]";
   EXPECT_THAT(run.out,
               HasSubstr("commands:\n"
                         "  info          print what the mesh core sees in a mesh file (JSON)\n"
+                        "  label         grasp labels for a data set: HDF5 per object, resumable, "
+                        "sharded (Slurm)" +
+                        label_state +
+                        "\n"
                         "  plan          plan a force-closure grasp with the triangle-walking "
                         "planner\n"
                         "  plan-cloud    plan a grasp on a point cloud (PCL normals), judged on "

@@ -45,6 +45,8 @@ const ExternalCommand kExternal[] = {
      TRIGRASP_BUILT_SMOOTH != 0, "TRIGRASP_BUILD_SMOOTH", "Ipopt and Ceres"},
     {"plan-cloud", "plan a grasp on a point cloud (PCL normals), judged on the true mesh",
      "trigrasp-plan-cloud", TRIGRASP_BUILT_CLOUD != 0, "TRIGRASP_BUILD_CLOUD", "PCL"},
+    {"label", "grasp labels for a data set: HDF5 per object, resumable, sharded (Slurm)",
+     "trigrasp-label", TRIGRASP_BUILT_LABEL != 0, "TRIGRASP_BUILD_LABEL", "libhdf5-dev"},
 };
 
 void PrintUsage(std::ostream& out) {
