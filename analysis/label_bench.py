@@ -45,6 +45,11 @@ def extract(args):
     return folder, len(members)
 
 
+def reason(line, meshes):
+    """The loader's reason without the machine's folder: "b9.ply: no faces"."""
+    return line["error"].replace(meshes + os.sep, "").replace("|", "\\|")
+
+
 def write(args):
     meshes, count = extract(args)
     out = os.path.join(args.results_dir, "label_bench", "labels")
@@ -65,7 +70,8 @@ def write(args):
     held = sum(l["force_closure"] for l in labelled)
     triangles = sum(l["triangles"] for l in labelled)
     rows = [[l["object"], l["status"], l.get("triangles", ""), l["grasps"],
-             l.get("force_closure", ""), "%.3f" % l["seconds"], l.get("error", "")]
+             l.get("force_closure", ""), "%.3f" % l["seconds"],
+             reason(l, meshes) if "error" in l else ""]
             for l in lines]
     common.write_csv(os.path.join(args.out_dir, "label_bench.csv"),
                      ["object", "status", "triangles", "grasps", "force_closure", "seconds",
@@ -87,7 +93,7 @@ def write(args):
           "\nThe refused meshes and the loader's reasons (each is recorded in index.jsonl and "
           "the run goes on):\n",
           common.markdown_table(["Mesh", "Reason"],
-                                [[l["object"], l["error"].replace("|", "\\|")] for l in refused])
+                                [[l["object"], reason(l, meshes)] for l in refused], ["l", "l"])
           if refused else "none\n"]
     common.write_text(os.path.join(args.out_dir, "label_bench.md"), "\n".join(md))
     pl.log("label_bench: %d objects in %.1f s (%.1f per minute), %d refused"
