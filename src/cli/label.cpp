@@ -62,8 +62,9 @@ after discarding the object under way (exit 130).
 
 Sharded: --shard K/N labels the K-th (1-based) of N parts of the object list, balanced by
 triangle count; without --shard, SLURM_ARRAY_TASK_ID (0-based) and SLURM_ARRAY_TASK_COUNT choose
-it when set. Each shard writes DIR/shards/index-K-of-N.jsonl; `trigrasp label --merge DIR`
-checks that every object of the list was labelled exactly once and writes DIR/index.jsonl. A run
+it when set. Each shard writes DIR/shards/index-K-of-N.jsonl and its description
+run-K-of-N.json; `trigrasp label --merge DIR` checks that the shards ran on one list with one
+set of settings, that every object was labelled exactly once, and writes DIR/index.jsonl. A run
 of one shard (the default) merges by itself.
 
 options:
@@ -209,31 +210,43 @@ std::string Clock(double seconds) {
   return buffer;
 }
 
-// The merge: every object of DIR/label.json's list in exactly one shard index; DIR/index.jsonl.
+// The merge: the shards' descriptions (DIR/shards/run-K-of-N.json, one per shard that ran) must
+// agree: the same list, settings and N; every object of the list must be in exactly one of their
+// indexes (DIR/shards/index-K-of-N.jsonl); then DIR/index.jsonl, in the list's order.
 int Merge(const std::string& dir) {
-  std::ifstream in(dir + "/label.json");
-  if (!in) throw InputError(dir + ": no label.json (not a `trigrasp label --out` folder)");
-  const nlohmann::json run = nlohmann::json::parse(in, nullptr, false);
-  if (run.is_discarded() || !run.contains("objects")) {
-    throw InputError(dir + "/label.json: not a label run's description");
+  std::map<std::string, nlohmann::json> runs;  // file name -> the shard's description
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(dir + "/shards", error)) {
+    const std::string filename = entry.path().filename().string();
+    if (filename.rfind("run-", 0) != 0 || entry.path().extension() != ".json") continue;
+    std::ifstream in(entry.path());
+    const nlohmann::json run = nlohmann::json::parse(in, nullptr, false);
+    if (run.is_discarded() || !run.contains("objects") || !run.contains("shards")) {
+      throw InputError(dir + "/shards/" + filename + ": not a label shard's description");
+    }
+    runs[filename] = run;
+  }
+  if (runs.empty()) {
+    throw InputError(dir + ": no shards/run-K-of-N.json (not a `trigrasp label --out` folder)");
+  }
+  const auto& [first_name, run] = *runs.begin();
+  for (const auto& [name, other] : runs) {
+    if (other != run) {
+      throw InputError(dir + ": the shards ran on other lists, settings or shard counts (" +
+                       first_name + " and " + name + " differ)");
+    }
   }
   std::map<std::string, std::vector<std::string>> found;  // object -> the shard files holding it
   std::map<std::string, nlohmann::json> lines;
-  std::error_code error;
-  // The shards of this run's count (a folder may hold those of an earlier count too).
-  const std::string suffix = "-of-" + std::to_string(run.value("shards", 1)) + ".jsonl";
-  for (const auto& entry : fs::directory_iterator(dir + "/shards", error)) {
-    const std::string filename = entry.path().filename().string();
-    if (filename.size() < suffix.size() ||
-        filename.compare(filename.size() - suffix.size(), suffix.size(), suffix) != 0) {
-      continue;
-    }
-    std::ifstream shard(entry.path());
+  for (const auto& [name, other] : runs) {
+    const std::string index = "index" + name.substr(3, name.size() - 3 - 5) + ".jsonl";
+    const fs::path entry = fs::path(dir) / "shards" / index;
+    std::ifstream shard(entry);
     std::string line;
     while (std::getline(shard, line)) {
       const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
       if (j.is_discarded() || !j.contains("object")) continue;  // a torn last line
-      found[j["object"]].push_back(entry.path().filename().string());
+      found[j["object"]].push_back(index);
       lines[j["object"]] = j;
     }
   }
@@ -394,9 +407,10 @@ int RunLabel(const std::vector<std::string>& argv) {
     for (const Object& obj : objects) names.push_back(obj.name);
     fs::create_directories(out + "/objects");
     fs::create_directories(out + "/shards");
-    // Every shard writes the same description; merge reads the list from it.
+    // The shard's description, for the merge: the list, the settings and the shard count.
     WriteFileAtomically(
-        out + "/label.json",
+        out + "/shards/run-" + std::to_string(shard.k + 1) + "-of-" + std::to_string(shard.n) +
+            ".json",
         nlohmann::json({{"run", run}, {"shards", shard.n}, {"objects", names}}).dump(1) + "\n");
     // Temporaries of a killed run are complete or absent by construction; remove any left.
     std::error_code ignored;

@@ -259,3 +259,19 @@ def test_bad_options_are_one_line(dataset, tmp_path, args, message):
     refused = label(*args, check=False)
     assert refused.returncode == 2
     assert refused.stderr == "trigrasp: error: %s\n" % message
+
+
+def test_merge_refuses_shards_of_other_settings(dataset, tmp_path):
+    out = tmp_path / "mixed"
+    label(dataset, "--out", out, "--grasps", 1, "--K", 5, "--restarts", 1, "--shard", "1/2")
+    label(dataset, "--out", out, "--grasps", 2, "--K", 5, "--restarts", 1, "--shard", "2/2")
+    refused = label("--merge", out, check=False)
+    assert refused.returncode == 2
+    assert refused.stderr == ("trigrasp: error: %s: the shards ran on other lists, settings or "
+                              "shard counts (run-1-of-2.json and run-2-of-2.json differ)\n" % out)
+    assert not (out / "index.jsonl").exists()
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    refused = label("--merge", empty, check=False)
+    assert refused.stderr == ("trigrasp: error: %s: no shards/run-K-of-N.json (not a `trigrasp "
+                              "label --out` folder)\n" % empty)

@@ -121,8 +121,8 @@ def test_a_slurm_array_labels_as_one_machine_does(cluster, tmp_path):
                            *options], env=env, capture_output=True, text=True, timeout=600)
     logs = "".join(p.read_text() for p in sorted(tmp_path.glob("task-*.log")))
     assert done.returncode == 0, done.stderr + logs
-    assert sorted(p.name for p in (out / "shards").iterdir()) == [
-        "index-%d-of-3.jsonl" % k for k in (1, 2, 3)]
+    assert sorted(p.name for p in (out / "shards").iterdir()) == sorted(
+        ["index-%d-of-3.jsonl" % k for k in (1, 2, 3)] + ["run-%d-of-3.json" % k for k in (1, 2, 3)])
     label("--merge", out)
     alone = tmp_path / "alone"
     label(data, "--out", alone, *options)
