@@ -186,13 +186,13 @@ struct Shard {
 
 Shard ParseShard(const std::string& text, const std::string& flag) {
   const std::size_t slash = text.find('/');
-  char* end = nullptr;
-  Shard s;
-  if (slash != std::string::npos) {
-    const long k = std::strtol(text.substr(0, slash).c_str(), &end, 10);
-    const bool k_ok = *end == '\0' && slash > 0;
-    const long n = std::strtol(text.substr(slash + 1).c_str(), &end, 10);
-    if (k_ok && *end == '\0' && n >= 1 && n <= 100000 && k >= 1 && k <= n) {
+  if (slash != std::string::npos && slash > 0 && slash + 1 < text.size()) {
+    const std::string k_text = text.substr(0, slash), n_text = text.substr(slash + 1);
+    char* k_end = nullptr;
+    char* n_end = nullptr;
+    const long k = std::strtol(k_text.c_str(), &k_end, 10);
+    const long n = std::strtol(n_text.c_str(), &n_end, 10);
+    if (*k_end == '\0' && *n_end == '\0' && n >= 1 && n <= 100000 && k >= 1 && k <= n) {
       return Shard{static_cast<int>(k - 1), static_cast<int>(n)};
     }
   }

@@ -250,6 +250,8 @@ def test_jaw_labels(dataset, tmp_path):
     (["DATA", "--planner", "walk", "--out", "O"],
      "--planner: expected plan, plan-jaw or sample, got 'walk'"),
     (["DATA", "--out", "O", "--shard", "4/3"], "--shard: expected K/N with 1 <= K <= N, got '4/3'"),
+    (["DATA", "--out", "O", "--shard", "2/"], "--shard: expected K/N with 1 <= K <= N, got '2/'"),
+    (["DATA", "--out", "O", "--shard", "1/x"], "--shard: expected K/N with 1 <= K <= N, got '1/x'"),
     (["DATA", "--out", "O", "--grasps", "0"], "--grasps: must be at least 1, got 0"),
     (["DATA", "--out", "O", "--planner", "plan-jaw"], "--max-width: required with --planner plan-jaw"),
     (["DATA"], "--out: required"),
