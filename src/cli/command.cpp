@@ -1,5 +1,8 @@
 #include "cli/command.h"
 
+#include <unistd.h>
+
+#include <climits>
 #include <exception>
 #include <iostream>
 #include <new>
@@ -15,6 +18,14 @@ int RunCommandMain(CommandFn run, int argc, char** argv, int first) {
     std::cerr << "trigrasp: error: " << e.what() << "\n";
   }
   return 2;
+}
+
+std::string OwnFolder() {
+  char path[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", path, sizeof path - 1);
+  if (n <= 0) return "";
+  const std::string self(path, static_cast<size_t>(n));
+  return self.substr(0, self.find_last_of('/'));
 }
 
 }  // namespace trigrasp::cli

@@ -29,6 +29,11 @@ struct CommandRegistrar {
 // executables of their own (trigrasp-smooth, trigrasp-plan-cloud).
 int RunCommandMain(CommandFn run, int argc, char** argv, int first = 1);
 
+// The folder of the running executable, from /proc/self/exe (argv[0] may be a bare name found on
+// PATH, or a symbolic link elsewhere); "" when it cannot be read. Where `trigrasp` finds the
+// executables it runs (beside it) and the viewer's asset (../share/trigrasp).
+std::string OwnFolder();
+
 }  // namespace trigrasp::cli
 
 #define TRIGRASP_COMMAND(ident, name, summary, fn) \

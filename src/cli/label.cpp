@@ -405,6 +405,15 @@ int RunLabel(const std::vector<std::string>& argv) {
                                 {"settings", settings}};
     nlohmann::json names = nlohmann::json::array();
     for (const Object& obj : objects) names.push_back(obj.name);
+    // Only a folder of labels (or a new or empty one) is written into.
+    std::error_code probe;
+    if (fs::exists(out, probe) &&
+        (!fs::is_directory(out, probe) ||
+         (!fs::is_empty(out, probe) && !fs::is_directory(out + "/shards", probe)))) {
+      throw InputError(out +
+                       ": is not a folder of trigrasp labels; refusing to write into it "
+                       "(use another --out)");
+    }
     fs::create_directories(out + "/objects");
     fs::create_directories(out + "/shards");
     // The shard's description, for the merge: the list, the settings and the shard count.

@@ -76,16 +76,6 @@ int Fail(const std::string& what) {
   return 2;
 }
 
-// The folder of the running executable, from /proc/self/exe (argv[0] may be a bare name found on
-// PATH, or a symbolic link elsewhere); "" when it cannot be read.
-std::string OwnFolder() {
-  char path[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", path, sizeof path - 1);
-  if (n <= 0) return "";
-  const std::string self(path, static_cast<size_t>(n));
-  return self.substr(0, self.find_last_of('/'));
-}
-
 // Replaces this process with the command's executable, passing on the arguments after the
 // command's name; returns only on failure, with the exit code.
 int Dispatch(const ExternalCommand& c, int argc, char** argv) {

@@ -72,13 +72,13 @@ nlohmann::json ContactJson(const TriangleMesh& mesh, const PatchSet& patches, co
 // The record of one episode: the fields of `plan` that apply, each contact with its patch, and
 // Ipopt's ending per restart.
 nlohmann::json EpisodeJson(const TriangleMesh& mesh, const std::string& mesh_path,
-                           const PatchSet& patches, const GraspModel& model,
-                           const smooth::SmoothEpisodeOptions& options,
+                           const std::string& mesh_hash, const PatchSet& patches,
+                           const GraspModel& model, const smooth::SmoothEpisodeOptions& options,
                            const nlohmann::json& settings, const smooth::SmoothEpisodeResult& r) {
   nlohmann::json j;
   j["planner"] = "smooth";
   j["mesh"] = mesh_path;
-  j["mesh_hash"] = FileHash(mesh_path);  // what `view` checks
+  j["mesh_hash"] = mesh_hash;  // what `view` checks
   j["q"] = r.q;
   j["force_closure"] = r.force_closure;
   j["contacts"] = nlohmann::json::array();
@@ -254,6 +254,7 @@ int RunSmooth(const std::vector<std::string>& argv) {
       throw InputError(patch_path + ": \"face_patch\" does not match the faces of " + mesh_path);
     }
     const GraspModel model = MakeGraspModel(mesh, setup);
+    const std::string mesh_hash = FileHash(mesh_path);
 
     nlohmann::json settings = SettingsJson(setup, options.planner);
     settings.erase("threads");
@@ -269,7 +270,7 @@ int RunSmooth(const std::vector<std::string>& argv) {
       smooth::SmoothEpisodeOptions o = options;
       o.planner.seed = seed;
       o.planner.threads = threads;
-      return EpisodeJson(mesh, mesh_path, patches, model, o, settings,
+      return EpisodeJson(mesh, mesh_path, mesh_hash, patches, model, o, settings,
                          smooth::RunSmoothEpisode(mesh, patches, model, o));
     };
     return RunPlanEpisodes(setup, "smooth " + mesh_path, {mesh_path, patch_path}, episode);

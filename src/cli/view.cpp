@@ -52,12 +52,10 @@ options:
 
 // The asset built from src/viewer with three.js (npm) beside trigrasp: BIN/../share/trigrasp.
 std::string ViewerAssetPath() {
-  char path[PATH_MAX];
-  const ssize_t n = ::readlink("/proc/self/exe", path, sizeof path - 1);
-  if (n <= 0)
+  const std::string bin = OwnFolder();
+  if (bin.empty()) {
     throw InputError(std::string("cannot find the folder of trigrasp: ") + std::strerror(errno));
-  const std::string self(path, static_cast<size_t>(n));
-  const std::string bin = self.substr(0, self.find_last_of('/'));
+  }
   return bin.substr(0, bin.find_last_of('/')) + "/share/trigrasp/viewer.js";
 }
 
@@ -143,7 +141,7 @@ Eigen::Vector3d Vec(const nlohmann::json& v, const std::string& what) {
 void CheckSameMesh(const nlohmann::json& record, const MeshInput& input,
                    const std::string& result_path) {
   if (record.contains("mesh_hash")) {
-    const std::string hash = FileHash(input.path);
+    const std::string& hash = input.hash;
     if (record["mesh_hash"] != hash) {
       throw InputError(result_path + ": made on a mesh with hash " + record["mesh_hash"].dump() +
                        ", and " + input.path + " has hash \"" + hash + "\" (another mesh)");
@@ -347,6 +345,18 @@ int RunView(const std::vector<std::string>& argv) {
         "<script type=\"application/json\" id=\"trigrasp-data\">" +
         ScriptSafe(data.dump()) + "</script>\n<script>" + ScriptSafe(bundle) +
         "</script>\n</body></html>\n";
+    // Only a page of trigrasp view (or nothing) is replaced.
+    {
+      std::ifstream existing(ResolveOutputPath(out), std::ios::binary);
+      std::string head(4096, '\0');
+      existing.read(head.data(), static_cast<std::streamsize>(head.size()));
+      head.resize(static_cast<std::size_t>(existing.gcount()));
+      if (!head.empty() && head.find("id=\"trigrasp-data\"") == std::string::npos) {
+        throw InputError(out +
+                         ": is not a trigrasp view page; refusing to overwrite it (use "
+                         "another --out)");
+      }
+    }
     WriteFileAtomically(out, page);
     std::cerr << "wrote " << out << " (" << page.size() / 1024 << " KiB, " << input.mesh.num_faces()
               << " triangles, " << record["contacts"].size() << " contacts)\n";

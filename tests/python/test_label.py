@@ -277,3 +277,14 @@ def test_merge_refuses_shards_of_other_settings(dataset, tmp_path):
     refused = label("--merge", empty, check=False)
     assert refused.stderr == ("trigrasp: error: %s: no shards/run-K-of-N.json (not a `trigrasp "
                               "label --out` folder)\n" % empty)
+
+
+def test_a_folder_that_is_not_one_of_labels_is_left_alone(dataset, tmp_path):
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "index.jsonl").write_text("mine\n")
+    refused = label(dataset, "--out", other, "--grasps", 1, check=False)
+    assert refused.returncode == 2
+    assert refused.stderr == ("trigrasp: error: %s: is not a folder of trigrasp labels; refusing "
+                              "to write into it (use another --out)\n" % other)
+    assert (other / "index.jsonl").read_text() == "mine\n"

@@ -223,3 +223,18 @@ def test_without_the_asset_view_says_what_to_install(tmp_path):
         "cmake --build again\n" % tmp_path)
     # Every other command works without it.
     assert subprocess.run([str(alone), "info", mesh_path("cube")], capture_output=True).returncode == 0
+
+
+def test_view_overwrites_its_own_pages_only(page, tmp_path):
+    result = tmp_path / "grasp.json"
+    result.write_text(run("plan", mesh_path("cube"), "--K", 5, "--restarts", 1).stdout)
+    mine = tmp_path / "notes.html"
+    mine.write_text("<html>my notes</html>\n")
+    refused = run("view", mesh_path("cube"), result, "--out", mine, check=False)
+    assert refused.returncode == 2
+    assert refused.stderr == ("trigrasp: error: %s: is not a trigrasp view page; refusing to "
+                              "overwrite it (use another --out)\n" % mine)
+    assert mine.read_text() == "<html>my notes</html>\n"
+    shutil.copy(page, tmp_path / "old.html")  # a page of view's own is replaced
+    run("view", mesh_path("cube"), result, "--out", tmp_path / "old.html")
+    assert page_data(tmp_path / "old.html")["panel"]["triangles"] == 12

@@ -31,7 +31,7 @@ double Restart<Location>::Improve(int finger, double step, double value) {
       int best = -1;
       *best_q = value + options_.min_improvement;
       for (const int j : order_) {
-        if (refused_[j]) continue;
+        if (!refused_.empty() && refused_[j]) continue;
         double q;
         if (options_.prune &&
             evaluator_.bound(j) < *best_q - GraspEvaluator<Location>::kPruneMargin) {
@@ -52,7 +52,7 @@ double Restart<Location>::Improve(int finger, double step, double value) {
     // Under rules, the batch's best is checked only once chosen (a rule's check costs more than
     // a Q): when the rules refuse it, it is set aside and the best of the rest is chosen. The
     // move is the best candidate the rules admit, as if the refused ones had not been drawn.
-    refused_.assign(count, 0);
+    if (!rules_.free()) refused_.assign(count, 0);  // free rules: nothing is refused, nor asked
     double best_q;
     int best = choose(&best_q);
     while (best >= 0 && !rules_.free() && !rules_.Admits(grasp_, finger, candidates_[best])) {
