@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -14,6 +16,7 @@
 #include "trigrasp/mesh/triangle_mesh.h"
 #include "trigrasp/quality/internal/fast_evaluation.h"
 #include "trigrasp/quality/internal/support.h"
+#include "trigrasp/quality/min_norm_point.h"
 #include "trigrasp/quality/qhull_quality.h"
 #include "trigrasp/quality/quality.h"
 #include "trigrasp/random.h"
@@ -417,6 +420,106 @@ TEST(FastQuality, RejectsBadInputInTheWordsOfEvaluateQuality) {
   Rng rng = StreamRng(6, 6);
   const Wrenches grasp = RandomGrasp(rng, 4, 8, false);
   EXPECT_TRUE(std::isfinite(FastQuality(grasp, options).q));
+}
+
+// Every facet of the hull, by brute force: each 6-subset of the points that spans a hyperplane
+// with every point on one side; distinct hyperplanes by normal, outward (offset > 0 when the
+// origin is inside), with the distance from the origin to the facet itself (the minimum-norm
+// point of its points), which is the offset when the plane's nearest point lies on the facet.
+struct BruteFacet {
+  Wrench normal;
+  double offset;
+  double distance;
+};
+std::vector<BruteFacet> AllFacets(const Wrenches& W) {
+  const int n = static_cast<int>(W.cols());
+  std::vector<BruteFacet> facets;
+  std::vector<int> pick(6);
+  std::function<void(int, int)> choose = [&](int from, int depth) {
+    if (depth == 6) {
+      Eigen::Matrix<double, 5, 6> D;
+      for (int j = 1; j < 6; ++j) D.row(j - 1) = (W.col(pick[j]) - W.col(pick[0])).transpose();
+      const Eigen::FullPivLU<Eigen::Matrix<double, 5, 6>> lu(D);
+      if (lu.rank() < 5) return;
+      Wrench u = lu.kernel().col(0).normalized();
+      double b = u.dot(W.col(pick[0]));
+      if (b < 0) u = -u, b = -b;
+      const double top = (u.transpose() * W).maxCoeff();
+      if (top > b + 1e-9) return;  // points beyond: not a supporting hyperplane
+      for (const auto& f : facets) {
+        if (f.normal.dot(u) > 1.0 - 1e-9) return;
+      }
+      std::vector<int> on;
+      for (int k = 0; k < n; ++k) {
+        if (u.dot(W.col(k)) >= b - 1e-9) on.push_back(k);
+      }
+      Eigen::Matrix<double, 6, Eigen::Dynamic> P(6, on.size());
+      for (std::size_t j = 0; j < on.size(); ++j) P.col(j) = W.col(on[j]);
+      facets.push_back({u, b, MinNormPoint(P).distance});
+      return;
+    }
+    for (int i = from; i < n; ++i) {
+      pick[depth] = i;
+      choose(i + 1, depth + 1);
+    }
+  };
+  choose(0, 0);
+  return facets;
+}
+
+// The facets the search finds near the nearest one are facets of the hull (brute force over every
+// 6-subset of 11 random points around the origin) with offsets from Q to Q + width, nearest
+// first, and they include every facet within the width whose plane's nearest point lies on the
+// facet (the search covers every direction up to that distance; a facet seen only past its
+// boundary may be met as its neighbour instead).
+TEST(FastQuality, NearFacetsAreTheHullsFacetsWithinTheWidth) {
+  Rng rng(17);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int compared = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    Wrenches W(6, 11);
+    for (int k = 0; k < W.cols(); ++k) {
+      for (int r = 0; r < 6; ++r) W(r, k) = normal(rng);
+    }
+    const std::vector<BruteFacet> all = AllFacets(W);
+    const QualityResult reference = QhullQuality(W);
+    if (!reference.force_closure) continue;
+    for (const double width : {0.0, 0.05, 0.3}) {
+      internal::NearFacets near;
+      near.width = width;
+      near.max_count = 1000;
+      std::array<int, 6> columns;
+      const QualityResult r = internal::FastQualityWithFacet(W, {}, &columns, &near);
+      ASSERT_NEAR(r.q, reference.q, 1e-12);
+      ASSERT_FALSE(near.offsets.empty());
+      EXPECT_NEAR(near.offsets.front(), r.q, 1e-12);
+      for (std::size_t f = 1; f < near.offsets.size(); ++f) {
+        EXPECT_GE(near.offsets[f],
+                  near.offsets[f - 1] - 1e-9);  // in order, to the search's tolerance
+      }
+      const auto match = [&](const Wrench& u) {
+        for (const BruteFacet& f : all) {
+          if (f.normal.dot(u) > 1.0 - 1e-7) return &f;
+        }
+        return static_cast<const BruteFacet*>(nullptr);
+      };
+      for (std::size_t f = 0; f < near.normals.size(); ++f) {
+        const BruteFacet* hull = match(near.normals[f]);
+        ASSERT_NE(hull, nullptr) << "trial " << trial << ": a facet the brute force does not know";
+        EXPECT_NEAR(hull->offset, near.offsets[f], 1e-9);
+        EXPECT_LE(near.offsets[f], r.q + width + 1e-12);
+      }
+      for (const BruteFacet& f : all) {
+        if (f.offset > r.q + width || f.distance > f.offset + 1e-9) continue;
+        bool found = false;
+        for (const Wrench& u : near.normals) found = found || f.normal.dot(u) > 1.0 - 1e-7;
+        EXPECT_TRUE(found) << "trial " << trial << " width " << width << ": facet at " << f.offset
+                           << " (Q " << r.q << ") not found";
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GE(compared, 15);
 }
 
 }  // namespace

@@ -52,7 +52,7 @@ Start StartOf(const Wrenches& W, const QualityOptions& options) {
 // when a stage met a degeneracy it cannot resolve (q is then NaN, the reason in degeneracy).
 template <class Support>
 QualityResult Search(const Support& support, const Start& start, double cutoff,
-                     std::array<int, 6>* columns, bool* failed) {
+                     std::array<int, 6>* columns, NearFacets* near, bool* failed) {
   using MinNormEnd = SupportMinNormResult::End;
   using PolytopeEnd = PolytopeResult::End;
   QualityResult result;
@@ -89,7 +89,8 @@ QualityResult Search(const Support& support, const Start& start, double cutoff,
     case MinNormEnd::kFullSimplex:
       break;
   }
-  const PolytopeResult polytope = ExpandPolytope(support, nearest.simplex, start.scale, cutoff);
+  const PolytopeResult polytope =
+      ExpandPolytope(support, nearest.simplex, start.scale, cutoff, near);
   result.iterations += polytope.queries;
   result.facets = polytope.facets;
   switch (polytope.end) {
@@ -114,11 +115,15 @@ QualityResult Search(const Support& support, const Start& start, double cutoff,
 }  // namespace
 
 QualityResult FastQualityWithFacet(const Wrenches& W, const QualityOptions& options,
-                                   std::array<int, 6>* facet_columns) {
+                                   std::array<int, 6>* facet_columns, NearFacets* near) {
   TRIGRASP_CHECK(W.cols() > 0 && (options.metric != Metric::kLinf ||
                                   (options.group_size >= 1 && W.cols() % options.group_size == 0)),
                  "FastQualityWithFacet needs input that ValidateQualityInput accepts");
   std::array<int, 6> columns = {-1, -1, -1, -1, -1, -1};
+  if (near != nullptr) {
+    near->normals.clear();
+    near->offsets.clear();
+  }
   const Start start = StartOf(W, options);
   if (start.scale == 0.0) {
     // Every wrench is zero: a single point at the origin, a lower-dimensional hull containing it.
@@ -130,14 +135,18 @@ QualityResult FastQualityWithFacet(const Wrenches& W, const QualityOptions& opti
     return result;
   }
   bool failed = false;
-  QualityResult result =
-      options.metric == Metric::kLinf
-          ? Search(LinfSupport{W, options.group_size}, start, options.cutoff, &columns, &failed)
-          : Search(L1Support{W}, start, options.cutoff, &columns, &failed);
+  QualityResult result = options.metric == Metric::kLinf
+                             ? Search(LinfSupport{W, options.group_size}, start, options.cutoff,
+                                      &columns, near, &failed)
+                             : Search(L1Support{W}, start, options.cutoff, &columns, near, &failed);
   if (facet_columns != nullptr) *facet_columns = columns;
   if (!failed) return result;
   // The reference answered: there is no polytope facet to follow.
   if (facet_columns != nullptr) facet_columns->fill(-1);
+  if (near != nullptr) {
+    near->normals.clear();
+    near->offsets.clear();
+  }
   // The reference answers exactly; the cutoff is not used there, so the result is the same with
   // and without one.
   QualityResult exact = ReferenceQuality(W, options);

@@ -20,16 +20,11 @@ constexpr double kResidualTolerance = 1e-7;
 // kLinf: at most this many Minkowski points on one facet (the product of the contacts' ties).
 constexpr std::size_t kMaxFacetPoints = 4096;
 
-// QualityGradientOf on validated wrenches whose largest entry is about 1.
-QualityGradient GradientOf(const Wrenches& W, const QualityResult& result,
-                           const QualityOptions& options) {
-  QualityGradient g;
-  g.dq_dw = Wrenches::Zero(6, W.cols());
-  if (!result.has_facet) {
-    g.why = "the result has no facet (lower-dimensional hull or below the cutoff)";
-    return g;
-  }
-  const Wrench& u = result.facet_normal;
+// The points of the hull that attain its support value in direction u: the active wrenches (kL1)
+// or the sums of one active wrench per contact (kLinf, the Minkowski points), each as the columns
+// it sums. False (and *why) when there are more than kMaxFacetPoints.
+bool SupportingMembers(const Wrenches& W, const Wrench& u, const QualityOptions& options,
+                       std::vector<std::vector<int>>* members_out, std::string* why) {
   const int n = static_cast<int>(W.cols());
   const int group = options.metric == Metric::kLinf ? options.group_size : n;
   const int groups = n / group;
@@ -48,11 +43,8 @@ QualityGradient GradientOf(const Wrenches& W, const QualityResult& result,
       }
     }
   }
-  // The nearest point d u is a convex combination of the facet's points: the active wrenches
-  // (kL1) or the sums of one active wrench per contact (kLinf, the facet's Minkowski points).
-  // MinNormPoint of those points shifted by -d u finds the weights (>= 0, summing to 1) whatever
-  // the number of ties: its minimum-norm point is then the origin.
-  std::vector<std::vector<int>> members;  // the columns each point sums
+  std::vector<std::vector<int>>& members = *members_out;  // the columns each point sums
+  members.clear();
   if (options.metric == Metric::kL1) {
     for (const int k : active) members.push_back({k});
   } else {
@@ -68,11 +60,30 @@ QualityGradient GradientOf(const Wrenches& W, const QualityResult& result,
       }
       members.swap(next);
       if (members.size() > kMaxFacetPoints) {
-        g.why = "the facet has more than " + std::to_string(kMaxFacetPoints) + " points";
-        return g;
+        *why = "the facet has more than " + std::to_string(kMaxFacetPoints) + " points";
+        return false;
       }
     }
   }
+  return true;
+}
+
+// QualityGradientOf on validated wrenches whose largest entry is about 1.
+QualityGradient GradientOf(const Wrenches& W, const QualityResult& result,
+                           const QualityOptions& options) {
+  QualityGradient g;
+  g.dq_dw = Wrenches::Zero(6, W.cols());
+  if (!result.has_facet) {
+    g.why = "the result has no facet (lower-dimensional hull or below the cutoff)";
+    return g;
+  }
+  const Wrench& u = result.facet_normal;
+  const double scale = std::max(W.colwise().norm().maxCoeff(), 1e-300);
+  // The nearest point d u is a convex combination of the facet's points. MinNormPoint of those
+  // points shifted by -d u finds the weights (>= 0, summing to 1) whatever the number of ties:
+  // its minimum-norm point is then the origin.
+  std::vector<std::vector<int>> members;
+  if (!SupportingMembers(W, u, options, &members, &g.why)) return g;
   const int a = static_cast<int>(members.size());
   Eigen::Matrix<double, 6, Eigen::Dynamic> P(6, a);
   for (int j = 0; j < a; ++j) {
@@ -101,6 +112,15 @@ QualityGradient GradientOf(const Wrenches& W, const QualityResult& result,
 }
 
 }  // namespace
+
+std::vector<std::vector<int>> SupportingPoints(const Wrenches& W, const Wrench& normal,
+                                               const QualityOptions& options) {
+  internal::ValidateQualityInput(W, options);
+  std::vector<std::vector<int>> members;
+  std::string why;
+  if (!SupportingMembers(W, normal, options, &members, &why)) members.clear();
+  return members;
+}
 
 QualityGradient QualityGradientOf(const Wrenches& W, const QualityResult& result,
                                   const QualityOptions& options) {

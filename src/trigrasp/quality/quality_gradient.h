@@ -36,6 +36,15 @@ struct QualityGradient {
 QualityGradient QualityGradientOf(const Wrenches& W, const QualityResult& result,
                                   const QualityOptions& options = {});
 
+// The points of the hull on its supporting hyperplane with unit normal `normal` (those that
+// attain the support value h(normal)): the wrenches (kL1) or the Minkowski points, sums of one
+// wrench per contact (kLinf), each as the columns of W it sums, as QualityGradient::facet_points.
+// Empty when there are more than 4096. A facet near the nearest one is given by these points:
+// PolishGrasp follows it as the wrenches move. Throws InputError for what EvaluateQuality would
+// refuse.
+std::vector<std::vector<int>> SupportingPoints(const Wrenches& W, const Wrench& normal,
+                                               const QualityOptions& options = {});
+
 // dQ / dp_i of each of the n contacts whose per_contact wrenches (GraspModel::
 // wrenches_per_contact()) are consecutive columns of W: the position enters only the torques
 // (p - c) x f / rho, so dQ/dp = sum_k f_k x g_k / rho, with g_k the torque rows of dq_dw's column

@@ -95,7 +95,10 @@ bool SolveForLastUnit(double a[6][6], double x[6]) {
 // facets it creates and says why it failed in *out.
 class Polytope {
  public:
-  Polytope(double scale, PolytopeResult* out) : scale_(scale), ws_(ThreadWorkspace()), out_(*out) {}
+  // slack: facets up to this beyond the least upper bound on Q are kept in the heap (a search
+  // that goes on past the nearest facet, NearFacets, needs them).
+  Polytope(double scale, double slack, PolytopeResult* out)
+      : scale_(scale), slack_(slack), ws_(ThreadWorkspace()), out_(*out) {}
 
   // The simplex's 7 vertices and facets, all in the heap.
   bool Start(const SupportSimplex& simplex);
@@ -119,6 +122,7 @@ class Polytope {
   }
 
   const double scale_;
+  const double slack_;
   Workspace& ws_;
   PolytopeResult& out_;
   Wrench interior_ = Wrench::Zero();
@@ -339,11 +343,56 @@ bool Polytope::AddVertex(int from_facet, const Wrench& point) {
     ++out_.facets;
     // A facet farther than a known upper bound on Q is never the nearest alive one (the polytope,
     // inside the hull, always has a facet no farther than Q), so it is never popped: leave it out.
-    if (facets[ni].offset > upper_ + tol) continue;
+    if (facets[ni].offset > upper_ + slack_ + tol) continue;
     ws_.heap.emplace_back(facets[ni].offset, ni);
     std::push_heap(ws_.heap.begin(), ws_.heap.end(), std::greater<>());
   }
   return true;
+}
+
+// After the nearest facet (result): the polytope's facets up to near->width farther, nearest first;
+// each certified one is kept, the others are expanded as before. A polytope that cannot grow
+// further ends the search with what was kept. Every direction is then covered out to the limit,
+// so each hull facet within it whose plane's nearest point lies on the facet is kept.
+template <class Support>
+void FindNearFacets(const Support& support, const PolytopeResult& result, double tol,
+                    Polytope* polytope, NearFacets* near, int* queries) {
+  const auto keep = [&](const Wrench& normal, double offset) {
+    for (const Wrench& n : near->normals) {
+      if (n.dot(normal) >= 1.0 - 1e-9) return;  // another piece of a hull facet already kept
+    }
+    near->normals.push_back(normal);
+    near->offsets.push_back(offset);
+  };
+  keep(result.normal, result.offset);
+  const double limit = result.offset + near->width;
+  Wrench s;
+  for (int fi; static_cast<int>(near->normals.size()) < near->max_count &&
+               (fi = polytope->PopNearestAlive()) >= 0;) {
+    const Wrench normal = polytope->facet(fi).normal;
+    const double offset = polytope->facet(fi).offset;
+    if (offset > limit) break;
+    ++*queries;
+    const double h = support(normal, &s);
+    if (h - offset <= tol) {
+      keep(normal, offset);
+    } else if (!polytope->AddVertex(fi, s)) {
+      break;
+    }
+  }
+  // A facet made by a later expansion may be nearer than one popped before it: nearest first.
+  std::vector<int> order(near->normals.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin() + 1, order.end(),
+                   [&](int a, int b) { return near->offsets[a] < near->offsets[b]; });
+  std::vector<Wrench> normals;
+  std::vector<double> offsets;
+  for (const int i : order) {
+    normals.push_back(near->normals[i]);
+    offsets.push_back(near->offsets[i]);
+  }
+  near->normals.swap(normals);
+  near->offsets.swap(offsets);
 }
 
 }  // namespace
@@ -353,9 +402,13 @@ bool Polytope::AddVertex(int from_facet, const Wrench& point) {
 // nearest the origin.
 template <class Support>
 PolytopeResult ExpandPolytope(const Support& support, const SupportSimplex& simplex, double scale,
-                              double cutoff) {
+                              double cutoff, NearFacets* near) {
   PolytopeResult result;
-  Polytope polytope(scale, &result);
+  if (near != nullptr) {
+    near->normals.clear();
+    near->offsets.clear();
+  }
+  Polytope polytope(scale, near != nullptr ? near->width : 0.0, &result);
   if (!polytope.Start(simplex)) return result;
   const double tol = kEpaTol * scale;
   Wrench s;
@@ -383,6 +436,7 @@ PolytopeResult ExpandPolytope(const Support& support, const SupportSimplex& simp
       result.offset = resolved ? answer.offset : offset;
       for (int i = 0; i < 6; ++i)
         result.columns[i] = support.ColumnOf(polytope.vertex(answer.vertex[i]));
+      if (near != nullptr) FindNearFacets(support, result, tol, &polytope, near, &result.queries);
       return result;
     }
     if (h < cutoff - kCutoffMargin) {
@@ -396,7 +450,9 @@ PolytopeResult ExpandPolytope(const Support& support, const SupportSimplex& simp
   return result;
 }
 
-template PolytopeResult ExpandPolytope(const L1Support&, const SupportSimplex&, double, double);
-template PolytopeResult ExpandPolytope(const LinfSupport&, const SupportSimplex&, double, double);
+template PolytopeResult ExpandPolytope(const L1Support&, const SupportSimplex&, double, double,
+                                       NearFacets*);
+template PolytopeResult ExpandPolytope(const LinfSupport&, const SupportSimplex&, double, double,
+                                       NearFacets*);
 
 }  // namespace trigrasp::internal

@@ -7,6 +7,7 @@
 #include <array>
 
 #include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/quality/internal/expanding_polytope.h"
 #include "trigrasp/quality/quality.h"
 
 namespace trigrasp::internal {
@@ -19,7 +20,10 @@ namespace trigrasp::internal {
 //                  (kL1, interior case), so a caller can follow that facet when some wrenches
 //                  move; -1 each when unknown (kLinf, outside, lower-dimensional, below the
 //                  cutoff, or answered by the fallback).
+//   near           when not null: the hull's facets near the nearest one (NearFacets,
+//                  expanding_polytope.h; near->width in the units of W) in the interior case,
+//                  empty otherwise. Q is the same with and without.
 QualityResult FastQualityWithFacet(const Wrenches& W, const QualityOptions& options,
-                                   std::array<int, 6>* facet_columns);
+                                   std::array<int, 6>* facet_columns, NearFacets* near = nullptr);
 
 }  // namespace trigrasp::internal
