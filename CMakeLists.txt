@@ -28,6 +28,8 @@ find_package(Qhull REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+list(PREPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)  # before CGAL's FindGLPK
+find_package(GLPK 4.65 REQUIRED)  # the polish's trust-region linear programs
 if(TRIGRASP_BUILD_SMOOTH)
   find_package(Ceres REQUIRED)
   find_package(PkgConfig REQUIRED)
@@ -117,4 +119,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/trigraspConfigVersi
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trigraspConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/trigraspConfigVersion.cmake
+              cmake/FindGLPK.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trigrasp)

@@ -1,5 +1,5 @@
 # The core library: mesh, grasp, quality, planner. Public headers show Eigen and std only;
-# CGAL and qhull stay inside the .cpp files and link PRIVATE.
+# CGAL, qhull and GLPK stay inside the .cpp files and link PRIVATE.
 file(GLOB_RECURSE TRIGRASP_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/mesh/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/grasp/*.cpp
@@ -14,5 +14,5 @@ target_include_directories(trigrasp PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(trigrasp
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE CGAL::CGAL Qhull::qhull_r)
+  PRIVATE CGAL::CGAL Qhull::qhull_r GLPK::glpk)
 set_target_properties(trigrasp PROPERTIES POSITION_INDEPENDENT_CODE ON)  # for the Python module
