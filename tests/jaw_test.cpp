@@ -14,6 +14,7 @@
 
 #include <Eigen/Dense>
 
+#include "demo_meshes.h"
 #include "trigrasp/error.h"
 #include "trigrasp/grasp/contact_wrenches.h"
 #include "trigrasp/mesh/load_mesh.h"
@@ -260,21 +261,8 @@ TEST(Jaw, BadOptionsAreRefusedByName) {
 
 // --- Real meshes: CGAL's demo data (Debian's libcgal-demo), each pose checked by brute force. ---
 
-const char* const kDemoMeshes[] = {"elephant", "anchor", "cactus", "couplingdown", "dragknob"};
-
-// The meshes, extracted into a folder of this process's own (removed by the caller).
-std::string DemoMeshDir() {
-  const std::string archive = "/usr/share/doc/libcgal-dev/data.tar.gz";
-  const std::string dir = (std::filesystem::path(::testing::TempDir()) /
-                           ("trigrasp-cgal-demo-" + std::to_string(::getpid())))
-                              .string();
-  std::filesystem::create_directories(dir);
-  std::string command = "tar -xzf " + archive + " -C '" + dir + "'";
-  for (const char* name : kDemoMeshes) command += std::string(" data/meshes/") + name + ".off";
-  EXPECT_EQ(std::system(command.c_str()), 0)
-      << "could not read " << archive << " (Debian's libcgal-demo, in ./reproduce's packages)";
-  return dir;
-}
+using testing_meshes::DemoMeshDir;
+using testing_meshes::kDemoMeshes;
 
 // The paper's three non-convex objects in an 8 cm jaw: every pose checked triangle by triangle.
 TEST(Jaw, EveryPoseOnThePaperObjectsHasRoomWhenCheckedTriangleByTriangle) {

@@ -5,12 +5,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <string>
 #include <vector>
 
+#include "demo_meshes.h"
 #include "test_meshes.h"
 #include "trigrasp/error.h"
+#include "trigrasp/mesh/load_mesh.h"
 #include "trigrasp/planner/grasp_surface.h"
 #include "trigrasp/planner/planner.h"
+#include "trigrasp/quality/qhull_quality.h"
 #include "trigrasp/random.h"
 
 namespace trigrasp {
@@ -80,11 +85,51 @@ TEST(PolishGrasp, NeverLowersQAndNeverLeavesTheMesh) {
   EXPECT_LT(iteration_limits, runs / 10);  // the safeguard, not the usual ending
 }
 
+// The five paper meshes and three real ones (CGAL's demo data), several seeds each: every
+// restart's polish ends at or above its walk, the Q reported is the exact Q of the contacts and
+// qhull's (an independent evaluator) to 1e-9, and every contact is a valid point of its mesh.
+TEST(PolishGrasp, NeverLowersQOnThePaperAndRealMeshes) {
+  const std::string demo = testing_meshes::DemoMeshDir();
+  std::vector<std::string> files;
+  for (const char* name : {"joystick", "c_shape", "teapot", "cube", "sphere"}) {
+    files.push_back(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/" + name + ".off");
+  }
+  for (const char* name : {"elephant", "anchor", "couplingdown"}) {
+    files.push_back(demo + "/data/meshes/" + name + ".off");
+  }
+  int restarts = 0, raised = 0;
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    const TriangleMesh mesh = LoadMesh(file);
+    const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
+    for (const std::uint64_t seed : {1, 2, 3}) {
+      PlannerOptions o;
+      o.K = 20;
+      o.restarts = 2;
+      o.seed = seed;
+      o.threads = 1;
+      o.polish = true;
+      const PlanResult plan = PlanGrasp(MeshSurface(mesh), model, o);
+      for (const RestartResult& r : plan.restarts) {
+        ++restarts;
+        EXPECT_GE(r.q, r.walk_q) << "seed " << seed;
+        raised += r.q > r.walk_q + 1e-6;
+        ExpectValid(mesh, r.contacts);
+        EXPECT_EQ(r.q, QualityOf(mesh, model, r.contacts, Metric::kL1)) << "seed " << seed;
+      }
+      std::vector<Contact> c;
+      for (const SurfacePoint& p : plan.contacts) c.push_back(ContactAt(mesh, p));
+      EXPECT_NEAR(plan.q, QhullQuality(ContactWrenches(c, model)).q, 1e-9) << "seed " << seed;
+    }
+  }
+  std::filesystem::remove_all(demo);
+  EXPECT_GT(raised, restarts / 2);
+}
+
 // A polished walker optimum on a sphere, perturbed: the polish climbs back to it. The optimum
-// of a max-min function is a point where many facets are active, and the ascent direction (the
-// minimum-norm point of their gradients, without their offsets) approaches it slowly there: from
-// the perturbed starts it ends within 5e-4 of it (the worst of these five is 2.1e-4, the best
-// 1.4e-6; the 1e-6 asked for is not reached).
+// of a max-min function is a point where many facets are active; the linear program over the
+// facets near the nearest one finds that point, and from each perturbed start the polish ends
+// within 1e-6 of it (all five within 1e-9 when this was written).
 TEST(PolishGrasp, ClimbsBackToAPerturbedOptimum) {
   const TriangleMesh mesh = UvSphere(24, 12);
   const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
@@ -106,7 +151,7 @@ TEST(PolishGrasp, ClimbsBackToAPerturbedOptimum) {
       p.alpha2 = std::clamp(p.alpha2 + jitter(rng), 0.0, 1.0 - p.alpha1);
     }
     const PolishResult r = PolishGrasp(mesh, model, start);
-    EXPECT_NEAR(r.q, reference.q, 5e-4) << r.BriefReport();
+    EXPECT_NEAR(r.q, reference.q, 1e-6) << r.BriefReport();
     EXPECT_GT(r.q, QualityOf(mesh, model, start, Metric::kL1));
   }
 }

@@ -1,6 +1,7 @@
 // Joint refinement: a trust-region ascent of Q over all contacts, on the mesh.
 #include "trigrasp/planner/polish.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -9,15 +10,22 @@
 
 #include "trigrasp/error.h"
 #include "trigrasp/mesh/trace.h"
-#include "trigrasp/quality/min_norm_point.h"
+#include "trigrasp/planner/internal/max_min_step.h"
+#include "trigrasp/quality/internal/fast_evaluation.h"
+#include "trigrasp/quality/internal/validate_input.h"
 #include "trigrasp/quality/quality_gradient.h"
 
 namespace trigrasp {
 
 namespace {
 
+// cos 30 degrees: an edge whose faces' normals are farther apart is sharp (as in the plan record's
+// sharp_crossings).
+constexpr double kCosSharp = 0.86602540378443865;
+
 // One evaluated grasp: its Q and the gradient of the facet nearest the origin, per contact in
-// its face's plane, stacked as a 3n vector beside the stacked positions.
+// its face's plane, stacked as a 3n vector beside the stacked positions; in force closure also
+// the hull's facets near the nearest one, by their points.
 struct Evaluated {
   std::vector<SurfacePoint> contacts;
   double q = 0.0;
@@ -26,7 +34,8 @@ struct Evaluated {
   Eigen::VectorXd positions;
   Wrenches W;
   std::vector<Eigen::Vector3d> normals;
-  std::vector<std::vector<int>> facet;  // the nearest facet's points (QualityGradient)
+  std::vector<std::vector<int>> facet;              // the nearest facet's points
+  std::vector<std::vector<std::vector<int>>> near;  // the facets near it, nearest first
 };
 
 // A facet of the hull at some grasp, followed as the wrenches move: the hyperplane through the
@@ -39,7 +48,10 @@ struct Facet {
 };
 
 // Facets followed at once; the oldest is dropped beyond this.
-constexpr std::size_t kMaxFacets = 16;
+constexpr std::size_t kMaxFacets = 32;
+// Facets asked of the evaluator beside the nearest one. Each costs the search more; more than
+// this made the polish slower on the paper's meshes without raising its Q (measured, README).
+constexpr int kNearFacets = 8;
 
 class Polisher {
  public:
@@ -49,7 +61,9 @@ class Polisher {
     quality_.group_size = model.wrenches_per_contact();
   }
 
-  Evaluated Evaluate(const std::vector<SurfacePoint>& contacts, long* evaluations) const {
+  // Q at `contacts`; width > 0: the facets up to width beyond the nearest are found too.
+  Evaluated Evaluate(const std::vector<SurfacePoint>& contacts, long* evaluations,
+                     double width = 0.0) const {
     const int n = static_cast<int>(contacts.size());
     const int m = model_.wrenches_per_contact();
     Evaluated e;
@@ -67,7 +81,13 @@ class Polisher {
       normals[i] = c.n_out;
       e.positions.segment<3>(3 * i) = c.p;
     }
-    const QualityResult r = EvaluateQuality(W, quality_);
+    // As EvaluateQuality, with the facets near the nearest one asked for.
+    const internal::UnitScaled unit(W);
+    internal::NearFacets near;
+    near.max_count = kNearFacets;
+    near.width = std::ldexp(width, -unit.exponent());
+    const QualityResult r = unit.Restore(internal::FastQualityWithFacet(
+        unit.wrenches(), unit.Scale(quality_), nullptr, width > 0.0 ? &near : nullptr));
     ++*evaluations;
     if (values_ != nullptr) values_->push_back(r.q);
     e.q = r.q;
@@ -76,6 +96,10 @@ class Polisher {
     e.gradient = TangentGradient(e, g.dq_dw);
     e.facet = g.facet_points;
     e.has_gradient = true;
+    for (std::size_t f = 1; f < near.normals.size(); ++f) {
+      std::vector<std::vector<int>> points = SupportingPoints(W, near.normals[f], quality_);
+      if (!points.empty()) e.near.push_back(std::move(points));
+    }
     return e;
   }
 
@@ -104,7 +128,25 @@ class Polisher {
     }
     Eigen::VectorXd lambda = Eigen::VectorXd::Ones(1);
     Wrench x = P.col(0);
-    if (k > 1) {
+    if (k == 6) {
+      // The usual facet, six points in general position: the normal equations of the affine
+      // hull's point nearest the origin, in fixed size.
+      Eigen::Matrix<double, 6, 5> D;
+      for (int j = 1; j < 6; ++j) D.col(j - 1) = P.col(j) - P.col(0);
+      const Eigen::Matrix<double, 5, 5> DtD = D.transpose() * D;
+      const Eigen::LDLT<Eigen::Matrix<double, 5, 5>> ldlt(DtD);
+      const Eigen::Matrix<double, 5, 1> c = ldlt.solve(-D.transpose() * P.col(0));
+      const Wrench nearest = P.col(0) + D * c;
+      // Well conditioned when the solve reproduces the normal equations; else the general path.
+      if (ldlt.info() == Eigen::Success && ldlt.isPositive() && c.allFinite() &&
+          (D.transpose() * nearest).norm() <= 1e-9 * DtD.norm()) {
+        x = nearest;
+        lambda.resize(6);
+        lambda(0) = 1.0 - c.sum();
+        lambda.tail(5) = c;
+      }
+    }
+    if (k > 1 && lambda.size() == 1) {
       const Eigen::MatrixXd D = P.rightCols(k - 1).colwise() - P.col(0);
       const Eigen::VectorXd c = D.completeOrthogonalDecomposition().solve(-P.col(0));
       x = P.col(0) + D * c;
@@ -136,38 +178,43 @@ class Polisher {
     return f;
   }
 
-  // The smallest vector in the convex hull of the bundle's gradients: the steepest ascent of
-  // their minimum (a quadratic program over the simplex, solved exactly by Wolfe's algorithm).
-  static Eigen::VectorXd AscentDirection(const std::vector<Eigen::VectorXd>& bundle) {
-    const int k = static_cast<int>(bundle.size());
-    if (k == 1) return bundle[0];
-    Eigen::MatrixXd G(bundle[0].size(), k);
-    for (int j = 0; j < k; ++j) G.col(j) = bundle[j];
-    return MinNormPointN(G).point;
+  // How far beyond the nearest facet a facet may be and still become the nearest within a step
+  // of the trust region: the most a step can change the nearest facet's offset, twice over.
+  double Reach(const Evaluated& x, double radius) const {
+    double reach = 0.0;
+    const int n = static_cast<int>(x.contacts.size());
+    for (int i = 0; i < n; ++i) reach += x.gradient.segment<3>(3 * i).norm();
+    return 2.0 * std::sqrt(2.0) * radius * reach;
   }
 
   PolishResult Run(const std::vector<SurfacePoint>& start) {
     PolishResult out;
     values_ = options_.record_values ? &out.evaluated_q : nullptr;
+    const double size = mesh_.max_radius() > 0.0 ? mesh_.max_radius() : 1.0;
+    double radius = options_.initial_radius * size;
     Evaluated x = Evaluate(start, &out.evaluations);
     out.contacts = start;
     out.start_q = out.q = x.q;
     if (!x.has_gradient) return Finish(PolishTermination::kNoGradient, &out);
+    // In force closure, again with the facets near the nearest one (how near depends on the
+    // nearest one's gradient).
+    if (x.q > 0.0) x = Evaluate(start, &out.evaluations, Reach(x, radius));
     const int n = static_cast<int>(start.size());
-    const double size = mesh_.max_radius() > 0.0 ? mesh_.max_radius() : 1.0;
-    double radius = options_.initial_radius * size;
-    // In force closure: the facets met so far (the nearest facets of the grasps tried), followed
-    // at the current grasp; those within reach of the nearest one shape the ascent direction.
-    std::vector<std::vector<std::vector<int>>> facets{x.facet};
-    std::vector<Hold> held(n);
+    // The facets met so far (the nearest and its neighbours at each grasp kept), followed at the
+    // current grasp; those within reach make the step's model.
+    std::vector<std::vector<std::vector<int>>> facets;
+    Follow(x, &facets);
+    // A contact whose step across a sharp edge failed stays in its face from then on, as long as
+    // it is in that face (there Q jumps, and no smaller step changes that).
+    std::vector<int> stay(n, -1);
     while (out.iterations < options_.max_iterations) {
       ++out.iterations;
-      // The gradients that shape the direction: the nearest facet's, then (in force closure)
-      // the followed facets whose offset the step could reach, nearest first.
-      std::vector<Eigen::VectorXd> bundle{x.gradient};
-      // A step of the trust region's size changes the nearest offset by up to radius |g|; the
-      // facets that close could become the nearest.
-      const double reach = radius * x.gradient.norm();
+      // The model: Q near x is the least offset of the facets near the nearest one, each
+      // linearised (outside force closure, the distance along its separating direction).
+      Model model;
+      model.gradients.push_back(x.gradient);
+      model.offsets.push_back(0.0);
+      const double reach = Reach(x, radius);
       if (x.q > 0.0) {
         std::vector<std::pair<double, Eigen::VectorXd>> near;
         std::vector<std::vector<std::vector<int>>> kept;
@@ -181,124 +228,197 @@ class Polisher {
         std::stable_sort(near.begin(), near.end(),
                          [](const auto& a, const auto& b) { return a.first < b.first; });
         for (const auto& f : near) {
-          if (static_cast<int>(bundle.size()) >= options_.bundle_size) break;
-          bundle.push_back(f.second);
+          if (static_cast<int>(model.gradients.size()) >= options_.bundle_size) break;
+          model.gradients.push_back(f.second);
+          model.offsets.push_back(std::max(0.0, f.first - x.q));
         }
       }
-      // Contacts held to an edge of their face (a crossing there did not raise Q) are released
-      // when they left that face or the free direction points back into it.
-      const Eigen::VectorXd free = AscentDirection(bundle);
+      // Two steps of the model: with every contact kept in its face (exact in the wrenches,
+      // which are affine in a contact's position on a face), and with the contacts free to go
+      // on into the faces beyond (the trace unfolds the step across each edge met; the model
+      // knows nothing of the faces beyond, so that step is tried first only when the faces'
+      // edges are what holds the first one back).
+      std::vector<bool> kept_in(n, true);
+      const Step confined = SolveStep(x, model, radius, kept_in);
+      bool may_leave = false;
       for (int i = 0; i < n; ++i) {
-        if (held[i].edge < 0) continue;
-        if (x.contacts[i].face != held[i].face ||
-            free.segment<3>(3 * i).dot(EdgeNormal(x.contacts[i], held[i].edge)) <= 0.0) {
-          held[i].edge = -1;
-        }
+        kept_in[i] = stay[i] == x.contacts[i].face;
+        may_leave = may_leave || (!kept_in[i] && OnAnEdge(x.contacts[i], confined, i));
       }
-      Step step = Direction(bundle, held, radius);
-      if (!(step.predicted >= options_.min_gain)) {
-        // Nearby facets may cancel out; a smaller region keeps only the nearest.
-        if (bundle.size() > 1 && radius > 1e-12 * size) {
-          radius *= 0.5;
-          continue;
-        }
+      const Step free = may_leave ? SolveStep(x, model, radius, kept_in) : Step{};
+      std::vector<const Step*> order;
+      if (may_leave && free.predicted > confined.predicted * (1.0 + 1e-3) + 1e-15) {
+        order.push_back(&free);
+      }
+      if (confined.predicted >= options_.min_gain) order.push_back(&confined);
+      // A smaller region cannot promise more (its steps are steps of this one).
+      if (order.empty() || !(order.front()->predicted >= options_.min_gain)) {
         return Finish(PolishTermination::kConverged, &out);
       }
-      // The step as traced over the mesh. When it crossed an edge and did not raise Q, the
-      // contacts that crossed are held to their faces (their parts of the gradients lose the
-      // component across the edge met) and the direction of that projected bundle is tried with
-      // every contact kept in its face: at a crease the optimum is often on the edge.
+      const Step* taken = nullptr;
       int crossings = 0;
       bool boundary = false;
       Evaluated y;
-      for (const bool within_face : {false, true}) {
+      double largest = 0.0;
+      for (const Step* step : order) {
         std::vector<SurfacePoint> trial(n);
-        std::vector<int> met(n, -1);
         crossings = 0;
         boundary = false;
+        largest = std::max(largest, step->largest);
+        std::vector<bool> sharp(n, false);  // crossed an edge sharper than 30 degrees
         for (int i = 0; i < n; ++i) {
-          const Eigen::Vector3d di = step.d.segment<3>(3 * i);
-          const TraceResult t =
-              TraceOnMesh(mesh_, x.contacts[i], di, step.scale * di.norm(), within_face);
+          if (step == &confined || kept_in[i]) {
+            trial[i] = InFace(x.contacts[i], step->alpha.segment<2>(2 * i));
+            continue;
+          }
+          const Eigen::Vector3d di = step->d.segment<3>(3 * i);
+          const TraceResult t = TraceOnMesh(mesh_, x.contacts[i], di, di.norm());
           trial[i] = t.end;
-          met[i] = t.crossings > 0 ? t.first_edge : -1;
           crossings += t.crossings;
+          sharp[i] = t.crossings > 0 &&
+                     mesh_.face_normals()
+                             .row(t.end.face)
+                             .dot(mesh_.face_normals().row(x.contacts[i].face)) < kCosSharp;
           boundary = boundary || t.stopped_at_boundary;
         }
-        if (options_.admissible && !options_.admissible(trial)) {  // refused: a step that failed
-          y = Evaluated{};
-          y.q = -std::numeric_limits<double>::infinity();
+        if (options_.admissible && !options_.admissible(trial)) continue;  // a step that failed
+        // The facets near y are found with its Q, for the next step's model; a step that did not
+        // raise Q still tells which facets held it back, and they join those followed.
+        y = Evaluate(trial, &out.evaluations, Reach(x, 2.0 * radius));
+        if (!(y.q > x.q) && y.has_gradient) Follow(y, &facets);
+        if (y.q > x.q) {
+          taken = step;
           break;
         }
-        y = Evaluate(trial, &out.evaluations);
-        if (y.has_gradient && y.q > 0.0) AddFacet(y.facet, &facets);
-        if (y.q > x.q || within_face || crossings == 0) break;
+        if (step != &free) continue;
         for (int i = 0; i < n; ++i) {
-          if (met[i] >= 0) held[i] = Hold{x.contacts[i].face, met[i]};
+          if (sharp[i]) stay[i] = x.contacts[i].face;
         }
-        step = Direction(bundle, held, radius);
-        if (!(step.predicted > 0.0)) break;
       }
-      if (y.q > x.q) {
+      if (taken != nullptr) {
         ++out.accepted;
         out.crossings += crossings;
         out.boundary_stops += boundary ? 1 : 0;
-        if (y.q - x.q >= 0.5 * step.predicted) {
+        const double ratio = (y.q - x.q) / taken->predicted;
+        if (ratio >= 0.75 && taken->on_boundary) {
           radius = std::min(2.0 * radius, options_.max_radius * size);
+        } else if (ratio < 0.25) {
+          radius *= 0.5;
         }
         x = std::move(y);
         out.contacts = x.contacts;
         out.q = x.q;
         if (!x.has_gradient) return Finish(PolishTermination::kNoGradient, &out);
+        Follow(x, &facets);
       } else {
-        radius *= 0.5;
+        radius = 0.5 * std::min(radius, largest);
+        if (!(radius > 1e-12 * size)) return Finish(PolishTermination::kConverged, &out);
       }
     }
     return Finish(PolishTermination::kIterationLimit, &out);
   }
 
-  // A contact held to an edge of its face, and a step: direction, its scale (the largest
-  // contact moves `radius`) and the gain the linear model promises.
-  struct Hold {
-    int face = -1;
-    int edge = -1;
+  // The model of Q near x: the least of its affine functions offsets(f) + gradients[f] . d, in
+  // Q's excess over x.q. A step: its direction d (3n), for a step within the faces the change of
+  // each contact's coordinates (2n), the gain the model promises, its largest coordinate and
+  // whether it reached the trust region's bound.
+  struct Model {
+    std::vector<Eigen::VectorXd> gradients;
+    std::vector<double> offsets;
   };
   struct Step {
     Eigen::VectorXd d;
-    double scale = 0.0;
+    Eigen::VectorXd alpha;
     double predicted = 0.0;
+    double largest = 0.0;
+    bool on_boundary = false;
   };
 
-  // The ascent direction of the bundle with the held contacts' parts of every gradient
-  // projected onto their edge.
-  Step Direction(std::vector<Eigen::VectorXd> bundle, const std::vector<Hold>& held,
-                 double radius) const {
-    const int n = static_cast<int>(held.size());
+  // The model's best step within the trust region: every contact moves in its face's plane by
+  // at most `radius` along each of two orthonormal directions of it (a contact kept_in its face
+  // also stays in it), and the least of the model's functions is maximised: a linear program
+  // (SolveMaxMinStep, GLPK).
+  Step SolveStep(const Evaluated& x, const Model& model, double radius,
+                 const std::vector<bool>& kept_in) const {
+    const int n = static_cast<int>(x.contacts.size());
+    const int k = static_cast<int>(model.gradients.size());
+    // Per contact the two directions of its plane, e1 along its face's first edge and e2
+    // across it; the coordinates' change M a, and for a contact kept in its face the rows that
+    // keep them in the triangle: -d_alpha1 <= alpha1, -d_alpha2 <= alpha2,
+    // d_alpha1 + d_alpha2 <= 1 - alpha1 - alpha2.
+    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(3 * n, 2 * n);
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+    const int rows = 3 * static_cast<int>(std::count(kept_in.begin(), kept_in.end(), true));
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, 2 * n);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(rows);
+    int row = 0;
+    const auto& V = mesh_.vertices();
+    const auto& F = mesh_.faces();
     for (int i = 0; i < n; ++i) {
-      if (held[i].edge < 0) continue;
-      const Eigen::Vector3d across = EdgeNormal(SurfacePoint{held[i].face, 0.0, 0.0}, held[i].edge);
-      for (Eigen::VectorXd& g : bundle) {
-        g.segment<3>(3 * i) -= g.segment<3>(3 * i).dot(across) * across;
-      }
+      const SurfacePoint& p = x.contacts[i];
+      const Eigen::Vector3d v1 = V.row(F(p.face, 0)), v2 = V.row(F(p.face, 1)),
+                            v3 = V.row(F(p.face, 2));
+      const Eigen::Vector3d e1 = (v2 - v1).normalized();
+      const Eigen::Vector3d e2 = x.normals[i].cross(e1).normalized();
+      T.block<3, 1>(3 * i, 2 * i) = e1;
+      T.block<3, 1>(3 * i, 2 * i + 1) = e2;
+      Eigen::Matrix<double, 3, 2> E;
+      E << v2 - v1, v3 - v1;
+      const Eigen::Matrix<double, 3, 2> Ti = T.block<3, 2>(3 * i, 2 * i);
+      const Eigen::Matrix2d Mi = (E.transpose() * E).ldlt().solve(E.transpose() * Ti);
+      M.block<2, 2>(2 * i, 2 * i) = Mi;
+      if (!kept_in[i]) continue;
+      A.block<1, 2>(row, 2 * i) = -Mi.row(0);
+      A.block<1, 2>(row + 1, 2 * i) = -Mi.row(1);
+      A.block<1, 2>(row + 2, 2 * i) = Mi.row(0) + Mi.row(1);
+      b(row) = std::max(0.0, p.alpha1);
+      b(row + 1) = std::max(0.0, p.alpha2);
+      b(row + 2) = std::max(0.0, 1.0 - p.alpha1 - p.alpha2);
+      row += 3;
     }
+    Eigen::MatrixXd G(2 * n, k);
+    Eigen::VectorXd c(k);
+    for (int f = 0; f < k; ++f) {
+      G.col(f) = T.transpose() * model.gradients[f];
+      c(f) = model.offsets[f];
+    }
+    const Eigen::VectorXd lower = Eigen::VectorXd::Constant(2 * n, -radius);
+    const Eigen::VectorXd upper = Eigen::VectorXd::Constant(2 * n, radius);
+    const internal::MaxMinStep lp = internal::SolveMaxMinStep(G, c, lower, upper, A, b);
     Step s;
-    s.d = AscentDirection(bundle);
-    double largest = 0.0;
-    for (int i = 0; i < n; ++i) largest = std::max(largest, s.d.segment<3>(3 * i).norm());
-    if (largest > 0.0) {
-      s.scale = radius / largest;
-      s.predicted = s.scale * s.d.squaredNorm();
-    }
+    s.d = T * lp.a;
+    s.alpha = M * lp.a;
+    s.predicted = lp.solved ? lp.value : 0.0;
+    s.largest = lp.a.cwiseAbs().maxCoeff();
+    s.on_boundary = s.largest >= 0.999 * radius;
     return s;
   }
 
-  // The unit vector in the plane of p's face, across its local edge `edge`.
-  Eigen::Vector3d EdgeNormal(const SurfacePoint& p, int edge) const {
-    const auto& V = mesh_.vertices();
-    const auto& F = mesh_.faces();
-    const Eigen::Vector3d a = V.row(F(p.face, edge)), b = V.row(F(p.face, (edge + 1) % 3));
-    const Eigen::Vector3d n = mesh_.face_normals().row(p.face);
-    return (b - a).cross(n).normalized();
+  // Whether the step within the faces stops contact i on an edge of its face: only then can a
+  // step into the faces beyond promise more.
+  static bool OnAnEdge(const SurfacePoint& contact, const Step& confined, int i) {
+    const SurfacePoint q = InFace(contact, confined.alpha.segment<2>(2 * i));
+    return std::min({q.alpha1, q.alpha2, 1.0 - q.alpha1 - q.alpha2}) <= 1e-9;
+  }
+
+  // p moved by d_alpha in its face, kept in the triangle (against rounding).
+  static SurfacePoint InFace(const SurfacePoint& p, const Eigen::Vector2d& d_alpha) {
+    SurfacePoint q = p;
+    q.alpha1 = std::max(0.0, p.alpha1 + d_alpha(0));
+    q.alpha2 = std::max(0.0, p.alpha2 + d_alpha(1));
+    const double sum = q.alpha1 + q.alpha2;
+    if (sum > 1.0) {
+      q.alpha1 /= sum;
+      q.alpha2 /= sum;
+    }
+    return q;
+  }
+
+  // Adds x's nearest facet and the facets near it to those followed.
+  void Follow(const Evaluated& x, std::vector<std::vector<std::vector<int>>>* facets) const {
+    if (x.q <= 0.0) return;
+    AddFacet(x.facet, facets);
+    for (const auto& points : x.near) AddFacet(points, facets);
   }
 
   void AddFacet(const std::vector<std::vector<int>>& points,

@@ -1,7 +1,7 @@
 #pragma once
 
 // Joint refinement of a grasp on the mesh: every contact moves at once, towards a local optimum
-// of Q, each within its face's plane and straight on across the edges it meets (TraceOnMesh).
+// of Q, each within its face or straight on across the edges it meets (TraceOnMesh).
 
 #include <functional>
 #include <limits>
@@ -17,18 +17,19 @@ namespace trigrasp {
 
 struct PolishOptions {
   Metric metric = Metric::kL1;
-  // The trust region: how far (the largest contact's move) a step may go, in units of the mesh's
-  // largest radius; it doubles after a step that gains at least half of what the linear model
-  // promised, and halves after a step that does not raise Q.
+  // The trust region: how far a step may move each contact along each of two orthonormal
+  // directions of its face's plane, in units of the mesh's largest radius. It doubles after a
+  // step that reached it and gained at least 3/4 of what the model promised, halves after one
+  // that gained less than 1/4, and after a step that did not raise Q it becomes half that step.
   double initial_radius = 0.02;
   double max_radius = 0.2;
-  // The polish stops when no step can promise a gain in Q of at least this: the trust region
-  // times the length of the ascent direction is below it.
+  // The polish stops when no step within the trust region can promise a gain in Q of at least
+  // this (the model's linear program says so), or the region has shrunk to 1e-12 of the mesh.
   double min_gain = 1e-9;
   int max_iterations = 2000;  // a safeguard; reaching it is said in the termination
-  // At most this many facets (the nearest, then those within the trust region's reach) shape
-  // the ascent direction; a local optimum of n contacts has up to 2n + 1 active facets.
-  int bundle_size = 24;
+  // At most this many facets (the nearest, then those within the trust region's reach, nearest
+  // first) make the model; a local optimum of n contacts has up to 2n + 1 active facets.
+  int bundle_size = 64;
   bool record_values = false;  // PolishResult::evaluated_q: Q of every evaluation, in order
   // What a grasp must obey besides lying on the mesh (a hand's reach, a jaw's room; the planner
   // sets it from its rules): a step to contacts it refuses is not evaluated and counts as a step
@@ -68,9 +69,15 @@ struct PolishResult {
 };
 
 // Refines `start` (n contacts on `mesh`) to a local optimum of Q under `model` and
-// options.metric. The ascent direction is the smallest vector in the convex hull of the
-// gradients of the nearly active facets (the steepest ascent of their minimum); each step is
-// tried with the exact Q and kept only when it raises Q. Deterministic (no random choices).
+// options.metric, by sequential linear programming in a trust region: Q near the grasp is the
+// least offset of the hull's facets near the nearest one (the evaluator finds them with Q, and
+// the facets met before are followed as the wrenches move), each linearised in the contacts'
+// positions (Danskin's derivative, quality_gradient.h); the step maximises the least of them
+// within the region, a linear program (GLPK). Two steps are considered: one that keeps every
+// contact in its face, where the wrenches are affine in the positions, and, when that one stops
+// a contact on an edge, one that lets contacts go on across (a contact whose step across a sharp
+// edge failed stays in that face). Each step is tried with the exact Q and kept only when it
+// raises Q. Deterministic (no random choices).
 // Throws InputError when the model, the options or a start point is invalid.
 PolishResult PolishGrasp(const TriangleMesh& mesh, const GraspModel& model,
                          const std::vector<SurfacePoint>& start, const PolishOptions& options = {});

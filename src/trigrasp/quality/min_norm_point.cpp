@@ -10,7 +10,7 @@
 namespace trigrasp {
 namespace {
 
-// The algorithm for points of Rows dimensions (6 for wrenches, Eigen::Dynamic for any).
+// The algorithm for points of Rows dimensions (6: wrenches).
 template <int Rows>
 using Points = Eigen::Matrix<double, Rows, Eigen::Dynamic>;
 template <int Rows>
@@ -204,12 +204,6 @@ Result Copy(Solution<Rows>&& s) {
 MinNormPointResult MinNormPoint(const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& P,
                                 const MinNormPointOptions& options) {
   return Copy<MinNormPointResult>(Solve<6>(P, options));
-}
-
-MinNormPointResultN MinNormPointN(const Eigen::Ref<const Eigen::MatrixXd>& P,
-                                  const MinNormPointOptions& options) {
-  if (P.rows() == 0) throw InputError("minimum-norm point of points with no coordinates");
-  return Copy<MinNormPointResultN>(Solve<Eigen::Dynamic>(P, options));
 }
 
 }  // namespace trigrasp

@@ -47,19 +47,4 @@ struct MinNormPointResult {
 MinNormPointResult MinNormPoint(const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& P,
                                 const MinNormPointOptions& options = {});
 
-// The same algorithm on points of any dimension d (P d by N, d >= 1): the direction problems of
-// PolishGrasp, whose gradients live in R^(3n), use it.
-struct MinNormPointResultN {
-  Eigen::VectorXd point;
-  double distance = 0.0;
-  double lower_bound = 0.0;
-  std::vector<int> active;
-  std::vector<double> weights;
-  bool origin_inside = false;
-  bool converged = true;
-  int iterations = 0;
-};
-MinNormPointResultN MinNormPointN(const Eigen::Ref<const Eigen::MatrixXd>& P,
-                                  const MinNormPointOptions& options = {});
-
 }  // namespace trigrasp
