@@ -156,6 +156,37 @@ TEST(PolishGrasp, ClimbsBackToAPerturbedOptimum) {
   }
 }
 
+// Hops: on a sphere's facets the ascent ends with its contacts on edges (Q jumps across them);
+// putting a contact in the face across and ascending again never lowers Q, raises it from most
+// starts, and with no hops the polish is the plain ascent bit for bit.
+TEST(PolishGrasp, HopsAcrossEdgesNeverLowerQAndOftenRaiseIt) {
+  const TriangleMesh mesh = UvSphere(16, 8);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  int raised = 0, runs = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const std::vector<SurfacePoint> start = RandomStart(mesh, seed);
+    PolishOptions o;
+    const PolishResult plain = PolishGrasp(mesh, model, start, o);
+    o.hops = 5;
+    const PolishResult hopped = PolishGrasp(mesh, model, start, o);
+    if (plain.q <= 0.0) continue;
+    ++runs;
+    EXPECT_GE(hopped.q, plain.q) << hopped.BriefReport();
+    EXPECT_EQ(hopped.q, QualityOf(mesh, model, hopped.contacts, Metric::kL1));
+    EXPECT_LE(hopped.hops, 5);
+    EXPECT_GT(hopped.evaluations, plain.evaluations);
+    ExpectValid(mesh, hopped.contacts);
+    raised += hopped.q > plain.q + 1e-6;
+    EXPECT_EQ(hopped.hops > 0, hopped.q > plain.q) << hopped.BriefReport();
+    o.hops = 0;
+    const PolishResult again = PolishGrasp(mesh, model, start, o);
+    EXPECT_EQ(again.q, plain.q);
+    EXPECT_EQ(again.evaluations, plain.evaluations);
+  }
+  EXPECT_GE(runs, 4);
+  EXPECT_GT(raised, runs / 2);
+}
+
 TEST(PolishGrasp, IsDeterministicAndTheSameOnAnyThreadCount) {
   const TriangleMesh mesh = UvSphere(16, 8);
   const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
@@ -165,6 +196,7 @@ TEST(PolishGrasp, IsDeterministicAndTheSameOnAnyThreadCount) {
   EXPECT_EQ(a.evaluations, b.evaluations);
   PlannerOptions o;
   o.polish = true;
+  o.polish_options.hops = 2;
   o.restarts = 2;
   o.seed = 3;
   o.threads = 1;

@@ -353,6 +353,16 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
                      "after each restart's walk, move all contacts together to a\n"
                      "local optimum of Q on the mesh (off: the paper's walk alone)",
                      [&o](const Args&, const std::string&) { o.polish = true; }});
+    flags.push_back({"--polish-hops",
+                     "N",
+                     {"polish_options: hops"},
+                     "with the polish (implied): up to N hops after each ascent, a\n"
+                     "contact on an edge put in the face across and the ascent\n"
+                     "gone on from there, kept when Q ends higher (default 0)",
+                     [&o](const Args& a, const std::string& f) {
+                       o.polish = true;
+                       o.polish_options.hops = a.Int(f, o.polish_options.hops);
+                     }});
   }
   if (command != PlanCommand::kSmooth) {
     flags.push_back({"--curve",

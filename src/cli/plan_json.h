@@ -61,7 +61,8 @@ nlohmann::json RestartsJson(const std::vector<BasicRestartResult<Location>>& res
                               {"steps", r.polish.iterations},
                               {"accepted", r.polish.accepted},
                               {"evaluations", r.polish.evaluations},
-                              {"crossings", r.polish.crossings}};
+                              {"crossings", r.polish.crossings},
+                              {"hops", r.polish.hops}};
       if (!std::isnan(r.polish.overstated_q)) {
         out.back()["polish"]["fast_evaluator_overstated_q"] = r.polish.overstated_q;
       }

@@ -190,15 +190,67 @@ class Polisher {
   PolishResult Run(const std::vector<SurfacePoint>& start) {
     PolishResult out;
     values_ = options_.record_values ? &out.evaluated_q : nullptr;
+    const PolishTermination t = Ascend(start, -std::numeric_limits<double>::infinity(), &out);
+    if (t != PolishTermination::kNoGradient) Hop(&out);
+    return Finish(t, &out);
+  }
+
+  // A contact on an edge of its face is put in the face across (the same point, that face's
+  // normal: Q jumps) and the ascent goes on from there; the grasp it reaches replaces the one
+  // before when its Q is higher. Each contact on an edge, each such edge, in turn; after a move
+  // the search starts again, at most options_.hops times. A hop whose start the model cannot take
+  // above the current Q within the largest trust region is given up after its first model.
+  void Hop(PolishResult* out) {
+    const auto& adjacent = mesh_.neighbours();
+    for (int round = 0; round < options_.hops; ++round) {
+      bool moved = false;
+      for (std::size_t i = 0; i < out->contacts.size() && !moved; ++i) {
+        const SurfacePoint p = out->contacts[i];
+        // Local edge e joins local vertices e and e + 1: on edge 0 alpha2 = 0, on edge 1
+        // alpha1 + alpha2 = 1, on edge 2 alpha1 = 0.
+        const double on[3] = {p.alpha2, 1.0 - p.alpha1 - p.alpha2, p.alpha1};
+        for (int e = 0; e < 3 && !moved; ++e) {
+          const int across = adjacent(p.face, e);
+          if (on[e] > 1e-9 || across == kNoFace) continue;
+          std::vector<SurfacePoint> hopped = out->contacts;
+          hopped[i] = ProjectToFace(mesh_, across, p.Position(mesh_));
+          if (options_.admissible && !options_.admissible(hopped)) continue;
+          PolishResult sub;
+          Ascend(hopped, out->q + options_.min_gain, &sub);
+          out->evaluations += sub.evaluations;
+          out->iterations += sub.iterations;
+          if (!(sub.q > out->q + options_.min_gain)) continue;
+          out->accepted += sub.accepted;
+          out->crossings += sub.crossings + 1;
+          out->boundary_stops += sub.boundary_stops;
+          out->contacts = sub.contacts;
+          out->q = sub.q;
+          ++out->hops;
+          moved = true;
+        }
+      }
+      if (!moved) return;
+    }
+  }
+
+  // The ascent from `start`, into *out (its contacts and Q only ever rise). target: when the
+  // model at the start cannot promise to pass it within the largest trust region, the ascent
+  // ends there (a hop that cannot pay).
+  PolishTermination Ascend(const std::vector<SurfacePoint>& start, double target,
+                           PolishResult* result) {
+    PolishResult& out = *result;
     const double size = mesh_.max_radius() > 0.0 ? mesh_.max_radius() : 1.0;
     double radius = options_.initial_radius * size;
     Evaluated x = Evaluate(start, &out.evaluations);
     out.contacts = start;
     out.start_q = out.q = x.q;
-    if (!x.has_gradient) return Finish(PolishTermination::kNoGradient, &out);
+    if (!x.has_gradient) return PolishTermination::kNoGradient;
     // In force closure, again with the facets near the nearest one (how near depends on the
     // nearest one's gradient).
-    if (x.q > 0.0) x = Evaluate(start, &out.evaluations, Reach(x, radius));
+    if (x.q > 0.0) {
+      x = Evaluate(start, &out.evaluations,
+                   Reach(x, target > x.q ? options_.max_radius * size : radius));
+    }
     const int n = static_cast<int>(start.size());
     // The facets met so far (the nearest and its neighbours at each grasp kept), followed at the
     // current grasp; those within reach make the step's model.
@@ -253,7 +305,12 @@ class Polisher {
       if (confined.predicted >= options_.min_gain) order.push_back(&confined);
       // A smaller region cannot promise more (its steps are steps of this one).
       if (order.empty() || !(order.front()->predicted >= options_.min_gain)) {
-        return Finish(PolishTermination::kConverged, &out);
+        return PolishTermination::kConverged;
+      }
+      if (out.iterations == 1 && target > x.q) {
+        const Step widest =
+            SolveStep(x, model, options_.max_radius * size, std::vector<bool>(n, false));
+        if (!(x.q + widest.predicted > target)) return PolishTermination::kConverged;
       }
       const Step* taken = nullptr;
       int crossings = 0;
@@ -308,14 +365,14 @@ class Polisher {
         x = std::move(y);
         out.contacts = x.contacts;
         out.q = x.q;
-        if (!x.has_gradient) return Finish(PolishTermination::kNoGradient, &out);
+        if (!x.has_gradient) return PolishTermination::kNoGradient;
         Follow(x, &facets);
       } else {
         radius = 0.5 * std::min(radius, largest);
-        if (!(radius > 1e-12 * size)) return Finish(PolishTermination::kConverged, &out);
+        if (!(radius > 1e-12 * size)) return PolishTermination::kConverged;
       }
     }
-    return Finish(PolishTermination::kIterationLimit, &out);
+    return PolishTermination::kIterationLimit;
   }
 
   // The model of Q near x: the least of its affine functions offsets(f) + gradients[f] . d, in
@@ -495,6 +552,8 @@ bool PolishOptions::IsValid(std::string* error) const {
     why << "max_iterations must be non-negative, got " << max_iterations;
   else if (bundle_size < 1)
     why << "bundle_size must be at least 1, got " << bundle_size;
+  else if (hops < 0)
+    why << "hops must be non-negative, got " << hops;
   else
     return true;
   if (error) *error = why.str();
@@ -517,7 +576,7 @@ std::string PolishResult::BriefReport() const {
   std::ostringstream s;
   s << std::setprecision(6) << "q " << q << " from " << start_q << ", " << iterations << " steps ("
     << accepted << " accepted), " << evaluations << " evaluations, " << crossings
-    << " edge crossings, " << PolishTerminationName(termination);
+    << " edge crossings, " << hops << " hops, " << PolishTerminationName(termination);
   return s.str();
 }
 

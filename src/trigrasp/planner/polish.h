@@ -27,6 +27,9 @@ struct PolishOptions {
   // this (the model's linear program says so), or the region has shrunk to 1e-12 of the mesh.
   double min_gain = 1e-9;
   int max_iterations = 2000;  // a safeguard; reaching it is said in the termination
+  // After the ascent: at most this many hops, each a contact on an edge put in the face across
+  // and the ascent gone on from there, kept when it ends higher (0: none).
+  int hops = 0;
   // At most this many facets (the nearest, then those within the trust region's reach, nearest
   // first) make the model; a local optimum of n contacts has up to 2n + 1 active facets.
   int bundle_size = 64;
@@ -58,13 +61,14 @@ struct PolishResult {
   long evaluations = 0;             // Q evaluations, the start's included
   int crossings = 0;                // edges the contacts crossed in accepted steps
   int boundary_stops = 0;           // accepted steps in which a contact stopped on a boundary edge
+  int hops = 0;                     // hops kept (PolishOptions::hops)
   std::vector<double> evaluated_q;  // record_values: Q of each evaluation, the start's first
   // NaN, or the fast evaluator's Q of the end when the qhull reference disagreed with it (q is
   // then the reference's; see polish.cpp, Verify).
   double overstated_q = std::numeric_limits<double>::quiet_NaN();
 
   // One line: "q 0.4123 from 0.3951, 37 steps (21 accepted), 38 evaluations, 4 edge crossings,
-  // converged".
+  // 0 hops, converged".
   std::string BriefReport() const;
 };
 
