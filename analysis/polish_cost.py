@@ -1,22 +1,39 @@
 """The joint polish's cost beside the walk, side by side in one run (a benchmark, not a target).
 
-    python3 analysis/polish_cost.py [build/bin/trigrasp]
+    python3 analysis/polish_cost.py [build/bin/trigrasp] [--before OTHER_TRIGRASP] [--seeds N]
 
-Per paper mesh, 20 seeds on one thread, in Table V's setting (mu 1, m 8, torques / largest
-radius): `trigrasp plan` and `trigrasp plan --polish`; the median episode time, mean Q and mean
-evaluations of each, and the ratio of the medians. Run from the repository root.
+Per paper mesh, N seeds (default 20) on one thread, in Table V's setting (mu 1, m 8, torques /
+largest radius): `trigrasp plan`, `trigrasp plan --polish` and `trigrasp plan --polish-hops 3`
+(and, with --before, another build's `--polish`, e.g. an earlier commit's), run one after the
+other per object; the median episode time, mean Q and mean evaluations of each, and each
+variant's median time over the walker's. Run from the repository root.
 """
-import json, subprocess, statistics as st, sys
-B = sys.argv[1] if len(sys.argv) > 1 else "build/bin/trigrasp"
+import argparse, json, statistics as st, subprocess
+
+parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+parser.add_argument("trigrasp", nargs="?", default="build/bin/trigrasp")
+parser.add_argument("--before", help="another trigrasp whose --polish is measured beside")
+parser.add_argument("--seeds", type=int, default=20)
+args = parser.parse_args()
+
+variants = [("walker", args.trigrasp, []), ("polish", args.trigrasp, ["--polish"]),
+            ("polish + hops", args.trigrasp, ["--polish-hops", "3"])]
+if args.before:
+    variants.append(("polish before", args.before, ["--polish"]))
+print("| Object | " + " | ".join("%s Q | %s ms | %s evaluations" % (v, v, v) for v, _, _ in variants)
+      + " | " + " | ".join("%s / walker" % v for v, _, _ in variants[1:]) + " |")
+print("| :--- " + "| ---: " * (4 * len(variants) - 1) + "|")
 for obj in ["joystick", "c_shape", "teapot", "cube", "sphere"]:
     row = {}
-    for label, extra in (("walker", []), ("polish", ["--polish"])):
-        out = subprocess.run([B, "plan", "datasets/meshes/%s.off" % obj, "--mu", "1",
-                              "--seed", "1", "--episodes", "20", "--threads", "1"] + extra,
-                             capture_output=True, text=True, check=True).stdout
+    for label, binary, extra in variants:
+        out = subprocess.run([binary, "plan", "datasets/meshes/%s.off" % obj, "--mu", "1",
+                              "--seed", "1", "--episodes", str(args.seeds), "--threads", "1"]
+                             + extra, capture_output=True, text=True, check=True).stdout
         recs = [json.loads(l) for l in out.splitlines()]
         row[label] = (st.median(r["seconds"] for r in recs), st.mean(r["q"] for r in recs),
                       st.mean(r["evaluations"] for r in recs))
-    w, p = row["walker"], row["polish"]
-    print("%-9s walker %.1f ms q %.4f evals %.0f | polish %.1f ms q %.4f evals %.0f | %.1fx time"
-          % (obj, 1000 * w[0], w[1], w[2], 1000 * p[0], p[1], p[2], p[0] / w[0]))
+    walker = row["walker"][0]
+    print("| %s | " % obj + " | ".join("%.4f | %.1f | %.0f" % (row[v][1], 1000 * row[v][0], row[v][2])
+                                      for v, _, _ in variants)
+          + " | " + " | ".join("%.1fx" % (row[v][0] / walker) for v, _, _ in variants[1:]) + " |",
+          flush=True)

@@ -15,6 +15,8 @@ Per object, over the same episodes (seeds S..S+M-1):
   record carries the walker's q of the same seed, which must equal the cached walker episode (the
   pairing is checked, not assumed);
 - walker + polish: `trigrasp plan --polish`, the same seeds (so the same restart starts and walks);
+- walker + polish + hops: `trigrasp plan --polish-hops HOPS`, the same seeds, each ascent followed
+  by up to HOPS hops (a contact on an edge put in the face across, the ascent gone on);
 - sampler: `trigrasp sample --evaluations E`, E the walker's mean evaluation count on the object
   over these episodes.
 Mean and sample standard deviation of Q and of the time per episode; the paired difference walker
@@ -47,6 +49,8 @@ SMOOTH_GRADIENT = "analytic"
 QUICK_MAX_ITER = 20
 # Two Q values closer than this count as level in the paired comparison.
 TIE = 1e-9
+# The polish's hops in the walker + polish + hops column (and in best_known).
+HOPS = 3
 
 
 def extra_options(parser):
@@ -130,6 +134,15 @@ def gap(mean_q, best):
     return 100.0 * (best - mean_q) / best if best else float("nan")
 
 
+def paired(mine, theirs):
+    """Mean and std of the paired differences, and the ahead / level / behind shares."""
+    d = [a - b for a, b in zip(mine, theirs)]
+    return {"mean": pl.mean(d), "std": pl.std(d),
+            "ahead": sum(1 for x in d if x > TIE) / len(d),
+            "level": sum(1 for x in d if abs(x) <= TIE) / len(d),
+            "behind": sum(1 for x in d if x < -TIE) / len(d)}
+
+
 def rows(args):
     count = episode_count(args)
     known = best_known(args)
@@ -142,6 +155,9 @@ def rows(args):
         # The walker + polish: the same seeds, hence the same restart starts and walks.
         polished = pl.episodes(args, "plan", pl.main_settings(args, obj, polish=True), count,
                                label="table5 walker + polish %s" % obj)
+        hopped = pl.episodes(args, "plan",
+                             pl.main_settings(args, obj, polish=True, polish_hops=HOPS), count,
+                             label="table5 walker + polish + hops %s" % obj)
         for w, s in zip(walker, smooth):
             if int(w["seed"]) != int(s["seed"]) or abs(w["q"] - s["walker"]["q"]) > 1e-12:
                 common.fail("%s seed %s: the smooth run's walker has q %r, the cached walker %r: "
@@ -154,6 +170,9 @@ def rows(args):
             label="table5 sampler %s" % obj)
         wq = [r["q"] for r in walker]
         pq = [r["q"] for r in polished]
+        hq = [r["q"] for r in hopped]
+        hops = paired(hq, [r["q"] for r in smooth])
+        hops_mesh = paired(hq, [r.get("q_mesh", float("nan")) for r in smooth])
         pdiff = [a - b for a, b in zip(pq, [r["q"] for r in smooth])]
         pdiff_mesh = [a - b for a, b in zip(pq, [r.get("q_mesh", float("nan")) for r in smooth])]
         sq = [r["q"] for r in smooth]
@@ -181,6 +200,12 @@ def rows(args):
             "polish_ahead": sum(1 for d in pdiff if d > TIE) / count,
             "polish_level": sum(1 for d in pdiff if abs(d) <= TIE) / count,
             "polish_behind": sum(1 for d in pdiff if d < -TIE) / count,
+            "hops_mean_q": pl.mean(hq), "hops_std_q": pl.std(hq),
+            "hops_mean_s": pl.mean(r["seconds"] for r in hopped),
+            "hops_mean_evaluations": pl.mean(r["evaluations"] for r in hopped),
+            "hops_diff_mean_q": hops["mean"], "hops_diff_std_q": hops["std"],
+            "hops_ahead": hops["ahead"], "hops_level": hops["level"],
+            "hops_behind": hops["behind"], "hops_diff_mesh_mean_q": hops_mesh["mean"],
             "smooth_mean_q": pl.mean(sq), "smooth_std_q": pl.std(sq),
             "smooth_mean_q_mesh": pl.mean(sm), "smooth_std_q_mesh": pl.std(sm),
             "diff_mesh_mean_q": pl.mean(diff_mesh), "diff_mesh_std_q": pl.std(diff_mesh),
@@ -205,13 +230,23 @@ def rows(args):
             "walker_behind": sum(1 for d in diff if d < -TIE) / count,
             "max_projection_distance": max(r.get("max_projection_distance", 0.0) for r in smooth),
         })
-        best = known[obj]["q"] if known and obj in known else float("nan")
-        best = max(best, max(pq), max(sq)) if known else best
+        # The best known Q on any surface (the smooth baseline's patches included), and on the
+        # mesh, the surface the walker plans on (the best polished grasp, or the best smooth grasp
+        # moved onto the mesh): the mesh methods' gap to the second is their optimiser's; the
+        # difference of the two is the cost of the discretisation.
+        entry = known.get(obj, {}) if known else {}
+        best = max([entry.get("q", float("nan"))] + pq + hq + sq) if known else float("nan")
+        best_mesh = (max([entry.get("mesh_q", entry.get("q", float("nan")))] + pq + hq + wq
+                         + [x for x in sm if x == x]) if known else float("nan"))
         row = out[-1]
         row["best_known_q"] = best
-        for method in ("walker", "polish", "smooth", "sampler"):
+        row["best_known_mesh_q"] = best_mesh
+        for method in ("walker", "polish", "hops", "smooth", "sampler"):
             row[method + "_gap"] = gap(row[method + "_mean_q"], best)
         row["smooth_mesh_gap"] = gap(row["smooth_mean_q_mesh"], best)
+        for method in ("walker", "polish", "hops", "sampler"):
+            row[method + "_mesh_gap"] = gap(row[method + "_mean_q"], best_mesh)
+        row["smooth_mesh_mesh_gap"] = gap(row["smooth_mean_q_mesh"], best_mesh)
     return out
 
 
@@ -225,7 +260,23 @@ HEADER = ["object", "episodes", "walker_mean_q", "walker_std_q", "walker_mean_s"
           "smooth_iteration_limit", "smooth_failed", "sampler_evaluations", "sampler_mean_q",
           "sampler_std_q", "sampler_mean_s", "sampler_std_s", "diff_mean_q", "diff_std_q",
           "walker_ahead", "level", "walker_behind", "max_projection_distance", "best_known_q",
-          "walker_gap", "polish_gap", "smooth_gap", "smooth_mesh_gap", "sampler_gap"]
+          "walker_gap", "polish_gap", "smooth_gap", "smooth_mesh_gap", "sampler_gap",
+          "hops_mean_q", "hops_std_q", "hops_mean_s", "hops_mean_evaluations", "hops_diff_mean_q",
+          "hops_diff_std_q", "hops_ahead", "hops_level", "hops_behind", "hops_diff_mesh_mean_q",
+          "hops_gap", "best_known_mesh_q", "walker_mesh_gap", "polish_mesh_gap", "hops_mesh_gap",
+          "smooth_mesh_mesh_gap", "sampler_mesh_gap"]
+
+
+def polish_summary(table, method):
+    """Where a polish variant is level with or above the smooth baseline (and its grasps on the
+    mesh), in words, and its mean cost in walker episodes."""
+    names = lambda rows: ", ".join(common.DISPLAY_NAMES[r["object"]] for r in rows) or "none"
+    level = [r for r in table if r[method + "_diff_mean_q"] >= -TIE]
+    mesh = [r for r in table if r[method + "_diff_mesh_mean_q"] >= -TIE]
+    cost = pl.mean(r[method + "_mean_s"] / r["walker_mean_s"] for r in table
+                   if r["walker_mean_s"] > 0)
+    return {"level": "%d of %d objects (%s)" % (len(level), len(table), names(level)),
+            "mesh": "%d of %d (%s)" % (len(mesh), len(table), names(mesh)), "cost": cost}
 
 
 def finding(table):
@@ -239,15 +290,15 @@ def finding(table):
     ahead_mesh = [r for r in table if r["diff_mesh_mean_q"] > TIE]
     over_sampler = sum(1 for r in table if r["walker_mean_q"] > r["sampler_mean_q"])
     speed = pl.mean(r["smooth_mean_s"] / r["walker_mean_s"] for r in table if r["walker_mean_s"] > 0)
-    polish_ahead = [r for r in table if r["polish_diff_mean_q"] >= -TIE]
-    polish_mesh = [r for r in table if r["polish_diff_mesh_mean_q"] >= -TIE]
-    polish_cost = pl.mean(r["polish_mean_s"] / r["walker_mean_s"] for r in table
-                          if r["walker_mean_s"] > 0)
+    polish = polish_summary(table, "polish")
+    hops = polish_summary(table, "hops")
     return ("With the joint polish (`--polish`), the walker's mean Q is level with or above the "
-            "smooth baseline's on %d of %d objects (%s) and above the smooth grasps moved onto the "
-            "mesh on %d of %d; its episodes take %.1f times the walk alone. "
-            % (len(polish_ahead), len(table), names(polish_ahead), len(polish_mesh), len(table),
-               polish_cost) +"From the same starting grasps, the triangle walker ends with a higher mean Q than the "
+            "smooth baseline's on %s and above the smooth grasps moved onto the mesh on %s; its "
+            "episodes take %.1f times the walk alone. With %d hops (`--polish-hops %d`): level "
+            "with or above the smooth baseline on %s, above the smooth grasps on the mesh on %s, "
+            "%.1f times the walk. "
+            % (polish["level"], polish["mesh"], polish["cost"], HOPS, HOPS, hops["level"],
+               hops["mesh"], hops["cost"]) +"From the same starting grasps, the triangle walker ends with a higher mean Q than the "
             "patch-restricted smooth optimiser on %d of %d objects (%s; behind on %s) and is ahead "
             "in %d of %d paired episodes (behind in %d); with the smooth grasps moved onto the mesh "
             "the walker's mean is higher on %d of %d objects; it beats the random sampler at equal "
@@ -258,21 +309,38 @@ def finding(table):
 
 
 def gap_table(table):
-    """Every method's mean gap to the best known Q (best_known.md), in % of it."""
+    """Every method's mean gap to the best known Q (best_known.md), in % of it: on the mesh, the
+    walker's surface, and on any surface."""
     if all(r["best_known_q"] != r["best_known_q"] for r in table):
         return ("\n*No best known Q (`./reproduce best_known` writes paper_figures/"
                 "best_known.json).*\n")
-    rows_md = [[common.DISPLAY_NAMES[r["object"]], common.fmt(r["best_known_q"])]
-               + ["%.1f%%" % r[m + "_gap"] for m in ("walker", "polish", "smooth", "smooth_mesh",
-                                                     "sampler")] for r in table]
     mean = lambda key: pl.mean(r[key] for r in table)
-    rows_md.append(["Mean", ""] + ["%.1f%%" % mean(m + "_gap") for m in (
-        "walker", "polish", "smooth", "smooth_mesh", "sampler")])
-    return ("\n## Gap to the best known Q\n\nMean Q below the best known Q of the object (the "
-            "best of 1000 polished restarts and the smooth baseline, best_known.md; an upper "
-            "reference, not the proven optimum), in % of it.\n\n"
-            + common.markdown_table(["Object", "Best known Q", "Walker", "Walker + polish",
-                                     "Smooth", "Smooth on mesh", "Sampler"], rows_md) + "\n")
+    mesh_methods = ("walker", "polish", "hops", "smooth_mesh", "sampler")
+    rows_mesh = [[common.DISPLAY_NAMES[r["object"]], common.fmt(r["best_known_mesh_q"])]
+                 + ["%.1f%%" % r[m + "_mesh_gap"] for m in mesh_methods] for r in table]
+    rows_mesh.append(["Mean", ""] + ["%.1f%%" % mean(m + "_mesh_gap") for m in mesh_methods])
+    all_methods = ("walker", "polish", "hops", "smooth", "smooth_mesh", "sampler")
+    rows_all = [[common.DISPLAY_NAMES[r["object"]], common.fmt(r["best_known_q"]),
+                 "%.1f%%" % gap(r["best_known_mesh_q"], r["best_known_q"])]
+                + ["%.1f%%" % r[m + "_gap"] for m in all_methods] for r in table]
+    rows_all.append(["Mean", "", "%.1f%%" % pl.mean(gap(r["best_known_mesh_q"], r["best_known_q"])
+                                                   for r in table)]
+                    + ["%.1f%%" % mean(m + "_gap") for m in all_methods])
+    return ("\n## Gap to the best known Q\n\nMean Q below the best known Q of the object, in % of "
+            "it. The best known Q is an upper reference, not the proven optimum: the best of 1000 "
+            "polished restarts with hops and the smooth baseline's episodes (best_known.md), or "
+            "of this table's episodes when higher.\n\n"
+            "On the mesh, the surface the walker plans on (the best grasp of the mesh found, the "
+            "smooth baseline's moved onto the mesh among them): the optimisers' own gap.\n\n"
+            + common.markdown_table(["Object", "Best known Q on the mesh", "Walker",
+                                     "Walker + polish", "Walker + polish + hops",
+                                     "Smooth on mesh", "Sampler"], rows_mesh)
+            + "\n\nOn any surface (the smooth baseline's analytic patches included, whose Q on "
+            "the curved objects no grasp of the mesh reaches; \"discretisation\" is the best "
+            "known Q on the mesh below it):\n\n"
+            + common.markdown_table(["Object", "Best known Q", "Discretisation", "Walker",
+                                     "Walker + polish", "Walker + polish + hops", "Smooth",
+                                     "Smooth on mesh", "Sampler"], rows_all) + "\n")
 
 
 def write(args):
@@ -289,6 +357,9 @@ def write(args):
             "%s ± %s" % (common.fmt(r["polish_mean_q"]), common.fmt(r["polish_std_q"])),
             "%+.4f (%s / %s / %s)" % (r["polish_diff_mean_q"], common.pct(r["polish_ahead"]),
                                       common.pct(r["polish_level"]), common.pct(r["polish_behind"])),
+            "%s ± %s" % (common.fmt(r["hops_mean_q"]), common.fmt(r["hops_std_q"])),
+            "%+.4f (%s / %s / %s)" % (r["hops_diff_mean_q"], common.pct(r["hops_ahead"]),
+                                      common.pct(r["hops_level"]), common.pct(r["hops_behind"])),
             "%s ± %s" % (common.fmt(r["smooth_mean_q"]), common.fmt(r["smooth_std_q"])),
             "%s ± %s" % (common.fmt(r["smooth_mean_q_mesh"]), common.fmt(r["smooth_std_q_mesh"])),
             "%s ± %s" % (common.fmt(r["sampler_mean_q"]), common.fmt(r["sampler_std_q"])),
@@ -301,6 +372,7 @@ def write(args):
             "%.3f ± %.3f" % (r["walker_mean_s"], r["walker_std_s"]) if count > 1
             else "%.3f" % r["walker_mean_s"],
             "%.3f" % r["polish_mean_s"],
+            "%.3f" % r["hops_mean_s"],
             "%.3f ± %.3f" % (r["smooth_mean_s"], r["smooth_std_s"]) if count > 1
             else "%.3f" % r["smooth_mean_s"],
             "%.3f ± %.3f" % (r["sampler_mean_s"], r["sampler_std_s"]) if count > 1
@@ -315,7 +387,10 @@ def write(args):
           "(L1 Ferrari-Canny) and of the time per episode in seconds. Walker: the triangle walker "
           "(Table II's setting and episodes). Walker + polish: the same episodes with `--polish`, "
           "every restart's walk followed by a joint refinement of all contacts on the mesh; "
-          "polish - smooth is its paired difference with the smooth baseline. Smooth: `trigrasp smooth`, each of the R restarts "
+          "polish - smooth is its paired difference with the smooth baseline. Walker + polish + "
+          "hops: the same with `--polish-hops %d`, each ascent followed by up to %d hops (a "
+          "contact on an edge put in the face across and the ascent gone on, kept when Q ends "
+          "higher). Smooth: `trigrasp smooth`, each of the R restarts "
           "started from the walker's restart start of the same seed, every contact projected "
           "onto the analytic patch of its face and held on it while Ipopt (L-BFGS, %s gradients "
           "of the exact Q, at most %d iterations per restart) maximises Q; best of the R restarts. Smooth Q is Q on the analytic patches; \"on mesh\" "
@@ -332,13 +407,15 @@ def write(args):
           "/ hit the iteration limit.\n"
           % (count, args.seed, args.seed + count - 1,
              "" if count >= 100 else "; fewer than the 100 of Tables II-IV to keep the smooth "
-             "baseline's run to minutes on two cores",
+             "baseline's run to minutes on two cores", HOPS, HOPS,
              "Danskin's (analytic)" if args.smooth_gradient == "analytic"
              else "central finite-difference", smooth_settings(args, "joystick")["max_iter"], TIE),
           common.markdown_table(
               ["Object", "Walker Q", "Walker + polish Q", "Polish - smooth (ahead/level/behind)",
+               "Walker + polish + hops Q", "Hops - smooth (ahead/level/behind)",
                "Smooth Q", "Smooth Q on mesh", "Sampler Q", "Walker - smooth",
-               "Ahead/level/behind", "Walker - smooth on mesh", "Walker s", "Walker + polish s", "Smooth s", "Sampler s", "Evaluations", "Ipopt conv/stall/limit"],
+               "Ahead/level/behind", "Walker - smooth on mesh", "Walker s", "Walker + polish s",
+               "Walker + polish + hops s", "Smooth s", "Sampler s", "Evaluations", "Ipopt conv/stall/limit"],
               md_rows),
           "\n" + finding(table) + "\n",
           gap_table(table),
