@@ -97,7 +97,7 @@ TEST(PolishGrasp, NeverLowersQOnThePaperAndRealMeshes) {
   for (const char* name : {"elephant", "anchor", "couplingdown"}) {
     files.push_back(demo + "/data/meshes/" + name + ".off");
   }
-  int restarts = 0, raised = 0;
+  int restarts = 0, raised = 0, crossings = 0;
   for (const std::string& file : files) {
     SCOPED_TRACE(file);
     const TriangleMesh mesh = LoadMesh(file);
@@ -114,6 +114,7 @@ TEST(PolishGrasp, NeverLowersQOnThePaperAndRealMeshes) {
         ++restarts;
         EXPECT_GE(r.q, r.walk_q) << "seed " << seed;
         raised += r.q > r.walk_q + 1e-6;
+        crossings += r.polish.crossings;
         ExpectValid(mesh, r.contacts);
         EXPECT_EQ(r.q, QualityOf(mesh, model, r.contacts, Metric::kL1)) << "seed " << seed;
       }
@@ -124,6 +125,7 @@ TEST(PolishGrasp, NeverLowersQOnThePaperAndRealMeshes) {
   }
   std::filesystem::remove_all(demo);
   EXPECT_GT(raised, restarts / 2);
+  EXPECT_GT(crossings, 0);  // steps across edges were taken, not only steps within faces
 }
 
 // A polished walker optimum on a sphere, perturbed: the polish climbs back to it. The optimum
