@@ -11,6 +11,7 @@
 #include <limits>
 #include <vector>
 
+#include "combinations.h"
 #include "trigrasp/error.h"
 #include "trigrasp/grasp/contact_wrenches.h"
 #include "trigrasp/mesh/triangle_mesh.h"
@@ -434,36 +435,27 @@ struct BruteFacet {
 std::vector<BruteFacet> AllFacets(const Wrenches& W) {
   const int n = static_cast<int>(W.cols());
   std::vector<BruteFacet> facets;
-  std::vector<int> pick(6);
-  std::function<void(int, int)> choose = [&](int from, int depth) {
-    if (depth == 6) {
-      Eigen::Matrix<double, 5, 6> D;
-      for (int j = 1; j < 6; ++j) D.row(j - 1) = (W.col(pick[j]) - W.col(pick[0])).transpose();
-      const Eigen::FullPivLU<Eigen::Matrix<double, 5, 6>> lu(D);
-      if (lu.rank() < 5) return;
-      Wrench u = lu.kernel().col(0).normalized();
-      double b = u.dot(W.col(pick[0]));
-      if (b < 0) u = -u, b = -b;
-      const double top = (u.transpose() * W).maxCoeff();
-      if (top > b + 1e-9) return;  // points beyond: not a supporting hyperplane
-      for (const auto& f : facets) {
-        if (f.normal.dot(u) > 1.0 - 1e-9) return;
-      }
-      std::vector<int> on;
-      for (int k = 0; k < n; ++k) {
-        if (u.dot(W.col(k)) >= b - 1e-9) on.push_back(k);
-      }
-      Eigen::Matrix<double, 6, Eigen::Dynamic> P(6, on.size());
-      for (std::size_t j = 0; j < on.size(); ++j) P.col(j) = W.col(on[j]);
-      facets.push_back({u, b, MinNormPoint(P).distance});
-      return;
+  testing_combinations::ForEachSubset(n, 6, [&](const std::vector<int>& pick) {
+    Eigen::Matrix<double, 5, 6> D;
+    for (int j = 1; j < 6; ++j) D.row(j - 1) = (W.col(pick[j]) - W.col(pick[0])).transpose();
+    const Eigen::FullPivLU<Eigen::Matrix<double, 5, 6>> lu(D);
+    if (lu.rank() < 5) return;
+    Wrench u = lu.kernel().col(0).normalized();
+    double b = u.dot(W.col(pick[0]));
+    if (b < 0) u = -u, b = -b;
+    const double top = (u.transpose() * W).maxCoeff();
+    if (top > b + 1e-9) return;  // points beyond: not a supporting hyperplane
+    for (const auto& f : facets) {
+      if (f.normal.dot(u) > 1.0 - 1e-9) return;
     }
-    for (int i = from; i < n; ++i) {
-      pick[depth] = i;
-      choose(i + 1, depth + 1);
+    std::vector<int> on;
+    for (int k = 0; k < n; ++k) {
+      if (u.dot(W.col(k)) >= b - 1e-9) on.push_back(k);
     }
-  };
-  choose(0, 0);
+    Eigen::Matrix<double, 6, Eigen::Dynamic> P(6, on.size());
+    for (std::size_t j = 0; j < on.size(); ++j) P.col(j) = W.col(on[j]);
+    facets.push_back({u, b, MinNormPoint(P).distance});
+  });
   return facets;
 }
 

@@ -7,11 +7,12 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <random>
 #include <thread>
 #include <vector>
+
+#include "combinations.h"
 
 namespace trigrasp::internal {
 namespace {
@@ -50,30 +51,21 @@ double VertexEnumeration(const Eigen::MatrixXd& G, const Eigen::VectorXd& c,
   }
   const int total = static_cast<int>(rows.size());
   double best = -std::numeric_limits<double>::infinity();
-  std::vector<int> pick(m + 1);
-  std::function<void(int, int)> choose = [&](int from, int depth) {
-    if (depth == m + 1) {
-      Eigen::MatrixXd M(m + 1, m + 1);
-      Eigen::VectorXd y(m + 1);
-      for (int i = 0; i <= m; ++i) {
-        M.row(i) = rows[pick[i]].transpose();
-        y(i) = rhs[pick[i]];
-      }
-      const Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
-      if (!lu.isInvertible()) return;
-      const Eigen::VectorXd x = lu.solve(y);
-      for (int i = 0; i < total; ++i) {
-        if (rows[i].dot(x) > rhs[i] + tolerance) return;
-      }
-      best = std::max(best, x(m));
-      return;
+  testing_combinations::ForEachSubset(total, m + 1, [&](const std::vector<int>& pick) {
+    Eigen::MatrixXd M(m + 1, m + 1);
+    Eigen::VectorXd y(m + 1);
+    for (int i = 0; i <= m; ++i) {
+      M.row(i) = rows[pick[i]].transpose();
+      y(i) = rhs[pick[i]];
     }
-    for (int i = from; i < total; ++i) {
-      pick[depth] = i;
-      choose(i + 1, depth + 1);
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(M);
+    if (!lu.isInvertible()) return;
+    const Eigen::VectorXd x = lu.solve(y);
+    for (int i = 0; i < total; ++i) {
+      if (rows[i].dot(x) > rhs[i] + tolerance) return;
     }
-  };
-  choose(0, 0);
+    best = std::max(best, x(m));
+  });
   return best;
 }
 
