@@ -510,7 +510,7 @@ class Polisher {
   // 1e-9 of the mesh's size; when that disagrees with its Q, the qhull reference (kL1) decides,
   // and an end that the reference puts below the start gives way to the start.
   void Verify(PolishResult* out) const {
-    if (out->accepted == 0) return;
+    if (out->accepted == 0 && out->hops == 0) return;  // the start, evaluated as given
     const int n = static_cast<int>(out->contacts.size());
     std::vector<Contact> contacts(n), moved(n);
     const double size = mesh_.max_radius() > 0.0 ? mesh_.max_radius() : 1.0;

@@ -26,7 +26,9 @@ struct PolishOptions {
   // The polish stops when no step within the trust region can promise a gain in Q of at least
   // this (the model's linear program says so), or the region has shrunk to 1e-12 of the mesh.
   double min_gain = 1e-9;
-  int max_iterations = 2000;  // a safeguard; reaching it is said in the termination
+  // A safeguard on each ascent (the first, and each hop's); the first's reaching it is said in
+  // the termination.
+  int max_iterations = 2000;
   // After the ascent: at most this many hops, each a contact on an edge put in the face across
   // and the ascent gone on from there, kept when it ends higher (0: none).
   int hops = 0;
