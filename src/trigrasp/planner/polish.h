@@ -61,7 +61,7 @@ struct PolishResult {
   int iterations = 0;               // steps tried
   int accepted = 0;                 // of which raised Q
   long evaluations = 0;             // Q evaluations, the start's included
-  int crossings = 0;                // edges the contacts crossed in accepted steps
+  int crossings = 0;                // edges the contacts crossed in accepted steps (a hop: one)
   int boundary_stops = 0;           // accepted steps in which a contact stopped on a boundary edge
   int hops = 0;                     // hops kept (PolishOptions::hops)
   std::vector<double> evaluated_q;  // record_values: Q of each evaluation, the start's first
@@ -83,7 +83,9 @@ struct PolishResult {
 // contact in its face, where the wrenches are affine in the positions, and, when that one stops
 // a contact on an edge, one that lets contacts go on across (a contact whose step across a sharp
 // edge failed stays in that face). Each step is tried with the exact Q and kept only when it
-// raises Q. Deterministic (no random choices).
+// raises Q. Then, with options.hops, up to that many hops: a contact the ascent left on an edge
+// is put in the face across (where its normal, and so Q, jumps) and the ascent goes on from
+// there, kept when it ends higher. Deterministic (no random choices).
 // Throws InputError when the model, the options or a start point is invalid.
 PolishResult PolishGrasp(const TriangleMesh& mesh, const GraspModel& model,
                          const std::vector<SurfacePoint>& start, const PolishOptions& options = {});
