@@ -35,6 +35,16 @@ def run_cli(*args, stdin=None):
     return p.returncode, p.stdout, p.stderr
 
 
+def run_trigrasp(*args, check=True, **kwargs):
+    """The finished `trigrasp ARGS...` (a CompletedProcess, text); check: exit 0 is asserted.
+    kwargs go to subprocess.run (env=..., for example)."""
+    result = subprocess.run([cli_path(), *map(str, args)], capture_output=True, text=True,
+                            **kwargs)
+    if check:
+        assert result.returncode == 0, result.stderr
+    return result
+
+
 def cli_json(*args):
     code, out, err = run_cli(*args)
     assert code == 0, err

@@ -13,18 +13,14 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import mesh_path
+from conftest import mesh_path, run_trigrasp
 
 CLI = os.environ.get("TRIGRASP_CLI", "build/bin/trigrasp")
 OBJECTS = ["joystick", "c_shape", "teapot", "cube", "sphere"]
 
 
-def label(*args, check=True, **kwargs):
-    result = subprocess.run([CLI, "label", *map(str, args)], capture_output=True, text=True,
-                            **kwargs)
-    if check:
-        assert result.returncode == 0, result.stderr
-    return result
+def label(*args, **kwargs):
+    return run_trigrasp("label", *args, **kwargs)
 
 
 @pytest.fixture(scope="module")

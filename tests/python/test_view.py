@@ -14,7 +14,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from conftest import mesh_path
+from conftest import mesh_path, run_trigrasp as run
 
 CLI = os.environ.get("TRIGRASP_CLI", "build/bin/trigrasp")
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
@@ -22,13 +22,6 @@ WIDTH, HEIGHT = 800, 600
 # The one URL three.js holds: the XHTML namespace, an identifier passed to createElementNS, never
 # fetched (the network log below shows that nothing is).
 NAMESPACE = "http://www.w3.org/1999/xhtml"
-
-
-def run(*args, check=True):
-    result = subprocess.run([CLI, *map(str, args)], capture_output=True, text=True)
-    if check:
-        assert result.returncode == 0, result.stderr
-    return result
 
 
 @pytest.fixture(scope="module")
