@@ -231,5 +231,34 @@ TEST(PolishGrasp, RefusesBadOptionsInItsOwnWords) {
   EXPECT_THROW(PolishGrasp(mesh, model, {}, {}), InputError);
 }
 
+// Q jumps across every edge of a faceted surface (the contact's normal does), which the model,
+// made in the contacts' faces, cannot see. Where an ascent ends with a contact on such an edge,
+// a step across it fails however small it is. A failed crossing's shortfall is kept, so the
+// ascent ends there instead of halving its trust region again and again (it did, 20 to 30
+// times, before: a failed step is one that halves it). From the walker's optima on three curved
+// meshes, the ascents fail fewer than 10 steps each on average and end converged.
+TEST(PolishGrasp, EndsAtAnEdgeWhoseCrossingFailsWithoutShrinkingToNothing) {
+  const std::string meshes = std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/";
+  for (const TriangleMesh& mesh :
+       {UvSphere(24, 12), LoadMesh(meshes + "sphere.off"), LoadMesh(meshes + "teapot.off")}) {
+    const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
+    int failed = 0, runs = 0;
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      PlannerOptions po;
+      po.seed = seed;
+      po.threads = 1;
+      po.restarts = 1;
+      po.K = 20;
+      const PlanResult plan = PlanGrasp(MeshSurface(mesh), model, po);
+      const PolishResult r = PolishGrasp(mesh, model, plan.contacts);
+      EXPECT_EQ(r.termination, PolishTermination::kConverged) << r.BriefReport();
+      EXPECT_GE(r.q, plan.q);
+      failed += r.iterations - r.accepted;
+      ++runs;
+    }
+    EXPECT_LT(failed, 10 * runs) << mesh.num_faces() << " faces";
+  }
+}
+
 }  // namespace
 }  // namespace trigrasp

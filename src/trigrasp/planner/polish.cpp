@@ -23,6 +23,31 @@ namespace {
 // sharp_crossings).
 constexpr double kCosSharp = 0.86602540378443865;
 
+// What crossing the edges of its face cost a contact in free steps that failed
+// (Polisher::Ascend).
+struct EdgeCosts {
+  int face = -1;             // the face they are of; in another face nothing is known
+  bool stay = false;         // a crossing of a sharp edge failed: the contact stays in the face
+  double shortfall[3] = {};  // per local edge: how far the last failed step across it fell short
+  double move[3] = {};       // and that step's largest move
+  // What a step from face `from` whose largest move is `largest` and whose trace is t may
+  // expect to lose against its promise.
+  double Of(int from, const TraceResult& t, double largest) const {
+    if (from != face || t.crossings == 0 || t.first_edge < 0 || !(move[t.first_edge] > 0.0)) {
+      return 0.0;
+    }
+    const double s = largest / move[t.first_edge];
+    return shortfall[t.first_edge] * s * s;
+  }
+  void Failed(int from, int edge, bool sharp, double short_by, double largest) {
+    if (from != face) *this = EdgeCosts{from};
+    stay = stay || sharp;
+    if (edge < 0) return;
+    shortfall[edge] = short_by;
+    move[edge] = largest;
+  }
+};
+
 // One evaluated grasp: its Q and the gradient of the facet nearest the origin, per contact in
 // its face's plane, stacked as a 3n vector beside the stacked positions; in force closure also
 // the hull's facets near the nearest one, by their points.
@@ -256,9 +281,15 @@ class Polisher {
     // current grasp; those within reach make the step's model.
     std::vector<std::vector<std::vector<int>>> facets;
     Follow(x, &facets);
-    // A contact whose step across a sharp edge failed stays in its face from then on, as long as
-    // it is in that face (there Q jumps, and no smaller step changes that).
-    std::vector<int> stay(n, -1);
+    // What crossing an edge of its face cost each contact, as long as it is in that face. Q jumps
+    // across an edge, as the contact's normal does, and the model, made in the faces the
+    // contacts are in, does not see the jump: a free step that crossed and failed fell short of
+    // its promise, and each edge it crossed keeps that shortfall and the step's largest move.
+    // A later free step across the edge is worth its promise less the shortfall times the
+    // square of its largest move over that one (a model's error shrinks so with the step; a
+    // jump does not, and keeps such a step worth less than nothing). Across a sharp edge
+    // (> 30 degrees) a failed crossing keeps the contact in its face.
+    std::vector<EdgeCosts> costs(n);
     while (out.iterations < options_.max_iterations) {
       ++out.iterations;
       // The model: Q near x is the least offset of the facets near the nearest one, each
@@ -289,24 +320,42 @@ class Polisher {
       // which are affine in a contact's position on a face), and with the contacts free to go
       // on into the faces beyond (the trace unfolds the step across each edge met; the model
       // knows nothing of the faces beyond, so that step is tried first only when the faces'
-      // edges are what holds the first one back).
+      // edges are what holds the first one back, and it is worth what the edges it crosses
+      // have cost before).
       std::vector<bool> kept_in(n, true);
       const Step confined = SolveStep(x, model, radius, kept_in);
       bool may_leave = false;
       for (int i = 0; i < n; ++i) {
-        kept_in[i] = stay[i] == x.contacts[i].face;
+        kept_in[i] = costs[i].stay && costs[i].face == x.contacts[i].face;
         may_leave = may_leave || (!kept_in[i] && OnAnEdge(x.contacts[i], confined, i));
       }
-      const Step free = may_leave ? SolveStep(x, model, radius, kept_in) : Step{};
+      Step free;
+      std::vector<TraceResult> traces(n);
+      double worth = 0.0;  // the free step's promise less what its crossings cost before
+      if (may_leave) {
+        free = SolveStep(x, model, radius, kept_in);
+        double cost = 0.0;
+        for (int i = 0; i < n; ++i) {
+          if (kept_in[i]) {
+            traces[i].end = InFace(x.contacts[i], free.alpha.segment<2>(2 * i));
+            continue;
+          }
+          const Eigen::Vector3d di = free.d.segment<3>(3 * i);
+          traces[i] = TraceOnMesh(mesh_, x.contacts[i], di, di.norm());
+          cost = std::max(cost, costs[i].Of(x.contacts[i].face, traces[i], free.largest));
+        }
+        worth = free.predicted - cost;
+      }
       std::vector<const Step*> order;
-      if (may_leave && free.predicted > confined.predicted * (1.0 + 1e-3) + 1e-15) {
+      // The free step goes first when it promises more; when it is the only step left, it must
+      // be worth trying (a step that keeps failing at an edge ends the ascent).
+      if (may_leave && free.predicted > confined.predicted * (1.0 + 1e-3) + 1e-15 &&
+          (worth >= options_.min_gain || confined.predicted >= options_.min_gain)) {
         order.push_back(&free);
       }
       if (confined.predicted >= options_.min_gain) order.push_back(&confined);
       // A smaller region cannot promise more (its steps are steps of this one).
-      if (order.empty() || !(order.front()->predicted >= options_.min_gain)) {
-        return PolishTermination::kConverged;
-      }
+      if (order.empty()) return PolishTermination::kConverged;
       if (out.iterations == 1 && target > x.q) {
         const Step widest =
             SolveStep(x, model, options_.max_radius * size, std::vector<bool>(n, false));
@@ -322,21 +371,14 @@ class Polisher {
         crossings = 0;
         boundary = false;
         largest = std::max(largest, step->largest);
-        std::vector<bool> sharp(n, false);  // crossed an edge sharper than 30 degrees
         for (int i = 0; i < n; ++i) {
-          if (step == &confined || kept_in[i]) {
+          if (step == &confined) {
             trial[i] = InFace(x.contacts[i], step->alpha.segment<2>(2 * i));
             continue;
           }
-          const Eigen::Vector3d di = step->d.segment<3>(3 * i);
-          const TraceResult t = TraceOnMesh(mesh_, x.contacts[i], di, di.norm());
-          trial[i] = t.end;
-          crossings += t.crossings;
-          sharp[i] = t.crossings > 0 &&
-                     mesh_.face_normals()
-                             .row(t.end.face)
-                             .dot(mesh_.face_normals().row(x.contacts[i].face)) < kCosSharp;
-          boundary = boundary || t.stopped_at_boundary;
+          trial[i] = traces[i].end;
+          crossings += traces[i].crossings;
+          boundary = boundary || traces[i].stopped_at_boundary;
         }
         if (options_.admissible && !options_.admissible(trial)) continue;  // a step that failed
         // The facets near y are found with its Q, for the next step's model; a step that did not
@@ -349,7 +391,12 @@ class Polisher {
         }
         if (step != &free) continue;
         for (int i = 0; i < n; ++i) {
-          if (sharp[i]) stay[i] = x.contacts[i].face;
+          if (traces[i].crossings == 0) continue;
+          const bool sharp = mesh_.face_normals()
+                                 .row(traces[i].end.face)
+                                 .dot(mesh_.face_normals().row(x.contacts[i].face)) < kCosSharp;
+          costs[i].Failed(x.contacts[i].face, traces[i].first_edge, sharp,
+                          free.predicted - (y.q - x.q), free.largest);
         }
       }
       if (taken != nullptr) {
@@ -492,7 +539,8 @@ class Polisher {
     switch (t) {
       case PolishTermination::kConverged:
         out->message = "no step of at least " + std::to_string(options_.min_gain) +
-                       " in Q within the trust region";
+                       " in Q within the trust region (a step across an edge counted at what"
+                       " crossing it cost before)";
         break;
       case PolishTermination::kIterationLimit:
         out->message = "max_iterations = " + std::to_string(options_.max_iterations) +

@@ -46,7 +46,8 @@ struct PolishOptions {
 };
 
 enum class PolishTermination {
-  kConverged,       // no step of at least min_gain in Q exists within the trust region
+  kConverged,       // no step of at least min_gain in Q exists within the trust region (as the
+                    // model, and a failed crossing's shortfall, promise)
   kIterationLimit,  // max_iterations steps were tried
   kNoGradient,      // Q has no facet to follow (a lower-dimensional hull): the grasp stays
 };
@@ -82,11 +83,13 @@ struct PolishResult {
 // within the region, a linear program (GLPK). Two steps are considered: one that keeps every
 // contact in its face, where the wrenches are affine in the positions, and, when that one stops
 // a contact on an edge, one that lets contacts go on across (a contact whose step across a sharp
-// edge failed stays in that face). Each step is tried with the exact Q and kept only when it
-// raises Q. Then, with options.hops, up to that many hops: a contact the ascent left on an edge
-// is put in the face across (where its normal, and so Q, jumps) and the ascent goes on from
-// there, kept when it ends higher. Deterministic (no random choices).
-// Throws InputError when the model, the options or a start point is invalid.
+// edge failed stays in that face; a failed crossing's shortfall is kept, and when only a step
+// across that edge is left, it is tried only if its promise still exceeds that shortfall scaled
+// to its size). Each step is tried with the exact Q and kept only when it raises Q. Then, with
+// options.hops, up to that many hops: a contact the ascent left on an edge is put in the face
+// across (where its normal, and so Q, jumps) and the ascent goes on from there, kept when it ends
+// higher. Deterministic (no random choices). Throws InputError when the model, the options or a
+// start point is invalid.
 PolishResult PolishGrasp(const TriangleMesh& mesh, const GraspModel& model,
                          const std::vector<SurfacePoint>& start, const PolishOptions& options = {});
 
