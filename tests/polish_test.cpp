@@ -32,6 +32,17 @@ std::vector<SurfacePoint> RandomStart(const TriangleMesh& mesh, std::uint64_t se
   return start;
 }
 
+// The walker's optimum (one thread) from `seed`, with R restarts and K draws for the threshold.
+PlanResult WalkerOptimum(const TriangleMesh& mesh, const GraspModel& model, std::uint64_t seed,
+                         int restarts = 10, int K = 100) {
+  PlannerOptions po;
+  po.seed = seed;
+  po.threads = 1;
+  po.restarts = restarts;
+  po.K = K;
+  return PlanGrasp(MeshSurface(mesh), model, po);
+}
+
 void ExpectValid(const TriangleMesh& mesh, const std::vector<SurfacePoint>& contacts) {
   for (const SurfacePoint& p : contacts) {
     ASSERT_GE(p.face, 0);
@@ -137,10 +148,7 @@ TEST(PolishGrasp, ClimbsBackToAPerturbedOptimum) {
   const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
   // A walker optimum, then polished from perturbed copies of it: each ends within 1e-6 of the
   // best Q any of them reached, which none of them started at.
-  PlannerOptions po;
-  po.seed = 5;
-  po.threads = 1;
-  const PlanResult plan = PlanGrasp(MeshSurface(mesh), model, po);
+  const PlanResult plan = WalkerOptimum(mesh, model, 5);
   const PolishResult reference = PolishGrasp(mesh, model, plan.contacts);
   EXPECT_EQ(reference.termination, PolishTermination::kConverged) << reference.BriefReport();
   EXPECT_GT(reference.q, plan.q);
@@ -244,12 +252,7 @@ TEST(PolishGrasp, EndsAtAnEdgeWhoseCrossingFailsWithoutShrinkingToNothing) {
     const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
     int failed = 0, runs = 0;
     for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-      PlannerOptions po;
-      po.seed = seed;
-      po.threads = 1;
-      po.restarts = 1;
-      po.K = 20;
-      const PlanResult plan = PlanGrasp(MeshSurface(mesh), model, po);
+      const PlanResult plan = WalkerOptimum(mesh, model, seed, 1, 20);
       const PolishResult r = PolishGrasp(mesh, model, plan.contacts);
       EXPECT_EQ(r.termination, PolishTermination::kConverged) << r.BriefReport();
       EXPECT_GE(r.q, plan.q);
