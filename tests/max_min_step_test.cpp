@@ -97,6 +97,9 @@ TEST(MaxMinStep, TwoOpposedFunctionsTieAtTheirCrossing) {
   ASSERT_TRUE(s.solved);
   EXPECT_NEAR(s.value, 0.5, 1e-12);
   EXPECT_NEAR(s.a(0), 0.5, 1e-12);
+  // Both hold the optimum, with equal weights: 1/2 (1) + 1/2 (-1) = 0, as in the box's interior.
+  EXPECT_NEAR(s.lambda(0), 0.5, 1e-12);
+  EXPECT_NEAR(s.lambda(1), 0.5, 1e-12);
 }
 
 TEST(MaxMinStep, AgreesWithEveryVertexOfSmallRandomPrograms) {
@@ -135,6 +138,16 @@ TEST(MaxMinStep, AgreesWithEveryVertexOfSmallRandomPrograms) {
       EXPECT_LE(((A * s.a) - b).maxCoeff(), 1e-9 * scale) << "trial " << trial;
     }
     EXPECT_DOUBLE_EQ(s.value, (c + G.transpose() * s.a).minCoeff());
+    // The multipliers weigh the functions that hold the optimum: they sum to 1, and only a
+    // function at the least value has weight (complementary slackness).
+    ASSERT_EQ(s.lambda.size(), k);
+    EXPECT_NEAR(s.lambda.sum(), 1.0, 1e-12) << "trial " << trial;
+    for (int f = 0; f < k; ++f) {
+      EXPECT_GE(s.lambda(f), 0.0);
+      if (s.lambda(f) > 1e-9) {
+        EXPECT_NEAR(c(f) + G.col(f).dot(s.a), s.value, 1e-9 * scale) << "trial " << trial;
+      }
+    }
   }
 }
 

@@ -237,6 +237,49 @@ TEST(PolishGrasp, RefusesBadOptionsInItsOwnWords) {
     EXPECT_STREQ(e.what(), "bundle_size must be at least 1, got 0");
   }
   EXPECT_THROW(PolishGrasp(mesh, model, {}, {}), InputError);
+  o = PolishOptions{};
+  o.newton_below = -1.0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "newton_below must be finite and >= 0, got -1");
+}
+
+// Near its end an ascent of linear steps zigzags along a ridge of few facets: the linear
+// program's step goes to the trust region's corner, overshoots the ridge's curvature, fails, and
+// the region halves, over and over for the last 1e-4 of Q. The step with curvature on the active
+// set (newton_below) ends it in fewer evaluations. From the walker's optima on three meshes, 6
+// seeds each: with it, every ascent still ends converged and at or above its start, the mean Q
+// reached is not lower by 1e-4 (it was the same or higher when this was written), and the
+// evaluations are fewer by more than 10% (by 20-37%).
+TEST(PolishGrasp, CurvatureStepsEndTheAscentInFewerEvaluations) {
+  const std::string meshes = std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/";
+  for (const TriangleMesh& mesh :
+       {LoadMesh(meshes + "c_shape.off"), LoadMesh(meshes + "joystick.off"), UvSphere(24, 12)}) {
+    SCOPED_TRACE(std::to_string(mesh.num_faces()) + " faces");
+    const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
+    long linear_evaluations = 0, curved_evaluations = 0;
+    double linear_q = 0.0, curved_q = 0.0;
+    const int seeds = 6;
+    for (std::uint64_t seed = 1; seed <= seeds; ++seed) {
+      const PlanResult plan = WalkerOptimum(mesh, model, seed, 1, 20);
+      PolishOptions o;
+      const PolishResult curved = PolishGrasp(mesh, model, plan.contacts, o);
+      o.newton_below = 0.0;
+      const PolishResult linear = PolishGrasp(mesh, model, plan.contacts, o);
+      for (const PolishResult* r : {&curved, &linear}) {
+        EXPECT_EQ(r->termination, PolishTermination::kConverged) << r->BriefReport();
+        EXPECT_GE(r->q, plan.q);
+        EXPECT_EQ(r->q, QualityOf(mesh, model, r->contacts, Metric::kL1));
+        ExpectValid(mesh, r->contacts);
+      }
+      linear_evaluations += linear.evaluations;
+      curved_evaluations += curved.evaluations;
+      linear_q += linear.q;
+      curved_q += curved.q;
+    }
+    EXPECT_GT(curved_q / seeds, linear_q / seeds - 1e-4);
+    EXPECT_LT(curved_evaluations, 0.9 * linear_evaluations)
+        << curved_evaluations << " against " << linear_evaluations;
+  }
 }
 
 // Q jumps across every edge of a faceted surface (the contact's normal does), which the model,

@@ -290,6 +290,8 @@ class Polisher {
     // jump does not, and keeps such a step worth less than nothing). Across a sharp edge
     // (> 30 degrees) a failed crossing keeps the contact in its face.
     std::vector<EdgeCosts> costs(n);
+    // The curvature of Q along the ascent (Update), for the steps near its end.
+    Curvature curvature;
     while (out.iterations < options_.max_iterations) {
       ++out.iterations;
       // The model: Q near x is the least offset of the facets near the nearest one, each
@@ -297,23 +299,32 @@ class Polisher {
       Model model;
       model.gradients.push_back(x.gradient);
       model.offsets.push_back(0.0);
+      model.points.push_back(x.facet);
       const double reach = Reach(x, radius);
       if (x.q > 0.0) {
-        std::vector<std::pair<double, Eigen::VectorXd>> near;
+        struct Near {
+          double offset;
+          Eigen::VectorXd gradient;
+          std::size_t index;  // in facets, once swapped with kept
+        };
+        std::vector<Near> near;
         std::vector<std::vector<std::vector<int>>> kept;
         for (const auto& points : facets) {
           const Facet f = FacetAt(x, points);
           if (!f.valid) continue;
           kept.push_back(points);
-          if (f.offset <= x.q + reach && points != x.facet) near.emplace_back(f.offset, f.gradient);
+          if (f.offset <= x.q + reach && points != x.facet) {
+            near.push_back({f.offset, f.gradient, kept.size() - 1});
+          }
         }
         facets.swap(kept);
         std::stable_sort(near.begin(), near.end(),
-                         [](const auto& a, const auto& b) { return a.first < b.first; });
-        for (const auto& f : near) {
+                         [](const Near& a, const Near& b) { return a.offset < b.offset; });
+        for (const Near& f : near) {
           if (static_cast<int>(model.gradients.size()) >= options_.bundle_size) break;
-          model.gradients.push_back(f.second);
-          model.offsets.push_back(std::max(0.0, f.first - x.q));
+          model.gradients.push_back(f.gradient);
+          model.offsets.push_back(std::max(0.0, f.offset - x.q));
+          model.points.push_back(facets[f.index]);
         }
       }
       // Two steps of the model: with every contact kept in its face (exact in the wrenches,
@@ -323,7 +334,15 @@ class Polisher {
       // edges are what holds the first one back, and it is worth what the edges it crosses
       // have cost before).
       std::vector<bool> kept_in(n, true);
-      const Step confined = SolveStep(x, model, radius, kept_in);
+      Frame frame;
+      const Step confined = SolveStep(x, model, radius, kept_in, &frame);
+      // Near the optimum (the linear step promises less than newton_below of Q), the step with
+      // curvature on the linear step's active set goes first.
+      Step newton;
+      if (curvature.valid && x.q > 0.0 && confined.predicted > 0.0 &&
+          confined.predicted < options_.newton_below * x.q) {
+        newton = SolveNewton(frame, confined, curvature.B, radius);
+      }
       bool may_leave = false;
       for (int i = 0; i < n; ++i) {
         kept_in[i] = costs[i].stay && costs[i].face == x.contacts[i].face;
@@ -347,6 +366,7 @@ class Polisher {
         worth = free.predicted - cost;
       }
       std::vector<const Step*> order;
+      if (newton.predicted >= options_.min_gain) order.push_back(&newton);
       // The free step goes first when it promises more; when it is the only step left, it must
       // be worth trying (a step that keeps failing at an edge ends the ascent).
       if (may_leave && free.predicted > confined.predicted * (1.0 + 1e-3) + 1e-15 &&
@@ -372,7 +392,7 @@ class Polisher {
         boundary = false;
         largest = std::max(largest, step->largest);
         for (int i = 0; i < n; ++i) {
-          if (step == &confined) {
+          if (step != &free) {
             trial[i] = InFace(x.contacts[i], step->alpha.segment<2>(2 * i));
             continue;
           }
@@ -409,6 +429,7 @@ class Polisher {
         } else if (ratio < 0.25) {
           radius *= 0.5;
         }
+        Update(x, y, frame, model, *taken, &curvature);
         x = std::move(y);
         out.contacts = x.contacts;
         out.q = x.q;
@@ -429,6 +450,21 @@ class Polisher {
   struct Model {
     std::vector<Eigen::VectorXd> gradients;
     std::vector<double> offsets;
+    std::vector<std::vector<std::vector<int>>> points;  // each one's facet, by its points
+  };
+  // A step's coordinates at x: per contact two orthonormal directions of its face's plane (T, 3n
+  // by 2n), the barycentric change per coordinate (M), the rows that keep the contacts in their
+  // faces (A a <= b), and the model in these coordinates (its least function is c + G' a).
+  struct Frame {
+    Eigen::MatrixXd T, M, A, G;
+    Eigen::VectorXd b, c;
+  };
+  // Minus the Hessian of the Lagrangian (the model's functions weighted by the multipliers of
+  // the steps taken) in the frame's coordinates, a damped BFGS estimate; valid as long as every
+  // contact stays in its face.
+  struct Curvature {
+    bool valid = false;
+    Eigen::MatrixXd B;
   };
   struct Step {
     Eigen::VectorXd d;
@@ -436,6 +472,8 @@ class Polisher {
     double predicted = 0.0;
     double largest = 0.0;
     bool on_boundary = false;
+    Eigen::VectorXd a;       // in the frame's coordinates
+    Eigen::VectorXd lambda;  // the multipliers of the model's functions (sum 1)
   };
 
   // The model's best step within the trust region: every contact moves in its face's plane by
@@ -443,7 +481,7 @@ class Polisher {
   // also stays in it), and the least of the model's functions is maximised: a linear program
   // (SolveMaxMinStep, GLPK).
   Step SolveStep(const Evaluated& x, const Model& model, double radius,
-                 const std::vector<bool>& kept_in) const {
+                 const std::vector<bool>& kept_in, Frame* frame = nullptr) const {
     const int n = static_cast<int>(x.contacts.size());
     const int k = static_cast<int>(model.gradients.size());
     // Per contact the two directions of its plane, e1 along its face's first edge and e2
@@ -495,7 +533,119 @@ class Polisher {
     s.predicted = lp.solved ? lp.value : 0.0;
     s.largest = lp.a.cwiseAbs().maxCoeff();
     s.on_boundary = s.largest >= 0.999 * radius;
+    s.a = lp.a;
+    s.lambda = lp.lambda;
+    if (frame != nullptr) *frame = Frame{T, M, A, G, b, c};
     return s;
+  }
+
+  // The step with curvature on the active set of the linear step lp (within the faces): the
+  // model's functions that lp leaves least, and the rows of the faces it leaves tight, are held
+  // as equalities, and t - a' B a / 2 is maximised subject to t = c(f) + G(f) . a for each of
+  // those functions: a linear system (the optimality conditions of that quadratic program).
+  // Its multipliers must be those of a maximum (>= 0); the step is then cut back into the trust
+  // region and the faces. Not a step (predicted 0) otherwise.
+  Step SolveNewton(const Frame& fr, const Step& lp, const Eigen::MatrixXd& B, double radius) const {
+    Step s;
+    const int m = static_cast<int>(fr.G.rows());
+    const int k = static_cast<int>(fr.G.cols());
+    const Eigen::VectorXd v = fr.c + fr.G.transpose() * lp.a;
+    const double least = v.minCoeff();
+    const double tie = std::max(1e-12, 1e-9 * lp.predicted);
+    std::vector<int> active, tight;
+    for (int f = 0; f < k; ++f) {
+      if (v(f) <= least + tie || lp.lambda(f) > 1e-9) active.push_back(f);
+    }
+    const Eigen::VectorXd Aa = fr.A * lp.a;
+    for (int q = 0; q < fr.A.rows(); ++q) {
+      if (Aa(q) >= fr.b(q) - 1e-12) tight.push_back(q);
+    }
+    // Unknowns (a, t, multipliers of the functions, of the rows):
+    //   B a - G_act l + A_tight' r = 0,  sum l = 1,  t - G_act' a = c_act,  A_tight a = b_tight.
+    const int na = static_cast<int>(active.size()), nr = static_cast<int>(tight.size());
+    const int size = m + 1 + na + nr;
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(size, size);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(size);
+    K.topLeftCorner(m, m) = B;
+    rhs(m) = 1.0;
+    for (int j = 0; j < na; ++j) {
+      const int f = active[j];
+      K.block(0, m + 1 + j, m, 1) = -fr.G.col(f);
+      K(m, m + 1 + j) = 1.0;
+      K.block(m + 1 + j, 0, 1, m) = -fr.G.col(f).transpose();
+      K(m + 1 + j, m) = 1.0;
+      rhs(m + 1 + j) = fr.c(f);
+    }
+    for (int j = 0; j < nr; ++j) {
+      const int q = tight[j];
+      K.block(0, m + 1 + na + j, m, 1) = fr.A.row(q).transpose();
+      K.block(m + 1 + na + j, 0, 1, m) = fr.A.row(q);
+      rhs(m + 1 + na + j) = fr.b(q);
+    }
+    // Complete orthogonal decomposition: functions or rows held twice make K singular.
+    const Eigen::VectorXd z = K.completeOrthogonalDecomposition().solve(rhs);
+    if (!z.allFinite() || (K * z - rhs).norm() > 1e-8 * (1.0 + rhs.norm())) return s;
+    if (na > 0 && z.segment(m + 1, na).minCoeff() < -1e-9) return s;
+    Eigen::VectorXd a = z.head(m);
+    const double largest = a.cwiseAbs().maxCoeff();
+    double cut = largest > radius ? radius / largest : 1.0;
+    const Eigen::VectorXd Ab = fr.A * a;
+    for (int q = 0; q < fr.A.rows(); ++q) {
+      if (Ab(q) > 1e-12 && Ab(q) * cut > fr.b(q)) cut = std::min(cut, fr.b(q) / Ab(q));
+    }
+    a *= cut;
+    s.a = a;
+    s.d = fr.T * a;
+    s.alpha = fr.M * a;
+    s.predicted = (fr.c + fr.G.transpose() * a).minCoeff() - 0.5 * a.dot(B * a);
+    s.largest = a.cwiseAbs().maxCoeff();
+    s.on_boundary = largest > radius;
+    s.lambda = Eigen::VectorXd::Zero(k);
+    for (int j = 0; j < na; ++j) s.lambda(active[j]) = std::max(0.0, z(m + 1 + j));
+    return s;
+  }
+
+  // After the step `taken` from x to y: the damped BFGS update (Powell's) of the curvature, from
+  // the change of the Lagrangian's gradient, sum_f lambda_f G(f), with each function's facet
+  // solved again at y (FacetAt). Made afresh when a contact changed face (the coordinates are
+  // the faces'); left as it was when a facet no longer supports the hull at y.
+  void Update(const Evaluated& x, const Evaluated& y, const Frame& fr, const Model& model,
+              const Step& taken, Curvature* curvature) const {
+    const int n = static_cast<int>(x.contacts.size());
+    const int k = static_cast<int>(fr.G.cols());
+    bool same = x.q > 0.0 && y.q > 0.0 && taken.lambda.size() == k &&
+                static_cast<int>(model.points.size()) == k;
+    for (int i = 0; same && i < n; ++i) same = x.contacts[i].face == y.contacts[i].face;
+    if (!same) {
+      curvature->valid = false;
+      return;
+    }
+    const int m = static_cast<int>(fr.G.rows());
+    Eigen::VectorXd change = Eigen::VectorXd::Zero(m);  // minus the gradient's change
+    for (int f = 0; f < k; ++f) {
+      if (!(taken.lambda(f) > 1e-12)) continue;
+      const Facet at = FacetAt(y, model.points[f]);
+      if (!at.valid) return;
+      change += taken.lambda(f) * (fr.G.col(f) - fr.T.transpose() * at.gradient);
+    }
+    const Eigen::VectorXd s = fr.T.transpose() * (y.positions - x.positions);
+    const double sy = s.dot(change);
+    if (!curvature->valid) {
+      // The first estimate: the identity scaled to the curvature along the first step.
+      const double scale = sy > 0.0 ? change.squaredNorm() / sy : 0.0;
+      if (!(scale > 0.0) || !std::isfinite(scale)) return;
+      curvature->B = scale * Eigen::MatrixXd::Identity(m, m);
+      curvature->valid = true;
+    }
+    Eigen::MatrixXd& B = curvature->B;
+    const Eigen::VectorXd Bs = B * s;
+    const double sBs = s.dot(Bs);
+    if (!(sBs > 0.0)) return;
+    const double theta = sy >= 0.2 * sBs ? 1.0 : 0.8 * sBs / (sBs - sy);
+    const Eigen::VectorXd r = theta * change + (1.0 - theta) * Bs;
+    const double sr = s.dot(r);
+    if (!(sr > 0.0) || !std::isfinite(sr)) return;
+    B += r * r.transpose() / sr - Bs * Bs.transpose() / sBs;
   }
 
   // Whether the step within the faces stops contact i on an edge of its face: only then can a
@@ -596,6 +746,8 @@ bool PolishOptions::IsValid(std::string* error) const {
     why << "max_radius must be finite and >= initial_radius, got " << max_radius;
   else if (!(min_gain > 0.0) || !std::isfinite(min_gain))
     why << "min_gain must be finite and > 0, got " << min_gain;
+  else if (!(newton_below >= 0.0) || !std::isfinite(newton_below))
+    why << "newton_below must be finite and >= 0, got " << newton_below;
   else if (max_iterations < 0)
     why << "max_iterations must be non-negative, got " << max_iterations;
   else if (bundle_size < 1)

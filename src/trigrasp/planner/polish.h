@@ -26,6 +26,10 @@ struct PolishOptions {
   // The polish stops when no step within the trust region can promise a gain in Q of at least
   // this (the model's linear program says so), or the region has shrunk to 1e-12 of the mesh.
   double min_gain = 1e-9;
+  // Near the optimum, where the linear step promises less than this fraction of Q, a step with
+  // curvature goes first: on the linear step's active set, with a quasi-Newton estimate of Q's
+  // curvature along the ascent (PolishGrasp). 0: linear steps only. Finite, >= 0.
+  double newton_below = 1e-3;
   // A safeguard on each ascent (the first, and each hop's); the first's reaching it is said in
   // the termination.
   int max_iterations = 2000;
@@ -80,10 +84,14 @@ struct PolishResult {
 // least offset of the hull's facets near the nearest one (the evaluator finds them with Q, and
 // the facets met before are followed as the wrenches move), each linearised in the contacts'
 // positions (Danskin's derivative, quality_gradient.h); the step maximises the least of them
-// within the region, a linear program (GLPK). Two steps are considered: one that keeps every
-// contact in its face, where the wrenches are affine in the positions, and, when that one stops
-// a contact on an edge, one that lets contacts go on across (a contact whose step across a sharp
-// edge failed stays in that face; a failed crossing's shortfall is kept, and when only a step
+// within the region, a linear program (GLPK). Near the optimum (PolishOptions::newton_below) a
+// step with curvature goes first: the facets and the face rows that the linear step leaves active
+// are held, and a quasi-Newton model of the Lagrangian's curvature (damped BFGS, from the facets'
+// gradients solved again after each step) makes the step on them a linear system, which ends the
+// linear steps' zigzag along a ridge of few facets. Two linear steps are considered: one that keeps
+// every contact in its face, where the wrenches are affine in the positions, and, when that one
+// stops a contact on an edge, one that lets contacts go on across (a contact whose step across a
+// sharp edge failed stays in that face; a failed crossing's shortfall is kept, and when only a step
 // across that edge is left, it is tried only if its promise still exceeds that shortfall scaled
 // to its size). Each step is tried with the exact Q and kept only when it raises Q. Then, with
 // options.hops, up to that many hops: a contact the ascent left on an edge is put in the face

@@ -49,6 +49,7 @@ MaxMinStep SolveMaxMinStep(const Eigen::MatrixXd& G, const Eigen::VectorXd& c,
   (void)environment;
   MaxMinStep out;
   out.a = Eigen::VectorXd::Zero(m);
+  out.lambda = Eigen::VectorXd::Zero(k);
   // Variables a_j = s_j b_j with b_j in [lower_j / s_j, upper_j / s_j] inside [-1, 1], and
   // t = r tau, r the largest coefficient of the rows in b: every coefficient is at most 1, so
   // GLPK's tolerances are relative to the step's own size.
@@ -114,6 +115,10 @@ MaxMinStep SolveMaxMinStep(const Eigen::MatrixXd& G, const Eigen::VectorXd& c,
     for (int j = 0; j < m; ++j) {
       out.a(j) = std::clamp(s(j) * glp_get_col_prim(lp, j + 1), lower(j), upper(j));
     }
+    out.lambda.resize(k);
+    for (int f = 0; f < k; ++f) out.lambda(f) = std::max(0.0, glp_get_row_dual(lp, f + 1));
+    const double sum = out.lambda.sum();
+    if (sum > 0.0) out.lambda /= sum;
     out.solved = true;
   } else {
     out.message =

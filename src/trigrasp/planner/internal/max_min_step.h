@@ -14,6 +14,9 @@ struct MaxMinStep {
   // The model's least value at a, min_f (c(f) + G.col(f) . a), computed again from a in double
   // precision (not GLPK's objective), so a gain reported is a gain of the model.
   double value = 0.0;
+  // The functions' multipliers at the optimum (k, >= 0, summing to 1: the weights of the functions
+  // that hold the least value; GLPK's row duals); zero when not solved.
+  Eigen::VectorXd lambda;
   std::string message;
 };
 
