@@ -86,9 +86,11 @@ class Polisher {
     quality_.group_size = model.wrenches_per_contact();
   }
 
-  // Q at `contacts`; width > 0: the facets up to width beyond the nearest are found too.
+  // Q at `contacts`; width > 0: the facets up to width beyond the nearest are found too; with
+  // reach, those within Reach(e, reach(Q)) of it, which the evaluation's own gradient decides.
   Evaluated Evaluate(const std::vector<SurfacePoint>& contacts, long* evaluations,
-                     double width = 0.0) const {
+                     double width = 0.0,
+                     const std::function<double(double)>& reach = nullptr) const {
     const int n = static_cast<int>(contacts.size());
     const int m = model_.wrenches_per_contact();
     Evaluated e;
@@ -110,6 +112,9 @@ class Polisher {
     const internal::UnitScaled unit(W);
     internal::NearFacets near;
     near.max_count = kNearFacets;
+    // The search for facets near the nearest is bounded by their count (kNearFacets): every
+    // facet's offset is below the largest wrench's norm.
+    if (reach) width = 2.0 * W.colwise().norm().maxCoeff();
     near.width = std::ldexp(width, -unit.exponent());
     const QualityResult r = unit.Restore(internal::FastQualityWithFacet(
         unit.wrenches(), unit.Scale(quality_), nullptr, width > 0.0 ? &near : nullptr));
@@ -121,7 +126,10 @@ class Polisher {
     e.gradient = TangentGradient(e, g.dq_dw);
     e.facet = g.facet_points;
     e.has_gradient = true;
+    const double limit =
+        reach ? r.q + Reach(e, reach(r.q)) : std::numeric_limits<double>::infinity();
     for (std::size_t f = 1; f < near.normals.size(); ++f) {
+      if (std::ldexp(near.offsets[f], unit.exponent()) > limit) break;  // nearest first
       std::vector<std::vector<int>> points = SupportingPoints(W, near.normals[f], quality_);
       if (!points.empty()) e.near.push_back(std::move(points));
     }
@@ -266,16 +274,14 @@ class Polisher {
     PolishResult& out = *result;
     const double size = mesh_.max_radius() > 0.0 ? mesh_.max_radius() : 1.0;
     double radius = options_.initial_radius * size;
-    Evaluated x = Evaluate(start, &out.evaluations);
+    // In force closure with the facets near the nearest one: how near depends on the nearest
+    // one's gradient.
+    Evaluated x = Evaluate(start, &out.evaluations, 0.0, [&](double q) {
+      return target > q ? options_.max_radius * size : radius;
+    });
     out.contacts = start;
     out.start_q = out.q = x.q;
     if (!x.has_gradient) return PolishTermination::kNoGradient;
-    // In force closure, again with the facets near the nearest one (how near depends on the
-    // nearest one's gradient).
-    if (x.q > 0.0) {
-      x = Evaluate(start, &out.evaluations,
-                   Reach(x, target > x.q ? options_.max_radius * size : radius));
-    }
     const int n = static_cast<int>(start.size());
     // The facets met so far (the nearest and its neighbours at each grasp kept), followed at the
     // current grasp; those within reach make the step's model.
