@@ -305,7 +305,8 @@ class Polisher {
       Model model;
       model.gradients.push_back(x.gradient);
       model.offsets.push_back(0.0);
-      model.points.push_back(x.facet);
+      const bool curved = options_.newton_below > 0.0;  // the curvature needs the facets' points
+      if (curved) model.points.push_back(x.facet);
       const double reach = Reach(x, radius);
       if (x.q > 0.0) {
         struct Near {
@@ -330,7 +331,7 @@ class Polisher {
           if (static_cast<int>(model.gradients.size()) >= options_.bundle_size) break;
           model.gradients.push_back(f.gradient);
           model.offsets.push_back(std::max(0.0, f.offset - x.q));
-          model.points.push_back(facets[f.index]);
+          if (curved) model.points.push_back(facets[f.index]);
         }
       }
       // Two steps of the model: with every contact kept in its face (exact in the wrenches,
@@ -435,7 +436,7 @@ class Polisher {
         } else if (ratio < 0.25) {
           radius *= 0.5;
         }
-        Update(x, y, frame, model, *taken, &curvature);
+        if (options_.newton_below > 0.0) Update(x, y, frame, model, *taken, &curvature);
         x = std::move(y);
         out.contacts = x.contacts;
         out.q = x.q;
@@ -456,7 +457,8 @@ class Polisher {
   struct Model {
     std::vector<Eigen::VectorXd> gradients;
     std::vector<double> offsets;
-    std::vector<std::vector<std::vector<int>>> points;  // each one's facet, by its points
+    // Each one's facet, by its points (with PolishOptions::newton_below > 0).
+    std::vector<std::vector<std::vector<int>>> points;
   };
   // A step's coordinates at x: per contact two orthonormal directions of its face's plane (T, 3n
   // by 2n), the barycentric change per coordinate (M), the rows that keep the contacts in their
@@ -541,7 +543,10 @@ class Polisher {
     s.on_boundary = s.largest >= 0.999 * radius;
     s.a = lp.a;
     s.lambda = lp.lambda;
-    if (frame != nullptr) *frame = Frame{T, M, A, G, b, c};
+    if (frame != nullptr) {
+      *frame =
+          Frame{std::move(T), std::move(M), std::move(A), std::move(G), std::move(b), std::move(c)};
+    }
     return s;
   }
 
