@@ -1,12 +1,15 @@
 """The joint polish's cost beside the walk, side by side in one run (a benchmark, not a target).
 
     python3 analysis/polish_cost.py [build/bin/trigrasp] [--before OTHER_TRIGRASP] [--seeds N]
+                                    [--runs R]
 
 Per paper mesh, N seeds (default 20) on one thread, in Table V's setting (mu 1, m 8, torques /
 largest radius): `trigrasp plan`, `trigrasp plan --polish` and `trigrasp plan --polish-hops 3`
 (and, with --before, another build's `--polish`, e.g. an earlier commit's), run one after the
-other per object; the median episode time, mean Q and mean evaluations of each, and each
-variant's median time over the walker's. Run from the repository root.
+other per object, R times over (default 3; this machine's timings of one binary vary by up to 30%
+between runs); the median over the runs of each run's median episode time, the mean Q and mean
+evaluations of each (the same in every run), and each variant's time over the walker's. Run from
+the repository root.
 """
 import argparse, json, statistics as st, subprocess
 
@@ -14,6 +17,7 @@ parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 parser.add_argument("trigrasp", nargs="?", default="build/bin/trigrasp")
 parser.add_argument("--before", help="another trigrasp whose --polish is measured beside")
 parser.add_argument("--seeds", type=int, default=20)
+parser.add_argument("--runs", type=int, default=3)
 args = parser.parse_args()
 
 variants = [("walker", args.trigrasp, []), ("polish", args.trigrasp, ["--polish"]),
@@ -24,14 +28,17 @@ print("| Object | " + " | ".join("%s Q | %s ms | %s evaluations" % (v, v, v) for
       + " | " + " | ".join("%s / walker" % v for v, _, _ in variants[1:]) + " |")
 print("| :--- " + "| ---: " * (4 * len(variants) - 1) + "|")
 for obj in ["joystick", "c_shape", "teapot", "cube", "sphere"]:
+    times = {label: [] for label, _, _ in variants}
     row = {}
-    for label, binary, extra in variants:
-        out = subprocess.run([binary, "plan", "datasets/meshes/%s.off" % obj, "--mu", "1",
-                              "--seed", "1", "--episodes", str(args.seeds), "--threads", "1"]
-                             + extra, capture_output=True, text=True, check=True).stdout
-        recs = [json.loads(l) for l in out.splitlines()]
-        row[label] = (st.median(r["seconds"] for r in recs), st.mean(r["q"] for r in recs),
-                      st.mean(r["evaluations"] for r in recs))
+    for run in range(args.runs):
+        for label, binary, extra in variants:
+            out = subprocess.run([binary, "plan", "datasets/meshes/%s.off" % obj, "--mu", "1",
+                                  "--seed", "1", "--episodes", str(args.seeds), "--threads", "1"]
+                                 + extra, capture_output=True, text=True, check=True).stdout
+            recs = [json.loads(l) for l in out.splitlines()]
+            times[label].append(st.median(r["seconds"] for r in recs))
+            row[label] = (st.median(times[label]), st.mean(r["q"] for r in recs),
+                          st.mean(r["evaluations"] for r in recs))
     walker = row["walker"][0]
     print("| %s | " % obj + " | ".join("%.4f | %.1f | %.0f" % (row[v][1], 1000 * row[v][0], row[v][2])
                                       for v, _, _ in variants)
