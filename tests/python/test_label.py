@@ -60,6 +60,15 @@ def datasets_of(path):
     return out
 
 
+def layout_of(path):
+    """Every dataset of an HDF5 file by name, with its shape and type."""
+    out = {}
+    with h5py.File(path, "r") as f:
+        f.visititems(lambda name, obj: out.__setitem__(name, (obj.shape, obj.dtype.str))
+                     if isinstance(obj, h5py.Dataset) else None)
+    return out
+
+
 @pytest.fixture(scope="module")
 def whole(dataset, tmp_path_factory):
     """One run over the whole data set on one machine."""
@@ -177,8 +186,9 @@ def test_shards_partition_the_list_and_their_union_is_the_whole(dataset, whole, 
     assert [without_timing(l) for l in index_lines(out)] == \
         [without_timing(l) for l in index_lines(whole)]
     for p in (whole / "objects").iterdir():
-        # The same bytes but the timings': the same layout, every other value equal.
-        assert (out / "objects" / p.name).stat().st_size == p.stat().st_size, p.name
+        # The same layout and every value but the timings. (Not the same size: an object's index
+        # attribute is its JSON line, whose seconds take more or fewer characters.)
+        assert layout_of(out / "objects" / p.name) == layout_of(p), p.name
         assert datasets_of(out / "objects" / p.name) == datasets_of(p), p.name
 
 
