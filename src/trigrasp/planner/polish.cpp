@@ -10,6 +10,7 @@
 
 #include "trigrasp/error.h"
 #include "trigrasp/mesh/trace.h"
+#include "trigrasp/planner/internal/facet_planes.h"
 #include "trigrasp/planner/internal/max_min_step.h"
 #include "trigrasp/quality/internal/fast_evaluation.h"
 #include "trigrasp/quality/internal/validate_input.h"
@@ -91,23 +92,10 @@ class Polisher {
   Evaluated Evaluate(const std::vector<SurfacePoint>& contacts, long* evaluations,
                      double width = 0.0,
                      const std::function<double(double)>& reach = nullptr) const {
-    const int n = static_cast<int>(contacts.size());
-    const int m = model_.wrenches_per_contact();
     Evaluated e;
     e.contacts = contacts;
-    Wrenches& W = e.W;
-    W.resize(6, n * m);
-    Wrenches block;
-    std::vector<Eigen::Vector3d>& normals = e.normals;
-    normals.resize(n);
-    e.positions.resize(3 * n);
-    for (int i = 0; i < n; ++i) {
-      const Contact c = ContactAt(mesh_, contacts[i]);
-      internal::ContactWrenchesOfValidModel(c, model_, &block);
-      W.middleCols(i * m, m) = block;
-      normals[i] = c.n_out;
-      e.positions.segment<3>(3 * i) = c.p;
-    }
+    WrenchesAt(contacts, &e.W, &e.normals, &e.positions);
+    const Wrenches& W = e.W;
     // As EvaluateQuality, with the facets near the nearest one asked for.
     const internal::UnitScaled unit(W);
     internal::NearFacets near;
@@ -121,10 +109,10 @@ class Polisher {
     ++*evaluations;
     if (values_ != nullptr) values_->push_back(r.q);
     e.q = r.q;
-    const QualityGradient g = QualityGradientOf(W, r, quality_);
+    QualityGradient g = QualityGradientOf(W, r, quality_);
     if (!g.valid) return e;
     e.gradient = TangentGradient(e, g.dq_dw);
-    e.facet = g.facet_points;
+    e.facet = std::move(g.facet_points);
     e.has_gradient = true;
     const double limit =
         reach ? r.q + Reach(e, reach(r.q)) : std::numeric_limits<double>::infinity();
@@ -134,6 +122,25 @@ class Polisher {
       if (!points.empty()) e.near.push_back(std::move(points));
     }
     return e;
+  }
+
+  // The contacts' wrenches (6 by n m), and optionally their normals and stacked positions.
+  void WrenchesAt(const std::vector<SurfacePoint>& contacts, Wrenches* W,
+                  std::vector<Eigen::Vector3d>* normals = nullptr,
+                  Eigen::VectorXd* positions = nullptr) const {
+    const int n = static_cast<int>(contacts.size());
+    const int m = model_.wrenches_per_contact();
+    W->resize(6, n * m);
+    if (normals != nullptr) normals->resize(n);
+    if (positions != nullptr) positions->resize(3 * n);
+    Wrenches block;
+    for (int i = 0; i < n; ++i) {
+      const Contact c = ContactAt(mesh_, contacts[i]);
+      internal::ContactWrenchesOfValidModel(c, model_, &block);
+      W->middleCols(i * m, m) = block;
+      if (normals != nullptr) (*normals)[i] = c.n_out;
+      if (positions != nullptr) positions->segment<3>(3 * i) = c.p;
+    }
   }
 
   // dQ/dp of every contact in its face's plane, stacked.
@@ -153,54 +160,15 @@ class Polisher {
   // still supports the hull (no wrench, or Minkowski point, beyond it).
   Facet FacetAt(const Evaluated& e, const std::vector<std::vector<int>>& points) const {
     Facet f;
+    const internal::AffineFoot foot = internal::NearestOnAffineHull(e.W, points);
+    const Eigen::VectorXd& lambda = foot.weights;
     const int k = static_cast<int>(points.size());
-    Eigen::Matrix<double, 6, Eigen::Dynamic> P(6, k);
-    for (int j = 0; j < k; ++j) {
-      P.col(j).setZero();
-      for (const int c : points[j]) P.col(j) += e.W.col(c);
-    }
-    Eigen::VectorXd lambda = Eigen::VectorXd::Ones(1);
-    Wrench x = P.col(0);
-    if (k == 6) {
-      // The usual facet, six points in general position: the normal equations of the affine
-      // hull's point nearest the origin, in fixed size.
-      Eigen::Matrix<double, 6, 5> D;
-      for (int j = 1; j < 6; ++j) D.col(j - 1) = P.col(j) - P.col(0);
-      const Eigen::Matrix<double, 5, 5> DtD = D.transpose() * D;
-      const Eigen::LDLT<Eigen::Matrix<double, 5, 5>> ldlt(DtD);
-      const Eigen::Matrix<double, 5, 1> c = ldlt.solve(-D.transpose() * P.col(0));
-      const Wrench nearest = P.col(0) + D * c;
-      // Well conditioned when the solve reproduces the normal equations; else the general path.
-      if (ldlt.info() == Eigen::Success && ldlt.isPositive() && c.allFinite() &&
-          (D.transpose() * nearest).norm() <= 1e-9 * DtD.norm()) {
-        x = nearest;
-        lambda.resize(6);
-        lambda(0) = 1.0 - c.sum();
-        lambda.tail(5) = c;
-      }
-    }
-    if (k > 1 && lambda.size() == 1) {
-      const Eigen::MatrixXd D = P.rightCols(k - 1).colwise() - P.col(0);
-      const Eigen::VectorXd c = D.completeOrthogonalDecomposition().solve(-P.col(0));
-      x = P.col(0) + D * c;
-      lambda.resize(k);
-      lambda(0) = 1.0 - c.sum();
-      lambda.tail(k - 1) = c;
-    }
-    f.offset = x.norm();
+    f.offset = foot.point.norm();
     if (!(f.offset > 0.0)) return f;
-    const Wrench u = x / f.offset;
-    const Eigen::RowVectorXd s = u.transpose() * e.W;
+    const Wrench u = foot.point / f.offset;
     const double scale = e.W.colwise().norm().maxCoeff();
-    double support = 0.0;
-    if (quality_.metric == Metric::kL1) {
-      support = s.maxCoeff();
-    } else {
-      const int w = model_.wrenches_per_contact();
-      for (int i = 0; i * w < s.size(); ++i) {
-        support += s.segment(i * w, w).maxCoeff();
-      }
-    }
+    const double support =
+        internal::SupportValue(e.W, u, quality_.metric, model_.wrenches_per_contact());
     if (support > f.offset + 1e-9 * scale) return f;  // no longer a facet
     Wrenches dq_dw = Wrenches::Zero(6, e.W.cols());
     for (int j = 0; j < k; ++j) {
@@ -316,12 +284,14 @@ class Polisher {
         };
         std::vector<Near> near;
         std::vector<std::vector<std::vector<int>>> kept;
-        for (const auto& points : facets) {
-          const Facet f = FacetAt(x, points);
+        kept.reserve(facets.size());
+        for (auto& points : facets) {
+          Facet f = FacetAt(x, points);
           if (!f.valid) continue;
-          kept.push_back(points);
-          if (f.offset <= x.q + reach && points != x.facet) {
-            near.push_back({f.offset, f.gradient, kept.size() - 1});
+          const bool nearest = points == x.facet;
+          kept.push_back(std::move(points));
+          if (f.offset <= x.q + reach && !nearest) {
+            near.push_back({f.offset, std::move(f.gradient), kept.size() - 1});
           }
         }
         facets.swap(kept);

@@ -1,0 +1,69 @@
+#include "trigrasp/planner/internal/facet_planes.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <limits>
+
+namespace trigrasp::internal {
+
+AffineFoot NearestOnAffineHull(const Wrenches& W, const HullPoints& points) {
+  const int k = static_cast<int>(points.size());
+  Eigen::Matrix<double, 6, Eigen::Dynamic> P(6, k);
+  for (int j = 0; j < k; ++j) {
+    P.col(j).setZero();
+    for (const int c : points[j]) P.col(j) += W.col(c);
+  }
+  AffineFoot foot;
+  foot.point = P.col(0);
+  foot.weights.setOnes(1);
+  if (k == 6) {
+    // The usual facet, six points in general position: the normal equations of the affine hull's
+    // point nearest the origin, in fixed size.
+    Eigen::Matrix<double, 6, 5> D;
+    for (int j = 1; j < 6; ++j) D.col(j - 1) = P.col(j) - P.col(0);
+    const Eigen::Matrix<double, 5, 5> DtD = D.transpose() * D;
+    const Eigen::LDLT<Eigen::Matrix<double, 5, 5>> ldlt(DtD);
+    const Eigen::Matrix<double, 5, 1> c = ldlt.solve(-D.transpose() * P.col(0));
+    const Wrench nearest = P.col(0) + D * c;
+    // Well conditioned when the solve reproduces the normal equations; else the general path.
+    if (ldlt.info() == Eigen::Success && ldlt.isPositive() && c.allFinite() &&
+        (D.transpose() * nearest).norm() <= 1e-9 * DtD.norm()) {
+      foot.point = nearest;
+      foot.weights.resize(6);
+      foot.weights(0) = 1.0 - c.sum();
+      foot.weights.tail(5) = c;
+      return foot;
+    }
+  }
+  if (k > 1) {
+    const Eigen::MatrixXd D = P.rightCols(k - 1).colwise() - P.col(0);
+    const Eigen::VectorXd c = D.completeOrthogonalDecomposition().solve(-P.col(0));
+    foot.point = P.col(0) + D * c;
+    foot.weights.resize(k);
+    foot.weights(0) = 1.0 - c.sum();
+    foot.weights.tail(k - 1) = c;
+  }
+  return foot;
+}
+
+double SupportValue(const Wrenches& W, const Wrench& u, Metric metric, int group) {
+  if (metric == Metric::kL1) return (u.transpose() * W).maxCoeff();
+  double support = 0.0;
+  for (int i = 0; i * group < W.cols(); ++i) {
+    support += (u.transpose() * W.middleCols(i * group, group)).maxCoeff();
+  }
+  return support;
+}
+
+double PlanesBound(const Wrenches& W, const std::vector<HullPoints>& planes, Metric metric,
+                   int group) {
+  double bound = std::numeric_limits<double>::infinity();
+  for (const HullPoints& points : planes) {
+    const Wrench x = NearestOnAffineHull(W, points).point;
+    const double offset = x.norm();
+    if (offset > 0.0) bound = std::min(bound, SupportValue(W, x / offset, metric, group));
+  }
+  return bound;
+}
+
+}  // namespace trigrasp::internal
