@@ -143,6 +143,15 @@ class Polisher {
     }
   }
 
+  // An upper bound on Q at `contacts` without evaluating it (PlanesBound): the followed facets'
+  // planes solved again through their points there.
+  double UpperBound(const std::vector<SurfacePoint>& contacts,
+                    const std::vector<std::vector<std::vector<int>>>& facets) const {
+    Wrenches W;
+    WrenchesAt(contacts, &W);
+    return internal::PlanesBound(W, facets, quality_.metric, model_.wrenches_per_contact());
+  }
+
   // dQ/dp of every contact in its face's plane, stacked.
   Eigen::VectorXd TangentGradient(const Evaluated& e, const Wrenches& dq_dw) const {
     const int n = static_cast<int>(e.normals.size());
@@ -378,13 +387,21 @@ class Polisher {
           boundary = boundary || traces[i].stopped_at_boundary;
         }
         if (options_.admissible && !options_.admissible(trial)) continue;  // a step that failed
-        // The facets near y are found with its Q, for the next step's model; a step that did not
-        // raise Q still tells which facets held it back, and they join those followed.
-        y = Evaluate(trial, &out.evaluations, Reach(x, 2.0 * radius));
-        if (!(y.q > x.q) && y.has_gradient) Follow(y, &facets);
-        if (y.q > x.q) {
-          taken = step;
-          break;
+        // Q at the trial, or for a step across edges an upper bound on it when that already
+        // shows the step fails: crossing turns a contact's normal, and the followed facets' planes
+        // through the turned wrenches often show the jump, for a fraction of an evaluation.
+        double trial_q = step == &free && x.q > 0.0 ? UpperBound(trial, facets)
+                                                    : std::numeric_limits<double>::infinity();
+        if (trial_q > x.q) {
+          // The facets near y are found with its Q, for the next step's model; a step that did
+          // not raise Q still tells which facets held it back, and they join those followed.
+          y = Evaluate(trial, &out.evaluations, Reach(x, 2.0 * radius));
+          if (!(y.q > x.q) && y.has_gradient) Follow(y, &facets);
+          if (y.q > x.q) {
+            taken = step;
+            break;
+          }
+          trial_q = y.q;
         }
         if (step != &free) continue;
         for (int i = 0; i < n; ++i) {
@@ -393,7 +410,7 @@ class Polisher {
                                  .row(traces[i].end.face)
                                  .dot(mesh_.face_normals().row(x.contacts[i].face)) < kCosSharp;
           costs[i].Failed(x.contacts[i].face, traces[i].first_edge, sharp,
-                          free.predicted - (y.q - x.q), free.largest);
+                          free.predicted - (trial_q - x.q), free.largest);
         }
       }
       if (taken != nullptr) {

@@ -93,7 +93,10 @@ struct PolishResult {
 // stops a contact on an edge, one that lets contacts go on across (a contact whose step across a
 // sharp edge failed stays in that face; a failed crossing's shortfall is kept, and when only a step
 // across that edge is left, it is tried only if its promise still exceeds that shortfall scaled
-// to its size). Each step is tried with the exact Q and kept only when it raises Q. Then, with
+// to its size). Each step is tried with the exact Q and kept only when it raises Q; a step across
+// edges is first held against an upper bound on Q there, the least support value in the normals of
+// the followed facets' planes through the moved wrenches, and is not evaluated when that bound
+// already shows it fails (crossing turns a contact's normal, and Q often falls). Then, with
 // options.hops, up to that many hops: a contact the ascent left on an edge is put in the face
 // across (where its normal, and so Q, jumps) and the ascent goes on from there, kept when it ends
 // higher. Deterministic (no random choices). Throws InputError when the model, the options or a
