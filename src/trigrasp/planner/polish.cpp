@@ -13,6 +13,7 @@
 #include "trigrasp/planner/internal/facet_planes.h"
 #include "trigrasp/planner/internal/max_min_step.h"
 #include "trigrasp/quality/internal/fast_evaluation.h"
+#include "trigrasp/quality/internal/support.h"
 #include "trigrasp/quality/internal/validate_input.h"
 #include "trigrasp/quality/quality_gradient.h"
 

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "trigrasp/quality/internal/support.h"
+
 namespace trigrasp::internal {
 
 AffineFoot NearestOnAffineHull(const Wrenches& W, const HullPoints& points) {
@@ -44,15 +46,6 @@ AffineFoot NearestOnAffineHull(const Wrenches& W, const HullPoints& points) {
     foot.weights.tail(k - 1) = c;
   }
   return foot;
-}
-
-double SupportValue(const Wrenches& W, const Wrench& u, Metric metric, int group) {
-  if (metric == Metric::kL1) return (u.transpose() * W).maxCoeff();
-  double support = 0.0;
-  for (int i = 0; i * group < W.cols(); ++i) {
-    support += (u.transpose() * W.middleCols(i * group, group)).maxCoeff();
-  }
-  return support;
 }
 
 double PlanesBound(const Wrenches& W, const std::vector<HullPoints>& planes, Metric metric,

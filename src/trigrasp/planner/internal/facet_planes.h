@@ -25,12 +25,8 @@ struct AffineFoot {
 };
 AffineFoot NearestOnAffineHull(const Wrenches& W, const HullPoints& points);
 
-// The support value h(u) = max of u . w over the hull's points in the unit direction u: over the
-// wrenches (kL1), or the sum over the contacts of their wrenches' largest (kLinf; group: the
-// wrenches per contact).
-double SupportValue(const Wrenches& W, const Wrench& u, Metric metric, int group);
-
-// An upper bound on Q of W, without evaluating it: Q <= h(u) for every unit u (in force closure Q
+// An upper bound on Q of W, without evaluating it: Q <= h(u) (SupportValue, support.h) for every
+// unit u (in force closure Q
 // is the least of them; outside it, -Q is the distance to a point of the hull, which no direction's
 // support value is below). The least h over the normals of the planes through each set of points;
 // +infinity when there is none (every foot at the origin).
