@@ -8,8 +8,9 @@ largest radius): `trigrasp plan`, `trigrasp plan --polish` and `trigrasp plan --
 (and, with --before, another build's `--polish`, e.g. an earlier commit's), run one after the
 other per object, R times over (default 3; this machine's timings of one binary vary by up to 30%
 between runs); the median over the runs of each run's median episode time, the mean Q and mean
-evaluations of each (the same in every run), and each variant's time over the walker's. Run from
-the repository root.
+evaluations of each (the same in every run: the walker's per episode, the polish's own for the
+others, its ten ascents and their hops), and each variant's time over the walker's. Run from the
+repository root.
 """
 import argparse, json, statistics as st, subprocess
 
@@ -37,8 +38,9 @@ for obj in ["joystick", "c_shape", "teapot", "cube", "sphere"]:
                                  + extra, capture_output=True, text=True, check=True).stdout
             recs = [json.loads(l) for l in out.splitlines()]
             times[label].append(st.median(r["seconds"] for r in recs))
-            row[label] = (st.median(times[label]), st.mean(r["q"] for r in recs),
-                          st.mean(r["evaluations"] for r in recs))
+            own = [sum(rr["polish"]["evaluations"] for rr in r["restarts"] if "polish" in rr)
+                   for r in recs] if extra else [r["evaluations"] for r in recs]
+            row[label] = (st.median(times[label]), st.mean(r["q"] for r in recs), st.mean(own))
     walker = row["walker"][0]
     print("| %s | " % obj + " | ".join("%.4f | %.1f | %.0f" % (row[v][1], 1000 * row[v][0], row[v][2])
                                       for v, _, _ in variants)
