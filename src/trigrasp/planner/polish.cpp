@@ -88,14 +88,30 @@ class Polisher {
     quality_.group_size = model.wrenches_per_contact();
   }
 
-  // Q at `contacts`; width > 0: the facets up to width beyond the nearest are found too; with
-  // reach, those within Reach(e, reach(Q)) of it, which the evaluation's own gradient decides.
-  Evaluated Evaluate(const std::vector<SurfacePoint>& contacts, long* evaluations,
-                     double width = 0.0,
-                     const std::function<double(double)>& reach = nullptr) const {
+  // The grasp at `contacts`, not yet evaluated: its wrenches, normals and positions.
+  Evaluated At(const std::vector<SurfacePoint>& contacts) const {
+    const int n = static_cast<int>(contacts.size());
+    const int m = model_.wrenches_per_contact();
     Evaluated e;
     e.contacts = contacts;
-    WrenchesAt(contacts, &e.W, &e.normals, &e.positions);
+    e.W.resize(6, n * m);
+    e.normals.resize(n);
+    e.positions.resize(3 * n);
+    Wrenches block;
+    for (int i = 0; i < n; ++i) {
+      const Contact c = ContactAt(mesh_, contacts[i]);
+      internal::ContactWrenchesOfValidModel(c, model_, &block);
+      e.W.middleCols(i * m, m) = block;
+      e.normals[i] = c.n_out;
+      e.positions.segment<3>(3 * i) = c.p;
+    }
+    return e;
+  }
+
+  // Q of grasp e (At); width > 0: the facets up to width beyond the nearest are found too; with
+  // reach, those within Reach(e, reach(Q)) of it, which the evaluation's own gradient decides.
+  Evaluated Evaluate(Evaluated e, long* evaluations, double width = 0.0,
+                     const std::function<double(double)>& reach = nullptr) const {
     const Wrenches& W = e.W;
     // As EvaluateQuality, with the facets near the nearest one asked for.
     const internal::UnitScaled unit(W);
@@ -123,34 +139,6 @@ class Polisher {
       if (!points.empty()) e.near.push_back(std::move(points));
     }
     return e;
-  }
-
-  // The contacts' wrenches (6 by n m), and optionally their normals and stacked positions.
-  void WrenchesAt(const std::vector<SurfacePoint>& contacts, Wrenches* W,
-                  std::vector<Eigen::Vector3d>* normals = nullptr,
-                  Eigen::VectorXd* positions = nullptr) const {
-    const int n = static_cast<int>(contacts.size());
-    const int m = model_.wrenches_per_contact();
-    W->resize(6, n * m);
-    if (normals != nullptr) normals->resize(n);
-    if (positions != nullptr) positions->resize(3 * n);
-    Wrenches block;
-    for (int i = 0; i < n; ++i) {
-      const Contact c = ContactAt(mesh_, contacts[i]);
-      internal::ContactWrenchesOfValidModel(c, model_, &block);
-      W->middleCols(i * m, m) = block;
-      if (normals != nullptr) (*normals)[i] = c.n_out;
-      if (positions != nullptr) positions->segment<3>(3 * i) = c.p;
-    }
-  }
-
-  // An upper bound on Q at `contacts` without evaluating it (PlanesBound): the followed facets'
-  // planes solved again through their points there.
-  double UpperBound(const std::vector<SurfacePoint>& contacts,
-                    const std::vector<std::vector<std::vector<int>>>& facets) const {
-    Wrenches W;
-    WrenchesAt(contacts, &W);
-    return internal::PlanesBound(W, facets, quality_.metric, model_.wrenches_per_contact());
   }
 
   // dQ/dp of every contact in its face's plane, stacked.
@@ -254,7 +242,7 @@ class Polisher {
     double radius = options_.initial_radius * size;
     // In force closure with the facets near the nearest one: how near depends on the nearest
     // one's gradient.
-    Evaluated x = Evaluate(start, &out.evaluations, 0.0, [&](double q) {
+    Evaluated x = Evaluate(At(start), &out.evaluations, 0.0, [&](double q) {
       return target > q ? options_.max_radius * size : radius;
     });
     out.contacts = start;
@@ -390,13 +378,17 @@ class Polisher {
         if (options_.admissible && !options_.admissible(trial)) continue;  // a step that failed
         // Q at the trial, or for a step across edges an upper bound on it when that already
         // shows the step fails: crossing turns a contact's normal, and the followed facets' planes
-        // through the turned wrenches often show the jump, for a fraction of an evaluation.
-        double trial_q = step == &free && x.q > 0.0 ? UpperBound(trial, facets)
-                                                    : std::numeric_limits<double>::infinity();
+        // through the turned wrenches (PlanesBound) often show the jump, for a fraction of an
+        // evaluation.
+        Evaluated at = At(trial);
+        double trial_q = step == &free && x.q > 0.0
+                             ? internal::PlanesBound(at.W, facets, quality_.metric,
+                                                     model_.wrenches_per_contact())
+                             : std::numeric_limits<double>::infinity();
         if (trial_q > x.q) {
           // The facets near y are found with its Q, for the next step's model; a step that did
           // not raise Q still tells which facets held it back, and they join those followed.
-          y = Evaluate(trial, &out.evaluations, Reach(x, 2.0 * radius));
+          y = Evaluate(std::move(at), &out.evaluations, Reach(x, 2.0 * radius));
           if (!(y.q > x.q) && y.has_gradient) Follow(y, &facets);
           if (y.q > x.q) {
             taken = step;
