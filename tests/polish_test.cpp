@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "demo_meshes.h"
@@ -163,6 +165,54 @@ TEST(PolishGrasp, ClimbsBackToAPerturbedOptimum) {
     const PolishResult r = PolishGrasp(mesh, model, start);
     EXPECT_NEAR(r.q, reference.q, 1e-6) << r.BriefReport();
     EXPECT_GT(r.q, QualityOf(mesh, model, start, Metric::kL1));
+  }
+}
+
+// The cube's best known 4-contact grasp is symmetric: four corners that span a regular
+// tetrahedron, two on one face and two on the face opposite (mu 1, m 8; no grasp of 1000
+// polished restarts or of the smooth baseline is higher, paper_figures/best_known.md). The
+// walker alone stops short of it; with the polish every episode's best restart reaches it: Q
+// within 1e-6 of qhull's Q at that grasp, at those corners.
+TEST(PolishGrasp, ReachesTheCubesSymmetricTetrahedralGrasp) {
+  const TriangleMesh mesh = Cube();  // [-1, 1]^3
+  const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
+  // Corners with x y z < 0: (-1, 1, 1) and (1, 1, -1) held on the face y = 1, (-1, -1, -1) and
+  // (1, -1, 1) on the face y = -1.
+  const std::vector<std::pair<Eigen::Vector3d, double>> corners = {
+      {{-1, 1, 1}, 1.0}, {{1, 1, -1}, 1.0}, {{-1, -1, -1}, -1.0}, {{1, -1, 1}, -1.0}};
+  std::vector<Contact> symmetric;
+  for (const auto& [corner, side] : corners) {
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+      if (mesh.face_normals()(f, 1) * side < 0.5) continue;  // not the face y = side
+      const SurfacePoint p = ProjectToFace(mesh, f, corner);
+      if ((p.Position(mesh) - corner).norm() > 1e-12) continue;
+      symmetric.push_back(ContactAt(mesh, p));
+      break;
+    }
+  }
+  ASSERT_EQ(symmetric.size(), 4u);
+  QualityOptions qo;
+  qo.group_size = model.cone_edges;
+  const double best = QhullQuality(ContactWrenches(symmetric, model), qo).q;
+  ASSERT_GT(best, 0.6);
+  for (const std::uint64_t seed : {1, 2, 3}) {
+    const PlanResult walked = WalkerOptimum(mesh, model, seed);
+    PlannerOptions po;
+    po.seed = seed;
+    po.threads = 1;
+    po.polish = true;
+    const PlanResult polished = PlanGrasp(MeshSurface(mesh), model, po);
+    EXPECT_LT(walked.q, best - 1e-3) << "seed " << seed;
+    EXPECT_NEAR(polished.q, best, 1e-6) << "seed " << seed;
+    // At four corners, pairwise a face diagonal apart: a regular tetrahedron.
+    std::vector<Eigen::Vector3d> p;
+    for (const SurfacePoint& c : polished.contacts) p.push_back(c.Position(mesh));
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      EXPECT_NEAR(p[i].cwiseAbs().minCoeff(), 1.0, 1e-6) << "seed " << seed << " contact " << i;
+      for (std::size_t j = i + 1; j < p.size(); ++j) {
+        EXPECT_NEAR((p[i] - p[j]).norm(), 2.0 * std::sqrt(2.0), 1e-6) << "seed " << seed;
+      }
+    }
   }
 }
 
