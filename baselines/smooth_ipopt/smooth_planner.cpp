@@ -1,6 +1,6 @@
-// The smooth baseline's planner: the Ipopt problem (Q and its finite-difference gradient over the
-// patches' parameters), its restarts and its statuses. Longer than one room: the Ipopt TNLP's
-// callbacks are one class, and they are read together with the restart loop that drives them.
+// The smooth baseline's planner: the Ipopt problem (Q and its gradient, Danskin's or central
+// differences, over the patches' parameters), its restarts and its statuses. Longer than one room:
+// the Ipopt TNLP's callbacks are one class, read together with the restart loop that drives them.
 #include "smooth_ipopt/smooth_planner.h"
 
 // Ipopt's headers use HAVE_CSTDDEF etc. from pkg-config's flags.
