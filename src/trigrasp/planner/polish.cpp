@@ -76,6 +76,27 @@ struct Facet {
 
 // Facets followed at once; the oldest is dropped beyond this.
 constexpr std::size_t kMaxFacets = 32;
+// The facets an ascent follows (Polisher::Ascend), by their points, each with its plane at the
+// current grasp once solved there: a step that fails leaves the grasp as it was, so the next model
+// solves only the facets that step added. Beyond kMaxFacets the oldest is dropped.
+struct Followed {
+  std::vector<internal::HullPoints> points;
+  std::vector<Facet> at;     // at the current grasp, where solved
+  std::vector<bool> solved;  // false for a facet added since, and for all once the grasp moved
+
+  void Add(const internal::HullPoints& p) {
+    if (std::find(points.begin(), points.end(), p) != points.end()) return;
+    points.push_back(p);
+    at.emplace_back();
+    solved.push_back(false);
+    if (points.size() > kMaxFacets) {
+      points.erase(points.begin());
+      at.erase(at.begin());
+      solved.erase(solved.begin());
+    }
+  }
+  void Moved() { solved.assign(solved.size(), false); }
+};
 // Facets asked of the evaluator beside the nearest one. Each costs the search more; more than
 // this made the polish slower on the paper's meshes without raising its Q (measured, README).
 constexpr int kNearFacets = 8;
@@ -251,7 +272,7 @@ class Polisher {
     const int n = static_cast<int>(start.size());
     // The facets met so far (the nearest and its neighbours at each grasp kept), followed at the
     // current grasp; those within reach make the step's model.
-    std::vector<std::vector<std::vector<int>>> facets;
+    Followed facets;
     Follow(x, &facets);
     // What crossing an edge of its face cost each contact, as long as it is in that face. Q jumps
     // across an edge, as the contact's normal does, and the model, made in the faces the
@@ -277,29 +298,29 @@ class Polisher {
       if (x.q > 0.0) {
         struct Near {
           double offset;
-          Eigen::VectorXd gradient;
-          std::size_t index;  // in facets, once swapped with kept
+          std::size_t index;  // in facets, once replaced by kept
         };
         std::vector<Near> near;
-        std::vector<std::vector<std::vector<int>>> kept;
-        kept.reserve(facets.size());
-        for (auto& points : facets) {
-          Facet f = FacetAt(x, points);
+        Followed kept;
+        for (std::size_t j = 0; j < facets.points.size(); ++j) {
+          Facet f = facets.solved[j] ? std::move(facets.at[j]) : FacetAt(x, facets.points[j]);
           if (!f.valid) continue;
-          const bool nearest = points == x.facet;
-          kept.push_back(std::move(points));
+          const bool nearest = facets.points[j] == x.facet;
+          kept.points.push_back(std::move(facets.points[j]));
+          kept.solved.push_back(true);
           if (f.offset <= x.q + reach && !nearest) {
-            near.push_back({f.offset, std::move(f.gradient), kept.size() - 1});
+            near.push_back({f.offset, kept.points.size() - 1});
           }
+          kept.at.push_back(std::move(f));
         }
-        facets.swap(kept);
+        facets = std::move(kept);
         std::stable_sort(near.begin(), near.end(),
                          [](const Near& a, const Near& b) { return a.offset < b.offset; });
         for (const Near& f : near) {
           if (static_cast<int>(model.gradients.size()) >= options_.bundle_size) break;
-          model.gradients.push_back(f.gradient);
+          model.gradients.push_back(facets.at[f.index].gradient);
           model.offsets.push_back(std::max(0.0, f.offset - x.q));
-          if (curved) model.points.push_back(facets[f.index]);
+          if (curved) model.points.push_back(facets.points[f.index]);
         }
       }
       // Two steps of the model: with every contact kept in its face (exact in the wrenches,
@@ -382,7 +403,7 @@ class Polisher {
         // evaluation.
         Evaluated at = At(trial);
         double trial_q = step == &free && x.q > 0.0
-                             ? internal::PlanesBound(at.W, facets, quality_.metric,
+                             ? internal::PlanesBound(at.W, facets.points, quality_.metric,
                                                      model_.wrenches_per_contact())
                              : std::numeric_limits<double>::infinity();
         if (trial_q > x.q) {
@@ -421,6 +442,7 @@ class Polisher {
         out.contacts = x.contacts;
         out.q = x.q;
         if (!x.has_gradient) return PolishTermination::kNoGradient;
+        facets.Moved();
         Follow(x, &facets);
       } else {
         radius = 0.5 * std::min(radius, largest);
@@ -660,17 +682,10 @@ class Polisher {
   }
 
   // Adds x's nearest facet and the facets near it to those followed.
-  void Follow(const Evaluated& x, std::vector<std::vector<std::vector<int>>>* facets) const {
+  static void Follow(const Evaluated& x, Followed* facets) {
     if (x.q <= 0.0) return;
-    AddFacet(x.facet, facets);
-    for (const auto& points : x.near) AddFacet(points, facets);
-  }
-
-  void AddFacet(const std::vector<std::vector<int>>& points,
-                std::vector<std::vector<std::vector<int>>>* facets) const {
-    if (std::find(facets->begin(), facets->end(), points) != facets->end()) return;
-    facets->push_back(points);
-    if (facets->size() > kMaxFacets) facets->erase(facets->begin());
+    facets->Add(x.facet);
+    for (const auto& points : x.near) facets->Add(points);
   }
 
  private:
