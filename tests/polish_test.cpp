@@ -141,6 +141,40 @@ TEST(PolishGrasp, NeverLowersQOnThePaperAndRealMeshes) {
   EXPECT_GT(crossings, 0);  // steps across edges were taken, not only steps within faces
 }
 
+// Under L-infinity the polish drives grasps into ties where the fast evaluator falls back to the
+// reference, which refuses to enumerate the 8^4 Minkowski points of 4 contacts of 8 edges. On the
+// C shape (seed 7, restart 1) that refusal once ended the whole plan with an InputError; such a
+// grasp is now a step that failed, counted, and the plan ends with exact Q that never fell.
+TEST(PolishGrasp, UnderLinfAGraspTheReferenceRefusesIsAFailedStep) {
+  const TriangleMesh mesh =
+      LoadMesh(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/c_shape.off");
+  const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
+  PlannerOptions o;
+  o.metric = Metric::kLinf;
+  o.restarts = 2;
+  o.seed = 7;
+  o.threads = 1;
+  o.polish = true;
+  PlanResult plan;
+  ASSERT_NO_THROW(plan = PlanGrasp(MeshSurface(mesh), model, o));
+  int unevaluable = 0;
+  for (const RestartResult& r : plan.restarts) {
+    unevaluable += r.polish.unevaluable;
+    EXPECT_GE(r.q, r.walk_q) << r.polish.BriefReport();
+    EXPECT_TRUE(std::isfinite(r.q));
+    ExpectValid(mesh, r.contacts);
+    EXPECT_EQ(r.q, QualityOf(mesh, model, r.contacts, Metric::kLinf)) << r.polish.BriefReport();
+    if (r.polish.unevaluable > 0) {
+      EXPECT_NE(r.polish.BriefReport().find(std::to_string(r.polish.unevaluable) + " unevaluable"),
+                std::string::npos)
+          << r.polish.BriefReport();
+    }
+  }
+  // The case this test is about; should the fast evaluator resolve that tie one day, pick a seed
+  // whose polish still meets one.
+  EXPECT_GT(unevaluable, 0);
+}
+
 // A polished walker optimum on a sphere, perturbed: the polish climbs back to it. The optimum
 // of a max-min function is a point where many facets are active; the linear program over the
 // facets near the nearest one finds that point, and from each perturbed start the polish ends

@@ -63,6 +63,8 @@ nlohmann::json RestartsJson(const std::vector<BasicRestartResult<Location>>& res
                               {"evaluations", r.polish.evaluations},
                               {"crossings", r.polish.crossings},
                               {"hops", r.polish.hops}};
+      // Only when some grasp could not be evaluated, so that records without keep their bytes.
+      if (r.polish.unevaluable > 0) out.back()["polish"]["unevaluable"] = r.polish.unevaluable;
       if (!std::isnan(r.polish.overstated_q)) {
         out.back()["polish"]["fast_evaluator_overstated_q"] = r.polish.overstated_q;
       }

@@ -131,8 +131,12 @@ class Polisher {
 
   // Q of grasp e (At); width > 0: the facets up to width beyond the nearest are found too; with
   // reach, those within Reach(e, reach(Q)) of it, which the evaluation's own gradient decides.
-  Evaluated Evaluate(Evaluated e, long* evaluations, double width = 0.0,
-                     const std::function<double(double)>& reach = nullptr) const {
+  // Counted in out. A grasp whose Q the library cannot evaluate (the fast evaluator's fallback
+  // refused it: under kLinf the reference enumerates the Minkowski sum, and 4 contacts of 8 edges
+  // are 8^4 points, more than max_linf_points) has Q NaN and no gradient, and counts as
+  // unevaluable.
+  Evaluated Evaluate(Evaluated e, PolishResult* out, double width = 0.0,
+                     const std::function<double(double)>& reach = nullptr) {
     const Wrenches& W = e.W;
     // As EvaluateQuality, with the facets near the nearest one asked for.
     const internal::UnitScaled unit(W);
@@ -142,9 +146,18 @@ class Polisher {
     // facet's offset is below the largest wrench's norm.
     if (reach) width = 2.0 * W.colwise().norm().maxCoeff();
     near.width = std::ldexp(width, -unit.exponent());
-    const QualityResult r = unit.Restore(internal::FastQualityWithFacet(
-        unit.wrenches(), unit.Scale(quality_), nullptr, width > 0.0 ? &near : nullptr));
-    ++*evaluations;
+    ++out->evaluations;
+    QualityResult r;
+    try {
+      r = unit.Restore(internal::FastQualityWithFacet(unit.wrenches(), unit.Scale(quality_),
+                                                      nullptr, width > 0.0 ? &near : nullptr));
+    } catch (const InputError& refused) {
+      ++out->unevaluable;
+      if (refused_.empty()) refused_ = refused.what();
+      e.q = std::numeric_limits<double>::quiet_NaN();
+      if (values_ != nullptr) values_->push_back(e.q);
+      return e;
+    }
     if (values_ != nullptr) values_->push_back(r.q);
     e.q = r.q;
     QualityGradient g = QualityGradientOf(W, r, quality_);
@@ -238,6 +251,7 @@ class Polisher {
           PolishResult sub;
           Ascend(hopped, out->q + options_.min_gain, &sub);
           out->evaluations += sub.evaluations;
+          out->unevaluable += sub.unevaluable;
           out->iterations += sub.iterations;
           if (!(sub.q > out->q + options_.min_gain)) continue;
           out->accepted += sub.accepted;
@@ -263,7 +277,7 @@ class Polisher {
     double radius = options_.initial_radius * size;
     // In force closure with the facets near the nearest one: how near depends on the nearest
     // one's gradient.
-    Evaluated x = Evaluate(At(start), &out.evaluations, 0.0, [&](double q) {
+    Evaluated x = Evaluate(At(start), &out, 0.0, [&](double q) {
       return target > q ? options_.max_radius * size : radius;
     });
     out.contacts = start;
@@ -409,13 +423,13 @@ class Polisher {
         if (trial_q > x.q) {
           // The facets near y are found with its Q, for the next step's model; a step that did
           // not raise Q still tells which facets held it back, and they join those followed.
-          y = Evaluate(std::move(at), &out.evaluations, Reach(x, 2.0 * radius));
+          y = Evaluate(std::move(at), &out, Reach(x, 2.0 * radius));
           if (!(y.q > x.q) && y.has_gradient) Follow(y, &facets);
           if (y.q > x.q) {
             taken = step;
             break;
           }
-          trial_q = y.q;
+          trial_q = std::isnan(y.q) ? x.q : y.q;  // unevaluable: it gained nothing
         }
         if (step != &free) continue;
         for (int i = 0; i < n; ++i) {
@@ -703,7 +717,8 @@ class Polisher {
                        " steps tried (the grasp is valid, possibly not yet a local optimum)";
         break;
       case PolishTermination::kNoGradient:
-        out->message = "Q has no facet to follow (a lower-dimensional hull)";
+        out->message = std::isnan(out->q) ? "Q of the start cannot be evaluated (" + refused_ + ")"
+                                          : "Q has no facet to follow (a lower-dimensional hull)";
         break;
     }
     return std::move(*out);
@@ -723,8 +738,15 @@ class Polisher {
       moved[i].p += 1e-9 * size * Eigen::Vector3d(1.0, 2.0, 3.0).normalized();
     }
     ++out->evaluations;
-    const double check = EvaluateQuality(ContactWrenches(moved, model_), quality_).q;
+    double check = 0.0;
+    try {
+      check = EvaluateQuality(ContactWrenches(moved, model_), quality_).q;
+    } catch (const InputError&) {
+      ++out->unevaluable;  // (kLinf, Evaluate): the end's own Q stands, as below
+      return;
+    }
     if (std::abs(check - out->q) <= 1e-6 * std::max(1.0, std::abs(out->q))) return;
+    // Under kLinf the reference would enumerate the Minkowski sum, which max_linf_points refuses.
     if (quality_.metric != Metric::kL1) return;
     QualityOptions reference = quality_;
     reference.evaluator = Evaluator::kQhull;
@@ -740,6 +762,7 @@ class Polisher {
   const PolishOptions& options_;
   QualityOptions quality_;
   std::vector<double>* values_ = nullptr;  // record_values: where Evaluate appends each Q
+  std::string refused_;                    // why the first unevaluable grasp was refused
 };
 
 }  // namespace
@@ -782,7 +805,9 @@ std::string PolishResult::BriefReport() const {
   std::ostringstream s;
   s << std::setprecision(6) << "q " << q << " from " << start_q << ", " << iterations << " steps ("
     << accepted << " accepted), " << evaluations << " evaluations, " << crossings
-    << " edge crossings, " << hops << " hops, " << PolishTerminationName(termination);
+    << " edge crossings, " << hops << " hops, ";
+  if (unevaluable > 0) s << unevaluable << " unevaluable, ";
+  s << PolishTerminationName(termination);
   return s.str();
 }
 

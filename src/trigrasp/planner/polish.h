@@ -53,7 +53,8 @@ enum class PolishTermination {
   kConverged,       // no step of at least min_gain in Q exists within the trust region (as the
                     // model, and a failed crossing's shortfall, promise)
   kIterationLimit,  // max_iterations steps were tried
-  kNoGradient,      // Q has no facet to follow (a lower-dimensional hull): the grasp stays
+  kNoGradient,      // Q has no facet to follow (a lower-dimensional hull), or Q of the start
+                    // cannot be evaluated (PolishResult::unevaluable): the grasp stays
 };
 const char* PolishTerminationName(PolishTermination t);  // "converged", ...
 
@@ -62,20 +63,24 @@ struct PolishResult {
   double start_q = 0.0;
   double q = 0.0;
   PolishTermination termination = PolishTermination::kConverged;
-  std::string message;              // what the termination means, in words
-  int iterations = 0;               // steps tried
-  int accepted = 0;                 // of which raised Q
-  long evaluations = 0;             // Q evaluations, the start's included
-  int crossings = 0;                // edges the contacts crossed in accepted steps (a hop: one)
-  int boundary_stops = 0;           // accepted steps in which a contact stopped on a boundary edge
-  int hops = 0;                     // hops kept (PolishOptions::hops)
-  std::vector<double> evaluated_q;  // record_values: Q of each evaluation, the start's first
+  std::string message;     // what the termination means, in words
+  int iterations = 0;      // steps tried
+  int accepted = 0;        // of which raised Q
+  long evaluations = 0;    // Q evaluations, the start's included
+  int crossings = 0;       // edges the contacts crossed in accepted steps (a hop: one)
+  int boundary_stops = 0;  // accepted steps in which a contact stopped on a boundary edge
+  int hops = 0;            // hops kept (PolishOptions::hops)
+  // Evaluations of grasps whose Q the library cannot evaluate (PolishGrasp), each a step that
+  // failed; when the start is one, q and start_q are NaN and the termination kNoGradient.
+  int unevaluable = 0;
+  // record_values: Q of each evaluation, the start's first (NaN where unevaluable).
+  std::vector<double> evaluated_q;
   // NaN, or the fast evaluator's Q of the end when the qhull reference disagreed with it (q is
   // then the reference's; see polish.cpp, Verify).
   double overstated_q = std::numeric_limits<double>::quiet_NaN();
 
   // One line: "q 0.4123 from 0.3951, 37 steps (21 accepted), 38 evaluations, 4 edge crossings,
-  // 0 hops, converged".
+  // 0 hops, converged" (with "2 unevaluable, " before the termination when there were some).
   std::string BriefReport() const;
 };
 
@@ -99,8 +104,12 @@ struct PolishResult {
 // already shows it fails (crossing turns a contact's normal, and Q often falls). Then, with
 // options.hops, up to that many hops: a contact the ascent left on an edge is put in the face
 // across (where its normal, and so Q, jumps) and the ascent goes on from there, kept when it ends
-// higher. Deterministic (no random choices). Throws InputError when the model, the options or a
-// start point is invalid.
+// higher. Deterministic (no random choices). A grasp whose Q the library cannot evaluate (the fast
+// evaluator falls back to the qhull reference at a degeneracy it cannot resolve, and under kLinf
+// the reference refuses Minkowski sums beyond QualityOptions::max_linf_points: 4 contacts of 8
+// edges are 8^4 points; the polish drives grasps into the ties where that happens) is a step
+// that failed, counted in unevaluable. Throws InputError when the model, the options or a start
+// point is invalid.
 PolishResult PolishGrasp(const TriangleMesh& mesh, const GraspModel& model,
                          const std::vector<SurfacePoint>& start, const PolishOptions& options = {});
 
