@@ -70,8 +70,9 @@ struct PolishResult {
   int crossings = 0;       // edges the contacts crossed in accepted steps (a hop: one)
   int boundary_stops = 0;  // accepted steps in which a contact stopped on a boundary edge
   int hops = 0;            // hops kept (PolishOptions::hops)
-  // Evaluations of grasps whose Q the library cannot evaluate (PolishGrasp), each a step that
-  // failed; when the start is one, q and start_q are NaN and the termination kNoGradient.
+  // Evaluations the library could not answer (PolishGrasp): a trial so refused is a step that
+  // failed, the end's check so refused is skipped (polish.cpp, Verify), and a start so refused
+  // leaves q and start_q NaN and the termination kNoGradient.
   int unevaluable = 0;
   // record_values: Q of each evaluation, the start's first (NaN where unevaluable).
   std::vector<double> evaluated_q;
