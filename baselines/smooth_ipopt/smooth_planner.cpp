@@ -513,6 +513,11 @@ SmoothSolveResult OptimizeOnPatches(const PatchSet& patches, const std::vector<P
     app->Options()->SetNumericValue("tol", options.tolerance);
     app->Options()->SetNumericValue("acceptable_tol", 100.0 * options.tolerance);
     app->Options()->SetIntegerValue("acceptable_iter", 5);
+    // A fixed fill-reducing ordering for MUMPS (approximate minimum degree). With the automatic
+    // choice, a restart's path depended on the solves that ran before it in the process: seed 5
+    // of the joystick alone and after seed 4 ended one restart at 300 and at 251 iterations, with
+    // other Q, and so the threads and the episodes cached before changed Table V's restarts.
+    app->Options()->SetIntegerValue("mumps_pivot_order", 0);
     if (options.derivative_test) {
       app->Options()->SetStringValue("derivative_test", "first-order");
       app->Options()->SetNumericValue("derivative_test_perturbation", 1e-7);
@@ -522,7 +527,9 @@ SmoothSolveResult OptimizeOnPatches(const PatchSet& patches, const std::vector<P
           new StringJournal(Ipopt::J_SUMMARY, &result.derivative_report);
       app->Jnlst()->AddJournal(journal);
     }
-    status = app->Initialize();
+    // No options file: an ipopt.opt in the working directory would change the solves behind the
+    // settings the records name.
+    status = app->Initialize("");
     if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(nlp);
     nlp->lock_ = nullptr;
   }
