@@ -104,9 +104,9 @@ TEST_P(CliGolden, OutputIsBitIdentical) {
   ASSERT_TRUE(in) << "no golden file " << path;
   const nlohmann::json want = nlohmann::json::parse(in);
   // The patch shows the first differing fields, not two whole documents. The smooth baseline's
-  // numbers may differ from run to run in their last bits (its Ipopt solve is not bit-
-  // reproducible, cause not found; see its note): for it, a replaced number within 1e-12 of the
-  // golden one counts as equal.
+  // numbers once differed from run to run (Ipopt's automatic MUMPS ordering made a solve depend on
+  // the solves before it; smooth_planner.cpp now fixes the ordering): for it, a replaced number
+  // within 1e-12 of the golden one still counts as equal.
   nlohmann::json diff = nlohmann::json::diff(want, got);
   if (args.rfind("smooth ", 0) == 0) {
     nlohmann::json kept = nlohmann::json::array();
