@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -230,13 +231,14 @@ TEST(PolishGrasp, ReachesTheCubesSymmetricTetrahedralGrasp) {
   const double best = QhullQuality(ContactWrenches(symmetric, model), qo).q;
   ASSERT_GT(best, 0.6);
   for (const std::uint64_t seed : {1, 2, 3}) {
-    const PlanResult walked = WalkerOptimum(mesh, model, seed);
     PlannerOptions po;
     po.seed = seed;
     po.threads = 1;
     po.polish = true;
     const PlanResult polished = PlanGrasp(MeshSurface(mesh), model, po);
-    EXPECT_LT(walked.q, best - 1e-3) << "seed " << seed;
+    double walked = -1.0;  // the walker's own best: where its restarts' walks ended
+    for (const RestartResult& r : polished.restarts) walked = std::max(walked, r.walk_q);
+    EXPECT_LT(walked, best - 1e-3) << "seed " << seed;
     EXPECT_NEAR(polished.q, best, 1e-6) << "seed " << seed;
     // At four corners, pairwise a face diagonal apart: a regular tetrahedron.
     std::vector<Eigen::Vector3d> p;
