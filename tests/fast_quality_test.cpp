@@ -67,14 +67,17 @@ QualityResult Reference(const Wrenches& W, Metric metric = Metric::kL1, int grou
   return EvaluateQuality(W, options);
 }
 
-void ExpectAgrees(const Wrenches& W, const QualityResult& fast, const QualityResult& ref) {
+// restarted: the fast evaluator may answer on a path it restarted (QualityFallback::kRestarted).
+void ExpectAgrees(const Wrenches& W, const QualityResult& fast, const QualityResult& ref,
+                  bool restarted = false) {
   ASSERT_TRUE(std::isfinite(fast.q)) << fast.degeneracy;
   EXPECT_NEAR(fast.q, ref.q, kAgree)
       << "N = " << W.cols() << ", fast: " << fast.degeneracy << ", qhull: " << ref.degeneracy;
   EXPECT_EQ(fast.force_closure, fast.q > 0.0);
-  // The seeded sets are all answered by the polytope search itself, without the fallback.
+  // The seeded sets are all answered by the polytope search itself, without the reference.
   EXPECT_EQ(fast.evaluator, Evaluator::kFast) << fast.degeneracy;
-  EXPECT_EQ(fast.fallback, QualityFallback::kNone) << fast.degeneracy;
+  EXPECT_EQ(fast.fallback, restarted ? fast.fallback : QualityFallback::kNone) << fast.degeneracy;
+  EXPECT_NE(fast.fallback, QualityFallback::kQhull) << fast.degeneracy;
   EXPECT_EQ(ref.fallback, QualityFallback::kNone);
   EXPECT_FALSE(fast.below_cutoff);
   if (fast.has_facet) {
@@ -283,25 +286,81 @@ TEST(FastQuality, AllZeroWrenchesAreLowerDimensionalWithTheOriginInside) {
   EXPECT_FALSE(r.has_facet);
 }
 
-// 24 points spread over [-1, 1)^5 and only 3e-9 thick in the sixth coordinate, the origin inside:
-// on this seeded set a new vertex sees a set of facets whose horizon is not a closed ridge cycle
-// (visibility decided within rounding on a slab this thin), so the polytope search gives up and
-// the reference answers. Uniform01 is exact in any standard library, so the set is the same
-// everywhere.
-Wrenches ThinSlab() {
-  Rng rng = StreamRng(27517, 1);
+// 24 points spread over [-1, 1)^5 and only `thickness` thick in the sixth coordinate, the origin
+// inside: on such a slab the fast evaluator decides visibility and optimality within rounding.
+// Uniform01 is exact in any standard library, so each set is the same everywhere.
+Wrenches ThinSlab(std::uint64_t seed, double thickness) {
+  Rng rng = StreamRng(seed, 1);
   Wrenches W(6, 24);
   for (int i = 0; i < 24; ++i) {
     for (int k = 0; k < 6; ++k) W(k, i) = 2.0 * Uniform01(rng) - 1.0;
-    W(5, i) *= 3e-9;
+    W(5, i) *= thickness;
   }
   return W;
 }
 
-TEST(FastQuality, FallsBackToQhullOnADegeneracyItCannotResolve) {
-  const Wrenches W = ThinSlab();
+// On this slab a new vertex sees, above the strict threshold, a set of facets whose horizon is
+// not a closed ridge cycle; this once made the search give up and the reference answer. The set
+// taken again at a looser threshold closes, and the first path answers.
+TEST(FastQuality, ALooserVisibleSetClosesAnOpenHorizon) {
+  const Wrenches W = ThinSlab(27517, 3e-9);
   const QualityResult ref = Reference(W);
   ASSERT_GT(ref.q, 0.0);  // a genuine interior case for qhull, not a lower-dimensional one
+  const QualityResult fast = FastQuality(W);
+  EXPECT_EQ(fast.fallback, QualityFallback::kNone) << fast.degeneracy;
+  EXPECT_EQ(fast.evaluator, Evaluator::kFast);
+  EXPECT_TRUE(fast.degeneracy.empty()) << fast.degeneracy;
+  ExpectAgrees(W, fast, ref);
+}
+
+// Four contacts within 2.5e-9 of the cube corners of the optimal tetrahedral grasp, where the
+// polish ends (PolishGrasp.ReachesTheCubesSymmetricTetrahedralGrasp): the hull is a tie of many
+// facets, and on some of these grasps the first path meets a degeneracy it cannot resolve. The
+// search from another direction answers each of them exactly, without the reference.
+TEST(FastQuality, RestartsFromAnotherDirectionAfterADegeneracy) {
+  Eigen::MatrixX3d V(8, 3);
+  V << -1, -1, -1, 1, -1, -1, 1, 1, -1, -1, 1, -1, -1, -1, 1, 1, -1, 1, 1, 1, 1, -1, 1, 1;
+  V *= 0.025;
+  Eigen::MatrixX3i F(12, 3);
+  F << 0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 2, 3, 7, 2, 7, 6, 1, 2, 6, 1, 6, 5, 0,
+      4, 7, 0, 7, 3;
+  const GraspModel model = MeshGraspModel(TriangleMesh(V, F), 1.0, 8);
+  const double x[4] = {-1, 1, -1, 1}, y[4] = {-1, -1, 1, 1}, z[4] = {1, -1, -1, 1};
+  int restarted = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    Rng rng = StreamRng(seed, 7);
+    std::vector<Contact> contacts;
+    for (int i = 0; i < 4; ++i) {
+      const double inset_x = 2.5e-9 * Uniform01(rng);
+      const double inset_y = 2.5e-9 * Uniform01(rng);
+      contacts.push_back(
+          {{x[i] * (0.025 - inset_x), y[i] * (0.025 - inset_y), z[i] * 0.025}, {0.0, 0.0, z[i]}});
+    }
+    const Wrenches W = ContactWrenches(contacts, model);
+    const QualityResult fast = FastQuality(W);
+    const QualityResult ref = Reference(W);
+    EXPECT_NEAR(ref.q, 0.649216, 1e-6);
+    ExpectAgrees(W, fast, ref, /*restarted=*/true);
+    if (fast.fallback == QualityFallback::kRestarted) {
+      ++restarted;
+      EXPECT_EQ(fast.evaluator, Evaluator::kFast);
+      EXPECT_THAT(fast.degeneracy, testing::StartsWith("fast evaluator restarted from "));
+    }
+    if (seed == 36) {
+      EXPECT_EQ(fast.BriefReport(),
+                "q 0.649216 (force closure), fast (restarted), 44 support queries, 1080 facets; "
+                "fast evaluator restarted from +e0 (horizon is not a closed ridge cycle)");
+    }
+  }
+  EXPECT_GT(restarted, 0);  // what this test is about
+}
+
+// On this thicker slab Wolfe's search does not settle within its iteration limit from any of the
+// 13 first directions, and the reference answers.
+TEST(FastQuality, FallsBackToQhullWhenEveryPathMeetsADegeneracy) {
+  const Wrenches W = ThinSlab(27508, 1e-8);
+  const QualityResult ref = Reference(W);
+  ASSERT_GT(ref.q, 0.0);
   for (const double cutoff : {-std::numeric_limits<double>::infinity(), 0.0}) {
     QualityOptions options;
     options.cutoff = cutoff;
@@ -316,17 +375,24 @@ TEST(FastQuality, FallsBackToQhullOnADegeneracyItCannotResolve) {
     EXPECT_EQ(fast.facets, ref.facets);
     EXPECT_GT(fast.iterations, ref.iterations);  // the fast search's queries are counted too
     EXPECT_EQ(fast.degeneracy,
-              "fast evaluator fell back to qhull (horizon is not a closed ridge cycle)");
+              "fast evaluator fell back to qhull (minimum-norm point did not terminate)");
   }
   std::array<int, 6> columns = {0, 0, 0, 0, 0, 0};
   EXPECT_EQ(internal::FastQualityWithFacet(W, {}, &columns).fallback, QualityFallback::kQhull);
   // The reference answered: no polytope facet to follow.
   EXPECT_EQ(columns, (std::array<int, 6>{-1, -1, -1, -1, -1, -1}));
-  EXPECT_EQ(columns, (std::array<int, 6>{-1, -1, -1, -1, -1, -1}));
   EXPECT_EQ(EvaluateQuality(W).BriefReport(),
-            "q 1.83157e-09 (force closure), qhull (fallback), 15 support queries and qhull "
-            "attempts, 479 facets; fast evaluator fell back to qhull (horizon is not a closed "
-            "ridge cycle)");
+            "q 3.53549e-09 (force closure), qhull (fallback), 13014 support queries and qhull "
+            "attempts, 492 facets; fast evaluator fell back to qhull (minimum-norm point did not "
+            "terminate)");
+  // A fallback the reference refuses says so, in both evaluators' words.
+  QualityOptions few;
+  few.max_hull_points = 16;
+  EXPECT_THAT([&] { FastQuality(W, few); },
+              testing::ThrowsMessage<InputError>(
+                  "the fast evaluator met a degeneracy on every path (minimum-norm point did not "
+                  "terminate) and its qhull fallback refuses: the qhull reference takes at most "
+                  "max_hull_points = 16 wrenches, got 24"));
 }
 
 TEST(QualityResult, BriefReportSaysHowItEnded) {

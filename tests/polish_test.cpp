@@ -142,11 +142,12 @@ TEST(PolishGrasp, NeverLowersQOnThePaperAndRealMeshes) {
   EXPECT_GT(crossings, 0);  // steps across edges were taken, not only steps within faces
 }
 
-// Under L-infinity the polish drives grasps into ties where the fast evaluator falls back to the
-// reference, which refuses to enumerate the 8^4 Minkowski points of 4 contacts of 8 edges. On the
-// C shape (seed 7, restart 1) that refusal once ended the whole plan with an InputError; such a
-// grasp is now a step that failed, counted, and the plan ends with exact Q that never fell.
-TEST(PolishGrasp, UnderLinfAGraspTheReferenceRefusesIsAFailedStep) {
+// Under L-infinity the polish drives grasps into ties where the fast evaluator's first path meets
+// a degeneracy. On the C shape (seed 7, restarts 1 and 2) such ties once fell back to the
+// reference, which refuses to enumerate the 8^4 Minkowski points of 4 contacts of 8 edges, and
+// that refusal once ended the whole plan. The evaluator now resolves them on another path, so
+// every grasp the polish meets is evaluated.
+TEST(PolishGrasp, UnderLinfTheTiesOnTheCShapeAreEvaluated) {
   const TriangleMesh mesh =
       LoadMesh(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/c_shape.off");
   const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
@@ -154,6 +155,35 @@ TEST(PolishGrasp, UnderLinfAGraspTheReferenceRefusesIsAFailedStep) {
   o.metric = Metric::kLinf;
   o.restarts = 2;
   o.seed = 7;
+  o.threads = 1;
+  o.polish = true;
+  const PlanResult plan = PlanGrasp(MeshSurface(mesh), model, o);
+  for (const RestartResult& r : plan.restarts) {
+    EXPECT_EQ(r.polish.unevaluable, 0) << r.polish.BriefReport();
+    EXPECT_GT(r.q, r.walk_q) << r.polish.BriefReport();
+    ExpectValid(mesh, r.contacts);
+    EXPECT_EQ(r.q, QualityOf(mesh, model, r.contacts, Metric::kLinf)) << r.polish.BriefReport();
+  }
+}
+
+// A plate 2e-7 thick: under L-infinity its wrench sets are nearly flat, and at some grasps every
+// path of the fast evaluator meets a degeneracy, so its fallback, the reference, refuses the 8^4
+// Minkowski points. Such a grasp is a step that failed, counted, and the plan ends with exact Q
+// that never fell (seed 10's restart 8 meets 19 of them; should the evaluator resolve them one
+// day, this test says so).
+TEST(PolishGrasp, UnderLinfAGraspNoEvaluatorAnswersIsAFailedStep) {
+  Eigen::MatrixX3d V(8, 3);
+  V << -1, -1, -1e-7, 1, -1, -1e-7, -1, 1, -1e-7, 1, 1, -1e-7, -1, -1, 1e-7, 1, -1, 1e-7, -1, 1,
+      1e-7, 1, 1, 1e-7;
+  Eigen::MatrixX3i F(12, 3);
+  F << 0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1,
+      3, 5, 3, 7, 5;
+  const TriangleMesh mesh(V, F);
+  const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
+  PlannerOptions o;
+  o.metric = Metric::kLinf;
+  o.restarts = 8;
+  o.seed = 10;
   o.threads = 1;
   o.polish = true;
   PlanResult plan;
@@ -171,8 +201,6 @@ TEST(PolishGrasp, UnderLinfAGraspTheReferenceRefusesIsAFailedStep) {
           << r.polish.BriefReport();
     }
   }
-  // The case this test is about; should the fast evaluator resolve that tie one day, pick a seed
-  // whose polish still meets one.
   EXPECT_GT(unevaluable, 0);
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "trigrasp/check.h"
+#include "trigrasp/error.h"
 #include "trigrasp/quality/internal/expanding_polytope.h"
 #include "trigrasp/quality/internal/fast_evaluation.h"
 #include "trigrasp/quality/internal/fast_tolerances.h"
@@ -134,13 +135,42 @@ QualityResult FastQualityWithFacet(const Wrenches& W, const QualityOptions& opti
     if (facet_columns != nullptr) *facet_columns = columns;
     return result;
   }
+  const auto search = [&](const Start& from, bool* failed) {
+    return options.metric == Metric::kLinf
+               ? Search(LinfSupport{W, options.group_size}, from, options.cutoff, &columns, near,
+                        failed)
+               : Search(L1Support{W}, from, options.cutoff, &columns, near, failed);
+  };
   bool failed = false;
-  QualityResult result = options.metric == Metric::kLinf
-                             ? Search(LinfSupport{W, options.group_size}, start, options.cutoff,
-                                      &columns, near, &failed)
-                             : Search(L1Support{W}, start, options.cutoff, &columns, near, &failed);
-  if (facet_columns != nullptr) *facet_columns = columns;
-  if (!failed) return result;
+  QualityResult result = search(start, &failed);
+  if (!failed) {
+    if (facet_columns != nullptr) *facet_columns = columns;
+    return result;
+  }
+  // The degeneracies the search meets are where rounding decides a combinatorial question along
+  // its path, not properties of the hull: the same search from another first direction takes
+  // another path and usually answers, exactly as any search does. The 12 coordinate directions
+  // +e_0, -e_0, ..., -e_5 are tried in turn, before the reference.
+  int queries = result.iterations;
+  int facets = result.facets;
+  for (int k = 0; k < 12; ++k) {
+    Start from = start;
+    from.direction = Wrench::Unit(k / 2) * (k % 2 == 0 ? 1.0 : -1.0);
+    failed = false;
+    QualityResult again = search(from, &failed);
+    queries += again.iterations;
+    facets += again.facets;
+    if (failed) continue;
+    again.iterations = queries;
+    again.facets = facets;
+    again.fallback = QualityFallback::kRestarted;
+    again.degeneracy = std::string("fast evaluator restarted from ") + (k % 2 == 0 ? "+" : "-") +
+                       "e" + std::to_string(k / 2) + " (" + result.degeneracy + ")" +
+                       (again.degeneracy.empty() ? "" : "; " + again.degeneracy);
+    if (facet_columns != nullptr) *facet_columns = columns;
+    return again;
+  }
+  result.iterations = queries;
   // The reference answered: there is no polytope facet to follow.
   if (facet_columns != nullptr) facet_columns->fill(-1);
   if (near != nullptr) {
@@ -149,7 +179,13 @@ QualityResult FastQualityWithFacet(const Wrenches& W, const QualityOptions& opti
   }
   // The reference answers exactly; the cutoff is not used there, so the result is the same with
   // and without one.
-  QualityResult exact = ReferenceQuality(W, options);
+  QualityResult exact;
+  try {
+    exact = ReferenceQuality(W, options);
+  } catch (const InputError& refused) {
+    throw InputError("the fast evaluator met a degeneracy on every path (" + result.degeneracy +
+                     ") and its qhull fallback refuses: " + refused.what());
+  }
   exact.fallback = QualityFallback::kQhull;
   exact.degeneracy = "fast evaluator fell back to qhull (" + result.degeneracy + ")" +
                      (exact.degeneracy.empty() ? "" : "; " + exact.degeneracy);

@@ -54,6 +54,8 @@ std::string QualityResult::BriefReport() const {
   text += std::string(", ") + EvaluatorName(evaluator);
   if (fallback == QualityFallback::kQhull) {
     text += " (fallback), " + std::to_string(iterations) + " support queries and qhull attempts";
+  } else if (fallback == QualityFallback::kRestarted) {
+    text += " (restarted), " + count(iterations, "support query", "support queries");
   } else if (evaluator == Evaluator::kFast) {
     text += ", " + count(iterations, "support query", "support queries");
   } else {

@@ -51,9 +51,12 @@ struct QualityOptions {
 
 // Whether the evaluator asked for gave the answer.
 enum class QualityFallback {
-  kNone,   // it did
-  kQhull,  // the fast evaluator met a degeneracy it could not resolve and the qhull reference
-           // answered (exactly; evaluator says kQhull, degeneracy says what was met)
+  kNone,       // it did, on its first path
+  kRestarted,  // the fast evaluator met a degeneracy on its first path and answered on another,
+               // started from a coordinate direction (exactly; evaluator kFast, degeneracy says
+               // what was met and where it restarted)
+  kQhull,      // the fast evaluator met a degeneracy on every path and the qhull reference
+               // answered (exactly; evaluator says kQhull, degeneracy says what was met)
 };
 
 struct QualityResult {
@@ -72,17 +75,22 @@ struct QualityResult {
   Wrench facet_normal = Wrench::Zero();
   double facet_offset = 0.0;
   // Empty, or what was met: e.g. "lower-dimensional hull (rank 5)", "qhull retried with QJ",
+  // "fast evaluator restarted from -e2 (horizon is not a closed ridge cycle)",
   // "fast evaluator fell back to qhull (horizon is not a closed ridge cycle)".
   std::string degeneracy;
-  int facets = 0;      // facets built (qhull) or polytope facets created (fast)
-  int iterations = 0;  // support queries (fast) / qhull attempts; their sum after a fallback
+  // Facets built (qhull) or polytope facets created (fast; on every path after a restart).
+  int facets = 0;
+  // Support queries (fast; on every path after a restart) / qhull attempts; their sum after a
+  // fallback.
+  int iterations = 0;
 
   // One line: Q and how it ended, the evaluator and its counts, then the degeneracy if any, e.g.
   //   "q 0.408248 (force closure), fast, 18 support queries, 95 facets"
   //   "q <= -0.0123 (below the cutoff), fast, 3 support queries, 0 facets"
   //   "q 0 (not in force closure), qhull, 0 qhull attempts, 0 facets; lower-dimensional hull
   //    (rank 5)"
-  // and after a fallback "..., qhull (fallback), 15 support queries and qhull attempts, ...".
+  // after a restart "..., fast (restarted), 40 support queries, ...", and after a fallback
+  // "..., qhull (fallback), 15 support queries and qhull attempts, ...".
   std::string BriefReport() const;
 };
 
@@ -94,15 +102,18 @@ struct QualityResult {
 //                                      not a multiple of group_size G"
 //   more than kMaxWrenches wrenches: "at most 4096 wrenches (e.g. 512 contacts of 8 cone edges),
 //                                      got N"
-//   kLinf, kQhull (or a fast evaluation that fell back), more than max_linf_points Minkowski
-//   points:                           "the L-infinity metric would enumerate M^n Minkowski points,
+//   kLinf, kQhull, more than max_linf_points Minkowski points:
+//                                     "the L-infinity metric would enumerate M^n Minkowski points,
 //                                      more than max_linf_points = L"
-//   kL1, kQhull (or a fast evaluation that fell back), more than max_hull_points wrenches:
+//   kL1, kQhull, more than max_hull_points wrenches:
 //                                     "the qhull reference takes at most max_hull_points = P
 //                                      wrenches, got N"
+//   kFast, a degeneracy on every path (fast_quality.h) and one of the two refusals above:
+//                                     "the fast evaluator met a degeneracy on every path (WHAT)
+//                                      and its qhull fallback refuses: " and the refusal
+// and std::runtime_error with qhull's message if every qhull attempt fails (qhull_quality.h).
 // Q is exact and scale-equivariant over the whole finite range: Q(s W) = s Q(W) to rounding for
 // any s that keeps W finite, exactly for a power of two (the input is scaled by one first).
-// and std::runtime_error with qhull's message if every qhull attempt fails (qhull_quality.h).
 QualityResult EvaluateQuality(const Wrenches& W, const QualityOptions& options = {});
 
 }  // namespace trigrasp

@@ -113,8 +113,20 @@ class Polytope {
 
   const Facet& facet(int index) const { return ws_.facets[index]; }
   const Wrench& vertex(int index) const { return ws_.vertices[index]; }
+  // Whether a visible set was taken at a looser threshold than the first (AddVertex).
+  bool loosened() const { return loosened_; }
+  bool HasVertex(const Wrench& point) const {
+    return std::find(ws_.vertices.begin(), ws_.vertices.end(), point) != ws_.vertices.end();
+  }
 
  private:
+  enum class ConeEnd {
+    kDone,         // the visible facets replaced by the cone
+    kOpenHorizon,  // the horizon is not a closed ridge cycle: nothing changed
+    kFailed,       // a degeneracy; out_.failure says which
+  };
+  void FindVisible(int from_facet, const Wrench& point, double threshold);
+  ConeEnd Cone(int apex);
   bool MakeConeFacet(int facet_index, int visible, int outside);
   bool Fail(const char* why) {
     out_.failure = why;
@@ -128,6 +140,7 @@ class Polytope {
   Wrench interior_ = Wrench::Zero();
   double upper_ = std::numeric_limits<double>::infinity();  // least support value seen
   int stamp_ = 0;
+  bool loosened_ = false;
 };
 
 bool Polytope::Start(const SupportSimplex& simplex) {
@@ -238,15 +251,42 @@ bool Polytope::MakeConeFacet(int facet_index, int visible, int outside) {
   return MakeFacet(facet_index);
 }
 
+// The visible set is decided within rounding (a facet the point is above by more than
+// `threshold`), so it can fail to be a topological ball: its horizon is then not a closed cycle of
+// ridges, and no cone over it closes the boundary. Such a cone is undone and the set taken again
+// at the next of these thresholds, in units of kEpaTol * scale: the strict test first (every
+// search that never meets this takes exactly the path it always took), then the plain sign, then
+// a looser one that lets near-coplanar facets stay. Measured on 51 grasps of the polish whose
+// first path failed (30 under kLinf, 21 under kL1, on the paper's meshes): the two retries
+// resolved 29 on that path, and restarts from other directions (fast_quality.cpp) all the rest;
+// restarts alone left one unresolved. A fourth threshold, 100, resolved 2 more on the first path.
+constexpr double kVisibilityThresholds[] = {1.0, 0.0, 10.0};
+
 bool Polytope::AddVertex(int from_facet, const Wrench& point) {
   if (static_cast<int>(ws_.vertices.size()) >= kMaxVertices) {
     return Fail("too many polytope vertices");
   }
   const int apex = static_cast<int>(ws_.vertices.size());
   ws_.vertices.push_back(point);
-  const double tol = kEpaTol * scale_;
-  // The facets the point sees, by breadth-first search from `from_facet` over neighbours (the
-  // visible set is connected), and the horizon: each ridge between a visible and a kept facet.
+  for (const double threshold : kVisibilityThresholds) {
+    FindVisible(from_facet, point, threshold * kEpaTol * scale_);
+    switch (Cone(apex)) {
+      case ConeEnd::kDone:
+        if (threshold != kVisibilityThresholds[0]) loosened_ = true;
+        return true;
+      case ConeEnd::kOpenHorizon:
+        break;  // undone: try the next threshold
+      case ConeEnd::kFailed:
+        return false;
+    }
+  }
+  return Fail("horizon is not a closed ridge cycle");
+}
+
+// The facets `point` sees, by breadth-first search from `from_facet` over neighbours (the visible
+// set is connected), into ws_.stack, and the horizon: each ridge between a visible and a kept
+// facet. `from_facet` is visible whatever the threshold (the point is beyond it).
+void Polytope::FindVisible(int from_facet, const Wrench& point, double threshold) {
   ++stamp_;
   std::vector<Facet>& facets = ws_.facets;
   ws_.stack.clear();
@@ -263,14 +303,21 @@ bool Polytope::AddVertex(int from_facet, const Wrench& point) {
       if (g.seen != stamp_) {
         g.seen = stamp_;
         g.height = g.normal.dot(point) - g.offset;
-        g.visible = g.height > tol;
+        g.visible = g.height > threshold;
         if (g.visible) ws_.stack.push_back(gi);
       }
       if (!g.visible) ws_.horizon.push_back({fi, j, gi});
     }
   }
+}
+
+// Replaces the visible facets (ws_.stack) by the cone of `apex` over the horizon. kOpenHorizon
+// leaves the polytope as it was before the call.
+Polytope::ConeEnd Polytope::Cone(int apex) {
+  std::vector<Facet>& facets = ws_.facets;
   if (static_cast<int>(facets.size() + ws_.horizon.size()) > kMaxFacets) {
-    return Fail("too many polytope facets");
+    Fail("too many polytope facets");
+    return ConeEnd::kFailed;
   }
   // Each new ridge through the apex is shared by exactly two new facets: pair them through an
   // open-addressing table keyed by the ridge's other four vertices, filled as the facets are made,
@@ -288,6 +335,19 @@ bool Polytope::AddVertex(int from_facet, const Wrench& point) {
   const std::uint32_t stamp = ws_.table_stamp;
   std::size_t pairs = 0;
   const int first_new = static_cast<int>(facets.size());
+  // Undo: the kept facets point back at the visible ones they were adjacent to, and the new
+  // facets go. Nothing else has changed yet (the visible facets die, and the new ones enter the
+  // heap, only once the cone is closed).
+  const auto undo = [&] {
+    for (int ni = first_new; ni < static_cast<int>(facets.size()); ++ni) {
+      const Horizon& h = ws_.horizon[ni - first_new];
+      for (int& neighbour : facets[h.outside].neighbour) {
+        if (neighbour == ni) neighbour = h.visible;
+      }
+    }
+    facets.resize(first_new);
+    return ConeEnd::kOpenHorizon;
+  };
   for (const Horizon& h : ws_.horizon) {
     const int ni = static_cast<int>(facets.size());
     facets.emplace_back();
@@ -307,7 +367,10 @@ bool Polytope::AddVertex(int from_facet, const Wrench& point) {
     for (int j = 0; j < 6; ++j) {
       if (g.neighbour[j] == h.visible) back = j;
     }
-    if (back < 0) return Fail("inconsistent polytope adjacency");
+    if (back < 0) {
+      Fail("inconsistent polytope adjacency");
+      return ConeEnd::kFailed;
+    }
     g.neighbour[back] = ni;
     for (int t = 0; t < 5; ++t) {
       int ids[4];
@@ -326,19 +389,21 @@ bool Polytope::AddVertex(int from_facet, const Wrench& point) {
         entry = TableSlot{key, ni, static_cast<std::int16_t>(t), false, stamp};
         continue;
       }
-      if (entry.paired) return Fail("horizon is not a closed ridge cycle");
+      if (entry.paired) return undo();  // a third facet on one ridge
       entry.paired = true;
       ++pairs;
       facets[entry.facet].neighbour[entry.slot] = ni;
       facets[ni].neighbour[t] = entry.facet;
     }
   }
-  if (2 * pairs != ridges) return Fail("horizon is not a closed ridge cycle");
+  if (2 * pairs != ridges) return undo();  // a ridge with one facet
   for (const int fi : ws_.stack) facets[fi].alive = false;
+  const double tol = kEpaTol * scale_;
   for (std::size_t i = 0; i < ws_.horizon.size(); ++i) {
     const int ni = first_new + static_cast<int>(i);
     if (!MakeConeFacet(ni, ws_.horizon[i].visible, ws_.horizon[i].outside)) {
-      return Fail("ill-conditioned facet");
+      Fail("ill-conditioned facet");
+      return ConeEnd::kFailed;
     }
     ++out_.facets;
     // A facet farther than a known upper bound on Q is never the nearest alive one (the polytope,
@@ -347,7 +412,7 @@ bool Polytope::AddVertex(int from_facet, const Wrench& point) {
     ws_.heap.emplace_back(facets[ni].offset, ni);
     std::push_heap(ws_.heap.begin(), ws_.heap.end(), std::greater<>());
   }
-  return true;
+  return ConeEnd::kDone;
 }
 
 // After the nearest facet (result): the polytope's facets up to near->width farther, nearest first;
@@ -442,6 +507,12 @@ PolytopeResult ExpandPolytope(const Support& support, const SupportSimplex& simp
     if (h < cutoff - kCutoffMargin) {
       result.end = PolytopeResult::End::kBelowCutoff;
       result.bound = h;
+      return result;
+    }
+    // On a polytope whose visible sets were loosened (AddVertex), a support point can be one of
+    // its vertices again; going on would add it twice and grow without end.
+    if (polytope.loosened() && polytope.HasVertex(s)) {
+      result.failure = "support point is already a polytope vertex";
       return result;
     }
     if (!polytope.AddVertex(fi, s)) return result;
