@@ -141,17 +141,22 @@ TEST(FastQuality, AgreesWithQhullOnRandomPointSets) {
   }
 }
 
-// A grasp an optimiser drove to four corners of a cube of half-size 0.025 (mu 1, m 8): the
-// nearest facet's vertices lie in a lower-dimensional flat, and re-solving its plane from them
-// once gave another plane through them, Q = 1.0 against qhull's 0.649216.
-TEST(FastQuality, ADegenerateNearestFacetKeepsTheCertifiedPlane) {
+// The cube of half-size 0.025 whose corner grasps are the optimum (mu 1, m 8).
+GraspModel CornerCubeModel() {
   Eigen::MatrixX3d V(8, 3);
   V << -1, -1, -1, 1, -1, -1, 1, 1, -1, -1, 1, -1, -1, -1, 1, 1, -1, 1, 1, 1, 1, -1, 1, 1;
   V *= 0.025;
   Eigen::MatrixX3i F(12, 3);
   F << 0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 2, 3, 7, 2, 7, 6, 1, 2, 6, 1, 6, 5, 0,
       4, 7, 0, 7, 3;
-  const GraspModel model = MeshGraspModel(TriangleMesh(V, F), 1.0, 8);
+  return MeshGraspModel(TriangleMesh(V, F), 1.0, 8);
+}
+
+// A grasp an optimiser drove to four corners of that cube: the
+// nearest facet's vertices lie in a lower-dimensional flat, and re-solving its plane from them
+// once gave another plane through them, Q = 1.0 against qhull's 0.649216.
+TEST(FastQuality, ADegenerateNearestFacetKeepsTheCertifiedPlane) {
+  const GraspModel model = CornerCubeModel();
   const std::vector<Contact> contacts = {
       {{-0.024999966797584025, -0.024999966915548157, 0.025}, {0.0, 0.0, 1.0}},
       {{0.024999966882367268, -0.024999966965553237, -0.025}, {0.0, 0.0, -1.0}},
@@ -318,13 +323,7 @@ TEST(FastQuality, ALooserVisibleSetClosesAnOpenHorizon) {
 // facets, and on some of these grasps the first path meets a degeneracy it cannot resolve. The
 // search from another direction answers each of them exactly, without the reference.
 TEST(FastQuality, RestartsFromAnotherDirectionAfterADegeneracy) {
-  Eigen::MatrixX3d V(8, 3);
-  V << -1, -1, -1, 1, -1, -1, 1, 1, -1, -1, 1, -1, -1, -1, 1, 1, -1, 1, 1, 1, 1, -1, 1, 1;
-  V *= 0.025;
-  Eigen::MatrixX3i F(12, 3);
-  F << 0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 2, 3, 7, 2, 7, 6, 1, 2, 6, 1, 6, 5, 0,
-      4, 7, 0, 7, 3;
-  const GraspModel model = MeshGraspModel(TriangleMesh(V, F), 1.0, 8);
+  const GraspModel model = CornerCubeModel();
   const double x[4] = {-1, 1, -1, 1}, y[4] = {-1, -1, 1, 1}, z[4] = {1, -1, -1, 1};
   int restarted = 0;
   for (std::uint64_t seed = 1; seed <= 40; ++seed) {

@@ -142,6 +142,17 @@ TEST(PolishGrasp, NeverLowersQOnThePaperAndRealMeshes) {
   EXPECT_GT(crossings, 0);  // steps across edges were taken, not only steps within faces
 }
 
+PlanResult PolishedLinfPlan(const TriangleMesh& mesh, const GraspModel& model, std::uint64_t seed,
+                            int restarts) {
+  PlannerOptions o;
+  o.metric = Metric::kLinf;
+  o.restarts = restarts;
+  o.seed = seed;
+  o.threads = 1;
+  o.polish = true;
+  return PlanGrasp(MeshSurface(mesh), model, o);
+}
+
 // Under L-infinity the polish drives grasps into ties where the fast evaluator's first path meets
 // a degeneracy. On the C shape (seed 7, restarts 1 and 2) such ties once fell back to the
 // reference, which refuses to enumerate the 8^4 Minkowski points of 4 contacts of 8 edges, and
@@ -151,13 +162,7 @@ TEST(PolishGrasp, UnderLinfTheTiesOnTheCShapeAreEvaluated) {
   const TriangleMesh mesh =
       LoadMesh(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/c_shape.off");
   const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
-  PlannerOptions o;
-  o.metric = Metric::kLinf;
-  o.restarts = 2;
-  o.seed = 7;
-  o.threads = 1;
-  o.polish = true;
-  const PlanResult plan = PlanGrasp(MeshSurface(mesh), model, o);
+  const PlanResult plan = PolishedLinfPlan(mesh, model, 7, 2);
   for (const RestartResult& r : plan.restarts) {
     EXPECT_EQ(r.polish.unevaluable, 0) << r.polish.BriefReport();
     EXPECT_GT(r.q, r.walk_q) << r.polish.BriefReport();
@@ -180,14 +185,8 @@ TEST(PolishGrasp, UnderLinfAGraspNoEvaluatorAnswersIsAFailedStep) {
       3, 5, 3, 7, 5;
   const TriangleMesh mesh(V, F);
   const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
-  PlannerOptions o;
-  o.metric = Metric::kLinf;
-  o.restarts = 8;
-  o.seed = 10;
-  o.threads = 1;
-  o.polish = true;
   PlanResult plan;
-  ASSERT_NO_THROW(plan = PlanGrasp(MeshSurface(mesh), model, o));
+  ASSERT_NO_THROW(plan = PolishedLinfPlan(mesh, model, 10, 8));
   int unevaluable = 0;
   for (const RestartResult& r : plan.restarts) {
     unevaluable += r.polish.unevaluable;
