@@ -135,6 +135,7 @@ class AgreementTally {
     const double diff = std::abs(fast.q - ref.q);
     max_diff_ = std::max(max_diff_, std::isfinite(diff) ? diff : 1e300);
     fallbacks_ += fast.fallback == QualityFallback::kQhull;
+    restarts_ += fast.fallback == QualityFallback::kRestarted;
     force_closure_ += ref.q > 0;
     lower_dimensional_ += fast.degeneracy.find("lower-dimensional") != std::string::npos;
     sign_mismatch_ += (fast.q > 0) != (ref.q > 0);
@@ -143,6 +144,7 @@ class AgreementTally {
     state.counters["grasps"] = static_cast<double>(fast_us_.size());
     state.counters["max_abs_diff"] = max_diff_;
     state.counters["fallbacks"] = fallbacks_;
+    state.counters["restarts"] = restarts_;
     state.counters["force_closure"] = force_closure_;
     state.counters["lower_dim"] = lower_dimensional_;
     state.counters["fc_mismatch"] = sign_mismatch_;
@@ -153,7 +155,7 @@ class AgreementTally {
  private:
   std::vector<double> fast_us_, qhull_us_;
   double max_diff_ = 0.0;
-  int fallbacks_ = 0, force_closure_ = 0, lower_dimensional_ = 0, sign_mismatch_ = 0;
+  int fallbacks_ = 0, restarts_ = 0, force_closure_ = 0, lower_dimensional_ = 0, sign_mismatch_ = 0;
 };
 
 void BM_Agreement(benchmark::State& state) {
