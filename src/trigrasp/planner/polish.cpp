@@ -131,10 +131,10 @@ class Polisher {
 
   // Q of grasp e (At); width > 0: the facets up to width beyond the nearest are found too; with
   // reach, those within Reach(e, reach(Q)) of it, which the evaluation's own gradient decides.
-  // Counted in out. A grasp whose Q the library cannot evaluate (the fast evaluator's fallback
-  // refused it: under kLinf the reference enumerates the Minkowski sum, and 4 contacts of 8 edges
-  // are 8^4 points, more than max_linf_points) has Q NaN and no gradient, and counts as
-  // unevaluable.
+  // Counted in out. A grasp whose Q the library cannot evaluate (every path of the fast evaluator
+  // met a degeneracy and its fallback refused it: under kLinf the reference enumerates the
+  // Minkowski sum, and 4 contacts of 8 edges are 8^4 points, more than max_linf_points) has Q NaN
+  // and no gradient, and counts as unevaluable.
   Evaluated Evaluate(Evaluated e, PolishResult* out, double width = 0.0,
                      const std::function<double(double)>& reach = nullptr) {
     const Wrenches& W = e.W;

@@ -113,11 +113,6 @@ class Polytope {
 
   const Facet& facet(int index) const { return ws_.facets[index]; }
   const Wrench& vertex(int index) const { return ws_.vertices[index]; }
-  // Whether a visible set was taken at a looser threshold than the first (AddVertex).
-  bool loosened() const { return loosened_; }
-  bool HasVertex(const Wrench& point) const {
-    return std::find(ws_.vertices.begin(), ws_.vertices.end(), point) != ws_.vertices.end();
-  }
 
  private:
   enum class ConeEnd {
@@ -132,6 +127,10 @@ class Polytope {
     out_.failure = why;
     return false;
   }
+  ConeEnd ConeFailed(const char* why) {
+    Fail(why);
+    return ConeEnd::kFailed;
+  }
 
   const double scale_;
   const double slack_;
@@ -140,7 +139,7 @@ class Polytope {
   Wrench interior_ = Wrench::Zero();
   double upper_ = std::numeric_limits<double>::infinity();  // least support value seen
   int stamp_ = 0;
-  bool loosened_ = false;
+  bool loosened_ = false;  // a visible set was taken at a looser threshold than the first
 };
 
 bool Polytope::Start(const SupportSimplex& simplex) {
@@ -266,6 +265,12 @@ bool Polytope::AddVertex(int from_facet, const Wrench& point) {
   if (static_cast<int>(ws_.vertices.size()) >= kMaxVertices) {
     return Fail("too many polytope vertices");
   }
+  // Once a visible set was loosened, a support point can be one of the polytope's vertices again;
+  // adding it twice would let the polytope grow without end.
+  if (loosened_ &&
+      std::find(ws_.vertices.begin(), ws_.vertices.end(), point) != ws_.vertices.end()) {
+    return Fail("support point is already a polytope vertex");
+  }
   const int apex = static_cast<int>(ws_.vertices.size());
   ws_.vertices.push_back(point);
   for (const double threshold : kVisibilityThresholds) {
@@ -316,8 +321,7 @@ void Polytope::FindVisible(int from_facet, const Wrench& point, double threshold
 Polytope::ConeEnd Polytope::Cone(int apex) {
   std::vector<Facet>& facets = ws_.facets;
   if (static_cast<int>(facets.size() + ws_.horizon.size()) > kMaxFacets) {
-    Fail("too many polytope facets");
-    return ConeEnd::kFailed;
+    return ConeFailed("too many polytope facets");
   }
   // Each new ridge through the apex is shared by exactly two new facets: pair them through an
   // open-addressing table keyed by the ridge's other four vertices, filled as the facets are made,
@@ -367,10 +371,7 @@ Polytope::ConeEnd Polytope::Cone(int apex) {
     for (int j = 0; j < 6; ++j) {
       if (g.neighbour[j] == h.visible) back = j;
     }
-    if (back < 0) {
-      Fail("inconsistent polytope adjacency");
-      return ConeEnd::kFailed;
-    }
+    if (back < 0) return ConeFailed("inconsistent polytope adjacency");
     g.neighbour[back] = ni;
     for (int t = 0; t < 5; ++t) {
       int ids[4];
@@ -402,8 +403,7 @@ Polytope::ConeEnd Polytope::Cone(int apex) {
   for (std::size_t i = 0; i < ws_.horizon.size(); ++i) {
     const int ni = first_new + static_cast<int>(i);
     if (!MakeConeFacet(ni, ws_.horizon[i].visible, ws_.horizon[i].outside)) {
-      Fail("ill-conditioned facet");
-      return ConeEnd::kFailed;
+      return ConeFailed("ill-conditioned facet");
     }
     ++out_.facets;
     // A facet farther than a known upper bound on Q is never the nearest alive one (the polytope,
@@ -507,12 +507,6 @@ PolytopeResult ExpandPolytope(const Support& support, const SupportSimplex& simp
     if (h < cutoff - kCutoffMargin) {
       result.end = PolytopeResult::End::kBelowCutoff;
       result.bound = h;
-      return result;
-    }
-    // On a polytope whose visible sets were loosened (AddVertex), a support point can be one of
-    // its vertices again; going on would add it twice and grow without end.
-    if (polytope.loosened() && polytope.HasVertex(s)) {
-      result.failure = "support point is already a polytope vertex";
       return result;
     }
     if (!polytope.AddVertex(fi, s)) return result;
