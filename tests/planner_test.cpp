@@ -557,6 +557,8 @@ TEST(PlannerOptions, IsValidNamesTheFieldAndValue) {
       {[](PlannerOptions* o) { o->max_moves_per_improve = 0; },
        "max_moves_per_improve must be at least 1, got 0"},
       {[](PlannerOptions* o) { o->threads = -1; }, "threads must be non-negative, got -1"},
+      {[](PlannerOptions* o) { o->polish_best = -1; },
+       "polish_best must be non-negative (0: every restart), got -1"},
   };
   EXPECT_TRUE(PlannerOptions().IsValid(nullptr));
   for (const Case& c : cases) {

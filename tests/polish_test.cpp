@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -332,6 +333,72 @@ TEST(PolishGrasp, IsDeterministicAndTheSameOnAnyThreadCount) {
   for (std::size_t r = 0; r < one.restarts.size(); ++r) {
     EXPECT_GE(one.restarts[r].q, one.restarts[r].walk_q);
     EXPECT_EQ(one.restarts[r].q, two.restarts[r].q);
+  }
+}
+
+// The same locations, bit for bit.
+bool SameContacts(const std::vector<SurfacePoint>& a, const std::vector<SurfacePoint>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const auto& p, const auto& q) {
+    return p.face == q.face && p.alpha1 == q.alpha1 && p.alpha2 == q.alpha2;
+  });
+}
+
+// PlannerOptions::polish_best: the walks are those of the plan without the polish, the restarts
+// whose walks ended highest (ties: the earlier) are polished as PolishGrasp polishes their ends,
+// the others keep their walks' ends, and the result is the same on any thread count; with N at
+// least R it is the plan that polishes every restart as its walk ends.
+TEST(PolishGrasp, PolishBestPolishesTheRestartsWhoseWalksEndedHighest) {
+  const TriangleMesh mesh =
+      LoadMesh(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/c_shape.off");
+  const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
+  const MeshSurface surface(mesh);
+  for (const std::uint64_t seed : {2, 5}) {
+    PlannerOptions o;
+    o.seed = seed;
+    o.threads = 1;
+    const PlanResult walks = PlanGrasp(surface, model, o);
+    o.polish = true;
+    o.polish_best = 3;
+    const PlanResult best = PlanGrasp(surface, model, o);
+    o.threads = 2;
+    const PlanResult best2 = PlanGrasp(surface, model, o);
+    std::vector<int> order(walks.restarts.size());
+    for (std::size_t r = 0; r < order.size(); ++r) order[r] = static_cast<int>(r);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return walks.restarts[a].q > walks.restarts[b].q; });
+    double q = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      const RestartResult& w = walks.restarts[order[i]];
+      const RestartResult& b = best.restarts[order[i]];
+      EXPECT_EQ(b.walk_q, w.q);
+      EXPECT_EQ(b.polished, i < 3) << "seed " << seed << ", restart " << order[i];
+      if (i < 3) {
+        const PolishResult p = PolishGrasp(mesh, model, w.contacts);
+        EXPECT_EQ(b.q, std::max(w.q, p.q));
+        EXPECT_EQ(b.evaluations, w.evaluations + p.evaluations);
+        if (p.q > w.q) EXPECT_TRUE(SameContacts(b.contacts, p.contacts));
+      } else {
+        EXPECT_EQ(b.q, w.q);
+        EXPECT_TRUE(SameContacts(b.contacts, w.contacts));
+        EXPECT_EQ(b.evaluations, w.evaluations);
+      }
+      EXPECT_EQ(b.q, best2.restarts[order[i]].q);
+      EXPECT_TRUE(SameContacts(b.contacts, best2.restarts[order[i]].contacts));
+      q = std::max(q, b.q);
+    }
+    EXPECT_EQ(best.q, q);
+    EXPECT_EQ(best.evaluations, best2.evaluations);
+    EXPECT_GT(best.q, walks.q);
+
+    o.threads = 1;
+    o.polish_best = o.restarts;
+    const PlanResult all = PlanGrasp(surface, model, o);
+    o.polish_best = 0;
+    const PlanResult each = PlanGrasp(surface, model, o);
+    EXPECT_EQ(all.q, each.q);
+    EXPECT_EQ(all.evaluations, each.evaluations);
+    EXPECT_TRUE(SameContacts(all.contacts, each.contacts));
+    EXPECT_EQ(all.triangles_visited_all, each.triangles_visited_all);
   }
 }
 

@@ -363,6 +363,16 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
                        o.polish = true;
                        o.polish_options.hops = a.Int(f, o.polish_options.hops);
                      }});
+    flags.push_back({"--polish-best",
+                     "N",
+                     {"polish_best"},
+                     "with the polish (implied): polish only the N restarts whose\n"
+                     "walks ended highest, once every walk has ended (default 0:\n"
+                     "every restart's walk, as it ends)",
+                     [&o](const Args& a, const std::string& f) {
+                       o.polish = true;
+                       o.polish_best = a.Int(f, o.polish_best);
+                     }});
   }
   if (command != PlanCommand::kSmooth) {
     flags.push_back({"--curve",

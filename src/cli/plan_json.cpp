@@ -61,6 +61,7 @@ nlohmann::json SettingsJson(const PlanSetup& setup, const PlannerOptions& o) {
                       {"threads", o.threads}};
   if (o.polish) j["polish"] = true;  // only when on, so that records without it keep their bytes
   if (o.polish && o.polish_options.hops > 0) j["polish_hops"] = o.polish_options.hops;
+  if (o.polish && o.polish_best > 0) j["polish_best"] = o.polish_best;
   if (setup.contact == ContactType::kSoft) {
     j["contact"] = "soft";
     j["torsion"] = setup.torsion.empty() ? kDefaultTorsion : setup.torsion;

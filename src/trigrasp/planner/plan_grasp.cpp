@@ -211,6 +211,30 @@ std::vector<BasicRestartResult<Location>> RunRestartsInOrder(
   return results;
 }
 
+// PlannerOptions::polish_best: once every walk has ended, the polish of the polish_best restarts
+// whose walks ended highest (ties: the earlier restart), on the threads. Each polish depends on
+// its restart alone, so the result is the same for any number of threads.
+void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
+                     const PlannerOptions& options, const internal::GraspRules<SurfacePoint>& rules,
+                     int threads, std::vector<RestartResult>* restarts) {
+  std::vector<int> order;
+  for (int r = 0; r < static_cast<int>(restarts->size()); ++r) {
+    if (!(*restarts)[r].contacts.empty()) order.push_back(r);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return (*restarts)[a].walk_q > (*restarts)[b].walk_q; });
+  if (static_cast<int>(order.size()) > options.polish_best) order.resize(options.polish_best);
+  ParallelFor(static_cast<int>(order.size()), threads, [&](int i) {
+    internal::PolishRestart(surface, model, options, rules, &(*restarts)[order[i]]);
+  });
+}
+
+void PolishBestWalks(const CloudGraspSurface&, const GraspModel&, const PlannerOptions&,
+                     const internal::GraspRules<CloudPoint>&, int,
+                     std::vector<BasicRestartResult<CloudPoint>>*) {
+  TRIGRASP_CHECK(false, "polish on a point cloud passed validation");
+}
+
 int ThreadCount(int requested, int work) {
   int t = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
   return std::max(1, std::min(t, work));
@@ -285,6 +309,9 @@ BasicPlanResult<Location> PlanWithRules(const BasicGraspSurface<Location>& surfa
       options.step_scope == StepScope::kEpisode || options.restart_start == RestartStart::kContinue;
   result.restarts = in_order ? RunRestartsInOrder(k_phase.thr, surface, model, options, rules)
                              : RunRestarts(k_phase.thr, surface, model, options, rules, threads);
+  if (options.polish && options.polish_best > 0) {
+    PolishBestWalks(surface, model, options, rules, threads, &result.restarts);
+  }
 
   const int n = options.fingers;
   std::vector<std::set<int>> visited_all(n);

@@ -97,6 +97,10 @@ struct PlannerOptions {
   // the walk alone. Meshes only: a point cloud has no faces to move in.
   bool polish = false;
   PolishOptions polish_options;
+  // With polish: 0 polishes every restart's walk as it ends; N > 0 only the N restarts whose walks
+  // ended highest (ties: the earlier restart), once every walk has ended. The plan is the best
+  // restart either way; the others keep their walks' ends (RestartResult::polished false).
+  int polish_best = 0;
 
   // False, and says why in *error (naming the field: "fingers must be at least 2, got 1"), when
   // an option is out of range.

@@ -55,6 +55,8 @@ bool PlannerOptions::IsValid(std::string* error) const {
     why << "threads must be non-negative, got " << threads;
   else if (!(max_span > 0.0))
     why << "max_span must be > 0 (infinity: no bound), got " << max_span;
+  else if (polish_best < 0)
+    why << "polish_best must be non-negative (0: every restart), got " << polish_best;
   else if (polish && !polish_options.IsValid(&polish_error))
     why << "polish_options: " << polish_error;
   else if (!IsFingerOrder(finger_order, fingers))

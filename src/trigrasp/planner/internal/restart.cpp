@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <utility>
 
 #include "trigrasp/check.h"
@@ -70,53 +71,60 @@ void Restart<Location>::Walk(StepState* episode) {
   }
   if (episode != nullptr) *episode = StepState{true, best, step};
   out_->walk_q = value;
-  if (options_.polish) value = Polish(value);
   tally_.AddTo(out_);
   out_->final_step = step;
   out_->contacts = grasp_;
   out_->q = value;
   out_->triangles_visited.resize(n);
   for (int i = 0; i < n; ++i) out_->triangles_visited[i] = static_cast<int>(visited_[i].size());
+  if (options_.polish && options_.polish_best == 0) {
+    if constexpr (std::is_same_v<Location, SurfacePoint>) {
+      PolishRestart(surface_, model_, options_, rules_, out_);
+    } else {
+      TRIGRASP_CHECK(false, "polish on a point cloud passed validation");
+    }
+  }
 }
 
-template <>
-double Restart<SurfacePoint>::Polish(double value) {
-  const TriangleMesh* mesh = surface_.triangle_mesh();
+void PolishRestart(const GraspSurface& surface, const GraspModel& model,
+                   const PlannerOptions& options, const GraspRules<SurfacePoint>& rules,
+                   RestartResult* out) {
+  const TriangleMesh* mesh = surface.triangle_mesh();
   TRIGRASP_CHECK(mesh != nullptr, "polish on a surface without a mesh passed validation");
-  PolishOptions o = options_.polish_options;
-  o.metric = options_.metric;
-  o.record_values = options_.record_curve;
-  if (!rules_.free()) {
-    o.admissible = [this](const std::vector<SurfacePoint>& g) { return rules_.AdmitsGrasp(g); };
+  TRIGRASP_CHECK(!out->contacts.empty(), "polish of a restart without a grasp");
+  PolishOptions o = options.polish_options;
+  o.metric = options.metric;
+  o.record_values = options.record_curve;
+  if (!rules.free()) {
+    o.admissible = [&rules](const std::vector<SurfacePoint>& g) { return rules.AdmitsGrasp(g); };
   }
-  PolishResult r = PolishGrasp(*mesh, model_, grasp_, o);
-  for (const double q : r.evaluated_q) out_->evaluated_q.push_back(q);
+  PolishResult r = PolishGrasp(*mesh, model, out->contacts, o);
+  for (const double q : r.evaluated_q) out->evaluated_q.push_back(q);
   r.evaluated_q.clear();
-  tally_.evaluations += r.evaluations;
-  tally_.full += r.evaluations;
-  out_->polished = true;
-  if (r.q > value) {
-    value = r.q;
-    for (int i = 0; i < options_.fingers; ++i) {
-      if (r.contacts[i].face == grasp_[i].face && r.contacts[i].alpha1 == grasp_[i].alpha1 &&
-          r.contacts[i].alpha2 == grasp_[i].alpha2) {
+  out->evaluations += r.evaluations;
+  out->full_evaluations += r.evaluations;
+  out->polished = true;
+  if (r.q > out->q) {
+    out->q = r.q;
+    for (int i = 0; i < options.fingers; ++i) {
+      SurfacePoint& p = out->contacts[i];
+      if (r.contacts[i].face == p.face && r.contacts[i].alpha1 == p.alpha1 &&
+          r.contacts[i].alpha2 == p.alpha2) {
         continue;
       }
-      grasp_[i] = r.contacts[i];
-      visited_[i].insert(ElementOf(grasp_[i]));
-      out_->paths[i].push_back(grasp_[i]);
+      p = r.contacts[i];
+      // A face this finger has not stood on before (its path holds every one it has).
+      const std::vector<SurfacePoint>& path = out->paths[i];
+      if (std::none_of(path.begin(), path.end(),
+                       [&](const SurfacePoint& q) { return q.face == p.face; })) {
+        ++out->triangles_visited[i];
+      }
+      out->paths[i].push_back(p);
     }
-    out_->accepted_q.push_back(value);
+    out->accepted_q.push_back(out->q);
   }
   r.contacts.clear();
-  out_->polish = std::move(r);
-  return value;
-}
-
-template <>
-double Restart<CloudPoint>::Polish(double value) {
-  TRIGRASP_CHECK(false, "polish on a point cloud passed validation");
-  return value;
+  out->polish = std::move(r);
 }
 
 template class Restart<SurfacePoint>;

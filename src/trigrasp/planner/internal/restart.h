@@ -46,9 +46,6 @@ class Restart {
   // Algorithm 2: moves `finger` while a candidate at step S beats `value`; returns the new value.
   double Improve(int finger, double step, double value);
 
-  // PlannerOptions::polish: PolishGrasp from the walk's end; keeps its grasp if Q rose.
-  double Polish(double value);
-
   const BasicGraspSurface<Location>& surface_;
   const GraspModel& model_;
   const PlannerOptions& options_;
@@ -63,5 +60,14 @@ class Restart {
   std::vector<int> order_;            // scratch of Improve
   std::vector<char> refused_;         // scratch of Improve: candidates the rules refused
 };
+
+// PlannerOptions::polish: PolishGrasp from the end of the finished restart *out (its contacts
+// under `rules`), keeping its grasp if Q rose; out's contacts, q, paths, accepted_q, curve,
+// triangles_visited and counts follow, and polished and polish say how it went. Restart::Walk
+// calls it as its walk ends; with PlannerOptions::polish_best the planner calls it once every walk
+// has ended.
+void PolishRestart(const GraspSurface& surface, const GraspModel& model,
+                   const PlannerOptions& options, const GraspRules<SurfacePoint>& rules,
+                   RestartResult* out);
 
 }  // namespace trigrasp::internal
