@@ -1,12 +1,13 @@
 """The joint polish's cost beside the walk, side by side in one run (a benchmark, not a target).
 
     python3 analysis/polish_cost.py [build/bin/trigrasp] [--before OTHER_TRIGRASP] [--seeds N]
-                                    [--runs R]
+                                    [--runs R] [--best B]
 
 Per paper mesh, N seeds (default 20) on one thread, in Table V's setting (mu 1, m 8, torques /
-largest radius): `trigrasp plan`, `trigrasp plan --polish` and `trigrasp plan --polish-hops 3`
-(and, with --before, another build's `--polish`, e.g. an earlier commit's), run one after the
-other per object, R times over (default 3; this machine's timings of one binary vary by up to 30%
+largest radius): `trigrasp plan`, `trigrasp plan --polish`, `trigrasp plan --polish-hops 3`,
+`trigrasp plan --polish-best B` (only the B restarts whose walks ended highest polished; default
+5, 0 leaves it out) and, with --before, another build's `--polish` (e.g. an earlier commit's), run
+one after the other per object, R times over (default 3; this machine's timings of one binary vary by up to 30%
 between runs); the median over the runs of each run's median episode time, the mean Q and mean
 evaluations of each (the same in every run: the walker's per episode, the polish's own for the
 others, its ten ascents and their hops), and each variant's time over the walker's. Run from the
@@ -19,10 +20,13 @@ parser.add_argument("trigrasp", nargs="?", default="build/bin/trigrasp")
 parser.add_argument("--before", help="another trigrasp whose --polish is measured beside")
 parser.add_argument("--seeds", type=int, default=20)
 parser.add_argument("--runs", type=int, default=3)
+parser.add_argument("--best", type=int, default=5)
 args = parser.parse_args()
 
 variants = [("walker", args.trigrasp, []), ("polish", args.trigrasp, ["--polish"]),
             ("polish + hops", args.trigrasp, ["--polish-hops", "3"])]
+if args.best:
+    variants.append(("polish best %d" % args.best, args.trigrasp, ["--polish-best", str(args.best)]))
 if args.before:
     variants.append(("polish before", args.before, ["--polish"]))
 print("| Object | " + " | ".join("%s Q | %s ms | %s evaluations" % (v, v, v) for v, _, _ in variants)
