@@ -376,7 +376,9 @@ TEST(PolishGrasp, PolishBestPolishesTheRestartsWhoseWalksEndedHighest) {
         const PolishResult p = PolishGrasp(mesh, model, w.contacts);
         EXPECT_EQ(b.q, std::max(w.q, p.q));
         EXPECT_EQ(b.evaluations, w.evaluations + p.evaluations);
-        if (p.q > w.q) EXPECT_TRUE(SameContacts(b.contacts, p.contacts));
+        if (p.q > w.q) {
+          EXPECT_TRUE(SameContacts(b.contacts, p.contacts));
+        }
       } else {
         EXPECT_EQ(b.q, w.q);
         EXPECT_TRUE(SameContacts(b.contacts, w.contacts));
