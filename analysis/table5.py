@@ -216,13 +216,13 @@ def rows(args):
             "hops_diff_mean_q": hops["mean"], "hops_diff_std_q": hops["std"],
             "hops_ahead": hops["ahead"], "hops_level": hops["level"],
             "hops_behind": hops["behind"], "hops_diff_mesh_mean_q": hops_mesh["mean"],
-            "best_mean_q": pl.mean(bq), "best_std_q": pl.std(bq),
-            "best_mean_s": pl.mean(r["seconds"] for r in bested),
-            "best_mean_evaluations": pl.mean(r["evaluations"] for r in bested),
-            "best_diff_mean_q": best_walks["mean"], "best_diff_std_q": best_walks["std"],
-            "best_ahead": best_walks["ahead"], "best_level": best_walks["level"],
-            "best_behind": best_walks["behind"],
-            "best_diff_mesh_mean_q": best_walks_mesh["mean"],
+            "best_walks_mean_q": pl.mean(bq), "best_walks_std_q": pl.std(bq),
+            "best_walks_mean_s": pl.mean(r["seconds"] for r in bested),
+            "best_walks_mean_evaluations": pl.mean(r["evaluations"] for r in bested),
+            "best_walks_diff_mean_q": best_walks["mean"], "best_walks_diff_std_q": best_walks["std"],
+            "best_walks_ahead": best_walks["ahead"], "best_walks_level": best_walks["level"],
+            "best_walks_behind": best_walks["behind"],
+            "best_walks_diff_mesh_mean_q": best_walks_mesh["mean"],
             "smooth_mean_q": pl.mean(sq), "smooth_std_q": pl.std(sq),
             "smooth_mean_q_mesh": pl.mean(sm), "smooth_std_q_mesh": pl.std(sm),
             "diff_mesh_mean_q": pl.mean(diff_mesh), "diff_mesh_std_q": pl.std(diff_mesh),
@@ -258,10 +258,10 @@ def rows(args):
         row = out[-1]
         row["best_known_q"] = best
         row["best_known_mesh_q"] = best_mesh
-        for method in ("walker", "polish", "hops", "best", "smooth", "sampler"):
+        for method in ("walker", "polish", "hops", "best_walks", "smooth", "sampler"):
             row[method + "_gap"] = gap(row[method + "_mean_q"], best)
         row["smooth_mesh_gap"] = gap(row["smooth_mean_q_mesh"], best)
-        for method in ("walker", "polish", "hops", "best", "sampler"):
+        for method in ("walker", "polish", "hops", "best_walks", "sampler"):
             row[method + "_mesh_gap"] = gap(row[method + "_mean_q"], best_mesh)
         row["smooth_mesh_mesh_gap"] = gap(row["smooth_mean_q_mesh"], best_mesh)
     return out
@@ -281,9 +281,9 @@ HEADER = ["object", "episodes", "walker_mean_q", "walker_std_q", "walker_mean_s"
           "hops_mean_q", "hops_std_q", "hops_mean_s", "hops_mean_evaluations", "hops_diff_mean_q",
           "hops_diff_std_q", "hops_ahead", "hops_level", "hops_behind", "hops_diff_mesh_mean_q",
           "hops_gap", "best_known_mesh_q", "walker_mesh_gap", "polish_mesh_gap", "hops_mesh_gap",
-          "smooth_mesh_mesh_gap", "sampler_mesh_gap", "best_mean_q", "best_std_q", "best_mean_s",
-          "best_mean_evaluations", "best_diff_mean_q", "best_diff_std_q", "best_ahead",
-          "best_level", "best_behind", "best_diff_mesh_mean_q", "best_gap", "best_mesh_gap"]
+          "smooth_mesh_mesh_gap", "sampler_mesh_gap", "best_walks_mean_q", "best_walks_std_q", "best_walks_mean_s",
+          "best_walks_mean_evaluations", "best_walks_diff_mean_q", "best_walks_diff_std_q", "best_walks_ahead",
+          "best_walks_level", "best_walks_behind", "best_walks_diff_mesh_mean_q", "best_walks_gap", "best_walks_mesh_gap"]
 
 
 def polish_summary(table, method):
@@ -311,7 +311,7 @@ def finding(table):
     speed = pl.mean(r["smooth_mean_s"] / r["walker_mean_s"] for r in table if r["walker_mean_s"] > 0)
     polish = polish_summary(table, "polish")
     hops = polish_summary(table, "hops")
-    best = polish_summary(table, "best")
+    top = polish_summary(table, "best_walks")
     return ("With the joint polish (`--polish`), the walker's mean Q is level with or above the "
             "smooth baseline's on %s and above the smooth grasps moved onto the mesh on %s; its "
             "episodes take %.1f times the walk alone. With %d hops (`--polish-hops %d`): level "
@@ -321,7 +321,7 @@ def finding(table):
                hops["mesh"], hops["cost"]) +
             "Polishing only the best %d walks of the %d (`--polish-best %d`): level with or above "
             "the smooth baseline on %s, above the smooth grasps on the mesh on %s, %.1f times the "
-            "walk. " % (BEST, pl.PAPER_R, BEST, best["level"], best["mesh"], best["cost"]) +
+            "walk. " % (BEST, pl.PAPER_R, BEST, top["level"], top["mesh"], top["cost"]) +
             "From the same starting grasps, the triangle walker ends with a higher mean Q than the "
             "patch-restricted smooth optimiser on %d of %d objects (%s; behind on %s) and is ahead "
             "in %d of %d paired episodes (behind in %d); with the smooth grasps moved onto the mesh "
@@ -339,11 +339,11 @@ def gap_table(table):
         return ("\n*No best known Q (`./reproduce best_known` writes paper_figures/"
                 "best_known.json).*\n")
     mean = lambda key: pl.mean(r[key] for r in table)
-    mesh_methods = ("walker", "polish", "hops", "best", "smooth_mesh", "sampler")
+    mesh_methods = ("walker", "polish", "hops", "best_walks", "smooth_mesh", "sampler")
     rows_mesh = [[common.DISPLAY_NAMES[r["object"]], common.fmt(r["best_known_mesh_q"])]
                  + ["%.1f%%" % r[m + "_mesh_gap"] for m in mesh_methods] for r in table]
     rows_mesh.append(["Mean", ""] + ["%.1f%%" % mean(m + "_mesh_gap") for m in mesh_methods])
-    all_methods = ("walker", "polish", "hops", "best", "smooth", "smooth_mesh", "sampler")
+    all_methods = ("walker", "polish", "hops", "best_walks", "smooth", "smooth_mesh", "sampler")
     rows_all = [[common.DISPLAY_NAMES[r["object"]], common.fmt(r["best_known_q"]),
                  "%.1f%%" % gap(r["best_known_mesh_q"], r["best_known_q"])]
                 + ["%.1f%%" % r[m + "_gap"] for m in all_methods] for r in table]
@@ -386,9 +386,9 @@ def write(args):
             "%s ± %s" % (common.fmt(r["hops_mean_q"]), common.fmt(r["hops_std_q"])),
             "%+.4f (%s / %s / %s)" % (r["hops_diff_mean_q"], common.pct(r["hops_ahead"]),
                                       common.pct(r["hops_level"]), common.pct(r["hops_behind"])),
-            "%s ± %s" % (common.fmt(r["best_mean_q"]), common.fmt(r["best_std_q"])),
-            "%+.4f (%s / %s / %s)" % (r["best_diff_mean_q"], common.pct(r["best_ahead"]),
-                                      common.pct(r["best_level"]), common.pct(r["best_behind"])),
+            "%s ± %s" % (common.fmt(r["best_walks_mean_q"]), common.fmt(r["best_walks_std_q"])),
+            "%+.4f (%s / %s / %s)" % (r["best_walks_diff_mean_q"], common.pct(r["best_walks_ahead"]),
+                                      common.pct(r["best_walks_level"]), common.pct(r["best_walks_behind"])),
             "%s ± %s" % (common.fmt(r["smooth_mean_q"]), common.fmt(r["smooth_std_q"])),
             "%s ± %s" % (common.fmt(r["smooth_mean_q_mesh"]), common.fmt(r["smooth_std_q_mesh"])),
             "%s ± %s" % (common.fmt(r["sampler_mean_q"]), common.fmt(r["sampler_std_q"])),
@@ -402,7 +402,7 @@ def write(args):
             else "%.3f" % r["walker_mean_s"],
             "%.3f" % r["polish_mean_s"],
             "%.3f" % r["hops_mean_s"],
-            "%.3f" % r["best_mean_s"],
+            "%.3f" % r["best_walks_mean_s"],
             "%.3f ± %.3f" % (r["smooth_mean_s"], r["smooth_std_s"]) if count > 1
             else "%.3f" % r["smooth_mean_s"],
             "%.3f ± %.3f" % (r["sampler_mean_s"], r["sampler_std_s"]) if count > 1
