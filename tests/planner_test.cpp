@@ -559,6 +559,14 @@ TEST(PlannerOptions, IsValidNamesTheFieldAndValue) {
       {[](PlannerOptions* o) { o->threads = -1; }, "threads must be non-negative, got -1"},
       {[](PlannerOptions* o) { o->polish_best = -1; },
        "polish_best must be non-negative (0: every restart), got -1"},
+      {[](PlannerOptions* o) {
+         o->polish_best = 2;
+         o->polish_screen = -1;
+       },
+       "polish_screen must be non-negative (0: rank by the walks' Q), got -1"},
+      {[](PlannerOptions* o) { o->polish_screen = 4; },
+       "polish_screen needs polish_best > 0 (with every restart polished there is nothing to rank),"
+       " got polish_screen 4"},
   };
   EXPECT_TRUE(PlannerOptions().IsValid(nullptr));
   for (const Case& c : cases) {

@@ -404,6 +404,99 @@ TEST(PolishGrasp, PolishBestPolishesTheRestartsWhoseWalksEndedHighest) {
   }
 }
 
+// PlannerOptions::polish_screen: every restart's walk is polished for at most S steps (PolishGrasp
+// with max_iterations S, no hops); the N restarts highest after that (ties: the earlier) go on
+// with PolishGrasp from the screen's end when the screen stopped at its step limit, and the
+// polish counts both stages; the others keep their screens' ends. The same on any thread count;
+// with S no fewer than the polish's own limit, the plan that polishes every restart.
+TEST(PolishGrasp, PolishScreenGoesOnWithTheRestartsHighestAfterTheirScreens) {
+  const TriangleMesh mesh =
+      LoadMesh(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/c_shape.off");
+  const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
+  const MeshSurface surface(mesh);
+  constexpr int kScreen = 4, kBest = 3;
+  int continued = 0, reordered = 0;
+  for (const std::uint64_t seed : {2, 5, 7}) {
+    PlannerOptions o;
+    o.seed = seed;
+    o.threads = 1;
+    const PlanResult walks = PlanGrasp(surface, model, o);
+    o.polish = true;
+    o.polish_best = kBest;
+    o.polish_screen = kScreen;
+    const PlanResult plan = PlanGrasp(surface, model, o);
+    o.threads = 2;
+    const PlanResult plan2 = PlanGrasp(surface, model, o);
+    PolishOptions screen_options;
+    screen_options.max_iterations = kScreen;
+    const int R = static_cast<int>(walks.restarts.size());
+    std::vector<PolishResult> screens(R);
+    std::vector<double> screened_q(R);
+    for (int r = 0; r < R; ++r) {
+      screens[r] = PolishGrasp(mesh, model, walks.restarts[r].contacts, screen_options);
+      screened_q[r] = std::max(walks.restarts[r].q, screens[r].q);
+    }
+    std::vector<int> order(R), by_walk(R);
+    for (int r = 0; r < R; ++r) order[r] = by_walk[r] = r;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return screened_q[a] > screened_q[b]; });
+    std::stable_sort(by_walk.begin(), by_walk.end(),
+                     [&](int a, int b) { return walks.restarts[a].q > walks.restarts[b].q; });
+    if (!std::is_permutation(order.begin(), order.begin() + kBest, by_walk.begin())) ++reordered;
+    double q = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < R; ++i) {
+      const int r = order[i];
+      const RestartResult& w = walks.restarts[r];
+      const RestartResult& p = plan.restarts[r];
+      const PolishResult& s = screens[r];
+      const std::vector<SurfacePoint>& screen_end = s.q > w.q ? s.contacts : w.contacts;
+      EXPECT_TRUE(p.polished);
+      EXPECT_EQ(p.walk_q, w.q);
+      const bool goes_on = i < kBest && s.termination == PolishTermination::kIterationLimit;
+      EXPECT_EQ(p.polish_continued, goes_on) << "seed " << seed << ", restart " << r;
+      if (goes_on) {
+        ++continued;
+        const PolishResult c = PolishGrasp(mesh, model, screen_end);
+        EXPECT_EQ(p.q, std::max(screened_q[r], c.q));
+        EXPECT_EQ(p.evaluations, w.evaluations + s.evaluations + c.evaluations);
+        EXPECT_EQ(p.polish.iterations, s.iterations + c.iterations);
+        EXPECT_EQ(p.polish.accepted, s.accepted + c.accepted);
+        EXPECT_EQ(p.polish.start_q, s.start_q);
+        EXPECT_EQ(p.polish.termination, c.termination);
+        if (c.q > screened_q[r]) {
+          EXPECT_TRUE(SameContacts(p.contacts, c.contacts));
+        }
+      } else {
+        EXPECT_EQ(p.q, screened_q[r]);
+        EXPECT_TRUE(SameContacts(p.contacts, screen_end));
+        EXPECT_EQ(p.evaluations, w.evaluations + s.evaluations);
+        EXPECT_EQ(p.polish.iterations, s.iterations);
+      }
+      EXPECT_EQ(p.q, plan2.restarts[r].q);
+      EXPECT_TRUE(SameContacts(p.contacts, plan2.restarts[r].contacts));
+      q = std::max(q, p.q);
+    }
+    EXPECT_EQ(plan.q, q);
+    EXPECT_EQ(plan.evaluations, plan2.evaluations);
+
+    // A screen as long as the polish's own limit ends every ascent: nothing goes on, and the plan
+    // is the polish of every restart.
+    o.threads = 1;
+    o.polish_screen = o.polish_options.max_iterations;
+    const PlanResult full = PlanGrasp(surface, model, o);
+    o.polish_best = o.polish_screen = 0;
+    const PlanResult each = PlanGrasp(surface, model, o);
+    EXPECT_EQ(full.q, each.q);
+    EXPECT_EQ(full.evaluations, each.evaluations);
+    EXPECT_TRUE(SameContacts(full.contacts, each.contacts));
+    for (int r = 0; r < R; ++r) EXPECT_FALSE(full.restarts[r].polish_continued);
+  }
+  // The seeds are chosen so that the test sees both: some screen goes on, and the screen ranks
+  // the restarts otherwise than their walks do.
+  EXPECT_GT(continued, 0);
+  EXPECT_GT(reordered, 0);
+}
+
 TEST(PolishGrasp, RefusesBadOptionsInItsOwnWords) {
   const TriangleMesh mesh = Cube();
   const GraspModel model = MeshGraspModel(mesh, 0.5, 8);

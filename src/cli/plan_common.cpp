@@ -373,6 +373,16 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
                        o.polish = true;
                        o.polish_best = a.Int(f, o.polish_best);
                      }});
+    flags.push_back({"--polish-screen",
+                     "S",
+                     {"polish_screen"},
+                     "with --polish-best N: first polish every restart's walk for\n"
+                     "at most S steps, and let the N highest after that go on\n"
+                     "(default 0: rank by the walks' Q)",
+                     [&o](const Args& a, const std::string& f) {
+                       o.polish = true;
+                       o.polish_screen = a.Int(f, o.polish_screen);
+                     }});
   }
   if (command != PlanCommand::kSmooth) {
     flags.push_back({"--curve",

@@ -62,6 +62,7 @@ nlohmann::json SettingsJson(const PlanSetup& setup, const PlannerOptions& o) {
   if (o.polish) j["polish"] = true;  // only when on, so that records without it keep their bytes
   if (o.polish && o.polish_options.hops > 0) j["polish_hops"] = o.polish_options.hops;
   if (o.polish && o.polish_best > 0) j["polish_best"] = o.polish_best;
+  if (o.polish && o.polish_screen > 0) j["polish_screen"] = o.polish_screen;
   if (setup.contact == ContactType::kSoft) {
     j["contact"] = "soft";
     j["torsion"] = setup.torsion.empty() ? kDefaultTorsion : setup.torsion;

@@ -115,7 +115,7 @@ py::object Plan(const Mesh& mesh, int fingers, double mu, int cone_edges, int K,
                 const std::string& torque_origin, const std::string& contact,
                 const py::object& torsion, bool min_mu, const py::object& max_span,
                 std::uint64_t seed, int threads, bool polish, int polish_hops, int polish_best,
-                bool curve, bool trace, const py::object& episodes) {
+                int polish_screen, bool curve, bool trace, const py::object& episodes) {
   Argv argv;
   AddCommon(&argv, fingers, mu, cone_edges, metric, evaluator, prune, torque_scale, torque_origin,
             contact, torsion, min_mu, max_span, seed, threads, curve, episodes);
@@ -130,6 +130,7 @@ py::object Plan(const Mesh& mesh, int fingers, double mu, int cone_edges, int K,
   argv.Switch("--polish", polish);
   if (polish_hops != 0) argv.Add("--polish-hops", static_cast<long long>(polish_hops));
   if (polish_best != 0) argv.Add("--polish-best", static_cast<long long>(polish_best));
+  if (polish_screen != 0) argv.Add("--polish-screen", static_cast<long long>(polish_screen));
   argv.Switch("--trace", trace);
   const Setup call(argv, cli::PlanCommand::kPlan);
   return Run(mesh, call, false);
@@ -196,6 +197,9 @@ normals (n, 3), and to_dict(), the command's record.
                    on from there, kept when Q ends higher
     polish_best    with the polish (implied when > 0): polish only the N restarts whose
                    walks ended highest, once every walk has ended (0: every restart)
+    polish_screen  with polish_best N: first polish every restart's walk for at most this
+                   many steps, and let the N highest after that go on (0: rank by the
+                   walks' Q)
     curve          record the best-so-far Q after every evaluation (Result.curve)
     trace          record every location each finger held (to_dict()["paths"])
     episodes       None: one episode; N: seeds seed .. seed+N-1 in parallel, one thread each
@@ -319,8 +323,9 @@ void BindPlan(py::module_& m) {
         py::arg("torsion") = py::none(), py::arg("min_mu") = d.min_mu,
         py::arg("max_span") = py::none(), py::arg("seed") = o.seed, py::arg("threads") = o.threads,
         py::arg("polish") = o.polish, py::arg("polish_hops") = o.polish_options.hops,
-        py::arg("polish_best") = o.polish_best, py::arg("curve") = o.record_curve,
-        py::arg("trace") = d.trace, py::arg("episodes") = py::none());
+        py::arg("polish_best") = o.polish_best, py::arg("polish_screen") = o.polish_screen,
+        py::arg("curve") = o.record_curve, py::arg("trace") = d.trace,
+        py::arg("episodes") = py::none());
   m.def("sample", &Sample, kSampleDoc, py::arg("mesh"), py::arg("evaluations"), py::kw_only(),
         py::arg("fingers") = o.fingers, py::arg("mu") = d.mu, py::arg("cone_edges") = d.cone_edges,
         py::arg("metric") = std::string(MetricName(o.metric)),

@@ -212,8 +212,10 @@ std::vector<BasicRestartResult<Location>> RunRestartsInOrder(
 }
 
 // PlannerOptions::polish_best: once every walk has ended, the polish of the polish_best restarts
-// whose walks ended highest (ties: the earlier restart), on the threads. Each polish depends on
-// its restart alone, so the result is the same for any number of threads.
+// whose walks ended highest (ties: the earlier restart), on the threads; with polish_screen, every
+// restart's screen first, and the polish_best highest after it go on (a screen whose ascent ended
+// before its last step, and will not hop, has nothing to go on with). Each polish depends on its
+// restart alone, so the result is the same for any number of threads.
 void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
                      const PlannerOptions& options, const internal::GraspRules<SurfacePoint>& rules,
                      int threads, std::vector<RestartResult>* restarts) {
@@ -221,9 +223,32 @@ void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
   for (int r = 0; r < static_cast<int>(restarts->size()); ++r) {
     if (!(*restarts)[r].contacts.empty()) order.push_back(r);
   }
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return (*restarts)[a].walk_q > (*restarts)[b].walk_q; });
+  const bool screen = options.polish_screen > 0;
+  if (screen) {
+    PlannerOptions screening = options;
+    screening.polish_options.max_iterations =
+        std::min(options.polish_screen, options.polish_options.max_iterations);
+    screening.polish_options.hops = 0;
+    ParallelFor(static_cast<int>(order.size()), threads, [&](int i) {
+      internal::PolishRestart(surface, model, screening, rules, &(*restarts)[order[i]]);
+    });
+  }
+  // After a screen, q is the screen's Q.
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    const RestartResult &x = (*restarts)[a], &y = (*restarts)[b];
+    return screen ? x.q > y.q : x.walk_q > y.walk_q;
+  });
   if (static_cast<int>(order.size()) > options.polish_best) order.resize(options.polish_best);
+  if (screen) {
+    const bool hops = options.polish_options.hops > 0;
+    order.erase(std::remove_if(order.begin(), order.end(),
+                               [&](int r) {
+                                 const PolishResult& p = (*restarts)[r].polish;
+                                 return p.termination == PolishTermination::kNoGradient ||
+                                        (p.termination == PolishTermination::kConverged && !hops);
+                               }),
+                order.end());
+  }
   ParallelFor(static_cast<int>(order.size()), threads, [&](int i) {
     internal::PolishRestart(surface, model, options, rules, &(*restarts)[order[i]]);
   });

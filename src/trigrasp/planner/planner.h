@@ -101,6 +101,12 @@ struct PlannerOptions {
   // ended highest (ties: the earlier restart), once every walk has ended. The plan is the best
   // restart either way; the others keep their walks' ends (RestartResult::polished false).
   int polish_best = 0;
+  // With polish_best N > 0: 0 ranks the restarts by their walks' Q; S > 0 first polishes every
+  // restart's walk for at most S steps (a screen: the ascent alone, no hops), ranks the restarts by
+  // the Q so reached, and the N highest go on polishing from there (hops included); the others keep
+  // their screens' ends. The Q a few steps of the ascent reach tells which walks lead to the
+  // highest optima better than the walks' own Q does (README, "Which restarts").
+  int polish_screen = 0;
 
   // False, and says why in *error (naming the field: "fingers must be at least 2, got 1"), when
   // an option is out of range.
@@ -169,6 +175,9 @@ struct BasicRestartResult {
   double walk_q = 0.0;    // Q where the walk ended (q after a polish)
   bool polished = false;  // PlannerOptions::polish: `polish` says how it went
   PolishResult polish;    // its contacts are `contacts`, its evaluations are in `evaluations`
+  // PlannerOptions::polish_screen: whether the polish went on past the screen (`polish` then
+  // counts both stages: steps, evaluations, crossings; its termination is the last stage's).
+  bool polish_continued = false;
 
   // One line: "q 0.3796 from 0.2011, 3 rounds, 212 evaluations (31 full), no improvement".
   std::string BriefReport() const;

@@ -57,6 +57,12 @@ bool PlannerOptions::IsValid(std::string* error) const {
     why << "max_span must be > 0 (infinity: no bound), got " << max_span;
   else if (polish_best < 0)
     why << "polish_best must be non-negative (0: every restart), got " << polish_best;
+  else if (polish_screen < 0)
+    why << "polish_screen must be non-negative (0: rank by the walks' Q), got " << polish_screen;
+  else if (polish_screen > 0 && polish_best == 0)
+    why << "polish_screen needs polish_best > 0 (with every restart polished there is nothing to"
+           " rank), got polish_screen "
+        << polish_screen;
   else if (polish && !polish_options.IsValid(&polish_error))
     why << "polish_options: " << polish_error;
   else if (!IsFingerOrder(finger_order, fingers))

@@ -103,7 +103,6 @@ void PolishRestart(const GraspSurface& surface, const GraspModel& model,
   r.evaluated_q.clear();
   out->evaluations += r.evaluations;
   out->full_evaluations += r.evaluations;
-  out->polished = true;
   if (r.q > out->q) {
     out->q = r.q;
     for (int i = 0; i < options.fingers; ++i) {
@@ -124,6 +123,20 @@ void PolishRestart(const GraspSurface& surface, const GraspModel& model,
     out->accepted_q.push_back(out->q);
   }
   r.contacts.clear();
+  if (out->polished) {  // a polish going on (polish_screen): both stages counted
+    PolishResult& before = out->polish;
+    r.start_q = before.start_q;
+    r.iterations += before.iterations;
+    r.accepted += before.accepted;
+    r.evaluations += before.evaluations;
+    r.crossings += before.crossings;
+    r.boundary_stops += before.boundary_stops;
+    r.hops += before.hops;
+    r.unevaluable += before.unevaluable;
+    if (std::isnan(r.overstated_q)) r.overstated_q = before.overstated_q;
+    out->polish_continued = true;
+  }
+  out->polished = true;
   out->polish = std::move(r);
 }
 
