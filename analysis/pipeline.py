@@ -217,7 +217,7 @@ def mesh_settings(args, mesh):
 def planner_settings(args, obj, mu, cone_edges, torque_scale, K=PAPER_K, restarts=PAPER_R,
                      fingers=PAPER_FINGERS, metric="l1", evaluator="fast", convergence="rounds",
                      prune=True, trace=False, curve=False, mesh=None, reading=None, polish=False,
-                     polish_hops=0, polish_best=0):
+                     polish_hops=0, polish_best=0, polish_screen=0):
     """reading: further `trigrasp plan` options of a reading of the paper (READING_OPTIONS),
     e.g. {"torque_origin": "mesh-origin", "finger_order": "4,1,2,3"}; part of the key only when
     given, so the keys of the default setting stay what they were."""
@@ -240,6 +240,8 @@ def planner_settings(args, obj, mu, cone_edges, torque_scale, K=PAPER_K, restart
             settings["polish_hops"] = int(polish_hops)
         if polish_best:
             settings["polish_best"] = int(polish_best)
+        if polish_screen:
+            settings["polish_screen"] = int(polish_screen)
     return settings
 
 
@@ -306,6 +308,8 @@ def command_line(args, settings, episodes, out):
             cmd += ["--polish-hops", str(settings["polish_hops"])]
         if settings.get("polish_best"):
             cmd += ["--polish-best", str(settings["polish_best"])]
+        if settings.get("polish_screen"):
+            cmd += ["--polish-screen", str(settings["polish_screen"])]
     cmd += grasp_flags(settings)
     cmd += ["--seed", str(settings["first_seed"]), "--threads", str(args.threads),
             "--episodes", str(episodes), "--out", out]

@@ -1,12 +1,16 @@
 """The joint polish's cost beside the walk, side by side in one run (a benchmark, not a target).
 
     python3 analysis/polish_cost.py [build/bin/trigrasp] [--before OTHER_TRIGRASP] [--seeds N]
-                                    [--runs R] [--best B]
+                                    [--runs R] [--best B] [--screen S] [--variant LABEL=FLAGS]
 
 Per paper mesh, N seeds (default 20) on one thread, in Table V's setting (mu 1, m 8, torques /
 largest radius): `trigrasp plan`, `trigrasp plan --polish`, `trigrasp plan --polish-hops 3`,
 `trigrasp plan --polish-best B` (only the B restarts whose walks ended highest polished; default
-5, 0 leaves it out) and, with --before, another build's `--polish` (e.g. an earlier commit's), run
+5, 0 leaves it out), `trigrasp plan --polish-best B --polish-screen S` (every restart's polish
+screened for S steps and the B highest after that gone on; default 6, 0 leaves it out), each
+--variant (a label and the flags of `trigrasp plan`, e.g. "screened + hops=--polish-best 3
+--polish-screen 6 --polish-hops 1") and, with --before, another build's `--polish` (e.g. an
+earlier commit's), run
 one after the other per object, R times over (default 3; this machine's timings of one binary vary by up to 30%
 between runs); the median over the runs of each run's median episode time, the mean Q and mean
 evaluations of each (the same in every run: the walker's per episode, the polish's own for the
@@ -21,12 +25,22 @@ parser.add_argument("--before", help="another trigrasp whose --polish is measure
 parser.add_argument("--seeds", type=int, default=20)
 parser.add_argument("--runs", type=int, default=3)
 parser.add_argument("--best", type=int, default=5)
+parser.add_argument("--screen", type=int, default=6)
+parser.add_argument("--variant", action="append", default=[], metavar="LABEL=FLAGS")
 args = parser.parse_args()
 
 variants = [("walker", args.trigrasp, []), ("polish", args.trigrasp, ["--polish"]),
             ("polish + hops", args.trigrasp, ["--polish-hops", "3"])]
 if args.best:
     variants.append(("polish best %d" % args.best, args.trigrasp, ["--polish-best", str(args.best)]))
+if args.best and args.screen:
+    variants.append(("best %d screened %d" % (args.best, args.screen), args.trigrasp,
+                     ["--polish-best", str(args.best), "--polish-screen", str(args.screen)]))
+for v in args.variant:
+    label, _, flags = v.partition("=")
+    if not flags.strip():
+        parser.error("--variant %r: expected LABEL=FLAGS" % v)
+    variants.append((label, args.trigrasp, flags.split()))
 if args.before:
     variants.append(("polish before", args.before, ["--polish"]))
 print("| Object | " + " | ".join("%s Q | %s ms | %s evaluations" % (v, v, v) for v, _, _ in variants)

@@ -17,8 +17,9 @@ Per object, over the same episodes (seeds S..S+M-1):
 - walker + polish: `trigrasp plan --polish`, the same seeds (so the same restart starts and walks);
 - walker + polish + hops: `trigrasp plan --polish-hops HOPS`, the same seeds, each ascent followed
   by up to HOPS hops (a contact on an edge put in the face across, the ascent gone on);
-- walker + polish of the best BEST: `trigrasp plan --polish-best BEST`, the same seeds, only the
-  BEST of the R restarts whose walks ended highest polished;
+- walker + screened polish of the best BEST: `trigrasp plan --polish-best BEST --polish-screen
+  SCREEN`, the same seeds, every restart's walk polished for at most SCREEN steps and the BEST
+  restarts highest after that polished on;
 - sampler: `trigrasp sample --evaluations E`, E the walker's mean evaluation count on the object
   over these episodes.
 Mean and sample standard deviation of Q and of the time per episode; the paired difference walker
@@ -53,8 +54,11 @@ QUICK_MAX_ITER = 20
 TIE = 1e-9
 # The polish's hops in the walker + polish + hops column (and in best_known).
 HOPS = 3
-# The restarts polished in the walker + polish of the best column: half of R.
-BEST = 5
+# The screened polish column: every restart's polish screened for SCREEN steps, the BEST highest
+# then polished on (chosen on seeds 1-50 of the five meshes, analysis/polish_cost.py in the
+# README: the setting that stays within 3x the walk on every object).
+BEST = 3
+SCREEN = 6
 
 
 def extra_options(parser):
@@ -162,9 +166,11 @@ def rows(args):
         hopped = pl.episodes(args, "plan",
                              pl.main_settings(args, obj, polish=True, polish_hops=HOPS), count,
                              label="table5 walker + polish + hops %s" % obj)
-        bested = pl.episodes(args, "plan",
-                             pl.main_settings(args, obj, polish=True, polish_best=BEST), count,
-                             label="table5 walker + polish of the best %d %s" % (BEST, obj))
+        screened_episodes = pl.episodes(args, "plan",
+                             pl.main_settings(args, obj, polish=True, polish_best=BEST,
+                                              polish_screen=SCREEN), count,
+                             label="table5 walker + screened polish of the best %d %s"
+                             % (BEST, obj))
         for w, s in zip(walker, smooth):
             if int(w["seed"]) != int(s["seed"]) or abs(w["q"] - s["walker"]["q"]) > 1e-12:
                 common.fail("%s seed %s: the smooth run's walker has q %r, the cached walker %r: "
@@ -178,9 +184,9 @@ def rows(args):
         wq = [r["q"] for r in walker]
         pq = [r["q"] for r in polished]
         hq = [r["q"] for r in hopped]
-        bq = [r["q"] for r in bested]
-        best_walks = paired(bq, [r["q"] for r in smooth])
-        best_walks_mesh = paired(bq, [r.get("q_mesh", float("nan")) for r in smooth])
+        bq = [r["q"] for r in screened_episodes]
+        screened = paired(bq, [r["q"] for r in smooth])
+        screened_mesh = paired(bq, [r.get("q_mesh", float("nan")) for r in smooth])
         hops = paired(hq, [r["q"] for r in smooth])
         hops_mesh = paired(hq, [r.get("q_mesh", float("nan")) for r in smooth])
         pdiff = [a - b for a, b in zip(pq, [r["q"] for r in smooth])]
@@ -216,13 +222,13 @@ def rows(args):
             "hops_diff_mean_q": hops["mean"], "hops_diff_std_q": hops["std"],
             "hops_ahead": hops["ahead"], "hops_level": hops["level"],
             "hops_behind": hops["behind"], "hops_diff_mesh_mean_q": hops_mesh["mean"],
-            "best_walks_mean_q": pl.mean(bq), "best_walks_std_q": pl.std(bq),
-            "best_walks_mean_s": pl.mean(r["seconds"] for r in bested),
-            "best_walks_mean_evaluations": pl.mean(r["evaluations"] for r in bested),
-            "best_walks_diff_mean_q": best_walks["mean"], "best_walks_diff_std_q": best_walks["std"],
-            "best_walks_ahead": best_walks["ahead"], "best_walks_level": best_walks["level"],
-            "best_walks_behind": best_walks["behind"],
-            "best_walks_diff_mesh_mean_q": best_walks_mesh["mean"],
+            "screened_mean_q": pl.mean(bq), "screened_std_q": pl.std(bq),
+            "screened_mean_s": pl.mean(r["seconds"] for r in screened_episodes),
+            "screened_mean_evaluations": pl.mean(r["evaluations"] for r in screened_episodes),
+            "screened_diff_mean_q": screened["mean"], "screened_diff_std_q": screened["std"],
+            "screened_ahead": screened["ahead"], "screened_level": screened["level"],
+            "screened_behind": screened["behind"],
+            "screened_diff_mesh_mean_q": screened_mesh["mean"],
             "smooth_mean_q": pl.mean(sq), "smooth_std_q": pl.std(sq),
             "smooth_mean_q_mesh": pl.mean(sm), "smooth_std_q_mesh": pl.std(sm),
             "diff_mesh_mean_q": pl.mean(diff_mesh), "diff_mesh_std_q": pl.std(diff_mesh),
@@ -258,10 +264,10 @@ def rows(args):
         row = out[-1]
         row["best_known_q"] = best
         row["best_known_mesh_q"] = best_mesh
-        for method in ("walker", "polish", "hops", "best_walks", "smooth", "sampler"):
+        for method in ("walker", "polish", "hops", "screened", "smooth", "sampler"):
             row[method + "_gap"] = gap(row[method + "_mean_q"], best)
         row["smooth_mesh_gap"] = gap(row["smooth_mean_q_mesh"], best)
-        for method in ("walker", "polish", "hops", "best_walks", "sampler"):
+        for method in ("walker", "polish", "hops", "screened", "sampler"):
             row[method + "_mesh_gap"] = gap(row[method + "_mean_q"], best_mesh)
         row["smooth_mesh_mesh_gap"] = gap(row["smooth_mean_q_mesh"], best_mesh)
     return out
@@ -281,9 +287,9 @@ HEADER = ["object", "episodes", "walker_mean_q", "walker_std_q", "walker_mean_s"
           "hops_mean_q", "hops_std_q", "hops_mean_s", "hops_mean_evaluations", "hops_diff_mean_q",
           "hops_diff_std_q", "hops_ahead", "hops_level", "hops_behind", "hops_diff_mesh_mean_q",
           "hops_gap", "best_known_mesh_q", "walker_mesh_gap", "polish_mesh_gap", "hops_mesh_gap",
-          "smooth_mesh_mesh_gap", "sampler_mesh_gap", "best_walks_mean_q", "best_walks_std_q", "best_walks_mean_s",
-          "best_walks_mean_evaluations", "best_walks_diff_mean_q", "best_walks_diff_std_q", "best_walks_ahead",
-          "best_walks_level", "best_walks_behind", "best_walks_diff_mesh_mean_q", "best_walks_gap", "best_walks_mesh_gap"]
+          "smooth_mesh_mesh_gap", "sampler_mesh_gap", "screened_mean_q", "screened_std_q", "screened_mean_s",
+          "screened_mean_evaluations", "screened_diff_mean_q", "screened_diff_std_q", "screened_ahead",
+          "screened_level", "screened_behind", "screened_diff_mesh_mean_q", "screened_gap", "screened_mesh_gap"]
 
 
 def polish_summary(table, method):
@@ -311,7 +317,7 @@ def finding(table):
     speed = pl.mean(r["smooth_mean_s"] / r["walker_mean_s"] for r in table if r["walker_mean_s"] > 0)
     polish = polish_summary(table, "polish")
     hops = polish_summary(table, "hops")
-    top = polish_summary(table, "best_walks")
+    top = polish_summary(table, "screened")
     return ("With the joint polish (`--polish`), the walker's mean Q is level with or above the "
             "smooth baseline's on %s and above the smooth grasps moved onto the mesh on %s; its "
             "episodes take %.1f times the walk alone. With %d hops (`--polish-hops %d`): level "
@@ -319,9 +325,10 @@ def finding(table):
             "%.1f times the walk. "
             % (polish["level"], polish["mesh"], polish["cost"], HOPS, HOPS, hops["level"],
                hops["mesh"], hops["cost"]) +
-            "Polishing only the best %d walks of the %d (`--polish-best %d`): level with or above "
-            "the smooth baseline on %s, above the smooth grasps on the mesh on %s, %.1f times the "
-            "walk. " % (BEST, pl.PAPER_R, BEST, top["level"], top["mesh"], top["cost"]) +
+            "Screening every restart's polish for %d steps and polishing on the best %d of the %d "
+            "(`--polish-best %d --polish-screen %d`): level with or above the smooth baseline on "
+            "%s, above the smooth grasps on the mesh on %s, %.1f times the walk. "
+            % (SCREEN, BEST, pl.PAPER_R, BEST, SCREEN, top["level"], top["mesh"], top["cost"]) +
             "From the same starting grasps, the triangle walker ends with a higher mean Q than the "
             "patch-restricted smooth optimiser on %d of %d objects (%s; behind on %s) and is ahead "
             "in %d of %d paired episodes (behind in %d); with the smooth grasps moved onto the mesh "
@@ -339,11 +346,11 @@ def gap_table(table):
         return ("\n*No best known Q (`./reproduce best_known` writes paper_figures/"
                 "best_known.json).*\n")
     mean = lambda key: pl.mean(r[key] for r in table)
-    mesh_methods = ("walker", "polish", "hops", "best_walks", "smooth_mesh", "sampler")
+    mesh_methods = ("walker", "polish", "hops", "screened", "smooth_mesh", "sampler")
     rows_mesh = [[common.DISPLAY_NAMES[r["object"]], common.fmt(r["best_known_mesh_q"])]
                  + ["%.1f%%" % r[m + "_mesh_gap"] for m in mesh_methods] for r in table]
     rows_mesh.append(["Mean", ""] + ["%.1f%%" % mean(m + "_mesh_gap") for m in mesh_methods])
-    all_methods = ("walker", "polish", "hops", "best_walks", "smooth", "smooth_mesh", "sampler")
+    all_methods = ("walker", "polish", "hops", "screened", "smooth", "smooth_mesh", "sampler")
     rows_all = [[common.DISPLAY_NAMES[r["object"]], common.fmt(r["best_known_q"]),
                  "%.1f%%" % gap(r["best_known_mesh_q"], r["best_known_q"])]
                 + ["%.1f%%" % r[m + "_gap"] for m in all_methods] for r in table]
@@ -358,14 +365,14 @@ def gap_table(table):
             "smooth baseline's moved onto the mesh among them): the optimisers' own gap.\n\n"
             + common.markdown_table(["Object", "Best known Q on the mesh", "Walker",
                                      "Walker + polish", "Walker + polish + hops",
-                                     "Walker + polish of the best %d" % BEST,
+                                     "Walker + screened polish of the best %d" % BEST,
                                      "Smooth on mesh", "Sampler"], rows_mesh)
             + "\n\nOn any surface (the smooth baseline's analytic patches included, whose Q on "
             "the curved objects no grasp of the mesh reaches; \"discretisation\" is the best "
             "known Q on the mesh below it):\n\n"
             + common.markdown_table(["Object", "Best known Q", "Discretisation", "Walker",
                                      "Walker + polish", "Walker + polish + hops",
-                                     "Walker + polish of the best %d" % BEST, "Smooth",
+                                     "Walker + screened polish of the best %d" % BEST, "Smooth",
                                      "Smooth on mesh", "Sampler"], rows_all) + "\n")
 
 
@@ -386,9 +393,9 @@ def write(args):
             "%s ± %s" % (common.fmt(r["hops_mean_q"]), common.fmt(r["hops_std_q"])),
             "%+.4f (%s / %s / %s)" % (r["hops_diff_mean_q"], common.pct(r["hops_ahead"]),
                                       common.pct(r["hops_level"]), common.pct(r["hops_behind"])),
-            "%s ± %s" % (common.fmt(r["best_walks_mean_q"]), common.fmt(r["best_walks_std_q"])),
-            "%+.4f (%s / %s / %s)" % (r["best_walks_diff_mean_q"], common.pct(r["best_walks_ahead"]),
-                                      common.pct(r["best_walks_level"]), common.pct(r["best_walks_behind"])),
+            "%s ± %s" % (common.fmt(r["screened_mean_q"]), common.fmt(r["screened_std_q"])),
+            "%+.4f (%s / %s / %s)" % (r["screened_diff_mean_q"], common.pct(r["screened_ahead"]),
+                                      common.pct(r["screened_level"]), common.pct(r["screened_behind"])),
             "%s ± %s" % (common.fmt(r["smooth_mean_q"]), common.fmt(r["smooth_std_q"])),
             "%s ± %s" % (common.fmt(r["smooth_mean_q_mesh"]), common.fmt(r["smooth_std_q_mesh"])),
             "%s ± %s" % (common.fmt(r["sampler_mean_q"]), common.fmt(r["sampler_std_q"])),
@@ -402,7 +409,7 @@ def write(args):
             else "%.3f" % r["walker_mean_s"],
             "%.3f" % r["polish_mean_s"],
             "%.3f" % r["hops_mean_s"],
-            "%.3f" % r["best_walks_mean_s"],
+            "%.3f" % r["screened_mean_s"],
             "%.3f ± %.3f" % (r["smooth_mean_s"], r["smooth_std_s"]) if count > 1
             else "%.3f" % r["smooth_mean_s"],
             "%.3f ± %.3f" % (r["sampler_mean_s"], r["sampler_std_s"]) if count > 1
@@ -420,9 +427,10 @@ def write(args):
           "polish - smooth is its paired difference with the smooth baseline. Walker + polish + "
           "hops: the same with `--polish-hops %d`, each ascent followed by up to %d hops (a "
           "contact on an edge put in the face across and the ascent gone on, kept when Q ends "
-          "higher). Walker + polish of the best %d: the same with `--polish-best %d`, only the "
-          "%d restarts whose walks ended highest polished, once all %d walks have ended; best %d "
-          "- smooth is its paired difference. Smooth: `trigrasp smooth`, each of the R restarts "
+          "higher). Walker + screened polish of the best %d: the same with `--polish-best %d "
+          "--polish-screen %d`, once all %d walks have ended every restart's polish screened for "
+          "at most %d steps (no hops) and the %d restarts highest after it polished on to their "
+          "ends; screened - smooth is its paired difference. Smooth: `trigrasp smooth`, each of the R restarts "
           "started from the walker's restart start of the same seed, every contact projected "
           "onto the analytic patch of its face and held on it while Ipopt (L-BFGS, %s gradients "
           "of the exact Q, at most %d iterations per restart) maximises Q; best of the R restarts. Smooth Q is Q on the analytic patches; \"on mesh\" "
@@ -439,17 +447,17 @@ def write(args):
           "/ hit the iteration limit.\n"
           % (count, args.seed, args.seed + count - 1,
              "" if count >= 100 else "; fewer than the 100 of Tables II-IV to keep the smooth "
-             "baseline's run to minutes on two cores", HOPS, HOPS, BEST, BEST, BEST, pl.PAPER_R,
-             BEST,
+             "baseline's run to minutes on two cores", HOPS, HOPS, BEST, BEST, SCREEN, pl.PAPER_R,
+             SCREEN, BEST,
              "Danskin's (analytic)" if args.smooth_gradient == "analytic"
              else "central finite-difference", smooth_settings(args, "joystick")["max_iter"], TIE),
           common.markdown_table(
               ["Object", "Walker Q", "Walker + polish Q", "Polish - smooth (ahead/level/behind)",
                "Walker + polish + hops Q", "Hops - smooth (ahead/level/behind)",
-               "Walker + polish of the best %d Q" % BEST,
-               "Best %d - smooth (ahead/level/behind)" % BEST, "Smooth Q", "Smooth Q on mesh", "Sampler Q", "Walker - smooth",
+               "Walker + screened polish of the best %d Q" % BEST,
+               "Screened - smooth (ahead/level/behind)", "Smooth Q", "Smooth Q on mesh", "Sampler Q", "Walker - smooth",
                "Ahead/level/behind", "Walker - smooth on mesh", "Walker s", "Walker + polish s",
-               "Walker + polish + hops s", "Walker + polish of the best %d s" % BEST, "Smooth s", "Sampler s", "Evaluations", "Ipopt conv/stall/limit"],
+               "Walker + polish + hops s", "Walker + screened polish of the best %d s" % BEST, "Smooth s", "Sampler s", "Evaluations", "Ipopt conv/stall/limit"],
               md_rows),
           "\n" + finding(table) + "\n",
           gap_table(table),
