@@ -144,15 +144,17 @@ TEST(EstimateNormals, TooFewPointsForTheNeighbourhood) {
 
 class CloudFile : public ::testing::Test {
  protected:
+  // One folder per process (ctest runs the test cases of this file in parallel), removed when the
+  // case ends.
+  void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string Write(const std::string& name, const std::string& text) {
-    // One folder per process: ctest runs the test cases of this file in parallel.
-    const auto dir = std::filesystem::temp_directory_path() /
-                     ("trigrasp_cloud_normals_test_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir);
-    const std::string path = (dir / name).string();
+    std::filesystem::create_directories(dir_);
+    const std::string path = (dir_ / name).string();
     std::ofstream(path) << text;
     return path;
   }
+  const std::filesystem::path dir_ = std::filesystem::temp_directory_path() /
+                                     ("trigrasp_cloud_normals_test_" + std::to_string(::getpid()));
   static std::string Pcd(int n, const std::string& body) {
     return "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " +
            std::to_string(n) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(n) +
