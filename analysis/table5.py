@@ -55,10 +55,11 @@ TIE = 1e-9
 # The polish's hops in the walker + polish + hops column (and in best_known).
 HOPS = 3
 # The screened polish column: every restart's polish screened for SCREEN steps, the BEST highest
-# then polished on (chosen on seeds 1-50 of the five meshes, analysis/polish_cost.py in the
-# README: the setting that stays within 3x the walk on every object).
+# then polished on. Chosen on seeds 1-50 of the five meshes (README, "Which restarts"): with the
+# best 3, a screen of 8 steps rather than 6 had a mean Q as high or higher on all five objects,
+# within 3 times the walk on every one (at most 2.7x, the joystick).
 BEST = 3
-SCREEN = 6
+SCREEN = 8
 
 
 def extra_options(parser):
