@@ -213,9 +213,9 @@ std::vector<BasicRestartResult<Location>> RunRestartsInOrder(
 
 // PlannerOptions::polish_best: once every walk has ended, the polish of the polish_best restarts
 // whose walks ended highest (ties: the earlier restart), on the threads; with polish_screen, every
-// restart's screen first, and the polish_best highest after it go on (a screen whose ascent ended
-// before its last step, and will not hop, has nothing to go on with). Each polish depends on its
-// restart alone, so the result is the same for any number of threads.
+// restart's screen first, and the polish_best highest after it go on (a screen whose ascent
+// converged within its steps, and will not hop, has nothing to go on with). Each polish depends on
+// its restart alone, so the result is the same for any number of threads.
 void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
                      const PlannerOptions& options, const internal::GraspRules<SurfacePoint>& rules,
                      int threads, std::vector<RestartResult>* restarts) {
