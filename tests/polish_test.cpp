@@ -16,6 +16,7 @@
 #include "demo_meshes.h"
 #include "test_meshes.h"
 #include "trigrasp/error.h"
+#include "trigrasp/mesh/internal/corner_normals.h"
 #include "trigrasp/mesh/load_mesh.h"
 #include "trigrasp/planner/grasp_surface.h"
 #include "trigrasp/planner/planner.h"
@@ -67,8 +68,9 @@ double QualityOf(const TriangleMesh& mesh, const GraspModel& model,
   return EvaluateQuality(ContactWrenches(c, model), o).q;
 }
 
-// Over many random starts (most not in force closure) on a closed and an open mesh: Q never
-// falls, the reported Q is the grasp's exact Q, and every contact stays a valid mesh point.
+// Over many random starts (most not in force closure) on a closed and an open mesh, with and
+// without the first ascent on blended normals: Q never falls, the reported Q is the grasp's exact
+// Q, and every contact stays a valid mesh point.
 TEST(PolishGrasp, NeverLowersQAndNeverLeavesTheMesh) {
   const TriangleMesh cube = Cube();
   Eigen::MatrixX3i F(10, 3);
@@ -81,10 +83,11 @@ TEST(PolishGrasp, NeverLowersQAndNeverLeavesTheMesh) {
   for (const TriangleMesh* m : {&cube, &open, &sphere}) {
     const GraspModel model = MeshGraspModel(*m, 0.5, 8);
     for (const Metric metric : {Metric::kL1, Metric::kLinf}) {
-      for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      for (std::uint64_t seed = 1; seed <= 10; ++seed) {
         PolishOptions o;
         o.metric = metric;
-        const std::vector<SurfacePoint> start = RandomStart(*m, seed);
+        o.smooth_steps = seed > 5 ? 8 : 0;
+        const std::vector<SurfacePoint> start = RandomStart(*m, seed - (seed > 5 ? 5 : 0));
         const PolishResult r = PolishGrasp(*m, model, start, o);
         ++runs;
         EXPECT_GE(r.q, r.start_q);
@@ -117,13 +120,14 @@ TEST(PolishGrasp, NeverLowersQOnThePaperAndRealMeshes) {
     SCOPED_TRACE(file);
     const TriangleMesh mesh = LoadMesh(file);
     const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
-    for (const std::uint64_t seed : {1, 2, 3}) {
+    for (const std::uint64_t seed : {1, 2, 3, 4}) {
       PlannerOptions o;
       o.K = 20;
       o.restarts = 2;
       o.seed = seed;
       o.threads = 1;
       o.polish = true;
+      o.polish_options.smooth_steps = seed == 4 ? 10 : 0;  // the first ascent on blended normals
       const PlanResult plan = PlanGrasp(MeshSurface(mesh), model, o);
       for (const RestartResult& r : plan.restarts) {
         ++restarts;
@@ -497,6 +501,129 @@ TEST(PolishGrasp, PolishScreenGoesOnWithTheRestartsHighestAfterTheirScreens) {
   EXPECT_GT(reordered, 0);
 }
 
+// Corner normals: on the paper's UV sphere each is within 2 degrees of the radial direction at its
+// vertex (the faces' own normals are up to 8 degrees off it); on the cube, every edge sharp, each
+// is its face's normal exactly; on an open strip of two faces bent by 20 degrees, the corners on
+// the shared edge are the area-weighted mean of the two normals (the fan walked both ways from a
+// boundary) and the others their faces' own.
+// The paper's sphere (482 vertices): its worst corner normal is 1.93 degrees off the radial, its
+// worst face normal at a vertex 7.93 degrees.
+constexpr double kSphereCornerDegrees = 2.0;
+TEST(CornerNormals, FollowTheSphereKeepSharpEdgesAndWalkOpenFans) {
+  const TriangleMesh sphere =
+      LoadMesh(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/sphere.off");
+  internal::CornerNormals on_sphere(sphere, std::cos(M_PI / 6.0));
+  double worst = 0.0, worst_face = 0.0;
+  for (int f = 0; f < sphere.num_faces(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d radial = sphere.vertices().row(sphere.faces()(f, k)).normalized();
+      const Eigen::Vector3d face = sphere.face_normals().row(f);
+      worst = std::max(worst, std::acos(std::min(1.0, on_sphere.AtCorner(f, k).dot(radial))));
+      worst_face = std::max(worst_face, std::acos(std::min(1.0, face.dot(radial))));
+    }
+    const SurfacePoint centre{f, 1.0 / 3.0, 1.0 / 3.0};
+    EXPECT_NEAR(on_sphere.At(centre).norm(), 1.0, 1e-12);
+  }
+  EXPECT_LT(worst * 180.0 / M_PI, kSphereCornerDegrees);
+  EXPECT_GT(worst_face * 180.0 / M_PI, 3.5 * kSphereCornerDegrees);
+
+  const TriangleMesh cube = Cube();
+  internal::CornerNormals on_cube(cube, std::cos(M_PI / 6.0));
+  for (int f = 0; f < cube.num_faces(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(on_cube.AtCorner(f, k), Eigen::Vector3d(cube.face_normals().row(f)));
+    }
+    EXPECT_EQ(on_cube.At(SurfacePoint{f, 0.2, 0.3}), Eigen::Vector3d(cube.face_normals().row(f)));
+  }
+
+  const double t = 20.0 * M_PI / 180.0;
+  // Face 0 (0, 1, 2) is bent up by t about the x axis, the edge it shares with face 1 (0, 3, 1),
+  // which has twice its area.
+  Eigen::MatrixX3d V(4, 3);
+  V << 0, 0, 0, 1, 0, 0, 0, std::cos(t), std::sin(t), 0, -2, 0;
+  Eigen::MatrixX3i F(2, 3);
+  F << 0, 1, 2, 0, 3, 1;
+  const TriangleMesh strip(V, F);
+  internal::CornerNormals on_strip(strip, std::cos(M_PI / 6.0));
+  const Eigen::Vector3d n0 = strip.face_normals().row(0), n1 = strip.face_normals().row(1);
+  const Eigen::Vector3d mean =
+      (strip.face_areas()(0) * n0 + strip.face_areas()(1) * n1).normalized();
+  EXPECT_GT(std::acos(n0.dot(n1)), 0.3);  // bent
+  // The mesh may orient its faces otherwise than given: corners by their vertices.
+  const auto at = [&](internal::CornerNormals& normals, int f, int vertex) {
+    for (int k = 0; k < 3; ++k) {
+      if (strip.faces()(f, k) == vertex) return normals.AtCorner(f, k);
+    }
+    ADD_FAILURE() << "face " << f << " has no vertex " << vertex;
+    return Eigen::Vector3d(Eigen::Vector3d::Zero());
+  };
+  for (const int f : {0, 1}) {
+    EXPECT_LT((at(on_strip, f, 0) - mean).norm(), 1e-15);  // on the shared edge
+    EXPECT_LT((at(on_strip, f, 1) - mean).norm(), 1e-15);  // on it too
+  }
+  EXPECT_EQ(at(on_strip, 0, 2), n0);                                    // face 0's alone
+  EXPECT_EQ(at(on_strip, 1, 3), n1);                                    // face 1's alone
+  internal::CornerNormals sharp(strip, std::cos(10.0 * M_PI / 180.0));  // 20 degrees is sharp
+  EXPECT_EQ(at(sharp, 0, 0), n0);
+  EXPECT_EQ(at(sharp, 1, 1), n1);
+}
+
+// On the paper's sphere the first ascent on blended normals passes edges at which the ascent on
+// the faces' normals stops: over six plans of two polished restarts each, the mean Q is higher
+// by more than 0.005 (0.6464 against 0.6338; measured, deterministic by the seeds).
+TEST(PolishGrasp, SmoothStepsRaiseQOnTheSphere) {
+  const TriangleMesh mesh =
+      LoadMesh(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/sphere.off");
+  const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
+  double plain = 0.0, blended = 0.0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    PlannerOptions o;
+    o.K = 20;
+    o.restarts = 2;
+    o.seed = seed;
+    o.threads = 1;
+    o.polish = true;
+    plain += PlanGrasp(MeshSurface(mesh), model, o).q / 6.0;
+    o.polish_options.smooth_steps = 10;
+    const PlanResult r = PlanGrasp(MeshSurface(mesh), model, o);
+    blended += r.q / 6.0;
+    for (const RestartResult& restart : r.restarts) {
+      EXPECT_GT(restart.polish.smooth_iterations, 0);
+      EXPECT_GE(restart.q, restart.walk_q);
+    }
+  }
+  EXPECT_GT(blended, plain + 0.005);
+}
+
+// On the cube every corner normal is its face's (above), so the first ascent on blended normals
+// is the ascent on the faces' normals cut after smooth_steps steps: the polish is that ascent,
+// then the ascent from where it stopped, ending at the better of that and the start.
+TEST(PolishGrasp, SmoothStepsOnTheCubeAreAnAscentCutAndResumed) {
+  const TriangleMesh mesh = Cube();
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  int cut = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const std::vector<SurfacePoint> start = RandomStart(mesh, seed);
+    PolishOptions smooth;
+    smooth.smooth_steps = 3;
+    const PolishResult r = PolishGrasp(mesh, model, start, smooth);
+    PolishOptions first;
+    first.max_iterations = 3;
+    const PolishResult a = PolishGrasp(mesh, model, start, first);
+    const PolishResult b = PolishGrasp(mesh, model, a.contacts);
+    EXPECT_EQ(r.start_q, a.start_q) << "seed " << seed;
+    EXPECT_EQ(r.q, std::max(a.start_q, b.q)) << "seed " << seed;
+    EXPECT_EQ(r.smooth_iterations, a.iterations) << "seed " << seed;
+    EXPECT_EQ(r.iterations, a.iterations + b.iterations) << "seed " << seed;
+    EXPECT_EQ(r.termination, b.termination) << "seed " << seed;
+    if (b.q > a.start_q) {
+      EXPECT_TRUE(SameContacts(r.contacts, b.contacts)) << "seed " << seed;
+    }
+    cut += a.termination == PolishTermination::kIterationLimit;
+  }
+  EXPECT_GT(cut, 0);  // some first ascents were cut, not all ended by themselves
+}
+
 TEST(PolishGrasp, RefusesBadOptionsInItsOwnWords) {
   const TriangleMesh mesh = Cube();
   const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
@@ -516,6 +643,10 @@ TEST(PolishGrasp, RefusesBadOptionsInItsOwnWords) {
   o.newton_below = -1.0;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_EQ(error, "newton_below must be finite and >= 0, got -1");
+  o = PolishOptions{};
+  o.smooth_steps = -2;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error, "smooth_steps must be non-negative (0: none), got -2");
 }
 
 // Near its end an ascent of linear steps zigzags along a ridge of few facets: the linear

@@ -363,6 +363,16 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
                        o.polish = true;
                        o.polish_options.hops = a.Int(f, o.polish_options.hops);
                      }});
+    flags.push_back({"--polish-smooth",
+                     "N",
+                     {"polish_options: smooth_steps"},
+                     "with the polish (implied): first up to N ascent steps with\n"
+                     "normals blended across the faces (sharp edges kept), then\n"
+                     "the ascent on the faces' normals from there (default 0)",
+                     [&o](const Args& a, const std::string& f) {
+                       o.polish = true;
+                       o.polish_options.smooth_steps = a.Int(f, o.polish_options.smooth_steps);
+                     }});
     flags.push_back({"--polish-best",
                      "N",
                      {"polish_best"},

@@ -61,6 +61,9 @@ nlohmann::json SettingsJson(const PlanSetup& setup, const PlannerOptions& o) {
                       {"threads", o.threads}};
   if (o.polish) j["polish"] = true;  // only when on, so that records without it keep their bytes
   if (o.polish && o.polish_options.hops > 0) j["polish_hops"] = o.polish_options.hops;
+  if (o.polish && o.polish_options.smooth_steps > 0) {
+    j["polish_smooth"] = o.polish_options.smooth_steps;
+  }
   if (o.polish && o.polish_best > 0) j["polish_best"] = o.polish_best;
   if (o.polish && o.polish_screen > 0) j["polish_screen"] = o.polish_screen;
   if (setup.contact == ContactType::kSoft) {

@@ -66,6 +66,9 @@ nlohmann::json RestartsJson(const std::vector<BasicRestartResult<Location>>& res
       // Only when some grasp could not be evaluated, so that records without keep their bytes.
       if (r.polish.unevaluable > 0) out.back()["polish"]["unevaluable"] = r.polish.unevaluable;
       if (r.polish_continued) out.back()["polish"]["continued"] = true;
+      if (r.polish.smooth_iterations > 0) {
+        out.back()["polish"]["smooth_steps"] = r.polish.smooth_iterations;
+      }
       if (!std::isnan(r.polish.overstated_q)) {
         out.back()["polish"]["fast_evaluator_overstated_q"] = r.polish.overstated_q;
       }

@@ -114,8 +114,9 @@ py::object Plan(const Mesh& mesh, int fingers, double mu, int cone_edges, int K,
                 const std::string& evaluator, bool prune, const py::object& torque_scale,
                 const std::string& torque_origin, const std::string& contact,
                 const py::object& torsion, bool min_mu, const py::object& max_span,
-                std::uint64_t seed, int threads, bool polish, int polish_hops, int polish_best,
-                int polish_screen, bool curve, bool trace, const py::object& episodes) {
+                std::uint64_t seed, int threads, bool polish, int polish_hops, int polish_smooth,
+                int polish_best, int polish_screen, bool curve, bool trace,
+                const py::object& episodes) {
   Argv argv;
   AddCommon(&argv, fingers, mu, cone_edges, metric, evaluator, prune, torque_scale, torque_origin,
             contact, torsion, min_mu, max_span, seed, threads, curve, episodes);
@@ -129,6 +130,7 @@ py::object Plan(const Mesh& mesh, int fingers, double mu, int cone_edges, int K,
   argv.Add("--finger-order", FingerOrderText(finger_order));
   argv.Switch("--polish", polish);
   if (polish_hops != 0) argv.Add("--polish-hops", static_cast<long long>(polish_hops));
+  if (polish_smooth != 0) argv.Add("--polish-smooth", static_cast<long long>(polish_smooth));
   if (polish_best != 0) argv.Add("--polish-best", static_cast<long long>(polish_best));
   if (polish_screen != 0) argv.Add("--polish-screen", static_cast<long long>(polish_screen));
   argv.Switch("--trace", trace);
@@ -195,6 +197,9 @@ normals (n, 3), and to_dict(), the command's record.
     polish_hops    with the polish (implied when > 0): up to this many hops after each
                    ascent, a contact on an edge put in the face across and the ascent gone
                    on from there, kept when Q ends higher
+    polish_smooth  with the polish (implied when > 0): first up to this many ascent steps
+                   with normals blended across the faces (sharp edges kept), then the
+                   ascent on the faces' normals from there
     polish_best    with the polish (implied when > 0): polish only the N restarts whose
                    walks ended highest, once every walk has ended (0: every restart)
     polish_screen  with polish_best N: first polish every restart's walk for at most this
@@ -323,6 +328,7 @@ void BindPlan(py::module_& m) {
         py::arg("torsion") = py::none(), py::arg("min_mu") = d.min_mu,
         py::arg("max_span") = py::none(), py::arg("seed") = o.seed, py::arg("threads") = o.threads,
         py::arg("polish") = o.polish, py::arg("polish_hops") = o.polish_options.hops,
+        py::arg("polish_smooth") = o.polish_options.smooth_steps,
         py::arg("polish_best") = o.polish_best, py::arg("polish_screen") = o.polish_screen,
         py::arg("curve") = o.record_curve, py::arg("trace") = d.trace,
         py::arg("episodes") = py::none());

@@ -81,6 +81,7 @@ OPTION_SETS = [
     {"polish_hops": 2},
     {"polish_best": 1},
     {"polish_best": 1, "polish_screen": 2},
+    {"polish_smooth": 4},
 ]
 
 
@@ -180,7 +181,7 @@ BAD_OPTIONS = [
     {"contact": "firm"}, {"torsion": "abc"}, {"torsion": 0.01},
     {"contact": "soft", "torsion": -1.0}, {"contact": "soft", "torsion": "1e9rho"},
     {"max_span": 0.0}, {"max_span": -0.5}, {"polish_hops": -1}, {"polish_best": -1},
-    {"polish_best": 1, "polish_screen": -1}, {"polish_screen": 3},
+    {"polish_best": 1, "polish_screen": -1}, {"polish_screen": 3}, {"polish_smooth": -1},
 ]
 
 

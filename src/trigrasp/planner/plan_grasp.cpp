@@ -229,6 +229,7 @@ void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
     screening.polish_options.max_iterations =
         std::min(options.polish_screen, options.polish_options.max_iterations);
     screening.polish_options.hops = 0;
+    screening.polish_options.smooth_steps = 0;
     ParallelFor(static_cast<int>(order.size()), threads, [&](int i) {
       internal::PolishRestart(surface, model, screening, rules, &(*restarts)[order[i]]);
     });

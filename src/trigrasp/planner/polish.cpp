@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "trigrasp/error.h"
+#include "trigrasp/mesh/internal/corner_normals.h"
 #include "trigrasp/mesh/trace.h"
 #include "trigrasp/planner/internal/facet_planes.h"
 #include "trigrasp/planner/internal/max_min_step.h"
@@ -104,13 +105,14 @@ constexpr int kNearFacets = 8;
 class Polisher {
  public:
   Polisher(const TriangleMesh& mesh, const GraspModel& model, const PolishOptions& options)
-      : mesh_(mesh), model_(model), options_(options) {
+      : mesh_(mesh), model_(model), options_(options), corners_(mesh, kCosSharp) {
     quality_.metric = options.metric;
     quality_.group_size = model.wrenches_per_contact();
   }
 
-  // The grasp at `contacts`, not yet evaluated: its wrenches, normals and positions.
-  Evaluated At(const std::vector<SurfacePoint>& contacts) const {
+  // The grasp at `contacts`, not yet evaluated: its wrenches, normals and positions (normals:
+  // the faces'; the wrenches' are blended across the faces in the ascent on blended normals).
+  Evaluated At(const std::vector<SurfacePoint>& contacts) {
     const int n = static_cast<int>(contacts.size());
     const int m = model_.wrenches_per_contact();
     Evaluated e;
@@ -120,10 +122,11 @@ class Polisher {
     e.positions.resize(3 * n);
     Wrenches block;
     for (int i = 0; i < n; ++i) {
-      const Contact c = ContactAt(mesh_, contacts[i]);
+      Contact c = ContactAt(mesh_, contacts[i]);
+      e.normals[i] = c.n_out;
+      if (blended_) c.n_out = corners_.At(contacts[i]);
       internal::ContactWrenchesOfValidModel(c, model_, &block);
       e.W.middleCols(i * m, m) = block;
-      e.normals[i] = c.n_out;
       e.positions.segment<3>(3 * i) = c.p;
     }
     return e;
@@ -158,7 +161,10 @@ class Polisher {
       if (values_ != nullptr) values_->push_back(e.q);
       return e;
     }
-    if (values_ != nullptr) values_->push_back(r.q);
+    // The ascent on blended normals evaluates another Q than the mesh's: NaN in the record.
+    if (values_ != nullptr) {
+      values_->push_back(blended_ ? std::numeric_limits<double>::quiet_NaN() : r.q);
+    }
     e.q = r.q;
     QualityGradient g = QualityGradientOf(W, r, quality_);
     if (!g.valid) return e;
@@ -223,9 +229,43 @@ class Polisher {
   PolishResult Run(const std::vector<SurfacePoint>& start) {
     PolishResult out;
     values_ = options_.record_values ? &out.evaluated_q : nullptr;
-    const PolishTermination t = Ascend(start, -std::numeric_limits<double>::infinity(), &out);
+    const PolishTermination t = options_.smooth_steps > 0
+                                    ? BlendedThenAscend(start, &out)
+                                    : Ascend(start, -std::numeric_limits<double>::infinity(), &out);
     if (t != PolishTermination::kNoGradient) Hop(&out);
     return Finish(t, &out);
+  }
+
+  // PolishOptions::smooth_steps: the start's Q, the ascent on blended normals from it (at most
+  // smooth_steps steps), then the ascent on the faces' normals from where that one ended; the
+  // grasp that ascent reaches replaces the start when its Q is higher. Every evaluation and step
+  // is counted; the termination is the second ascent's.
+  PolishTermination BlendedThenAscend(const std::vector<SurfacePoint>& start, PolishResult* out) {
+    const Evaluated x = Evaluate(At(start), out);
+    out->contacts = start;
+    out->start_q = out->q = x.q;
+    if (std::isnan(x.q)) return PolishTermination::kNoGradient;
+    PolishResult blended;
+    blended_ = true;
+    step_limit_ = options_.smooth_steps;
+    Ascend(start, -std::numeric_limits<double>::infinity(), &blended);
+    blended_ = false;
+    step_limit_ = 0;
+    PolishResult faces;
+    const PolishTermination t =
+        Ascend(blended.contacts, -std::numeric_limits<double>::infinity(), &faces);
+    out->evaluations += blended.evaluations + faces.evaluations;
+    out->unevaluable += blended.unevaluable + faces.unevaluable;
+    out->iterations += blended.iterations + faces.iterations;
+    out->smooth_iterations = blended.iterations;
+    if (faces.q > out->q) {
+      out->contacts = faces.contacts;
+      out->q = faces.q;
+      out->accepted += blended.accepted + faces.accepted;
+      out->crossings += blended.crossings + faces.crossings;
+      out->boundary_stops += blended.boundary_stops + faces.boundary_stops;
+    }
+    return t;
   }
 
   // A contact on an edge of its face is put in the face across (the same point, that face's
@@ -299,7 +339,8 @@ class Polisher {
     std::vector<EdgeCosts> costs(n);
     // The curvature of Q along the ascent (Update), for the steps near its end.
     Curvature curvature;
-    while (out.iterations < options_.max_iterations) {
+    const int limit = step_limit_ > 0 ? step_limit_ : options_.max_iterations;
+    while (out.iterations < limit) {
       ++out.iterations;
       // The model: Q near x is the least offset of the facets near the nearest one, each
       // linearised (outside force closure, the distance along its separating direction).
@@ -760,6 +801,9 @@ class Polisher {
   const TriangleMesh& mesh_;
   const GraspModel& model_;
   const PolishOptions& options_;
+  internal::CornerNormals corners_;  // PolishOptions::smooth_steps
+  bool blended_ = false;             // At: the wrenches with blended normals
+  int step_limit_ = 0;               // > 0: the ascent's steps, instead of max_iterations
   QualityOptions quality_;
   std::vector<double>* values_ = nullptr;  // record_values: where Evaluate appends each Q
   std::string refused_;                    // why the first unevaluable grasp was refused
@@ -783,6 +827,8 @@ bool PolishOptions::IsValid(std::string* error) const {
     why << "bundle_size must be at least 1, got " << bundle_size;
   else if (hops < 0)
     why << "hops must be non-negative, got " << hops;
+  else if (smooth_steps < 0)
+    why << "smooth_steps must be non-negative (0: none), got " << smooth_steps;
   else
     return true;
   if (error) *error = why.str();

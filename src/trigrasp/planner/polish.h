@@ -36,6 +36,14 @@ struct PolishOptions {
   // After the ascent: at most this many hops, each a contact on an edge put in the face across
   // and the ascent gone on from there, kept when it ends higher (0: none).
   int hops = 0;
+  // Before the ascent on the faces' normals: at most this many steps of an ascent with each
+  // contact's normal blended across its face from normals at its corners (per corner, the
+  // area-weighted mean normal of the faces around the vertex within 30 degrees of the face's own,
+  // so sharp edges stay sharp: internal/corner_normals.h). Q is then continuous across the mesh's
+  // smooth edges, at which the faces' normals jump and the ascent on them stops; the ascent on the
+  // faces' normals goes on from where this one ended, and the polish ends at the better of that
+  // and the start. 0: none.
+  int smooth_steps = 0;
   // At most this many facets (the nearest, then those within the trust region's reach, nearest
   // first) make the model; a local optimum of n contacts has up to 2n + 1 active facets.
   int bundle_size = 64;
@@ -63,13 +71,14 @@ struct PolishResult {
   double start_q = 0.0;
   double q = 0.0;
   PolishTermination termination = PolishTermination::kConverged;
-  std::string message;     // what the termination means, in words
-  int iterations = 0;      // steps tried
-  int accepted = 0;        // of which raised Q
-  long evaluations = 0;    // Q evaluations, the start's included
-  int crossings = 0;       // edges the contacts crossed in accepted steps (a hop: one)
-  int boundary_stops = 0;  // accepted steps in which a contact stopped on a boundary edge
-  int hops = 0;            // hops kept (PolishOptions::hops)
+  std::string message;        // what the termination means, in words
+  int iterations = 0;         // steps tried
+  int accepted = 0;           // of which raised Q
+  long evaluations = 0;       // Q evaluations, the start's included
+  int crossings = 0;          // edges the contacts crossed in accepted steps (a hop: one)
+  int boundary_stops = 0;     // accepted steps in which a contact stopped on a boundary edge
+  int hops = 0;               // hops kept (PolishOptions::hops)
+  int smooth_iterations = 0;  // of iterations, those of the ascent on blended normals
   // Evaluations the library could not answer (PolishGrasp): a trial so refused is a step that
   // failed, the end's check so refused is skipped (polish.cpp, Verify), and a start so refused
   // leaves q and start_q NaN and the termination kNoGradient.
