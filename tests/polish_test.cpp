@@ -103,6 +103,19 @@ TEST(PolishGrasp, NeverLowersQAndNeverLeavesTheMesh) {
   EXPECT_LT(iteration_limits, runs / 10);  // the safeguard, not the usual ending
 }
 
+// A small polished plan (K 20, 2 restarts, one thread) of seed `seed`, with `smooth_steps` steps on
+// blended normals first.
+PlannerOptions SmallPolishedPlan(std::uint64_t seed, int smooth_steps) {
+  PlannerOptions o;
+  o.K = 20;
+  o.restarts = 2;
+  o.seed = seed;
+  o.threads = 1;
+  o.polish = true;
+  o.polish_options.smooth_steps = smooth_steps;
+  return o;
+}
+
 // The five paper meshes and three real ones (CGAL's demo data), several seeds each: every
 // restart's polish ends at or above its walk, the Q reported is the exact Q of the contacts and
 // qhull's (an independent evaluator) to 1e-9, and every contact is a valid point of its mesh.
@@ -121,14 +134,9 @@ TEST(PolishGrasp, NeverLowersQOnThePaperAndRealMeshes) {
     const TriangleMesh mesh = LoadMesh(file);
     const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
     for (const std::uint64_t seed : {1, 2, 3, 4}) {
-      PlannerOptions o;
-      o.K = 20;
-      o.restarts = 2;
-      o.seed = seed;
-      o.threads = 1;
-      o.polish = true;
-      o.polish_options.smooth_steps = seed == 4 ? 10 : 0;  // the first ascent on blended normals
-      const PlanResult plan = PlanGrasp(MeshSurface(mesh), model, o);
+      // Seed 4 with the first ascent on blended normals.
+      const PlanResult plan =
+          PlanGrasp(MeshSurface(mesh), model, SmallPolishedPlan(seed, seed == 4 ? 10 : 0));
       for (const RestartResult& r : plan.restarts) {
         ++restarts;
         EXPECT_GE(r.q, r.walk_q) << "seed " << seed;
@@ -577,15 +585,8 @@ TEST(PolishGrasp, SmoothStepsRaiseQOnTheSphere) {
   const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
   double plain = 0.0, blended = 0.0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    PlannerOptions o;
-    o.K = 20;
-    o.restarts = 2;
-    o.seed = seed;
-    o.threads = 1;
-    o.polish = true;
-    plain += PlanGrasp(MeshSurface(mesh), model, o).q / 6.0;
-    o.polish_options.smooth_steps = 10;
-    const PlanResult r = PlanGrasp(MeshSurface(mesh), model, o);
+    plain += PlanGrasp(MeshSurface(mesh), model, SmallPolishedPlan(seed, 0)).q / 6.0;
+    const PlanResult r = PlanGrasp(MeshSurface(mesh), model, SmallPolishedPlan(seed, 10));
     blended += r.q / 6.0;
     for (const RestartResult& restart : r.restarts) {
       EXPECT_GT(restart.polish.smooth_iterations, 0);
