@@ -596,6 +596,32 @@ TEST(PolishGrasp, SmoothStepsRaiseQOnTheSphere) {
   EXPECT_GT(blended, plain + 0.005);
 }
 
+// The paper's sphere scaled by 1e80: products of squared lengths overflow in some steps'
+// geometry, whose coordinates then come out non-finite. Such a step is one that failed; the
+// polish goes on, never lowers Q, and ends on the mesh (it once threw "non-finite coordinates"
+// out of the plan).
+TEST(PolishGrasp, AStepWhoseGeometryOverflowsIsAStepThatFailed) {
+  const TriangleMesh unit =
+      LoadMesh(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/sphere.off");
+  const TriangleMesh mesh(unit.vertices() * 1e80, unit.faces());
+  const GraspModel model = MeshGraspModel(mesh, 1.0, 8);
+  int raised = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    for (const int hops : {0, 1}) {
+      PlannerOptions o = SmallPolishedPlan(seed, 0);
+      o.restarts = 4;
+      o.polish_options.hops = hops;
+      const PlanResult plan = PlanGrasp(MeshSurface(mesh), model, o);
+      for (const RestartResult& r : plan.restarts) {
+        EXPECT_GE(r.q, r.walk_q) << "seed " << seed;
+        raised += r.q > r.walk_q + 1e-6;
+        ExpectValid(mesh, r.contacts);
+      }
+    }
+  }
+  EXPECT_GT(raised, 0);
+}
+
 // On the cube every corner normal is its face's (above), so the first ascent on blended normals
 // is the ascent on the faces' normals cut after smooth_steps steps: the polish is that ascent,
 // then the ascent from where it stopped, ending at the better of that and the start.

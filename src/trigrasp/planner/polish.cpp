@@ -287,6 +287,7 @@ class Polisher {
           if (on[e] > 1e-9 || across == kNoFace) continue;
           std::vector<SurfacePoint> hopped = out->contacts;
           hopped[i] = ProjectToFace(mesh_, across, p.Position(mesh_));
+          if (!AllFinite(hopped)) continue;  // overflowed, as in Ascend
           if (options_.admissible && !options_.admissible(hopped)) continue;
           PolishResult sub;
           Ascend(hopped, out->q + options_.min_gain, &sub);
@@ -452,6 +453,9 @@ class Polisher {
           boundary = boundary || traces[i].stopped_at_boundary;
         }
         if (options_.admissible && !options_.admissible(trial)) continue;  // a step that failed
+        // At coordinates beyond about 1e77 the step's geometry overflows (products of squared
+        // lengths) and its coordinates can come out non-finite: a step that failed too.
+        if (!AllFinite(trial)) continue;
         // Q at the trial, or for a step across edges an upper bound on it when that already
         // shows the step fails: crossing turns a contact's normal, and the followed facets' planes
         // through the turned wrenches (PlanesBound) often show the jump, for a fraction of an
@@ -721,6 +725,12 @@ class Polisher {
   static bool OnAnEdge(const SurfacePoint& contact, const Step& confined, int i) {
     const SurfacePoint q = InFace(contact, confined.alpha.segment<2>(2 * i));
     return std::min({q.alpha1, q.alpha2, 1.0 - q.alpha1 - q.alpha2}) <= 1e-9;
+  }
+
+  static bool AllFinite(const std::vector<SurfacePoint>& contacts) {
+    return std::all_of(contacts.begin(), contacts.end(), [](const SurfacePoint& p) {
+      return std::isfinite(p.alpha1) && std::isfinite(p.alpha2);
+    });
   }
 
   // p moved by d_alpha in its face, kept in the triangle (against rounding).
