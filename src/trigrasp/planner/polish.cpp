@@ -13,6 +13,7 @@
 #include "trigrasp/mesh/trace.h"
 #include "trigrasp/planner/internal/facet_planes.h"
 #include "trigrasp/planner/internal/max_min_step.h"
+#include "trigrasp/planner/internal/polish_counts.h"
 #include "trigrasp/quality/internal/fast_evaluation.h"
 #include "trigrasp/quality/internal/support.h"
 #include "trigrasp/quality/internal/validate_input.h"
@@ -254,16 +255,14 @@ class Polisher {
     PolishResult faces;
     const PolishTermination t =
         Ascend(blended.contacts, -std::numeric_limits<double>::infinity(), &faces);
-    out->evaluations += blended.evaluations + faces.evaluations;
-    out->unevaluable += blended.unevaluable + faces.unevaluable;
-    out->iterations += blended.iterations + faces.iterations;
-    out->smooth_iterations = blended.iterations;
+    internal::AddPolishWork(blended, out);
+    internal::AddPolishWork(faces, out);
+    out->smooth_iterations += blended.iterations;
     if (faces.q > out->q) {
       out->contacts = faces.contacts;
       out->q = faces.q;
-      out->accepted += blended.accepted + faces.accepted;
-      out->crossings += blended.crossings + faces.crossings;
-      out->boundary_stops += blended.boundary_stops + faces.boundary_stops;
+      internal::AddPolishMoves(blended, out);
+      internal::AddPolishMoves(faces, out);
     }
     return t;
   }
@@ -291,16 +290,13 @@ class Polisher {
           if (options_.admissible && !options_.admissible(hopped)) continue;
           PolishResult sub;
           Ascend(hopped, out->q + options_.min_gain, &sub);
-          out->evaluations += sub.evaluations;
-          out->unevaluable += sub.unevaluable;
-          out->iterations += sub.iterations;
+          internal::AddPolishWork(sub, out);
           if (!(sub.q > out->q + options_.min_gain)) continue;
-          out->accepted += sub.accepted;
-          out->crossings += sub.crossings + 1;
-          out->boundary_stops += sub.boundary_stops;
+          internal::AddPolishMoves(sub, out);
+          ++out->crossings;  // the hop's own
+          ++out->hops;
           out->contacts = sub.contacts;
           out->q = sub.q;
-          ++out->hops;
           moved = true;
         }
       }

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "trigrasp/check.h"
+#include "trigrasp/planner/internal/polish_counts.h"
 #include "trigrasp/planner/internal/random_grasp.h"
 
 namespace trigrasp::internal {
@@ -126,13 +127,8 @@ void PolishRestart(const GraspSurface& surface, const GraspModel& model,
   if (out->polished) {  // a polish going on (polish_screen): both stages counted
     PolishResult& before = out->polish;
     r.start_q = before.start_q;
-    r.iterations += before.iterations;
-    r.accepted += before.accepted;
-    r.evaluations += before.evaluations;
-    r.crossings += before.crossings;
-    r.boundary_stops += before.boundary_stops;
-    r.hops += before.hops;
-    r.unevaluable += before.unevaluable;
+    AddPolishWork(before, &r);
+    AddPolishMoves(before, &r);  // the continuation started at the screen's end
     if (std::isnan(r.overstated_q)) r.overstated_q = before.overstated_q;
     out->polish_continued = true;
   }
