@@ -1,8 +1,7 @@
 // Joint refinement: a trust-region ascent of Q over all contacts, on the mesh.
 #include "trigrasp/planner/polish.h"
 
-#include <Eigen/Cholesky>
-#include <Eigen/Geometry>
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -12,8 +11,8 @@
 #include "trigrasp/mesh/internal/corner_normals.h"
 #include "trigrasp/mesh/trace.h"
 #include "trigrasp/planner/internal/facet_planes.h"
-#include "trigrasp/planner/internal/max_min_step.h"
 #include "trigrasp/planner/internal/polish_counts.h"
+#include "trigrasp/planner/internal/polish_step.h"
 #include "trigrasp/quality/internal/fast_evaluation.h"
 #include "trigrasp/quality/internal/support.h"
 #include "trigrasp/quality/internal/validate_input.h"
@@ -335,13 +334,13 @@ class Polisher {
     // (> 30 degrees) a failed crossing keeps the contact in its face.
     std::vector<EdgeCosts> costs(n);
     // The curvature of Q along the ascent (Update), for the steps near its end.
-    Curvature curvature;
+    internal::StepCurvature curvature;
     const int limit = step_limit_ > 0 ? step_limit_ : options_.max_iterations;
     while (out.iterations < limit) {
       ++out.iterations;
       // The model: Q near x is the least offset of the facets near the nearest one, each
       // linearised (outside force closure, the distance along its separating direction).
-      Model model;
+      internal::PolishModel model;
       model.gradients.push_back(x.gradient);
       model.offsets.push_back(0.0);
       const bool curved = options_.newton_below > 0.0;  // the curvature needs the facets' points
@@ -382,25 +381,26 @@ class Polisher {
       // edges are what holds the first one back, and it is worth what the edges it crosses
       // have cost before).
       std::vector<bool> kept_in(n, true);
-      Frame frame;
-      const Step confined = SolveStep(x, model, radius, kept_in, &frame);
+      internal::StepFrame frame;
+      const internal::PolishStep confined =
+          internal::SolveLinearStep(mesh_, x.contacts, x.normals, model, radius, kept_in, &frame);
       // Near the optimum (the linear step promises less than newton_below of Q), the step with
       // curvature on the linear step's active set goes first.
-      Step newton;
+      internal::PolishStep newton;
       if (curvature.valid && x.q > 0.0 && confined.predicted > 0.0 &&
           confined.predicted < options_.newton_below * x.q) {
-        newton = SolveNewton(frame, confined, curvature.B, radius);
+        newton = internal::SolveCurvedStep(frame, confined, curvature.B, radius);
       }
       bool may_leave = false;
       for (int i = 0; i < n; ++i) {
         kept_in[i] = costs[i].stay && costs[i].face == x.contacts[i].face;
         may_leave = may_leave || (!kept_in[i] && OnAnEdge(x.contacts[i], confined, i));
       }
-      Step free;
+      internal::PolishStep free;
       std::vector<TraceResult> traces(n);
       double worth = 0.0;  // the free step's promise less what its crossings cost before
       if (may_leave) {
-        free = SolveStep(x, model, radius, kept_in);
+        free = internal::SolveLinearStep(mesh_, x.contacts, x.normals, model, radius, kept_in);
         double cost = 0.0;
         for (int i = 0; i < n; ++i) {
           if (kept_in[i]) {
@@ -413,7 +413,7 @@ class Polisher {
         }
         worth = free.predicted - cost;
       }
-      std::vector<const Step*> order;
+      std::vector<const internal::PolishStep*> order;
       if (newton.predicted >= options_.min_gain) order.push_back(&newton);
       // The free step goes first when it promises more; when it is the only step left, it must
       // be worth trying (a step that keeps failing at an edge ends the ascent).
@@ -425,16 +425,17 @@ class Polisher {
       // A smaller region cannot promise more (its steps are steps of this one).
       if (order.empty()) return PolishTermination::kConverged;
       if (out.iterations == 1 && target > x.q) {
-        const Step widest =
-            SolveStep(x, model, options_.max_radius * size, std::vector<bool>(n, false));
+        const internal::PolishStep widest =
+            internal::SolveLinearStep(mesh_, x.contacts, x.normals, model,
+                                      options_.max_radius * size, std::vector<bool>(n, false));
         if (!(x.q + widest.predicted > target)) return PolishTermination::kConverged;
       }
-      const Step* taken = nullptr;
+      const internal::PolishStep* taken = nullptr;
       int crossings = 0;
       bool boundary = false;
       Evaluated y;
       double largest = 0.0;
-      for (const Step* step : order) {
+      for (const internal::PolishStep* step : order) {
         std::vector<SurfacePoint> trial(n);
         crossings = 0;
         boundary = false;
@@ -507,178 +508,13 @@ class Polisher {
     return PolishTermination::kIterationLimit;
   }
 
-  // The model of Q near x: the least of its affine functions offsets(f) + gradients[f] . d, in
-  // Q's excess over x.q. A step: its direction d (3n), for a step within the faces the change of
-  // each contact's coordinates (2n), the gain the model promises, its largest coordinate and
-  // whether it reached the trust region's bound.
-  struct Model {
-    std::vector<Eigen::VectorXd> gradients;
-    std::vector<double> offsets;
-    // Each one's facet, by its points (with PolishOptions::newton_below > 0).
-    std::vector<std::vector<std::vector<int>>> points;
-  };
-  // A step's coordinates at x: per contact two orthonormal directions of its face's plane (T, 3n
-  // by 2n), the barycentric change per coordinate (M), the rows that keep the contacts in their
-  // faces (A a <= b), and the model in these coordinates (its least function is c + G' a).
-  struct Frame {
-    Eigen::MatrixXd T, M, A, G;
-    Eigen::VectorXd b, c;
-  };
-  // Minus the Hessian of the Lagrangian (the model's functions weighted by the multipliers of
-  // the steps taken) in the frame's coordinates, a damped BFGS estimate; valid as long as every
-  // contact stays in its face.
-  struct Curvature {
-    bool valid = false;
-    Eigen::MatrixXd B;
-  };
-  struct Step {
-    Eigen::VectorXd d;
-    Eigen::VectorXd alpha;
-    double predicted = 0.0;
-    double largest = 0.0;
-    bool on_boundary = false;
-    Eigen::VectorXd a;       // in the frame's coordinates
-    Eigen::VectorXd lambda;  // the multipliers of the model's functions (sum 1)
-  };
-
-  // The model's best step within the trust region: every contact moves in its face's plane by
-  // at most `radius` along each of two orthonormal directions of it (a contact kept_in its face
-  // also stays in it), and the least of the model's functions is maximised: a linear program
-  // (SolveMaxMinStep, GLPK).
-  Step SolveStep(const Evaluated& x, const Model& model, double radius,
-                 const std::vector<bool>& kept_in, Frame* frame = nullptr) const {
-    const int n = static_cast<int>(x.contacts.size());
-    const int k = static_cast<int>(model.gradients.size());
-    // Per contact the two directions of its plane, e1 along its face's first edge and e2
-    // across it; the coordinates' change M a, and for a contact kept in its face the rows that
-    // keep them in the triangle: -d_alpha1 <= alpha1, -d_alpha2 <= alpha2,
-    // d_alpha1 + d_alpha2 <= 1 - alpha1 - alpha2.
-    Eigen::MatrixXd T = Eigen::MatrixXd::Zero(3 * n, 2 * n);
-    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(2 * n, 2 * n);
-    const int rows = 3 * static_cast<int>(std::count(kept_in.begin(), kept_in.end(), true));
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, 2 * n);
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(rows);
-    int row = 0;
-    const auto& V = mesh_.vertices();
-    const auto& F = mesh_.faces();
-    for (int i = 0; i < n; ++i) {
-      const SurfacePoint& p = x.contacts[i];
-      const Eigen::Vector3d v1 = V.row(F(p.face, 0)), v2 = V.row(F(p.face, 1)),
-                            v3 = V.row(F(p.face, 2));
-      const Eigen::Vector3d e1 = (v2 - v1).normalized();
-      const Eigen::Vector3d e2 = x.normals[i].cross(e1).normalized();
-      T.block<3, 1>(3 * i, 2 * i) = e1;
-      T.block<3, 1>(3 * i, 2 * i + 1) = e2;
-      Eigen::Matrix<double, 3, 2> E;
-      E << v2 - v1, v3 - v1;
-      const Eigen::Matrix<double, 3, 2> Ti = T.block<3, 2>(3 * i, 2 * i);
-      const Eigen::Matrix2d Mi = (E.transpose() * E).ldlt().solve(E.transpose() * Ti);
-      M.block<2, 2>(2 * i, 2 * i) = Mi;
-      if (!kept_in[i]) continue;
-      A.block<1, 2>(row, 2 * i) = -Mi.row(0);
-      A.block<1, 2>(row + 1, 2 * i) = -Mi.row(1);
-      A.block<1, 2>(row + 2, 2 * i) = Mi.row(0) + Mi.row(1);
-      b(row) = std::max(0.0, p.alpha1);
-      b(row + 1) = std::max(0.0, p.alpha2);
-      b(row + 2) = std::max(0.0, 1.0 - p.alpha1 - p.alpha2);
-      row += 3;
-    }
-    Eigen::MatrixXd G(2 * n, k);
-    Eigen::VectorXd c(k);
-    for (int f = 0; f < k; ++f) {
-      G.col(f) = T.transpose() * model.gradients[f];
-      c(f) = model.offsets[f];
-    }
-    const Eigen::VectorXd lower = Eigen::VectorXd::Constant(2 * n, -radius);
-    const Eigen::VectorXd upper = Eigen::VectorXd::Constant(2 * n, radius);
-    const internal::MaxMinStep lp = internal::SolveMaxMinStep(G, c, lower, upper, A, b);
-    Step s;
-    s.d = T * lp.a;
-    s.alpha = M * lp.a;
-    s.predicted = lp.solved ? lp.value : 0.0;
-    s.largest = lp.a.cwiseAbs().maxCoeff();
-    s.on_boundary = s.largest >= 0.999 * radius;
-    s.a = lp.a;
-    s.lambda = lp.lambda;
-    if (frame != nullptr) {
-      *frame =
-          Frame{std::move(T), std::move(M), std::move(A), std::move(G), std::move(b), std::move(c)};
-    }
-    return s;
-  }
-
-  // The step with curvature on the active set of the linear step lp (within the faces): the
-  // model's functions that lp leaves least, and the rows of the faces it leaves tight, are held
-  // as equalities, and t - a' B a / 2 is maximised subject to t = c(f) + G(f) . a for each of
-  // those functions: a linear system (the optimality conditions of that quadratic program).
-  // Its multipliers must be those of a maximum (>= 0); the step is then cut back into the trust
-  // region and the faces. Not a step (predicted 0) otherwise.
-  Step SolveNewton(const Frame& fr, const Step& lp, const Eigen::MatrixXd& B, double radius) const {
-    Step s;
-    const int m = static_cast<int>(fr.G.rows());
-    const int k = static_cast<int>(fr.G.cols());
-    const Eigen::VectorXd v = fr.c + fr.G.transpose() * lp.a;
-    const double least = v.minCoeff();
-    const double tie = std::max(1e-12, 1e-9 * lp.predicted);
-    std::vector<int> active, tight;
-    for (int f = 0; f < k; ++f) {
-      if (v(f) <= least + tie || lp.lambda(f) > 1e-9) active.push_back(f);
-    }
-    const Eigen::VectorXd Aa = fr.A * lp.a;
-    for (int q = 0; q < fr.A.rows(); ++q) {
-      if (Aa(q) >= fr.b(q) - 1e-12) tight.push_back(q);
-    }
-    // Unknowns (a, t, multipliers of the functions, of the rows):
-    //   B a - G_act l + A_tight' r = 0,  sum l = 1,  t - G_act' a = c_act,  A_tight a = b_tight.
-    const int na = static_cast<int>(active.size()), nr = static_cast<int>(tight.size());
-    const int size = m + 1 + na + nr;
-    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(size, size);
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(size);
-    K.topLeftCorner(m, m) = B;
-    rhs(m) = 1.0;
-    for (int j = 0; j < na; ++j) {
-      const int f = active[j];
-      K.block(0, m + 1 + j, m, 1) = -fr.G.col(f);
-      K(m, m + 1 + j) = 1.0;
-      K.block(m + 1 + j, 0, 1, m) = -fr.G.col(f).transpose();
-      K(m + 1 + j, m) = 1.0;
-      rhs(m + 1 + j) = fr.c(f);
-    }
-    for (int j = 0; j < nr; ++j) {
-      const int q = tight[j];
-      K.block(0, m + 1 + na + j, m, 1) = fr.A.row(q).transpose();
-      K.block(m + 1 + na + j, 0, 1, m) = fr.A.row(q);
-      rhs(m + 1 + na + j) = fr.b(q);
-    }
-    // Complete orthogonal decomposition: functions or rows held twice make K singular.
-    const Eigen::VectorXd z = K.completeOrthogonalDecomposition().solve(rhs);
-    if (!z.allFinite() || (K * z - rhs).norm() > 1e-8 * (1.0 + rhs.norm())) return s;
-    if (na > 0 && z.segment(m + 1, na).minCoeff() < -1e-9) return s;
-    Eigen::VectorXd a = z.head(m);
-    const double largest = a.cwiseAbs().maxCoeff();
-    double cut = largest > radius ? radius / largest : 1.0;
-    const Eigen::VectorXd Ab = fr.A * a;
-    for (int q = 0; q < fr.A.rows(); ++q) {
-      if (Ab(q) > 1e-12 && Ab(q) * cut > fr.b(q)) cut = std::min(cut, fr.b(q) / Ab(q));
-    }
-    a *= cut;
-    s.a = a;
-    s.d = fr.T * a;
-    s.alpha = fr.M * a;
-    s.predicted = (fr.c + fr.G.transpose() * a).minCoeff() - 0.5 * a.dot(B * a);
-    s.largest = a.cwiseAbs().maxCoeff();
-    s.on_boundary = largest > radius;
-    s.lambda = Eigen::VectorXd::Zero(k);
-    for (int j = 0; j < na; ++j) s.lambda(active[j]) = std::max(0.0, z(m + 1 + j));
-    return s;
-  }
-
-  // After the step `taken` from x to y: the damped BFGS update (Powell's) of the curvature, from
-  // the change of the Lagrangian's gradient, sum_f lambda_f G(f), with each function's facet
+  // After the step `taken` from x to y: the damped BFGS update of the curvature (UpdateCurvature),
+  // from the change of the Lagrangian's gradient, sum_f lambda_f G(f), with each function's facet
   // solved again at y (FacetAt). Made afresh when a contact changed face (the coordinates are
   // the faces'); left as it was when a facet no longer supports the hull at y.
-  void Update(const Evaluated& x, const Evaluated& y, const Frame& fr, const Model& model,
-              const Step& taken, Curvature* curvature) const {
+  void Update(const Evaluated& x, const Evaluated& y, const internal::StepFrame& fr,
+              const internal::PolishModel& model, const internal::PolishStep& taken,
+              internal::StepCurvature* curvature) const {
     const int n = static_cast<int>(x.contacts.size());
     const int k = static_cast<int>(fr.G.cols());
     bool same = x.q > 0.0 && y.q > 0.0 && taken.lambda.size() == k &&
@@ -697,28 +533,12 @@ class Polisher {
       change += taken.lambda(f) * (fr.G.col(f) - fr.T.transpose() * at.gradient);
     }
     const Eigen::VectorXd s = fr.T.transpose() * (y.positions - x.positions);
-    const double sy = s.dot(change);
-    if (!curvature->valid) {
-      // The first estimate: the identity scaled to the curvature along the first step.
-      const double scale = sy > 0.0 ? change.squaredNorm() / sy : 0.0;
-      if (!(scale > 0.0) || !std::isfinite(scale)) return;
-      curvature->B = scale * Eigen::MatrixXd::Identity(m, m);
-      curvature->valid = true;
-    }
-    Eigen::MatrixXd& B = curvature->B;
-    const Eigen::VectorXd Bs = B * s;
-    const double sBs = s.dot(Bs);
-    if (!(sBs > 0.0)) return;
-    const double theta = sy >= 0.2 * sBs ? 1.0 : 0.8 * sBs / (sBs - sy);
-    const Eigen::VectorXd r = theta * change + (1.0 - theta) * Bs;
-    const double sr = s.dot(r);
-    if (!(sr > 0.0) || !std::isfinite(sr)) return;
-    B += r * r.transpose() / sr - Bs * Bs.transpose() / sBs;
+    internal::UpdateCurvature(s, change, curvature);
   }
 
   // Whether the step within the faces stops contact i on an edge of its face: only then can a
   // step into the faces beyond promise more.
-  static bool OnAnEdge(const SurfacePoint& contact, const Step& confined, int i) {
+  static bool OnAnEdge(const SurfacePoint& contact, const internal::PolishStep& confined, int i) {
     const SurfacePoint q = InFace(contact, confined.alpha.segment<2>(2 * i));
     return std::min({q.alpha1, q.alpha2, 1.0 - q.alpha1 - q.alpha2}) <= 1e-9;
   }
