@@ -24,11 +24,18 @@ struct CliRun {
 };
 
 std::filesystem::path Dir() {
-  // One folder per process: ctest runs the test cases of this file in parallel.
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("trigrasp_cloud_cli_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return dir;
+  // One folder per process (ctest runs the test cases of this file in parallel), removed when the
+  // process ends.
+  static const struct Folder {
+    std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                 ("trigrasp_cloud_cli_test_" + std::to_string(::getpid()));
+    Folder() { std::filesystem::create_directories(path); }
+    ~Folder() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  } folder;
+  return folder.path;
 }
 
 CliRun Cli(const std::string& args) {
