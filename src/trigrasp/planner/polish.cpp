@@ -98,6 +98,13 @@ struct Followed {
   }
   void Moved() { solved.assign(solved.size(), false); }
 };
+// A hop's first model must promise to pass the current Q within this share of the largest trust
+// region, or the hop is given up (Polisher::Hop). The model is linear in the step and knows only
+// the facets near the hop's start, so it promises most for the widest steps, which a hop's ascent
+// seldom takes: with the whole region, ascents that ended below the current Q took 57% of the
+// hops' evaluations on the joystick. With half of it, on the five paper meshes with 3 hops
+// (seeds 1-20): the polish's evaluations 2-18% fewer, its mean Q within 0.0009 of each object's.
+constexpr double kHopCheckRegion = 0.5;
 // Facets asked of the evaluator beside the nearest one. Each costs the search more; more than
 // this made the polish slower on the paper's meshes without raising its Q (measured, README).
 constexpr int kNearFacets = 8;
@@ -270,7 +277,8 @@ class Polisher {
   // normal: Q jumps) and the ascent goes on from there; the grasp it reaches replaces the one
   // before when its Q is higher. Each contact on an edge, each such edge, in turn; after a move
   // the search starts again, at most options_.hops times. A hop whose start the model cannot take
-  // above the current Q within the largest trust region is given up after its first model.
+  // above the current Q within half the largest trust region (kHopCheckRegion) is given up after
+  // its first model.
   void Hop(PolishResult* out) {
     const auto& adjacent = mesh_.neighbours();
     for (int round = 0; round < options_.hops; ++round) {
@@ -304,7 +312,7 @@ class Polisher {
   }
 
   // The ascent from `start`, into *out (its contacts and Q only ever rise). target: when the
-  // model at the start cannot promise to pass it within the largest trust region, the ascent
+  // model at the start cannot promise to pass it within half the largest trust region, the ascent
   // ends there (a hop that cannot pay).
   PolishTermination Ascend(const std::vector<SurfacePoint>& start, double target,
                            PolishResult* result) {
@@ -425,9 +433,9 @@ class Polisher {
       // A smaller region cannot promise more (its steps are steps of this one).
       if (order.empty()) return PolishTermination::kConverged;
       if (out.iterations == 1 && target > x.q) {
-        const internal::PolishStep widest =
-            internal::SolveLinearStep(mesh_, x.contacts, x.normals, model,
-                                      options_.max_radius * size, std::vector<bool>(n, false));
+        const internal::PolishStep widest = internal::SolveLinearStep(
+            mesh_, x.contacts, x.normals, model, kHopCheckRegion * options_.max_radius * size,
+            std::vector<bool>(n, false));
         if (!(x.q + widest.predicted > target)) return PolishTermination::kConverged;
       }
       const internal::PolishStep* taken = nullptr;

@@ -7,6 +7,29 @@
 #include "trigrasp/quality/internal/support.h"
 
 namespace trigrasp::internal {
+namespace {
+
+// The general path's differences in fixed-size storage up to this many (a facet's points under
+// kL1 are at most the grasp's columns, 4 contacts x 8 edges), so that the decomposition of the
+// polish's many facets with more than six points allocates nothing.
+constexpr int kMaxStackedDifferences = 32;
+
+// The foot from the least-norm solution of the differences' least-squares problem (a complete
+// orthogonal decomposition), for points not in general position or not six; Differences stores
+// the 6 by k - 1 differences.
+template <class Differences>
+void GeneralFoot(const Eigen::Matrix<double, 6, Eigen::Dynamic>& P, AffineFoot* foot) {
+  const Eigen::Index k = P.cols();
+  const Differences D = P.rightCols(k - 1).colwise() - P.col(0);
+  const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, Differences::MaxColsAtCompileTime, 1> c =
+      Eigen::CompleteOrthogonalDecomposition<Differences>(D).solve(-P.col(0));
+  foot->point = P.col(0) + D * c;
+  foot->weights.resize(k);
+  foot->weights(0) = 1.0 - c.sum();
+  foot->weights.tail(k - 1) = c;
+}
+
+}  // namespace
 
 AffineFoot NearestOnAffineHull(const Wrenches& W, const HullPoints& points) {
   const int k = static_cast<int>(points.size());
@@ -37,13 +60,10 @@ AffineFoot NearestOnAffineHull(const Wrenches& W, const HullPoints& points) {
       return foot;
     }
   }
-  if (k > 1) {
-    const Eigen::MatrixXd D = P.rightCols(k - 1).colwise() - P.col(0);
-    const Eigen::VectorXd c = D.completeOrthogonalDecomposition().solve(-P.col(0));
-    foot.point = P.col(0) + D * c;
-    foot.weights.resize(k);
-    foot.weights(0) = 1.0 - c.sum();
-    foot.weights.tail(k - 1) = c;
+  if (k > 1 && k - 1 <= kMaxStackedDifferences) {
+    GeneralFoot<Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxStackedDifferences>>(P, &foot);
+  } else if (k > 1) {
+    GeneralFoot<Eigen::MatrixXd>(P, &foot);
   }
   return foot;
 }
