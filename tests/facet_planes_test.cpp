@@ -56,6 +56,41 @@ TEST(NearestOnAffineHull, IsAnAffineCombinationOrthogonalToTheFlat) {
   }
 }
 
+// Points on a hyperplane u . w = b, six or more spanning it (a facet with more points than six, as
+// the polish meets at grasps where the hull's points are not in general position): the foot is
+// the hyperplane's own nearest point b u, for any count, in fixed-size storage (up to 33 points)
+// and beyond it.
+TEST(NearestOnAffineHull, OfPointsOnAHyperplaneIsItsFoot) {
+  Rng rng(11);
+  std::normal_distribution<double> normal;
+  std::uniform_int_distribution<int> column(0, 47);
+  for (const int k : {6, 7, 11, 17, 33, 34, 40}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      Wrench u;
+      for (int r = 0; r < 6; ++r) u(r) = normal(rng);
+      u.normalize();
+      const double b = 0.5 + std::abs(normal(rng));
+      Wrenches W(6, 48);
+      for (int c = 0; c < 48; ++c) {
+        Wrench w;
+        for (int r = 0; r < 6; ++r) w(r) = normal(rng);
+        W.col(c) = w - (u.dot(w) - b) * u;  // onto the hyperplane
+      }
+      HullPoints points(k);
+      Eigen::Matrix<double, 6, Eigen::Dynamic> P(6, k);
+      for (int j = 0; j < k; ++j) {
+        points[j] = {j < 6 ? j : column(rng)};  // the first six distinct: they span it
+        P.col(j) = W.col(points[j][0]);
+      }
+      const AffineFoot foot = NearestOnAffineHull(W, points);
+      ASSERT_EQ(foot.weights.size(), k);
+      EXPECT_NEAR(foot.weights.sum(), 1.0, 1e-12);
+      EXPECT_LE((P * foot.weights - foot.point).norm(), 1e-10);
+      EXPECT_LE((foot.point - b * u).norm(), 1e-10) << k << " points, trial " << trial;
+    }
+  }
+}
+
 // On random 4-contact grasps of a cube and a sphere, under both metrics: the bound from any planes
 // (the supporting points of random directions, the nearest facets of nearby grasps, as the polish
 // follows them) is never below qhull's Q, and the plane through the nearest facet's own points
