@@ -59,11 +59,13 @@ HOPS = 3
 # then polished on, with up to SCREEN_HOPS hops. Chosen on seeds 1-50 of the five meshes (README,
 # "Which restarts"): with one hop after a screen of 7 steps the walker + polish is above the
 # smooth grasps on the mesh on every object, on Table V's seeds and over 50, and ahead of the
-# smooth baseline on the C shape and the cube, at 3.0 times the walk on the joystick (a screen
-# of 8: 3.1x) and at most 2.8x on the others.
+# smooth baseline on the C shape and the cube, at 3.04 times the walk on the joystick in
+# polish_cost.py's benchmark (a screen of 8: 3.1x; 2.4x in this table's own timing) and at most
+# 2.8x on the others.
 BEST = 3
 SCREEN = 7
 SCREEN_HOPS = 1
+SCREEN_HOPS_TEXT = "%d hop%s" % (SCREEN_HOPS, "" if SCREEN_HOPS == 1 else "s")
 
 
 def extra_options(parser):
@@ -332,11 +334,11 @@ def finding(table):
             % (polish["level"], polish["mesh"], polish["cost"], HOPS, HOPS, hops["level"],
                hops["mesh"], hops["cost"]) +
             "Screening every restart's polish for %d steps and polishing on the best %d of the %d "
-            "with up to %d hop%s (`--polish-best %d --polish-screen %d --polish-hops %d`): level "
+            "with up to %s (`--polish-best %d --polish-screen %d --polish-hops %d`): level "
             "with or above the smooth baseline on %s, above the smooth grasps on the mesh on %s, "
             "%.1f times the walk. "
-            % (SCREEN, BEST, pl.PAPER_R, SCREEN_HOPS, "" if SCREEN_HOPS == 1 else "s", BEST,
-               SCREEN, SCREEN_HOPS, top["level"], top["mesh"], top["cost"]) +
+            % (SCREEN, BEST, pl.PAPER_R, SCREEN_HOPS_TEXT, BEST, SCREEN, SCREEN_HOPS,
+               top["level"], top["mesh"], top["cost"]) +
             "From the same starting grasps, the triangle walker ends with a higher mean Q than the "
             "patch-restricted smooth optimiser on %d of %d objects (%s; behind on %s) and is ahead "
             "in %d of %d paired episodes (behind in %d); with the smooth grasps moved onto the mesh "
@@ -438,7 +440,7 @@ def write(args):
           "higher). Walker + screened polish of the best %d: the same with `--polish-best %d "
           "--polish-screen %d --polish-hops %d`, once all %d walks have ended every restart's "
           "polish screened for at most %d steps (no hops) and the %d restarts highest after it "
-          "polished on to their ends, with up to %d hop%s; screened - smooth is its paired "
+          "polished on to their ends, with up to %s; screened - smooth is its paired "
           "difference. Smooth: `trigrasp smooth`, each of the R restarts "
           "started from the walker's restart start of the same seed, every contact projected "
           "onto the analytic patch of its face and held on it while Ipopt (L-BFGS, %s gradients "
@@ -457,7 +459,7 @@ def write(args):
           % (count, args.seed, args.seed + count - 1,
              "" if count >= 100 else "; fewer than the 100 of Tables II-IV to keep the smooth "
              "baseline's run to minutes on two cores", HOPS, HOPS, BEST, BEST, SCREEN, SCREEN_HOPS,
-             pl.PAPER_R, SCREEN, BEST, SCREEN_HOPS, "" if SCREEN_HOPS == 1 else "s",
+             pl.PAPER_R, SCREEN, BEST, SCREEN_HOPS_TEXT,
              "Danskin's (analytic)" if args.smooth_gradient == "analytic"
              else "central finite-difference", smooth_settings(args, "joystick")["max_iter"], TIE),
           common.markdown_table(
