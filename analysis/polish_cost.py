@@ -2,6 +2,7 @@
 
     python3 analysis/polish_cost.py [build/bin/trigrasp] [--before OTHER_TRIGRASP] [--seeds N]
                                     [--runs R] [--best B] [--screen S] [--variant LABEL=FLAGS]
+                                    [--before-variant LABEL=FLAGS]
 
 Per paper mesh, N seeds (default 20) on one thread, in Table V's setting (mu 1, m 8, torques /
 largest radius): `trigrasp plan`, `trigrasp plan --polish`, `trigrasp plan --polish-hops 3`,
@@ -10,7 +11,7 @@ largest radius): `trigrasp plan`, `trigrasp plan --polish`, `trigrasp plan --pol
 screened for S steps and the B highest after that gone on; default 6, 0 leaves it out), each
 --variant (a label and the flags of `trigrasp plan`, e.g. "screened + hops=--polish-best 3
 --polish-screen 6 --polish-hops 1") and, with --before, another build's `--polish` (e.g. an
-earlier commit's), run
+earlier commit's) and each --before-variant (LABEL=FLAGS, run with that build), run
 one after the other per object, R times over (default 3; this machine's timings of one binary vary by up to 30%
 between runs); the median over the runs of each run's median episode time, the mean Q and mean
 evaluations of each (the same in every run: the walker's per episode, the polish's own for the
@@ -27,6 +28,8 @@ parser.add_argument("--runs", type=int, default=3)
 parser.add_argument("--best", type=int, default=5)
 parser.add_argument("--screen", type=int, default=6)
 parser.add_argument("--variant", action="append", default=[], metavar="LABEL=FLAGS")
+parser.add_argument("--before-variant", action="append", default=[], metavar="LABEL=FLAGS",
+                    help="as --variant, run with the --before build")
 args = parser.parse_args()
 
 variants = [("walker", args.trigrasp, []), ("polish", args.trigrasp, ["--polish"]),
@@ -43,6 +46,13 @@ for v in args.variant:
     variants.append((label, args.trigrasp, flags.split()))
 if args.before:
     variants.append(("polish before", args.before, ["--polish"]))
+for v in args.before_variant:
+    label, _, flags = v.partition("=")
+    if not args.before:
+        parser.error("--before-variant needs --before")
+    if not flags.strip():
+        parser.error("--before-variant %r: expected LABEL=FLAGS" % v)
+    variants.append((label, args.before, flags.split()))
 print("| Object | " + " | ".join("%s Q | %s ms | %s evaluations" % (v, v, v) for v, _, _ in variants)
       + " | " + " | ".join("%s / walker" % v for v, _, _ in variants[1:]) + " |")
 print("| :--- " + "| ---: " * (4 * len(variants) - 1) + "|")
