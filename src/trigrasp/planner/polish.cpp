@@ -102,7 +102,7 @@ struct Followed {
 // region, or the hop is given up (Polisher::Hop). The model is linear in the step and knows only
 // the facets near the hop's start, so it promises most for the widest steps, which a hop's ascent
 // seldom takes: with the whole region, ascents that ended below the current Q took 57% of the
-// hops' evaluations on the joystick. With half, on the paper meshes with 3 hops: 2-18% fewer
+// hops' evaluations on the joystick. With half, on the paper meshes with 3 hops: 1-19% fewer
 // evaluations (seeds 1-20), mean Q at most 0.0016 lower (best_known's 100 episodes; README).
 constexpr double kHopCheckRegion = 0.5;
 // Facets asked of the evaluator beside the nearest one. Each costs the search more; more than
