@@ -73,13 +73,6 @@ const OptionCase kCases[] = {
      [] { return ModelSays([](GraspModel& m) { m.cone_edges = 1000000; }); }},
     {"--torque-scale -1", "--torque-scale", "torque_scale must be finite and > 0, got -1",
      [] { return ModelSays([](GraspModel& m) { m.torque_scale = -1; }); }},
-    {"--polish-hops -1", "--polish-hops", "polish_options: hops must be non-negative, got -1",
-     [] {
-       return PlannerSays([](PlannerOptions& o) {
-         o.polish = true;
-         o.polish_options.hops = -1;
-       });
-     }},
 };
 
 TEST(CliPlan, ALibraryMessageGetsTheFlagOfItsField) {

@@ -347,51 +347,27 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
                      [&s](const Args&, const std::string&) { s.min_mu = true; }});
   }
   if (command == PlanCommand::kPlan) {
-    flags.push_back({"--polish",
-                     "",
-                     {"polish"},
-                     "after each restart's walk, move all contacts together to a\n"
-                     "local optimum of Q on the mesh (off: the paper's walk alone)",
-                     [&o](const Args&, const std::string&) { o.polish = true; }});
-    flags.push_back({"--polish-hops",
-                     "N",
-                     {"polish_options: hops"},
-                     "with the polish (implied): up to N hops after each ascent, a\n"
-                     "contact on an edge put in the face across and the ascent\n"
-                     "gone on from there, kept when Q ends higher (default 0)",
+    flags.push_back(
+        {"--polish",
+         "",
+         {"polish"},
+         "after the walks, move all contacts together to a local optimum\n"
+         "of Q on the mesh (--polish-effort fast; off: the paper's walk alone)",
+         [&o](const Args&, const std::string&) { UsePolish(PolishEffort::kFast, &o); }});
+    flags.push_back({"--polish-effort",
+                     "fast|thorough",
+                     {"polish_options: hops", "polish_best", "polish_screen"},
+                     "with the polish (implied): fast (default) screens every restart's\n"
+                     "polish for 7 steps and polishes the best 3 on, with one hop;\n"
+                     "thorough polishes every restart with up to 3 hops (about twice\n"
+                     "the time, a higher Q)",
                      [&o](const Args& a, const std::string& f) {
-                       o.polish = true;
-                       o.polish_options.hops = a.Int(f, o.polish_options.hops);
-                     }});
-    flags.push_back({"--polish-smooth",
-                     "N",
-                     {"polish_options: smooth_steps"},
-                     "with the polish (implied): first up to N ascent steps with\n"
-                     "normals blended across the faces (sharp edges kept), then\n"
-                     "the ascent on the faces' normals from there (default 0)",
-                     [&o](const Args& a, const std::string& f) {
-                       o.polish = true;
-                       o.polish_options.smooth_steps = a.Int(f, o.polish_options.smooth_steps);
-                     }});
-    flags.push_back({"--polish-best",
-                     "N",
-                     {"polish_best"},
-                     "with the polish (implied): polish only the N restarts whose\n"
-                     "walks ended highest, once every walk has ended (default 0:\n"
-                     "every restart's walk, as it ends)",
-                     [&o](const Args& a, const std::string& f) {
-                       o.polish = true;
-                       o.polish_best = a.Int(f, o.polish_best);
-                     }});
-    flags.push_back({"--polish-screen",
-                     "S",
-                     {"polish_screen"},
-                     "with --polish-best N: first polish every restart's walk for\n"
-                     "at most S steps, and let the N highest after that go on\n"
-                     "(default 0: rank by the walks' Q)",
-                     [&o](const Args& a, const std::string& f) {
-                       o.polish = true;
-                       o.polish_screen = a.Int(f, o.polish_screen);
+                       const std::string v = a.String(f, "");
+                       if (v != "fast" && v != "thorough") {
+                         throw InputError(f + ": expected fast or thorough, got '" + v + "'");
+                       }
+                       UsePolish(v == "thorough" ? PolishEffort::kThorough : PolishEffort::kFast,
+                                 &o);
                      }});
   }
   if (command != PlanCommand::kSmooth) {

@@ -114,9 +114,8 @@ py::object Plan(const Mesh& mesh, int fingers, double mu, int cone_edges, int K,
                 const std::string& evaluator, bool prune, const py::object& torque_scale,
                 const std::string& torque_origin, const std::string& contact,
                 const py::object& torsion, bool min_mu, const py::object& max_span,
-                std::uint64_t seed, int threads, bool polish, int polish_hops, int polish_smooth,
-                int polish_best, int polish_screen, bool curve, bool trace,
-                const py::object& episodes) {
+                std::uint64_t seed, int threads, bool polish, const py::object& polish_effort,
+                bool curve, bool trace, const py::object& episodes) {
   Argv argv;
   AddCommon(&argv, fingers, mu, cone_edges, metric, evaluator, prune, torque_scale, torque_origin,
             contact, torsion, min_mu, max_span, seed, threads, curve, episodes);
@@ -129,10 +128,13 @@ py::object Plan(const Mesh& mesh, int fingers, double mu, int cone_edges, int K,
   argv.Add("--restart-start", restart_start);
   argv.Add("--finger-order", FingerOrderText(finger_order));
   argv.Switch("--polish", polish);
-  if (polish_hops != 0) argv.Add("--polish-hops", static_cast<long long>(polish_hops));
-  if (polish_smooth != 0) argv.Add("--polish-smooth", static_cast<long long>(polish_smooth));
-  if (polish_best != 0) argv.Add("--polish-best", static_cast<long long>(polish_best));
-  if (polish_screen != 0) argv.Add("--polish-screen", static_cast<long long>(polish_screen));
+  if (!polish_effort.is_none()) {
+    if (!py::isinstance<py::str>(polish_effort)) {
+      throw InputError("polish_effort: expected fast or thorough, got " +
+                       py::repr(polish_effort).cast<std::string>());
+    }
+    argv.Add("--polish-effort", polish_effort.cast<std::string>());
+  }
   argv.Switch("--trace", trace);
   const Setup call(argv, cli::PlanCommand::kPlan);
   return Run(mesh, call, false);
@@ -193,18 +195,10 @@ normals (n, 3), and to_dict(), the command's record.
                    Result has no contacts, q is -inf, termination "no_admissible_grasp"
     seed           seed of the episode (the first of a batch)
     threads        0: all cores; the result does not depend on it
-    polish         after each walk, move all contacts together to a local optimum of Q
-    polish_hops    with the polish (implied when > 0): up to this many hops after each
-                   ascent, a contact on an edge put in the face across and the ascent gone
-                   on from there, kept when Q ends higher
-    polish_smooth  with the polish (implied when > 0): first up to this many ascent steps
-                   with normals blended across the faces (sharp edges kept), then the
-                   ascent on the faces' normals from there
-    polish_best    with the polish (implied when > 0): polish only the N restarts whose
-                   walks ended highest, once every walk has ended (0: every restart)
-    polish_screen  with polish_best N: first polish every restart's walk for at most this
-                   many steps, and let the N highest after that go on (0: rank by the
-                   walks' Q)
+    polish         after the walks, move all contacts together to a local optimum of Q
+    polish_effort  with the polish (implied when given): "fast" (the default of polish=True)
+                   screens every restart's polish for 7 steps and polishes the best 3 on,
+                   with one hop; "thorough" polishes every restart with up to 3 hops
     curve          record the best-so-far Q after every evaluation (Result.curve)
     trace          record every location each finger held (to_dict()["paths"])
     episodes       None: one episode; N: seeds seed .. seed+N-1 in parallel, one thread each
@@ -327,9 +321,7 @@ void BindPlan(py::module_& m) {
         py::arg("contact") = std::string(ContactTypeName(d.contact)),
         py::arg("torsion") = py::none(), py::arg("min_mu") = d.min_mu,
         py::arg("max_span") = py::none(), py::arg("seed") = o.seed, py::arg("threads") = o.threads,
-        py::arg("polish") = o.polish, py::arg("polish_hops") = o.polish_options.hops,
-        py::arg("polish_smooth") = o.polish_options.smooth_steps,
-        py::arg("polish_best") = o.polish_best, py::arg("polish_screen") = o.polish_screen,
+        py::arg("polish") = o.polish, py::arg("polish_effort") = py::none(),
         py::arg("curve") = o.record_curve, py::arg("trace") = d.trace,
         py::arg("episodes") = py::none());
   m.def("sample", &Sample, kSampleDoc, py::arg("mesh"), py::arg("evaluations"), py::kw_only(),

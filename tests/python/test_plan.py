@@ -78,10 +78,8 @@ OPTION_SETS = [
     {"contact": "soft", "torsion": "0.02rho", "min_mu": True},
     {"fingers": 3, "contact": "soft", "torsion": 0.004, "metric": "linf", "cone_edges": 4},
     {"max_span": 0.09, "polish": True},
-    {"polish_hops": 2},
-    {"polish_best": 1},
-    {"polish_best": 1, "polish_screen": 2},
-    {"polish_smooth": 4},
+    {"polish_effort": "thorough"},
+    {"polish": True, "polish_effort": "fast", "restarts": 4},
 ]
 
 
@@ -180,8 +178,7 @@ BAD_OPTIONS = [
     {"torque_origin": "centre"}, {"threads": -1}, {"episodes": 0},
     {"contact": "firm"}, {"torsion": "abc"}, {"torsion": 0.01},
     {"contact": "soft", "torsion": -1.0}, {"contact": "soft", "torsion": "1e9rho"},
-    {"max_span": 0.0}, {"max_span": -0.5}, {"polish_hops": -1}, {"polish_best": -1},
-    {"polish_best": 1, "polish_screen": -1}, {"polish_screen": 3}, {"polish_smooth": -1},
+    {"max_span": 0.0}, {"max_span": -0.5}, {"polish_effort": "slow"},
 ]
 
 

@@ -113,6 +113,25 @@ struct PlannerOptions {
   bool IsValid(std::string* error) const;
 };
 
+// The two settings of the polish that the command line and Python offer (`--polish`,
+// `--polish-effort`). Every knob stays in PlannerOptions and PolishOptions for a caller who wants
+// another one.
+enum class PolishEffort {
+  // The screened polish of the best 3 restarts with one hop: every restart's walk polished for
+  // at most 7 steps, the 3 highest after that polished on to their ends, each ascent followed by
+  // at most one hop. Of the settings measured (docs/performance.md), the highest Q within about
+  // three times the walk's time.
+  kFast,
+  // Every restart's walk polished to its end, each ascent followed by up to 3 hops: a higher Q
+  // (the best-known reference's setting) for about twice the fast setting's time.
+  kThorough,
+};
+const char* PolishEffortName(PolishEffort e);  // "fast", "thorough"
+
+// Turns the polish on in *options with the setting of `effort` (polish_best, polish_screen and
+// polish_options.hops; the other polish options are left as they are).
+void UsePolish(PolishEffort effort, PlannerOptions* options);
+
 // How a restart ended (Algorithm 1, lines 15-23).
 enum class RestartTermination {
   // No further improvement: a whole round improved nothing (Convergence::kRounds), or a finger

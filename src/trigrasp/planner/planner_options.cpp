@@ -74,6 +74,23 @@ bool PlannerOptions::IsValid(std::string* error) const {
   return false;
 }
 
+const char* PolishEffortName(PolishEffort e) {
+  return e == PolishEffort::kThorough ? "thorough" : "fast";
+}
+
+void UsePolish(PolishEffort effort, PlannerOptions* options) {
+  options->polish = true;
+  if (effort == PolishEffort::kThorough) {
+    options->polish_best = 0;
+    options->polish_screen = 0;
+    options->polish_options.hops = 3;
+  } else {
+    options->polish_best = 3;
+    options->polish_screen = 7;
+    options->polish_options.hops = 1;
+  }
+}
+
 const char* ConvergenceName(Convergence c) {
   return c == Convergence::kLiteral ? "literal" : "rounds";
 }
