@@ -17,7 +17,7 @@ struct CleanTriangles;  // repair_soup.h
 // Faces list vertex indices counter-clockwise seen from outside, so that
 // (v2 - v1) x (v3 - v1) points outward. Local edge e of a face joins its local vertices e and
 // (e + 1) % 3: edge 0 is v1v2 (alpha2 = 0), edge 1 is v2v3 (alpha1 + alpha2 = 1), edge 2 is v3v1
-// (alpha1 = 0), in the SurfacePoint coordinates of design.md.
+// (alpha1 = 0), in the SurfacePoint coordinates of docs/design.md ("Definitions").
 class TriangleMesh {
  public:
   // V  #V by 3 vertex positions

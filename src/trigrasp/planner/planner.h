@@ -105,7 +105,7 @@ struct PlannerOptions {
   // restart's walk for at most S steps (a screen: the ascent alone, no hops), ranks the restarts by
   // the Q so reached, and the N highest go on polishing from there (hops included); the others keep
   // their screens' ends. The Q a few steps of the ascent reach tells which walks lead to the
-  // highest optima better than the walks' own Q does (README, "Which restarts").
+  // highest optima better than the walks' own Q does (docs/design.md, "The polish").
   int polish_screen = 0;
 
   // False, and says why in *error (naming the field: "fingers must be at least 2, got 1"), when

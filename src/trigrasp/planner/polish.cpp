@@ -101,12 +101,12 @@ struct Followed {
 // A hop's first model must promise to pass the current Q within this share of the largest trust
 // region, or the hop is given up (Polisher::Hop). The model is linear in the step and knows only
 // the facets near the hop's start, so it promises most for the widest steps, which a hop's ascent
-// seldom takes: with the whole region, ascents that ended below the current Q took 57% of the
-// hops' evaluations on the joystick. With half, on the paper meshes with 3 hops: 1-19% fewer
-// evaluations (seeds 1-20), mean Q at most 0.0016 lower (best_known's 100 episodes; README).
+// seldom takes; a promise over the whole region keeps alive hops whose ascents end below the
+// current Q and spends most of the hops' evaluations on them, while half the region gives up
+// those hops at a negligible loss of Q.
 constexpr double kHopCheckRegion = 0.5;
 // Facets asked of the evaluator beside the nearest one. Each costs the search more; more than
-// this made the polish slower on the paper's meshes without raising its Q (measured, README).
+// this makes the polish slower on the paper's meshes without raising its Q.
 constexpr int kNearFacets = 8;
 
 class Polisher {

@@ -60,9 +60,9 @@ enum class QualityFallback {
 };
 
 struct QualityResult {
-  // Ferrari-Canny Q (design.md): the radius of the largest origin-centred ball inside the hull
-  // when the origin is interior; minus the distance from the origin to the hull otherwise; 0 on
-  // the boundary or for a lower-dimensional hull containing the origin.
+  // Ferrari-Canny Q (docs/design.md, "Definitions"): the radius of the largest origin-centred ball
+  // inside the hull when the origin is interior; minus the distance from the origin to the hull
+  // otherwise; 0 on the boundary or for a lower-dimensional hull containing the origin.
   double q = std::numeric_limits<double>::quiet_NaN();
   bool force_closure = false;              // q > 0
   bool below_cutoff = false;               // see QualityOptions::cutoff

@@ -1,9 +1,9 @@
 #pragma once
 
 // The derivative of Q with respect to the wrenches and the contact positions, at an evaluated
-// grasp. Q is the smallest support value min_{|u| = 1} h(u) of the hull (design.md), in force
-// closure and outside it alike, so where its minimiser u (the nearest facet's normal, or the
-// separating direction) is unique, Danskin's theorem gives
+// grasp. Q is the smallest support value min_{|u| = 1} h(u) of the hull (docs/design.md,
+// "Definitions"), in force closure and outside it alike, so where its minimiser u (the nearest
+// facet's normal, or the separating direction) is unique, Danskin's theorem gives
 //   dQ = sum_k lambda_k u . dw_k,
 // with lambda the convex weights that write the nearest point Q u as a combination of the
 // wrenches on that facet (kL1: one combination of all wrenches; kLinf: one per contact, since a

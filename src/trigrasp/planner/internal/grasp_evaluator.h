@@ -17,8 +17,9 @@ namespace trigrasp::internal {
 // Everything one thread needs to evaluate candidates of one finger against a current grasp: the
 // wrench blocks of the fixed fingers are computed once and reused, and each candidate gets an
 // upper bound on its Q from support values, so that one that cannot beat the value it must beat
-// is dismissed without a hull (design.md, "Measured facts"). Pruning never changes a result:
-// a candidate is dismissed only when its bound is below the value to beat by kPruneMargin.
+// is dismissed without a hull (docs/design.md, "Pruning: an exact upper bound"). Pruning never
+// changes a result: a candidate is dismissed only when its bound is below the value to beat by
+// kPruneMargin.
 template <typename Location>
 class GraspEvaluator {
  public:

@@ -2,8 +2,9 @@
 
 // The support function of the hull each metric uses, h(u) = max over the hull of u . w. It is
 // the one primitive behind the fast evaluator's queries and the planner's upper bounds: for any
-// unit u, Q(W) <= h(u) (design.md, "Measured facts"). Internal to the library (not part of the
-// public API): no input checks, W non-empty and, for kLinf, whole groups of group_size columns.
+// unit u, Q(W) <= h(u) (docs/design.md, "Pruning: an exact upper bound"). Internal to the library
+// (not part of the public API): no input checks, W non-empty and, for kLinf, whole groups of
+// group_size columns.
 
 #include <Eigen/Core>
 
