@@ -130,3 +130,29 @@ def test_a_slurm_array_labels_as_one_machine_does(cluster, tmp_path):
         [without_timing(l) for l in index_lines(alone)]
     for p in (alone / "objects").iterdir():
         assert datasets_of(out / "objects" / p.name) == datasets_of(p), p.name
+
+
+def test_the_job_script_finds_the_checkouts_trigrasp_without_path(cluster, tmp_path):
+    """As the README submits it, from a checkout whose build/bin is not on PATH: Slurm runs a copy
+    of the script, which finds build/bin/trigrasp beside the script the job was submitted with."""
+    checkout = tmp_path / "checkout"
+    (checkout / "datasets").mkdir(parents=True)
+    (checkout / "build").mkdir()
+    shutil.copy(os.path.join(ROOT, "datasets", "label.sbatch"), checkout / "datasets")
+    os.symlink(os.path.dirname(os.path.abspath(CLI)), checkout / "build" / "bin")
+    data = tmp_path / "data"
+    data.mkdir()
+    shutil.copy(mesh_path("cube"), data / "cube.off")
+    env = dict(cluster)
+    env.pop("TRIGRASP", None)
+    env["PATH"] = os.pathsep.join(p for p in env.get("PATH", "").split(os.pathsep)
+                                  if not os.path.exists(os.path.join(p, "trigrasp")))
+    out = tmp_path / "labels"
+    done = subprocess.run(["sbatch", "--wait", "--array=0-1", "--output=%s/task-%%a.log" % tmp_path,
+                           "datasets/label.sbatch", str(data), str(out), "--grasps", "1",
+                           "--K", "10", "--restarts", "1"], cwd=checkout, env=env,
+                          capture_output=True, text=True, timeout=600)
+    logs = "".join(p.read_text() for p in sorted(tmp_path.glob("task-*.log")))
+    assert done.returncode == 0, done.stderr + logs
+    label("--merge", out)
+    assert [l["status"] for l in index_lines(out)] == ["labelled"]
