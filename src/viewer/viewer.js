@@ -70,22 +70,76 @@ function marker(p, radius, colour, order) {
   return m;
 }
 
+// The panel's numbers as a reader takes them in; the page's data keeps them exact. q and its
+// kind to 4 significant digits, a time in ms (in s from 10 s on), a length in mesh units (its
+// metres or millimetres are not known here), a count with thousands separators, an identifier
+// (a seed, an index) as it is.
+const kQualities = /^(q|\w+_q|q_\w+|threshold)$/;
+const kLengths = new Set(['width', 'min_width', 'max_width', 'finger_thickness', 'finger_width',
+                          'finger_depth', 'max_span']);
+const kIdentifiers = /^(seed|\w+_seed|\w+_index)$/;
+
+// "1234567.25" as "1,234,567.25".
+function grouped(digits) {
+  const [whole, fraction] = digits.split('.');
+  const separated = whole.replace(/\B(?=(\d{3})+(?!\d))/g, ',');
+  return fraction === undefined ? separated : separated + '.' + fraction;
+}
+
+// 4 significant digits without trailing zeros, as printf's "%.4g" in its fixed range: 0.1265,
+// 0.05, 12.5; "1.235e+5" from 10^4 on (toPrecision's exponent form).
+function significant(x) {
+  if (!Number.isFinite(x) || x === 0) return String(x);
+  const digits = x.toPrecision(4).replace(/(\.\d*?)0+(?=e|$)/, '$1').replace(/\.(?=e|$)/, '');
+  return digits.includes('e') ? digits : grouped(digits);
+}
+
+function duration(seconds) {
+  return seconds < 10 ? grouped((1000 * seconds).toFixed(1)) + ' ms'
+                      : grouped(seconds.toFixed(1)) + ' s';
+}
+
+function reading(key, value) {
+  if (value === null) return 'none';
+  if (typeof value === 'boolean') return value ? 'yes' : 'no';
+  if (Array.isArray(value)) return '[' + value.map((v) => reading(key, v)).join(', ') + ']';
+  if (typeof value !== 'number') return typeof value === 'object' ? JSON.stringify(value)
+                                                                   : String(value);
+  if (kIdentifiers.test(key)) return String(value);
+  if (key === 'seconds' || key.endsWith('_seconds')) return duration(value);
+  if (kLengths.has(key)) return significant(value) + ' mesh units';
+  if (kQualities.test(key) || !Number.isInteger(value)) return significant(value);
+  return grouped(String(value));
+}
+
 function text(value) {
   const span = document.createElement('span');
-  span.textContent = typeof value === 'object' ? JSON.stringify(value) : String(value);
+  span.textContent = value;
   return span.innerHTML;
 }
+
+// The rows of an object's entries, a nested object's as "outer.inner".
+function rows(object, prefix = '') {
+  return Object.entries(object).map(([k, v]) =>
+    v !== null && typeof v === 'object' && !Array.isArray(v)
+        ? rows(v, prefix + k + '.')
+        : '<tr><td>' + text(prefix + k) + '</td><td>' + text(reading(k, v)) + '</td></tr>')
+      .join('');
+}
+
+// The panel's facts in the order of the command's own line on stderr (q first), then the rest.
+const kFactOrder = ['planner', 'q', 'force_closure', 'evaluations', 'seconds', 'width', 'seed',
+                    'termination', 'triangles'];
 
 // The panel beside the view: the result's facts, the settings folded.
 function panel(data) {
   const div = document.getElementById('panel');
-  const rows = Object.entries(data.panel).filter(([k]) => k !== 'settings').map(([k, v]) =>
-    '<tr><td>' + text(k) + '</td><td>' + text(v) + '</td></tr>');
-  const settings = Object.entries(data.panel.settings || {}).map(([k, v]) =>
-    '<tr><td>' + text(k) + '</td><td>' + text(v) + '</td></tr>');
-  div.innerHTML = '<b>' + text(data.title) + '</b><table>' + rows.join('') + '</table>' +
-                  '<details><summary>settings</summary><table>' + settings.join('') +
-                  '</table></details>' +
+  const rank = (k) => (kFactOrder.includes(k) ? kFactOrder.indexOf(k) : kFactOrder.length);
+  const facts = Object.fromEntries(Object.entries(data.panel).filter(([k]) => k !== 'settings')
+                                       .sort(([a], [b]) => rank(a) - rank(b)));
+  div.innerHTML = '<b>' + text(data.title) + '</b><table>' + rows(facts) + '</table>' +
+                  '<details><summary>settings</summary><table>' +
+                  rows(data.panel.settings || {}) + '</table></details>' +
                   '<div class="keys">drag: orbit, wheel: zoom, right drag: pan<br>' +
                   'w: wireframe, c: cones, p: paths, f: fingers</div>';
 }
