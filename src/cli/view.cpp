@@ -39,8 +39,12 @@ makes no network request of any kind. RESULT is a record of `plan`, `plan-jaw`, 
 The page shows the mesh shaded, each contact as a blue marker with its outward normal and its
 friction cone (a translucent cone of half angle atan(mu), the run's mu), the contact paths when
 the result has them (--trace: red lines, each start cyan, as in Fig. 6), a jaw's two fingers
-(plan-jaw), and a panel with q, force closure, evaluations, time, seed and the settings. Mouse:
-drag to orbit, wheel to zoom, right drag to pan. Keys: w wireframe, c cones, p paths, f fingers.
+(plan-jaw), and a panel with q, force closure, evaluations, time, seed and the settings. What
+the mesh hides of a marker or a path is drawn pale through it (pale blue, cyan, red), so that a
+contact on the far side shows as behind. The panel rounds for reading (q to 4 significant
+digits, a time in ms, from 10 s on in s, lengths in mesh units, counts with thousands
+separators); the page's data keeps the exact values. Mouse: drag to orbit, wheel to zoom, right
+drag to pan. Keys: w wireframe, c cones, p paths, f fingers.
 The initial camera looks at the centre of the mesh's bounding box from the direction
 (1, -1.4, 0.9), z up, with a 40 degree field of view.
 

@@ -1,5 +1,5 @@
 // The browser view of a trigrasp result. `trigrasp view` writes one HTML page that holds this
-// script (bundled with three.js by build.mjs) and the data of one result in
+// script (bundled with three.js by esbuild, src/viewer/CMakeLists.txt) and the data of one result in
 // <script type="application/json" id="trigrasp-data">: the mesh (base64 float32 vertices and
 // uint32 faces), the contacts, the friction coefficient, the paths, the panel's facts and the
 // initial camera. Nothing is fetched: the page works offline, from a file:// URL.
@@ -23,13 +23,17 @@ console.error = (...args) => {
   consoleError(...args);
 };
 
-// The colours, shared with the test: the mesh, the contact markers, Fig. 6's path colours.
+// The colours, shared with the test: the mesh, the contact markers, Fig. 6's path colours, and
+// the pale ones of what the mesh hides (a contact or a path on the far side).
 export const COLOURS = {
   mesh: 0xc8b48c,
   background: 0xffffff,
   marker: 0x0000ff,   // a contact: the end of its path, Fig. 6's blue
   start: 0x00ffff,    // the start of a path, Fig. 6's cyan
   path: 0xff0000,     // a path, Fig. 6's red
+  hiddenMarker: 0x9999ff,
+  hiddenStart: 0x99ffff,
+  hiddenPath: 0xff9999,
   normal: 0x202020,
   cone: 0xff9900,
   finger: 0x7a7a7a,
@@ -60,14 +64,55 @@ function frictionCone(p, n, mu, length) {
   return cone;
 }
 
-// A marker drawn over everything (a contact on the far side stays visible); a higher order is
-// drawn over a lower one (a contact over the start of its path).
-function marker(p, radius, colour, order) {
-  const m = new THREE.Mesh(new THREE.SphereGeometry(radius, 16, 12),
-                           new THREE.MeshBasicMaterial({ color: colour, depthTest: false }));
-  m.position.copy(p);
-  m.renderOrder = order;
-  return m;
+// The draw order: the mesh first, then what it hides (pale, tested against the mesh's depth alone,
+// writing none: the later drawn over the earlier, a contact over its path's start over its path),
+// then everything else, the nearer over the farther.
+const kMeshOrder = -4, kHiddenPathOrder = -3, kHiddenStartOrder = -2, kHiddenContactOrder = -1;
+
+// A sphere's depth as if it were `lift` nearer the camera: a marker centred on the surface is then
+// wholly in front of the face it sits on (not half sunk into it), and hidden only by a part of the
+// mesh in front of that face.
+function lifted(material, lift) {
+  material.onBeforeCompile = (shader) => {
+    shader.uniforms.lift = { value: lift };
+    shader.vertexShader = 'uniform float lift;\n' + shader.vertexShader.replace(
+      '#include <project_vertex>',
+      '#include <project_vertex>\n' +
+      '{ vec4 nearer = projectionMatrix * (mvPosition +\n' +
+      '      vec4(0.0, 0.0, min(lift, -0.5 * mvPosition.z), 0.0));\n' +
+      '  gl_Position.z = nearer.z / nearer.w * gl_Position.w; }');
+  };
+  material.customProgramCacheKey = () => 'lifted';
+  return material;
+}
+
+// A contact's (or a path start's) marker: in `colour` where the camera sees it, in `hidden` where
+// the mesh is in front of it, so that a contact on the far side shows, pale, through the object.
+function marker(p, radius, colour, hidden, hiddenOrder) {
+  const sphere = new THREE.SphereGeometry(radius, 16, 12);
+  const front = new THREE.Mesh(sphere, lifted(new THREE.MeshBasicMaterial({ color: colour }),
+                                              radius));
+  const behind = new THREE.Mesh(sphere, lifted(new THREE.MeshBasicMaterial({
+    color: hidden, depthFunc: THREE.GreaterDepth, depthWrite: false,
+  }), radius));
+  behind.renderOrder = hiddenOrder;
+  const group = new THREE.Object3D();
+  group.add(front, behind);
+  group.position.copy(p);
+  return group;
+}
+
+// A polyline in `colour`, and pale where the mesh hides it.
+function line(points, colour, hidden) {
+  const geometry = new THREE.BufferGeometry().setFromPoints(points);
+  const front = new THREE.Line(geometry, new THREE.LineBasicMaterial({ color: colour }));
+  const behind = new THREE.Line(geometry, new THREE.LineBasicMaterial({
+    color: hidden, depthFunc: THREE.GreaterDepth, depthWrite: false,
+  }));
+  behind.renderOrder = kHiddenPathOrder;
+  const group = new THREE.Object3D();
+  group.add(front, behind);
+  return group;
 }
 
 // The panel's numbers as a reader takes them in; the page's data keeps them exact. q and its
@@ -169,16 +214,19 @@ function main() {
     color: COLOURS.mesh, flatShading: true, side: THREE.DoubleSide, polygonOffset: true,
     polygonOffsetFactor: 1, polygonOffsetUnits: 1,
   }));
+  shaded.renderOrder = kMeshOrder;
   scene.add(shaded);
   const wireframe = new THREE.LineSegments(new THREE.WireframeGeometry(geometry),
                                            new THREE.LineBasicMaterial({ color: 0x555555 }));
+  wireframe.renderOrder = kMeshOrder;
   wireframe.visible = false;
   scene.add(wireframe);
 
   const cones = new THREE.Group(), paths = new THREE.Group(), fingers = new THREE.Group();
   for (const c of data.contacts) {
     const p = vec(c.p), n = vec(c.n);
-    scene.add(marker(p, data.marker_radius, COLOURS.marker, 11));
+    scene.add(marker(p, data.marker_radius, COLOURS.marker, COLOURS.hiddenMarker,
+                         kHiddenContactOrder));
     scene.add(new THREE.ArrowHelper(n.clone().normalize(), p, data.cone_length * 1.3,
                                     COLOURS.normal, data.cone_length * 0.3,
                                     data.cone_length * 0.15));
@@ -187,9 +235,9 @@ function main() {
   scene.add(cones);
   for (const path of data.paths || []) {
     const points = path.map(vec);
-    paths.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(points),
-                             new THREE.LineBasicMaterial({ color: COLOURS.path })));
-    paths.add(marker(points[0], data.marker_radius * 0.8, COLOURS.start, 10));
+    paths.add(line(points, COLOURS.path, COLOURS.hiddenPath));
+    paths.add(marker(points[0], data.marker_radius * 0.8, COLOURS.start, COLOURS.hiddenStart,
+                       kHiddenStartOrder));
   }
   scene.add(paths);
   for (const box of (data.jaw && data.jaw.fingers) || []) {
