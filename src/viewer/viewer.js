@@ -1,6 +1,6 @@
 // The browser view of a trigrasp result. `trigrasp view` writes one HTML page that holds this
-// script (bundled with three.js by esbuild, src/viewer/CMakeLists.txt) and the data of one result in
-// <script type="application/json" id="trigrasp-data">: the mesh (base64 float32 vertices and
+// script (bundled with three.js by esbuild: src/viewer/CMakeLists.txt) and the data of one result
+// in <script type="application/json" id="trigrasp-data">: the mesh (base64 float32 vertices and
 // uint32 faces), the contacts, the friction coefficient, the paths, the panel's facts and the
 // initial camera. Nothing is fetched: the page works offline, from a file:// URL.
 //

@@ -2,9 +2,13 @@
 
 Debian's chromium, headless with SwiftShader's WebGL, loads the page from file:// and takes a
 screenshot; the test finds the mesh's colour on a plausible share of the pixels and the contact
-markers' blue where the contacts project through the page's own initial camera (computed here
-from the camera the page holds), reads the page's status after rendering (no error) and the resources it fetched (none).
+markers where the contacts project through the page's own initial camera (computed here from the
+camera the page holds): full blue where the camera sees the marker, pale blue where the mesh hides
+it, as a ray cast here against the mesh file tells. It reads the page's status after rendering
+(no error), the resources it fetched (none) and the panel's text (rounded for reading, while the
+page's data keeps the exact values).
 """
+import html as html_text
 import json
 import os
 import re
@@ -14,7 +18,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from conftest import mesh_path, run_trigrasp as run
+from conftest import mesh_path, read_off, run_trigrasp as run
 
 CLI = os.environ.get("TRIGRASP_CLI", "build/bin/trigrasp")
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
@@ -22,6 +26,9 @@ WIDTH, HEIGHT = 800, 600
 # The one URL three.js holds: the XHTML namespace, an identifier passed to createElementNS, never
 # fetched (the network log below shows that nothing is).
 NAMESPACE = "http://www.w3.org/1999/xhtml"
+# The markers' colours (viewer.js's COLOURS): a contact's blue, and its pale blue where the mesh
+# hides it. The markers are unlit, so the screenshot holds these exactly.
+BLUE, PALE_BLUE = (0, 0, 255), (153, 153, 255)
 
 
 @pytest.fixture(scope="module")
@@ -55,6 +62,38 @@ def chromium(*args):
         capture_output=True, text=True, timeout=120, env=env)
 
 
+def rendered_dom(html):
+    """The page's DOM after its first frame, checked: rendered without error, nothing fetched."""
+    dom = chromium("--dump-dom", "file://%s" % html).stdout
+    assert 'data-status="rendered"' in dom, re.findall(r'data-status="[^"]*"', dom)
+    assert 'data-requests="0"' in dom, re.findall(r'data-requests="[^"]*"', dom)
+    return dom
+
+
+def screenshot(html, folder):
+    """The page as the browser draws it: an (HEIGHT, WIDTH, 3) array of 0..255."""
+    shot = folder / (html.stem + ".png")
+    result = chromium("--screenshot=%s" % shot, "file://%s" % html)
+    assert shot.is_file(), result.stderr[-2000:]
+    import matplotlib.image
+    return np.round(matplotlib.image.imread(str(shot))[:, :, :3] * 255).astype(int)
+
+
+def near(image, colour, tolerance=12):
+    return (np.abs(image - np.array(colour)) <= tolerance).all(axis=2)
+
+
+def panel_rows(dom):
+    """The panel's rows, {name: text}: its facts, and its folded settings."""
+    panel = re.search(r'<div id="panel">(.*?)</div>', dom, re.S).group(1)
+    facts, _, settings = panel.partition("<details>")
+    def rows(part):
+        return {html_text.unescape(k): html_text.unescape(v)
+                for k, v in re.findall(r"<tr><td>(.*?)</td><td>(.*?)</td></tr>", part)}
+    assert "<summary>settings</summary>" in settings and "<details open" not in panel
+    return rows(facts), rows(settings)
+
+
 def test_the_page_is_one_offline_file(page):
     text = page.read_text()
     urls = set(re.findall(r"(?:https?|wss?)://[^\s\"'<>)]*", text))
@@ -63,15 +102,20 @@ def test_the_page_is_one_offline_file(page):
     assert page.stat().st_size < 3 * 1024 * 1024  # 1,134 triangles: the bundle and a little
 
 
-def project(point, camera, width, height, left=0):
-    """Pixel (x, y) of a point through the page's camera (three.js's perspective, lookAt, up),
-    on a canvas of width x height whose left edge is at x = left."""
+def camera_frame(camera):
+    """The page's camera: its eye and its right, up and back axes (three.js's lookAt, up)."""
     eye, target, up = (np.array(camera[k], float) for k in ("position", "target", "up"))
     back = eye - target
     back /= np.linalg.norm(back)
     right = np.cross(up, back)
     right /= np.linalg.norm(right)
-    true_up = np.cross(back, right)
+    return eye, right, np.cross(back, right), back
+
+
+def project(point, camera, width, height, left=0):
+    """Pixel (x, y) of a point through the page's camera (three.js's perspective, lookAt, up),
+    on a canvas of width x height whose left edge is at x = left."""
+    eye, right, true_up, back = camera_frame(camera)
     d = np.array(point, float) - eye
     x, y, z = d @ right, d @ true_up, d @ back
     f = 1.0 / np.tan(np.radians(camera["fov"]) / 2)
@@ -79,47 +123,137 @@ def project(point, camera, width, height, left=0):
     return left + (ndc_x + 1) / 2 * width, (1 - ndc_y) / 2 * height
 
 
-def test_a_browser_draws_the_grasp(page, tmp_path):
-    shot = tmp_path / "shot.png"
-    result = chromium("--screenshot=%s" % shot, "file://%s" % page)
-    assert shot.is_file(), result.stderr[-2000:]
-    dom = chromium("--dump-dom", "file://%s" % page).stdout
-    assert 'data-status="rendered"' in dom, re.findall(r'data-status="[^"]*"', dom)
-    assert 'data-requests="0"' in dom, re.findall(r'data-requests="[^"]*"', dom)
+def first_hits(origin, directions, V, F):
+    """The least t > 0 at which each ray origin + t d meets a triangle of (V, F), inf if none
+    (Moller-Trumbore, all rays against all triangles)."""
+    a, b, c = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
+    e1, e2 = b - a, c - a
+    d = np.asarray(directions, float)[:, None, :]
+    pvec = np.cross(d, e2)
+    det = (pvec * e1).sum(-1)
+    tvec = origin - a
+    qvec = np.cross(tvec, e1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = (tvec * pvec).sum(-1) / det
+        v = (d * qvec).sum(-1) / det
+        t = (e2 * qvec).sum(-1) / det
+    hit = (np.abs(det) > 1e-300) & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0)
+    return np.where(hit, t, np.inf).min(axis=1)
 
-    import matplotlib.image
-    image = (matplotlib.image.imread(str(shot))[:, :, :3] * 255).astype(int)
+
+def marker_sight(mesh, data):
+    """Where the camera sees each contact's marker: for points of the marker's disk (its centre
+    and two rings, at 0.35 and 0.7 of its radius), the 3D point and "seen", "hidden" or "unsure".
+    The marker is a sphere of the page's marker radius r at the contact, its depth taken r nearer
+    the camera (viewer.js: so that it is not half sunk into the face it sits on); a ray cast here
+    from the eye against the mesh file tells what is in front of it, within 0.1 r it is unsure."""
+    V, F = read_off(mesh_path(mesh))
+    eye, right, up, back = camera_frame(data["camera"])
+    r = data["marker_radius"]
+    offsets = [(0.0, 0.0)] + [(rho * np.cos(a), rho * np.sin(a)) for rho in (0.35, 0.7)
+                              for a in np.linspace(0, 2 * np.pi, 12, endpoint=False)]
+    sight = []
+    for contact in data["contacts"]:
+        p = np.array(contact["p"], float)
+        points = np.array([p + r * (x * right + y * up) for x, y in offsets])
+        rays = points - eye
+        rays /= np.linalg.norm(rays, axis=1)[:, None]
+        # The sphere's near point along each ray, and its depth r nearer.
+        along = rays @ (p - eye)
+        s = along - np.sqrt(along ** 2 - ((p - eye) ** 2).sum() + r ** 2)
+        depth = -(rays @ back)  # view depth per unit distance along each ray
+        margin = (first_hits(eye, rays, V, F) - (s - r / depth)) * depth / r
+        sight.append([(x, "seen" if m > 0.1 else "hidden" if m < -0.1 else "unsure")
+                      for x, m in zip(points, margin)])
+    return sight
+
+
+def side(points):
+    """"front" when all of a marker is seen, "back" when all of it is hidden, else "partial"."""
+    states = {state for _, state in points}
+    return "front" if states == {"seen"} else "back" if states == {"hidden"} else "partial"
+
+
+def marker_disks(data, image):
+    """Each contact's marker disk on the screenshot (a boolean mask), and the disks' union grown
+    by half a radius and 3 pixels."""
+    height, width = image.shape[:2]
+    left = data["panel_width"]  # the panel, then the canvas: the rest of the window
+    canvas = (width - left, height)
+    camera = data["camera"]
+    eye, _, _, back = camera_frame(camera)
+    focal = height / 2 / np.tan(np.radians(camera["fov"]) / 2)
+    ys, xs = np.mgrid[0:height, 0:width]
+    disks, anywhere = [], np.zeros((height, width), bool)
+    for contact in data["contacts"]:
+        # The marker's radius in pixels at its depth (at least a few pixels).
+        depth = (eye - np.array(contact["p"])) @ back
+        radius_px = max(2.0, data["marker_radius"] * focal / depth)
+        x, y = project(contact["p"], camera, *canvas, left)
+        assert left <= x < width and 0 <= y < height, (x, y)
+        disks.append((xs - x) ** 2 + (ys - y) ** 2 <= radius_px ** 2)
+        anywhere |= (xs - x) ** 2 + (ys - y) ** 2 <= (1.5 * radius_px + 3) ** 2
+    return disks, anywhere
+
+
+def test_a_browser_draws_the_grasp(page, tmp_path):
+    rendered_dom(page)
+    image = screenshot(page, tmp_path)
     height, width = image.shape[:2]
     r, g, b = image[:, :, 0], image[:, :, 1], image[:, :, 2]
     white = (r > 245) & (g > 245) & (b > 245)
     blue = (b > 200) & (r < 70) & (g < 70)
+    pale = near(image, PALE_BLUE)
     mesh = ~white & (r > b + 25)  # the mesh's tan, lit (and the cones' orange over it)
     assert not white.all(), "the canvas is blank"
     assert 0.03 < mesh.mean() < 0.7, mesh.mean()
 
     data = page_data(page)
-    left = data["panel_width"]  # the panel, then the canvas: the rest of the window
-    canvas = (width - left, height)
+    left = data["panel_width"]
     assert white[:, left + 2:].mean() > 0.3  # the view's background
     assert mesh[:, :left].mean() < 0.01  # the mesh is drawn in the view, not under the panel
-    # The markers' radius in pixels, from the camera's distance (at least a few pixels).
-    camera = data["camera"]
-    distance = np.linalg.norm(np.subtract(camera["position"], camera["target"]))
-    focal = height / 2 / np.tan(np.radians(camera["fov"]) / 2)
-    radius_px = max(2.0, data["marker_radius"] * focal / distance)
-    ys, xs = np.mgrid[0:height, 0:width]
-    for contact in data["contacts"]:
-        x, y = project(contact["p"], camera, *canvas, left)
-        assert left <= x < width and 0 <= y < height, (x, y)
-        disk = (xs - x) ** 2 + (ys - y) ** 2 <= radius_px ** 2  # the marker's own disk
-        assert blue[disk].mean() > 0.6, (contact["p"], x, y, blue[disk].mean())
-    # And the blue is where the contacts are: little of it elsewhere (the normals' arrows and the
-    # cones are not blue).
-    anywhere = np.zeros_like(blue)
-    for contact in data["contacts"]:
-        x, y = project(contact["p"], camera, *canvas, left)
-        anywhere |= (xs - x) ** 2 + (ys - y) ** 2 <= (1.5 * radius_px + 3) ** 2
+    # Each marker fills its disk, blue where the camera sees it and pale blue where the joystick
+    # hides it (the far side of the base, behind the stick, under the knob).
+    sight = marker_sight("joystick", data)
+    states = [state for points in sight for _, state in points]
+    assert states.count("seen") >= 10 and states.count("hidden") >= 10, states
+    disks, anywhere = marker_disks(data, image)
+    canvas = (width - left, height)
+    for contact, points, disk in zip(data["contacts"], sight, disks):
+        assert (blue | pale)[disk].mean() > 0.6, (contact["p"], blue[disk].mean(),
+                                                  pale[disk].mean())
+        shown = {"seen": blue, "hidden": pale}
+        agree = [shown[state][int(y), int(x)]
+                 for x, y, state in ((*project(point, data["camera"], *canvas, left), state)
+                                     for point, state in points) if state != "unsure"]
+        assert np.mean(agree) >= 0.8, (contact["p"], side(points), agree)
+    # And the blues are where the contacts are: little of them elsewhere (the normals' arrows and
+    # the cones are not blue).
     assert blue[~anywhere].sum() < 0.05 * blue.sum() + 20
+    assert pale[~anywhere].sum() < 0.05 * pale.sum() + 20
+
+
+def test_a_contact_behind_the_object_is_drawn_pale(tmp_path):
+    """A cube grasp with contacts on faces turned to the camera and on faces turned away: on a
+    convex mesh the camera sees a marker exactly when its face is turned to it."""
+    result = tmp_path / "cube.json"
+    result.write_text(run("plan", mesh_path("cube"), "--seed", 1).stdout)
+    html = tmp_path / "cube.html"
+    run("view", mesh_path("cube"), result, "--out", html)
+    data = page_data(html)
+    eye = np.array(data["camera"]["position"])
+    facing = ["front" if np.dot(c["n"], eye - np.array(c["p"])) > 0 else "back"
+              for c in data["contacts"]]
+    assert [side(points) for points in marker_sight("cube", data)] == facing
+    assert sorted(set(facing)) == ["back", "front"], facing
+    rendered_dom(html)
+    image = screenshot(html, tmp_path)
+    blue, pale = near(image, BLUE), near(image, PALE_BLUE)
+    disks, _ = marker_disks(data, image)
+    for seen, disk in zip(facing, disks):
+        shown, other = (blue, pale) if seen == "front" else (pale, blue)
+        assert shown[disk].mean() > 0.8 and other[disk].mean() == 0, (
+            seen, blue[disk].mean(), pale[disk].mean())
 
 
 def test_the_page_holds_the_result(page):
@@ -131,6 +265,53 @@ def test_the_page_holds_the_result(page):
     assert data["panel"]["q"] == record["q"] and data["panel"]["seed"] == 3
     V = np.frombuffer(__import__("base64").b64decode(data["vertices"]), np.float32)
     assert V.size == 3 * run_info("joystick")["vertices"]
+
+
+def test_the_panel_rounds_for_reading(page):
+    """q to 4 significant digits, the time in ms, counts with thousands separators; the page's
+    data keeps the record's exact values."""
+    text = page.read_text()
+    data = page_data(page)
+    record = json.loads(page.with_name("grasp.json").read_text())  # the page's result
+    q = data["panel"]["q"]
+    assert q == record["q"] and repr(q) in text  # all 17 digits, in the page's JSON
+    assert len(repr(q).lstrip("0.")) > 4  # so that rounding shows
+    facts, settings = panel_rows(rendered_dom(page))
+    assert list(facts)[:2] == ["planner", "q"]
+    assert facts["q"] == "%.4g" % q, facts
+    assert facts["force_closure"] == ("yes" if record["force_closure"] else "no")
+    seconds = data["panel"]["seconds"]
+    assert seconds == record["seconds"] < 10
+    assert re.fullmatch(r"\d{1,3}(,\d{3})*\.\d ms", facts["seconds"]), facts["seconds"]
+    assert abs(float(facts["seconds"][:-3].replace(",", "")) - 1000 * seconds) <= 0.05 + 1e-9
+    assert facts["evaluations"] == "{:,}".format(record["evaluations"])
+    assert facts["triangles"] == "1,134" and facts["seed"] == "3"
+    assert settings["mu"] == "%.4g" % record["settings"]["mu"]
+    assert settings["K"] == "{:,}".format(record["settings"]["K"])
+    assert set(settings) == set(record["settings"])  # the plan's settings are all flat
+
+
+def test_the_panel_of_a_long_jaw_run(tmp_path):
+    """A plan-jaw record (its width a length, its jaw's settings nested) of a run that took over
+    10 s, with counts and a seed of seven digits: the time in s, lengths in mesh units, the
+    counts grouped, the seed as it is."""
+    record = json.loads(run("plan-jaw", mesh_path("cube"), "--max-width", 0.08, "--K", 20,
+                            "--restarts", 2).stdout)
+    record.update(seconds=83.456789, evaluations=1234567, seed=1234567)
+    result = tmp_path / "jaw.json"
+    result.write_text(json.dumps(record))
+    run("view", mesh_path("cube"), result, "--out", tmp_path / "jaw.html")
+    assert page_data(tmp_path / "jaw.html")["panel"]["seconds"] == 83.456789
+    facts, settings = panel_rows(rendered_dom(tmp_path / "jaw.html"))
+    assert facts["seconds"] == "83.5 s"
+    assert facts["evaluations"] == "1,234,567" and facts["seed"] == "1234567"
+    assert facts["q"] == "%.4g" % record["q"]
+    assert facts["width"] == "%.4g mesh units" % record["width"]
+    jaw = record["settings"]["jaw"]
+    assert settings["jaw.max_width"] == "0.08 mesh units"
+    assert settings["jaw.finger_depth"] == "%.4g mesh units" % jaw["finger_depth"]
+    assert settings["jaw.approaches"] == str(jaw["approaches"])
+    assert settings["torsion"] == record["settings"]["torsion"]  # a string stays as it is
 
 
 def run_info(name):
