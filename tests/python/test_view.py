@@ -29,6 +29,7 @@ NAMESPACE = "http://www.w3.org/1999/xhtml"
 # The markers' colours (viewer.js's COLOURS): a contact's blue, and its pale blue where the mesh
 # hides it. The markers are unlit, so the screenshot holds these exactly.
 BLUE, PALE_BLUE = (0, 0, 255), (153, 153, 255)
+RED, PALE_RED = (255, 0, 0), (255, 153, 153)  # a path's, likewise
 
 
 @pytest.fixture(scope="module")
@@ -234,10 +235,11 @@ def test_a_browser_draws_the_grasp(page, tmp_path):
 
 
 def test_a_contact_behind_the_object_is_drawn_pale(tmp_path):
-    """A cube grasp with contacts on faces turned to the camera and on faces turned away: on a
-    convex mesh the camera sees a marker exactly when its face is turned to it."""
+    """A traced cube grasp with contacts on faces turned to the camera and on faces turned away:
+    on a convex mesh the camera sees a marker, or a point of a path, exactly when its face is
+    turned to it."""
     result = tmp_path / "cube.json"
-    result.write_text(run("plan", mesh_path("cube"), "--seed", 1).stdout)
+    result.write_text(run("plan", mesh_path("cube"), "--seed", 1, "--trace").stdout)
     html = tmp_path / "cube.html"
     run("view", mesh_path("cube"), result, "--out", html)
     data = page_data(html)
@@ -254,6 +256,21 @@ def test_a_contact_behind_the_object_is_drawn_pale(tmp_path):
         shown, other = (blue, pale) if seen == "front" else (pale, blue)
         assert shown[disk].mean() > 0.8 and other[disk].mean() == 0, (
             seen, blue[disk].mean(), pale[disk].mean())
+    # The paths (one pixel wide) on the faces turned away, pale red, away from the markers: each
+    # point of them has pale red and no red within a pixel.
+    half = 0.025  # the cube's half side, its faces at +-half
+    left = data["panel_width"]
+    canvas = (image.shape[1] - left, image.shape[0])
+    red, pale_red = near(image, RED), near(image, PALE_RED)
+    points = [a + t * (b - a) for path in map(np.array, data["paths"])
+              for a, b in zip(path[:-1], path[1:]) for t in np.linspace(0.2, 0.8, 13)]
+    hidden = [x for x in points if np.dot(np.where(np.isclose(np.abs(x), half), np.sign(x), 0),
+                                          eye - x) < 0]
+    assert len(hidden) >= 13, len(hidden)
+    for x in hidden:
+        px, py = (int(round(v)) for v in project(x, data["camera"], *canvas, left))
+        around = (slice(py - 1, py + 2), slice(px - 1, px + 2))
+        assert pale_red[around].any() and not red[around].any(), (x, px, py)
 
 
 def test_the_page_holds_the_result(page):
