@@ -4,7 +4,8 @@
 // reports max |Q_fast - Q_qhull| and how often the fast evaluator fell back to the reference, on
 // random sphere and cube contacts and on random grasps of the five paper meshes.
 //   bench_fast_quality [--benchmark_filter=...]   TRIGRASP_AGREEMENT_GRASPS=N (default 100000)
-//   TRIGRASP_MESH_AGREEMENT_GRASPS=N (per paper mesh, default 20000)
+//   TRIGRASP_MESH_AGREEMENT_GRASPS=N (per paper mesh, both evaluators; default 20000)
+//   TRIGRASP_MESH_FAST_GRASPS=N (per paper mesh, the fast evaluator alone; default the same)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -140,6 +141,14 @@ class AgreementTally {
     lower_dimensional_ += fast.degeneracy.find("lower-dimensional") != std::string::npos;
     sign_mismatch_ += (fast.q > 0) != (ref.q > 0);
   }
+  // The fast evaluator alone, as the planner calls it: one evaluation after another, with no
+  // qhull run between them to evict its data from the caches.
+  void AddFastOnly(const Wrenches& W) {
+    const double t0 = ThreadMicroseconds();
+    const QualityResult fast = EvaluateQuality(W, Options(Evaluator::kFast));
+    benchmark::DoNotOptimize(fast.q);
+    fast_only_us_.push_back(ThreadMicroseconds() - t0);
+  }
   void Report(benchmark::State& state) const {
     state.counters["grasps"] = static_cast<double>(fast_us_.size());
     state.counters["max_abs_diff"] = max_diff_;
@@ -148,12 +157,18 @@ class AgreementTally {
     state.counters["force_closure"] = force_closure_;
     state.counters["lower_dim"] = lower_dimensional_;
     state.counters["fc_mismatch"] = sign_mismatch_;
-    state.counters["median_us_fast"] = Median(fast_us_);
     state.counters["median_us_qhull"] = Median(qhull_us_);
+    state.counters["median_us_fast_paired"] = Median(fast_us_);
+    if (fast_only_us_.empty()) {
+      state.counters["median_us_fast"] = Median(fast_us_);
+    } else {
+      state.counters["fast_grasps"] = static_cast<double>(fast_only_us_.size());
+      state.counters["median_us_fast"] = Median(fast_only_us_);
+    }
   }
 
  private:
-  std::vector<double> fast_us_, qhull_us_;
+  std::vector<double> fast_us_, qhull_us_, fast_only_us_;
   double max_diff_ = 0.0;
   int fallbacks_ = 0, restarts_ = 0, force_closure_ = 0, lower_dimensional_ = 0, sign_mismatch_ = 0;
 };
@@ -180,21 +195,28 @@ void BM_Agreement(benchmark::State& state) {
 
 // Agreement on seeded random 4-finger grasps of a paper mesh (uniform contacts, mu in [0.2, 1],
 // 8 edges, torques about the centre of mass over the largest radius): 20,000 per mesh by
-// default, TRIGRASP_MESH_AGREEMENT_GRASPS=N to change, so the five meshes give 100,000.
+// default, TRIGRASP_MESH_AGREEMENT_GRASPS=N to change, so the five meshes give 100,000. Then the
+// fast evaluator alone on the first TRIGRASP_MESH_FAST_GRASPS of the same sequence (default: as
+// many; the first N are the same grasps): `median_us_fast` is that run's median, which more
+// grasps make steadier at little cost, and `median_us_fast_paired` the paired run's.
 void BM_AgreementPaperMesh(benchmark::State& state, const char* name) {
   int count = 20000;
   if (const char* env = std::getenv("TRIGRASP_MESH_AGREEMENT_GRASPS")) count = std::atoi(env);
+  int fast_count = count;
+  if (const char* env = std::getenv("TRIGRASP_MESH_FAST_GRASPS")) fast_count = std::atoi(env);
   const TriangleMesh mesh =
       LoadMesh(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/" + name + ".off");
+  auto next_grasp = [&mesh](Rng& rng) {
+    std::vector<Contact> contacts;
+    for (int i = 0; i < 4; ++i) contacts.push_back(ContactAt(mesh, SampleSurfacePoint(mesh, rng)));
+    return ContactWrenches(contacts, MeshGraspModel(mesh, 0.2 + 0.8 * Uniform01(rng), 8));
+  };
   AgreementTally tally;
   for (auto _ : state) {
     Rng rng = StreamRng(2026, 100 + mesh.num_faces());
-    for (int g = 0; g < count; ++g) {
-      std::vector<Contact> contacts;
-      for (int i = 0; i < 4; ++i)
-        contacts.push_back(ContactAt(mesh, SampleSurfacePoint(mesh, rng)));
-      tally.Add(ContactWrenches(contacts, MeshGraspModel(mesh, 0.2 + 0.8 * Uniform01(rng), 8)));
-    }
+    for (int g = 0; g < count; ++g) tally.Add(next_grasp(rng));
+    Rng again = StreamRng(2026, 100 + mesh.num_faces());
+    for (int g = 0; g < fast_count; ++g) tally.AddFastOnly(next_grasp(again));
   }
   tally.Report(state);
 }
