@@ -1,7 +1,8 @@
 """The Python module's batch quality beside the C++ loop, side by side in one run.
 
     PYTHONPATH=build/python python3 tests/bench/bench_python_quality.py \
-        --bench build/bin/bench_batch_quality [--grasps 100000] [--repeats 5] [--mesh M ...]
+        --bench build/bin/bench_batch_quality [--grasps 100000] [--repeats 5] [--mesh M ...] \
+        [--json FILE]
 
 For each mesh: 100,000 random grasps of 4 contacts (faces uniform, barycentric coordinates
 uniform in the triangle, numpy seed 1), Q of each with the default model (mu 0.5, 8 cone
@@ -9,9 +10,12 @@ edges, torques about the centre of mass over the largest radius). trigrasp.quali
 threads=1) and bench_batch_quality (the same grasps from raw files, the library's public calls
 per grasp, one thread) run alternately `repeats` times; prints the median seconds per grasp of
 each, their ratio, and whether the two gave the same Q (their sums in order agree bit for bit).
+With --json, also writes every repeat's seconds per grasp of both, per mesh, to FILE (for
+tests/bench/report.py).
 """
 
 import argparse
+import json
 import os
 import platform
 import subprocess
@@ -31,6 +35,7 @@ def main():
     parser.add_argument("--bench", required=True, help="the bench_batch_quality executable")
     parser.add_argument("--grasps", type=int, default=100000)
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--json", help="also write the measurements to this JSON file")
     parser.add_argument("--mesh", nargs="*", default=[
         os.path.join(ROOT, "datasets", "meshes", m + ".off")
         for m in ("joystick", "c_shape", "teapot", "cube", "sphere")])
@@ -39,6 +44,7 @@ def main():
     print(f"grasps: {args.grasps} x 4 contacts, repeats: {args.repeats}, one thread\n")
     print("| mesh | Python s/grasp | C++ s/grasp | Python / C++ | same Q |")
     print("|---|---|---|---|---|")
+    meshes = []
     with tempfile.TemporaryDirectory() as tmp:
         for path in args.mesh:
             mesh = trigrasp.load(path)
@@ -65,6 +71,14 @@ def main():
             p, c = np.median(py), np.median(cpp)
             print(f"| {os.path.basename(path)} | {p:.3e} | {c:.3e} | {p / c:.3f} | "
                   f"{'yes' if same else 'NO'} |", flush=True)
+            meshes.append({"mesh": os.path.splitext(os.path.basename(path))[0],
+                           "python_seconds_per_grasp": py, "cpp_seconds_per_grasp": cpp,
+                           "same_q": same})
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"grasps": args.grasps, "contacts": 4, "repeats": args.repeats,
+                       "threads": 1, "meshes": meshes}, f, indent=1)
+            f.write("\n")
 
 
 if __name__ == "__main__":
