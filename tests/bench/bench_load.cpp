@@ -91,7 +91,9 @@ void Arguments(benchmark::internal::Benchmark* b) {
   b->ArgNames({"size", "encoding"});
   for (int size = 0; size < 4; ++size)
     for (int encoding = 0; encoding < 6; ++encoding) b->Args({size, encoding});
-  b->Unit(benchmark::kMillisecond)->MinTime(0.5);
+  // No MinTime here: Google Benchmark's default (0.5 s) holds, and --benchmark_min_time can
+  // change it (tests/bench/bench.py --quick does).
+  b->Unit(benchmark::kMillisecond);
 }
 
 BENCHMARK(BM_Load)->Apply(Arguments);
