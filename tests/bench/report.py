@@ -380,13 +380,13 @@ def introduction(data):
         "# Performance",
         "",
         "Every figure on this page is written by `./reproduce bench` from the benchmarks' own "
-        "JSON output: `tests/bench/bench.py` builds nothing, runs the benchmark programs and "
-        "commands and keeps what they report (Google Benchmark's `--benchmark_out` files and "
-        "its own JSON), and `tests/bench/report.py` writes this page from those files. To "
-        "regenerate it, run `./reproduce bench` (it builds `build/` in Release with the "
-        "benchmarks, then runs them: %.1f minutes for the run below); `./reproduce bench "
-        "--quick` runs the same chain with tiny counts into `build/bench-quick/`, a smoke test "
-        "whose figures mean nothing." % (run["seconds"] / 60),
+        "JSON output, none by hand: it builds `build/` in Release with the benchmarks, "
+        "`tests/bench/bench.py` runs the benchmark programs and commands and keeps what they "
+        "report (Google Benchmark's `--benchmark_out` files and its own JSON, in "
+        "`build/bench/`), and `tests/bench/report.py` writes this page from those files. To "
+        "regenerate it, run `./reproduce bench` (the benchmarks of the run below took %.1f "
+        "minutes); `./reproduce bench --quick` runs the same chain with tiny counts into "
+        "`build/bench-quick/`, a smoke test whose figures mean nothing." % (run["seconds"] / 60),
         "",
         "**Side by side in one run.** Each trigrasp figure and its reference are measured by "
         "the same invocation on the same inputs, one after the other or alternating, so that "
@@ -403,6 +403,10 @@ def introduction(data):
             load),
         "",
     ]
+    if max(run["load_average_start"] + run["load_average_end"]) > m["cores"]:
+        lines += ["The machine was shared with other work during this run (a load average above "
+                  "its %d cores), so its wall times are longer than on an idle machine, and the "
+                  "ratios of wall times noisier." % m["cores"], ""]
     if run.get("quick"):
         lines += ["**This is a `--quick` run: tiny counts, figures that mean nothing.**", ""]
     return "\n".join(lines)

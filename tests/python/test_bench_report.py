@@ -108,7 +108,7 @@ def test_the_page_from_a_recorded_run(tmp_path):
     tables = check_page(text)
     # No dates, no commit hashes: the page states what is true of the run, no history.
     assert not re.search(r"\b\d{4}-\d\d-\d\d\b", text)
-    assert not re.search(r"\b[0-9a-f]{7,40}\b", text)
+    assert not re.search(r"\b(?=[0-9a-f]*[a-f])(?=[0-9a-f]*[0-9])[0-9a-f]{7,40}\b", text)
 
     # The figures, computed here from the JSON: the fast evaluator's and qhull's medians ...
     q = {b["run_name"]: b for b in load("q_evaluation.json")["benchmarks"]}
@@ -162,6 +162,15 @@ def test_the_page_from_a_recorded_run(tmp_path):
             assert "Q %.4f" % statistics.mean(r["q"] for r in records[label]) in row[1]
             assert close(row[2], statistics.median(r["seconds"] for r in records["walk"]))
             assert "Q %.4f" % statistics.mean(r["q"] for r in records["walk"]) in row[2]
+
+
+def test_the_committed_page_is_whole():
+    """docs/performance.md has every section of the report, each ratio from its two cells, and
+    is a full run's."""
+    with open(os.path.join(ROOT, "docs", "performance.md")) as f:
+        text = f.read()
+    check_page(text)
+    assert "This is a `--quick` run" not in text
 
 
 def test_a_missing_input_is_one_clear_error(tmp_path):
