@@ -81,27 +81,34 @@ TEST(CliMain, HelpListsEveryCommandWithItsSummary) {
   const std::string smooth_state = TRIGRASP_BUILT_SMOOTH ? "" : " [not built]";
   const std::string cloud_state = TRIGRASP_BUILT_CLOUD ? "" : " [not built]";
   const std::string label_state = TRIGRASP_BUILT_LABEL ? "" : " [not built]";
+  // By concern, each group's commands in the order of their names.
   EXPECT_THAT(run.out,
-              HasSubstr("commands:\n"
-                        "  info          print what the mesh core sees in a mesh file (JSON)\n"
-                        "  label         grasp labels for a data set: HDF5 per object, resumable, "
-                        "sharded (Slurm)" +
-                        label_state +
-                        "\n"
+              HasSubstr("\nPlanning:\n"
                         "  plan          plan a force-closure grasp with the triangle-walking "
                         "planner\n"
+                        "  plan-jaw      plan a parallel-jaw grasp (two soft contacts, box "
+                        "fingers)\n"
+                        "\n"
+                        "Baselines:\n"
                         "  plan-cloud    plan a grasp on a point cloud (PCL normals), judged on "
                         "the true mesh" +
                         cloud_state +
                         "\n"
-                        "  plan-jaw      plan a parallel-jaw grasp (two soft contacts, box "
-                        "fingers)\n"
-                        "  quality       Ferrari-Canny Q of grasps given as JSON Lines\n"
                         "  sample        the random-sampling baseline (best of N random grasps)\n"
                         "  smooth        the smooth-surface baseline: contacts held on patches "
                         "(Ipopt)" +
                         smooth_state +
                         "\n"
+                        "\n"
+                        "Data sets:\n"
+                        "  label         grasp labels for a data set: HDF5 per object, resumable, "
+                        "sharded (Slurm)" +
+                        label_state +
+                        "\n"
+                        "\n"
+                        "Meshes, grasps and results:\n"
+                        "  info          print what the mesh core sees in a mesh file (JSON)\n"
+                        "  quality       Ferrari-Canny Q of grasps given as JSON Lines\n"
                         "  view          a result as one self-contained web page (three.js, "
                         "offline)\n\n"));
   EXPECT_EQ(RunTrigrasp(TempDir(), "").exit_code, 2);  // no command: the list, and exit 2

@@ -10,10 +10,19 @@ namespace trigrasp::cli {
 // exits 2).
 using CommandFn = int (*)(const std::vector<std::string>& args);
 
+// The sections `trigrasp --help` lists the commands in, by concern, in this order.
+enum class CommandGroup {
+  kPlanning,         // a grasp on a mesh
+  kBaselines,        // the planners it is compared with
+  kDataSets,         // labels for many objects
+  kMeshesAndGrasps,  // what a mesh, a grasp or a result is
+};
+
 // A subcommand that `trigrasp` runs in its own process. Each registers itself from its own .cpp
 // file with TRIGRASP_COMMAND, so adding one touches no shared file.
 struct Command {
   const char* name;
+  CommandGroup group;
   const char* summary;  // one line for `trigrasp --help`
   CommandFn run;
 };
@@ -36,5 +45,6 @@ std::string OwnFolder();
 
 }  // namespace trigrasp::cli
 
-#define TRIGRASP_COMMAND(ident, name, summary, fn) \
-  static ::trigrasp::cli::CommandRegistrar trigrasp_command_##ident({name, summary, fn})
+#define TRIGRASP_COMMAND(ident, name, group, summary, fn)            \
+  static ::trigrasp::cli::CommandRegistrar trigrasp_command_##ident( \
+      {name, ::trigrasp::cli::CommandGroup::group, summary, fn})

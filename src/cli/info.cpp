@@ -54,6 +54,7 @@ int RunInfo(const std::vector<std::string>& raw_args) {
 
 }  // namespace
 
-TRIGRASP_COMMAND(info, "info", "print what the mesh core sees in a mesh file (JSON)", RunInfo);
+TRIGRASP_COMMAND(info, "info", kMeshesAndGrasps,
+                 "print what the mesh core sees in a mesh file (JSON)", RunInfo);
 
 }  // namespace trigrasp::cli

@@ -26,6 +26,7 @@ namespace {
 // (the build tree's bin/ or the installed bindir, where both are put).
 struct ExternalCommand {
   const char* name;
+  CommandGroup group;
   const char* summary;     // one line for `trigrasp --help`
   const char* executable;  // its file name
   bool built;              // its CMake option was on when this `trigrasp` was built
@@ -41,33 +42,53 @@ struct ExternalCommand {
 #endif
 
 const ExternalCommand kExternal[] = {
-    {"smooth", "the smooth-surface baseline: contacts held on patches (Ipopt)", "trigrasp-smooth",
+    {"smooth", CommandGroup::kBaselines,
+     "the smooth-surface baseline: contacts held on patches (Ipopt)", "trigrasp-smooth",
      TRIGRASP_BUILT_SMOOTH != 0, "TRIGRASP_BUILD_SMOOTH", "Ipopt and Ceres"},
-    {"plan-cloud", "plan a grasp on a point cloud (PCL normals), judged on the true mesh",
-     "trigrasp-plan-cloud", TRIGRASP_BUILT_CLOUD != 0, "TRIGRASP_BUILD_CLOUD", "PCL"},
-    {"label", "grasp labels for a data set: HDF5 per object, resumable, sharded (Slurm)",
-     "trigrasp-label", TRIGRASP_BUILT_LABEL != 0, "TRIGRASP_BUILD_LABEL", "libhdf5-dev"},
+    {"plan-cloud", CommandGroup::kBaselines,
+     "plan a grasp on a point cloud (PCL normals), judged on the true mesh", "trigrasp-plan-cloud",
+     TRIGRASP_BUILT_CLOUD != 0, "TRIGRASP_BUILD_CLOUD", "PCL"},
+    {"label", CommandGroup::kDataSets,
+     "grasp labels for a data set: HDF5 per object, resumable, sharded (Slurm)", "trigrasp-label",
+     TRIGRASP_BUILT_LABEL != 0, "TRIGRASP_BUILD_LABEL", "libhdf5-dev"},
 };
+
+const char* GroupTitle(CommandGroup group) {
+  switch (group) {
+    case CommandGroup::kPlanning:
+      return "Planning";
+    case CommandGroup::kBaselines:
+      return "Baselines";
+    case CommandGroup::kDataSets:
+      return "Data sets";
+    case CommandGroup::kMeshesAndGrasps:
+      return "Meshes, grasps and results";
+  }
+  return "";
+}
 
 void PrintUsage(std::ostream& out) {
   struct Line {
+    CommandGroup group;
     std::string name, summary;
   };
   std::vector<Line> lines;
-  for (const Command& c : Commands()) lines.push_back({c.name, c.summary});
+  for (const Command& c : Commands()) lines.push_back({c.group, c.name, c.summary});
   for (const ExternalCommand& c : kExternal) {
-    lines.push_back({c.name, std::string(c.summary) + (c.built ? "" : " [not built]")});
+    lines.push_back({c.group, c.name, std::string(c.summary) + (c.built ? "" : " [not built]")});
   }
-  std::sort(lines.begin(), lines.end(),
-            [](const Line& a, const Line& b) { return a.name < b.name; });
+  std::sort(lines.begin(), lines.end(), [](const Line& a, const Line& b) {
+    return a.group != b.group ? a.group < b.group : a.name < b.name;
+  });
   out << "usage: trigrasp COMMAND [OPTIONS] [ARGS]\n\n"
-         "Force-closure grasp planning on triangle meshes (Ferrari-Canny quality).\n\n"
-         "commands:\n";
-  for (const Line& l : lines) {
+         "Force-closure grasp planning on triangle meshes (Ferrari-Canny quality).\n";
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const Line& l = lines[i];
+    if (i == 0 || l.group != lines[i - 1].group) out << "\n" << GroupTitle(l.group) << ":\n";
     out << "  " << l.name << std::string(std::max<size_t>(2, 14 - l.name.size()), ' ') << l.summary
         << "\n";
   }
-  out << "\n`trigrasp COMMAND --help` describes each command.\n"
+  out << "\n`trigrasp COMMAND --help` lists the options of each command, by concern.\n"
          "Bad input: one line 'trigrasp: error: ...' on stderr and exit code 2.\n";
 }
 

@@ -79,9 +79,9 @@ int RunSample(const std::vector<std::string>& argv) { return RunPlanOrSample(arg
 
 }  // namespace
 
-TRIGRASP_COMMAND(plan, "plan", "plan a force-closure grasp with the triangle-walking planner",
-                 RunPlan);
-TRIGRASP_COMMAND(sample, "sample", "the random-sampling baseline (best of N random grasps)",
-                 RunSample);
+TRIGRASP_COMMAND(plan, "plan", kPlanning,
+                 "plan a force-closure grasp with the triangle-walking planner", RunPlan);
+TRIGRASP_COMMAND(sample, "sample", kBaselines,
+                 "the random-sampling baseline (best of N random grasps)", RunSample);
 
 }  // namespace trigrasp::cli

@@ -83,7 +83,7 @@ int RunPlanJaw(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-TRIGRASP_COMMAND(plan_jaw, "plan-jaw", "plan a parallel-jaw grasp (two soft contacts, box fingers)",
-                 RunPlanJaw);
+TRIGRASP_COMMAND(plan_jaw, "plan-jaw", kPlanning,
+                 "plan a parallel-jaw grasp (two soft contacts, box fingers)", RunPlanJaw);
 
 }  // namespace trigrasp::cli

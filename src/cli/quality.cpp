@@ -154,6 +154,7 @@ int RunQuality(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-TRIGRASP_COMMAND(quality, "quality", "Ferrari-Canny Q of grasps given as JSON Lines", RunQuality);
+TRIGRASP_COMMAND(quality, "quality", kMeshesAndGrasps,
+                 "Ferrari-Canny Q of grasps given as JSON Lines", RunQuality);
 
 }  // namespace trigrasp::cli

@@ -366,7 +366,7 @@ int RunView(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-TRIGRASP_COMMAND(view, "view", "a result as one self-contained web page (three.js, offline)",
-                 RunView);
+TRIGRASP_COMMAND(view, "view", kMeshesAndGrasps,
+                 "a result as one self-contained web page (three.js, offline)", RunView);
 
 }  // namespace trigrasp::cli
