@@ -3,6 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
 #include "cli/plan_common.h"
 #include "trigrasp/error.h"
 
@@ -68,11 +73,63 @@ TEST(FlagTable, SyntaxAndUnknownFlagsAreTheCommandLinesErrors) {
 
 TEST(FlagTable, HelpListsTheListedFlagsInColumns) {
   Target t;
+  // The text starts two columns after the longest flag with its value ("  --fingers N").
   EXPECT_EQ(Table(&t).Help(),
-            "  --fingers N          contacts n (default 4)\n"
-            "  --step S             first line\n"
-            "                       second line\n"
-            "  --out FILE           write to FILE\n");
+            "  --fingers N  contacts n (default 4)\n"
+            "  --step S     first line\n"
+            "               second line\n"
+            "  --out FILE   write to FILE\n");
+}
+
+Flag Listed(const std::string& name, const std::string& value, const std::string& help,
+            const std::string& section) {
+  Flag f{name, value, {}, help, [](const Args&, const std::string&) {}};
+  f.section = section;
+  return f;
+}
+
+TEST(FlagTable, HelpGroupsTheFlagsBySectionInTableOrder) {
+  const FlagTable table({
+      Listed("--mu", "X", "friction", "The model"),
+      Listed("--effort", "fast|thorough", "how hard", "The planner\nA note under the title."),
+      Listed("--hidden", "", "", "The paper"),  // not listed: its section is not either
+      Listed("--cone-edges", "M", "edges", "The model"),
+  });
+  // One column for all sections, wide enough for the longest value.
+  EXPECT_EQ(table.Help(),
+            "The model:\n"
+            "  --mu X                  friction\n"
+            "  --cone-edges M          edges\n"
+            "\n"
+            "The planner:\n"
+            "  A note under the title.\n"
+            "  --effort fast|thorough  how hard\n");
+  // InSection sets the section of every flag it is given.
+  const std::vector<Flag> flags =
+      InSection("The jaw", {Listed("--a", "", "a", ""), Listed("--b", "", "b", "The model")});
+  EXPECT_EQ(flags[0].section, "The jaw");
+  EXPECT_EQ(flags[1].section, "The jaw");
+}
+
+TEST(FlagTable, HelpWrapsTheTextToTheWidthAtWordBoundaries) {
+  std::string help;
+  for (int i = 0; i < 20; ++i) help += (i ? " " : "") + std::string("abcdefgh") + char('a' + i);
+  const std::string long_word(120, 'x');
+  const FlagTable table({Listed("--out", "FILE", help + "\nthen " + long_word, "")});
+  // The text starts in column 14 and has 86 columns: 8 words of 9 letters and their spaces.
+  const std::string indent(14, ' ');
+  auto words = [](int first, int count) {
+    std::string text;
+    for (int i = first; i < first + count; ++i) {
+      text += (i > first ? " " : "") + std::string("abcdefgh") + char('a' + i);
+    }
+    return text;
+  };
+  EXPECT_EQ(table.Help(), "  --out FILE  " + words(0, 8) + "\n" + indent + words(8, 8) + "\n" +
+                              indent + words(16, 4) + "\n" + indent + "then\n" + indent +
+                              long_word + "\n");
+  EXPECT_EQ(words(0, 8).size(), 79u);  // a ninth word would end in column 14 + 89 > 100
+  EXPECT_EQ(kHelpWidth, 100u);
 }
 
 TEST(FlagTable, TranslateNamesTheFlagOfTheFieldAMessageStartsWith) {

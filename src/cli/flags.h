@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <set>
 #include <string>
@@ -8,6 +9,9 @@
 #include "cli/args.h"
 
 namespace trigrasp::cli {
+
+// The width --help text is wrapped to (the project's line length).
+inline constexpr size_t kHelpWidth = 100;
 
 // One command-line flag and the library field(s) it sets. The library validates its options in
 // its own words, naming the field at the start of the message ("fingers must be at least 2, got
@@ -24,7 +28,13 @@ struct Flag {
   // Called when the flag is given: reads its value from args (args.Int(name, ...) etc., which
   // check the syntax) into the options it sets.
   std::function<void(const Args& args, const std::string& name)> set;
+  // The section of --help it is listed in, by concern ("The grasp model"): its title, then
+  // optionally a line break and a note printed under the title. Set with InSection.
+  std::string section = "";
 };
+
+// `flags`, each listed in `section` (Flag::section).
+std::vector<Flag> InSection(const std::string& section, std::vector<Flag> flags);
 
 // The flags of one command: what Args accepts, what --help lists, and the one place where a flag
 // meets the library field it sets.
@@ -39,8 +49,16 @@ class FlagTable {
   // given, in table order. Throws InputError for an unknown flag or a bad value.
   Args Parse(const std::vector<std::string>& argv) const;
 
-  // The listed flags as help lines: "  --fingers N          contacts n (default 4)\n".
+  // The listed flags as help lines, grouped by section: the sections in the order of their
+  // first flag, each a title line ("The planner:"), its note, and its flags in table order,
+  // "  --fingers N    contacts n (default 4)\n", with a blank line between sections. The text
+  // starts in one column for the whole table (two spaces after the longest flag with its value)
+  // and is wrapped at word boundaries to kHelpWidth columns; a line break in a flag's help starts
+  // a new line.
   std::string Help() const;
+
+  // The flags of the table, in table order.
+  const std::vector<Flag>& flags() const { return flags_; }
 
   // "FLAG: message" when the message starts with a field that a flag of the table sets (the
   // field, then a space); the message unchanged otherwise.
