@@ -3,8 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli_run.h"
 #include "trigrasp/grasp/contact_wrenches.h"
@@ -108,7 +111,7 @@ TEST(CliPlan, SampleRefusesTheWalkersOptions) {
   const std::string dir = TempDir();
   for (const char* flag :
        {"--K 5", "--restarts 3", "--step 0.2", "--min-step 0.1", "--convergence literal",
-        "--step-scope episode", "--restart-start continue", "--finger-order 2"}) {
+        "--step-scope episode", "--restart-start continue", "--finger-order 2", "--trace"}) {
     const CliRun run =
         RunTrigrasp(dir, "sample '" + kCube + "' --evaluations 10 " + std::string(flag));
     EXPECT_EQ(run.exit_code, 2) << flag;
@@ -189,19 +192,53 @@ TEST(CliPlan, RepeatedFlagsAndWrappingSeedsAreRefused) {
             0);
 }
 
-TEST(CliPlan, HelpListsTheFlagsOfEachCommand) {
+TEST(CliPlan, HelpListsTheFlagsOfEachCommandBySection) {
   const CliRun plan = RunTrigrasp(TempDir(), "plan --help");
   EXPECT_EQ(plan.exit_code, 0);
-  EXPECT_THAT(plan.out, ::testing::HasSubstr("  --K N                random grasps that set the "
-                                             "threshold Thr, at least 1 (default 100)\n"));
-  EXPECT_THAT(plan.out, ::testing::HasSubstr("  --convergence C      rounds (default): until a "
-                                             "whole round over the fingers\n"
-                                             "                       improves nothing; literal: "
-                                             "Algorithm 1 as printed\n"));
+  // The sections by concern, in this order; each flag in its own.
+  const std::vector<std::string> titles = {"\nThe grasp model:\n", "\nThe planner:\n",
+                                           "\nThe paper's readings:\n", "\nEpisodes and output:\n"};
+  std::vector<std::size_t> at;
+  for (const std::string& title : titles) at.push_back(plan.out.find(title));
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    ASSERT_NE(at[i], std::string::npos) << titles[i];
+    if (i > 0) EXPECT_LT(at[i - 1], at[i]) << titles[i];
+  }
+  auto section_of = [&](const std::string& flag) {
+    const std::size_t p = plan.out.find("\n  " + flag + " ");
+    EXPECT_NE(p, std::string::npos) << flag;
+    return std::upper_bound(at.begin(), at.end(), p) - at.begin() - 1;
+  };
+  EXPECT_EQ(section_of("--mu"), 0);
+  EXPECT_EQ(section_of("--torsion"), 0);
+  EXPECT_EQ(section_of("--K"), 1);
+  EXPECT_EQ(section_of("--polish-effort"), 1);
+  for (const char* flag : {"--convergence", "--step-scope", "--restart-start", "--finger-order"}) {
+    EXPECT_EQ(section_of(flag), 2) << flag;
+  }
+  EXPECT_EQ(section_of("--episodes"), 3);
+  EXPECT_EQ(section_of("--force"), 3);
+  EXPECT_THAT(plan.out, ::testing::HasSubstr("The paper's readings:\n  These switches exist to "
+                                             "reproduce the paper's alternatives"));
+  // One column for the whole table, past the longest flag with its value; text wrapped to 100.
+  EXPECT_THAT(plan.out, ::testing::HasSubstr("\n  --polish-effort fast|thorough  the polish "));
+  EXPECT_THAT(plan.out, ::testing::HasSubstr("\n  --K N                          random grasps "
+                                             "that set the threshold Thr, at least 1 (default "
+                                             "100)\n"));
+  EXPECT_THAT(plan.out, ::testing::HasSubstr("\n  --convergence C                rounds (default): "
+                                             "until a whole round over the fingers improves\n"
+                                             "                                 nothing; literal: "
+                                             "Algorithm 1 as printed"));
+  std::istringstream lines(plan.out);
+  for (std::string line; std::getline(lines, line);) EXPECT_LE(line.size(), 100u) << line;
+
   const CliRun sample = RunTrigrasp(TempDir(), "sample --help");
-  EXPECT_THAT(sample.out, ::testing::HasSubstr("options:\n  --evaluations N      random grasps "
-                                               "to draw (required)\n  --fingers N"));
+  EXPECT_THAT(sample.out, ::testing::HasSubstr("\nThe planner:\n  --evaluations N         random "
+                                               "grasps to draw, at least 1 (required)\n"
+                                               "  --fingers N"));
+  // The walker's flags are not sample's.
   EXPECT_THAT(sample.out, ::testing::Not(::testing::HasSubstr("--restarts")));
+  EXPECT_THAT(sample.out, ::testing::Not(::testing::HasSubstr("The paper's readings")));
 }
 
 }  // namespace

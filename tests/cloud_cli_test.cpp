@@ -184,8 +184,9 @@ TEST(PlanCloudCli, TrigraspDispatchesToItsOwnExecutable) {
   EXPECT_EQ(help.code, 0);
   EXPECT_THAT(help.out,
               ::testing::StartsWith("usage: trigrasp plan-cloud (CLOUD | --from-mesh MESH)"));
-  EXPECT_THAT(help.out, ::testing::HasSubstr("cloud options:\n  --from-mesh MESH     sample"));
-  EXPECT_THAT(help.out, ::testing::HasSubstr("\noptions:\n  --fingers N          contacts n"));
+  EXPECT_THAT(help.out, ::testing::HasSubstr("\nThe cloud:\n  --from-mesh MESH        sample"));
+  EXPECT_THAT(help.out,
+              ::testing::HasSubstr("\nThe planner:\n  --fingers N             contacts n"));
   EXPECT_EQ(help.err, "");
   // An argument with a space reaches it as one argument.
   const std::string spaced = (Dir() / "a cloud.pcd").string();

@@ -204,5 +204,22 @@ TEST(PlanFlags, ThePlannersMessagesGetTheirFlags) {
           "--torque-scale: expected max_radius, mean_radius, unit or a number, got 'big'"));
 }
 
+// The paper's alternative readings are listed apart from what a user plans with, and every
+// planning flag is in a section.
+TEST(PlanFlags, ThePapersReadingsHaveASectionOfTheirOwn) {
+  for (PlanCommand command : {PlanCommand::kPlan, PlanCommand::kSample, PlanCommand::kSmooth,
+                              PlanCommand::kCloud, PlanCommand::kJaw}) {
+    PlanSetup setup;
+    std::set<std::string> paper;
+    for (const Flag& f : PlanFlags(&setup, command)) {
+      EXPECT_FALSE(f.section.empty()) << f.name;
+      if (f.section == kPaperSection && !f.help.empty()) paper.insert(f.name);
+    }
+    const std::set<std::string> readings = {"--convergence", "--finger-order", "--restart-start",
+                                            "--step-scope"};
+    EXPECT_EQ(paper, command == PlanCommand::kSample ? std::set<std::string>() : readings);
+  }
+}
+
 }  // namespace
 }  // namespace trigrasp::cli

@@ -265,7 +265,7 @@ TEST(SmoothCommand, TrigraspDispatchesToItsOwnExecutable) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0);
   EXPECT_EQ(Slurp(out).rfind("usage: trigrasp smooth MESH [--patches FILE]", 0), 0u);
-  EXPECT_NE(Slurp(out).find("smooth options:\n  --patches FILE       the patch file"),
+  EXPECT_NE(Slurp(out).find("The patches and Ipopt:\n  --patches FILE          the patch file"),
             std::string::npos);
   EXPECT_EQ(Slurp(err), "");
   // A path with a space arrives as one argument.

@@ -44,8 +44,7 @@ int RunPlanOrSample(const std::vector<std::string>& argv, bool sample) {
   const FlagTable flags(PlanFlags(&setup, sample ? PlanCommand::kSample : PlanCommand::kPlan));
   const Args args = flags.Parse(argv);
   if (args.help()) {
-    std::cout << (sample ? kSampleHelp : kPlanHelp) << "options:\n"
-              << flags.Help() << kPlanHelpFooter;
+    std::cout << (sample ? kSampleHelp : kPlanHelp) << flags.Help() << kPlanHelpFooter;
     return 0;
   }
   if (args.positionals().size() != 1) {

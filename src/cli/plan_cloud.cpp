@@ -70,7 +70,7 @@ struct CloudSetup {
 // The flags of the cloud's own options.
 std::vector<Flag> CloudFlags(CloudSetup* setup) {
   CloudSetup& c = *setup;
-  return {
+  std::vector<Flag> flags = {
       {"--from-mesh",
        "MESH",
        {},
@@ -79,15 +79,15 @@ std::vector<Flag> CloudFlags(CloudSetup* setup) {
       {"--points",
        "N",
        {"points"},
-       "points sampled (default 10000)",
+       "with --from-mesh: points sampled, at least 1 (default 10000)",
        [&c](const Args& a, const std::string& f) {
          c.sampling.points = a.Int(f, c.sampling.points);
        }},
       {"--noise",
        "SIGMA",
        {"noise"},
-       "Gaussian noise per coordinate, SIGMA times the mesh's bounding-box\n"
-       "diagonal (default 0)",
+       "with --from-mesh: Gaussian noise per coordinate, SIGMA in [0, 10] times the mesh's "
+       "bounding-box diagonal (default 0)",
        [&c](const Args& a, const std::string& f) {
          c.sampling.noise = a.Double(f, c.sampling.noise);
        }},
@@ -99,26 +99,26 @@ std::vector<Flag> CloudFlags(CloudSetup* setup) {
       {"--k",
        "K",
        {"k"},
-       "neighbours per normal (default 16)",
+       "neighbours per normal, at least 3 (default 16)",
        [&c](const Args& a, const std::string& f) { c.normals.k = a.Int(f, c.normals.k); }},
       {"--radius",
        "R",
        {"radius"},
-       "every point within R per normal, instead of --k",
+       "every point within R (> 0, mesh units) per normal, instead of --k",
        [&c](const Args& a, const std::string& f) {
          c.normals.radius = a.Double(f, c.normals.radius);
        }},
       {"--orient-k",
        "K",
        {"orient_k"},
-       "neighbours per point in the orientation graph (default 12)",
+       "neighbours per point in the orientation graph, at least 1 (default 12)",
        [&c](const Args& a, const std::string& f) {
          c.normals.orient_k = a.Int(f, c.normals.orient_k);
        }},
       {"--step-radius",
        "F",
        {"step_radius"},
-       "candidate radius per unit S, as a fraction of D (default 0.1)",
+       "candidate radius per unit S, as a fraction of D, > 0 (default 0.1)",
        [&c](const Args& a, const std::string& f) {
          c.surface.step_radius = a.Double(f, c.surface.step_radius);
        }},
@@ -128,6 +128,7 @@ std::vector<Flag> CloudFlags(CloudSetup* setup) {
        "torques about the points' centroid even when a mesh is known",
        [&c](const Args&, const std::string&) { c.cloud_torque = true; }},
   };
+  return InSection("The cloud", std::move(flags));
 }
 
 // One cloud with its normals and surface, and what the mesh says about it.
@@ -239,15 +240,12 @@ nlohmann::json Record(const CloudSetup& cs, const PlanSetup& setup, const Planne
 int RunPlanCloud(const std::vector<std::string>& argv) {
   PlanSetup setup;
   CloudSetup cs;
-  const FlagTable plan_flags(PlanFlags(&setup, PlanCommand::kCloud));
-  const FlagTable cloud_flags(CloudFlags(&cs));
-  FlagTable flags = plan_flags;
-  flags.Add(cloud_flags);
+  // The cloud's own flags first, in --help too.
+  FlagTable flags(CloudFlags(&cs));
+  flags.Add(PlanFlags(&setup, PlanCommand::kCloud));
   const Args args = flags.Parse(argv);
   if (args.help()) {
-    std::cout << kHelp << "cloud options:\n"
-              << cloud_flags.Help() << "\noptions:\n"
-              << plan_flags.Help() << kPlanHelpFooter;
+    std::cout << kHelp << flags.Help() << kPlanHelpFooter;
     return 0;
   }
   const bool from_mesh = args.Has("--from-mesh");

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
+#include <utility>
 
 #include "cli/episodes.h"
 #include "trigrasp/error.h"
@@ -78,30 +79,22 @@ double TorsionOf(const std::string& torsion, double rho) {
 }
 
 const char* const kPlanHelpFooter =
-    "\nBad input: one line 'trigrasp: error: ...' on stderr, exit code 2. A mesh on which\n"
+    "\nLengths are in mesh units: the units of the mesh file's coordinates.\n"
+    "Bad input: one line 'trigrasp: error: ...' on stderr, exit code 2. A mesh on which\n"
     "no force-closure grasp was found is not an error: force_closure is false, exit 0.\n";
 
 std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
   PlanSetup& s = *setup;
   PlannerOptions& o = setup->options;
   const bool sample = command == PlanCommand::kSample;
-  // The walker's own flags: not listed by sample, and refused there (it draws random grasps and
-  // walks nowhere), since a run that silently ignored them would not be the run asked for.
+  const bool jaw = command == PlanCommand::kJaw;
+  const bool smooth = command == PlanCommand::kSmooth;
+  // The walker's own flags (and --trace, its paths): not listed by sample, and refused there (it
+  // draws random grasps and walks nowhere), since a run that silently ignored them would not be
+  // the run asked for.
   auto walker = [&](const char* help) { return sample ? std::string() : std::string(help); };
-  std::vector<Flag> flags;
-  if (sample) {
-    flags.push_back({"--evaluations",
-                     "N",
-                     {"evaluations"},
-                     "random grasps to draw (required)",
-                     [&s](const Args& a, const std::string& f) { s.evaluations = a.Long(f, 0); }});
-  }
-  std::vector<Flag> common = {
-      {"--fingers",
-       "N",
-       {"fingers"},
-       "contacts n, at least 2 (default 4)",
-       [&o](const Args& a, const std::string& f) { o.fingers = a.Int(f, o.fingers); }},
+
+  std::vector<Flag> model = {
       {"--mu",
        "X",
        {"mu"},
@@ -112,101 +105,18 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
        {"cone_edges"},
        "edges of each polyhedral friction cone, 3 to 256 (default 8)",
        [&s](const Args& a, const std::string& f) { s.cone_edges = a.Int(f, s.cone_edges); }},
-      {"--K",
-       "N",
-       {"K"},
-       walker("random grasps that set the threshold Thr, at least 1 (default 100)"),
-       [&o](const Args& a, const std::string& f) { o.K = a.Int(f, o.K); }},
-      {"--restarts",
-       "R",
-       {"restarts"},
-       walker("restarts R, at least 1 (default 10)"),
-       [&o](const Args& a, const std::string& f) { o.restarts = a.Int(f, o.restarts); }},
-      {"--convergence",
-       "C",
-       {"convergence"},
-       walker("rounds (default): until a whole round over the fingers\n"
-              "improves nothing; literal: Algorithm 1 as printed"),
-       [&o](const Args& a, const std::string& f) {
-         const std::string c = a.String(f, "");
-         if (c == "rounds") {
-           o.convergence = Convergence::kRounds;
-         } else if (c == "literal") {
-           o.convergence = Convergence::kLiteral;
-         } else {
-           throw InputError(f + ": expected rounds or literal, got '" + c + "'");
-         }
-       }},
-      // One flag for both: a restart starts at S and S never grows past it.
-      {"--step",
-       "S",
-       {"initial_step", "max_step"},
-       walker("initial (and largest) step S in (0, 1], in barycentric\n"
-              "coordinates (default 0.5)"),
-       [&o](const Args& a, const std::string& f) {
-         o.initial_step = o.max_step = a.Double(f, o.initial_step);
-       }},
-      {"--min-step",
-       "S",
-       {"min_step"},
-       walker("a restart ends when the step falls below this, in [0, S]\n"
-              "(default 1e-2)"),
-       [&o](const Args& a, const std::string& f) { o.min_step = a.Double(f, o.min_step); }},
-      {"--step-scope",
-       "SCOPE",
-       {"step_scope"},
-       walker("restart (default): S and Best start afresh in every restart;\n"
-              "episode: set once before the restarts, as Algorithm 1 prints"),
-       [&o](const Args& a, const std::string& f) {
-         const std::string v = a.String(f, "");
-         if (v != "restart" && v != "episode") {
-           throw InputError(f + ": expected restart or episode, got '" + v + "'");
-         }
-         o.step_scope = v == "episode" ? StepScope::kEpisode : StepScope::kRestart;
-       }},
-      {"--restart-start",
-       "HOW",
-       {"restart_start"},
-       walker("fresh (default): each restart draws its own start; continue:\n"
-              "walk on from the previous restart's optimum (line 12 as printed)"),
-       [&o](const Args& a, const std::string& f) {
-         const std::string v = a.String(f, "");
-         if (v != "fresh" && v != "continue") {
-           throw InputError(f + ": expected fresh or continue, got '" + v + "'");
-         }
-         o.restart_start = v == "continue" ? RestartStart::kContinue : RestartStart::kFresh;
-       }},
-      {"--finger-order",
-       "O",
-       {"finger_order"},
-       walker("random (default): a random permutation per round; or these\n"
-              "fingers first, the others after them in a random order:\n"
-              "4 (finger 4 first), 4,1,2,3 (fixed)"),
-       [&o](const Args& a, const std::string& f) { o.finger_order = ParseFingerOrder(a, f); }},
       {"--metric",
        "l1|linf",
        {"metric"},
-       "Q on all cone edges (l1, the paper's, default) or on the\n"
-       "Minkowski sum of the cones (linf)",
+       "Q on all cone edges (l1, the paper's, default) or on the Minkowski sum of the cones "
+       "(linf)",
        [&o](const Args& a, const std::string& f) { o.metric = ParseMetric(a.String(f, "")); }},
-      {"--evaluator",
-       "NAME",
-       {"evaluator"},
-       "fast (exact, default) or qhull (the reference)",
-       [&o](const Args& a, const std::string& f) {
-         o.evaluator = ParseEvaluator(a.String(f, ""));
-       }},
-      {"--no-prune",
-       "",
-       {"prune"},
-       "evaluate every candidate fully (same result, slower)",
-       [&o](const Args&, const std::string&) { o.prune = false; }},
       {"--torque-scale",
        "S",
        {"torque_scale"},
-       "torques (p - c) x f / rho with rho = max_radius (default),\n"
-       "mean_radius (both about the centre of mass), unit (rho = 1,\n"
-       "mesh units) or a number; within 1e-6..1e6 max_radius",
+       "rho of the torques (p - c) x f / rho: max_radius (default) or mean_radius, the largest or "
+       "mean vertex distance from the centre of mass; unit (1); or a number in mesh units; within "
+       "1e-6 to 1e6 times max_radius",
        [&s](const Args& a, const std::string& f) {
          s.torque_scale = a.String(f, s.torque_scale);
          s.torque_scale_number.reset();
@@ -224,27 +134,242 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
       {"--torque-origin",
        "C",
        {"torque_origin"},
-       "c: com (default, the centre of mass), mesh-origin (the file's\n"
-       "(0, 0, 0)), bbox-min or bbox-centre (of the bounding box)",
+       "c: com (default, the centre of mass), mesh-origin (the file's origin), bbox-min (the "
+       "bounding box's lowest corner) or bbox-centre",
        [&s](const Args& a, const std::string& f) {
          s.torque_origin = ParseTorqueOrigin(a.String(f, ""));
        }},
-      {"--seed",
-       "S",
-       {"seed"},
-       "seed of the episode (default 1)",
-       [&o](const Args& a, const std::string& f) { o.seed = a.Seed(f, o.seed); }},
-      {"--threads",
-       "T",
-       {"threads"},
-       "threads (default: all cores); the result does not depend on it",
-       [&o](const Args& a, const std::string& f) { o.threads = a.Int(f, o.threads); }},
+  };
+  // plan-jaw's contacts are soft; smooth's are hard.
+  if (!smooth && !jaw) {
+    model.push_back({"--contact",
+                     "hard|soft",
+                     {"contact"},
+                     "hard (default): point contacts with friction, the paper's; soft: each "
+                     "contact also resists a torsion about its normal of up to gamma times its "
+                     "normal force (--torsion)",
+                     [&s](const Args& a, const std::string& f) {
+                       s.contact = ParseContactType(a.String(f, ""));
+                     }});
+  }
+  if (!smooth) {
+    model.push_back({"--torsion",
+                     "G",
+                     {"torsion"},
+                     std::string(jaw ? "" : "soft contacts: ") +
+                         "gamma, a length in mesh units or a multiple of rho such as 0.02rho, > 0 "
+                         "and at most 1e6 rho (default 0.05rho)",
+                     [&s](const Args& a, const std::string& f) {
+                       s.torsion = a.String(f, "");
+                       TorsionOf(s.torsion, 1.0);  // the syntax now, the range once rho is known
+                     }});
+  }
+
+  std::vector<Flag> planner;
+  if (sample) {
+    planner.push_back(
+        {"--evaluations",
+         "N",
+         {"evaluations"},
+         "random grasps to draw, at least 1 (required)",
+         [&s](const Args& a, const std::string& f) { s.evaluations = a.Long(f, 0); }});
+  }
+  if (!jaw) {  // a jaw has two
+    planner.push_back(
+        {"--fingers",
+         "N",
+         {"fingers"},
+         "contacts n, at least 2 (default 4)",
+         [&o](const Args& a, const std::string& f) { o.fingers = a.Int(f, o.fingers); }});
+  }
+  for (Flag& f : std::vector<Flag>{
+           {"--K",
+            "N",
+            {"K"},
+            walker("random grasps that set the threshold Thr, at least 1 (default 100)"),
+            [&o](const Args&a, const std::string&f) { o.K = a.Int(f, o.K); }},
+           {"--restarts",
+            "R",
+            {"restarts"},
+            walker("restarts R, at least 1 (default 10)"),
+            [&o](const Args&a, const std::string&f) { o.restarts = a.Int(f, o.restarts); }},
+           // One flag for both: a restart starts at S and S never grows past it.
+           {"--step",
+            "S",
+            {"initial_step", "max_step"},
+            walker("initial (and largest) step S in (0, 1], in barycentric coordinates "
+                   "(default 0.5)"),
+            [&o](const Args&a, const std::string&f) {
+              o.initial_step = o.max_step = a.Double(f, o.initial_step);
+            }},
+           {"--min-step",
+            "S",
+            {"min_step"},
+            walker("the step below which a restart ends, in [0, S] (default 0.01)"),
+            [&o](const Args&a, const std::string&f) { o.min_step = a.Double(f, o.min_step); }},
+           {"--seed",
+            "S",
+            {"seed"},
+            "seed of the episode, a non-negative integer (default 1)",
+            [&o](const Args&a, const std::string&f) { o.seed = a.Seed(f, o.seed); }},
+           {"--threads",
+            "T",
+            {"threads"},
+            "threads, 0 for all cores (default); the result does not depend on it",
+            [&o](const Args&a, const std::string&f) { o.threads = a.Int(f, o.threads); }},
+           {"--evaluator",
+            "fast|qhull",
+            {"evaluator"},
+            "how Q is computed: fast (exact, default) or qhull (the reference)",
+            [&o](const Args&a, const std::string&f) {
+              o.evaluator = ParseEvaluator(a.String(f, ""));
+            }},
+           {"--no-prune",
+            "",
+            {"prune"},
+            "evaluate every candidate fully (the same result, slower)",
+            [&o](const Args&, const std::string&) { o.prune = false; }},
+       }) {
+    planner.push_back(std::move(f));
+  }
+  if (command == PlanCommand::kPlan || sample) {
+    planner.push_back(
+        {"--max-span",
+         "D",
+         {"max_span"},
+         "a hand's reach: every pair of contacts at most D apart, > 0, in mesh units "
+         "(default: no bound)",
+         [&o](const Args& a, const std::string& f) { o.max_span = a.Double(f, o.max_span); }});
+  }
+  if (command == PlanCommand::kPlan) {
+    planner.push_back(
+        {"--polish",
+         "",
+         {"polish"},
+         "after the walks, move all contacts together to a local optimum of Q (--polish-effort "
+         "fast); off by default: the paper's walk alone",
+         [&o](const Args&, const std::string&) { UsePolish(PolishEffort::kFast, &o); }});
+    // After --polish in the table: `--polish --polish-effort thorough` is thorough.
+    planner.push_back(
+        {"--polish-effort",
+         "fast|thorough",
+         {"polish_options: hops", "polish_best", "polish_screen"},
+         "the polish (implied): fast (default) screens every restart's polish for 7 steps and "
+         "polishes the best 3 on, with one hop; thorough polishes every restart, with up to 3 "
+         "hops (about twice the time, a higher Q)",
+         [&o](const Args& a, const std::string& f) {
+           const std::string v = a.String(f, "");
+           if (v != "fast" && v != "thorough") {
+             throw InputError(f + ": expected fast or thorough, got '" + v + "'");
+           }
+           UsePolish(v == "thorough" ? PolishEffort::kThorough : PolishEffort::kFast, &o);
+         }});
+  }
+  if (jaw) {
+    planner.push_back({"--no-polish",
+                       "",
+                       {"polish"},
+                       "the walk alone, without the joint polish of each restart's pair (on by "
+                       "default: the walk moves one contact at a time)",
+                       [&o](const Args&, const std::string&) { o.polish = false; }});
+  }
+
+  std::vector<Flag> paper = {
+      {"--convergence",
+       "C",
+       {"convergence"},
+       walker("rounds (default): until a whole round over the fingers improves nothing; literal: "
+              "Algorithm 1 as printed (the first finger that fails to improve ends the restart "
+              "with its round)"),
+       [&o](const Args& a, const std::string& f) {
+         const std::string c = a.String(f, "");
+         if (c == "rounds") {
+           o.convergence = Convergence::kRounds;
+         } else if (c == "literal") {
+           o.convergence = Convergence::kLiteral;
+         } else {
+           throw InputError(f + ": expected rounds or literal, got '" + c + "'");
+         }
+       }},
+      {"--step-scope",
+       "SCOPE",
+       {"step_scope"},
+       walker("restart (default): S and Best start afresh in every restart; episode: set once "
+              "before the restarts, as Algorithm 1 prints"),
+       [&o](const Args& a, const std::string& f) {
+         const std::string v = a.String(f, "");
+         if (v != "restart" && v != "episode") {
+           throw InputError(f + ": expected restart or episode, got '" + v + "'");
+         }
+         o.step_scope = v == "episode" ? StepScope::kEpisode : StepScope::kRestart;
+       }},
+      {"--restart-start",
+       "HOW",
+       {"restart_start"},
+       walker("fresh (default): each restart draws its own start; continue: walk on from the "
+              "previous restart's optimum (line 12 as printed)"),
+       [&o](const Args& a, const std::string& f) {
+         const std::string v = a.String(f, "");
+         if (v != "fresh" && v != "continue") {
+           throw InputError(f + ": expected fresh or continue, got '" + v + "'");
+         }
+         o.restart_start = v == "continue" ? RestartStart::kContinue : RestartStart::kFresh;
+       }},
+      {"--finger-order",
+       "O",
+       {"finger_order"},
+       walker("random (default): a random permutation of the fingers per round; or these fingers "
+              "first, the others after them in a random order: 4 (finger 4 first, as the text "
+              "says), 4,1,2,3 (a fixed order)"),
+       [&o](const Args& a, const std::string& f) { o.finger_order = ParseFingerOrder(a, f); }},
+  };
+
+  std::vector<Flag> jaw_flags;
+  if (jaw) {
+    JawOptions& j = s.jaw;
+    auto length = [](double* field) {
+      return [field](const Args& a, const std::string& f) { *field = a.Double(f, *field); };
+    };
+    jaw_flags = {
+        {"--max-width",
+         "W",
+         {"max_width"},
+         "the jaw's largest opening, > 0, in mesh units (required)",
+         length(&j.max_width)},
+        {"--min-width",
+         "w",
+         {"min_width"},
+         "the smallest opening it holds, in [0, W] (default 0)",
+         length(&j.min_width)},
+        {"--finger-depth",
+         "D",
+         {"finger_depth"},
+         "each finger box's depth along the approach, > 0 (default 0.04)",
+         length(&j.finger_depth)},
+        {"--finger-width",
+         "A",
+         {"finger_width"},
+         "its width across the axis and the approach, > 0 (default 0.02)",
+         length(&j.finger_width)},
+        {"--finger-thickness",
+         "T",
+         {"finger_thickness"},
+         "its thickness along the closing axis, > 0 (default 0.01)",
+         length(&j.finger_thickness)},
+        {"--approaches",
+         "N",
+         {"approaches"},
+         "approach directions tried about the axis, 1 to 360 (default 8)",
+         [&j](const Args& a, const std::string& f) { j.approaches = a.Int(f, j.approaches); }},
+    };
+  }
+
+  std::vector<Flag> output = {
       {"--episodes",
        "N",
        {},
-       "run N episodes with seeds S..S+N-1 as JSON Lines, in\n"
-       "parallel; with --out, finished episodes of the same run\n"
-       "(planner, settings, inputs, build) are kept and reused",
+       "run N episodes, at least 1, with seeds S..S+N-1 as JSON Lines, in parallel; with --out, "
+       "finished episodes of the same run (planner, settings, inputs, build) are kept and reused",
        [&s](const Args& a, const std::string& f) {
          s.episodes = a.Long(f, 0);
          if (s.episodes < 1) {
@@ -252,148 +377,59 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
          }
        }},
   };
-  if (command == PlanCommand::kJaw) common.erase(common.begin());  // --fingers: a jaw has two
-  for (Flag& f : common) {
-    if (sample && f.help.empty()) {
-      f.set = [](const Args&, const std::string& name) {
-        throw InputError(name +
-                         ": does not apply to sample (it draws --evaluations random grasps "
-                         "and walks nowhere)");
-      };
+  if (command == PlanCommand::kPlan || sample || jaw) {
+    output.push_back({"--min-mu",
+                      "",
+                      {},
+                      "add \"min_mu\": the smallest mu at which the grasp found is in force "
+                      "closure (to 1e-4; null when no mu up to 10 is)",
+                      [&s](const Args&, const std::string&) { s.min_mu = true; }});
+  }
+  if (!smooth) {
+    output.push_back({"--curve",
+                      "",
+                      {"record_curve"},
+                      "add \"curve\": the best-so-far Q after every evaluation",
+                      [&o](const Args&, const std::string&) { o.record_curve = true; }});
+  }
+  output.push_back({"--trace",
+                    "",
+                    {},
+                    // sample walks nowhere: it has no paths to add.
+                    smooth ? "add every contact's position at each Ipopt iterate of every restart"
+                           : walker("add \"paths\": every location each finger held"),
+                    [&s](const Args&, const std::string&) { s.trace = true; }});
+  output.push_back({"--out",
+                    "FILE",
+                    {},
+                    "write to FILE (atomically, through links; never over a file that is not a "
+                    "trigrasp result) instead of stdout",
+                    [&s](const Args& a, const std::string& f) { s.out = a.String(f, ""); }});
+  output.push_back({"--force",
+                    "",
+                    {},
+                    "with --episodes and --out: recompute every episode, even those FILE holds "
+                    "(without it, FILE's episodes of another run are refused)",
+                    [&s](const Args&, const std::string&) { s.force = true; }});
+
+  std::vector<Flag> flags;
+  for (auto& [section, group] :
+       std::vector<std::pair<const char*, std::vector<Flag>*>>{{kModelSection, &model},
+                                                               {kPlannerSection, &planner},
+                                                               {kPaperSection, &paper},
+                                                               {kJawSection, &jaw_flags},
+                                                               {kOutputSection, &output}}) {
+    for (Flag& f : InSection(section, std::move(*group))) {
+      if (sample && f.help.empty()) {
+        f.set = [](const Args&, const std::string& name) {
+          throw InputError(name +
+                           ": does not apply to sample (it draws --evaluations random grasps "
+                           "and walks nowhere)");
+        };
+      }
+      flags.push_back(std::move(f));
     }
-    flags.push_back(std::move(f));
   }
-  if (command == PlanCommand::kJaw) {
-    JawOptions& j = s.jaw;
-    auto length = [](double* field) {
-      return [field](const Args& a, const std::string& f) { *field = a.Double(f, *field); };
-    };
-    flags.push_back({"--max-width",
-                     "W",
-                     {"max_width"},
-                     "the jaw's largest opening, > 0, in mesh units (required)",
-                     length(&j.max_width)});
-    flags.push_back({"--min-width",
-                     "w",
-                     {"min_width"},
-                     "the smallest opening it holds, in [0, W] (default 0)",
-                     length(&j.min_width)});
-    flags.push_back({"--finger-depth",
-                     "D",
-                     {"finger_depth"},
-                     "each finger box's depth along the approach (default 0.04)",
-                     length(&j.finger_depth)});
-    flags.push_back({"--finger-width",
-                     "A",
-                     {"finger_width"},
-                     "its width across the axis and the approach (default 0.02)",
-                     length(&j.finger_width)});
-    flags.push_back({"--finger-thickness",
-                     "T",
-                     {"finger_thickness"},
-                     "its thickness along the closing axis (default 0.01)",
-                     length(&j.finger_thickness)});
-    flags.push_back({"--no-polish",
-                     "",
-                     {"polish"},
-                     "the walk alone, without the joint polish of each restart's\n"
-                     "pair (on by default: the walk moves one contact at a time)",
-                     [&o](const Args&, const std::string&) { o.polish = false; }});
-    flags.push_back(
-        {"--approaches",
-         "N",
-         {"approaches"},
-         "approach directions tried about the axis, 1 to 360 (default 8)",
-         [&j](const Args& a, const std::string& f) { j.approaches = a.Int(f, j.approaches); }});
-  }
-  if (command == PlanCommand::kPlan || command == PlanCommand::kSample) {
-    flags.push_back(
-        {"--max-span",
-         "D",
-         {"max_span"},
-         "a hand's reach: every pair of contacts at most D apart\n"
-         "(mesh units; default: no bound)",
-         [&o](const Args& a, const std::string& f) { o.max_span = a.Double(f, o.max_span); }});
-  }
-  if (command != PlanCommand::kSmooth && command != PlanCommand::kJaw) {
-    flags.push_back({"--contact",
-                     "hard|soft",
-                     {"contact"},
-                     "hard (default): point contacts with friction, the paper's;\n"
-                     "soft: each contact also resists a torsion about its normal\n"
-                     "of up to gamma times its normal force (--torsion)",
-                     [&s](const Args& a, const std::string& f) {
-                       s.contact = ParseContactType(a.String(f, ""));
-                     }});
-  }
-  if (command != PlanCommand::kSmooth) {
-    flags.push_back({"--torsion",
-                     "G",
-                     {"torsion"},
-                     "soft contacts: gamma, a length in mesh units or a multiple\n"
-                     "of rho such as 0.02rho (default 0.05rho)",
-                     [&s](const Args& a, const std::string& f) {
-                       s.torsion = a.String(f, "");
-                       TorsionOf(s.torsion, 1.0);  // the syntax now, the range once rho is known
-                     }});
-  }
-  if (command == PlanCommand::kPlan || command == PlanCommand::kSample ||
-      command == PlanCommand::kJaw) {
-    flags.push_back({"--min-mu",
-                     "",
-                     {},
-                     "add \"min_mu\": the smallest mu at which the grasp found is in\n"
-                     "force closure (to 1e-4; null when no mu up to 10 is)",
-                     [&s](const Args&, const std::string&) { s.min_mu = true; }});
-  }
-  if (command == PlanCommand::kPlan) {
-    flags.push_back(
-        {"--polish",
-         "",
-         {"polish"},
-         "after the walks, move all contacts together to a local optimum\n"
-         "of Q on the mesh (--polish-effort fast; off: the paper's walk alone)",
-         [&o](const Args&, const std::string&) { UsePolish(PolishEffort::kFast, &o); }});
-    flags.push_back({"--polish-effort",
-                     "fast|thorough",
-                     {"polish_options: hops", "polish_best", "polish_screen"},
-                     "with the polish (implied): fast (default) screens every restart's\n"
-                     "polish for 7 steps and polishes the best 3 on, with one hop;\n"
-                     "thorough polishes every restart with up to 3 hops (about twice\n"
-                     "the time, a higher Q)",
-                     [&o](const Args& a, const std::string& f) {
-                       const std::string v = a.String(f, "");
-                       if (v != "fast" && v != "thorough") {
-                         throw InputError(f + ": expected fast or thorough, got '" + v + "'");
-                       }
-                       UsePolish(v == "thorough" ? PolishEffort::kThorough : PolishEffort::kFast,
-                                 &o);
-                     }});
-  }
-  if (command != PlanCommand::kSmooth) {
-    flags.push_back({"--curve",
-                     "",
-                     {"record_curve"},
-                     "add \"curve\": best-so-far Q after every evaluation",
-                     [&o](const Args&, const std::string&) { o.record_curve = true; }});
-  }
-  flags.push_back({"--trace",
-                   "",
-                   {},
-                   "add \"paths\": every location each finger held",
-                   [&s](const Args&, const std::string&) { s.trace = true; }});
-  flags.push_back({"--out",
-                   "FILE",
-                   {},
-                   "write to FILE (atomically, through links; never over a file\n"
-                   "that is not a trigrasp result) instead of stdout",
-                   [&s](const Args& a, const std::string& f) { s.out = a.String(f, ""); }});
-  flags.push_back({"--force",
-                   "",
-                   {},
-                   "with --episodes and --out: recompute every episode, even those\n"
-                   "FILE holds (without it, FILE's episodes of another run are refused)",
-                   [&s](const Args&, const std::string&) { s.force = true; }});
   return flags;
 }
 

@@ -54,7 +54,20 @@ double TorsionOf(const std::string& torsion, double rho);
 // plan-jaw has two soft contacts (no --fingers, --contact), the jaw's flags and no --polish.
 enum class PlanCommand { kPlan, kSample, kSmooth, kCloud, kJaw };
 
-// The flags of every planning command, each setting its field of *setup.
+// The sections of the planning commands' --help (Flag::section), by concern. docs/cli.md and
+// the Python module's docstrings use the same.
+inline constexpr const char* kModelSection = "The grasp model";
+inline constexpr const char* kPlannerSection = "The planner";
+inline constexpr const char* kPaperSection =
+    "The paper's readings\n"
+    "These switches exist to reproduce the paper's alternatives, which the fidelity study "
+    "compares: each default is the planner's reading of the text, the other values its other "
+    "readings and Algorithm 1 as printed. Planning needs none of them.";
+inline constexpr const char* kJawSection = "The jaw";
+inline constexpr const char* kOutputSection = "Episodes and output";
+
+// The flags of every planning command, each setting its field of *setup, in the sections above
+// (in this order).
 std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command);
 
 // The end of every planning command's --help.

@@ -56,7 +56,7 @@ int RunPlanJaw(const std::vector<std::string>& argv) {
   const FlagTable flags(PlanFlags(&setup, PlanCommand::kJaw));
   const Args args = flags.Parse(argv);
   if (args.help()) {
-    std::cout << kHelp << "options:\n" << flags.Help() << kPlanHelpFooter;
+    std::cout << kHelp << flags.Help() << kPlanHelpFooter;
     return 0;
   }
   if (args.positionals().size() != 1) {

@@ -172,7 +172,7 @@ std::vector<int> ParseAssign(const std::string& text) {
 std::vector<Flag> SmoothFlags(SmoothSetup* setup) {
   SmoothSetup& s = *setup;
   smooth::SmoothOptions& solver = setup->options.solver;
-  return {
+  std::vector<Flag> flags = {
       {"--patches",
        "FILE",
        {},
@@ -188,15 +188,15 @@ std::vector<Flag> SmoothFlags(SmoothSetup* setup) {
       {"--max-iter",
        "N",
        {"max_iterations"},
-       "Ipopt iterations per restart (default 100)",
+       "Ipopt iterations per restart, at least 0 (default 100)",
        [&solver](const Args& a, const std::string& f) {
          solver.max_iterations = a.Int(f, solver.max_iterations);
        }},
       {"--gradient",
        "G",
        {"gradient"},
-       "analytic (default): Q's gradient from its nearest facet, one\n"
-       "evaluation; fd: central differences of Q, 4n evaluations",
+       "analytic (default): Q's gradient from its nearest facet, one evaluation; fd: central "
+       "differences of Q, 4n evaluations",
        [&solver](const Args& a, const std::string& f) {
          const std::string v = a.String(f, "");
          if (v != "analytic" && v != "fd") {
@@ -208,25 +208,23 @@ std::vector<Flag> SmoothFlags(SmoothSetup* setup) {
       {"--tol",
        "X",
        {"tolerance"},
-       "Ipopt's tol (default 1e-6; acceptable_tol is 100 times it)",
+       "Ipopt's tol, > 0 (default 1e-6; acceptable_tol is 100 times it)",
        [&solver](const Args& a, const std::string& f) {
          solver.tolerance = a.Double(f, solver.tolerance);
        }},
   };
+  return InSection("The patches and Ipopt", std::move(flags));
 }
 
 int RunSmooth(const std::vector<std::string>& argv) {
   PlanSetup setup;
   SmoothSetup smooth_setup;
-  const FlagTable plan_flags(PlanFlags(&setup, PlanCommand::kSmooth));
-  const FlagTable smooth_flags(SmoothFlags(&smooth_setup));
-  FlagTable flags = plan_flags;
-  flags.Add(smooth_flags);
+  // smooth's own flags first, in --help too.
+  FlagTable flags(SmoothFlags(&smooth_setup));
+  flags.Add(PlanFlags(&setup, PlanCommand::kSmooth));
   const Args args = flags.Parse(argv);
   if (args.help()) {
-    std::cout << kUsage << "smooth options:\n"
-              << smooth_flags.Help() << "\noptions:\n"
-              << plan_flags.Help() << kPlanHelpFooter;
+    std::cout << kUsage << flags.Help() << kPlanHelpFooter;
     return 0;
   }
   if (args.positionals().size() != 1) throw InputError("smooth: expected one MESH (see --help)");

@@ -20,6 +20,7 @@
 #include "cli/episodes.h"
 #include "cli/flags.h"
 #include "cli/mesh_input.h"
+#include "cli/plan_common.h"
 #include "trigrasp/atomic_write.h"
 #include "trigrasp/error.h"
 #include "trigrasp/format_number.h"
@@ -47,7 +48,6 @@ The initial camera looks at the centre of the mesh's bounding box from the direc
 A result made on another mesh (its mesh_hash, or when it has none its triangle count and its
 contacts' positions, differ from MESH's) is refused.
 
-options:
 )";
 
 // The asset built from src/viewer with three.js (npm) beside trigrasp: BIN/../share/trigrasp.
@@ -289,7 +289,7 @@ std::string ScriptSafe(std::string text) {
 
 int RunView(const std::vector<std::string>& argv) {
   std::string out, episode;
-  const FlagTable flags({
+  std::vector<Flag> flags_of_view = {
       {"--out",
        "FILE",
        {},
@@ -300,7 +300,8 @@ int RunView(const std::vector<std::string>& argv) {
        {},
        "the record of this seed, of a JSON Lines RESULT",
        [&episode](const Args& a, const std::string& f) { episode = std::to_string(a.Seed(f, 0)); }},
-  });
+  };
+  const FlagTable flags(InSection(kOutputSection, std::move(flags_of_view)));
   const Args args = flags.Parse(argv);
   if (args.help()) {
     std::cout << kHelp << flags.Help();
