@@ -11,6 +11,7 @@
 
 #include "cli/args.h"
 #include "cli/command.h"
+#include "cli/flags.h"
 #include "cli/plan_common.h"
 #include "cli/quality_lines.h"
 #include "trigrasp/error.h"
@@ -28,8 +29,7 @@ using nlohmann::json;
 constexpr const char* kDefaultEvaluator = "fast";
 
 const char* const kHelp =
-    "usage: trigrasp quality [--mesh MESH] [--metric l1|linf] [--evaluator fast|qhull]\n"
-    "                        [--mu X] [--cone-edges M] [FILE|-]\n\n"
+    "usage: trigrasp quality [--mesh MESH] [OPTIONS] [FILE|-]\n\n"
     "Ferrari-Canny quality Q of each grasp in FILE (JSON Lines; standard input when FILE is\n"
     "absent or '-'). Each input line is one of\n"
     "  {\"wrenches\": [[w1, ..., w6], ...]}             Q of these wrenches as given\n"
@@ -46,19 +46,79 @@ const char* const kHelp =
     "line gets {\"error\": \"line N: ...\"} and the batch goes on; the exit code is then 1.\n"
     "Limits: a line of at most 16 MB and 4096 wrenches (512 contacts of 8 edges); with\n"
     "--evaluator qhull at most 512 wrenches (a full 6-D hull grows as N^3). Q is exact and\n"
-    "scales with the wrenches over the whole finite range of double.\n\n"
-    "options:\n"
-    "  --mesh MESH         OFF/OBJ/STL/PLY mesh for face/bary contacts and c, rho\n"
-    "  --metric NAME       l1 (default, the paper's) or linf\n"
-    "  --evaluator NAME    fast or qhull (the reference); default fast when built\n"
-    "  --mu X              friction coefficient in [0, 100] (default 0.5)\n"
-    "  --cone-edges M      friction cone edges, 3 to 256 (default 8)\n"
-    "  --contact hard|soft contacts lines: point contacts (default) or soft fingers, which\n"
-    "                      also resist a torsion of up to gamma times the normal force\n"
-    "  --torsion G         soft: gamma, a length or a multiple of rho like 0.02rho\n"
-    "                      (default 0.05rho; rho the line's or mesh's torque scale)\n"
-    "  --min-mu            contacts lines also get \"min_mu\": the smallest mu in force\n"
-    "                      closure, by bisection to 1e-4 (null when no mu up to 10 is)\n";
+    "scales with the wrenches over the whole finite range of double.\n\n";
+
+const char* const kHelpFooter =
+    "\nLengths are in mesh units: the units of the coordinates. Bad input (a bad option, an\n"
+    "unreadable FILE or MESH): one line 'trigrasp: error: ...' on stderr, exit code 2.\n";
+
+// The flags of `quality`, each setting its field of *settings (and *mesh_path).
+std::vector<Flag> QualityFlags(QualitySettings* settings, std::optional<std::string>* mesh_path) {
+  QualitySettings& s = *settings;
+  std::vector<Flag> grasps = {
+      {"--mesh",
+       "MESH",
+       {},
+       "OFF/OBJ/STL/PLY mesh of face/bary contacts, and of c and rho for every contacts line",
+       [mesh_path](const Args& a, const std::string& f) { *mesh_path = a.Value(f); }},
+  };
+  std::vector<Flag> model = {
+      {"--mu",
+       "X",
+       {},
+       "friction coefficient in [0, 100] (default 0.5)",
+       [&s](const Args& a, const std::string& f) { s.mu = a.Double(f, s.mu); }},
+      {"--cone-edges",
+       "M",
+       {},
+       "edges of each polyhedral friction cone, 3 to 256 (default 8)",
+       [&s](const Args& a, const std::string& f) { s.cone_edges = a.Int(f, s.cone_edges); }},
+      {"--metric",
+       "l1|linf",
+       {},
+       "Q on all cone edges (l1, the paper's, default) or on the Minkowski sum of the cones "
+       "(linf)",
+       [&s](const Args& a, const std::string& f) {
+         s.options.metric = ParseMetric(a.String(f, ""));
+       }},
+      {"--contact",
+       "hard|soft",
+       {},
+       "contacts lines: point contacts with friction (hard, default) or soft fingers, which also "
+       "resist a torsion about the normal of up to gamma times the normal force",
+       [&s](const Args& a, const std::string& f) {
+         s.contact = ParseContactType(a.String(f, ""));
+       }},
+      {"--torsion",
+       "G",
+       {},
+       "soft contacts: gamma, a length or a multiple of rho such as 0.02rho, > 0 and at most 1e6 "
+       "rho (default 0.05rho; rho the line's or the mesh's torque scale)",
+       [&s](const Args& a, const std::string& f) {
+         s.torsion = a.String(f, "");
+         TorsionOf(s.torsion, 1.0);  // its syntax; its range once a line's rho is known
+       }},
+  };
+  std::vector<Flag> evaluation = {
+      {"--evaluator",
+       "fast|qhull",
+       {},
+       "how Q is computed: fast (exact, default) or qhull (the reference)",
+       [&s](const Args& a, const std::string& f) {
+         s.options.evaluator = ParseEvaluator(a.String(f, ""));
+       }},
+      {"--min-mu",
+       "",
+       {},
+       "contacts lines also get \"min_mu\": the smallest mu in force closure, by bisection to "
+       "1e-4 (null when no mu up to 10 is)",
+       [&s](const Args&, const std::string&) { s.min_mu = true; }},
+  };
+  std::vector<Flag> flags = InSection("The grasps", std::move(grasps));
+  for (Flag& f : InSection(kModelSection, std::move(model))) flags.push_back(std::move(f));
+  for (Flag& f : InSection("The evaluation", std::move(evaluation))) flags.push_back(std::move(f));
+  return flags;
+}
 
 // A line of a batch is at most this long; a longer one is one bad line, skipped unread.
 constexpr std::size_t kMaxLineBytes = std::size_t{1} << 24;
@@ -85,29 +145,22 @@ LineRead ReadLine(std::istream& in, std::string* text) {
 }
 
 int RunQuality(const std::vector<std::string>& argv) {
-  const Args args(
-      argv, {"--mesh", "--metric", "--evaluator", "--mu", "--cone-edges", "--contact", "--torsion"},
-      {"--min-mu"});
+  QualitySettings settings;
+  settings.options.evaluator = ParseEvaluator(kDefaultEvaluator);
+  std::optional<std::string> mesh_path;
+  const FlagTable flags(QualityFlags(&settings, &mesh_path));
+  const Args args = flags.Parse(argv);
   if (args.help()) {
-    std::cout << kHelp;
+    std::cout << kHelp << flags.Help() << kHelpFooter;
     return 0;
   }
   if (args.positionals().size() > 1) {
     throw InputError("expected at most one input FILE, got " +
                      std::to_string(args.positionals().size()));
   }
-  QualitySettings settings;
-  settings.options.metric = ParseMetric(args.String("--metric", "l1"));
-  settings.options.evaluator = ParseEvaluator(args.String("--evaluator", kDefaultEvaluator));
-  settings.mu = args.Double("--mu", 0.5);
-  settings.cone_edges = args.Int("--cone-edges", 8);
-  settings.contact = ParseContactType(args.String("--contact", "hard"));
-  settings.torsion = args.String("--torsion", "");
-  settings.min_mu = args.Has("--min-mu");
   if (!settings.torsion.empty() && settings.contact != ContactType::kSoft) {
     throw InputError("--torsion: applies to soft contacts only (--contact soft)");
   }
-  TorsionOf(settings.torsion, 1.0);  // its syntax; its range once a line's rho is known
   {
     GraspModel check;
     check.mu = settings.mu;
@@ -116,8 +169,8 @@ int RunQuality(const std::vector<std::string>& argv) {
     if (!check.IsValid(&why)) throw InputError(why);
   }
   std::optional<TriangleMesh> mesh;
-  if (const auto path = args.Value("--mesh")) {
-    mesh.emplace(LoadMesh(*path));
+  if (mesh_path) {
+    mesh.emplace(LoadMesh(*mesh_path));
     settings.mesh = &*mesh;
   }
 
