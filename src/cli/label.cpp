@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <csignal>
 #include <cstdint>
@@ -11,7 +12,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -67,7 +70,9 @@ run-K-of-N.json; `trigrasp label --merge DIR` checks that the shards ran on one 
 set of settings, that every object was labelled exactly once, and writes DIR/index.jsonl. A run
 of one shard (the default) merges by itself.
 
-options:
+The planner's options are those of its command (`trigrasp plan --help` etc.) that apply to a data
+set; a planner refuses the options of the others.
+
 )";
 
 std::atomic<int> g_signal{0};
@@ -275,78 +280,149 @@ int Merge(const std::string& dir) {
   return 0;
 }
 
+// What label adds to the planner's setup.
+struct LabelSetup {
+  std::string out;         // --out DIR
+  std::string shard_text;  // --shard K/N; "" for the environment's or 1/1
+  std::string merge;       // --merge DIR
+  long grasps = 10;        // --grasps
+};
+
+constexpr const char* kDataSetSection = "The data set";
+
+// The planners label runs, with their commands' flags.
+struct Planner {
+  const char* name;
+  PlanCommand command;
+};
+constexpr Planner kPlanners[] = {{"plan", PlanCommand::kPlan},
+                                 {"plan-jaw", PlanCommand::kJaw},
+                                 {"sample", PlanCommand::kSample}};
+
+// The flags of label with `command` for its planner: its own, then those of the planner's command
+// that apply to a data set (none of the command's output files and their records).
+std::vector<Flag> LabelFlags(PlanCommand command, PlanSetup* setup, LabelSetup* label) {
+  LabelSetup& l = *label;
+  std::vector<Flag> flags = InSection(
+      kDataSetSection,
+      {
+          {"--out",
+           "DIR",
+           {},
+           "the folder of the labels (created; required)",
+           [&l](const Args& a, const std::string& f) { l.out = a.String(f, ""); }},
+          {"--grasps",
+           "N",
+           {},
+           "grasps per object, at least 1: N episodes, seeds S..S+N-1 (default 10)",
+           [&l](const Args& a, const std::string& f) {
+             l.grasps = a.Long(f, l.grasps);
+             if (l.grasps < 1)
+               throw InputError(f + ": must be at least 1, got " + std::to_string(l.grasps));
+           }},
+          {"--planner",
+           "P",
+           {},
+           "plan (default), plan-jaw or sample: the command whose episodes label the grasps",
+           [](const Args&, const std::string&) {}},  // read before the table is made
+          {"--shard",
+           "K/N",
+           {},
+           "label the K-th of N parts, 1 <= K <= N (default: from SLURM_ARRAY_TASK_ID and "
+           "SLURM_ARRAY_TASK_COUNT, or 1/1)",
+           [&l](const Args& a, const std::string& f) { l.shard_text = a.String(f, ""); }},
+          {"--merge",
+           "DIR",
+           {},
+           "check DIR's shards and write DIR/index.jsonl (no INPUT)",
+           [&l](const Args& a, const std::string& f) { l.merge = a.String(f, ""); }},
+      });
+  for (Flag& f : PlanFlags(setup, command)) {
+    if (f.name == "--out" || f.name == "--episodes" || f.name == "--force" || f.name == "--trace" ||
+        f.name == "--curve") {
+      continue;
+    }
+    if (f.name == "--seed") f.help = "seed of each object's first grasp (default 1)";
+    if (f.name == "--threads") {
+      f.help = "grasps labelled at once, 0 for all cores (default); the labels do not depend on it";
+    }
+    flags.push_back(std::move(f));
+  }
+  return flags;
+}
+
+// label's --help: the flags of every planner, each that only some planners take saying which
+// (or its section saying it, when they are the same for all its flags).
+std::string LabelHelp() {
+  std::vector<Flag> merged;
+  std::map<std::string, std::vector<std::string>> planners_of;  // flag -> the planners taking it
+  for (const Planner& p : kPlanners) {
+    PlanSetup setup;
+    LabelSetup label;
+    for (Flag& f : LabelFlags(p.command, &setup, &label)) {
+      if (f.help.empty()) continue;  // accepted by the planner only to be refused
+      std::vector<std::string>& planners = planners_of[f.name];
+      planners.push_back(p.name);
+      if (planners.size() == 1) merged.push_back(std::move(f));
+    }
+  }
+  const std::vector<std::string> order = {kDataSetSection, kModelSection, kPlannerSection,
+                                          kPaperSection,   kJawSection,   kOutputSection};
+  auto rank = [&](const Flag& f) {
+    return std::find(order.begin(), order.end(), f.section) - order.begin();
+  };
+  std::stable_sort(merged.begin(), merged.end(),
+                   [&](const Flag& a, const Flag& b) { return rank(a) < rank(b); });
+  auto with = [](const std::vector<std::string>& planners) {
+    std::string text = "with --planner " + planners[0];
+    for (std::size_t i = 1; i < planners.size(); ++i) text += " or " + planners[i];
+    return text;
+  };
+  std::map<std::string, std::set<std::vector<std::string>>> section_planners;
+  for (const Flag& f : merged) section_planners[f.section].insert(planners_of[f.name]);
+  for (Flag& f : merged) {
+    const std::vector<std::string>& planners = planners_of[f.name];
+    if (planners.size() == std::size(kPlanners)) continue;
+    if (section_planners[f.section].size() > 1) {
+      f.help += " (" + with(planners) + ")";
+    } else {
+      f.section += std::string(f.section.find('\n') == std::string::npos ? "\n" : " ") +
+                   static_cast<char>(std::toupper(with(planners)[0])) + with(planners).substr(1) +
+                   ".";
+    }
+  }
+  return FlagTable(std::move(merged)).Help();
+}
+
 int RunLabel(const std::vector<std::string>& argv) {
   // The planner decides which planning flags apply; it is read first.
   std::string planner = "plan";
-  for (std::size_t i = 0; i + 1 < argv.size(); ++i) {
-    if (argv[i] == "--planner") planner = argv[i + 1];
+  for (std::size_t i = 0; i < argv.size(); ++i) {
+    if (argv[i] == "--planner" && i + 1 < argv.size()) planner = argv[i + 1];
+    if (argv[i].rfind("--planner=", 0) == 0) planner = argv[i].substr(10);
   }
-  if (planner != "plan" && planner != "plan-jaw" && planner != "sample") {
+  const Planner* chosen = nullptr;
+  for (const Planner& p : kPlanners) {
+    if (planner == p.name) chosen = &p;
+  }
+  if (chosen == nullptr) {
     throw InputError("--planner: expected plan, plan-jaw or sample, got '" + planner + "'");
   }
-  const PlanCommand command = planner == "sample"     ? PlanCommand::kSample
-                              : planner == "plan-jaw" ? PlanCommand::kJaw
-                                                      : PlanCommand::kPlan;
+  const PlanCommand command = chosen->command;
   PlanSetup setup;
   if (command == PlanCommand::kJaw) {
     setup.contact = ContactType::kSoft;
     setup.options.fingers = 2;
     setup.options.polish = true;
   }
-  std::string out, shard_text, merge;
-  long grasps = 10;
-  std::vector<Flag> flags = {
-      {"--out",
-       "DIR",
-       {},
-       "the folder of the labels (created)",
-       [&out](const Args& a, const std::string& f) { out = a.String(f, ""); }},
-      {"--grasps",
-       "N",
-       {},
-       "grasps per object: N episodes, seeds S..S+N-1 (default 10)",
-       [&grasps](const Args& a, const std::string& f) {
-         grasps = a.Long(f, grasps);
-         if (grasps < 1)
-           throw InputError(f + ": must be at least 1, got " + std::to_string(grasps));
-       }},
-      {"--planner",
-       "P",
-       {},
-       "plan (default), plan-jaw or sample; its options follow",
-       [](const Args&, const std::string&) {}},
-      {"--shard",
-       "K/N",
-       {},
-       "label the K-th of N parts (default: from SLURM_ARRAY_TASK_ID\n"
-       "and SLURM_ARRAY_TASK_COUNT, or 1/1)",
-       [&shard_text](const Args& a, const std::string& f) { shard_text = a.String(f, ""); }},
-      {"--merge",
-       "DIR",
-       {},
-       "check DIR's shards and write DIR/index.jsonl",
-       [&merge](const Args& a, const std::string& f) { merge = a.String(f, ""); }},
-  };
-  for (Flag& f : PlanFlags(&setup, command)) {
-    if (f.name == "--out" || f.name == "--episodes" || f.name == "--force" || f.name == "--trace" ||
-        f.name == "--curve" || f.name == "--threads") {
-      continue;
-    }
-    if (f.name == "--seed") f.help = "seed of each object's first grasp (default 1)";
-    flags.push_back(std::move(f));
-  }
-  flags.push_back({"--threads",
-                   "T",
-                   {"threads"},
-                   "grasps labelled at once (default: all cores); the labels do not\n"
-                   "depend on it",
-                   [&setup](const Args& a, const std::string& f) {
-                     setup.options.threads = a.Int(f, setup.options.threads);
-                   }});
-  const FlagTable table(std::move(flags));
+  LabelSetup label;
+  const std::string& out = label.out;
+  const std::string& merge = label.merge;
+  const long& grasps = label.grasps;
+  const FlagTable table(LabelFlags(command, &setup, &label));
   const Args args = table.Parse(argv);
   if (args.help()) {
-    std::cout << kHelp << table.Help();
+    std::cout << kHelp << LabelHelp() << kPlanHelpFooter;
     return 0;
   }
   if (!merge.empty()) {
@@ -367,8 +443,8 @@ int RunLabel(const std::vector<std::string>& argv) {
   std::string error;
   if (command == PlanCommand::kJaw) table.Require(setup.jaw.IsValid(&error), error);
   Shard shard;
-  if (!shard_text.empty()) {
-    shard = ParseShard(shard_text, "--shard");
+  if (!label.shard_text.empty()) {
+    shard = ParseShard(label.shard_text, "--shard");
   } else if (const char* id = std::getenv("SLURM_ARRAY_TASK_ID")) {
     const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
     shard = ParseShard(std::to_string(std::atol(id) + 1) + "/" + (count ? count : "1"),
