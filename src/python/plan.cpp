@@ -159,50 +159,71 @@ constexpr const char* kPlanDoc =
 
 plan(mesh, *, fingers=4, mu=0.5, ...) -> Result; with episodes=N a list of N Results
 
-The same planner, defaults and result as `trigrasp plan MESH` (see `trigrasp plan --help`): every
-option of the command is a keyword, its name the flag's without the dashes and with '_' for '-'
-(--cone-edges is cone_edges, --no-prune is prune=False, --curve is curve=True); --out and --force
-belong to the command's result files and have no keyword. For the same mesh and seed, q and the
-contacts are bit for bit the command's, on any number of threads. The Result holds q,
-force_closure, evaluations, seconds, the contacts as faces (n,), bary (n, 2), points (n, 3) and
-normals (n, 3), and to_dict(), the command's record.
+The same planner, defaults and result as `trigrasp plan MESH`: every option of the command is a
+keyword, in the sections of `trigrasp plan --help`, its name the flag's without the dashes and
+with '_' for '-' (--cone-edges is cone_edges, --no-prune is prune=False, --curve is curve=True);
+--out and --force belong to the command's result files and have no keyword. For the same mesh and
+seed, q and the contacts are bit for bit the command's, on any number of threads. The Result holds
+q, force_closure, evaluations, seconds, the contacts as faces (n,), bary (n, 2), points (n, 3)
+and normals (n, 3), and to_dict(), the command's record. Lengths are in mesh units (the units of
+the mesh's coordinates).
 
     mesh           a Mesh (trigrasp.load or trigrasp.Mesh)
-    fingers        contacts n, at least 2
-    mu             friction coefficient in [0, 100]
-    cone_edges     edges m of each polyhedral friction cone, 3 to 256
-    K              random grasps that set the threshold Thr, at least 1
-    restarts       restarts R, at least 1
-    convergence    "rounds" or "literal" (Algorithm 1 as printed)
-    step           initial (and largest) step S in (0, 1], barycentric
-    min_step       a restart ends when the step falls below this, in [0, step]
-    step_scope     "restart" or "episode"
-    restart_start  "fresh" or "continue"
-    finger_order   "random", or 1-based fingers first: [4] or [4, 1, 2, 3] (or "4,1,2,3")
-    metric         "l1" (the paper's) or "linf" (Minkowski sum of the cones)
-    evaluator      "fast" (exact) or "qhull" (the reference)
-    prune          False evaluates every candidate fully (same result, slower)
-    torque_scale   "max_radius", "mean_radius", "unit" or a number rho
-    torque_origin  "com", "mesh-origin", "bbox-min" or "bbox-centre"
-    contact        "hard" (point contacts, the paper's) or "soft" (also a torsion about the
-                   normal of up to gamma times the normal force)
-    torsion        soft: gamma, a length in mesh units or a multiple of rho such as "0.02rho";
-                   None: "0.05rho"
+
+The grasp model
+    mu             friction coefficient in [0, 100] (default 0.5)
+    cone_edges     edges of each polyhedral friction cone, 3 to 256 (default 8)
+    metric         "l1" (the paper's, default) or "linf" (Minkowski sum of the cones)
+    torque_scale   rho of the torques (p - c) x f / rho: "max_radius" (default) or
+                   "mean_radius" (the largest or mean vertex distance from the centre of mass),
+                   "unit" (1) or a number; within 1e-6 to 1e6 times max_radius
+    torque_origin  c: "com" (default, the centre of mass), "mesh-origin", "bbox-min" or
+                   "bbox-centre"
+    contact        "hard" (default: point contacts, the paper's) or "soft" (also a torsion
+                   about the normal of up to gamma times the normal force)
+    torsion        soft: gamma, a length or a multiple of rho such as "0.02rho", > 0 and at
+                   most 1e6 rho; None: "0.05rho"
+
+The planner
+    fingers        contacts n, at least 2 (default 4)
+    K              random grasps that set the threshold Thr, at least 1 (default 100)
+    restarts       restarts R, at least 1 (default 10)
+    step           initial (and largest) step S in (0, 1], barycentric (default 0.5)
+    min_step       a restart ends when the step falls below this, in [0, step] (default 0.01)
+    seed           seed of the episode (the first of a batch), a non-negative integer
+                   (default 1)
+    threads        0 (default): all cores; the result does not depend on it
+    evaluator      "fast" (exact, default) or "qhull" (the reference)
+    prune          False evaluates every candidate fully (the same result, slower)
+    max_span       a hand's reach: every pair of contacts at most this far apart, > 0; None
+                   (default): no bound. When no random draw finds a grasp within it the Result
+                   has no contacts, q is -inf, termination "no_admissible_grasp"
+    polish         after the walks, move all contacts together to a local optimum of Q
+                   (polish_effort "fast"; default False: the paper's walk alone)
+    polish_effort  the polish (implied when given): "fast" (the default of polish=True)
+                   screens every restart's polish for 7 steps and polishes the best 3 on,
+                   with one hop; "thorough" polishes every restart, with up to 3 hops (about
+                   twice the time, a higher Q)
+
+The paper's readings
+    These switches exist to reproduce the paper's alternatives, which the fidelity study
+    compares: each default is the planner's reading of the text. Planning needs none of them.
+    convergence    "rounds" (default) or "literal" (Algorithm 1 as printed)
+    step_scope     "restart" (default: S and Best afresh in every restart) or "episode" (set
+                   once, as printed)
+    restart_start  "fresh" (default: each restart draws its own start) or "continue" (from the
+                   previous restart's optimum, line 12 as printed)
+    finger_order   "random" (default), or 1-based fingers first: [4] (as the text says) or
+                   [4, 1, 2, 3] (a fixed order; also "4,1,2,3")
+
+Episodes and output
+    episodes       None (default): one episode; N: seeds seed .. seed+N-1 in parallel, one
+                   thread each (Ctrl-C raises KeyboardInterrupt once the episodes under way
+                   are done)
     min_mu         add the smallest mu at which the grasp found is in force closure
                    (Result.min_mu; inf when no mu up to 10 is)
-    max_span       a hand's reach: every pair of contacts at most this far apart (mesh
-                   units); None: no bound. When no random draw finds a grasp within it the
-                   Result has no contacts, q is -inf, termination "no_admissible_grasp"
-    seed           seed of the episode (the first of a batch)
-    threads        0: all cores; the result does not depend on it
-    polish         after the walks, move all contacts together to a local optimum of Q
-    polish_effort  with the polish (implied when given): "fast" (the default of polish=True)
-                   screens every restart's polish for 7 steps and polishes the best 3 on,
-                   with one hop; "thorough" polishes every restart with up to 3 hops
     curve          record the best-so-far Q after every evaluation (Result.curve)
     trace          record every location each finger held (to_dict()["paths"])
-    episodes       None: one episode; N: seeds seed .. seed+N-1 in parallel, one thread each
-                   (Ctrl-C raises KeyboardInterrupt once the episodes under way are done)
 
 Raises ValueError with the command's message, naming the keyword ("fingers: fingers must be at
 least 2, got 1"). The GIL is released while planning.)";
@@ -214,9 +235,24 @@ sample(mesh, evaluations, *, fingers=4, ...) -> Result; with episodes=N a list o
 
 As `trigrasp sample MESH --evaluations N`: uniform random grasps of the surface, each evaluated,
 the best kept; its first K grasps are plan's K-phase grasps for the same seed. The keywords are
-plan's that a sampler has (fingers, mu, cone_edges, metric, evaluator, prune, torque_scale,
-torque_origin, contact, torsion, min_mu, max_span, seed, threads, curve, episodes), with the same meaning and defaults. Raises
-ValueError with the command's message.)";
+the command's, in the sections of `trigrasp sample --help`, with plan()'s meanings and defaults.
+
+    mesh           a Mesh (trigrasp.load or trigrasp.Mesh)
+
+The grasp model
+    mu, cone_edges, metric, torque_scale, torque_origin, contact, torsion
+                   as in plan()
+
+The planner
+    evaluations    random grasps to draw, at least 1 (required)
+    fingers, seed, threads, evaluator, prune, max_span
+                   as in plan()
+
+Episodes and output
+    episodes, min_mu, curve
+                   as in plan()
+
+Raises ValueError with the command's message.)";
 
 }  // namespace
 

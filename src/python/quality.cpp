@@ -168,11 +168,19 @@ void BindQuality(py::module_& m) {
 
 quality(mesh, faces, bary, *, mu=0.5, cone_edges=8, ...) -> (B,) float64, or a float
 
+The grasps
+    mesh           a Mesh (trigrasp.load or trigrasp.Mesh)
     faces          (B, n) integer: grasp b's contact i lies on face faces[b, i]; or (n,)
     bary           (B, n, 2): its barycentric coordinates (alpha1, alpha2); or (n, 2)
-    mu, cone_edges, metric, evaluator, torque_scale, torque_origin, contact, torsion
-                   as in plan(): the same model, so Q of plan()'s contacts is its q
-    threads        0: all cores; the values do not depend on it
+
+The grasp model
+    mu, cone_edges, metric, torque_scale, torque_origin, contact, torsion
+                   as in plan(), with its defaults: the same model, so Q of plan()'s
+                   contacts is its q
+
+The evaluation
+    evaluator      "fast" (exact, default) or "qhull" (the reference)
+    threads        0 (default): all cores; the values do not depend on it
 
 Q is what `trigrasp quality --mesh MESH` computes for {"contacts": [{"face", "bary"}, ...]}
 lines. Every point is checked first (face in range, coordinates finite and inside the triangle
@@ -199,10 +207,22 @@ KeyboardInterrupt within a few grasps.)",
 
 min_mu(mesh, faces, bary, *, cone_edges=8, ...) -> (B,) float64, or a float
 
-The score GraspNet-1Billion labels grasps with: for each grasp of faces (B, n) and bary
-(B, n, 2) (or (n,) and (n, 2)), the smallest mu in [0, 10] with Q > 0 under the model of
-quality() with that mu, by bisection on the exact evaluator to 1e-4; 0 when the grasp closes
-without friction, inf when no mu up to 10 closes it. As `trigrasp quality --min-mu`.)",
+The score GraspNet-1Billion labels grasps with: for each grasp, the smallest mu in [0, 10] with
+Q > 0 under the model of quality() with that mu, by bisection on the exact evaluator to 1e-4; 0
+when the grasp closes without friction, inf when no mu up to 10 closes it. As
+`trigrasp quality --min-mu`.
+
+The grasps
+    mesh, faces, bary
+                   as in quality()
+
+The grasp model
+    cone_edges, metric, torque_scale, torque_origin, contact, torsion
+                   as in plan(), with its defaults (mu is what is sought)
+
+The evaluation
+    evaluator      "fast" (exact, default) or "qhull" (the reference)
+    threads        0 (default): all cores; the values do not depend on it)",
       py::arg("mesh"), py::arg("faces"), py::arg("bary"), py::kw_only(),
       py::arg("cone_edges") = d.cone_edges,
       py::arg("metric") = std::string(MetricName(d.options.metric)),
@@ -217,11 +237,17 @@ without friction, inf when no mu up to 10 closes it. As `trigrasp quality --min-
 
 quality_of_wrenches(W, *, metric="l1", evaluator="fast", group_size=8, threads=0) -> float, or (B,)
 
+The grasps
     W           (6, k): the wrenches as columns [f; tau], Q of their hull; or (B, 6, k), a batch
-    metric      "l1": the hull of the columns; "linf": the Minkowski sum of groups of
-                group_size consecutive columns (one group a contact)
-    evaluator   "fast" (exact) or "qhull" (the reference)
-    threads     0: all cores
+
+The grasp model
+    metric      "l1" (default): the hull of the columns; "linf": the Minkowski sum of groups
+                of group_size consecutive columns (one group a contact)
+    group_size  linf: the columns of one contact, a divisor of k (default 8)
+
+The evaluation
+    evaluator   "fast" (exact, default) or "qhull" (the reference)
+    threads     0 (default): all cores
 
 As `trigrasp quality` on {"wrenches": ...} lines: Q > 0 is the radius of the largest ball about
 the origin inside the hull, Q < 0 minus the origin's distance to it. ValueError with the
