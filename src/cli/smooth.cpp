@@ -31,8 +31,7 @@ using smooth::PatchContact;
 using smooth::PatchSet;
 
 constexpr const char* kUsage =
-    "usage: trigrasp smooth MESH [--patches FILE] [--assign p1,p2,...] [--max-iter N] [--tol X]\n"
-    "         [the options of trigrasp plan]\n\n"
+    "usage: trigrasp smooth MESH [--patches FILE] [--assign p1,p2,...] [OPTIONS]\n\n"
     "The smooth-surface baseline: each contact stays on one analytic patch (plane polygon,\n"
     "cylinder, sphere, Bezier patch) and Ipopt maximises Q over the patch parameters. Without\n"
     "--assign, restart r starts from the walker's restart start (the random grasp that passed\n"

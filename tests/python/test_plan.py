@@ -7,6 +7,7 @@ import pytest
 
 import trigrasp
 from conftest import PAPER_MESHES, cli_error, cli_json, mesh_path, read_off
+from test_cli_doc import docstring_sections, help_sections, keyword_of, signature_keywords
 
 
 def flags_of(kwargs):
@@ -111,6 +112,20 @@ def test_every_plan_flag_is_a_keyword():
             continue  # the command's result files
         keyword = "prune" if flag == "--no-prune" else flag[2:].replace("-", "_")
         assert keyword in keywords, flag
+
+
+@pytest.mark.parametrize("command", ["plan", "sample"])
+def test_the_docstring_lists_its_keywords_in_the_sections_of_the_commands_help(command):
+    function = getattr(trigrasp, command)
+    documented = docstring_sections(function.__doc__)
+    # Every keyword documented, and no other (none of a keyword that is gone).
+    assert sorted(documented) == sorted(signature_keywords(function))
+    _, out, _ = __import__("conftest").run_cli(command, "--help")
+    for flag, section in help_sections(out).items():
+        if flag in ("--out", "--force"):
+            continue  # the command's result files
+        assert documented.get(keyword_of(flag)) == section, (flag, section)
+    assert documented["mesh"] is None
 
 
 def test_the_same_on_any_number_of_threads(meshes):

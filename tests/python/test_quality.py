@@ -7,6 +7,7 @@ import pytest
 
 import trigrasp
 from conftest import cli_json, mesh_path, run_cli
+from test_cli_doc import docstring_sections, help_sections, keyword_of, signature_keywords
 
 
 def random_grasps(mesh, count, n=4, seed=7):
@@ -192,3 +193,26 @@ def test_soft_contacts_and_min_mu_are_the_commands(meshes):
     with pytest.raises(ValueError) as raised:
         trigrasp.quality(mesh, faces, bary, contact="soft", torsion="2e6rho")
     assert str(raised.value).startswith("torsion: torsion must be > 0 and at most 1000000 times")
+
+
+def test_the_docstrings_list_their_keywords_in_the_sections_of_the_commands_help():
+    # Every keyword documented, and no other.
+    for function in (trigrasp.quality, trigrasp.min_mu, trigrasp.quality_of_wrenches):
+        documented = docstring_sections(function.__doc__)
+        assert sorted(documented) == sorted(signature_keywords(function)), function.__name__
+    # A keyword that is a flag of `trigrasp quality` is in that flag's section; the model's
+    # torque_scale and torque_origin, which the command reads from each line, in plan's.
+    _, quality_help, _ = run_cli("quality", "--help")
+    _, plan_help, _ = run_cli("plan", "--help")
+    plan_sections = help_sections(plan_help)
+    in_help = {keyword_of(flag): section for flag, section in help_sections(quality_help).items()}
+    for flag in ("--torque-scale", "--torque-origin"):
+        in_help[keyword_of(flag)] = plan_sections[flag]
+    for function in (trigrasp.quality, trigrasp.min_mu):
+        documented = docstring_sections(function.__doc__)
+        for keyword, section in documented.items():
+            if keyword in in_help:
+                assert section == in_help[keyword], (function.__name__, keyword)
+        assert documented["faces"] == documented["bary"] == "The grasps"
+        assert documented["threads"] == "The evaluation"
+    assert docstring_sections(trigrasp.quality.__doc__)["torque_origin"] == "The grasp model"
