@@ -409,12 +409,8 @@ int RunLabel(const std::vector<std::string>& argv) {
     throw InputError("--planner: expected plan, plan-jaw or sample, got '" + planner + "'");
   }
   const PlanCommand command = chosen->command;
-  PlanSetup setup;
-  if (command == PlanCommand::kJaw) {
-    setup.contact = ContactType::kSoft;
-    setup.options.fingers = 2;
-    setup.options.polish = true;
-  }
+  // plan-jaw's labels are its episodes: its setup before the flags.
+  PlanSetup setup = command == PlanCommand::kJaw ? JawSetup() : PlanSetup();
   LabelSetup label;
   const std::string& out = label.out;
   const std::string& merge = label.merge;

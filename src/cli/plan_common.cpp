@@ -433,6 +433,18 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
   return flags;
 }
 
+PlanSetup JawSetup() {
+  PlanSetup setup;
+  setup.contact = ContactType::kSoft;
+  setup.options.fingers = 2;
+  setup.options.polish = true;
+  // The jaw's polish takes linear steps only: its two contacts' trials are cheap to evaluate
+  // and dear to admit (the fingers' room), and the step with curvature, which saves
+  // evaluations where they are dear, costs it more trials.
+  setup.options.polish_options.newton_below = 0.0;
+  return setup;
+}
+
 void ValidatePlanSetup(const PlanSetup& setup, const FlagTable& flags) {
   // The finger order is said in the command line's 1-based numbers (the library, which checks it
   // too, counts from 0).

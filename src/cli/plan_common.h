@@ -73,6 +73,11 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command);
 // The end of every planning command's --help.
 extern const char* const kPlanHelpFooter;
 
+// plan-jaw's setup before its flags: two soft contacts, and the joint polish of each restart's
+// pair on, with linear steps only. `trigrasp plan-jaw` and `trigrasp label --planner plan-jaw`
+// start from it, so that a label is the command's episode.
+PlanSetup JawSetup();
+
 // Checks *setup as the library will (PlannerOptions::IsValid, GraspModel::IsValid with the
 // torque scale when it is a number, and for sample the evaluations), so that bad options are
 // reported before a mesh is read; a library message gets its flag from `flags`.

@@ -45,14 +45,7 @@ the exit code 0.
 )";
 
 int RunPlanJaw(const std::vector<std::string>& argv) {
-  PlanSetup setup;
-  setup.contact = ContactType::kSoft;
-  setup.options.fingers = 2;
-  setup.options.polish = true;
-  // The jaw's polish takes linear steps only: its two contacts' trials are cheap to evaluate
-  // and dear to admit (the fingers' room), and the step with curvature, which saves
-  // evaluations where they are dear, costs it more trials (8-11% more time, measured).
-  setup.options.polish_options.newton_below = 0.0;
+  PlanSetup setup = JawSetup();
   const FlagTable flags(PlanFlags(&setup, PlanCommand::kJaw));
   const Args args = flags.Parse(argv);
   if (args.help()) {

@@ -249,6 +249,17 @@ def test_jaw_labels(dataset, tmp_path):
         assert f["grasps/pose"].shape == (2, 4, 4)
         assert np.allclose(f["grasps/width"][()], 0.05, atol=1e-6)
         assert f["grasps/contacts_face"].shape == (2, 2)
+        q = f["grasps/q"][()]
+        faces = f["grasps/contacts_face"][()]
+        width = f["grasps/width"][()]
+    # Each label is the episode of `trigrasp plan-jaw` with its seed, bit for bit.
+    for i, seed in enumerate((1, 2)):
+        record = json.loads(subprocess.run(
+            [CLI, "plan-jaw", mesh_path("cube"), "--max-width", "0.08", "--K", "20",
+             "--restarts", "2", "--seed", str(seed)], capture_output=True, text=True).stdout)
+        assert q[i] == record["q"]
+        assert faces[i].tolist() == [c["face"] for c in record["contacts"]]
+        assert width[i] == record["width"]
 
 
 @pytest.mark.parametrize("args, message", [
