@@ -44,8 +44,7 @@ int RunPlanOrSample(const std::vector<std::string>& argv, bool sample) {
   const FlagTable flags(PlanFlags(&setup, sample ? PlanCommand::kSample : PlanCommand::kPlan));
   const Args args = flags.Parse(argv);
   if (args.help()) {
-    std::cout << (sample ? kSampleHelp : kPlanHelp) << "options:\n"
-              << flags.Help() << kPlanHelpFooter;
+    std::cout << (sample ? kSampleHelp : kPlanHelp) << flags.Help() << kPlanHelpFooter;
     return 0;
   }
   if (args.positionals().size() != 1) {
@@ -79,9 +78,9 @@ int RunSample(const std::vector<std::string>& argv) { return RunPlanOrSample(arg
 
 }  // namespace
 
-TRIGRASP_COMMAND(plan, "plan", "plan a force-closure grasp with the triangle-walking planner",
-                 RunPlan);
-TRIGRASP_COMMAND(sample, "sample", "the random-sampling baseline (best of N random grasps)",
-                 RunSample);
+TRIGRASP_COMMAND(plan, "plan", kPlanning,
+                 "plan a force-closure grasp with the triangle-walking planner", RunPlan);
+TRIGRASP_COMMAND(sample, "sample", kBaselines,
+                 "the random-sampling baseline (best of N random grasps)", RunSample);
 
 }  // namespace trigrasp::cli

@@ -45,18 +45,11 @@ the exit code 0.
 )";
 
 int RunPlanJaw(const std::vector<std::string>& argv) {
-  PlanSetup setup;
-  setup.contact = ContactType::kSoft;
-  setup.options.fingers = 2;
-  setup.options.polish = true;
-  // The jaw's polish takes linear steps only: its two contacts' trials are cheap to evaluate
-  // and dear to admit (the fingers' room), and the step with curvature, which saves
-  // evaluations where they are dear, costs it more trials (8-11% more time, measured).
-  setup.options.polish_options.newton_below = 0.0;
+  PlanSetup setup = JawSetup();
   const FlagTable flags(PlanFlags(&setup, PlanCommand::kJaw));
   const Args args = flags.Parse(argv);
   if (args.help()) {
-    std::cout << kHelp << "options:\n" << flags.Help() << kPlanHelpFooter;
+    std::cout << kHelp << flags.Help() << kPlanHelpFooter;
     return 0;
   }
   if (args.positionals().size() != 1) {
@@ -83,7 +76,7 @@ int RunPlanJaw(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-TRIGRASP_COMMAND(plan_jaw, "plan-jaw", "plan a parallel-jaw grasp (two soft contacts, box fingers)",
-                 RunPlanJaw);
+TRIGRASP_COMMAND(plan_jaw, "plan-jaw", kPlanning,
+                 "plan a parallel-jaw grasp (two soft contacts, box fingers)", RunPlanJaw);
 
 }  // namespace trigrasp::cli
