@@ -75,7 +75,7 @@ if(TRIGRASP_BUILD_SMOOTH)
   add_subdirectory(baselines/smooth_ipopt)
 endif()
 if(TRIGRASP_BUILD_CLOUD)
-  add_subdirectory(baselines/pointcloud_pcl)
+  add_subdirectory(src/cloud)
 endif()
 add_subdirectory(src/cli)  # installs the command executables beside each other
 add_subdirectory(src/viewer)  # the browser view's asset (three.js, npm), when Node.js is found

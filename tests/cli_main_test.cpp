@@ -86,14 +86,14 @@ TEST(CliMain, HelpListsEveryCommandWithItsSummary) {
               HasSubstr("\nPlanning:\n"
                         "  plan          plan a force-closure grasp with the triangle-walking "
                         "planner\n"
-                        "  plan-jaw      plan a parallel-jaw grasp (two soft contacts, box "
-                        "fingers)\n"
-                        "\n"
-                        "Baselines:\n"
                         "  plan-cloud    plan a grasp on a point cloud (PCL normals), judged on "
                         "the true mesh" +
                         cloud_state +
                         "\n"
+                        "  plan-jaw      plan a parallel-jaw grasp (two soft contacts, box "
+                        "fingers)\n"
+                        "\n"
+                        "Baselines:\n"
                         "  sample        the random-sampling baseline (best of N random grasps)\n"
                         "  smooth        the smooth-surface baseline: contacts held on patches "
                         "(Ipopt)" +

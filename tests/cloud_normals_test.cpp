@@ -10,8 +10,8 @@
 #include <string>
 
 #include "cloud_test_shapes.h"
-#include "pointcloud_pcl/cloud_normals.h"
-#include "pointcloud_pcl/point_cloud.h"
+#include "cloud/cloud_normals.h"
+#include "cloud/point_cloud.h"
 #include "trigrasp/error.h"
 #include "trigrasp/mesh/load_mesh.h"
 

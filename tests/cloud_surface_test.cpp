@@ -7,10 +7,10 @@
 #include <set>
 
 #include "cloud_test_shapes.h"
-#include "pointcloud_pcl/cloud_normals.h"
-#include "pointcloud_pcl/cloud_surface.h"
-#include "pointcloud_pcl/point_cloud.h"
-#include "pointcloud_pcl/true_contacts.h"
+#include "cloud/cloud_normals.h"
+#include "cloud/cloud_surface.h"
+#include "cloud/point_cloud.h"
+#include "cloud/true_contacts.h"
 #include "trigrasp/error.h"
 #include "trigrasp/grasp/friction_cone.h"
 #include "trigrasp/mesh/closest_point.h"

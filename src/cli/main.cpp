@@ -45,7 +45,7 @@ const ExternalCommand kExternal[] = {
     {"smooth", CommandGroup::kBaselines,
      "the smooth-surface baseline: contacts held on patches (Ipopt)", "trigrasp-smooth",
      TRIGRASP_BUILT_SMOOTH != 0, "TRIGRASP_BUILD_SMOOTH", "Ipopt and Ceres"},
-    {"plan-cloud", CommandGroup::kBaselines,
+    {"plan-cloud", CommandGroup::kPlanning,
      "plan a grasp on a point cloud (PCL normals), judged on the true mesh", "trigrasp-plan-cloud",
      TRIGRASP_BUILT_CLOUD != 0, "TRIGRASP_BUILD_CLOUD", "PCL"},
     {"label", CommandGroup::kDataSets,

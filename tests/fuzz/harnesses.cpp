@@ -21,7 +21,7 @@
 #include "trigrasp/mesh/read_soup.h"
 #include "trigrasp/mesh/triangle_mesh.h"
 #if TRIGRASP_FUZZ_CLOUD
-#include "pointcloud_pcl/point_cloud.h"
+#include "cloud/point_cloud.h"
 #endif
 
 namespace trigrasp::fuzz {

@@ -4,7 +4,7 @@
 file(GLOB TRIGRASP_CLOUD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(trigrasp_cloud STATIC ${TRIGRASP_CLOUD_SOURCES})
 trigrasp_target_defaults(trigrasp_cloud)
-target_include_directories(trigrasp_cloud PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/baselines>)
+target_include_directories(trigrasp_cloud PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 target_include_directories(trigrasp_cloud SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(trigrasp_cloud PRIVATE ${PCL_DEFINITIONS})
 # PCL's io and features targets carry VTK in their link interface, and VTK::mpi fails to generate

@@ -1,4 +1,4 @@
-#include "pointcloud_pcl/cloud_normals.h"
+#include "cloud/cloud_normals.h"
 
 #include <pcl/features/normal_3d.h>
 #include <pcl/kdtree/kdtree_flann.h>

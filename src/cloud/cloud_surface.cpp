@@ -1,4 +1,4 @@
-#include "pointcloud_pcl/cloud_surface.h"
+#include "cloud/cloud_surface.h"
 
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-#include "pointcloud_pcl/point_cloud.h"
+#include "cloud/point_cloud.h"
 #include "trigrasp/error.h"
 #include "trigrasp/format_number.h"
 #include "trigrasp/grasp/friction_cone.h"

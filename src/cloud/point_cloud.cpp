@@ -1,4 +1,4 @@
-#include "pointcloud_pcl/point_cloud.h"
+#include "cloud/point_cloud.h"
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>

@@ -1,4 +1,4 @@
-#include "pointcloud_pcl/true_contacts.h"
+#include "cloud/true_contacts.h"
 
 #include "trigrasp/mesh/closest_point.h"
 
