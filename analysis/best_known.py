@@ -3,8 +3,9 @@
     python3 analysis/best_known.py --root ROOT --trigrasp build/bin/trigrasp [--episodes N ...]
 
 Per object, in Table V's setting (the calibrated mu, m and torque scale; K 100, R 10, 4 fingers):
-the walker with the joint polish and its hops (`trigrasp plan --polish-hops 3`) over --episodes
-episodes (seeds S..S+N-1, default 100: 1000 polished restarts from independent starts), and the
+the walker with the thorough polish (`trigrasp plan --polish-effort thorough`: every restart's walk
+polished, each ascent followed by up to 3 hops) over --episodes episodes (seeds S..S+N-1, default
+100: 1000 polished restarts from independent starts), and the
 smooth baseline's episodes of Table V (its cache; the grasp on the analytic patches, which on the
 curved objects is not a grasp of the mesh, and that grasp moved onto the mesh). The best Q any of
 them found, with its contacts and where it came from, and the best Q of a grasp of the mesh
@@ -26,11 +27,11 @@ def write(args):
     result = {"episodes": args.episodes, "first_seed": args.seed, "objects": {}}
     rows = []
     for obj in common.OBJECTS:
-        settings = pl.main_settings(args, obj, polish=True, polish_hops=table5.HOPS)
+        settings = table5.thorough_settings(args, obj)
         polished = pl.episodes(args, "plan", settings, args.episodes,
-                               label="best_known walker + polish + hops %s" % obj)
+                               label="best_known walker + thorough polish %s" % obj)
         best = max(polished, key=lambda r: r["q"])
-        entry = {"q": best["q"], "source": "walker + polish + hops", "seed": best["seed"],
+        entry = {"q": best["q"], "source": "walker + thorough polish", "seed": best["seed"],
                  "polish_best_q": best["q"],
                  "contacts": best["contacts"], "polished_restarts": sum(
                      len(r["restarts"]) for r in polished),
@@ -50,20 +51,20 @@ def write(args):
                      entry["seed"], common.fmt(entry["mesh_q"]),
                      common.fmt(entry["polish_best_q"]), common.fmt(entry["polished_mean_q"]),
                      common.fmt(entry["smooth_best_q"]), common.fmt(entry["smooth_best_q_mesh"])])
-    result["settings"] = pl.settings_summary(
-        args, pl.main_settings(args, "joystick", polish=True, polish_hops=table5.HOPS))
+    result["settings"] = pl.settings_summary(args, table5.thorough_settings(args, "joystick"))
+    result["code"] = pl.trigrasp_version(args)  # provenance: the .md leaves it out
     common.write_json(os.path.join(args.out_dir, "best_known.json"), result)
     md = ["# The best known grasp per object\n",
-          "The best Q found by %d episodes of the walker with `--polish-hops %d` (seeds %d..%d, "
-          "%d polished restarts per object) and by Table V's smooth baseline episodes, in Table "
-          "V's setting; on the mesh, the best of the polished grasps and the smooth grasps moved "
-          "onto the mesh. An upper reference for the gaps in Table V, not a proof of the "
-          "optimum.\n"
-          % (args.episodes, table5.HOPS, args.seed, args.seed + args.episodes - 1,
-             10 * args.episodes),
+          "The best Q found by %d episodes of the walker with `--polish-effort thorough` (seeds "
+          "%d..%d, %d polished restarts per object) and by Table V's smooth baseline episodes, "
+          "in Table V's setting; on the mesh, the best of the polished grasps and the smooth "
+          "grasps moved onto the mesh. An upper reference for the gaps in Table V, not a proof "
+          "of the optimum.\n"
+          % (args.episodes, args.seed, args.seed + args.episodes - 1,
+             pl.PAPER_R * args.episodes),
           common.markdown_table(["Object", "Best known Q", "Found by", "Seed",
-                                 "Best known Q on the mesh", "Walker + polish + hops best Q",
-                                 "Walker + polish + hops mean Q", "Smooth best Q",
+                                 "Best known Q on the mesh", "Thorough polish best Q",
+                                 "Thorough polish mean Q", "Smooth best Q",
                                  "Smooth best on mesh"], rows),
           "\nSettings: %s.\n" % result["settings"]]
     common.write_text(os.path.join(args.out_dir, "best_known.md"), "\n".join(md))

@@ -46,8 +46,9 @@ POLISHED_EPISODES = 20
 
 
 def polished_records(args, obj):
-    """The planner with --polish (its first POLISHED_EPISODES seeds): the polish's evaluations
-    follow each restart's in the curve."""
+    """The planner with --polish (its first POLISHED_EPISODES seeds). The curve runs restart by
+    restart, each restart's walk followed by its polish's evaluations (the screen, and for the best
+    3 the polish on), though the polish runs once every walk has ended."""
     settings = pl.main_settings(args, obj, curve=True, polish=True)
     return pl.episodes(args, "plan", settings, min(args.episodes, POLISHED_EPISODES),
                        label="fig7 planner + polish %s" % obj)

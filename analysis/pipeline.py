@@ -15,10 +15,14 @@ A key is the SHA-256 (first 16 hex digits) of a JSON object holding every settin
 what an episode computes or records: the command (plan | sample), the object, the SHA-256 of the
 mesh file and of its patch file, n, K, R, mu, m, metric, evaluator, convergence, torque scale,
 pruning, the record flags (--trace, --curve), the sampler's evaluation count, the first seed, the
-quick flag and the code version. The episode count is not part of the key: a file holds every seed
-ever run for that key, a larger run extends it (the binary resumes, skipping seeds it already
-holds), and a reader takes the seeds it asked for. So the calibration's 20 episodes of the chosen
-setting are the first 20 of the 100 that Tables II-IV use, and `table3` after `table2` runs nothing.
+quick flag and the code version; and, only when they leave `trigrasp plan`'s defaults (so that
+turning one on leaves the default setting's keys alone), a reading's options (torque origin,
+finger order, step scope, restart start), the polish (`--polish`) and its effort (`--polish-effort
+thorough`; the default, fast, is not in the key). The episode count is not part of the key: a
+file holds every seed ever run for that key, a larger run extends it (the binary resumes, skipping
+seeds it already holds), and a reader takes the seeds it asked for. So the calibration's 20
+episodes of the chosen setting are the first 20 of the 100 that Tables II-IV use, and `table3`
+after `table2` runs nothing.
 Quick runs (--quick) carry "quick": true in the key and never share files with full runs.
 
 The code version is the SHA-256 of the `trigrasp` binary that produced the episodes. It changes
@@ -26,8 +30,12 @@ whenever the planner, the evaluators or the CLI are rebuilt with different code,
 file outside the binary changes (analysis scripts, docs, tests, datasets: the mesh is keyed by its
 own hash). It is conservative: a change to another subcommand linked into the same binary (the
 smooth or point-cloud baselines) also invalidates the cache; it never serves stale episodes.
-Threads are not part of the key: results do not depend on them (design.md, determinism); the
-per-episode times do, slightly, through contention, and are reported as measured.
+Threads are not part of the key: every random choice of an episode comes from its seed, so its
+result does not depend on them (docs/design.md, "Determinism"); the per-episode times do,
+slightly, through contention, and are reported as measured.
+
+The tables' settings lines (settings_summary) name the setting, not the code version: the .md
+files state results, and the version is in each entry's settings file.
 
 Beside each <key>.jsonl a <key>.settings.json records the settings the key hashes.
 """
@@ -50,6 +58,8 @@ PAPER_K = 100
 PAPER_R = 10
 PAPER_FINGERS = 4
 QUICK_EPISODES = 3
+# `trigrasp plan --polish-effort`'s values, its default first.
+POLISH_EFFORTS = ("fast", "thorough")
 
 
 # ----------------------------------------------------------------------------------------------
@@ -217,10 +227,12 @@ def mesh_settings(args, mesh):
 def planner_settings(args, obj, mu, cone_edges, torque_scale, K=PAPER_K, restarts=PAPER_R,
                      fingers=PAPER_FINGERS, metric="l1", evaluator="fast", convergence="rounds",
                      prune=True, trace=False, curve=False, mesh=None, reading=None, polish=False,
-                     polish_hops=0, polish_best=0, polish_screen=0):
+                     polish_effort=POLISH_EFFORTS[0]):
     """reading: further `trigrasp plan` options of a reading of the paper (READING_OPTIONS),
     e.g. {"torque_origin": "mesh-origin", "finger_order": "4,1,2,3"}; part of the key only when
-    given, so the keys of the default setting stay what they were."""
+    given, so the keys of the default setting stay what they were. polish: `--polish`, with
+    polish_effort "fast" (its default) or "thorough" (`--polish-effort thorough`); the effort is
+    part of the key only when it is not the default."""
     mesh = mesh or mesh_path(args, obj)
     settings = {
         "command": "plan", "object": obj, **mesh_settings(args, mesh),
@@ -234,14 +246,15 @@ def planner_settings(args, obj, mu, cone_edges, torque_scale, K=PAPER_K, restart
         if unknown:
             common.fail("unknown reading options %s" % ", ".join(sorted(unknown)))
         settings["reading"] = dict(reading)
+    if polish_effort not in POLISH_EFFORTS:
+        common.fail("polish effort %r: expected one of %s" % (polish_effort,
+                                                           ", ".join(POLISH_EFFORTS)))
+    if polish_effort != POLISH_EFFORTS[0] and not polish:
+        common.fail("polish effort %s without the polish" % polish_effort)
     if polish:  # part of the key only when on
         settings["polish"] = True
-        if polish_hops:
-            settings["polish_hops"] = int(polish_hops)
-        if polish_best:
-            settings["polish_best"] = int(polish_best)
-        if polish_screen:
-            settings["polish_screen"] = int(polish_screen)
+        if polish_effort != POLISH_EFFORTS[0]:
+            settings["polish_effort"] = polish_effort
     return settings
 
 
@@ -304,12 +317,8 @@ def command_line(args, settings, episodes, out):
     cmd += reading_flags(settings)
     if settings.get("polish"):
         cmd.append("--polish")
-        if settings.get("polish_hops"):
-            cmd += ["--polish-hops", str(settings["polish_hops"])]
-        if settings.get("polish_best"):
-            cmd += ["--polish-best", str(settings["polish_best"])]
-        if settings.get("polish_screen"):
-            cmd += ["--polish-screen", str(settings["polish_screen"])]
+        if settings.get("polish_effort", POLISH_EFFORTS[0]) != POLISH_EFFORTS[0]:
+            cmd += ["--polish-effort", settings["polish_effort"]]
     cmd += grasp_flags(settings)
     cmd += ["--seed", str(settings["first_seed"]), "--threads", str(args.threads),
             "--episodes", str(episodes), "--out", out]
@@ -476,12 +485,14 @@ def best_episodes(args, obj, **overrides):
 def settings_summary(args, settings):
     reading = "".join(", %s %s" % (key.replace("_", " "), value)
                       for key, value in sorted(settings.get("reading", {}).items()))
+    polish = (", polish %s" % settings.get("polish_effort", POLISH_EFFORTS[0])
+              if settings.get("polish") else "")
     return ("n %d, K %d, R %d, mu %g, m %d, torque scale %s, metric %s, evaluator %s, "
-            "convergence %s%s, seeds %d..%d, code %s"
+            "convergence %s%s%s, seeds %d..%d"
             % (settings["fingers"], settings["K"], settings["restarts"], settings["mu"],
                settings["cone_edges"], settings["torque_scale"], settings["metric"],
-               settings["evaluator"], settings["convergence"], reading, settings["first_seed"],
-               settings["first_seed"] + args.episodes - 1, settings["code"]))
+               settings["evaluator"], settings["convergence"], reading, polish,
+               settings["first_seed"], settings["first_seed"] + args.episodes - 1))
 
 
 # ----------------------------------------------------------------------------------------------

@@ -1,22 +1,20 @@
-"""The joint polish's cost beside the walk, side by side in one run (a benchmark, not a target).
+"""The polish's cost beside the walk, side by side in one run (a benchmark, not a target).
 
     python3 analysis/polish_cost.py [build/bin/trigrasp] [--before OTHER_TRIGRASP] [--seeds N]
-                                    [--runs R] [--best B] [--screen S] [--variant LABEL=FLAGS]
+                                    [--runs R] [--variant LABEL=FLAGS]
                                     [--before-variant LABEL=FLAGS]
 
 Per paper mesh, N seeds (default 20) on one thread, in Table V's setting (mu 1, m 8, torques /
-largest radius): `trigrasp plan`, `trigrasp plan --polish`, `trigrasp plan --polish-hops 3`,
-`trigrasp plan --polish-best B` (only the B restarts whose walks ended highest polished; default
-5, 0 leaves it out), `trigrasp plan --polish-best B --polish-screen S` (every restart's polish
-screened for S steps and the B highest after that gone on; default 6, 0 leaves it out), each
---variant (a label and the flags of `trigrasp plan`, e.g. "screened + hops=--polish-best 3
---polish-screen 6 --polish-hops 1") and, with --before, another build's `--polish` (e.g. an
-earlier commit's) and each --before-variant (LABEL=FLAGS, run with that build), run
-one after the other per object, R times over (default 3; this machine's timings of one binary vary by up to 30%
-between runs); the median over the runs of each run's median episode time, the mean Q and mean
-evaluations of each (the same in every run: the walker's per episode, the polish's own for the
-others, its ten ascents and their hops), and each variant's time over the walker's. Run from the
-repository root.
+largest radius): `trigrasp plan` (the walk), `trigrasp plan --polish` (the fast polish: every
+restart's walk polished for at most 7 steps, the best 3 polished on with one hop),
+`trigrasp plan --polish-effort thorough` (every restart polished, up to 3 hops), each --variant
+(a label and further flags of `trigrasp plan`, e.g. "span=--polish --max-span 0.1") and, with
+--before, another build's `--polish` and each --before-variant (LABEL=FLAGS, run with that build),
+run one after the other per object, R times over (default 3; this machine's timings of one binary
+vary by up to 30% between runs); the median over the runs of each run's median episode time, the
+mean Q and mean evaluations of each (the same in every run: the walker's per episode, the
+polish's own for the others), and each variant's time over the walker's. Run from the repository
+root.
 """
 import argparse, json, statistics as st, subprocess
 
@@ -25,20 +23,13 @@ parser.add_argument("trigrasp", nargs="?", default="build/bin/trigrasp")
 parser.add_argument("--before", help="another trigrasp whose --polish is measured beside")
 parser.add_argument("--seeds", type=int, default=20)
 parser.add_argument("--runs", type=int, default=3)
-parser.add_argument("--best", type=int, default=5)
-parser.add_argument("--screen", type=int, default=6)
 parser.add_argument("--variant", action="append", default=[], metavar="LABEL=FLAGS")
 parser.add_argument("--before-variant", action="append", default=[], metavar="LABEL=FLAGS",
                     help="as --variant, run with the --before build")
 args = parser.parse_args()
 
 variants = [("walker", args.trigrasp, []), ("polish", args.trigrasp, ["--polish"]),
-            ("polish + hops", args.trigrasp, ["--polish-hops", "3"])]
-if args.best:
-    variants.append(("polish best %d" % args.best, args.trigrasp, ["--polish-best", str(args.best)]))
-if args.best and args.screen:
-    variants.append(("best %d screened %d" % (args.best, args.screen), args.trigrasp,
-                     ["--polish-best", str(args.best), "--polish-screen", str(args.screen)]))
+            ("thorough", args.trigrasp, ["--polish-effort", "thorough"])]
 for v in args.variant:
     label, _, flags = v.partition("=")
     if not flags.strip():
