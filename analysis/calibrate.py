@@ -2,8 +2,9 @@
 
 Grid (documented, small): mu in {0.3, 0.5, 0.7, 1.0} x m in {4, 6, 8, 12} cone edges x torque
 scale in {max_radius, mean_radius, unit}:
-- max_radius (design.md's default): torque / rho, rho = the largest distance from the centre of
-  mass to a vertex, so Q does not change when the object is scaled;
+- max_radius (trigrasp's default; docs/design.md, "Torque conventions"): torque / rho, rho =
+  the largest distance from the centre of mass to a vertex, so Q does not change when the object
+  is scaled;
 - mean_radius: rho = the mean distance from the centre of mass to the vertices (another common
   scale-free normalisation);
 - unit: rho = 1, raw torques in the mesh's units, what a reader of the paper (which names no
@@ -147,7 +148,8 @@ def write(args):
              ", ".join(str(v) for v in summary["grid"]["cone_edges"]),
              ", ".join(summary["grid"]["torque_scale"]), count, args.seed, args.seed + count - 1),
           "Torque scales: `max_radius` divides torques by the largest distance from the centre of "
-          "mass to a vertex (design.md's default; Q is scale-free); `mean_radius` by the mean "
+          "mass to a vertex (trigrasp's default, docs/design.md \"Torque conventions\"; Q is "
+          "scale-free); `mean_radius` by the mean "
           "distance; `unit` leaves raw torques in mesh units, which is what a reader might assume "
           "from a plain Ferrari-Canny implementation when the paper names no scaling (Q then "
           "depends on the object's size).\n",
