@@ -68,7 +68,7 @@ def reading(name, label, metric="l1", cone_edges=8, torque_scale="max_radius", o
 
 
 READINGS = [
-    reading("default", "today's default: L1, torques about the centre of mass / largest radius, "
+    reading("default", "trigrasp's default: L1, torques about the centre of mass / largest radius, "
             "m 8, random finger order"),
     reading("default-4first", "the default with finger 4 first in every round", options=FIXED),
     reading("default-printed", "the default with Algorithm 1 as printed (finger 4 first, S and Best "

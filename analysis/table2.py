@@ -73,7 +73,7 @@ def write_best(args, default):
     md = ["# Table II under the best-supported reading, beside the default\n",
           "Mean and sample standard deviation of Q over %d episodes per object under the "
           "reading that the fidelity study supports (`trigrasp plan MESH %s`, meshes %s; "
-          "from %s, see fidelity.md), beside today's default setting (table2.md). z = (ours - "
+          "from %s, see fidelity.md), beside the default setting (table2.md). z = (ours - "
           "paper mean) / paper std. The cube and the sphere identified the reading; the other "
           "three are predictions.\n"
           % (args.episodes, " ".join(best["cli_options"]),
