@@ -218,7 +218,8 @@ def rows(args):
             "smooth_converged": statuses.get("converged", 0) / restarts,
             "smooth_stalled": statuses.get("stalled", 0) / restarts,
             "smooth_iteration_limit": statuses.get("iteration_limit", 0) / restarts,
-            "smooth_failed": (statuses.get("infeasible", 0) + statuses.get("failure", 0)) / restarts,
+            "smooth_failed": (statuses.get("infeasible", 0)
+                              + statuses.get("failure", 0)) / restarts,
             "sampler_evaluations": evaluations,
             "max_projection_distance": max(r.get("max_projection_distance", 0.0) for r in smooth),
         })
@@ -325,10 +326,11 @@ def gap_table(table):
 
 
 def q_cell(r, method, seconds=True):
-    key = method if method != "smooth_mesh" else "smooth"
-    q = ("%s ± %s" % (common.fmt(r[key + "_mean_q" + ("_mesh" if method == "smooth_mesh" else "")]),
-                      common.fmt(r[key + "_std_q" + ("_mesh" if method == "smooth_mesh" else "")]))
-         if r["episodes"] > 1 else common.fmt(r[key + "_mean_q"]))
+    """"mean ± std, t s" of a method's Q (smooth_mesh: the smooth grasps moved onto the mesh)."""
+    key, suffix = ("smooth", "_mesh") if method == "smooth_mesh" else (method, "")
+    q = common.fmt(r[key + "_mean_q" + suffix])
+    if r["episodes"] > 1:
+        q += " ± " + common.fmt(r[key + "_std_q" + suffix])
     return q + (", %.3f s" % r[key + "_mean_s"] if seconds else "")
 
 
