@@ -30,8 +30,7 @@ the sampler's whole episode; the smooth baseline's projection and Ipopt solves (
 from the walker's K phase, not counted).
 
 M is --smooth-episodes, by default min(--episodes, SMOOTH_EPISODES): Ipopt run to its stall costs
-about 10 s per episode, far more than a walker episode, and the full table must run in minutes
-on two cores. The caption says M.
+hundreds of walker episodes per episode, and the full table must run in minutes on two cores. The caption says M.
 Raw smooth episodes are cached in RESULTS/smooth/<object>-<settings-hash>.jsonl (`trigrasp smooth
 --episodes N --out FILE` resumes them). With best_known.json (OUT's, else the committed one), every
 method's mean gap to the best known Q. Writes OUT/table5.md and OUT/table5.csv (every column of
@@ -373,8 +372,9 @@ def write(args):
           "deviations of times and differences, evaluation counts and the thorough polish "
           "(`--polish-effort thorough`): table5.csv.\n"
           % (count, args.seed, args.seed + count - 1,
-             "" if count >= 100 else "; fewer than Tables II-IV's 100, the smooth baseline's "
-             "Ipopt runs being about 10 s per episode",
+             "" if count >= 100 else "; fewer than Tables II-IV's 100: a smooth episode takes "
+             "%.0f-%.0f s here" % (min(r["smooth_mean_s"] for r in table),
+                                  max(r["smooth_mean_s"] for r in table)),
              "Danskin's (analytic)" if args.smooth_gradient == "analytic"
              else "central finite-difference", max_iter, pl.PAPER_R, TIE),
           common.markdown_table(

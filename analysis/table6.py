@@ -114,8 +114,7 @@ def write(args):
           "episodes). Torques about the mesh's centre of mass in both.\n"
           % (points, NORMAL_K, count,
              "" if count == args.episodes else
-             " (fewer than Table II's %d, to keep the target near two minutes on two cores; "
-             "--episodes sets both)" % args.episodes),
+             " (fewer than Table II's %d; --episodes sets both)" % args.episodes),
           common.markdown_table(
               ["Object", "Noise", "q_belief avg.", "q_belief std.", "q_true avg.", "q_true std.",
                "FC (true)", "Normal err. (deg)", "Flipped", "Walker avg. Q", "Walker std. Q"],
