@@ -511,14 +511,16 @@ def fig7_item(args, paper, csvs):
             cells = [L[obj], "about %d evaluations; red above blue"
                      % paper["fig7"]["planner_mean_evaluations"]]
             for r in (f7[obj], f7b.get(obj)):
-                cells.append("%.0f evaluations, %.4f vs %.4f (%+.4f)"
+                cells.append("%.0f evaluations; planner %.4f, sampler %.4f / %.4f"
                              % (num(r, "planner_mean_evaluations"), num(r, "planner_mean_q"),
-                                num(r, "sampler_mean_q_at_planner_mean_evaluations"),
-                                num(r, "gap_at_planner_mean_evaluations")) if r else "-")
+                                num(r, "sampler_mean_q_matched_per_episode"),
+                                num(r, "sampler_mean_q_at_planner_mean_evaluations"))
+                             if r else "-")
             rows.append(cells)
         md.append("Mean best-so-far Q against evaluations over %d episodes. Cells: the planner's "
-                  "mean evaluations, its mean Q vs the sampler's at that count (difference). The "
-                  "paper's curves are not tabulated: only their shape compares.\n"
+                  "mean evaluation count; its mean Q, and the sampler's matched per episode / at "
+                  "the planner's mean count (claim 4). The paper's curves are not tabulated: only "
+                  "their shape compares.\n"
                   % int(num(next(iter(f7.values())), "episodes")))
         md.append(common.markdown_table(["Object", "Paper", "Default", "Best reading"], rows))
         md.append("")
@@ -576,10 +578,12 @@ def discussion(args, csvs, fidelity):
                   "mean over ours). Causes: the exact fast evaluator with pruning instead of a "
                   "qhull hull per grasp%s, another machine, and an implementation the paper "
                   "calls \"in no-way optimized\"; the ratio does not measure the algorithm. Times "
-                  "are heavy-tailed in both (our median %s s, mean %s s): a restart draws until "
-                  "a random grasp beats Thr, %s of our evaluations are such draws."
+                  "are heavy-tailed in both (the paper's standard deviation up to %.1f times its "
+                  "mean; our median %s s, mean %s s): a restart draws until a random grasp beats "
+                  "Thr, and %s of our evaluations are such draws."
                   % (" / ".join("%s %.0f" % (L[r["object"]], num(r, "speedup")) for r in t3),
-                     qhull, span([num(r, "median_s") for r in t3], "%.3f"),
+                     qhull, max(num(r, "paper_std_s") / num(r, "paper_mean_s") for r in t3),
+                     span([num(r, "median_s") for r in t3], "%.3f"),
                      span([num(r, "mean_s") for r in t3], "%.3f"),
                      span([100 * num(r, "draw_share") for r in t3], "%.0f%%")))
     if t3b and fidelity:
