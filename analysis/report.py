@@ -751,7 +751,7 @@ def calibration_section(args):
 
 AMBIGUITIES = """## Paper ambiguities, and the reading taken
 
-The choices below are defined in docs/design.md ("The paper's ambiguities"); each one that can
+The choices below are defined in docs/design.md ("Algorithm 1 and the paper's ambiguities"); each one that can
 change results is a `trigrasp plan` option, and the fidelity study tries the alternatives.
 
 - **K**: 90 in Sec. IV, 100 in Sec. V and Fig. 7. We use K = 100 (the experiments' value).
