@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "smooth_ipopt/patch.h"
@@ -162,6 +163,81 @@ TEST(ProjectToPatch, OffSurfacePointsGoToTheNearestPoint) {
   const Projection pb = ProjectToPatch(bezier, off);
   EXPECT_LT((pb.uv - uv).norm(), 1e-7);
   EXPECT_NEAR(pb.distance, 0.05, 1e-9);
+}
+
+// The nearest point of the parameter box on a fine grid: an upper bound on the least distance
+// that depends on no closed form and no local search.
+double GridDistance(const Patch& patch, const Eigen::Vector3d& q) {
+  constexpr int kSteps = 200;
+  Eigen::Vector2d lo = patch.lower, hi = patch.upper;
+  for (int k = 0; k < 2; ++k) {
+    if (!std::isfinite(lo[k])) {
+      lo[k] = -kPi;
+      hi[k] = kPi;
+    }
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= kSteps; ++i) {
+    for (int j = 0; j <= kSteps; ++j) {
+      const Eigen::Vector2d uv(lo[0] + (hi[0] - lo[0]) * i / kSteps,
+                               lo[1] + (hi[1] - lo[1]) * j / kSteps);
+      best = std::min(best, (patch.Point(patch.Clamp(uv)) - q).norm());
+    }
+  }
+  return best;
+}
+
+// Plane, cylinder and sphere patches are projected in closed form: the same nearest point as
+// Ceres' iterative projection, and no farther than any point of a fine grid of the domain (so
+// the global nearest point, also where the domain cuts the patch: angle and polar ranges, a
+// non-convex polygon, a hole).
+TEST(ProjectToPatch, ClosedFormsAgreeWithCeresOnEveryAnalyticKind) {
+  const PatchSet set = ParsePatches(
+      R"({"patches":[
+        {"id":0,"kind":"plane","point":[0,0,2],"normal":[0,0,1],
+         "polygon":[[0,0,2],[2,0,2],[2,1,2],[1,1,2],[1,2,2],[0,2,2]]},
+        {"id":1,"kind":"plane","point":[0,0,1],"normal":[0,0.6,0.8],
+         "polygon":[[-1,-0.8,1.6],[1,-0.8,1.6],[1,0.8,0.4],[-1,0.8,0.4]],
+         "holes":[{"kind":"circle","center":[0.2,0,1],"radius":0.5}]},
+        {"id":2,"kind":"cylinder","axis_point":[0.1,0.2,0.3],"axis_direction":[0,1,1],
+         "radius":0.4,"height_range":[-0.5,0.7]},
+        {"id":3,"kind":"cylinder","axis_point":[0,0,0],"axis_direction":[0,0,1],"radius":1,
+         "height_range":[0,1],"angle_range":[0.5,2.5]},
+        {"id":4,"kind":"sphere","center":[1,-1,0.5],"radius":0.8},
+        {"id":5,"kind":"sphere","center":[0,0,0.14],"radius":0.03,"polar_range":[0,2.29]},
+        {"id":6,"kind":"sphere","center":[0,0,0],"radius":1,"polar_range":[0.4,1.9],
+         "azimuth_range":[-1,1.2]}]})",
+      "analytic.json");
+  Rng rng = StreamRng(23, 0);
+  for (const Patch& patch : set.patches) {
+    SCOPED_TRACE(std::string(PatchKindName(patch.kind)) + " " + std::to_string(patch.id));
+    // A sphere cut in both angles: from the clamped guess Ceres' trust region can stop on the
+    // domain's border short of the nearest point, so there the closed form is only required to
+    // be no farther (and the grid bound above makes it the nearest).
+    const bool sector = patch.kind == PatchKind::kSphere && std::isfinite(patch.lower[1]);
+    const Eigen::Vector3d middle = patch.Point(patch.Sample(rng));
+    const double size = (patch.Point(patch.Sample(rng)) - middle).norm() + patch.radius + 0.1;
+    for (int s = 0; s < 40; ++s) {
+      // Points near the patch, on it and off it, inside and outside its ranges.
+      const Eigen::Vector3d q =
+          middle +
+          2.0 * size *
+              Eigen::Vector3d(Uniform01(rng) - 0.5, Uniform01(rng) - 0.5, Uniform01(rng) - 0.5);
+      const Projection closed = ProjectToPatch(patch, q);
+      const Projection ceres = ProjectToPatchWithCeres(patch, q);
+      EXPECT_EQ(closed.iterations, 0);
+      EXPECT_TRUE(closed.converged);
+      EXPECT_TRUE(patch.Contains(closed.uv)) << closed.uv.transpose();
+      EXPECT_NEAR(closed.distance, (patch.Point(closed.uv) - q).norm(), 1e-15);
+      EXPECT_LE(closed.distance, GridDistance(patch, q) + 1e-12) << "q " << q.transpose();
+      if (sector) {
+        EXPECT_LE(closed.distance, ceres.distance + 1e-12) << "q " << q.transpose();
+        continue;
+      }
+      EXPECT_NEAR(closed.distance, ceres.distance, 1e-10) << "q " << q.transpose();
+      EXPECT_LT((closed.p - ceres.p).norm(), 1e-7) << "q " << q.transpose();
+    }
+  }
 }
 
 TEST(ProjectToPatch, MeshVerticesLieOnTheirFacesPatches) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "smooth_ipopt/patch_point.h"
 
@@ -33,6 +34,12 @@ double WrapInto(double angle, double lower, double upper) {
   if (!std::isfinite(lower) || !std::isfinite(upper)) return angle;
   const double mid = 0.5 * (lower + upper);
   return angle - 2.0 * kPi * std::round((angle - mid) / (2.0 * kPi));
+}
+
+// The angle of [lower, upper] nearest to `angle` around the circle: WrapInto puts it within half
+// a turn of the range's middle, so of the two ends the nearer one is the nearer around the circle.
+double NearestAngle(double angle, double lower, double upper) {
+  return std::clamp(WrapInto(angle, lower, upper), lower, upper);
 }
 
 Eigen::Vector2d InitialGuess(const Patch& patch, const Eigen::Vector3d& q) {
@@ -73,9 +80,56 @@ Eigen::Vector2d InitialGuess(const Patch& patch, const Eigen::Vector3d& q) {
   return Eigen::Vector2d::Zero();
 }
 
+// The nearest point of the parameter box where the squared distance separates. Cylinder:
+// (height - h)^2 plus a term of the angle alone, falling with the angle's distance to q's around
+// the axis. Sphere: radius^2 + |d|^2 - 2 radius (z cos u + rho sin u cos(v - phi)) with
+// d = q - center = (rho cos phi, rho sin phi, z); as rho sin u >= 0 the azimuth v nearest to phi
+// is best for every polar angle u, and then z cos u + rho c sin u (c = cos(v - phi)) is
+// A cos(u - alpha), alpha = atan2(rho c, z) in (-pi, pi], whose maximum over [u0, u1] within
+// [0, pi] is alpha when inside, else the better of the two ends.
+Eigen::Vector2d ClosedForm(const Patch& patch, const Eigen::Vector3d& q) {
+  switch (patch.kind) {
+    case PatchKind::kPlane:
+      return patch.Clamp(InitialGuess(patch, q));
+    case PatchKind::kCylinder: {
+      const Eigen::Vector3d d = q - patch.axis_point;
+      const double angle = std::atan2(d.dot(patch.e2), d.dot(patch.e1));
+      return Eigen::Vector2d(
+          NearestAngle(angle, patch.lower[0], patch.upper[0]),
+          std::clamp(d.dot(patch.axis_direction), patch.lower[1], patch.upper[1]));
+    }
+    case PatchKind::kSphere: {
+      const Eigen::Vector3d d = q - patch.center;
+      if (d.norm() == 0.0) return patch.Clamp(InitialGuess(patch, q));
+      const double rho = std::hypot(d.x(), d.y());
+      const double phi = std::atan2(d.y(), d.x());
+      const double v = NearestAngle(phi, patch.lower[1], patch.upper[1]);
+      const double alpha = std::atan2(rho * std::cos(v - phi), d.z());
+      double u = alpha;
+      if (!(alpha >= patch.lower[0] && alpha <= patch.upper[0])) {
+        u = std::cos(patch.lower[0] - alpha) >= std::cos(patch.upper[0] - alpha) ? patch.lower[0]
+                                                                                 : patch.upper[0];
+      }
+      return Eigen::Vector2d(u, v);
+    }
+    case PatchKind::kBezier:
+      break;
+  }
+  return patch.Clamp(InitialGuess(patch, q));
+}
+
 }  // namespace
 
 Projection ProjectToPatch(const Patch& patch, const Eigen::Vector3d& q) {
+  if (patch.kind == PatchKind::kBezier) return ProjectToPatchWithCeres(patch, q);
+  Projection out;
+  out.uv = patch.Clamp(ClosedForm(patch, q));
+  out.p = patch.Point(out.uv);
+  out.distance = (out.p - q).norm();
+  return out;
+}
+
+Projection ProjectToPatchWithCeres(const Patch& patch, const Eigen::Vector3d& q) {
   Projection out;
   double uv[2];
   const Eigen::Vector2d guess = patch.Clamp(InitialGuess(patch, q));
