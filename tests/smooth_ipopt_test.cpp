@@ -3,11 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -94,6 +96,59 @@ TEST(OptimizeOnPatches, ReachesTheTetrahedronOnASphereFromAPerturbedStart) {
   for (const PatchContact& c : r.contacts) {
     EXPECT_NEAR(PatchContactAt(set, c).p.norm(), 1.0, 1e-12);
   }
+}
+
+// The stop rule: a solve ends at the first iteration where its best Q has risen by no more than
+// stall_tolerance over stall_iterations iterations (counted from its last larger rise), and the
+// rule only cuts Ipopt's path short: without it the same iterates come first.
+TEST(OptimizeOnPatches, EndsOnceQStopsRising) {
+  const PatchSet set = ParsePatches(testing::SpherePatchesJson(), "sphere");
+  std::vector<PatchContact> start = {
+      {0, {0.3, 0.2}}, {0, {1.7, 0.4}}, {0, {2.0, 2.3}}, {0, {1.9, 4.4}}};
+  SmoothOptions options;
+  options.record_path = true;
+  options.max_iterations = 300;
+  options.stall_iterations = 6;
+  options.stall_tolerance = 1e-6;
+  const SmoothSolveResult r = OptimizeOnPatches(set, start, SphereModel(), options);
+  EXPECT_EQ(r.status, SolveStatus::kStalled);
+  EXPECT_EQ(r.ipopt_status, "User_Requested_Stop");
+  ASSERT_LT(r.iterations, options.max_iterations);
+
+  // Q at the start and at every iterate (iterations 0 .. r.iterations: no restoration phase).
+  std::vector<double> q;
+  for (size_t t = 0; t < r.path_uv[0].size(); ++t) {
+    std::vector<PatchContact> at;
+    for (const auto& path : r.path_uv) at.push_back(path[t]);
+    q.push_back(PatchGraspQuality(set, at, SphereModel(), options));
+  }
+  ASSERT_EQ(static_cast<int>(q.size()), r.iterations + 2);
+  // The rule replayed on those values holds first at the last iterate.
+  double progress = -std::numeric_limits<double>::infinity();
+  int since = 0, stop = -1;
+  for (size_t t = 1; t < q.size() && stop < 0; ++t) {
+    ++since;
+    if (q[t] > progress + options.stall_tolerance) {
+      progress = q[t];
+      since = 0;
+    }
+    if (since >= options.stall_iterations) stop = static_cast<int>(t);
+  }
+  EXPECT_EQ(stop, static_cast<int>(q.size()) - 1);
+  EXPECT_NEAR(r.q, *std::max_element(q.begin(), q.end()), 1e-12);
+  EXPECT_GT(r.q, r.start_q);
+
+  options.stall_iterations = 0;
+  const SmoothSolveResult full = OptimizeOnPatches(set, start, SphereModel(), options);
+  EXPECT_GT(full.iterations, r.iterations);
+  EXPECT_NE(full.ipopt_status, "User_Requested_Stop");
+  ASSERT_GE(full.path_uv[0].size(), r.path_uv[0].size());
+  for (size_t i = 0; i < r.path_uv.size(); ++i) {
+    for (size_t t = 0; t < r.path_uv[i].size(); ++t) {
+      EXPECT_EQ(full.path_uv[i][t].uv, r.path_uv[i][t].uv) << "contact " << i << " iterate " << t;
+    }
+  }
+  EXPECT_GE(full.q, r.q);
 }
 
 TEST(OptimizeOnPatches, ContactsNeverLeaveTheirPatches) {
@@ -289,6 +344,8 @@ TEST(SmoothCommand, ALibraryMessageGetsTheFlagOfItsField) {
       {"--assign 10,x", "--assign: expected patch ids like 0,3,5,7, got '10,x'"},
       {"--max-iter -1", "--max-iter: max_iterations must be >= 0, got -1"},
       {"--tol 0", "--tol: tolerance must be positive, got 0"},
+      {"--stall-iter -1", "--stall-iter: stall_iterations must be >= 0, got -1"},
+      {"--stall-tol -1", "--stall-tol: stall_tolerance must be finite and >= 0, got -1"},
       {"--fingers 1", "--fingers: fingers must be at least 2, got 1"},
       {"--curve", "unknown option --curve (see --help)"},
   };

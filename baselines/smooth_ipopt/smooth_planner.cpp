@@ -32,6 +32,8 @@ namespace trigrasp::smooth {
 namespace {
 
 constexpr double kIpoptInf = 1e20;  // beyond Ipopt's nlp_{lower,upper}_bound_inf (1e19)
+constexpr int kMumpsMemPercent = 5;
+constexpr int kMaxTrialSteps = 8;
 
 // Why the gradient of the exact Q, not a smooth surrogate: Q is the minimum over the
 // hull's facets of their distance to the origin, so it is smooth wherever one facet (with a fixed
@@ -104,6 +106,7 @@ class GraspNlp : public Ipopt::TNLP {
   GraspNlp(const PatchSet& patches, std::vector<PatchContact> start, const GraspModel& model,
            const SmoothOptions& options)
       : patches_(patches), start_(std::move(start)), model_(model), options_(options) {
+    quality_options_ = GraspQualityOptions(model_, options_.metric, options_.evaluator);
     n_ = static_cast<int>(start_.size());
     for (int i = 0; i < n_; ++i) {
       const Patch& patch = patches_.ById(start_[i].patch);
@@ -113,23 +116,34 @@ class GraspNlp : public Ipopt::TNLP {
   }
 
   // Q at parameters x (2n values), each contact clamped into its domain. NaN when a contact has
-  // no normal (a singular Bezier corner) or the evaluator refuses the wrenches.
+  // no normal (a singular Bezier corner) or the evaluator refuses the wrenches. The wrenches and
+  // the evaluation are kept for AnalyticGradient: Ipopt asks for the gradient at the point whose
+  // value it has just taken, and Danskin's gradient needs that evaluation, not a second one.
   double Quality(const double* x) {
     ++evaluations_;
+    last_x_.assign(x, x + 2 * n_);
+    last_valid_ = false;
+    last_result_ = QualityResult();
     std::vector<Contact> contacts(n_);
     for (int i = 0; i < n_; ++i) {
-      const Eigen::Vector2d uv = patch_of_[i]->Clamp(Eigen::Vector2d(x[2 * i], x[2 * i + 1]));
-      contacts[i].p = patch_of_[i]->Point(uv);
-      contacts[i].n_out = patch_of_[i]->Normal(uv);
+      contacts[i] = ContactOf(i, Eigen::Vector2d(x[2 * i], x[2 * i + 1]));
       if (!(std::abs(contacts[i].n_out.norm() - 1.0) < 1e-9)) {
         return std::numeric_limits<double>::quiet_NaN();
       }
     }
     try {
-      return GraspQuality(contacts, model_, options_.metric, options_.evaluator).q;
+      last_wrenches_ = ContactWrenches(contacts, model_);
+      last_result_ = EvaluateQuality(last_wrenches_, quality_options_);
+      last_valid_ = true;
     } catch (const std::exception&) {
       return std::numeric_limits<double>::quiet_NaN();
     }
+    return last_result_.q;
+  }
+
+  // Whether the last Quality call was at exactly x and answered.
+  bool LastEvaluatedAt(const double* x) const {
+    return last_valid_ && std::equal(last_x_.begin(), last_x_.end(), x);
   }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
@@ -196,26 +210,16 @@ class GraspNlp : public Ipopt::TNLP {
   // SmoothGradient::kAnalytic: dQ/duv = sum_k dQ/dw_k . dw_k/duv. False when Q has no facet to
   // follow at x (the caller then falls back to finite differences of Q).
   bool AnalyticGradient(const Ipopt::Number* x, Ipopt::Number* grad_f) {
-    std::vector<Contact> contacts(n_);
-    for (int i = 0; i < n_; ++i) {
-      contacts[i] = ContactOf(i, Eigen::Vector2d(x[2 * i], x[2 * i + 1]));
-      if (!(std::abs(contacts[i].n_out.norm() - 1.0) < 1e-9)) return false;
-    }
-    QualityOptions q;
-    q.metric = options_.metric;
-    q.evaluator = options_.evaluator;
-    q.group_size = model_.wrenches_per_contact();
-    Wrenches W, plus, minus;
+    if (!LastEvaluatedAt(x) && !std::isfinite(Quality(x))) return false;
     QualityGradient g;
     try {
-      W = ContactWrenches(contacts, model_);
-      ++evaluations_;
-      g = QualityGradientOf(W, EvaluateQuality(W, q), q);
+      g = QualityGradientOf(last_wrenches_, last_result_, quality_options_);
     } catch (const std::exception&) {
       return false;
     }
     if (!g.valid) return false;
     const int m = model_.wrenches_per_contact();
+    Wrenches plus, minus;
     for (int i = 0; i < n_; ++i) {
       for (int c = 0; c < 2; ++c) {
         const int k = 2 * i + c;
@@ -304,12 +308,27 @@ class GraspNlp : public Ipopt::TNLP {
                              const Ipopt::IpoptData* ip_data,
                              Ipopt::IpoptCalculatedQuantities* ip_cq) override {
     iterations_ = std::max(iterations_, static_cast<int>(iter));
-    if (mode != Ipopt::RegularMode || ip_data == nullptr || ip_cq == nullptr) return true;
+    ++since_progress_;
+    Track(mode, obj_value, ip_data, ip_cq);
+    // The stop rule (SmoothOptions::stall_iterations). Restoration iterations count as
+    // iterations without progress: their objective is not Q.
+    if (options_.stall_iterations > 0 && since_progress_ >= options_.stall_iterations) {
+      stalled_ = true;
+      return false;  // Ipopt ends with User_Requested_Stop
+    }
+    return true;
+  }
+
+  // Keeps the best iterate and, for the stop rule, when best Q last rose by more than
+  // stall_tolerance above its value then.
+  void Track(Ipopt::AlgorithmMode mode, double obj_value, const Ipopt::IpoptData* ip_data,
+             Ipopt::IpoptCalculatedQuantities* ip_cq) {
+    if (mode != Ipopt::RegularMode || ip_data == nullptr || ip_cq == nullptr) return;
     // The current iterate in the TNLP's own variables (the adapter may reorder them).
     auto* orig = dynamic_cast<Ipopt::OrigIpoptNLP*>(Ipopt::GetRawPtr(ip_cq->GetIpoptNLP()));
-    if (orig == nullptr) return true;
+    if (orig == nullptr) return;
     auto* adapter = dynamic_cast<Ipopt::TNLPAdapter*>(Ipopt::GetRawPtr(orig->nlp()));
-    if (adapter == nullptr) return true;
+    if (adapter == nullptr) return;
     std::vector<double> x(2 * n_);
     adapter->ResortX(*ip_data->curr()->x(), x.data());
     const double q = -obj_value;
@@ -317,8 +336,11 @@ class GraspNlp : public Ipopt::TNLP {
       best_q_ = q;
       best_x_ = x;
     }
+    if (std::isfinite(q) && q > progress_q_ + options_.stall_tolerance) {
+      progress_q_ = q;
+      since_progress_ = 0;
+    }
     if (options_.record_path) iterates_.push_back(x);
-    return true;
   }
 
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
@@ -334,12 +356,23 @@ class GraspNlp : public Ipopt::TNLP {
   std::vector<PatchContact> start_;
   GraspModel model_;
   SmoothOptions options_;
+  QualityOptions quality_options_;
+  // The last evaluation (Quality): its parameters, wrenches and result, valid when it answered.
+  std::vector<double> last_x_;
+  Wrenches last_wrenches_;
+  QualityResult last_result_;
+  bool last_valid_ = false;
   std::vector<const Patch*> patch_of_;
   std::vector<Constraint> constraints_;
   long evaluations_ = 0;
   int iterations_ = 0;
   double best_q_ = -std::numeric_limits<double>::infinity();
   std::vector<double> best_x_;
+  // The stop rule: best Q when it last rose by more than stall_tolerance, the iterations since,
+  // and whether the rule ended the solve.
+  double progress_q_ = -std::numeric_limits<double>::infinity();
+  int since_progress_ = 0;
+  bool stalled_ = false;
   std::vector<double> final_x_;
   std::vector<std::vector<double>> iterates_;
 };
@@ -446,6 +479,12 @@ bool SmoothOptions::IsValid(std::string* error) const {
   if (!(fd_step > 0.0 && fd_step < 0.1)) {
     return fail("fd_step must be in (0, 0.1), got " + FormatShortest(fd_step));
   }
+  if (stall_iterations < 0) {
+    return fail("stall_iterations must be >= 0, got " + std::to_string(stall_iterations));
+  }
+  if (!(stall_tolerance >= 0.0 && std::isfinite(stall_tolerance))) {
+    return fail("stall_tolerance must be finite and >= 0, got " + FormatShortest(stall_tolerance));
+  }
   return true;
 }
 
@@ -505,6 +544,21 @@ SmoothSolveResult OptimizeOnPatches(const PatchSet& patches, const std::vector<P
     app->Options()->SetIntegerValue("print_level", 0);
     app->Options()->SetStringValue("sb", "yes");
     app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+    // The same L-BFGS step through one factorisation of the augmented system extended by the
+    // low-rank update, instead of the Sherman-Morrison formula's solve per update column: on a
+    // system of a few dozen rows MUMPS costs about the same per call whatever it does, so the
+    // number of calls is what counts.
+    app->Options()->SetStringValue("limited_memory_aug_solver", "extended");
+    // MUMPS' workspace: Ipopt's default of 1000% over MUMPS' estimate makes each factorisation of
+    // these small systems allocate and return fresh pages to the system (the solve's system time);
+    // Ipopt raises the percentage whenever MUMPS reports too little.
+    app->Options()->SetIntegerValue("mumps_mem_percent", kMumpsMemPercent);
+    // At a kink of Q (facets tying, typically at its optimum) the quasi-Newton step finds no
+    // ascent, and with no constraint violation to bound the step from below the line search
+    // halves it until the change is lost in rounding: 40 to 60 evaluations of Q for no move.
+    // After kMaxTrialSteps trials the step is taken as it is (the best iterate is kept, and the
+    // stop rule ends a solve that no longer rises).
+    app->Options()->SetIntegerValue("accept_after_max_steps", kMaxTrialSteps);
     app->Options()->SetStringValue("jac_c_constant", "yes");
     app->Options()->SetStringValue("jac_d_constant", "yes");
     app->Options()->SetNumericValue("bound_relax_factor", 0.0);
@@ -535,7 +589,8 @@ SmoothSolveResult OptimizeOnPatches(const PatchSet& patches, const std::vector<P
   }
   result.ipopt_code = static_cast<int>(status);
   result.ipopt_status = IpoptStatusName(status);
-  result.status = StatusOf(status);
+  result.status = nlp->stalled_ && status == Ipopt::User_Requested_Stop ? SolveStatus::kStalled
+                                                                        : StatusOf(status);
   result.iterations = nlp->iterations_;
   if (options.derivative_test) {
     result.derivative_ok = result.derivative_report.find(

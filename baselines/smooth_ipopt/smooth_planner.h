@@ -21,8 +21,9 @@ struct PatchContact {
 
 // How an Ipopt solve ended, from its return status:
 //   kConverged       Solve_Succeeded, Solved_To_Acceptable_Level
-//   kStalled         Search_Direction_Becomes_Too_Small, Restoration_Failed (typical at the
-//                    non-smooth optimum of Q, where several facets tie)
+//   kStalled         Q stopped rising (SmoothOptions::stall_iterations; Ipopt's status is then
+//                    User_Requested_Stop), Search_Direction_Becomes_Too_Small, Restoration_Failed
+//                    (typical at the non-smooth optimum of Q, where several facets tie)
 //   kIterationLimit  Maximum_Iterations_Exceeded, Maximum_CpuTime_Exceeded
 //   kInfeasible      Infeasible_Problem_Detected
 //   kFailure         anything else (invalid problem, invalid numbers, internal errors)
@@ -46,6 +47,12 @@ struct SmoothOptions {
   Evaluator evaluator = Evaluator::kFast;
   int max_iterations = 100;  // Ipopt max_iter
   double tolerance = 1e-6;   // Ipopt tol (acceptable_tol is 100 times this)
+  // The stop rule at Q's non-smooth optimum, where Ipopt's own test (tol, on the gradient) is
+  // rarely met: a solve ends (SolveStatus::kStalled) once its best Q has risen by no more than
+  // stall_tolerance over stall_iterations iterations, counted from when it last rose by more.
+  // 0 iterations: no such rule, only Ipopt's tests and max_iterations.
+  int stall_iterations = 15;
+  double stall_tolerance = 1e-5;
   // Central-difference step of the gradient, relative to each parameter's Patch::scale.
   double fd_step = 1e-6;
   bool record_path = false;  // the contacts' positions at every Ipopt iterate
@@ -92,8 +99,9 @@ double PatchGraspQuality(const PatchSet& patches, const std::vector<PatchContact
 // Maximises Q over the 2n patch parameters with Ipopt, each contact kept on its patch: the box
 // bounds of its parameters, plus one linear constraint per edge of a convex polygon; a point is
 // always evaluated after Patch::Clamp, so a contact never leaves its patch even where an interior
-// point iterate violates a polygon constraint. Gradients are central finite differences of the
-// exact Q (see the .cpp for why), the Hessian is Ipopt's limited-memory (L-BFGS) approximation.
+// point iterate violates a polygon constraint. Gradients of the exact Q (SmoothOptions::gradient;
+// see the .cpp for why), the Hessian is Ipopt's limited-memory (L-BFGS) approximation; a solve
+// ends by Ipopt's own tests, max_iterations or the stop rule (SmoothOptions::stall_iterations).
 // Expected endings are statuses, never exceptions; throws InputError for invalid options, an
 // unknown patch id or an empty start.
 SmoothSolveResult OptimizeOnPatches(const PatchSet& patches, const std::vector<PatchContact>& start,

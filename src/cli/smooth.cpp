@@ -19,6 +19,7 @@
 #include "smooth_ipopt/patch.h"
 #include "smooth_ipopt/smooth_planner.h"
 #include "trigrasp/error.h"
+#include "trigrasp/format_number.h"
 #include "trigrasp/grasp_quality.h"
 #include "trigrasp/mesh/closest_point.h"
 #include "trigrasp/mesh/load_mesh.h"
@@ -212,6 +213,24 @@ std::vector<Flag> SmoothFlags(SmoothSetup* setup) {
        [&solver](const Args& a, const std::string& f) {
          solver.tolerance = a.Double(f, solver.tolerance);
        }},
+      {"--stall-iter",
+       "N",
+       {"stall_iterations"},
+       "a restart ends once its best Q has risen by at most --stall-tol\n"
+       "over N iterations (default " +
+           std::to_string(smooth::SmoothOptions().stall_iterations) +
+           "; 0: no such rule, only Ipopt's\nown tests and --max-iter)",
+       [&solver](const Args& a, const std::string& f) {
+         solver.stall_iterations = a.Int(f, solver.stall_iterations);
+       }},
+      {"--stall-tol",
+       "X",
+       {"stall_tolerance"},
+       "the rise of Q that --stall-iter counts as progress (default " +
+           FormatShortest(smooth::SmoothOptions().stall_tolerance) + ")",
+       [&solver](const Args& a, const std::string& f) {
+         solver.stall_tolerance = a.Double(f, solver.stall_tolerance);
+       }},
   };
 }
 
@@ -260,6 +279,8 @@ int RunSmooth(const std::vector<std::string>& argv) {
     settings.erase("threads");
     settings["max_iter"] = options.solver.max_iterations;
     settings["tol"] = options.solver.tolerance;
+    settings["stall_iter"] = options.solver.stall_iterations;
+    settings["stall_tol"] = options.solver.stall_tolerance;
     settings["fd_step"] = options.solver.fd_step;
     settings["gradient"] = smooth::SmoothGradientName(options.solver.gradient);
     settings["patches"] = patch_path;
