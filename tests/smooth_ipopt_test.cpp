@@ -236,6 +236,36 @@ TEST(RunSmoothEpisode, AssignedPatchesHoldEveryContactAndAreDeterministic) {
   EXPECT_THROW(RunSmoothEpisode(mesh, set, model, options), InputError);
 }
 
+// The restarts run on the planner's threads; every restart's result is the same on one thread.
+TEST(RunSmoothEpisode, TheRestartsDoNotDependOnTheThreads) {
+  const PatchSet set = ParsePatches(testing::CubePatchesJson(), "cube");
+  const TriangleMesh mesh = testing::CubeMesh();
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  SmoothEpisodeOptions options;
+  options.planner.restarts = 5;
+  options.planner.seed = 3;
+  options.solver.max_iterations = 40;
+  options.assign = {10, 11, 12, 14};
+  options.planner.threads = 1;
+  const SmoothEpisodeResult one = RunSmoothEpisode(mesh, set, model, options);
+  options.planner.threads = 3;
+  const SmoothEpisodeResult three = RunSmoothEpisode(mesh, set, model, options);
+  ASSERT_EQ(one.restarts.size(), 5u);
+  ASSERT_EQ(three.restarts.size(), 5u);
+  for (size_t k = 0; k < one.restarts.size(); ++k) {
+    EXPECT_EQ(one.restarts[k].q, three.restarts[k].q) << k;
+    EXPECT_EQ(one.restarts[k].iterations, three.restarts[k].iterations) << k;
+    EXPECT_EQ(one.restarts[k].evaluations, three.restarts[k].evaluations) << k;
+    EXPECT_EQ(one.restarts[k].ipopt_status, three.restarts[k].ipopt_status) << k;
+    for (size_t i = 0; i < 4; ++i) {
+      EXPECT_EQ(one.restarts[k].contacts[i].uv, three.restarts[k].contacts[i].uv) << k;
+    }
+  }
+  EXPECT_EQ(one.best_restart, three.best_restart);
+  EXPECT_EQ(one.q, three.q);
+  EXPECT_EQ(one.evaluations, three.evaluations);
+}
+
 // Disabled while PlanGrasp can loop without end on the cube mesh (RunRestart never returns).
 TEST(RunSmoothEpisode, StartsFromTheWalkersRestartStarts) {
   const PatchSet set = ParsePatches(testing::CubePatchesJson(), "cube");

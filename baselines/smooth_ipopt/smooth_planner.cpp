@@ -19,12 +19,14 @@
 #include <cstdio>
 #include <limits>
 #include <mutex>
+#include <thread>
 
 #include "smooth_ipopt/project.h"
 #include "trigrasp/error.h"
 #include "trigrasp/format_number.h"
 #include "trigrasp/grasp_quality.h"
 #include "trigrasp/mesh/surface_point.h"
+#include "trigrasp/planner/worker_pool.h"
 #include "trigrasp/quality/quality_gradient.h"
 
 namespace trigrasp::smooth {
@@ -689,14 +691,24 @@ SmoothEpisodeResult RunSmoothEpisode(const TriangleMesh& mesh, const PatchSet& p
     start_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
-  episode.seconds = start_seconds;
-  for (const auto& s : starts) {
-    episode.restarts.push_back(OptimizeOnPatches(patches, s, model, options.solver));
-    const SmoothSolveResult& r = episode.restarts.back();
+  // The restarts are independent solves, each from its own start: on any number of threads they
+  // give the same results, kept in restart order.
+  const auto t1 = std::chrono::steady_clock::now();
+  const int count = static_cast<int>(starts.size());
+  const int requested = options.planner.threads > 0
+                            ? options.planner.threads
+                            : static_cast<int>(std::thread::hardware_concurrency());
+  episode.restarts.resize(count);
+  ParallelFor(count, std::max(1, requested), [&](int r) {
+    episode.restarts[r] = OptimizeOnPatches(patches, starts[r], model, options.solver);
+  });
+  episode.seconds =
+      start_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  for (int k = 0; k < count; ++k) {
+    const SmoothSolveResult& r = episode.restarts[k];
     episode.evaluations += r.evaluations;
-    episode.seconds += r.seconds;
     if (episode.best_restart < 0 || r.q > episode.restarts[episode.best_restart].q) {
-      episode.best_restart = static_cast<int>(episode.restarts.size()) - 1;
+      episode.best_restart = k;
     }
   }
   if (episode.best_restart >= 0) {

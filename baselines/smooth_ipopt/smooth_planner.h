@@ -111,9 +111,10 @@ SmoothSolveResult OptimizeOnPatches(const PatchSet& patches, const std::vector<P
 // seed): starts (a) are the walker's restart starts (PlanGrasp with the same options), each
 // contact mapped to its face's patch by closest-point projection; with `assign` (one patch id per
 // finger, starts (b)) restart r starts from uniform random parameters on those patches, drawn
-// from stream 1000 + r of the seed. The result is the best of the R optimised grasps.
+// from stream 1000 + r of the seed. The result is the best of the R optimised grasps. The
+// restarts run on planner.threads threads (0: all cores) and give the same results on any number.
 struct SmoothEpisodeOptions {
-  PlannerOptions planner;  // fingers, K, restarts, seed, metric, evaluator, threads (walker)
+  PlannerOptions planner;  // fingers, K, restarts, seed, metric, evaluator, threads
   SmoothOptions solver;
   std::vector<int> assign;  // empty, or one patch id per finger
 
@@ -131,7 +132,9 @@ struct SmoothEpisodeResult {
   double q = 0.0;
   bool force_closure = false;
   long evaluations = 0;  // over all restarts
-  double seconds = 0.0;  // projection + Ipopt, over all restarts (not the walker's run)
+  // The projections and the restarts' solves (not the walker's run), on the clock: the restarts
+  // run on planner.threads threads.
+  double seconds = 0.0;
   // Starts (a) only: the walker's episode from the same seed, for paired comparisons.
   bool has_walker = false;
   double walker_q = 0.0;
