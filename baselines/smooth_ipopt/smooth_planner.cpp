@@ -35,7 +35,7 @@ namespace {
 
 constexpr double kIpoptInf = 1e20;  // beyond Ipopt's nlp_{lower,upper}_bound_inf (1e19)
 constexpr int kMumpsMemPercent = 5;
-constexpr int kMaxTrialSteps = 8;
+constexpr int kMaxTrialSteps = 5;
 
 // Why the gradient of the exact Q, not a smooth surrogate: Q is the minimum over the
 // hull's facets of their distance to the origin, so it is smooth wherever one facet (with a fixed
@@ -557,7 +557,7 @@ SmoothSolveResult OptimizeOnPatches(const PatchSet& patches, const std::vector<P
     app->Options()->SetIntegerValue("mumps_mem_percent", kMumpsMemPercent);
     // At a kink of Q (facets tying, typically at its optimum) the quasi-Newton step finds no
     // ascent, and with no constraint violation to bound the step from below the line search
-    // halves it until the change is lost in rounding: 40 to 60 evaluations of Q for no move.
+    // halves it until the change is lost in rounding: dozens of evaluations of Q for no move.
     // After kMaxTrialSteps trials the step is taken as it is (the best iterate is kept, and the
     // stop rule ends a solve that no longer rises).
     app->Options()->SetIntegerValue("accept_after_max_steps", kMaxTrialSteps);
