@@ -569,10 +569,10 @@ SmoothSolveResult OptimizeOnPatches(const PatchSet& patches, const std::vector<P
     app->Options()->SetNumericValue("tol", options.tolerance);
     app->Options()->SetNumericValue("acceptable_tol", 100.0 * options.tolerance);
     app->Options()->SetIntegerValue("acceptable_iter", 5);
-    // A fixed fill-reducing ordering for MUMPS (approximate minimum degree). With the automatic
-    // choice, a restart's path depended on the solves that ran before it in the process: seed 5
-    // of the joystick alone and after seed 4 ended one restart at 300 and at 251 iterations, with
-    // other Q, and so the threads and the episodes cached before changed Table V's restarts.
+    // A fixed fill-reducing ordering for MUMPS (approximate minimum degree): with the automatic
+    // choice a restart's path depended on the solves that ran before it in the process. (A BLAS
+    // whose rounding depends on where its arrays lie in memory, such as ATLAS, still can make it
+    // depend on them: the path of a solve at a kink of Q follows the last bits.)
     app->Options()->SetIntegerValue("mumps_pivot_order", 0);
     if (options.derivative_test) {
       app->Options()->SetStringValue("derivative_test", "first-order");
