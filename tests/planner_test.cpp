@@ -139,7 +139,7 @@ TEST(PlanGrasp, LiteralConvergenceEndsAfterTheFirstRoundWithAFailure) {
   const MeshSurface surface(mesh);
   const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
   PlannerOptions o = SmallOptions(5);
-  o.convergence = Convergence::kLiteral;
+  o.paper.convergence = Convergence::kLiteral;
   const PlanResult r = PlanGrasp(surface, model, o);
   for (const RestartResult& rr : r.restarts) {
     ASSERT_EQ(static_cast<int>(rr.improved_fingers.size()), rr.rounds);
@@ -428,18 +428,18 @@ TEST(PlanGrasp, FixedFingerOrderStartsEachWalkWithItsFirstFinger) {
       RecordingSurface surface(mesh);
       PlannerOptions o = SmallOptions(seed);
       o.restarts = 1;
-      o.finger_order = order;
+      o.paper.finger_order = order;
       const PlanResult r = PlanGrasp(surface, model, o);
       ASSERT_FALSE(surface.calls.empty());
       EXPECT_TRUE(SameLocation(surface.calls.front(), r.restarts[0].start[order[0]]));
     }
   }
   PlannerOptions bad;
-  bad.finger_order = {0, 1, 1, 3};
+  bad.paper.finger_order = {0, 1, 1, 3};
   std::string error;
   EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_EQ(error, "finger_order must hold distinct fingers of 0..3, got [0, 1, 1, 3]");
-  bad.finger_order = {0, 1, 2, 3, 0};
+  bad.paper.finger_order = {0, 1, 2, 3, 0};
   EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_EQ(error, "finger_order must hold distinct fingers of 0..3, got [0, 1, 2, 3, 0]");
 }
@@ -473,7 +473,7 @@ TEST(PlanGrasp, ContinuingRestartsStartFromThePreviousOptimum) {
   const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
   PlannerOptions o = SmallOptions(6);
   o.restarts = 4;
-  o.restart_start = RestartStart::kContinue;
+  o.paper.restart_start = RestartStart::kContinue;
   const PlanResult one = PlanGrasp(surface, model, o);
   for (int r = 1; r < o.restarts; ++r) {
     const RestartResult& prev = one.restarts[r - 1];
@@ -501,7 +501,7 @@ TEST(PlanGrasp, EpisodeStepScopeCarriesSAndBestAcrossRestarts) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     PlannerOptions o = SmallOptions(seed);
     o.restarts = 5;
-    o.step_scope = StepScope::kEpisode;
+    o.paper.step_scope = StepScope::kEpisode;
     const PlanResult r = PlanGrasp(surface, model, o);
     double best = r.restarts[0].start_q;
     for (int k = 0; k < o.restarts; ++k) {
@@ -557,16 +557,16 @@ TEST(PlannerOptions, IsValidNamesTheFieldAndValue) {
       {[](PlannerOptions* o) { o->max_moves_per_improve = 0; },
        "max_moves_per_improve must be at least 1, got 0"},
       {[](PlannerOptions* o) { o->threads = -1; }, "threads must be non-negative, got -1"},
-      {[](PlannerOptions* o) { o->polish_best = -1; },
-       "polish_best must be non-negative (0: every restart), got -1"},
+      {[](PlannerOptions* o) { o->polish_options.best_restarts = -1; },
+       "polish_options.best_restarts must be non-negative (0: every restart), got -1"},
       {[](PlannerOptions* o) {
-         o->polish_best = 2;
-         o->polish_screen = -1;
+         o->polish_options.best_restarts = 2;
+         o->polish_options.screen_steps = -1;
        },
-       "polish_screen must be non-negative (0: rank by the walks' Q), got -1"},
-      {[](PlannerOptions* o) { o->polish_screen = 4; },
-       "polish_screen needs polish_best > 0 (with every restart polished there is nothing to rank),"
-       " got polish_screen 4"},
+       "polish_options.screen_steps must be non-negative (0: rank by the walks' Q), got -1"},
+      {[](PlannerOptions* o) { o->polish_options.screen_steps = 4; },
+       "polish_options.screen_steps needs best_restarts > 0 (with every restart polished there is "
+       "nothing to rank), got screen_steps 4"},
   };
   EXPECT_TRUE(PlannerOptions().IsValid(nullptr));
   for (const Case& c : cases) {

@@ -355,7 +355,7 @@ bool SameContacts(const std::vector<SurfacePoint>& a, const std::vector<SurfaceP
   });
 }
 
-// PlannerOptions::polish_best: the walks are those of the plan without the polish, the restarts
+// PolishOptions::best_restarts: the walks are those of the plan without the polish, the restarts
 // whose walks ended highest (ties: the earlier) are polished as PolishGrasp polishes their ends,
 // the others keep their walks' ends, and the result is the same on any thread count; with N at
 // least R it is the plan that polishes every restart as its walk ends.
@@ -370,7 +370,7 @@ TEST(PolishGrasp, PolishBestPolishesTheRestartsWhoseWalksEndedHighest) {
     o.threads = 1;
     const PlanResult walks = PlanGrasp(surface, model, o);
     o.polish = true;
-    o.polish_best = 3;
+    o.polish_options.best_restarts = 3;
     const PlanResult best = PlanGrasp(surface, model, o);
     o.threads = 2;
     const PlanResult best2 = PlanGrasp(surface, model, o);
@@ -405,9 +405,9 @@ TEST(PolishGrasp, PolishBestPolishesTheRestartsWhoseWalksEndedHighest) {
     EXPECT_GT(best.q, walks.q);
 
     o.threads = 1;
-    o.polish_best = o.restarts;
+    o.polish_options.best_restarts = o.restarts;
     const PlanResult all = PlanGrasp(surface, model, o);
-    o.polish_best = 0;
+    o.polish_options.best_restarts = 0;
     const PlanResult each = PlanGrasp(surface, model, o);
     EXPECT_EQ(all.q, each.q);
     EXPECT_EQ(all.evaluations, each.evaluations);
@@ -416,7 +416,7 @@ TEST(PolishGrasp, PolishBestPolishesTheRestartsWhoseWalksEndedHighest) {
   }
 }
 
-// PlannerOptions::polish_screen: every restart's walk is polished for at most S steps (PolishGrasp
+// PolishOptions::screen_steps: every restart's walk is polished for at most S steps (PolishGrasp
 // with max_iterations S, no hops); the N restarts highest after that (ties: the earlier) go on
 // with PolishGrasp from the screen's end when the screen stopped at its step limit, and the
 // polish counts both stages; the others keep their screens' ends. The same on any thread count;
@@ -434,8 +434,8 @@ TEST(PolishGrasp, PolishScreenGoesOnWithTheRestartsHighestAfterTheirScreens) {
     o.threads = 1;
     const PlanResult walks = PlanGrasp(surface, model, o);
     o.polish = true;
-    o.polish_best = kBest;
-    o.polish_screen = kScreen;
+    o.polish_options.best_restarts = kBest;
+    o.polish_options.screen_steps = kScreen;
     const PlanResult plan = PlanGrasp(surface, model, o);
     o.threads = 2;
     const PlanResult plan2 = PlanGrasp(surface, model, o);
@@ -494,9 +494,9 @@ TEST(PolishGrasp, PolishScreenGoesOnWithTheRestartsHighestAfterTheirScreens) {
     // A screen as long as the polish's own limit ends every ascent: nothing goes on, and the plan
     // is the polish of every restart.
     o.threads = 1;
-    o.polish_screen = o.polish_options.max_iterations;
+    o.polish_options.screen_steps = o.polish_options.max_iterations;
     const PlanResult full = PlanGrasp(surface, model, o);
-    o.polish_best = o.polish_screen = 0;
+    o.polish_options.best_restarts = o.polish_options.screen_steps = 0;
     const PlanResult each = PlanGrasp(surface, model, o);
     EXPECT_EQ(full.q, each.q);
     EXPECT_EQ(full.evaluations, each.evaluations);

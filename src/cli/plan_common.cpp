@@ -284,9 +284,9 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
        [&o](const Args& a, const std::string& f) {
          const std::string c = a.String(f, "");
          if (c == "rounds") {
-           o.convergence = Convergence::kRounds;
+           o.paper.convergence = Convergence::kRounds;
          } else if (c == "literal") {
-           o.convergence = Convergence::kLiteral;
+           o.paper.convergence = Convergence::kLiteral;
          } else {
            throw InputError(f + ": expected rounds or literal, got '" + c + "'");
          }
@@ -301,7 +301,7 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
          if (v != "restart" && v != "episode") {
            throw InputError(f + ": expected restart or episode, got '" + v + "'");
          }
-         o.step_scope = v == "episode" ? StepScope::kEpisode : StepScope::kRestart;
+         o.paper.step_scope = v == "episode" ? StepScope::kEpisode : StepScope::kRestart;
        }},
       {"--restart-start",
        "HOW",
@@ -313,7 +313,7 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
          if (v != "fresh" && v != "continue") {
            throw InputError(f + ": expected fresh or continue, got '" + v + "'");
          }
-         o.restart_start = v == "continue" ? RestartStart::kContinue : RestartStart::kFresh;
+         o.paper.restart_start = v == "continue" ? RestartStart::kContinue : RestartStart::kFresh;
        }},
       {"--finger-order",
        "O",
@@ -321,7 +321,9 @@ std::vector<Flag> PlanFlags(PlanSetup* setup, PlanCommand command) {
        walker("random (default): a random permutation of the fingers per round; or these fingers "
               "first, the others after them in a random order: 4 (finger 4 first, as the text "
               "says), 4,1,2,3 (a fixed order)"),
-       [&o](const Args& a, const std::string& f) { o.finger_order = ParseFingerOrder(a, f); }},
+       [&o](const Args& a, const std::string& f) {
+         o.paper.finger_order = ParseFingerOrder(a, f);
+       }},
   };
 
   std::vector<Flag> jaw_flags;
@@ -448,7 +450,7 @@ PlanSetup JawSetup() {
 void ValidatePlanSetup(const PlanSetup& setup, const FlagTable& flags) {
   // The finger order is said in the command line's 1-based numbers (the library, which checks it
   // too, counts from 0).
-  const std::vector<int>& order = setup.options.finger_order;
+  const std::vector<int>& order = setup.options.paper.finger_order;
   const int n = setup.options.fingers;
   std::vector<bool> seen(std::max(n, 0), false);
   bool valid = static_cast<int>(order.size()) <= n;

@@ -41,31 +41,34 @@ nlohmann::json FingerOrderJson(const std::vector<int>& order) {
 }  // namespace
 
 nlohmann::json SettingsJson(const PlanSetup& setup, const PlannerOptions& o) {
-  nlohmann::json j = {{"fingers", o.fingers},
-                      {"K", o.K},
-                      {"restarts", o.restarts},
-                      {"mu", setup.mu},
-                      {"cone_edges", setup.cone_edges},
-                      {"metric", MetricName(o.metric)},
-                      {"evaluator", EvaluatorName(o.evaluator)},
-                      {"convergence", o.convergence == Convergence::kRounds ? "rounds" : "literal"},
-                      {"prune", o.prune},
-                      {"initial_step", o.initial_step},
-                      {"max_step", o.max_step},
-                      {"min_step", o.min_step},
-                      {"torque_scale", setup.torque_scale},
-                      {"torque_origin", TorqueOriginName(setup.torque_origin)},
-                      {"step_scope", StepScopeName(o.step_scope)},
-                      {"restart_start", RestartStartName(o.restart_start)},
-                      {"finger_order", FingerOrderJson(o.finger_order)},
-                      {"threads", o.threads}};
+  nlohmann::json j = {
+      {"fingers", o.fingers},
+      {"K", o.K},
+      {"restarts", o.restarts},
+      {"mu", setup.mu},
+      {"cone_edges", setup.cone_edges},
+      {"metric", MetricName(o.metric)},
+      {"evaluator", EvaluatorName(o.evaluator)},
+      {"convergence", o.paper.convergence == Convergence::kRounds ? "rounds" : "literal"},
+      {"prune", o.prune},
+      {"initial_step", o.initial_step},
+      {"max_step", o.max_step},
+      {"min_step", o.min_step},
+      {"torque_scale", setup.torque_scale},
+      {"torque_origin", TorqueOriginName(setup.torque_origin)},
+      {"step_scope", StepScopeName(o.paper.step_scope)},
+      {"restart_start", RestartStartName(o.paper.restart_start)},
+      {"finger_order", FingerOrderJson(o.paper.finger_order)},
+      {"threads", o.threads}};
   if (o.polish) j["polish"] = true;  // only when on, so that records without it keep their bytes
   if (o.polish && o.polish_options.hops > 0) j["polish_hops"] = o.polish_options.hops;
   if (o.polish && o.polish_options.smooth_steps > 0) {
     j["polish_smooth"] = o.polish_options.smooth_steps;
   }
-  if (o.polish && o.polish_best > 0) j["polish_best"] = o.polish_best;
-  if (o.polish && o.polish_screen > 0) j["polish_screen"] = o.polish_screen;
+  if (o.polish && o.polish_options.best_restarts > 0)
+    j["polish_best"] = o.polish_options.best_restarts;
+  if (o.polish && o.polish_options.screen_steps > 0)
+    j["polish_screen"] = o.polish_options.screen_steps;
   if (setup.contact == ContactType::kSoft) {
     j["contact"] = "soft";
     j["torsion"] = setup.torsion.empty() ? kDefaultTorsion : setup.torsion;

@@ -178,9 +178,10 @@ std::vector<BasicRestartResult<Location>> RunRestartsInOrder(
   std::vector<BasicRestartResult<Location>> results(R);
   internal::GraspEvaluator<Location> draws(surface, model, options);
   internal::StepState episode;
-  internal::StepState* carried = options.step_scope == StepScope::kEpisode ? &episode : nullptr;
+  internal::StepState* carried =
+      options.paper.step_scope == StepScope::kEpisode ? &episode : nullptr;
   for (int r = 0; r < R; ++r) {
-    if (r > 0 && options.restart_start == RestartStart::kContinue &&
+    if (r > 0 && options.paper.restart_start == RestartStart::kContinue &&
         !results[r - 1].contacts.empty()) {
       // The previous optimum reaches Thr (every walk ends at or above its start), so line 12's
       // loop draws nothing; the walk draws from the restart's own stream.
@@ -211,9 +212,9 @@ std::vector<BasicRestartResult<Location>> RunRestartsInOrder(
   return results;
 }
 
-// PlannerOptions::polish_best: once every walk has ended, the polish of the polish_best restarts
-// whose walks ended highest (ties: the earlier restart), on the threads; with polish_screen, every
-// restart's screen first, and the polish_best highest after it go on (a screen whose ascent
+// PolishOptions::best_restarts: once every walk has ended, the polish of the best_restarts restarts
+// whose walks ended highest (ties: the earlier restart), on the threads; with screen_steps, every
+// restart's screen first, and the best_restarts highest after it go on (a screen whose ascent
 // converged within its steps, and will not hop, has nothing to go on with). Each polish depends on
 // its restart alone, so the result is the same for any number of threads.
 void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
@@ -223,11 +224,11 @@ void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
   for (int r = 0; r < static_cast<int>(restarts->size()); ++r) {
     if (!(*restarts)[r].contacts.empty()) order.push_back(r);
   }
-  const bool screen = options.polish_screen > 0;
+  const bool screen = options.polish_options.screen_steps > 0;
   if (screen) {
     PlannerOptions screening = options;
     screening.polish_options.max_iterations =
-        std::min(options.polish_screen, options.polish_options.max_iterations);
+        std::min(options.polish_options.screen_steps, options.polish_options.max_iterations);
     screening.polish_options.hops = 0;
     screening.polish_options.smooth_steps = 0;
     ParallelFor(static_cast<int>(order.size()), threads, [&](int i) {
@@ -239,7 +240,9 @@ void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
     const RestartResult &x = (*restarts)[a], &y = (*restarts)[b];
     return screen ? x.q > y.q : x.walk_q > y.walk_q;
   });
-  if (static_cast<int>(order.size()) > options.polish_best) order.resize(options.polish_best);
+  if (static_cast<int>(order.size()) > options.polish_options.best_restarts) {
+    order.resize(options.polish_options.best_restarts);
+  }
   if (screen) {
     const bool hops = options.polish_options.hops > 0;
     order.erase(std::remove_if(order.begin(), order.end(),
@@ -331,11 +334,11 @@ BasicPlanResult<Location> PlanWithRules(const BasicGraspSurface<Location>& surfa
     return no_grasp("none of the K = " + std::to_string(options.K) +
                     " random draws found a grasp with " + rules.Describe());
   }
-  const bool in_order =
-      options.step_scope == StepScope::kEpisode || options.restart_start == RestartStart::kContinue;
+  const bool in_order = options.paper.step_scope == StepScope::kEpisode ||
+                        options.paper.restart_start == RestartStart::kContinue;
   result.restarts = in_order ? RunRestartsInOrder(k_phase.thr, surface, model, options, rules)
                              : RunRestarts(k_phase.thr, surface, model, options, rules, threads);
-  if (options.polish && options.polish_best > 0) {
+  if (options.polish && options.polish_options.best_restarts > 0) {
     PolishBestWalks(surface, model, options, rules, threads, &result.restarts);
   }
 

@@ -41,12 +41,11 @@ enum class RestartStart {
 
 inline constexpr double kMaxStep = 1.0;
 
-struct PlannerOptions {
-  int fingers = 4;    // n
-  int K = 100;        // random grasps that set the threshold Thr (Sec. V; Sec. IV says 90)
-  int restarts = 10;  // R
-  Metric metric = Metric::kL1;
-  Evaluator evaluator = Evaluator::kFast;
+// The paper's readings: where Algorithm 1 as printed and its text disagree, or say nothing, the
+// planner's reading (each default) and the others (docs/design.md, "Algorithm 1 and its
+// readings"). Planning needs none of them; they exist so that the fidelity study can compare
+// the readings with the paper's numbers.
+struct PaperReadings {
   Convergence convergence = Convergence::kRounds;
   StepScope step_scope = StepScope::kRestart;
   RestartStart restart_start = RestartStart::kFresh;
@@ -56,6 +55,16 @@ struct PlannerOptions {
   // one finger ({3}) is the paper's "the exploration starts from [the fourth] finger" with the
   // rest as line 15's random permutation.
   std::vector<int> finger_order;
+};
+
+// Algorithm 1's options: the search (n, K, R, the step), how Q is computed, its safeguards, and
+// its rules (a hand's reach); the paper's readings and the polish after the walks apart.
+struct PlannerOptions {
+  int fingers = 4;    // n
+  int K = 100;        // random grasps that set the threshold Thr (Sec. V; Sec. IV says 90)
+  int restarts = 10;  // R
+  Metric metric = Metric::kL1;
+  Evaluator evaluator = Evaluator::kFast;
   // S at the start of every restart (Sec. IV), in (0, kMaxStep]. A step moves a barycentric
   // coordinate by S, so from any point of a triangle a step of 1 leaves it; a larger one would
   // mean the same moves.
@@ -92,21 +101,14 @@ struct PlannerOptions {
   // by contact), the walk and the polish take no move beyond it, and a plan whose K draws found
   // no grasp within it ends with PlanTermination::kNoAdmissibleGrasp.
   double max_span = std::numeric_limits<double>::infinity();
+  // Where the paper is ambiguous: the planner's readings of it (their defaults) or the others.
+  PaperReadings paper;
   // After each restart's walk, move all contacts together to a local optimum of Q on the mesh
-  // (PolishGrasp, polish.h; its metric is this one's). Off by default: the paper's algorithm is
+  // (PolishGrasp, polish.h; its metric is this one's), scheduled over the restarts as
+  // polish_options.best_restarts and screen_steps say. Off by default: the paper's algorithm is
   // the walk alone. Meshes only: a point cloud has no faces to move in.
   bool polish = false;
   PolishOptions polish_options;
-  // With polish: 0 polishes every restart's walk as it ends; N > 0 only the N restarts whose walks
-  // ended highest (ties: the earlier restart), once every walk has ended. The plan is the best
-  // restart either way; the others keep their walks' ends (RestartResult::polished false).
-  int polish_best = 0;
-  // With polish_best N > 0: 0 ranks the restarts by their walks' Q; S > 0 first polishes every
-  // restart's walk for at most S steps (a screen: the ascent alone, no hops), ranks the restarts by
-  // the Q so reached, and the N highest go on polishing from there (hops included); the others keep
-  // their screens' ends. The Q a few steps of the ascent reach tells which walks lead to the
-  // highest optima better than the walks' own Q does (docs/design.md, "The polish").
-  int polish_screen = 0;
 
   // False, and says why in *error (naming the field: "fingers must be at least 2, got 1"), when
   // an option is out of range.
@@ -114,8 +116,7 @@ struct PlannerOptions {
 };
 
 // The two settings of the polish that the command line and Python offer (`--polish`,
-// `--polish-effort`). Every knob stays in PlannerOptions and PolishOptions for a caller who wants
-// another one.
+// `--polish-effort`). Every knob stays in PolishOptions for a caller who wants another one.
 enum class PolishEffort {
   // The screened polish of the best 3 restarts with one hop: every restart's walk polished for
   // at most 7 steps, the 3 highest after that polished on to their ends, each ascent followed by
@@ -128,8 +129,8 @@ enum class PolishEffort {
 };
 const char* PolishEffortName(PolishEffort e);  // "fast", "thorough"
 
-// Turns the polish on in *options with the setting of `effort` (polish_best, polish_screen and
-// polish_options.hops; the other polish options are left as they are).
+// Turns the polish on in *options with the setting of `effort` (polish_options.best_restarts,
+// screen_steps and hops; the other polish options are left as they are).
 void UsePolish(PolishEffort effort, PlannerOptions* options);
 
 // How a restart ended (Algorithm 1, lines 15-23).
@@ -194,7 +195,7 @@ struct BasicRestartResult {
   double walk_q = 0.0;    // Q where the walk ended (q after a polish)
   bool polished = false;  // PlannerOptions::polish: `polish` says how it went
   PolishResult polish;    // its contacts are `contacts`, its evaluations are in `evaluations`
-  // PlannerOptions::polish_screen: whether the polish went on past the screen (`polish` then
+  // PolishOptions::screen_steps: whether the polish went on past the screen (`polish` then
   // counts both stages: steps, evaluations, crossings; its termination is the last stage's).
   bool polish_continued = false;
 

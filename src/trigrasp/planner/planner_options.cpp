@@ -55,19 +55,21 @@ bool PlannerOptions::IsValid(std::string* error) const {
     why << "threads must be non-negative, got " << threads;
   else if (!(max_span > 0.0))
     why << "max_span must be > 0 (infinity: no bound), got " << max_span;
-  else if (polish_best < 0)
-    why << "polish_best must be non-negative (0: every restart), got " << polish_best;
-  else if (polish_screen < 0)
-    why << "polish_screen must be non-negative (0: rank by the walks' Q), got " << polish_screen;
-  else if (polish_screen > 0 && polish_best == 0)
-    why << "polish_screen needs polish_best > 0 (with every restart polished there is nothing to"
-           " rank), got polish_screen "
-        << polish_screen;
+  else if (polish_options.best_restarts < 0)
+    why << "polish_options.best_restarts must be non-negative (0: every restart), got "
+        << polish_options.best_restarts;
+  else if (polish_options.screen_steps < 0)
+    why << "polish_options.screen_steps must be non-negative (0: rank by the walks' Q), got "
+        << polish_options.screen_steps;
+  else if (polish_options.screen_steps > 0 && polish_options.best_restarts == 0)
+    why << "polish_options.screen_steps needs best_restarts > 0 (with every restart polished "
+           "there is nothing to rank), got screen_steps "
+        << polish_options.screen_steps;
   else if (polish && !polish_options.IsValid(&polish_error))
     why << "polish_options: " << polish_error;
-  else if (!IsFingerOrder(finger_order, fingers))
+  else if (!IsFingerOrder(paper.finger_order, fingers))
     why << "finger_order must hold distinct fingers of 0.." << fingers - 1 << ", got "
-        << Join(finger_order);
+        << Join(paper.finger_order);
   else
     return true;
   if (error) *error = why.str();
@@ -81,12 +83,12 @@ const char* PolishEffortName(PolishEffort e) {
 void UsePolish(PolishEffort effort, PlannerOptions* options) {
   options->polish = true;
   if (effort == PolishEffort::kThorough) {
-    options->polish_best = 0;
-    options->polish_screen = 0;
+    options->polish_options.best_restarts = 0;
+    options->polish_options.screen_steps = 0;
     options->polish_options.hops = 3;
   } else {
-    options->polish_best = 3;
-    options->polish_screen = 7;
+    options->polish_options.best_restarts = 3;
+    options->polish_options.screen_steps = 7;
     options->polish_options.hops = 1;
   }
 }

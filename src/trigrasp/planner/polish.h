@@ -53,7 +53,22 @@ struct PolishOptions {
   // that failed. Empty: every grasp is admitted. The start must be admitted.
   std::function<bool(const std::vector<SurfacePoint>&)> admissible;
 
-  // False, and says why in *error (naming the field), when an option is out of range.
+  // How the planner schedules the polish over its restarts (PlanGrasp with
+  // PlannerOptions::polish; PolishGrasp, which polishes one grasp, ignores both, and
+  // PlannerOptions::IsValid checks them). best_restarts 0 polishes every restart's walk as it
+  // ends; N > 0 only the N restarts whose walks ended highest (ties: the earlier restart), once
+  // every walk has ended. The plan is the best restart either way; the others keep their walks'
+  // ends (RestartResult::polished false).
+  int best_restarts = 0;
+  // With best_restarts N > 0: 0 ranks the restarts by their walks' Q; S > 0 first polishes every
+  // restart's walk for at most S steps (a screen: the ascent alone, no hops), ranks the restarts by
+  // the Q so reached, and the N highest go on polishing from there (hops included); the others keep
+  // their screens' ends. The Q a few steps of the ascent reach tells which walks lead to the
+  // highest optima better than the walks' own Q does (docs/design.md, "The polish").
+  int screen_steps = 0;
+
+  // False, and says why in *error (naming the field), when an option of the ascent is out of
+  // range.
   bool IsValid(std::string* error) const;
 };
 

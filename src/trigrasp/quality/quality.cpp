@@ -10,16 +10,6 @@
 
 namespace trigrasp {
 
-const char* MetricName(Metric metric) {
-  switch (metric) {
-    case Metric::kL1:
-      return "l1";
-    case Metric::kLinf:
-      return "linf";
-  }
-  return "?";
-}
-
 const char* EvaluatorName(Evaluator evaluator) {
   switch (evaluator) {
     case Evaluator::kFast:
@@ -28,12 +18,6 @@ const char* EvaluatorName(Evaluator evaluator) {
       return "qhull";
   }
   return "?";
-}
-
-Metric ParseMetric(const std::string& name) {
-  if (name == "l1") return Metric::kL1;
-  if (name == "linf") return Metric::kLinf;
-  throw InputError("unknown metric '" + name + "' (expected l1 or linf)");
 }
 
 Evaluator ParseEvaluator(const std::string& name) {

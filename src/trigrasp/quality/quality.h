@@ -6,6 +6,7 @@
 #include <string>
 
 #include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/grasp/metric.h"
 
 namespace trigrasp {
 
@@ -13,20 +14,13 @@ namespace trigrasp {
 // bits and stops at 400000 facets, which 600 contacts of 8 edges on a sphere nearly reach.
 inline constexpr long kMaxWrenches = 4096;
 
-enum class Metric {
-  kL1,    // the paper's: the convex hull of all n m elementary wrenches
-  kLinf,  // the Minkowski sum of the contacts' cones (m^n points)
-};
-
 enum class Evaluator {
   kFast,   // exact support-function search (Wolfe outside, expanding polytope inside); default
   kQhull,  // reference: the full hull with reentrant qhull
 };
 
-const char* MetricName(Metric metric);           // "l1", "linf"
 const char* EvaluatorName(Evaluator evaluator);  // "fast", "qhull"
 // Parse a name; throw InputError naming the bad value and the accepted ones.
-Metric ParseMetric(const std::string& name);
 Evaluator ParseEvaluator(const std::string& name);
 
 struct QualityOptions {

@@ -48,7 +48,7 @@ void Restart<Location>::Walk(StepState* episode) {
     ++out_->rounds;
     int improved = 0;
     bool some_finger_failed = false;
-    for (const int finger : RoundOrder(options_.finger_order, n, rng_)) {
+    for (const int finger : RoundOrder(options_.paper.finger_order, n, rng_)) {
       value = Improve(finger, step, value);
       if (value > best + options_.min_improvement) {
         step = std::min(options_.max_step, step * (value - best) / std::abs(value));
@@ -60,7 +60,7 @@ void Restart<Location>::Walk(StepState* episode) {
     }
     out_->improved_fingers.push_back(improved);
     const bool converged =
-        options_.convergence == Convergence::kLiteral ? some_finger_failed : improved == 0;
+        options_.paper.convergence == Convergence::kLiteral ? some_finger_failed : improved == 0;
     if (converged) {
       out_->termination = RestartTermination::kNoImprovement;
       break;
@@ -78,7 +78,7 @@ void Restart<Location>::Walk(StepState* episode) {
   out_->q = value;
   out_->triangles_visited.resize(n);
   for (int i = 0; i < n; ++i) out_->triangles_visited[i] = static_cast<int>(visited_[i].size());
-  if (options_.polish && options_.polish_best == 0) {
+  if (options_.polish && options_.polish_options.best_restarts == 0) {
     if constexpr (std::is_same_v<Location, SurfacePoint>) {
       PolishRestart(surface_, model_, options_, rules_, out_);
     } else {
@@ -124,7 +124,7 @@ void PolishRestart(const GraspSurface& surface, const GraspModel& model,
     out->accepted_q.push_back(out->q);
   }
   r.contacts.clear();
-  if (out->polished) {  // a polish going on (polish_screen): both stages counted
+  if (out->polished) {  // a polish going on (screen_steps): both stages counted
     PolishResult& before = out->polish;
     r.start_q = before.start_q;
     AddPolishWork(before, &r);
