@@ -77,6 +77,7 @@ endif()
 if(TRIGRASP_BUILD_CLOUD)
   add_subdirectory(src/cloud)
 endif()
+add_subdirectory(src/app)  # what the command line and the Python module share
 add_subdirectory(src/cli)  # installs the command executables beside each other
 add_subdirectory(src/viewer)  # the browser view's asset (three.js, npm), when Node.js is found
 if(TRIGRASP_BUILD_PYTHON)

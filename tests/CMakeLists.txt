@@ -81,6 +81,7 @@ if(TRIGRASP_BUILD_TESTS)
   trigrasp_add_test(smooth_ipopt_test LINKS trigrasp_smooth RUNS trigrasp_cli trigrasp_smooth_cli)
   # The commands, run as a user runs them.
   trigrasp_add_test(flags_test LINKS trigrasp_cli_common)
+  trigrasp_add_test(options_test LINKS trigrasp_app)
   trigrasp_add_test(cli_main_test LINKS trigrasp RUNS trigrasp_cli)
   trigrasp_add_test(cli_info_test LINKS trigrasp RUNS trigrasp_cli)
   trigrasp_add_test(cli_plan_test LINKS trigrasp RUNS trigrasp_cli)

@@ -149,7 +149,7 @@ TEST(CliPlan, SyntaxErrorsNameTheFlagAndTheText) {
       {"--convergence fast", "--convergence: expected rounds or literal, got 'fast'"},
       {"--torque-scale big",
        "--torque-scale: expected max_radius, mean_radius, unit or a number, got 'big'"},
-      {"--metric l2", "unknown metric 'l2' (expected l1 or linf)"},
+      {"--metric l2", "--metric: unknown metric 'l2' (expected l1 or linf)"},
       {"--fingers", "--fingers: missing value"},
       {"--frobnicate 3", "unknown option --frobnicate (see --help)"},
       {"--step-scope run", "--step-scope: expected restart or episode, got 'run'"},
@@ -162,7 +162,8 @@ TEST(CliPlan, SyntaxErrorsNameTheFlagAndTheText) {
       {"--fingers 3 --finger-order 4,1,2,3",
        "--finger-order: expected distinct fingers of 1..3, got '4,1,2,3'"},
       {"--torque-origin centre",
-       "unknown torque origin 'centre' (expected com, mesh-origin, bbox-min or bbox-centre)"},
+       "--torque-origin: unknown torque origin 'centre' (expected com, mesh-origin, bbox-min or "
+       "bbox-centre)"},
   };
   for (const Case& c : cases) {
     const CliRun run = RunTrigrasp(dir, std::string("plan missing.off ") + c.args);

@@ -241,11 +241,11 @@ TEST_F(CliQuality, ExitCodes) {
 
   const CliRun metric = RunQuality("--metric l2", "");
   EXPECT_EQ(metric.code, 2);
-  EXPECT_EQ(metric.err, "trigrasp: error: unknown metric 'l2' (expected l1 or linf)\n");
+  EXPECT_EQ(metric.err, "trigrasp: error: --metric: unknown metric 'l2' (expected l1 or linf)\n");
 
   const CliRun edges = RunQuality("--cone-edges 2", "");
   EXPECT_EQ(edges.code, 2);
-  EXPECT_EQ(edges.err, "trigrasp: error: cone_edges must be in [3, 256], got 2\n");
+  EXPECT_EQ(edges.err, "trigrasp: error: --cone-edges: cone_edges must be in [3, 256], got 2\n");
 
   EXPECT_EQ(RunQuality("--help").code, 0);
 }

@@ -123,7 +123,7 @@ TEST(CliSoft, BadContactOptionsAreRefused) {
     std::string args, message;
   } cases[] = {
       {"plan '" + kCube + "' --contact firm",
-       "trigrasp: error: unknown contact type 'firm' (expected hard or soft)\n"},
+       "trigrasp: error: --contact: unknown contact type 'firm' (expected hard or soft)\n"},
       {"plan '" + kCube + "' --torsion 0.01",
        "trigrasp: error: --torsion: applies to soft contacts only (--contact soft)\n"},
       {"plan '" + kCube + "' --contact soft --torsion abc",

@@ -3,50 +3,71 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <map>
-#include <set>
 #include <string>
 #include <vector>
 
-#include "cli/plan_common.h"
+#include "app/planning_options.h"
 #include "trigrasp/error.h"
 
 namespace trigrasp::cli {
 namespace {
 
+using app::Option;
+using app::OptionGroup;
+using app::OptionTable;
+using app::OptionType;
+using app::OptionValue;
 using ::testing::ThrowsMessage;
 
 struct Target {
-  int fingers = 4;
+  long long fingers = 4;
   double step = 0.5;
   bool fast = true;
   std::string out;
 };
 
-FlagTable Table(Target* t) {
-  return FlagTable({
-      {"--fingers",
-       "N",
-       {"fingers"},
-       "contacts n (default 4)",
-       [t](const Args& a, const std::string& f) { t->fingers = a.Int(f, t->fingers); }},
-      {"--step",
-       "S",
-       {"initial_step", "max_step"},
-       "first line\nsecond line",
-       [t](const Args& a, const std::string& f) { t->step = a.Double(f, t->step); }},
-      {"--slow", "", {"fast"}, "", [t](const Args&, const std::string&) { t->fast = false; }},
-      {"--out",
-       "FILE",
-       {},
-       "write to FILE",
-       [t](const Args& a, const std::string& f) { t->out = a.String(f, ""); }},
-  });
+Option Described(const std::string& name, const std::string& flag, OptionType type,
+                 const std::string& metavar, const std::string& help,
+                 const std::string& section = "") {
+  Option o;
+  o.name = name;
+  o.flag = flag;
+  o.type = type;
+  o.metavar = metavar;
+  o.help = help;
+  o.section = section;
+  return o;
 }
 
-TEST(FlagTable, ParseSetsTheFieldsOfTheFlagsGiven) {
+OptionTable Table(Target* t) {
+  OptionGroup<Target> g;
+  g.check_name = "target";
+  g.is_valid = [](const Target& target, std::string* error) {
+    if (target.fingers >= 2) return true;
+    if (error) *error = "fingers must be at least 2, got " + std::to_string(target.fingers);
+    return false;
+  };
+  g.options.push_back(
+      {Described("fingers", "--fingers", OptionType::kInteger, "N", "contacts n (default 4)"),
+       [](const OptionValue& v, Target* x) { x->fingers = std::get<long long>(v); }});
+  g.options.push_back(
+      {Described("step", "--step", OptionType::kNumber, "S", "first line\nsecond line"),
+       [](const OptionValue& v, Target* x) { x->step = std::get<double>(v); }});
+  Option slow = Described("fast", "--slow", OptionType::kSwitch, "", "");
+  slow.switch_value = false;
+  g.options.push_back({slow, [](const OptionValue& v, Target* x) { x->fast = std::get<bool>(v); }});
+  g.options.push_back({Described("out", "--out", OptionType::kText, "FILE", "write to FILE"),
+                       [](const OptionValue& v, Target* x) { x->out = std::get<std::string>(v); }});
+  OptionTable table;
+  table.Add(std::move(g), t);
+  return table;
+}
+
+TEST(FlagTable, ParseSetsTheOptionsOfTheFlagsGiven) {
   Target t;
-  const Args args = Table(&t).Parse({"mesh.off", "--fingers", "3", "--slow", "--out=x.json"});
+  OptionTable options = Table(&t);
+  const Args args =
+      FlagTable(&options).Parse({"mesh.off", "--fingers", "3", "--slow", "--out=x.json"});
   EXPECT_EQ(t.fingers, 3);
   EXPECT_EQ(t.step, 0.5);
   EXPECT_FALSE(t.fast);
@@ -56,12 +77,18 @@ TEST(FlagTable, ParseSetsTheFieldsOfTheFlagsGiven) {
 
 TEST(FlagTable, SyntaxAndUnknownFlagsAreTheCommandLinesErrors) {
   Target t;
-  const FlagTable table = Table(&t);
+  OptionTable options = Table(&t);
+  const FlagTable table(&options);
   EXPECT_THAT(
       [&] {
         table.Parse({"--fingers", "four"});
       },
       ThrowsMessage<InputError>("--fingers: expected an integer, got 'four'"));
+  EXPECT_THAT(
+      [&] {
+        table.Parse({"--step", "inf"});
+      },
+      ThrowsMessage<InputError>("--step: expected a number, got 'inf'"));
   EXPECT_THAT(
       [&] {
         table.Parse({"--fingerz", "4"});
@@ -71,32 +98,42 @@ TEST(FlagTable, SyntaxAndUnknownFlagsAreTheCommandLinesErrors) {
               ThrowsMessage<InputError>("--slow: takes no value"));
 }
 
+// The table's checks reach the user with the flag of the option they blame.
+TEST(FlagTable, ValidateNamesTheFlag) {
+  Target t;
+  OptionTable options = Table(&t);
+  const FlagTable table(&options);
+  const Args args = table.Parse({"--fingers", "1"});
+  EXPECT_THAT([&] { table.Validate(args); },
+              ThrowsMessage<InputError>("--fingers: fingers must be at least 2, got 1"));
+  EXPECT_THAT([&] { table.Run([]() -> int { throw OptionError("step", "step must be > 0"); }); },
+              ThrowsMessage<InputError>("--step: step must be > 0"));
+  EXPECT_THAT([&] { table.Run([]() -> int { throw InputError("cube.off: cannot open file"); }); },
+              ThrowsMessage<InputError>("cube.off: cannot open file"));
+  EXPECT_EQ(table.Run([] { return 7; }), 7);
+}
+
 TEST(FlagTable, HelpListsTheListedFlagsInColumns) {
   Target t;
+  OptionTable options = Table(&t);
   // The text starts two columns after the longest flag with its value ("  --fingers N").
-  EXPECT_EQ(Table(&t).Help(),
+  EXPECT_EQ(FlagTable(&options).Help(),
             "  --fingers N  contacts n (default 4)\n"
             "  --step S     first line\n"
             "               second line\n"
             "  --out FILE   write to FILE\n");
 }
 
-Flag Listed(const std::string& name, const std::string& value, const std::string& help,
-            const std::string& section) {
-  Flag f{name, value, {}, help, [](const Args&, const std::string&) {}};
-  f.section = section;
-  return f;
-}
-
-TEST(FlagTable, HelpGroupsTheFlagsBySectionInTableOrder) {
-  const FlagTable table({
-      Listed("--mu", "X", "friction", "The model"),
-      Listed("--effort", "fast|thorough", "how hard", "The planner\nA note under the title."),
-      Listed("--hidden", "", "", "The paper"),  // not listed: its section is not either
-      Listed("--cone-edges", "M", "edges", "The model"),
-  });
+TEST(HelpText, GroupsTheOptionsBySectionInTableOrder) {
+  const std::vector<Option> options = {
+      Described("mu", "--mu", OptionType::kNumber, "X", "friction", "The model"),
+      Described("effort", "--effort", OptionType::kChoice, "fast|thorough", "how hard",
+                "The planner\nA note under the title."),
+      Described("hidden", "--hidden", OptionType::kSwitch, "", "", "The paper"),  // not listed
+      Described("cone_edges", "--cone-edges", OptionType::kInteger, "M", "edges", "The model"),
+  };
   // One column for all sections, wide enough for the longest value.
-  EXPECT_EQ(table.Help(),
+  EXPECT_EQ(HelpText(options),
             "The model:\n"
             "  --mu X                  friction\n"
             "  --cone-edges M          edges\n"
@@ -104,18 +141,14 @@ TEST(FlagTable, HelpGroupsTheFlagsBySectionInTableOrder) {
             "The planner:\n"
             "  A note under the title.\n"
             "  --effort fast|thorough  how hard\n");
-  // InSection sets the section of every flag it is given.
-  const std::vector<Flag> flags =
-      InSection("The jaw", {Listed("--a", "", "a", ""), Listed("--b", "", "b", "The model")});
-  EXPECT_EQ(flags[0].section, "The jaw");
-  EXPECT_EQ(flags[1].section, "The jaw");
 }
 
-TEST(FlagTable, HelpWrapsTheTextToTheWidthAtWordBoundaries) {
+TEST(HelpText, WrapsTheTextToTheWidthAtWordBoundaries) {
   std::string help;
   for (int i = 0; i < 20; ++i) help += (i ? " " : "") + std::string("abcdefgh") + char('a' + i);
   const std::string long_word(120, 'x');
-  const FlagTable table({Listed("--out", "FILE", help + "\nthen " + long_word, "")});
+  const std::vector<Option> options = {
+      Described("out", "--out", OptionType::kText, "FILE", help + "\nthen " + long_word)};
   // The text starts in column 14 and has 86 columns: 8 words of 9 letters and their spaces.
   const std::string indent(14, ' ');
   auto words = [](int first, int count) {
@@ -125,100 +158,45 @@ TEST(FlagTable, HelpWrapsTheTextToTheWidthAtWordBoundaries) {
     }
     return text;
   };
-  EXPECT_EQ(table.Help(), "  --out FILE  " + words(0, 8) + "\n" + indent + words(8, 8) + "\n" +
-                              indent + words(16, 4) + "\n" + indent + "then\n" + indent +
-                              long_word + "\n");
+  EXPECT_EQ(HelpText(options), "  --out FILE  " + words(0, 8) + "\n" + indent + words(8, 8) + "\n" +
+                                   indent + words(16, 4) + "\n" + indent + "then\n" + indent +
+                                   long_word + "\n");
   EXPECT_EQ(words(0, 8).size(), 79u);  // a ninth word would end in column 14 + 89 > 100
   EXPECT_EQ(kHelpWidth, 100u);
 }
 
-TEST(FlagTable, TranslateNamesTheFlagOfTheFieldAMessageStartsWith) {
-  Target t;
-  const FlagTable table = Table(&t);
-  EXPECT_EQ(table.Translate("fingers must be at least 2, got 1"),
-            "--fingers: fingers must be at least 2, got 1");
-  EXPECT_EQ(table.Translate("max_step must be finite and at least initial_step, got inf"),
-            "--step: max_step must be finite and at least initial_step, got inf");
-  EXPECT_EQ(table.Translate("fast must be true"), "--slow: fast must be true");
-  // Only a whole field at the start: not a longer word, not a word further on, not a path.
-  EXPECT_EQ(table.Translate("fingersN must be set"), "fingersN must be set");
-  EXPECT_EQ(table.Translate("the fingers must be at least 2"), "the fingers must be at least 2");
-  EXPECT_EQ(table.Translate("fingers: cannot open file"), "fingers: cannot open file");
-  EXPECT_EQ(table.Translate("fingers"), "fingers");
-}
-
-TEST(FlagTable, RequireAndRunTranslate) {
-  Target t;
-  const FlagTable table = Table(&t);
-  EXPECT_NO_THROW(table.Require(true, "fingers must be at least 2, got 1"));
-  EXPECT_THAT([&] { table.Require(false, "fingers must be at least 2, got 1"); },
-              ThrowsMessage<InputError>("--fingers: fingers must be at least 2, got 1"));
-  EXPECT_THAT([&] { table.Run([]() -> int { throw InputError("initial_step must be > 0"); }); },
-              ThrowsMessage<InputError>("--step: initial_step must be > 0"));
-  EXPECT_THAT([&] { table.Run([]() -> int { throw InputError("cube.off: cannot open file"); }); },
-              ThrowsMessage<InputError>("cube.off: cannot open file"));
-  EXPECT_EQ(table.Run([] { return 7; }), 7);
-}
-
-// Every library field of the planning flags is named once: a message cannot match two flags.
-TEST(PlanFlags, EachFieldHasOneFlag) {
-  for (PlanCommand command :
-       {PlanCommand::kPlan, PlanCommand::kSample, PlanCommand::kSmooth, PlanCommand::kCloud}) {
-    PlanSetup setup;
-    std::map<std::string, std::string> flag_of;
-    for (const Flag& f : PlanFlags(&setup, command)) {
-      for (const std::string& field : f.fields) {
-        EXPECT_TRUE(flag_of.emplace(field, f.name).second) << field;
-      }
-    }
-    EXPECT_EQ(flag_of["fingers"], "--fingers");
-    EXPECT_EQ(flag_of["cone_edges"], "--cone-edges");
-    EXPECT_EQ(flag_of["torque_scale"], "--torque-scale");
-    EXPECT_EQ(flag_of["min_step"], "--min-step");
-    EXPECT_EQ(flag_of.count("evaluations"), command == PlanCommand::kSample ? 1u : 0u);
-    EXPECT_EQ(flag_of.count("record_curve"), command == PlanCommand::kSmooth ? 0u : 1u);
-  }
-}
-
-// The planner options' own messages reach the user with the flag that set the field.
+// The planning commands' flags are the tables': a library message gets the flag of the option.
 TEST(PlanFlags, ThePlannersMessagesGetTheirFlags) {
-  PlanSetup setup;
-  const FlagTable flags(PlanFlags(&setup, PlanCommand::kPlan));
-  flags.Parse({"--fingers", "1"});
-  EXPECT_THAT([&] { ValidatePlanSetup(setup, flags); },
+  app::PlanSetup setup;
+  OptionTable options = app::PlanTable(&setup);
+  const FlagTable flags(&options);
+  Args args = flags.Parse({"--fingers", "1"});
+  EXPECT_THAT([&] { flags.Validate(args); },
               ThrowsMessage<InputError>("--fingers: fingers must be at least 2, got 1"));
-  setup = PlanSetup();
-  flags.Parse({"--restarts", "0"});
-  EXPECT_THAT([&] { ValidatePlanSetup(setup, flags); },
+  setup = app::PlanSetup();
+  args = flags.Parse({"--restarts", "0"});
+  EXPECT_THAT([&] { flags.Validate(args); },
               ThrowsMessage<InputError>("--restarts: restarts must be at least 1, got 0"));
-  setup = PlanSetup();
-  flags.Parse({"--torque-scale", "2.5"});
-  EXPECT_EQ(setup.torque_scale, "2.5");
-  EXPECT_EQ(setup.torque_scale_number, 2.5);
-  EXPECT_NO_THROW(ValidatePlanSetup(setup, flags));
+  setup = app::PlanSetup();
+  args = flags.Parse({"--torque-scale", "2.5"});
+  EXPECT_EQ(setup.model.torque_scale.length, 2.5);
+  EXPECT_NO_THROW(flags.Validate(args));
   EXPECT_THAT(
       [&] {
         flags.Parse({"--torque-scale", "big"});
       },
       ThrowsMessage<InputError>(
           "--torque-scale: expected max_radius, mean_radius, unit or a number, got 'big'"));
-}
-
-// The paper's alternative readings are listed apart from what a user plans with, and every
-// planning flag is in a section.
-TEST(PlanFlags, ThePapersReadingsHaveASectionOfTheirOwn) {
-  for (PlanCommand command : {PlanCommand::kPlan, PlanCommand::kSample, PlanCommand::kSmooth,
-                              PlanCommand::kCloud, PlanCommand::kJaw}) {
-    PlanSetup setup;
-    std::set<std::string> paper;
-    for (const Flag& f : PlanFlags(&setup, command)) {
-      EXPECT_FALSE(f.section.empty()) << f.name;
-      if (f.section == kPaperSection && !f.help.empty()) paper.insert(f.name);
-    }
-    const std::set<std::string> readings = {"--convergence", "--finger-order", "--restart-start",
-                                            "--step-scope"};
-    EXPECT_EQ(paper, command == PlanCommand::kSample ? std::set<std::string>() : readings);
-  }
+  setup = app::PlanSetup();
+  args = flags.Parse({"--no-prune", "--polish"});
+  EXPECT_FALSE(setup.planner.prune);
+  EXPECT_TRUE(setup.planner.polish);
+  // What the library finds where it is called is named by the option it blames.
+  EXPECT_THAT(
+      [&] {
+        flags.Run([]() -> int { throw OptionError("torque_scale", "rho = 1 must be within"); });
+      },
+      ThrowsMessage<InputError>("--torque-scale: rho = 1 must be within"));
 }
 
 }  // namespace

@@ -1,15 +1,10 @@
 #include "cli/args.h"
 
-#include <nlohmann/json.hpp>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
-#include <iostream>
 #include <limits>
 
-#include "trigrasp/atomic_write.h"
 #include "trigrasp/error.h"
 
 namespace trigrasp::cli {
@@ -100,29 +95,6 @@ std::uint64_t Args::Seed(const std::string& flag, std::uint64_t fallback) const 
   if (v->empty() || (*v)[0] == '-' || *end != '\0' || errno == ERANGE)
     throw InputError(flag + ": expected a non-negative integer, got '" + *v + "'");
   return static_cast<std::uint64_t>(x);
-}
-
-void WriteOutput(const std::string& path, const std::string& text) {
-  if (path.empty() || path == "-") {
-    std::cout << text;
-    std::cout.flush();
-    return;
-  }
-  // Only a file that holds a result (or nothing) is replaced.
-  std::ifstream in(ResolveOutputPath(path), std::ios::binary);
-  std::string line;
-  if (in && std::getline(in, line) && line.find_first_not_of(" \t\r") != std::string::npos) {
-    in.seekg(0);
-    const auto whole = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-    const auto first = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
-    const bool result = (whole.is_object() && whole.contains("planner")) ||
-                        (first.is_object() && first.contains("seed"));
-    if (!result)
-      throw InputError(path +
-                       ": is not a trigrasp result; refusing to overwrite it (use another "
-                       "--out)");
-  }
-  WriteFileAtomically(path, text);
 }
 
 }  // namespace trigrasp::cli

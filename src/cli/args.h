@@ -35,8 +35,4 @@ class Args {
   std::vector<std::string> positionals_;
 };
 
-// Writes `text` to `path` atomically (temporary name in the same folder, then rename), or to
-// stdout when path is empty or "-".
-void WriteOutput(const std::string& path, const std::string& text);
-
 }  // namespace trigrasp::cli

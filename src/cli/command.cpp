@@ -20,6 +20,11 @@ int RunCommandMain(CommandFn run, int argc, char** argv, int first) {
   return 2;
 }
 
+const char* const kPlanHelpFooter =
+    "\nLengths are in mesh units: the units of the mesh file's coordinates.\n"
+    "Bad input: one line 'trigrasp: error: ...' on stderr, exit code 2. A mesh on which\n"
+    "no force-closure grasp was found is not an error: force_closure is false, exit 0.\n";
+
 std::string OwnFolder() {
   char path[PATH_MAX];
   const ssize_t n = ::readlink("/proc/self/exe", path, sizeof path - 1);

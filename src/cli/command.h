@@ -43,6 +43,9 @@ int RunCommandMain(CommandFn run, int argc, char** argv, int first = 1);
 // executables it runs (beside it) and the viewer's asset (../share/trigrasp).
 std::string OwnFolder();
 
+// The end of every planning command's --help.
+extern const char* const kPlanHelpFooter;
+
 }  // namespace trigrasp::cli
 
 #define TRIGRASP_COMMAND(ident, name, group, summary, fn)            \

@@ -1,15 +1,19 @@
 #include "cli/flags.h"
 
 #include <algorithm>
+#include <map>
+#include <set>
 #include <sstream>
-
-#include "trigrasp/error.h"
 
 namespace trigrasp::cli {
 namespace {
 
-// A flag as --help lists it: "--fingers N".
-std::string Head(const Flag& f) { return f.name + (f.value.empty() ? "" : " " + f.value); }
+using app::Option;
+using app::OptionType;
+using app::OptionValue;
+
+// An option as --help lists it: "--fingers N".
+std::string Head(const Option& o) { return o.flag + (o.metavar.empty() ? "" : " " + o.metavar); }
 
 // `text` as lines of at most `width` characters (a longer word alone on its line), broken at
 // spaces; a line break in `text` always starts a new line.
@@ -32,38 +36,43 @@ std::vector<std::string> Wrap(const std::string& text, size_t width) {
   return lines;
 }
 
+bool OnCommandLine(const Option& o) { return !o.flag.empty(); }
+
+// The value of a given flag, read from its text as its option's type says.
+OptionValue ValueOf(const Option& o, const Args& args) {
+  switch (o.type) {
+    case OptionType::kInteger:
+      return static_cast<long long>(args.Int(o.flag, 0));
+    case OptionType::kCount:
+      return static_cast<long long>(args.Long(o.flag, 0));
+    case OptionType::kSeed:
+      return args.Seed(o.flag, 0);
+    case OptionType::kNumber:
+      return args.Double(o.flag, 0.0);
+    case OptionType::kSwitch:
+      return o.switch_value;
+    case OptionType::kChoice:
+    case OptionType::kText:
+    case OptionType::kNameOrNumber:
+    case OptionType::kNumberOrText:
+    case OptionType::kIndexList:
+      return args.String(o.flag, "");
+  }
+  return args.String(o.flag, "");
+}
+
 }  // namespace
 
-std::vector<Flag> InSection(const std::string& section, std::vector<Flag> flags) {
-  for (Flag& f : flags) f.section = section;
-  return flags;
-}
-
-void FlagTable::Add(std::vector<Flag> flags) {
-  for (Flag& f : flags) flags_.push_back(std::move(f));
-}
-
-Args FlagTable::Parse(const std::vector<std::string>& argv) const {
-  std::set<std::string> value_flags, switches;
-  for (const Flag& f : flags_) (f.value.empty() ? switches : value_flags).insert(f.name);
-  Args args(argv, value_flags, switches);
-  if (args.help()) return args;
-  for (const Flag& f : flags_) {
-    if (args.Has(f.name)) f.set(args, f.name);
-  }
-  return args;
-}
-
-std::string FlagTable::Help() const {
-  // The sections in the order of their first listed flag.
+std::string HelpText(const std::vector<Option>& options) {
+  // The sections in the order of their first listed option.
   std::vector<std::string> sections;
   size_t column = 0;
-  for (const Flag& f : flags_) {
-    if (f.help.empty()) continue;
-    if (std::find(sections.begin(), sections.end(), f.section) == sections.end()) {
-      sections.push_back(f.section);
+  for (const Option& o : options) {
+    if (!o.listed() || !OnCommandLine(o)) continue;
+    if (std::find(sections.begin(), sections.end(), o.section) == sections.end()) {
+      sections.push_back(o.section);
     }
-    column = std::max(column, 2 + Head(f).size() + 2);
+    column = std::max(column, 2 + Head(o).size() + 2);
   }
   const size_t width = kHelpWidth > column + 20 ? kHelpWidth - column : 20;
   std::ostringstream out;
@@ -79,11 +88,11 @@ std::string FlagTable::Help() const {
         }
       }
     }
-    for (const Flag& f : flags_) {
-      if (f.help.empty() || f.section != section) continue;
-      const std::string head = "  " + Head(f);
+    for (const Option& o : options) {
+      if (!o.listed() || !OnCommandLine(o) || o.section != section) continue;
+      const std::string head = "  " + Head(o);
       bool first = true;
-      for (const std::string& line : Wrap(f.help, width)) {
+      for (const std::string& line : Wrap(o.help, width)) {
         out << (first ? head + std::string(column - head.size(), ' ') : std::string(column, ' '))
             << line << "\n";
         first = false;
@@ -93,30 +102,52 @@ std::string FlagTable::Help() const {
   return out.str();
 }
 
-std::string FlagTable::Translate(const std::string& message) const {
-  for (const Flag& f : flags_) {
-    for (const std::string& field : f.fields) {
-      if (message.size() > field.size() && message.compare(0, field.size(), field) == 0 &&
-          message[field.size()] == ' ') {
-        return f.name + ": " + message;
-      }
-    }
+Args FlagTable::Parse(const std::vector<std::string>& argv) const {
+  std::set<std::string> value_flags, switches;
+  for (const Option& o : table_->options()) {
+    if (!OnCommandLine(o)) continue;
+    (o.type == OptionType::kSwitch ? switches : value_flags).insert(o.flag);
   }
-  return message;
+  Args args(argv, value_flags, switches);
+  if (args.help()) return args;
+  std::map<std::string, OptionValue> given;
+  for (const Option& o : table_->options()) {
+    if (OnCommandLine(o) && args.Has(o.flag)) given.emplace(o.name, ValueOf(o, args));
+  }
+  try {
+    table_->Set(given);
+  } catch (const OptionError& e) {
+    throw InputError(Message(e));
+  }
+  return args;
 }
 
-void FlagTable::Require(bool valid, const std::string& error) const {
-  if (!valid) throw InputError(Translate(error));
+void FlagTable::Validate(const Args& args) const {
+  for (const Option& o : table_->options()) {
+    if (o.required && OnCommandLine(o) && !args.Has(o.flag)) {
+      throw InputError(o.flag + ": " + o.required_message);
+    }
+  }
+  try {
+    table_->Validate();
+  } catch (const OptionError& e) {
+    throw InputError(Message(e));
+  }
 }
+
+std::string FlagTable::Help() const { return HelpText(table_->options()); }
 
 int FlagTable::Run(const std::function<int()>& body) const {
   try {
     return body();
-  } catch (const InputError& e) {
-    const std::string message = Translate(e.what());
-    if (message == e.what()) throw;
-    throw InputError(message);
+  } catch (const OptionError& e) {
+    throw InputError(Message(e));
   }
+}
+
+std::string FlagTable::Message(const OptionError& e) const {
+  const Option* o = table_->Find(e.option());
+  return (o != nullptr && OnCommandLine(*o) ? o->flag : e.option()) + ": " + e.what();
 }
 
 }  // namespace trigrasp::cli

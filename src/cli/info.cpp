@@ -3,12 +3,11 @@
 #include <string>
 #include <vector>
 
+#include "app/mesh_input.h"
+#include "app/records.h"
 #include "cli/args.h"
 #include "cli/command.h"
-#include "cli/info_json.h"
-#include "cli/mesh_input.h"
 #include "trigrasp/error.h"
-#include "trigrasp/mesh/load_mesh.h"
 
 namespace trigrasp::cli {
 namespace {
@@ -48,7 +47,7 @@ int RunInfo(const std::vector<std::string>& raw_args) {
   if (args.positionals().size() != 1)
     throw InputError("info: expected one mesh file, got " +
                      std::to_string(args.positionals().size()) + " (see trigrasp info --help)");
-  std::cout << MeshInfoJson(LoadMeshInput(args.positionals()[0])).dump(2) << "\n";
+  std::cout << app::MeshInfoJson(app::LoadMeshInput(args.positionals()[0])).dump(2) << "\n";
   return 0;
 }
 

@@ -1,24 +1,21 @@
 // `trigrasp plan` (Algorithms 1 and 2) and `trigrasp sample` (the random-sampling baseline).
-#include <cmath>
 #include <iostream>
-#include <set>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "app/batch.h"
+#include "app/mesh_episodes.h"
+#include "app/mesh_input.h"
+#include "app/planning_options.h"
 #include "cli/args.h"
 #include "cli/command.h"
 #include "cli/flags.h"
-#include "cli/mesh_episode.h"
-#include "cli/mesh_input.h"
-#include "cli/plan_common.h"
-#include "cli/plan_json.h"
 #include "trigrasp/error.h"
-#include "trigrasp/planner/planner.h"
 
 namespace trigrasp::cli {
+
 namespace {
 
 constexpr const char* kPlanHelp = R"(usage: trigrasp plan MESH [OPTIONS]
@@ -39,42 +36,82 @@ best-so-far curve. Its first K grasps are the planner's K-phase grasps for the s
 
 )";
 
-int RunPlanOrSample(const std::vector<std::string>& argv, bool sample) {
-  PlanSetup setup;
-  const FlagTable flags(PlanFlags(&setup, sample ? PlanCommand::kSample : PlanCommand::kPlan));
+// A planning command on one mesh: its flags from `table` (bound to *setup), then the episodes of
+// Episodes (PlanEpisodes, SampleEpisodes, JawEpisodes) on the mesh, one or a batch.
+template <typename Episodes, typename Setup>
+int RunOnMesh(const std::vector<std::string>& argv, const char* command, const char* help,
+              Setup* setup, app::OptionTable table) {
+  const FlagTable flags(&table);
   const Args args = flags.Parse(argv);
   if (args.help()) {
-    std::cout << (sample ? kSampleHelp : kPlanHelp) << flags.Help() << kPlanHelpFooter;
+    std::cout << help << flags.Help() << kPlanHelpFooter;
     return 0;
   }
   if (args.positionals().size() != 1) {
-    throw InputError(std::string("expected one MESH argument (see trigrasp ") +
-                     (sample ? "sample" : "plan") + " --help)");
+    throw InputError(std::string("expected one MESH argument (see trigrasp ") + command +
+                     " --help)");
   }
-  if (sample && !args.Has("--evaluations")) throw InputError("--evaluations: required");
-  ValidatePlanSetup(setup, flags);
-
-  // The library checks what it is given where it is given it (SampleGrasps its evaluations);
-  // its message names the field, which the table turns into the flag.
+  flags.Validate(args);
+  // The library checks what depends on the mesh where it is given it (a torque scale out of range
+  // for this mesh); its error names the option, which the table spells as the flag.
   return flags.Run([&] {
-    const MeshInput input = LoadMeshInput(args.positionals()[0]);
-    const MeshEpisodes episodes(input, setup, sample);
+    const std::string& path = args.positionals()[0];
+    const app::MeshInput input = app::LoadMeshInput(path);
+    const Episodes episodes(input, *setup);
     // A single episode (no --episodes) runs on this thread; its result's BriefReport is the
     // summary line on stderr.
     std::string brief;
     auto episode = [&](std::uint64_t seed, int threads) {
-      return episodes.Run(seed, threads, setup.episodes == 0 ? &brief : nullptr);
+      app::Episode e = episodes.Run(seed, threads);
+      if (setup->output.episodes == 0) brief = e.brief;
+      return e.record;
     };
     auto summary = [&](const nlohmann::json& record) {
       return brief + ", seed " + std::to_string(record.value("seed", 0ULL));
     };
-    return RunPlanEpisodes(setup, episodes.planner() + " " + args.positionals()[0],
-                           {args.positionals()[0]}, episode, summary);
+    return app::RunEpisodesOf(setup->output, setup->planner.seed, setup->planner.threads,
+                              std::string(command) + " " + path, {path}, episode, summary);
   });
 }
 
-int RunPlan(const std::vector<std::string>& argv) { return RunPlanOrSample(argv, false); }
-int RunSample(const std::vector<std::string>& argv) { return RunPlanOrSample(argv, true); }
+int RunPlan(const std::vector<std::string>& argv) {
+  app::PlanSetup setup;
+  return RunOnMesh<app::PlanEpisodes>(argv, "plan", kPlanHelp, &setup, app::PlanTable(&setup));
+}
+
+int RunSample(const std::vector<std::string>& argv) {
+  app::SampleSetup setup;
+  return RunOnMesh<app::SampleEpisodes>(argv, "sample", kSampleHelp, &setup,
+                                        app::SampleTable(&setup));
+}
+
+constexpr const char* kJawHelp = R"(usage: trigrasp plan-jaw MESH --max-width W [OPTIONS]
+
+Plans a parallel-jaw grasp: two soft contacts (each resists a torsion about its normal, see
+--torsion) on the line the jaw closes along. The triangle walker runs on the pair: K random
+antipodal pairs (a uniform point, a closing direction uniform in its friction cone, the contacts
+where that line meets the surface first and last) set the threshold, R restarts walk one contact
+at a time. A pair is taken only when the jaw admits it: the opening |b - a| in [min-width,
+max-width], the line from each open finger to its contact clear of the mesh, and for one of
+--approaches directions about the axis the two finger boxes (thickness T along the axis outward
+from the open jaw's faces at +-W/2, width A, depth D along the approach with the contact at the
+middle, extended back along the approach past the object: the path in) meet no triangle (CGAL
+AABB tree). The palm is not modelled. Lengths are in the mesh's units (metres for a mesh in
+metres).
+
+Writes the record of `trigrasp plan` (q under the soft model, force_closure, contacts, ...) plus
+width, approach (the chosen direction, unit), approach_index and pose: the 4x4 gripper frame,
+origin midway between the contacts, columns x (the closing axis, contact 1 to 2), y, z (the
+approach), in mesh units. When no antipodal draw gives a pair the jaw admits, contacts is empty,
+q, width, approach and pose are null, force_closure false, termination "no_admissible_grasp" and
+the exit code 0.
+
+)";
+
+int RunPlanJaw(const std::vector<std::string>& argv) {
+  app::JawSetup setup;
+  return RunOnMesh<app::JawEpisodes>(argv, "plan-jaw", kJawHelp, &setup, app::JawTable(&setup));
+}
 
 }  // namespace
 
@@ -82,5 +119,7 @@ TRIGRASP_COMMAND(plan, "plan", kPlanning,
                  "plan a force-closure grasp with the triangle-walking planner", RunPlan);
 TRIGRASP_COMMAND(sample, "sample", kBaselines,
                  "the random-sampling baseline (best of N random grasps)", RunSample);
+TRIGRASP_COMMAND(plan_jaw, "plan-jaw", kPlanning,
+                 "plan a parallel-jaw grasp (two soft contacts, box fingers)", RunPlanJaw);
 
 }  // namespace trigrasp::cli

@@ -9,24 +9,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/quality_lines.h"
 #include "cli/args.h"
 #include "cli/command.h"
 #include "cli/flags.h"
-#include "cli/plan_common.h"
-#include "cli/quality_lines.h"
 #include "trigrasp/error.h"
-#include "trigrasp/grasp/contact_wrenches.h"
-#include "trigrasp/grasp_quality.h"
 #include "trigrasp/mesh/load_mesh.h"
-#include "trigrasp/mesh/surface_point.h"
-#include "trigrasp/quality/quality.h"
 
 namespace trigrasp::cli {
 namespace {
 
 using nlohmann::json;
-
-constexpr const char* kDefaultEvaluator = "fast";
 
 const char* const kHelp =
     "usage: trigrasp quality [--mesh MESH] [OPTIONS] [FILE|-]\n\n"
@@ -51,74 +44,6 @@ const char* const kHelp =
 const char* const kHelpFooter =
     "\nLengths are in mesh units: the units of the coordinates. Bad input (a bad option, an\n"
     "unreadable FILE or MESH): one line 'trigrasp: error: ...' on stderr, exit code 2.\n";
-
-// The flags of `quality`, each setting its field of *settings (and *mesh_path).
-std::vector<Flag> QualityFlags(QualitySettings* settings, std::optional<std::string>* mesh_path) {
-  QualitySettings& s = *settings;
-  std::vector<Flag> grasps = {
-      {"--mesh",
-       "MESH",
-       {},
-       "OFF/OBJ/STL/PLY mesh of face/bary contacts, and of c and rho for every contacts line",
-       [mesh_path](const Args& a, const std::string& f) { *mesh_path = a.Value(f); }},
-  };
-  std::vector<Flag> model = {
-      {"--mu",
-       "X",
-       {},
-       "friction coefficient in [0, 100] (default 0.5)",
-       [&s](const Args& a, const std::string& f) { s.mu = a.Double(f, s.mu); }},
-      {"--cone-edges",
-       "M",
-       {},
-       "edges of each polyhedral friction cone, 3 to 256 (default 8)",
-       [&s](const Args& a, const std::string& f) { s.cone_edges = a.Int(f, s.cone_edges); }},
-      {"--metric",
-       "l1|linf",
-       {},
-       "Q on all cone edges (l1, the paper's, default) or on the Minkowski sum of the cones "
-       "(linf)",
-       [&s](const Args& a, const std::string& f) {
-         s.options.metric = ParseMetric(a.String(f, ""));
-       }},
-      {"--contact",
-       "hard|soft",
-       {},
-       "contacts lines: point contacts with friction (hard, default) or soft fingers, which also "
-       "resist a torsion about the normal of up to gamma times the normal force",
-       [&s](const Args& a, const std::string& f) {
-         s.contact = ParseContactType(a.String(f, ""));
-       }},
-      {"--torsion",
-       "G",
-       {},
-       "soft contacts: gamma, a length or a multiple of rho such as 0.02rho, > 0 and at most 1e6 "
-       "rho (default 0.05rho; rho the line's or the mesh's torque scale)",
-       [&s](const Args& a, const std::string& f) {
-         s.torsion = a.String(f, "");
-         TorsionOf(s.torsion, 1.0);  // its syntax; its range once a line's rho is known
-       }},
-  };
-  std::vector<Flag> evaluation = {
-      {"--evaluator",
-       "fast|qhull",
-       {},
-       "how Q is computed: fast (exact, default) or qhull (the reference)",
-       [&s](const Args& a, const std::string& f) {
-         s.options.evaluator = ParseEvaluator(a.String(f, ""));
-       }},
-      {"--min-mu",
-       "",
-       {},
-       "contacts lines also get \"min_mu\": the smallest mu in force closure, by bisection to "
-       "1e-4 (null when no mu up to 10 is)",
-       [&s](const Args&, const std::string&) { s.min_mu = true; }},
-  };
-  std::vector<Flag> flags = InSection("The grasps", std::move(grasps));
-  for (Flag& f : InSection(kModelSection, std::move(model))) flags.push_back(std::move(f));
-  for (Flag& f : InSection("The evaluation", std::move(evaluation))) flags.push_back(std::move(f));
-  return flags;
-}
 
 // A line of a batch is at most this long; a longer one is one bad line, skipped unread.
 constexpr std::size_t kMaxLineBytes = std::size_t{1} << 24;
@@ -145,10 +70,9 @@ LineRead ReadLine(std::istream& in, std::string* text) {
 }
 
 int RunQuality(const std::vector<std::string>& argv) {
-  QualitySettings settings;
-  settings.options.evaluator = ParseEvaluator(kDefaultEvaluator);
-  std::optional<std::string> mesh_path;
-  const FlagTable flags(QualityFlags(&settings, &mesh_path));
+  app::QualitySettings settings;
+  app::OptionTable options = app::QualityTable(&settings);
+  const FlagTable flags(&options);
   const Args args = flags.Parse(argv);
   if (args.help()) {
     std::cout << kHelp << flags.Help() << kHelpFooter;
@@ -158,19 +82,10 @@ int RunQuality(const std::vector<std::string>& argv) {
     throw InputError("expected at most one input FILE, got " +
                      std::to_string(args.positionals().size()));
   }
-  if (!settings.torsion.empty() && settings.contact != ContactType::kSoft) {
-    throw InputError("--torsion: applies to soft contacts only (--contact soft)");
-  }
-  {
-    GraspModel check;
-    check.mu = settings.mu;
-    check.cone_edges = settings.cone_edges;
-    std::string why;
-    if (!check.IsValid(&why)) throw InputError(why);
-  }
+  flags.Validate(args);
   std::optional<TriangleMesh> mesh;
-  if (mesh_path) {
-    mesh.emplace(LoadMesh(*mesh_path));
+  if (!settings.mesh_path.empty()) {
+    mesh.emplace(LoadMesh(settings.mesh_path));
     settings.mesh = &*mesh;
   }
 
@@ -194,7 +109,7 @@ int RunQuality(const std::vector<std::string>& argv) {
     } else if (text.find_first_not_of(" \t\r") == std::string::npos) {
       continue;
     } else {
-      out = QualityOfLine(text, number, settings);
+      out = app::QualityOfLine(text, number, settings);
     }
     failed = failed || out.contains("error");
     // A message may quote the line's bytes: invalid UTF-8 in it is replaced, not fatal.

@@ -1,30 +1,20 @@
 // `trigrasp view`: one self-contained HTML page of a result (the mesh, the contacts with their
 // normals and friction cones, the paths, a jaw's fingers), three.js inlined, nothing fetched.
-#include <unistd.h>
-
-#include <climits>
-#include <cmath>
-#include <cstdint>
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "app/mesh_input.h"
+#include "app/view.h"
 #include "cli/args.h"
 #include "cli/command.h"
-#include "cli/episodes.h"
 #include "cli/flags.h"
-#include "cli/mesh_input.h"
-#include "cli/plan_common.h"
-#include "trigrasp/atomic_write.h"
 #include "trigrasp/error.h"
-#include "trigrasp/format_number.h"
-#include "trigrasp/mesh/surface_point.h"
 
 namespace trigrasp::cli {
 namespace {
@@ -63,249 +53,10 @@ std::string ViewerAssetPath() {
   return bin.substr(0, bin.find_last_of('/')) + "/share/trigrasp/viewer.js";
 }
 
-std::string ReadAll(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read " + what + " (" + std::strerror(errno) + ")");
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
-// RFC 4648 base64 of raw bytes.
-std::string Base64(const void* data, std::size_t size) {
-  static constexpr char kDigits[] =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  const auto* p = static_cast<const unsigned char*>(data);
-  std::string out;
-  out.reserve((size + 2) / 3 * 4);
-  for (std::size_t i = 0; i < size; i += 3) {
-    const std::uint32_t a = p[i], b = i + 1 < size ? p[i + 1] : 0, c = i + 2 < size ? p[i + 2] : 0;
-    const std::uint32_t triple = (a << 16) | (b << 8) | c;
-    out += kDigits[(triple >> 18) & 63];
-    out += kDigits[(triple >> 12) & 63];
-    out += i + 1 < size ? kDigits[(triple >> 6) & 63] : '=';
-    out += i + 2 < size ? kDigits[triple & 63] : '=';
-  }
-  return out;
-}
-
-// The record RESULT holds: its one record, or the one of seed `episode` of its JSON Lines.
-nlohmann::json ReadRecord(const std::string& path, const std::string& episode) {
-  const std::string text = ReadAll(path, "the result");
-  std::vector<nlohmann::json> records;
-  try {
-    records.push_back(nlohmann::json::parse(text));
-  } catch (const nlohmann::json::parse_error&) {
-    records.clear();
-    std::istringstream lines(text);
-    std::string line;
-    int number = 0;
-    while (std::getline(lines, line)) {
-      ++number;
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      try {
-        records.push_back(nlohmann::json::parse(line));
-      } catch (const nlohmann::json::parse_error& e) {
-        throw InputError(path + ": line " + std::to_string(number) +
-                         " is not JSON (a result is one record or JSON Lines of them)");
-      }
-    }
-  }
-  if (records.empty()) throw InputError(path + ": holds no record");
-  for (const auto& r : records) {
-    if (!r.is_object() || !r.contains("contacts") || !r["contacts"].is_array() ||
-        !r.value("settings", nlohmann::json::object()).is_object()) {
-      throw InputError(path + ": not a trigrasp result (a record with \"contacts\")");
-    }
-  }
-  if (episode.empty()) {
-    if (records.size() > 1) {
-      throw InputError(path + ": holds " + std::to_string(records.size()) +
-                       " records; --episode SEED picks one");
-    }
-    return records.front();
-  }
-  for (const auto& r : records) {
-    if (r.contains("seed") && r["seed"].is_number() &&
-        std::to_string(r["seed"].get<std::uint64_t>()) == episode)
-      return r;
-  }
-  throw InputError(path + ": holds no record of seed " + episode);
-}
-
-Eigen::Vector3d Vec(const nlohmann::json& v, const std::string& what) {
-  if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
-      !v[2].is_number()) {
-    throw InputError(what + ": expected [x, y, z]");
-  }
-  return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
-}
-
-// Refuses a record made on another mesh.
-void CheckSameMesh(const nlohmann::json& record, const MeshInput& input,
-                   const std::string& result_path) {
-  if (record.contains("mesh_hash")) {
-    const std::string& hash = input.hash;
-    if (record["mesh_hash"] != hash) {
-      throw InputError(result_path + ": made on a mesh with hash " + record["mesh_hash"].dump() +
-                       ", and " + input.path + " has hash \"" + hash + "\" (another mesh)");
-    }
-    return;
-  }
-  const TriangleMesh& mesh = input.mesh;
-  if (record.contains("triangles") && record["triangles"] != nlohmann::json(mesh.num_faces())) {
-    throw InputError(result_path + ": made on a mesh of " + record["triangles"].dump() +
-                     " triangles, and " + input.path + " has " + std::to_string(mesh.num_faces()) +
-                     " (another mesh)");
-  }
-  const double size = (mesh.bbox_max() - mesh.bbox_min()).norm();
-  for (const auto& c : record["contacts"]) {
-    if (!c.is_object() || !c.contains("face") || !c.contains("bary")) continue;
-    const nlohmann::json& face = c["face"];
-    const nlohmann::json& bary = c["bary"];
-    if (!face.is_number_integer() || !bary.is_array() || bary.size() != 2 || !bary[0].is_number() ||
-        !bary[1].is_number()) {
-      throw InputError(result_path + ": a contact's face or bary is malformed");
-    }
-    SurfacePoint s;
-    s.face = face.get<int>();
-    s.alpha1 = bary[0].get<double>();
-    s.alpha2 = bary[1].get<double>();
-    const Eigen::Vector3d p = Vec(c.value("p", nlohmann::json()), result_path + ": a contact's p");
-    if (s.face < 0 || s.face >= mesh.num_faces() || (s.Position(mesh) - p).norm() > 1e-9 * size) {
-      throw InputError(result_path + ": its contacts do not lie on " + input.path +
-                       " (another mesh)");
-    }
-  }
-}
-
-// The panel's width in pixels, left of the view (the page data says it: `panel_width`).
-constexpr int kPanelWidth = 240;
-
-// The page's data: the mesh, the contacts, the paths, the jaw, the panel and the camera.
-nlohmann::json PageData(const nlohmann::json& record, const MeshInput& input,
-                        const std::string& result_path) {
-  const TriangleMesh& mesh = input.mesh;
-  std::vector<float> vertices(3 * mesh.num_vertices());
-  for (int v = 0; v < mesh.num_vertices(); ++v) {
-    for (int k = 0; k < 3; ++k) vertices[3 * v + k] = static_cast<float>(mesh.vertices()(v, k));
-  }
-  std::vector<std::uint32_t> faces(3 * mesh.num_faces());
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    for (int k = 0; k < 3; ++k) faces[3 * f + k] = static_cast<std::uint32_t>(mesh.faces()(f, k));
-  }
-  const Eigen::Vector3d lo = mesh.bbox_min(), hi = mesh.bbox_max();
-  const Eigen::Vector3d centre = (lo + hi) / 2;
-  const double radius = std::max((hi - lo).norm() / 2, 1e-12);
-  nlohmann::json data;
-  data["title"] = record.value("planner", std::string("result")) + " on " + input.path;
-  data["vertices"] = Base64(vertices.data(), vertices.size() * sizeof(float));
-  data["faces"] = Base64(faces.data(), faces.size() * sizeof(std::uint32_t));
-  data["contacts"] = nlohmann::json::array();
-  for (const auto& c : record["contacts"]) {
-    const Eigen::Vector3d p = Vec(c.value("p", nlohmann::json()), result_path + ": a contact's p");
-    const Eigen::Vector3d n = Vec(c.value("n", nlohmann::json()), result_path + ": a contact's n");
-    data["contacts"].push_back({{"p", {p.x(), p.y(), p.z()}}, {"n", {n.x(), n.y(), n.z()}}});
-  }
-  const nlohmann::json settings = record.value("settings", nlohmann::json::object());
-  const nlohmann::json mu = settings.value("mu", nlohmann::json(0.5));
-  if (!mu.is_number()) throw InputError(result_path + ": settings.mu is not a number");
-  data["mu"] = mu;
-  data["cone_length"] = 0.15 * radius;
-  data["marker_radius"] = 0.025 * radius;
-  data["paths"] = nlohmann::json::array();
-  if (record.contains("paths") && record["paths"].is_array()) {
-    for (const auto& path : record["paths"]) {
-      if (!path.is_object() || !path.contains("positions") || !path["positions"].is_array()) {
-        throw InputError(result_path + ": a path without \"positions\"");
-      }
-      nlohmann::json points = nlohmann::json::array();
-      for (const auto& p : path["positions"]) {
-        const Eigen::Vector3d x = Vec(p, result_path + ": a path's position");
-        points.push_back({x.x(), x.y(), x.z()});
-      }
-      if (!points.empty()) data["paths"].push_back(points);
-    }
-  }
-  if (record.contains("pose") && !record["pose"].is_null()) {
-    const nlohmann::json& rows = record["pose"];
-    Eigen::Matrix4d pose;
-    for (int r = 0; r < 4; ++r) {
-      for (int c = 0; c < 4; ++c) {
-        if (!rows.is_array() || rows.size() != 4 || !rows[r].is_array() || rows[r].size() != 4 ||
-            !rows[r][c].is_number()) {
-          throw InputError(result_path + ": \"pose\" is not a 4x4 matrix");
-        }
-        pose(r, c) = rows[r][c].get<double>();
-      }
-    }
-    const nlohmann::json jaw = settings.value("jaw", nlohmann::json::object());
-    auto length = [&](const char* key) {
-      if (!jaw.is_object() || !jaw.contains(key) || !jaw[key].is_number()) {
-        throw InputError(result_path + ": a pose without settings.jaw." + key);
-      }
-      return jaw[key].get<double>();
-    };
-    const double w = length("max_width"), t = length("finger_thickness");
-    const double a = length("finger_width"), d = length("finger_depth");
-    nlohmann::json fingers = nlohmann::json::array();
-    for (const double side : {-1.0, 1.0}) {
-      Eigen::Matrix4d local = Eigen::Matrix4d::Identity();
-      local(0, 3) = side * (w / 2 + t / 2);
-      const Eigen::Matrix4d m = pose * local;
-      nlohmann::json matrix = nlohmann::json::array();
-      for (int r = 0; r < 4; ++r) {
-        for (int c = 0; c < 4; ++c) matrix.push_back(m(r, c));
-      }
-      fingers.push_back({{"size", {t, a, d}}, {"matrix", matrix}});
-    }
-    data["jaw"] = {{"fingers", fingers}};
-  }
-  nlohmann::json panel;
-  for (const char* key : {"planner", "q", "force_closure", "evaluations", "seconds", "seed",
-                          "width", "termination"}) {
-    if (record.contains(key)) panel[key] = record[key];
-  }
-  panel["triangles"] = mesh.num_faces();
-  panel["settings"] = settings;
-  data["panel"] = panel;
-  const double fov = 40.0;
-  const Eigen::Vector3d direction = Eigen::Vector3d(1.0, -1.4, 0.9).normalized();
-  const double distance = 1.15 * radius / std::sin(fov / 2 * M_PI / 180);
-  const Eigen::Vector3d eye = centre + distance * direction;
-  data["panel_width"] = kPanelWidth;
-  data["camera"] = {{"target", {centre.x(), centre.y(), centre.z()}},
-                    {"position", {eye.x(), eye.y(), eye.z()}},
-                    {"up", {0, 0, 1}},
-                    {"fov", fov},
-                    {"near", distance / 100},
-                    {"far", distance * 100}};
-  return data;
-}
-
-// Text safe inside <script>: no "</" can close it.
-std::string ScriptSafe(std::string text) {
-  for (std::size_t at = text.find("</"); at != std::string::npos; at = text.find("</", at + 3)) {
-    text.replace(at, 2, "<\\/");
-  }
-  return text;
-}
-
 int RunView(const std::vector<std::string>& argv) {
-  std::string out, episode;
-  std::vector<Flag> flags_of_view = {
-      {"--out",
-       "FILE",
-       {},
-       "the page (default: RESULT with .html for its extension)",
-       [&out](const Args& a, const std::string& f) { out = a.String(f, ""); }},
-      {"--episode",
-       "SEED",
-       {},
-       "the record of this seed, of a JSON Lines RESULT",
-       [&episode](const Args& a, const std::string& f) { episode = std::to_string(a.Seed(f, 0)); }},
-  };
-  const FlagTable flags(InSection(kOutputSection, std::move(flags_of_view)));
+  app::ViewOptions view;
+  app::OptionTable options = app::ViewTable(&view);
+  const FlagTable flags(&options);
   const Args args = flags.Parse(argv);
   if (args.help()) {
     std::cout << kHelp << flags.Help();
@@ -323,46 +74,13 @@ int RunView(const std::vector<std::string>& argv) {
                        "installed (apt-get install nodejs npm), then cmake --build again");
     }
     const std::string& result_path = args.positionals()[1];
-    const nlohmann::json record = ReadRecord(result_path, episode);
-    const MeshInput input = LoadMeshInput(args.positionals()[0]);
-    CheckSameMesh(record, input, result_path);
-    const nlohmann::json data = PageData(record, input, result_path);
-    if (out.empty()) {
-      const std::size_t dot = result_path.find_last_of('.');
-      const std::size_t slash = result_path.find_last_of('/');
-      out = (dot != std::string::npos && (slash == std::string::npos || dot > slash)
-                 ? result_path.substr(0, dot)
-                 : result_path) +
-            ".html";
-    }
-    const std::string bundle = ReadAll(asset_path, "the viewer asset");
-    std::string page =
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\">\n<title>trigrasp view</title>\n"
-        "<style>html,body{margin:0;height:100%;overflow:hidden;background:#fff;"
-        "font:12px sans-serif}body{display:flex}#panel{box-sizing:border-box;width:" +
-        std::to_string(kPanelWidth) +
-        "px;flex:none;height:100%;overflow:auto;padding:8px;border-right:1px solid #ccc;"
-        "background:#f6f6f6}#panel td{padding:0 4px 0 0;vertical-align:top}"
-        "#panel td:first-child{white-space:nowrap;color:#444}#panel td+td{word-break:break-all}"
-        "#view{flex:1;height:100%;overflow:hidden}.keys{color:#555;margin-top:8px}</style>\n"
-        "</head>\n<body data-status=\"loading\"><div id=\"panel\"></div><div id=\"view\">"
-        "</div>\n"
-        "<script type=\"application/json\" id=\"trigrasp-data\">" +
-        ScriptSafe(data.dump()) + "</script>\n<script>" + ScriptSafe(bundle) +
-        "</script>\n</body></html>\n";
-    // Only a page of trigrasp view (or nothing) is replaced.
-    {
-      std::ifstream existing(ResolveOutputPath(out), std::ios::binary);
-      std::string head(4096, '\0');
-      existing.read(head.data(), static_cast<std::streamsize>(head.size()));
-      head.resize(static_cast<std::size_t>(existing.gcount()));
-      if (!head.empty() && head.find("id=\"trigrasp-data\"") == std::string::npos) {
-        throw InputError(out +
-                         ": is not a trigrasp view page; refusing to overwrite it (use "
-                         "another --out)");
-      }
-    }
-    WriteFileAtomically(out, page);
+    const nlohmann::json record = app::ReadResultRecord(result_path, view.episode);
+    const app::MeshInput input = app::LoadMeshInput(args.positionals()[0]);
+    app::CheckSameMesh(record, input, result_path);
+    const std::string out = view.out.empty() ? app::DefaultPagePath(result_path) : view.out;
+    const nlohmann::json data = app::PageData(record, input, result_path);
+    const std::string page = app::ViewPage(data, app::ReadFileText(asset_path, "the viewer asset"));
+    app::WriteViewPage(out, page);
     std::cerr << "wrote " << out << " (" << page.size() / 1024 << " KiB, " << input.mesh.num_faces()
               << " triangles, " << record["contacts"].size() << " contacts)\n";
     return 0;

@@ -10,7 +10,9 @@ set_target_properties(trigrasp_python PROPERTIES
 trigrasp_target_defaults(trigrasp_python)
 trigrasp_sanitizer_build_unoptimised(trigrasp_python)
 target_compile_definitions(trigrasp_python PRIVATE TRIGRASP_VERSION="${PROJECT_VERSION}")
-target_link_libraries(trigrasp_python PRIVATE trigrasp_cli_common)
+# The application layer, not the command line's library: the module and the commands are two faces
+# of it (docs/design.md, "Layers").
+target_link_libraries(trigrasp_python PRIVATE trigrasp_app)
 # The static libraries' symbols stay inside the module: not exported, so their calls bind
 # directly instead of through the PLT: batch quality per grasp went from 1.01-1.14x the C++
 # loop to 1.00-1.06x (tests/bench/bench_python_quality.py).

@@ -5,8 +5,10 @@
 #include <pybind11/pybind11.h>
 
 #include <memory>
+#include <string>
 
-#include "cli/mesh_input.h"
+#include "app/mesh_input.h"
+#include "keywords.h"
 
 namespace trigrasp::python {
 
@@ -14,13 +16,17 @@ namespace py = pybind11;
 
 // trigrasp.Mesh: a repaired triangle mesh, immutable, shared by the results planned on it.
 struct Mesh {
-  std::shared_ptr<const cli::MeshInput> input;  // its path is "" for a mesh built from arrays
+  std::shared_ptr<const app::MeshInput> input;  // its path is "" for a mesh built from arrays
 
   const TriangleMesh& mesh() const { return input->mesh; }
 };
 
+// The Mesh a call gave as `name`; TypeError "FUNCTION(): NAME must be a trigrasp.Mesh, got T"
+// otherwise.
+const Mesh& MeshArgument(const Call& call, const std::string& name, const std::string& function);
+
 void BindMesh(py::module_& m);     // Mesh, load
-void BindPlan(py::module_& m);     // plan, sample, PlanResult, SampleResult
-void BindQuality(py::module_& m);  // quality, quality_of_wrenches
+void BindPlan(py::module_& m);     // plan, sample, Result
+void BindQuality(py::module_& m);  // quality, min_mu, quality_of_wrenches
 
 }  // namespace trigrasp::python

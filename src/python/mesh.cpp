@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "app/records.h"
 #include "bindings.h"
-#include "cli/info_json.h"
 #include "convert.h"
 #include "trigrasp/error.h"
 #include "trigrasp/mesh/polygon_soup.h"
@@ -66,14 +66,51 @@ Mesh MeshOfArrays(const py::handle& vertices, const py::handle& faces,
     }
   }
   py::gil_scoped_release release;
-  auto input = std::make_shared<cli::MeshInput>(
-      cli::MeshInput{"", "", TriangleMesh(RepairPolygonSoup(soup, patches)), std::nullopt, {}});
+  auto input = std::make_shared<app::MeshInput>(
+      app::MeshInput{"", "", TriangleMesh(RepairPolygonSoup(soup, patches)), std::nullopt, {}});
   return Mesh{std::move(input)};
 }
 
 Mesh Load(const std::string& path, const std::string& patches) {
   py::gil_scoped_release release;
-  return Mesh{std::make_shared<cli::MeshInput>(cli::LoadMeshInput(path, patches))};
+  return Mesh{std::make_shared<app::MeshInput>(app::LoadMeshInput(path, patches))};
+}
+
+// Mesh(...) and load(...): their parameters are arrays and paths, none an option of a command.
+const app::OptionTable kNoOptions;
+
+const Signature& MeshSignature() {
+  static const Signature signature(
+      "Mesh",
+      {{"vertices", "array", "(N, 3) array of numbers", ""},
+       {"faces", "array", "(M, 3) or (M, k) integer array", ""},
+       {"patch_ids", "array | None", "(M,) patch ids, one per face", "", "None"}},
+      kNoOptions, "None");
+  return signature;
+}
+
+const Signature& LoadSignature() {
+  static const Signature signature(
+      "load",
+      {{"path", "str", "the mesh file", ""},
+       {"patches", "str", "a patch file ('': the one beside the mesh, if any)", "", "''"}},
+      kNoOptions, "Mesh");
+  return signature;
+}
+
+// A str, or an os.PathLike as os.fspath gives it; TypeError otherwise.
+std::string PathArgument(const Call& call, const std::string& name, const std::string& function) {
+  const auto it = call.parameters.find(name);
+  if (it == call.parameters.end()) return "";
+  py::object value = it->second;
+  if (!py::isinstance<py::str>(value) && py::hasattr(value, "__fspath__")) {
+    value = py::module_::import("os").attr("fspath")(value);
+  }
+  if (!py::isinstance<py::str>(value)) {
+    throw py::type_error(function + "(): " + name + " must be a str, got " +
+                         py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>());
+  }
+  return value.cast<std::string>();
 }
 
 // A read-only view of a column-major #rows by 3 Eigen matrix, kept alive by `owner`.
@@ -106,8 +143,13 @@ vertices merged, degenerate and repeated faces dropped, polygons triangulated, n
 vertices split, faces oriented consistently and outward. Raises ValueError with the loader's
 message for what cannot be planned on (no faces, an index out of range, a non-finite
 coordinate, a non-manifold edge). Arrays of the repaired mesh are read-only views.)")
-      .def(py::init(&MeshOfArrays), py::arg("vertices"), py::arg("faces"),
-           py::arg("patch_ids") = py::none())
+      .def(py::init([](const py::args& args, const py::kwargs& kwargs) {
+             const Call call = MeshSignature().Bind(args, kwargs);
+             const auto ids = call.parameters.find("patch_ids");
+             return MeshOfArrays(call.parameters.at("vertices"), call.parameters.at("faces"),
+                                 ids == call.parameters.end() ? py::none() : ids->second);
+           }),
+           MeshSignature().Text().c_str())
       .def_property_readonly(
           "vertices",
           [](py::object self) { return View(self.cast<const Mesh&>().mesh().vertices(), self); },
@@ -152,7 +194,7 @@ coordinate, a non-manifold edge). Arrays of the repaired mesh are read-only view
           "max_radius", [](const Mesh& self) { return self.mesh().max_radius(); },
           "largest vertex distance from center_of_mass")
       .def(
-          "info", [](const Mesh& self) { return ToPython(cli::MeshInfoJson(*self.input)); },
+          "info", [](const Mesh& self) { return ToPython(app::MeshInfoJson(*self.input)); },
           R"(info() -> dict
 
 The fields `trigrasp info` prints, with the same names and values: vertices, triangles, closed,
@@ -165,13 +207,28 @@ when present out_of_range and patches.)")
                " vertices, " + std::to_string(self.mesh().num_faces()) + " triangles>";
       });
 
-  m.def("load", &Load, py::arg("path"), py::arg("patches") = "",
-        R"(load(path, patches="") -> Mesh
+  m.def(
+      "load",
+      [](const py::args& args, const py::kwargs& kwargs) {
+        const Call call = LoadSignature().Bind(args, kwargs);
+        return Load(PathArgument(call, "path", "load"), PathArgument(call, "patches", "load"));
+      },
+      (LoadSignature().Text() + R"(
 
 Reads a mesh file as the command line does: OFF, OBJ, STL or PLY (by extension, any case),
 repaired as Mesh(...) says, with the patch file PATH.patches.json beside it when there is one
 (or `patches`, a patch file's path). Raises ValueError "PATH: reason", the CLI's message, for a
-missing, unreadable or invalid file.)");
+missing, unreadable or invalid file.)")
+          .c_str());
+}
+
+const Mesh& MeshArgument(const Call& call, const std::string& name, const std::string& function) {
+  const py::object& value = call.parameters.at(name);
+  if (!py::isinstance<Mesh>(value)) {
+    throw py::type_error(function + "(): " + name + " must be a trigrasp.Mesh, got " +
+                         py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>());
+  }
+  return value.cast<const Mesh&>();
 }
 
 }  // namespace trigrasp::python

@@ -1,4 +1,5 @@
-// The `trigrasp` Python module: the library on numpy arrays (README, "Python").
+// The `trigrasp` Python module: the library and the application layer on numpy arrays (README,
+// "Python").
 #include <pybind11/pybind11.h>
 
 #include "bindings.h"
@@ -6,6 +7,11 @@
 
 PYBIND11_MODULE(trigrasp, m) {
   namespace py = pybind11;
+  // Each function's docstring starts with its signature, written from its option table
+  // (keywords.h): the functions take *args and **kwargs, so that an unknown keyword is refused in
+  // words, naming the nearest one.
+  py::options options;
+  options.disable_function_signatures();
   m.doc() = R"(Global grasp planning on triangle meshes.
 
     mesh = trigrasp.load("part.stl")              # or trigrasp.Mesh(V, F)
@@ -14,12 +20,17 @@ PYBIND11_MODULE(trigrasp, m) {
     q = trigrasp.quality(mesh, faces, bary)       # (B, n), (B, n, 2) -> (B,)
     q = trigrasp.quality_of_wrenches(W)           # (6, k) -> float, (B, 6, k) -> (B,)
 
-The same planner, defaults and results as the `trigrasp` command line; bad input raises
-ValueError with the command's message.)";
+The same planner, defaults and results as the `trigrasp` command line; a bad value raises
+ValueError with the command's message, its keyword first, and a keyword a function does not take
+raises TypeError naming the nearest one.)";
   m.attr("__version__") = TRIGRASP_VERSION;
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
+    } catch (const trigrasp::OptionError& e) {
+      // What the library finds where it is called (a torque scale out of range for the mesh),
+      // named by its option: the keyword.
+      PyErr_SetString(PyExc_ValueError, (e.option() + ": " + e.what()).c_str());
     } catch (const trigrasp::InputError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     }

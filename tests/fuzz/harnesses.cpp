@@ -12,10 +12,10 @@
 #include <optional>
 #include <string_view>
 
+#include "app/mesh_input.h"
+#include "app/planning_options.h"
+#include "app/quality_lines.h"
 #include "cli/flags.h"
-#include "cli/mesh_input.h"
-#include "cli/plan_common.h"
-#include "cli/quality_lines.h"
 #include "trigrasp/error.h"
 #include "trigrasp/mesh/load_mesh.h"
 #include "trigrasp/mesh/read_soup.h"
@@ -129,7 +129,7 @@ const TriangleMesh& CubeMesh() {
 std::string Patches(const std::uint8_t* d, std::size_t n) {
   const std::string path = WriteScratch("input.patches.json", d, n);
   try {
-    const cli::MeshInput input = cli::LoadMeshInput(CubePath(), path);
+    const app::MeshInput input = app::LoadMeshInput(CubePath(), path);
     if (static_cast<int>(input.mesh.patch_ids().size()) != input.mesh.num_faces() &&
         !input.mesh.patch_ids().empty())
       return "patch ids do not match the faces";
@@ -153,10 +153,10 @@ std::string QualityLine(const std::uint8_t* d, std::size_t n) {
   const bool with_mesh = d[0] & 1;
   const bool linf = d[0] & 2;
   const std::string text(reinterpret_cast<const char*>(d) + 1, n - 1);
-  cli::QualitySettings settings;
+  app::QualitySettings settings;
   if (with_mesh) settings.mesh = &CubeMesh();
-  settings.options.metric = linf ? Metric::kLinf : Metric::kL1;
-  const nlohmann::json fast = cli::QualityOfLine(text, 1, settings);
+  settings.model.metric = linf ? Metric::kLinf : Metric::kL1;
+  const nlohmann::json fast = app::QualityOfLine(text, 1, settings);
   if (!fast.is_object()) return "the output is not an object";
   if (fast.contains("error")) {
     if (!fast["error"].is_string()) return "the error is not a string";
@@ -166,8 +166,8 @@ std::string QualityLine(const std::uint8_t* d, std::size_t n) {
   if (linf) return "";
   const nlohmann::json line = nlohmann::json::parse(text, nullptr, false);
   if (!line.is_object() || !line.contains("wrenches") || line["wrenches"].size() > 64) return "";
-  settings.options.evaluator = Evaluator::kQhull;
-  const nlohmann::json reference = cli::QualityOfLine(text, 1, settings);
+  settings.evaluator = Evaluator::kQhull;
+  const nlohmann::json reference = app::QualityOfLine(text, 1, settings);
   if (reference.contains("error")) return "";
   const double scale = LargestNumber(line["wrenches"]);
   const double qf = fast["q"].get<double>(), qr = reference["q"].get<double>();
@@ -176,13 +176,29 @@ std::string QualityLine(const std::uint8_t* d, std::size_t n) {
   return "";
 }
 
-// A command line of plan, sample or smooth (the arguments NUL-separated, the first byte picking
+// Parses and validates a command line with the flags of `table`; the options validated pass the
+// library's own checks.
+template <typename Setup>
+std::string ParseAndCheck(const std::vector<std::string>& argv, Setup* setup,
+                          app::OptionTable table) {
+  try {
+    const cli::FlagTable flags(&table);
+    const cli::Args args = flags.Parse(argv);
+    if (args.help()) return "";
+    flags.Validate(args);
+  } catch (const InputError&) {
+    return "";
+  }
+  std::string why;
+  if (!setup->planner.IsValid(&why)) return "validated planner options are invalid: " + why;
+  if (!setup->model.IsValid(&why)) return "validated grasp model options are invalid: " + why;
+  return "";
+}
+
+// A command line of plan, sample or plan-jaw (the arguments NUL-separated, the first byte picking
 // the command): parsed and validated, or refused in words.
 std::string Options(const std::uint8_t* d, std::size_t n) {
   if (n == 0) return "";
-  const cli::PlanCommand command = d[0] % 3 == 0   ? cli::PlanCommand::kPlan
-                                   : d[0] % 3 == 1 ? cli::PlanCommand::kSample
-                                                   : cli::PlanCommand::kSmooth;
   std::vector<std::string> argv;
   std::string arg;
   for (std::size_t i = 1; i < n; ++i) {
@@ -195,16 +211,16 @@ std::string Options(const std::uint8_t* d, std::size_t n) {
   }
   argv.push_back(arg);
   if (argv.size() > 64) return "";
-  try {
-    cli::PlanSetup setup;
-    const cli::FlagTable table(cli::PlanFlags(&setup, command));
-    const cli::Args args = table.Parse(argv);
-    cli::ValidatePlanSetup(setup, table);
-    std::string why;
-    if (!setup.options.IsValid(&why)) return "validated options are invalid: " + why;
-  } catch (const InputError&) {
+  if (d[0] % 3 == 0) {
+    app::PlanSetup setup;
+    return ParseAndCheck(argv, &setup, app::PlanTable(&setup));
   }
-  return "";
+  if (d[0] % 3 == 1) {
+    app::SampleSetup setup;
+    return ParseAndCheck(argv, &setup, app::SampleTable(&setup));
+  }
+  app::JawSetup setup;
+  return ParseAndCheck(argv, &setup, app::JawTable(&setup));
 }
 
 #if TRIGRASP_FUZZ_CLOUD

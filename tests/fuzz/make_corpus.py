@@ -111,7 +111,7 @@ def main():
     write("quality", "bary", b"\1" + bary.encode())
     write("quality", "outside", b"\0" + b'{"wrenches": [[1,2,3,4,5,6],[2,2,3,4,5,6]]}')
 
-    # Command lines: the first byte picks plan (0), sample (1) or smooth (2).
+    # Command lines: the first byte picks plan (0), sample (1) or plan-jaw (2).
     for i, (cmd, line) in enumerate([
             (0, "cube.off --K 10 --restarts 2 --seed 3 --mu 0.4"),
             (0, "cube.off --fingers 3 --step 0.3 --min-step 0.01 --finger-order 2,1,3"),

@@ -147,7 +147,7 @@ def test_bad_shapes_and_options_raise(meshes):
         trigrasp.quality(mesh, faces, bary, mu=-1.0)
     with pytest.raises(ValueError, match="^cone_edges: cone_edges must be"):
         trigrasp.quality(mesh, faces, bary, cone_edges=300)
-    with pytest.raises(ValueError, match=r"^unknown metric 'l3' \(expected l1 or linf\)$"):
+    with pytest.raises(ValueError, match=r"^metric: unknown metric 'l3' \(expected l1 or linf\)$"):
         trigrasp.quality(mesh, faces, bary, metric="l3")
     assert len(trigrasp.quality(mesh, faces[:0], bary[:0])) == 0
 
@@ -165,7 +165,7 @@ def test_bad_wrenches_raise_the_librarys_message():
          "the L-infinity metric needs whole contacts: 12 wrenches are not a multiple of "
          "group_size 5"),
         (np.ones((6, 4097)), {}, "at most 4096 wrenches (e.g. 512 contacts of 8 cone edges), got 4097"),
-        (W, {"threads": -2}, "threads must be non-negative, got -2"),
+        (W, {"threads": -2}, "threads: threads must be non-negative, got -2"),
     ]
     for w, kwargs, message in expect:
         with pytest.raises(ValueError) as raised:

@@ -1,4 +1,4 @@
-#include "cli/label_store.h"
+#include "app/label_store.h"
 
 #include <hdf5.h>
 
@@ -11,7 +11,7 @@
 #include "trigrasp/atomic_write.h"
 #include "trigrasp/error.h"
 
-namespace trigrasp::cli {
+namespace trigrasp::app {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -201,4 +201,4 @@ std::optional<LabelsHead> ReadLabelsHead(const std::string& path) {
   return head;
 }
 
-}  // namespace trigrasp::cli
+}  // namespace trigrasp::app

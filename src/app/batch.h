@@ -1,5 +1,8 @@
 #pragma once
 
+// Batches of episodes, one per seed, resumable from the JSON Lines file they write, and what a
+// planning command runs: one episode or a batch.
+
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -7,11 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
-namespace trigrasp::cli {
+#include "app/planning_options.h"
 
-// FNV-1a (64 bits) of a file's bytes as 16 hex digits; "" when it cannot be read. What a batch's
-// provenance and a record's mesh_hash say of an input file.
-std::string FileHash(const std::string& path);
+namespace trigrasp::app {
 
 // A batch of independent episodes, one per seed: seeds first_seed .. first_seed + episodes - 1.
 struct EpisodeBatch {
@@ -44,4 +45,17 @@ struct EpisodeBatch {
 int RunEpisodes(const EpisodeBatch& batch,
                 const std::function<nlohmann::json(std::uint64_t seed)>& run_episode);
 
-}  // namespace trigrasp::cli
+// One episode's record, for the seed and the planner threads given.
+using EpisodeFn = std::function<nlohmann::json(std::uint64_t seed, int threads)>;
+
+// What a planning command runs: one episode (this seed on this many threads) whose record goes to
+// output.out (WriteResult) or stdout, with summary(record) on stderr when a summary is given; or,
+// with output.episodes N, the batch of seeds seed .. seed+N-1 as JSON Lines (RunEpisodes: one
+// thread per episode, resumable with output.out). `label` names the batch in its progress line,
+// `inputs` are the files it reads (for the provenance). Returns the exit code.
+int RunEpisodesOf(const OutputOptions& output, std::uint64_t seed, int threads,
+                  const std::string& label, const std::vector<std::string>& inputs,
+                  const EpisodeFn& episode,
+                  const std::function<std::string(const nlohmann::json&)>& summary = nullptr);
+
+}  // namespace trigrasp::app

@@ -1,4 +1,4 @@
-#include "cli/episodes.h"
+#include "app/batch.h"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -20,26 +20,12 @@
 #include <thread>
 #include <vector>
 
+#include "app/files.h"
 #include "trigrasp/atomic_write.h"
 #include "trigrasp/error.h"
 #include "trigrasp/planner/worker_pool.h"
 
-namespace trigrasp::cli {
-
-std::string FileHash(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return "";
-  std::uint64_t h = 1469598103934665603ull;
-  std::vector<char> buffer(1 << 20);
-  while (in) {
-    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    for (std::streamsize i = 0; i < in.gcount(); ++i)
-      h = (h ^ static_cast<unsigned char>(buffer[i])) * 1099511628211ull;
-  }
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
-  return text;
-}
+namespace trigrasp::app {
 
 namespace {
 
@@ -300,4 +286,26 @@ int RunEpisodes(const EpisodeBatch& batch,
   return 0;
 }
 
-}  // namespace trigrasp::cli
+int RunEpisodesOf(const OutputOptions& output, std::uint64_t seed, int threads,
+                  const std::string& label, const std::vector<std::string>& inputs,
+                  const EpisodeFn& episode,
+                  const std::function<std::string(const nlohmann::json&)>& summary) {
+  if (output.episodes > 0) {
+    EpisodeBatch batch;
+    batch.out_path = output.out;
+    batch.episodes = output.episodes;
+    batch.first_seed = seed;
+    batch.threads = threads;
+    batch.label = label;
+    batch.inputs = inputs;
+    batch.force = output.force;
+    // The batch spreads the episodes over the threads, so each episode plans on one.
+    return RunEpisodes(batch, [&](std::uint64_t s) { return episode(s, 1); });
+  }
+  const nlohmann::json record = episode(seed, threads);
+  WriteResult(output.out, record.dump(2) + "\n");
+  if (summary) std::cerr << summary(record) << "\n";
+  return 0;
+}
+
+}  // namespace trigrasp::app

@@ -1,13 +1,13 @@
-#include "cli/mesh_input.h"
+#include "app/mesh_input.h"
 
 #include <filesystem>
 #include <fstream>
 
-#include "cli/episodes.h"
+#include "app/files.h"
 #include "trigrasp/error.h"
 #include "trigrasp/mesh/load_mesh.h"
 
-namespace trigrasp::cli {
+namespace trigrasp::app {
 
 std::optional<std::string> PatchFileBeside(const std::string& mesh_path) {
   std::filesystem::path p(mesh_path);
@@ -50,4 +50,4 @@ MeshInput LoadMeshInput(const std::string& mesh_path, const std::string& explici
                    std::move(patches)};
 }
 
-}  // namespace trigrasp::cli
+}  // namespace trigrasp::app

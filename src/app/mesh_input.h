@@ -8,7 +8,7 @@
 
 #include "trigrasp/mesh/triangle_mesh.h"
 
-namespace trigrasp::cli {
+namespace trigrasp::app {
 
 // A mesh as the commands read it: the mesh, and the patch file beside it when there is one
 // (NAME.patches.json next to NAME.off, see datasets/README.md), whose "face_patch" gives each
@@ -28,4 +28,4 @@ std::optional<std::string> PatchFileBeside(const std::string& mesh_path);
 // it). Throws InputError "PATH: reason" for a bad mesh or patch file.
 MeshInput LoadMeshInput(const std::string& mesh_path, const std::string& explicit_patches = "");
 
-}  // namespace trigrasp::cli
+}  // namespace trigrasp::app

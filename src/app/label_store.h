@@ -20,7 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace trigrasp::cli {
+namespace trigrasp::app {
 
 struct ObjectLabels {
   std::string file;       // the mesh as the input lists it
@@ -47,4 +47,4 @@ struct LabelsHead {
 };
 std::optional<LabelsHead> ReadLabelsHead(const std::string& path);
 
-}  // namespace trigrasp::cli
+}  // namespace trigrasp::app

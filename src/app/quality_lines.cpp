@@ -1,5 +1,5 @@
 // One line of a `trigrasp quality` batch, from its text to its output object.
-#include "cli/quality_lines.h"
+#include "app/quality_lines.h"
 
 #include <Eigen/Core>
 #include <cmath>
@@ -7,13 +7,14 @@
 #include <string>
 #include <vector>
 
-#include "cli/plan_common.h"
+#include "app/planning_options.h"
 #include "trigrasp/error.h"
 #include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/grasp/grasp_model.h"
 #include "trigrasp/grasp_quality.h"
 #include "trigrasp/mesh/surface_point.h"
 
-namespace trigrasp::cli {
+namespace trigrasp::app {
 namespace {
 
 using nlohmann::json;
@@ -64,17 +65,19 @@ json Evaluate(const json& line, const QualitySettings& settings) {
   if (has_wrenches == has_contacts) {
     throw InputError("expected exactly one of \"wrenches\" and \"contacts\"");
   }
-  QualityOptions options = settings.options;
+  QualityOptions options;
+  options.metric = settings.model.metric;
+  options.evaluator = settings.evaluator;
   Wrenches W;
   std::optional<double> min_mu;  // --min-mu, for a contacts line
   if (has_wrenches) {
     W = ParseWrenches(line["wrenches"]);
     options.group_size = line.contains("group_size") ? Integer(line["group_size"], "\"group_size\"")
-                                                     : settings.cone_edges;
+                                                     : settings.model.cone_edges;
   } else {
     GraspModel model;
-    model.mu = settings.mu;
-    model.cone_edges = settings.cone_edges;
+    model.mu = settings.model.mu;
+    model.cone_edges = settings.model.cone_edges;
     if (settings.mesh) {
       model.torque_origin = settings.mesh->center_of_mass();
       model.torque_scale = settings.mesh->max_radius();
@@ -89,9 +92,9 @@ json Evaluate(const json& line, const QualitySettings& settings) {
     if (line.contains("torque_scale")) {
       model.torque_scale = Number(line["torque_scale"], "\"torque_scale\"");
     }
-    model.contact = settings.contact;
+    model.contact = settings.model.contact;
     if (model.contact == ContactType::kSoft) {
-      model.torsion = TorsionOf(settings.torsion, model.torque_scale);
+      model.torsion = settings.model.torsion.LengthFor(model.torque_scale);
     }
     std::string why;
     if (!model.IsValid(&why)) throw InputError(why);
@@ -132,10 +135,9 @@ json Evaluate(const json& line, const QualitySettings& settings) {
       }
     }
     W = ContactWrenches(contacts, model);
-    options = GraspQualityOptions(model, settings.options.metric, settings.options.evaluator);
+    options = GraspQualityOptions(model, settings.model.metric, settings.evaluator);
     if (settings.min_mu) {
-      min_mu =
-          MinimumFriction(contacts, model, settings.options.metric, settings.options.evaluator);
+      min_mu = MinimumFriction(contacts, model, settings.model.metric, settings.evaluator);
     }
   }
   const QualityResult r = EvaluateQuality(W, options);
@@ -167,4 +169,48 @@ json QualityOfLine(const std::string& text, long number, const QualitySettings& 
   }
 }
 
-}  // namespace trigrasp::cli
+OptionTable QualityTable(QualitySettings* settings) {
+  using T = QualitySettings;
+  OptionTable table;
+  OptionGroup<T> grasps;
+  Option mesh;
+  mesh.name = "mesh";
+  mesh.flag = "--mesh";
+  mesh.metavar = "MESH";
+  mesh.help =
+      "OFF/OBJ/STL/PLY mesh of face/bary contacts, and of c and rho for every contacts line";
+  mesh.section = "The grasps";
+  grasps.options.push_back(
+      {mesh, [](const OptionValue& v, T* s) { s->mesh_path = std::get<std::string>(v); }});
+  table.Add(std::move(grasps), settings);
+  // The torque convention is each line's (or the mesh's).
+  OptionGroup<GraspModelOptions> model =
+      GraspModelGroup().Without({"torque_scale", "torque_origin"});
+  model["contact"].option.help =
+      "contacts lines: point contacts with friction (hard, default) or soft fingers, which also "
+      "resist a torsion about the normal of up to gamma times the normal force";
+  model["torsion"].option.help =
+      "soft contacts: gamma, a length or a multiple of rho such as 0.02rho, > 0 and at most 1e6 "
+      "rho (default 0.05rho; rho the line's or the mesh's torque scale)";
+  table.Add(std::move(model), &settings->model);
+  OptionGroup<T> evaluation;
+  Option evaluator = EvaluatorOption();
+  evaluator.section = "The evaluation";
+  evaluation.options.push_back({evaluator, [](const OptionValue& v, T* s) {
+                                  s->evaluator = ParseEvaluator(std::get<std::string>(v));
+                                }});
+  Option min_mu;
+  min_mu.name = "min_mu";
+  min_mu.flag = "--min-mu";
+  min_mu.type = OptionType::kSwitch;
+  min_mu.help =
+      "contacts lines also get \"min_mu\": the smallest mu in force closure, by bisection to "
+      "1e-4 (null when no mu up to 10 is)";
+  min_mu.section = "The evaluation";
+  evaluation.options.push_back(
+      {min_mu, [](const OptionValue& v, T* s) { s->min_mu = std::get<bool>(v); }});
+  table.Add(std::move(evaluation), settings);
+  return table;
+}
+
+}  // namespace trigrasp::app

@@ -1,0 +1,366 @@
+// The data-set labeller: listing the objects, sharding them, labelling each one with its
+// planner's episodes into its HDF5 file (label_store.h), and merging the shards.
+#include "app/label.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "app/files.h"
+#include "app/label_objects.h"
+#include "app/label_store.h"
+#include "app/mesh_episodes.h"
+#include "app/mesh_input.h"
+#include "app/records.h"
+#include "trigrasp/atomic_write.h"
+#include "trigrasp/error.h"
+#include "trigrasp/mesh/read_soup.h"
+#include "trigrasp/planner/worker_pool.h"
+
+namespace trigrasp::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+using label::Clock;
+using label::FileStem;
+using label::Object;
+
+// The data set's own options.
+OptionGroup<DataSetOptions> DataSetGroup() {
+  using T = DataSetOptions;
+  OptionGroup<T> g;
+  auto option = [](const char* name, const char* flag, OptionType type, const char* metavar,
+                   const char* help) {
+    return MakeOption(name, flag, type, metavar, help, kDataSetSection);
+  };
+  auto text = [](const OptionValue& v) { return std::get<std::string>(v); };
+  Option out = option("out", "--out", OptionType::kText, "DIR",
+                      "the folder of the labels (created; required)");
+  out.required = true;
+  g.options.push_back({out, [text](const OptionValue& v, T* d) { d->out = text(v); }});
+  g.options.push_back({option("grasps", "--grasps", OptionType::kCount, "N",
+                              "grasps per object, at least 1: N episodes, seeds S..S+N-1 "
+                              "(default 10)"),
+                       [](const OptionValue& v, T* d) {
+                         d->grasps = std::get<long long>(v);
+                         if (d->grasps < 1) {
+                           throw InputError("must be at least 1, got " + std::to_string(d->grasps));
+                         }
+                       },
+                       [](const T& d) { return OptionValue(static_cast<long long>(d.grasps)); }});
+  Option planner = option("planner", "--planner", OptionType::kChoice, "P",
+                          "plan (default), plan-jaw or sample: the command whose episodes label "
+                          "the grasps");
+  planner.choices = LabelPlanners();
+  g.options.push_back({planner,
+                       [](const OptionValue& v, T* d) { d->planner = Choose(v, LabelPlanners()); },
+                       [](const T& d) { return OptionValue(d.planner); }});
+  g.options.push_back({option("shard", "--shard", OptionType::kText, "K/N",
+                              "label the K-th of N parts, 1 <= K <= N (default: from "
+                              "SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT, or 1/1)"),
+                       [text](const OptionValue& v, T* d) {
+                         ParseShard(text(v));
+                         d->shard = text(v);
+                       }});
+  g.options.push_back({option("merge", "--merge", OptionType::kText, "DIR",
+                              "check DIR's shards and write DIR/index.jsonl (no INPUT)"),
+                       [text](const OptionValue& v, T* d) { d->merge = text(v); }});
+  return g;
+}
+
+// The chosen planner's episodes on one mesh.
+class ObjectEpisodes {
+ public:
+  ObjectEpisodes(const MeshInput& input, const LabelSetup& setup) {
+    const std::string& planner = setup.data.planner;
+    if (planner == "plan-jaw") {
+      jaw_.emplace(input, setup.jaw);
+    } else if (planner == "sample") {
+      sample_.emplace(input, setup.sample);
+    } else {
+      plan_.emplace(input, setup.plan);
+    }
+  }
+  // The record of the episode with this seed, planned on one thread.
+  nlohmann::json Run(std::uint64_t seed) const {
+    if (jaw_) return jaw_->Run(seed, 1).record;
+    if (sample_) return sample_->Run(seed, 1).record;
+    return plan_->Run(seed, 1).record;
+  }
+
+ private:
+  std::optional<PlanEpisodes> plan_;
+  std::optional<JawEpisodes> jaw_;
+  std::optional<SampleEpisodes> sample_;
+};
+
+// What a finished object's file must match to be kept: the planner, its settings, the grasps
+// and the first seed.
+nlohmann::json RunKey(const LabelSetup& setup) {
+  const DataSetOptions& data = setup.data;
+  nlohmann::json settings;
+  std::uint64_t seed = 1;
+  auto settings_of = [&](const GraspModelOptions& model, PlannerOptions planner,
+                         const OutputOptions& output) {
+    planner.metric = model.metric;
+    planner.threads = 0;  // the labels do not depend on it
+    settings = SettingsJson(model, planner, output);
+    settings.erase("threads");
+    seed = planner.seed;
+  };
+  if (data.planner == "plan-jaw") {
+    settings_of(setup.jaw.model, setup.jaw.planner, setup.jaw.output);
+    settings["jaw"] = JawSettingsJson(setup.jaw.jaw);
+    if (!setup.jaw.planner.polish) settings["polish"] = false;
+  } else if (data.planner == "sample") {
+    settings_of(setup.sample.model, setup.sample.planner, setup.sample.output);
+    settings["evaluations"] = setup.sample.sample.evaluations;
+  } else {
+    settings_of(setup.plan.model, setup.plan.planner, setup.plan.output);
+  }
+  return {{"planner", data.planner},
+          {"grasps", data.grasps},
+          {"first_seed", seed},
+          {"settings", settings}};
+}
+
+// The chosen planner's options that the labels' files record.
+struct LabelledWith {
+  std::uint64_t first_seed = 1;
+  int contacts = 0;  // n
+  bool min_mu = false;
+};
+
+LabelledWith LabelledWithOf(const LabelSetup& setup) {
+  const std::string& planner = setup.data.planner;
+  const PlannerOptions& o = planner == "plan-jaw" ? setup.jaw.planner
+                            : planner == "sample" ? setup.sample.planner
+                                                  : setup.plan.planner;
+  const OutputOptions& output = planner == "plan-jaw" ? setup.jaw.output
+                                : planner == "sample" ? setup.sample.output
+                                                      : setup.plan.output;
+  return {o.seed, o.fingers, output.min_mu};
+}
+
+// Makes the folder of the labels ready for this shard: refuses a folder that is not one of
+// labels, creates objects/ and shards/, writes the shard's description (the list, the settings
+// and the shard count, for the merge) and removes the temporaries of a killed run.
+void PrepareFolder(const std::string& out, const Shard& shard, const nlohmann::json& run,
+                   const std::vector<Object>& objects) {
+  nlohmann::json names = nlohmann::json::array();
+  for (const Object& obj : objects) names.push_back(obj.name);
+  std::error_code probe;
+  if (fs::exists(out, probe) &&
+      (!fs::is_directory(out, probe) ||
+       (!fs::is_empty(out, probe) && !fs::is_directory(out + "/shards", probe)))) {
+    throw InputError(out +
+                     ": is not a folder of trigrasp labels; refusing to write into it "
+                     "(use another --out)");
+  }
+  fs::create_directories(out + "/objects");
+  fs::create_directories(out + "/shards");
+  WriteFileAtomically(
+      out + "/shards/run-" + std::to_string(shard.k + 1) + "-of-" + std::to_string(shard.n) +
+          ".json",
+      nlohmann::json({{"run", run}, {"shards", shard.n}, {"objects", names}}).dump(1) + "\n");
+  // Temporaries of a killed run are complete or absent by construction; remove any left.
+  std::error_code ignored;
+  for (const auto& entry : fs::directory_iterator(out + "/objects", ignored)) {
+    if (entry.path().filename().string().find(".tmp.") != std::string::npos) {
+      fs::remove(entry.path(), ignored);
+    }
+  }
+}
+
+// How labelling one object went.
+enum class ObjectOutcome { kLabelled, kRefused, kStopped };
+
+// Labels one object: its mesh (scaled as listed) and info, and setup.data.grasps episodes with
+// seeds first_seed + g on `threads` threads, into *labels and the object's index line *line.
+// A mesh the loader or the planner refuses is kRefused, with its reason; kStopped when `stop`
+// turned true (the object is then discarded).
+ObjectOutcome LabelObject(const Object& obj, const LabelSetup& setup, int threads,
+                          const std::atomic<bool>& stop, ObjectLabels* labels,
+                          nlohmann::json* line) {
+  const long grasps = setup.data.grasps;
+  const std::uint64_t first_seed = LabelledWithOf(setup).first_seed;
+  try {
+    MeshInput input = LoadMeshInput(obj.path);
+    if (obj.scale != 1.0) {
+      input.mesh = TriangleMesh(input.mesh.vertices() * obj.scale, input.mesh.faces(),
+                                input.mesh.patch_ids());
+    }
+    labels->info = MeshInfoJson(input);
+    std::vector<nlohmann::json> records(grasps);
+    std::atomic<bool> stopped{false};
+    const ObjectEpisodes episodes(input, setup);
+    ParallelFor(static_cast<int>(grasps), threads, [&](int g) {
+      if (stop.load()) return stopped.store(true);
+      records[g] = episodes.Run(first_seed + g);
+    });
+    if (stopped.load() || stop.load()) return ObjectOutcome::kStopped;
+    long closed = 0;
+    for (const auto& r : records) closed += r.value("force_closure", false) ? 1 : 0;
+    (*line)["status"] = "labelled";
+    (*line)["grasps"] = grasps;
+    (*line)["force_closure"] = closed;
+    (*line)["triangles"] = input.mesh.num_faces();
+    labels->records = std::move(records);
+    return ObjectOutcome::kLabelled;
+  } catch (const InputError& e) {
+    (*line)["status"] = "refused";
+    (*line)["grasps"] = 0;
+    (*line)["error"] = e.what();
+    return ObjectOutcome::kRefused;
+  }
+}
+
+// A run's counts, for its progress lines.
+struct Progress {
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  long grasps = 0;  // labelled by this run
+  int done = 0;     // objects of the shard done (kept, labelled or refused)
+  int kept = 0;     // of which kept from an earlier run
+  int refused = 0;
+
+  double Seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+};
+
+// "[label] 3/10 objects (shard 1/2), 120 grasps/s, ETA 0:00:12: NAME labelled"
+void ReportObject(const Progress& p, std::size_t total, const Shard& shard, const std::string& name,
+                  const std::string& status) {
+  const double elapsed = p.Seconds();
+  const double rate = elapsed > 0 ? p.grasps / elapsed : 0.0;
+  const int labelled_here = p.done - p.kept;
+  const double eta = labelled_here > 0 ? elapsed / labelled_here * (total - p.done) : 0;
+  std::cerr << "[label] " << p.done << "/" << total << " objects"
+            << (shard.n > 1
+                    ? " (shard " + std::to_string(shard.k + 1) + "/" + std::to_string(shard.n) + ")"
+                    : std::string())
+            << ", " << static_cast<long>(rate + 0.5) << " grasps/s, ETA " << Clock(eta) << ": "
+            << name << " " << status << "\n";
+}
+
+}  // namespace
+
+const std::vector<std::string>& LabelPlanners() {
+  static const std::vector<std::string> planners = {"plan", "plan-jaw", "sample"};
+  return planners;
+}
+
+OptionTable LabelTable(const std::string& planner, LabelSetup* setup) {
+  if (std::find(LabelPlanners().begin(), LabelPlanners().end(), planner) == LabelPlanners().end()) {
+    throw OptionError("planner", "expected " + OneOf(LabelPlanners()) + ", got '" + planner + "'");
+  }
+  setup->data.planner = planner;
+  OptionTable table = planner == "plan-jaw" ? JawTable(&setup->jaw)
+                      : planner == "sample" ? SampleTable(&setup->sample)
+                                            : PlanTable(&setup->plan);
+  // Not the command's own output: its files, and the records' fields a label file has no place
+  // for.
+  table.Remove({"out", "episodes", "force", "trace", "curve"});
+  table["seed"].help = "seed of each object's first grasp (default 1)";
+  table["threads"].help =
+      "grasps labelled at once, 0 for all cores (default); the labels do not depend on it";
+  for (const Option& o : table.options()) {
+    if (o.required) table[o.name].required_message = "required with --planner " + planner;
+  }
+  OptionTable label;
+  label.Add(DataSetGroup(), &setup->data);
+  label.Append(std::move(table));
+  return label;
+}
+
+Shard ShardOfRun(const DataSetOptions& data) {
+  if (!data.shard.empty()) return ParseShard(data.shard);
+  if (const char* id = std::getenv("SLURM_ARRAY_TASK_ID")) {
+    const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
+    try {
+      return ParseShard(std::to_string(std::atol(id) + 1) + "/" + (count ? count : "1"));
+    } catch (const InputError& e) {
+      throw InputError(std::string("SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT: ") + e.what());
+    }
+  }
+  return Shard();
+}
+
+int LabelDataSet(const std::string& input, const LabelSetup& setup, int threads,
+                 const std::atomic<bool>& stop) {
+  const std::string& out = setup.data.out;
+  const Shard shard = ShardOfRun(setup.data);
+  std::vector<Object> objects = label::ListObjects(input);
+  ParallelFor(static_cast<int>(objects.size()), threads,
+              [&](int i) { objects[i].triangles = label::CountTriangles(objects[i].path); });
+  const std::vector<int> mine = label::ShardObjects(objects, shard.k, shard.n);
+  const nlohmann::json run = RunKey(setup);
+  PrepareFolder(out, shard, run, objects);
+  const LabelledWith with = LabelledWithOf(setup);
+
+  std::string index;  // this shard's lines, in list order
+  Progress progress;
+  for (const int i : mine) {
+    const Object& obj = objects[i];
+    const std::string file = "objects/" + FileStem(obj.name) + ".h5";
+    const std::string path = out + "/" + file;
+    const std::string hash = FileHash(obj.path);
+    nlohmann::json key = run;
+    key["object"] = obj.name;
+    key["mesh_hash"] = hash;
+    key["scale"] = obj.scale;
+    const std::string key_text = key.dump();
+    if (const auto head = ReadLabelsHead(path); head && head->key == key_text) {
+      index += head->index.dump() + "\n";  // finished by an earlier run: kept
+      ++progress.kept;
+      ++progress.done;
+      continue;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    nlohmann::json line = {{"object", obj.name}, {"file", file}};
+    ObjectLabels labels;
+    const ObjectOutcome outcome = LabelObject(obj, setup, threads, stop, &labels, &line);
+    if (outcome == ObjectOutcome::kStopped) break;  // the object under way is discarded
+    if (outcome == ObjectOutcome::kRefused) ++progress.refused;
+    line["seconds"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    labels.file = obj.name;
+    labels.mesh_hash = hash;
+    labels.scale = obj.scale;
+    labels.planner = setup.data.planner;
+    labels.settings = run["settings"];
+    labels.key = key_text;
+    labels.index = line;
+    labels.contacts = with.contacts;
+    labels.min_mu = with.min_mu;
+    WriteObjectLabels(path, labels);  // a refused mesh gets a file too: its reason, kept
+    index += line.dump() + "\n";
+    ++progress.done;
+    progress.grasps += line["grasps"].get<long>();
+    ReportObject(progress, mine.size(), shard, obj.name, line["status"].get<std::string>());
+  }
+  WriteFileAtomically(label::ShardIndexPath(out, shard), index);
+  if (stop.load()) {
+    std::cerr << "[label] interrupted: " << progress.done << " of " << mine.size()
+              << " objects done, the object under way discarded; rerun to go on\n";
+    return 130;
+  }
+  std::cerr << "[label] " << progress.done << " objects (" << progress.kept
+            << " kept from an earlier run, " << progress.refused << " refused) in "
+            << Clock(progress.Seconds()) << "\n";
+  return shard.n == 1 ? MergeShards(out) : 0;
+}
+
+}  // namespace trigrasp::app

@@ -1,0 +1,84 @@
+#include "app/mesh_episodes.h"
+
+#include <cmath>
+#include <utility>
+
+#include "trigrasp/grasp/grasp_model.h"
+#include "trigrasp/grasp_quality.h"
+
+namespace trigrasp::app {
+
+PlanEpisodes::PlanEpisodes(const MeshInput& input, const PlanSetup& setup)
+    : input_(input),
+      setup_(setup),
+      surface_(input.mesh),
+      model_(MakeGraspModel(input.mesh, setup.model)),
+      angles_(input.mesh) {}
+
+Episode PlanEpisodes::Run(std::uint64_t seed, int threads) const {
+  const PlannerOptions o =
+      EpisodeOptions(setup_.planner, setup_.model, setup_.output, seed, threads);
+  PlanResult result = PlanGrasp(surface_, model_, o);
+  Episode episode;
+  episode.brief = result.BriefReport();
+  episode.record = PlanRecord(result, input_, angles_, setup_.model, o, setup_.output, "plan");
+  if (setup_.output.min_mu) {
+    std::vector<Contact> contacts;
+    for (const SurfacePoint& p : result.contacts) contacts.push_back(surface_.ContactAt(p));
+    episode.record["min_mu"] = MinMuJson(MinimumFriction(contacts, model_, o.metric, o.evaluator));
+  }
+  episode.contacts = std::move(result.contacts);
+  return episode;
+}
+
+SampleEpisodes::SampleEpisodes(const MeshInput& input, const SampleSetup& setup)
+    : input_(input),
+      setup_(setup),
+      surface_(input.mesh),
+      model_(MakeGraspModel(input.mesh, setup.model)) {}
+
+Episode SampleEpisodes::Run(std::uint64_t seed, int threads) const {
+  const PlannerOptions o =
+      EpisodeOptions(setup_.planner, setup_.model, setup_.output, seed, threads);
+  SampleResult result = SampleGrasps(surface_, model_, o, setup_.sample.evaluations);
+  Episode episode;
+  episode.brief = result.BriefReport();
+  episode.record = SampleRecord(result, input_, setup_.model, o, setup_.sample, setup_.output);
+  if (setup_.output.min_mu) {
+    std::vector<Contact> contacts;
+    for (const SurfacePoint& p : result.contacts) contacts.push_back(surface_.ContactAt(p));
+    episode.record["min_mu"] = MinMuJson(MinimumFriction(contacts, model_, o.metric, o.evaluator));
+  }
+  episode.contacts = std::move(result.contacts);
+  return episode;
+}
+
+JawEpisodes::JawEpisodes(const MeshInput& input, const JawSetup& setup)
+    : input_(input),
+      setup_(setup),
+      model_(MakeGraspModel(input.mesh, setup.model)),
+      angles_(input.mesh) {}
+
+Episode JawEpisodes::Run(std::uint64_t seed, int threads) const {
+  PlannerOptions o = EpisodeOptions(setup_.planner, setup_.model, setup_.output, seed, threads);
+  o.fingers = 2;
+  JawPlanResult result = PlanJawGrasp(input_.mesh, model_, setup_.jaw, o);
+  Episode episode;
+  episode.brief = result.BriefReport();
+  episode.record = JawRecord(result, input_, angles_, setup_, o);
+  if (setup_.output.min_mu) {
+    double mu = std::nan("");
+    if (!result.plan.contacts.empty()) {
+      std::vector<Contact> contacts;
+      for (const SurfacePoint& p : result.plan.contacts) {
+        contacts.push_back(ContactAt(input_.mesh, p));
+      }
+      mu = MinimumFriction(contacts, model_, o.metric, o.evaluator);
+    }
+    episode.record["min_mu"] = MinMuJson(mu);
+  }
+  episode.contacts = std::move(result.plan.contacts);
+  return episode;
+}
+
+}  // namespace trigrasp::app

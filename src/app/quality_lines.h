@@ -1,0 +1,37 @@
+#pragma once
+
+// One line of a `trigrasp quality` batch: parsed, checked and evaluated (the command's loop and
+// the fuzzing harness both call it).
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "app/options.h"
+#include "trigrasp/grasp/grasp_model.h"
+#include "trigrasp/mesh/triangle_mesh.h"
+#include "trigrasp/quality/quality.h"
+
+namespace trigrasp::app {
+
+// The batch's settings: the mesh of face/bary contacts (and of c and rho for every contacts line),
+// the grasp model (a line may set its own mu, cone_edges, torque_origin and torque_scale), the
+// evaluator and whether contacts lines get min_mu.
+struct QualitySettings {
+  std::string mesh_path;               // --mesh; "" for none
+  const TriangleMesh* mesh = nullptr;  // that mesh, once loaded
+  GraspModelOptions model;             // mu, cone_edges, metric, contact, torsion of it
+  Evaluator evaluator = Evaluator::kFast;
+  bool min_mu = false;
+};
+
+// `trigrasp quality`'s options, bound to *settings: the grasps (--mesh), the grasp model but for
+// the torque convention (each line's, or the mesh's), and the evaluation.
+OptionTable QualityTable(QualitySettings* settings);
+
+// The output object of line `number` (1-based) with text `text`: {"q", "force_closure", ...}, or
+// {"error": "line N: ..."} for a line that is not valid JSON or not a valid grasp. Never throws
+// for any text.
+nlohmann::json QualityOfLine(const std::string& text, long number, const QualitySettings& settings);
+
+}  // namespace trigrasp::app
