@@ -110,8 +110,10 @@ install(TARGETS trigrasp EXPORT trigraspTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The public headers only: a module's internal/ units are not part of the API (docs/design.md,
+# "Layers"), and no public header includes one.
 install(DIRECTORY src/trigrasp/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/trigrasp
-        FILES_MATCHING PATTERN "*.h")
+        FILES_MATCHING PATTERN "*.h" PATTERN "internal" EXCLUDE)
 install(EXPORT trigraspTargets NAMESPACE trigrasp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trigrasp)
 configure_package_config_file(src/trigrasp/trigraspConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/trigraspConfig.cmake

@@ -27,7 +27,7 @@ constexpr const char* kHelp =
 
 Labels a data set: for each object, `trigrasp info` and N grasps (N episodes of the planner with
 seeds S .. S+N-1), written as one HDF5 file per object, DIR/objects/NAME.h5 (layout: see
-src/cli/label_store.h; ACRONYM-like: /object with file, mesh_hash, scale, info; /grasps with
+src/app/label_store.h; ACRONYM-like: /object with file, mesh_hash, scale, info; /grasps with
 seeds, q, force_closure, evaluations, seconds, contacts_face, contacts_bary, points, normals, and
 min_mu, width, approach, pose where they apply), and one line per object in DIR/index.jsonl
 (object, status labelled or refused, grasps, force_closure, triangles, seconds, error).

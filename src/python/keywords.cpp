@@ -234,8 +234,13 @@ std::optional<OptionValue> ValueOf(const Option& o, const py::handle& value) {
 }  // namespace
 
 std::string Nearest(const std::string& word, const std::vector<std::string>& words) {
+  // Of keywords as many edits away, one that the word begins (or that begins the word) is
+  // nearer: "group" means group_size rather than W, five edits away both.
+  auto related = [&](const std::string& w) {
+    return w.compare(0, word.size(), word) == 0 || word.compare(0, w.size(), w) == 0;
+  };
   std::string best;
-  std::size_t best_distance = std::string::npos;
+  std::pair<std::size_t, bool> best_rank(std::string::npos, true);
   for (const std::string& w : words) {
     // Optimal string alignment distance.
     const std::size_t n = word.size(), m = w.size();
@@ -251,8 +256,9 @@ std::string Nearest(const std::string& word, const std::vector<std::string>& wor
         }
       }
     }
-    if (d[n][m] < best_distance) {
-      best_distance = d[n][m];
+    const std::pair<std::size_t, bool> rank(d[n][m], !related(w));
+    if (rank < best_rank) {
+      best_rank = rank;
       best = w;
     }
   }

@@ -67,8 +67,9 @@ class Signature {
   std::string returns_;
 };
 
-// The keyword of `words` nearest to `word` (the fewest edits: insertions, deletions,
-// substitutions, transpositions; the first on a tie).
+// The keyword of `words` nearest to `word`: the fewest edits (insertions, deletions,
+// substitutions, transpositions of neighbours), then one that the word begins or that begins the
+// word, then the first.
 std::string Nearest(const std::string& word, const std::vector<std::string>& words);
 
 }  // namespace trigrasp::python
