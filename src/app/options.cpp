@@ -58,7 +58,7 @@ const Option* OptionTable::Find(const std::string& name) const {
 
 Option& OptionTable::operator[](const std::string& name) {
   const std::size_t i = IndexOf(name);
-  if (i == options_.size()) throw std::logic_error("no option " + name + " in the table");
+  TRIGRASP_CHECK(i < options_.size(), ("no option " + name + " in the table").c_str());
   return options_[i];
 }
 

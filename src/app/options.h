@@ -10,11 +10,12 @@
 #include <functional>
 #include <map>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <variant>
 #include <vector>
+
+#include "trigrasp/check.h"
 
 namespace trigrasp::app {
 
@@ -180,7 +181,7 @@ OptionSpec<T>& OptionGroup<T>::operator[](const std::string& name) {
   for (OptionSpec<T>& spec : options) {
     if (spec.option.name == name) return spec;
   }
-  throw std::logic_error("no option " + name + " in the group");
+  TRIGRASP_CHECK(false, ("no option " + name + " in the group").c_str());
 }
 
 template <typename T>
