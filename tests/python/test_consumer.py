@@ -89,7 +89,8 @@ def consumer(tmp_path_factory):
         MAIN % {"includes": "\n".join('#include "%s"' % h for h in headers)})
     env = dict(os.environ)
     if sanitized(BUILD):
-        env["LDFLAGS"] = "-fsanitize=address,undefined"
+        # As test_readme.py says: the sanitizer runtimes, and the program compiled with them.
+        env["LDFLAGS"] = env["CXXFLAGS"] = "-fsanitize=address,undefined"
     build = root / "build"
     for command in (["cmake", "-S", str(source), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release",
                      "-DCMAKE_PREFIX_PATH=" + str(prefix)],

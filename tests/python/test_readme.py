@@ -83,8 +83,12 @@ def environment():
     env["PYTHONPATH"] = os.path.join(BUILD, "python") + os.pathsep + env.get("PYTHONPATH", "")
     if sanitized():
         # A program linked against the sanitizer build's static library needs the sanitizer
-        # runtimes at link time (CMake takes LDFLAGS as a new project's linker flags).
+        # runtimes at link time (CMake takes LDFLAGS as a new project's linker flags), and its
+        # own code compiled with ASan too: Eigen allocates by hand, and frees accordingly, when
+        # __SANITIZE_ADDRESS__ is defined, so an Eigen matrix made in the library and freed in an
+        # uninstrumented program is a bad free (CMake takes CXXFLAGS as its compiler flags).
         env["LDFLAGS"] = "-fsanitize=address,undefined"
+        env["CXXFLAGS"] = "-fsanitize=address,undefined"
     return env
 
 
