@@ -16,7 +16,7 @@
 #include "demo_meshes.h"
 #include "test_meshes.h"
 #include "trigrasp/error.h"
-#include "trigrasp/mesh/internal/corner_normals.h"
+#include "trigrasp/internal/corner_normals.h"
 #include "trigrasp/mesh/load_mesh.h"
 #include "trigrasp/planner/grasp_surface.h"
 #include "trigrasp/planner/planner.h"
@@ -667,9 +667,9 @@ TEST(PolishGrasp, RefusesBadOptionsInItsOwnWords) {
   }
   EXPECT_THROW(PolishGrasp(mesh, model, {}, {}), InputError);
   o = PolishOptions{};
-  o.newton_below = -1.0;
+  o.bfgs_switch_threshold = -1.0;
   EXPECT_FALSE(o.IsValid(&error));
-  EXPECT_EQ(error, "newton_below must be finite and >= 0, got -1");
+  EXPECT_EQ(error, "bfgs_switch_threshold must be finite and >= 0, got -1");
   o = PolishOptions{};
   o.smooth_steps = -2;
   EXPECT_FALSE(o.IsValid(&error));
@@ -679,9 +679,9 @@ TEST(PolishGrasp, RefusesBadOptionsInItsOwnWords) {
 // Near its end an ascent of linear steps zigzags along a ridge of few facets: the linear
 // program's step goes to the trust region's corner, overshoots the ridge's curvature, fails, and
 // the region halves, over and over for the last 1e-4 of Q. The step with curvature on the active
-// set (newton_below) ends it in fewer evaluations. From the walker's optima on three meshes, 6
-// seeds each: with it, every ascent still ends converged and at or above its start, the mean Q
-// reached is not lower by 1e-4 (it was the same or higher when this was written), and the
+// set (bfgs_switch_threshold) ends it in fewer evaluations. From the walker's optima on three
+// meshes, 6 seeds each: with it, every ascent still ends converged and at or above its start, the
+// mean Q reached is not lower by 1e-4 (it was the same or higher when this was written), and the
 // evaluations are fewer by more than 10% (by 20-37%).
 TEST(PolishGrasp, CurvatureStepsEndTheAscentInFewerEvaluations) {
   const std::string meshes = std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/";
@@ -696,7 +696,7 @@ TEST(PolishGrasp, CurvatureStepsEndTheAscentInFewerEvaluations) {
       const PlanResult plan = WalkerOptimum(mesh, model, seed, 1, 20);
       PolishOptions o;
       const PolishResult curved = PolishGrasp(mesh, model, plan.contacts, o);
-      o.newton_below = 0.0;
+      o.bfgs_switch_threshold = 0.0;
       const PolishResult linear = PolishGrasp(mesh, model, plan.contacts, o);
       for (const PolishResult* r : {&curved, &linear}) {
         EXPECT_EQ(r->termination, PolishTermination::kConverged) << r->BriefReport();

@@ -60,7 +60,7 @@ JawSetup::JawSetup() {
   // The jaw's polish takes linear steps only: its two contacts' trials are cheap to evaluate
   // and dear to admit (the fingers' room), and the step with curvature, which saves
   // evaluations where they are dear, costs it more trials.
-  planner.polish_options.newton_below = 0.0;
+  planner.polish_options.bfgs_switch_threshold = 0.0;
 }
 
 OptionGroup<GraspModelOptions> GraspModelGroup() {

@@ -19,7 +19,7 @@
 #include "trigrasp/atomic_write.h"
 #include "trigrasp/error.h"
 #include "trigrasp/format_number.h"
-#include "trigrasp/mesh/internal/line_checks.h"
+#include "trigrasp/internal/ply_check.h"
 #include "trigrasp/mesh/sample_surface.h"
 
 namespace trigrasp::cloud {
@@ -134,10 +134,9 @@ Eigen::MatrixX3d LoadPointCloud(const std::string& path) {
       // loader's PLY check (the header, every count against the bytes, x, y, z) comes first.
       std::ostringstream bytes;
       bytes << probe.rdbuf();
-      try {
-        internal::PrecheckPly(bytes.str());
-      } catch (const internal::ReadError& e) {
-        throw InputError(path + ": cannot read the point cloud (" + e.what() + ")");
+      const std::string problem = internal::PlyProblem(bytes.str());
+      if (!problem.empty()) {
+        throw InputError(path + ": cannot read the point cloud (" + problem + ")");
       }
     }
   }

@@ -107,10 +107,10 @@ struct JawPlanResult {
 // a move of the walk, Algorithm 2's one contact at a time, is the best candidate with room; with
 // options.polish each restart's walk is then polished with every step admitted by the jaw
 // (PolishGrasp: the contacts move together, which the walk's one-at-a-time moves do poorly on a
-// pair; `trigrasp plan-jaw` sets polish_options.newton_below to 0, linear steps only: a pair's
-// evaluations are cheap and its admission checks dear). options.fingers is taken as 2. The model's
-// contact type is used as given: a jaw's contacts are soft (GraspModel::contact), and with hard
-// ones no pair is in force closure.
+// pair; `trigrasp plan-jaw` sets polish_options.bfgs_switch_threshold to 0, linear steps only: a
+// pair's evaluations are cheap and its admission checks dear). options.fingers is taken as 2. The
+// model's contact type is used as given: a jaw's contacts are soft (GraspModel::contact), and with
+// hard ones no pair is in force closure.
 // @throws InputError for invalid model, jaw or planner options.
 JawPlanResult PlanJawGrasp(const TriangleMesh& mesh, const GraspModel& model, const JawOptions& jaw,
                            const PlannerOptions& options);

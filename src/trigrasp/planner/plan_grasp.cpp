@@ -9,6 +9,7 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <type_traits>
 
 #include "trigrasp/check.h"
 #include "trigrasp/error.h"
@@ -16,6 +17,7 @@
 #include "trigrasp/planner/internal/grasp_evaluator.h"
 #include "trigrasp/planner/internal/grasp_rules.h"
 #include "trigrasp/planner/internal/plan_with_rules.h"
+#include "trigrasp/planner/internal/polish_schedule.h"
 #include "trigrasp/planner/internal/restart.h"
 #include "trigrasp/planner/internal/validate.h"
 #include "trigrasp/planner/planner.h"
@@ -212,58 +214,6 @@ std::vector<BasicRestartResult<Location>> RunRestartsInOrder(
   return results;
 }
 
-// PolishOptions::best_restarts: once every walk has ended, the polish of the best_restarts restarts
-// whose walks ended highest (ties: the earlier restart), on the threads; with screen_steps, every
-// restart's screen first, and the best_restarts highest after it go on (a screen whose ascent
-// converged within its steps, and will not hop, has nothing to go on with). Each polish depends on
-// its restart alone, so the result is the same for any number of threads.
-void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
-                     const PlannerOptions& options, const internal::GraspRules<SurfacePoint>& rules,
-                     int threads, std::vector<RestartResult>* restarts) {
-  std::vector<int> order;
-  for (int r = 0; r < static_cast<int>(restarts->size()); ++r) {
-    if (!(*restarts)[r].contacts.empty()) order.push_back(r);
-  }
-  const bool screen = options.polish_options.screen_steps > 0;
-  if (screen) {
-    PlannerOptions screening = options;
-    screening.polish_options.max_iterations =
-        std::min(options.polish_options.screen_steps, options.polish_options.max_iterations);
-    screening.polish_options.hops = 0;
-    screening.polish_options.smooth_steps = 0;
-    ParallelFor(static_cast<int>(order.size()), threads, [&](int i) {
-      internal::PolishRestart(surface, model, screening, rules, &(*restarts)[order[i]]);
-    });
-  }
-  // After a screen, q is the screen's Q.
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    const RestartResult &x = (*restarts)[a], &y = (*restarts)[b];
-    return screen ? x.q > y.q : x.walk_q > y.walk_q;
-  });
-  if (static_cast<int>(order.size()) > options.polish_options.best_restarts) {
-    order.resize(options.polish_options.best_restarts);
-  }
-  if (screen) {
-    const bool hops = options.polish_options.hops > 0;
-    order.erase(std::remove_if(order.begin(), order.end(),
-                               [&](int r) {
-                                 const PolishResult& p = (*restarts)[r].polish;
-                                 return p.termination == PolishTermination::kNoGradient ||
-                                        (p.termination == PolishTermination::kConverged && !hops);
-                               }),
-                order.end());
-  }
-  ParallelFor(static_cast<int>(order.size()), threads, [&](int i) {
-    internal::PolishRestart(surface, model, options, rules, &(*restarts)[order[i]]);
-  });
-}
-
-void PolishBestWalks(const CloudGraspSurface&, const GraspModel&, const PlannerOptions&,
-                     const internal::GraspRules<CloudPoint>&, int,
-                     std::vector<BasicRestartResult<CloudPoint>>*) {
-  TRIGRASP_CHECK(false, "polish on a point cloud passed validation");
-}
-
 int ThreadCount(int requested, int work) {
   int t = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
   return std::max(1, std::min(t, work));
@@ -339,7 +289,11 @@ BasicPlanResult<Location> PlanWithRules(const BasicGraspSurface<Location>& surfa
   result.restarts = in_order ? RunRestartsInOrder(k_phase.thr, surface, model, options, rules)
                              : RunRestarts(k_phase.thr, surface, model, options, rules, threads);
   if (options.polish && options.polish_options.best_restarts > 0) {
-    PolishBestWalks(surface, model, options, rules, threads, &result.restarts);
+    if constexpr (std::is_same_v<Location, SurfacePoint>) {
+      internal::PolishBestWalks(surface, model, options, rules, threads, &result.restarts);
+    } else {
+      TRIGRASP_CHECK(false, "polish on a point cloud passed validation");
+    }
   }
 
   const int n = options.fingers;

@@ -29,7 +29,7 @@ struct PolishOptions {
   // Near the optimum, where the linear step promises less than this fraction of Q, a step with
   // curvature goes first: on the linear step's active set, with a quasi-Newton estimate of Q's
   // curvature along the ascent (PolishGrasp). 0: linear steps only. Finite, >= 0.
-  double newton_below = 1e-3;
+  double bfgs_switch_threshold = 1e-3;
   // A safeguard on each ascent (the first, and each hop's); the first's reaching it is said in
   // the termination.
   int max_iterations = 2000;
@@ -39,10 +39,10 @@ struct PolishOptions {
   // Before the ascent on the faces' normals: at most this many steps of an ascent with each
   // contact's normal blended across its face from normals at its corners (per corner, the
   // area-weighted mean normal of the faces around the vertex within 30 degrees of the face's own,
-  // so sharp edges stay sharp: internal/corner_normals.h). Q is then continuous across the mesh's
-  // smooth edges, at which the faces' normals jump and the ascent on them stops; the ascent on the
-  // faces' normals goes on from where this one ended, and the polish ends at the better of that
-  // and the start. 0: none.
+  // so sharp edges stay sharp: trigrasp/internal/corner_normals.h). Q is then continuous across the
+  // mesh's smooth edges, at which the faces' normals jump and the ascent on them stops; the ascent
+  // on the faces' normals goes on from where this one ended, and the polish ends at the better of
+  // that and the start. 0: none.
   int smooth_steps = 0;
   // At most this many facets (the nearest, then those within the trust region's reach, nearest
   // first) make the model; a local optimum of n contacts has up to 2n + 1 active facets.
@@ -114,27 +114,27 @@ struct PolishResult {
 // least offset of the hull's facets near the nearest one (the evaluator finds them with Q, and
 // the facets met before are followed as the wrenches move), each linearised in the contacts'
 // positions (Danskin's derivative, quality_gradient.h); the step maximises the least of them
-// within the region, a linear program (GLPK). Near the optimum (PolishOptions::newton_below) a
-// step with curvature goes first: the facets and the face rows that the linear step leaves active
-// are held, and a quasi-Newton model of the Lagrangian's curvature (damped BFGS, from the facets'
-// gradients solved again after each step) makes the step on them a linear system, which ends the
-// linear steps' zigzag along a ridge of few facets. Two linear steps are considered: one that keeps
-// every contact in its face, where the wrenches are affine in the positions, and, when that one
-// stops a contact on an edge, one that lets contacts go on across (a contact whose step across a
-// sharp edge failed stays in that face; a failed crossing's shortfall is kept, and when only a step
-// across that edge is left, it is tried only if its promise still exceeds that shortfall scaled
-// to its size). Each step is tried with the exact Q and kept only when it raises Q; a step across
-// edges is first held against an upper bound on Q there, the least support value in the normals of
-// the followed facets' planes through the moved wrenches, and is not evaluated when that bound
-// already shows it fails (crossing turns a contact's normal, and Q often falls). Then, with
-// options.hops, up to that many hops: a contact the ascent left on an edge is put in the face
-// across (where its normal, and so Q, jumps) and the ascent goes on from there, kept when it ends
-// higher. Deterministic (no random choices). A grasp whose Q the library cannot evaluate (the fast
-// evaluator falls back to the qhull reference at a degeneracy it cannot resolve, and under kLinf
-// the reference refuses Minkowski sums beyond QualityOptions::max_linf_points: 4 contacts of 8
-// edges are 8^4 points; the polish drives grasps into the ties where that happens) is a step
-// that failed, counted in unevaluable. Throws InputError when the model, the options or a start
-// point is invalid.
+// within the region, a linear program (GLPK). Near the optimum
+// (PolishOptions::bfgs_switch_threshold) a step with curvature goes first: the facets and the face
+// rows that the linear step leaves active are held, and a quasi-Newton model of the Lagrangian's
+// curvature (damped BFGS, from the facets' gradients solved again after each step) makes the step
+// on them a linear system, which ends the linear steps' zigzag along a ridge of few facets. Two
+// linear steps are considered: one that keeps every contact in its face, where the wrenches are
+// affine in the positions, and, when that one stops a contact on an edge, one that lets contacts go
+// on across (a contact whose step across a sharp edge failed stays in that face; a failed
+// crossing's shortfall is kept, and when only a step across that edge is left, it is tried only if
+// its promise still exceeds that shortfall scaled to its size). Each step is tried with the exact Q
+// and kept only when it raises Q; a step across edges is first held against an upper bound on Q
+// there, the least support value in the normals of the followed facets' planes through the moved
+// wrenches, and is not evaluated when that bound already shows it fails (crossing turns a contact's
+// normal, and Q often falls). Then, with options.hops, up to that many hops: a contact the ascent
+// left on an edge is put in the face across (where its normal, and so Q, jumps) and the ascent goes
+// on from there, kept when it ends higher. Deterministic (no random choices). A grasp whose Q the
+// library cannot evaluate (the fast evaluator falls back to the qhull reference at a degeneracy it
+// cannot resolve, and under kLinf the reference refuses Minkowski sums beyond
+// QualityOptions::max_linf_points: 4 contacts of 8 edges are 8^4 points; the polish drives grasps
+// into the ties where that happens) is a step that failed, counted in unevaluable. Throws
+// InputError when the model, the options or a start point is invalid.
 PolishResult PolishGrasp(const TriangleMesh& mesh, const GraspModel& model,
                          const std::vector<SurfacePoint>& start, const PolishOptions& options = {});
 

@@ -1,4 +1,4 @@
-#include "trigrasp/mesh/internal/corner_normals.h"
+#include "trigrasp/internal/corner_normals.h"
 
 #include "trigrasp/check.h"
 

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "trigrasp/quality/internal/support.h"
+#include "trigrasp/internal/hull_facets.h"
 
 namespace trigrasp::internal {
 namespace {
@@ -74,7 +74,7 @@ double PlanesBound(const Wrenches& W, const std::vector<HullPoints>& planes, Met
   for (const HullPoints& points : planes) {
     const Wrench x = NearestOnAffineHull(W, points).point;
     const double offset = x.norm();
-    if (offset > 0.0) bound = std::min(bound, SupportValue(W, x / offset, metric, group));
+    if (offset > 0.0) bound = std::min(bound, HullSupport(W, x / offset, metric, group));
   }
   return bound;
 }

@@ -1,8 +1,8 @@
 #pragma once
 
-// The planes through hull points that the polish follows as the wrenches move (polish.cpp): where
-// a facet's plane is at the current wrenches, and what it says about Q there. Internal: no input
-// checks.
+// The planes through hull points that the polish follows as the wrenches move (polish_ascent.cpp):
+// where a facet's plane is at the current wrenches, and what it says about Q there. Internal: no
+// input checks.
 
 #include <Eigen/Core>
 #include <vector>
@@ -25,7 +25,7 @@ struct AffineFoot {
 };
 AffineFoot NearestOnAffineHull(const Wrenches& W, const HullPoints& points);
 
-// An upper bound on Q of W, without evaluating it: Q <= h(u) (SupportValue, support.h) for every
+// An upper bound on Q of W, without evaluating it: Q <= h(u) (HullSupport, hull_facets.h) for every
 // unit u (in force closure Q
 // is the least of them; outside it, -Q is the distance to a point of the hull, which no direction's
 // support value is below). The least h over the normals of the planes through each set of points;

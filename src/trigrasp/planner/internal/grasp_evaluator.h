@@ -7,10 +7,10 @@
 #include <limits>
 #include <vector>
 
+#include "trigrasp/internal/finger_wrenches.h"
 #include "trigrasp/planner/grasp_surface.h"
 #include "trigrasp/planner/internal/tally.h"
 #include "trigrasp/planner/planner.h"
-#include "trigrasp/quality/internal/finger_wrenches.h"
 
 namespace trigrasp::internal {
 

@@ -106,8 +106,8 @@ MaxMinStep SolveMaxMinStep(const Eigen::MatrixXd& G, const Eigen::VectorXd& c,
   glp_smcp parameters;
   glp_init_smcp(&parameters);
   parameters.msg_lev = GLP_MSG_OFF;
-  // The all-slack start is dual feasible but for the free t; the dual simplex (falling back to the
-  // primal when it loses feasibility) takes 30% less time on these programs than the primal.
+  // The all-slack start is dual feasible but for the free t; on these programs the dual simplex
+  // (falling back to the primal when it loses feasibility) is the faster method.
   parameters.meth = GLP_DUALP;
   const int code = glp_simplex(lp, &parameters);
   const int status = code == 0 ? glp_get_status(lp) : GLP_UNDEF;

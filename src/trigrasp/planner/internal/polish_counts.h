@@ -3,7 +3,7 @@
 // One polish's counts added into another's (PolishResult). A polish made of parts counts all of
 // their work and the moves of the parts whose end it keeps: the ascent on blended normals and the
 // ascent after it, and each hop's ascent (polish.cpp), and a restart's screen and the polish that
-// goes on from it (restart.cpp, PolishOptions::screen_steps).
+// goes on from it (polish_schedule.cpp, PolishOptions::screen_steps).
 
 #include "trigrasp/planner/polish.h"
 

@@ -1,10 +1,10 @@
 #pragma once
 
-// The steps of the polish's model (polish.cpp): Q near a grasp is modelled as the least of affine
-// functions of the contacts' moves in their faces' planes; the linear step maximises that least
-// value in a trust region (a linear program, GLPK), and near the optimum a step with curvature on
-// the linear step's active set goes first, with a damped BFGS estimate of the curvature. Internal:
-// the caller passes consistent sizes (n contacts, k functions).
+// The steps of the polish's model (internal/polish_ascent.cpp): Q near a grasp is modelled as the
+// least of affine functions of the contacts' moves in their faces' planes; the linear step
+// maximises that least value in a trust region (a linear program, GLPK), and near the optimum a
+// step with curvature on the linear step's active set goes first, with a damped BFGS estimate of
+// the curvature. Internal: the caller passes consistent sizes (n contacts, k functions).
 
 #include <Eigen/Core>
 #include <vector>
@@ -19,7 +19,7 @@ namespace trigrasp::internal {
 struct PolishModel {
   std::vector<Eigen::VectorXd> gradients;
   std::vector<double> offsets;
-  // Each one's facet, by its points (with PolishOptions::newton_below > 0).
+  // Each one's facet, by its points (with PolishOptions::bfgs_switch_threshold > 0).
   std::vector<std::vector<std::vector<int>>> points;
 };
 

@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "trigrasp/check.h"
-#include "trigrasp/planner/internal/polish_counts.h"
+#include "trigrasp/planner/internal/polish_schedule.h"
 #include "trigrasp/planner/internal/random_grasp.h"
 
 namespace trigrasp::internal {
@@ -85,55 +85,6 @@ void Restart<Location>::Walk(StepState* episode) {
       TRIGRASP_CHECK(false, "polish on a point cloud passed validation");
     }
   }
-}
-
-void PolishRestart(const GraspSurface& surface, const GraspModel& model,
-                   const PlannerOptions& options, const GraspRules<SurfacePoint>& rules,
-                   RestartResult* out) {
-  const TriangleMesh* mesh = surface.triangle_mesh();
-  TRIGRASP_CHECK(mesh != nullptr, "polish on a surface without a mesh passed validation");
-  TRIGRASP_CHECK(!out->contacts.empty(), "polish of a restart without a grasp");
-  PolishOptions o = options.polish_options;
-  o.metric = options.metric;
-  o.record_values = options.record_curve;
-  if (!rules.free()) {
-    o.admissible = [&rules](const std::vector<SurfacePoint>& g) { return rules.AdmitsGrasp(g); };
-  }
-  PolishResult r = PolishGrasp(*mesh, model, out->contacts, o);
-  for (const double q : r.evaluated_q) out->evaluated_q.push_back(q);
-  r.evaluated_q.clear();
-  out->evaluations += r.evaluations;
-  out->full_evaluations += r.evaluations;
-  if (r.q > out->q) {
-    out->q = r.q;
-    for (int i = 0; i < options.fingers; ++i) {
-      SurfacePoint& p = out->contacts[i];
-      if (r.contacts[i].face == p.face && r.contacts[i].alpha1 == p.alpha1 &&
-          r.contacts[i].alpha2 == p.alpha2) {
-        continue;
-      }
-      p = r.contacts[i];
-      // A face this finger has not stood on before (its path holds every one it has).
-      const std::vector<SurfacePoint>& path = out->paths[i];
-      if (std::none_of(path.begin(), path.end(),
-                       [&](const SurfacePoint& q) { return q.face == p.face; })) {
-        ++out->triangles_visited[i];
-      }
-      out->paths[i].push_back(p);
-    }
-    out->accepted_q.push_back(out->q);
-  }
-  r.contacts.clear();
-  if (out->polished) {  // a polish going on (screen_steps): both stages counted
-    PolishResult& before = out->polish;
-    r.start_q = before.start_q;
-    AddPolishWork(before, &r);
-    AddPolishMoves(before, &r);  // the continuation started at the screen's end
-    if (std::isnan(r.overstated_q)) r.overstated_q = before.overstated_q;
-    out->polish_continued = true;
-  }
-  out->polished = true;
-  out->polish = std::move(r);
 }
 
 template class Restart<SurfacePoint>;

@@ -61,14 +61,4 @@ class Restart {
   std::vector<char> refused_;         // scratch of Improve: candidates the rules refused
 };
 
-// PlannerOptions::polish: PolishGrasp from the end of the finished restart *out (its contacts
-// under `rules`), keeping its grasp if Q rose; out's contacts, q, paths, accepted_q, curve,
-// triangles_visited and counts follow, and polished and polish say how it went. Restart::Walk
-// calls it as its walk ends; with PolishOptions::best_restarts the planner calls it once every walk
-// has ended. Called again on a polished restart (PolishOptions::screen_steps), the polish goes on
-// from where the first ended, and `polish` counts both.
-void PolishRestart(const GraspSurface& surface, const GraspModel& model,
-                   const PlannerOptions& options, const GraspRules<SurfacePoint>& rules,
-                   RestartResult* out);
-
 }  // namespace trigrasp::internal

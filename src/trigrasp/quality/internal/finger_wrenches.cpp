@@ -1,7 +1,8 @@
-#include "trigrasp/quality/internal/finger_wrenches.h"
+#include "trigrasp/internal/finger_wrenches.h"
 
 #include "trigrasp/quality/internal/fast_evaluation.h"
 #include "trigrasp/quality/internal/reference_quality.h"
+#include "trigrasp/quality/internal/support.h"
 
 namespace trigrasp::internal {
 

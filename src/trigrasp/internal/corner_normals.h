@@ -3,7 +3,9 @@
 // Normals that vary smoothly across a mesh's smooth edges and keep its sharp ones: per corner of a
 // face, the area-weighted mean normal of the faces around the corner's vertex whose normals are
 // within a given angle of the face's own; inside a face, their barycentric blend. The polish's
-// first ascent (PolishOptions::smooth_steps) moves contacts with them. Internal: no input checks.
+// first ascent (PolishOptions::smooth_steps) moves contacts with them. A shared internal of the
+// library (src/trigrasp/internal/): the mesh module offers it to the planner and implements it
+// (mesh/internal/corner_normals.cpp); no input checks.
 
 #include <Eigen/Core>
 #include <unordered_map>

@@ -4,13 +4,14 @@
 // edges of finger i. This is how the planner sees a grasp that differs from the current one in a
 // single finger: one block is replaced, the others are reused, and the support function of the
 // whole grasp is combined from the blocks' own supports, so an upper bound on a candidate's Q
-// costs one block's dot products. Internal to the library.
+// costs one block's dot products. A shared internal of the library (src/trigrasp/internal/):
+// the quality module offers it to the planner and implements it
+// (quality/internal/finger_wrenches.cpp).
 
 #include <array>
 #include <vector>
 
 #include "trigrasp/grasp/contact_wrenches.h"
-#include "trigrasp/quality/internal/support.h"
 #include "trigrasp/quality/quality.h"
 
 namespace trigrasp::internal {
