@@ -1,4 +1,6 @@
-# GoogleTest suite: one executable per tests/<unit>_test.cpp, each test case its own ctest entry.
+# GoogleTest suite: one executable per tests/*_test.cpp, each test case its own ctest entry. A file
+# is named after what it tests: a public header (<header>_test.cpp), a feature or a command
+# (docs/design.md, "Tests", says where each unit's tests are).
 if(TRIGRASP_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
@@ -72,6 +74,8 @@ if(TRIGRASP_BUILD_TESTS)
   trigrasp_add_test(surface_point_test LINKS trigrasp)
   trigrasp_add_test(triangle_mesh_test LINKS trigrasp)
   trigrasp_add_test(worker_pool_test LINKS trigrasp)
+  trigrasp_add_test(metric_test LINKS trigrasp)
+  trigrasp_add_test(random_test LINKS trigrasp)
   # The optional parts and the dataset generator.
   trigrasp_add_test(cloud_normals_test LINKS trigrasp_cloud)
   trigrasp_add_test(cloud_surface_test LINKS trigrasp_cloud)

@@ -76,8 +76,16 @@ void ExpectAgrees(const Wrenches& W, const QualityResult& fast, const QualityRes
   EXPECT_EQ(fast.force_closure, fast.q > 0.0);
   // The seeded sets are all answered by the polytope search itself, without the reference.
   EXPECT_EQ(fast.evaluator, Evaluator::kFast) << fast.degeneracy;
-  EXPECT_EQ(fast.fallback, restarted ? fast.fallback : QualityFallback::kNone) << fast.degeneracy;
-  EXPECT_NE(fast.fallback, QualityFallback::kQhull) << fast.degeneracy;
+  if (restarted) {
+    // Its first path or a restarted one, and the degeneracy says which: a restart, and where from.
+    EXPECT_THAT(fast.fallback, testing::AnyOf(QualityFallback::kNone, QualityFallback::kRestarted))
+        << fast.degeneracy;
+    EXPECT_EQ(fast.fallback == QualityFallback::kRestarted,
+              fast.degeneracy.rfind("fast evaluator restarted from ", 0) == 0)
+        << fast.degeneracy;
+  } else {
+    EXPECT_EQ(fast.fallback, QualityFallback::kNone) << fast.degeneracy;
+  }
   EXPECT_EQ(ref.fallback, QualityFallback::kNone);
   EXPECT_FALSE(fast.below_cutoff);
   if (fast.has_facet) {
