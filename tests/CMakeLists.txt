@@ -76,6 +76,7 @@ if(TRIGRASP_BUILD_TESTS)
   trigrasp_add_test(worker_pool_test LINKS trigrasp)
   trigrasp_add_test(metric_test LINKS trigrasp)
   trigrasp_add_test(random_test LINKS trigrasp)
+  trigrasp_add_test(hull_facets_test LINKS trigrasp)
   # The optional parts and the dataset generator.
   trigrasp_add_test(cloud_normals_test LINKS trigrasp_cloud)
   trigrasp_add_test(cloud_surface_test LINKS trigrasp_cloud)
