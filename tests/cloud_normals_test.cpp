@@ -9,10 +9,11 @@
 #include <fstream>
 #include <string>
 
-#include "cloud_test_shapes.h"
 #include "cloud/cloud_normals.h"
 #include "cloud/point_cloud.h"
+#include "cloud_test_shapes.h"
 #include "trigrasp/error.h"
+#include "trigrasp/internal/ply_check.h"
 #include "trigrasp/mesh/load_mesh.h"
 
 namespace trigrasp::cloud {
@@ -191,6 +192,23 @@ TEST_F(CloudFile, NoPoints) {
             "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float "
             "y\nproperty float z\nend_header\n");
   EXPECT_THAT([&] { LoadPointCloud(ply); }, ThrowsMessage<InputError>(ply + ": no points"));
+}
+
+TEST_F(CloudFile, APlyThatTheMeshLoadersCheckRefusesIsNotHandedToPcl) {
+  // A vertex count far beyond the file's bytes, which PCL's reader would take as negative and
+  // allocate: the mesh loader's PLY check refuses it first, and its reason is the message's.
+  const std::string text =
+      "ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty float x\nproperty float "
+      "y\nproperty float z\nend_header\n0 0 0\n";
+  const std::string reason = internal::PlyProblem(text);
+  ASSERT_FALSE(reason.empty());
+  const std::string path = Write("huge.ply", text);
+  EXPECT_THAT([&] { LoadPointCloud(path); },
+              ThrowsMessage<InputError>(path + ": cannot read the point cloud (" + reason + ")"));
+  // A file that passes the check has no problem to report.
+  EXPECT_EQ(internal::PlyProblem("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                                 "property float y\nproperty float z\nend_header\n0 0 0\n"),
+            "");
 }
 
 TEST_F(CloudFile, MissingUnreadableOrUnknown) {
