@@ -5,7 +5,7 @@
 # target of their own, so that `trigrasp` and the Python module link none of them.
 add_library(trigrasp_app STATIC
   batch.cpp files.cpp grasp_scores.cpp mesh_episodes.cpp mesh_input.cpp options.cpp planning_options.cpp planning_tables.cpp
-  quality_lines.cpp records.cpp view.cpp)
+  quality_lines.cpp records.cpp robust.cpp view.cpp)
 trigrasp_target_defaults(trigrasp_app)
 trigrasp_sanitizer_build_unoptimised(trigrasp_app)
 target_include_directories(trigrasp_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
@@ -33,7 +33,7 @@ if(TRIGRASP_BUILD_LABEL)
   find_package(HDF5 COMPONENTS C QUIET)
 endif()
 if(TRIGRASP_BUILD_LABEL AND HDF5_FOUND)
-  add_library(trigrasp_app_label STATIC label.cpp label_objects.cpp label_store.cpp)
+  add_library(trigrasp_app_label STATIC label.cpp label_grasps.cpp label_objects.cpp label_store.cpp)
   trigrasp_target_defaults(trigrasp_app_label)
   trigrasp_sanitizer_build_unoptimised(trigrasp_app_label)
   target_include_directories(trigrasp_app_label SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

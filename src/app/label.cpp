@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/files.h"
+#include "app/label_grasps.h"
 #include "app/label_objects.h"
 #include "app/label_store.h"
 #include "app/mesh_episodes.h"
@@ -25,6 +26,7 @@
 #include "app/records.h"
 #include "trigrasp/atomic_write.h"
 #include "trigrasp/error.h"
+#include "trigrasp/format_number.h"
 #include "trigrasp/mesh/read_soup.h"
 #include "trigrasp/planner/worker_pool.h"
 
@@ -51,15 +53,41 @@ OptionGroup<DataSetOptions> DataSetGroup() {
   out.required = true;
   g.options.push_back({out, [text](const OptionValue& v, T* d) { d->out = text(v); }});
   g.options.push_back({option("grasps", "--grasps", OptionType::kCount, "N",
-                              "grasps per object, at least 1: N episodes, seeds S..S+N-1 "
-                              "(default 10)"),
+                              "grasps per object, at least 1 (default 200 with --planner plan-jaw, "
+                              "100 otherwise)"),
                        [](const OptionValue& v, T* d) {
                          d->grasps = std::get<long long>(v);
-                         if (d->grasps < 1) {
-                           throw InputError("must be at least 1, got " + std::to_string(d->grasps));
+                         if (d->grasps < 1 || d->grasps > 1000000) {
+                           throw InputError("must be in [1, 1000000], got " +
+                                            std::to_string(d->grasps));
+                         }
+                       }});
+  auto share = [](double v) {
+    if (!(v >= 0.0 && v <= 1.0)) throw InputError("must be in [0, 1], got " + FormatShortest(v));
+    return v;
+  };
+  g.options.push_back(
+      {option("negatives", "--negatives", OptionType::kNumber, "SHARE",
+              "the share of negatives (not in force closure, in collision, or "
+              "below --min-pfc) asked for, in [0, 1] (default 0.3)"),
+       [share](const OptionValue& v, T* d) { d->negatives = share(std::get<double>(v)); },
+       [](const T& d) { return OptionValue(d.negatives); }});
+  g.options.push_back({option("min_distance", "--min-distance", OptionType::kNumber, "D",
+                              "no two grasps closer than D rho (the jaw: |dt| + rho angle; n "
+                              "fingers: the largest contact distance), >= 0 (default 0.02)"),
+                       [](const OptionValue& v, T* d) {
+                         d->min_distance = std::get<double>(v);
+                         if (!(d->min_distance >= 0.0)) {
+                           throw InputError("must be >= 0, got " + FormatShortest(d->min_distance));
                          }
                        },
-                       [](const T& d) { return OptionValue(static_cast<long long>(d.grasps)); }});
+                       [](const T& d) { return OptionValue(d.min_distance); }});
+  g.options.push_back(
+      {option("min_pfc", "--min-pfc", OptionType::kNumber, "P",
+              "with --robust: a positive's least probability of force closure, in "
+              "[0, 1] (default 0.5)"),
+       [share](const OptionValue& v, T* d) { d->min_pfc = share(std::get<double>(v)); },
+       [](const T& d) { return OptionValue(d.min_pfc); }});
   Option planner = option("planner", "--planner", OptionType::kChoice, "P",
                           "plan (default), plan-jaw or sample: the command whose episodes label "
                           "the grasps");
@@ -79,32 +107,6 @@ OptionGroup<DataSetOptions> DataSetGroup() {
                        [text](const OptionValue& v, T* d) { d->merge = text(v); }});
   return g;
 }
-
-// The chosen planner's episodes on one mesh.
-class ObjectEpisodes {
- public:
-  ObjectEpisodes(const MeshInput& input, const LabelSetup& setup) {
-    const std::string& planner = setup.data.planner;
-    if (planner == "plan-jaw") {
-      jaw_.emplace(input, setup.jaw);
-    } else if (planner == "sample") {
-      sample_.emplace(input, setup.sample);
-    } else {
-      plan_.emplace(input, setup.plan);
-    }
-  }
-  // The record of the episode with this seed, planned on one thread.
-  nlohmann::json Run(std::uint64_t seed) const {
-    if (jaw_) return jaw_->Run(seed, 1).record;
-    if (sample_) return sample_->Run(seed, 1).record;
-    return plan_->Run(seed, 1).record;
-  }
-
- private:
-  std::optional<PlanEpisodes> plan_;
-  std::optional<JawEpisodes> jaw_;
-  std::optional<SampleEpisodes> sample_;
-};
 
 // What a finished object's file must match to be kept: the planner, its settings, the grasps
 // and the first seed.
@@ -130,28 +132,28 @@ nlohmann::json RunKey(const LabelSetup& setup) {
   } else {
     settings_of(setup.plan.model, setup.plan.planner, setup.plan.output);
   }
+  settings["grasps"] = data.grasps > 0 ? data.grasps : DefaultGrasps(data.planner);
+  settings["negatives"] = data.negatives;
+  settings["min_distance"] = data.min_distance;
+  settings["min_pfc"] = data.min_pfc;
+  settings["robust"] = {{"samples", data.robust.samples},
+                        {"contact_std", data.robust.contact_std},
+                        {"mu_std", data.robust.mu_std},
+                        {"translation_std", data.robust.translation_std},
+                        {"rotation_std", data.robust.rotation_std}};
   return {{"planner", data.planner},
-          {"grasps", data.grasps},
+          {"format_version", kLabelsFormatVersion},
           {"first_seed", seed},
           {"settings", settings}};
 }
 
-// The chosen planner's options that the labels' files record.
-struct LabelledWith {
-  std::uint64_t first_seed = 1;
-  int contacts = 0;  // n
-  bool min_mu = false;
-};
-
-LabelledWith LabelledWithOf(const LabelSetup& setup) {
+// The run's contact type: what force_closure is of.
+std::string ContactOf(const LabelSetup& setup) {
   const std::string& planner = setup.data.planner;
-  const PlannerOptions& o = planner == "plan-jaw" ? setup.jaw.planner
-                            : planner == "sample" ? setup.sample.planner
-                                                  : setup.plan.planner;
-  const OutputOptions& output = planner == "plan-jaw" ? setup.jaw.output
-                                : planner == "sample" ? setup.sample.output
-                                                      : setup.plan.output;
-  return {o.seed, o.fingers, output.min_mu};
+  const GraspModelOptions& m = planner == "plan-jaw" ? setup.jaw.model
+                               : planner == "sample" ? setup.sample.model
+                                                     : setup.plan.model;
+  return ContactTypeName(m.contact);
 }
 
 // Makes the folder of the labels ready for this shard: refuses a folder that is not one of
@@ -187,15 +189,13 @@ void PrepareFolder(const std::string& out, const Shard& shard, const nlohmann::j
 // How labelling one object went.
 enum class ObjectOutcome { kLabelled, kRefused, kStopped };
 
-// Labels one object: its mesh (scaled as listed) and info, and setup.data.grasps episodes with
-// seeds first_seed + g on `threads` threads, into *labels and the object's index line *line.
-// A mesh the loader or the planner refuses is kRefused, with its reason; kStopped when `stop`
-// turned true (the object is then discarded).
+// Labels one object: its mesh (scaled as listed) and info, and its grasps (label_grasps.h) on
+// `threads` threads, into *labels and the object's index line *line. A mesh the loader or the
+// planner refuses is kRefused, with its reason; kStopped when `stop` turned true (the object is
+// then discarded).
 ObjectOutcome LabelObject(const Object& obj, const LabelSetup& setup, int threads,
                           const std::atomic<bool>& stop, ObjectLabels* labels,
                           nlohmann::json* line) {
-  const long grasps = setup.data.grasps;
-  const std::uint64_t first_seed = LabelledWithOf(setup).first_seed;
   try {
     MeshInput input = LoadMeshInput(obj.path);
     if (obj.scale != 1.0) {
@@ -203,26 +203,31 @@ ObjectOutcome LabelObject(const Object& obj, const LabelSetup& setup, int thread
                                 input.mesh.patch_ids());
     }
     labels->info = MeshInfoJson(input);
-    std::vector<nlohmann::json> records(grasps);
-    std::atomic<bool> stopped{false};
-    const ObjectEpisodes episodes(input, setup);
-    ParallelFor(static_cast<int>(grasps), threads, [&](int g) {
-      if (stop.load()) return stopped.store(true);
-      records[g] = episodes.Run(first_seed + g);
-    });
-    if (stopped.load() || stop.load()) return ObjectOutcome::kStopped;
-    long closed = 0;
-    for (const auto& r : records) closed += r.value("force_closure", false) ? 1 : 0;
+    ObjectGraspLabels grasps = LabelObjectGrasps(input, setup, threads, stop);
+    if (stop.load()) return ObjectOutcome::kStopped;
+    long closed = 0, positives = 0;
+    for (const GraspLabel& g : grasps.grasps) {
+      closed += g.force_closure ? 1 : 0;
+      positives += g.positive ? 1 : 0;
+    }
+    const long count = static_cast<long>(grasps.grasps.size());
     (*line)["status"] = "labelled";
-    (*line)["grasps"] = grasps;
+    (*line)["grasps"] = count;
     (*line)["force_closure"] = closed;
+    (*line)["positives"] = positives;
+    (*line)["negatives"] = count - positives;
+    (*line)["candidates"] = grasps.candidates;
     (*line)["triangles"] = input.mesh.num_faces();
-    labels->records = std::move(records);
+    labels->labels = std::move(grasps);
     return ObjectOutcome::kLabelled;
   } catch (const InputError& e) {
     (*line)["status"] = "refused";
     (*line)["grasps"] = 0;
     (*line)["error"] = e.what();
+    labels->labels = ObjectGraspLabels();
+    labels->labels.contacts = setup.data.planner == "plan-jaw" ? 2
+                              : setup.data.planner == "sample" ? setup.sample.planner.fingers
+                                                               : setup.plan.planner.fingers;
     return ObjectOutcome::kRefused;
   }
 }
@@ -272,7 +277,7 @@ OptionTable LabelTable(const std::string& planner, LabelSetup* setup) {
                                             : PlanTable(&setup->plan);
   // Not the command's own output: its files, and the records' fields a label file has no place
   // for.
-  table.Remove({"out", "episodes", "force", "trace", "curve"});
+  table.Remove({"out", "episodes", "force", "trace", "curve", "min_mu"});
   table["seed"].help = "seed of each object's first grasp (default 1)";
   table["threads"].help =
       "grasps labelled at once, 0 for all cores (default); the labels do not depend on it";
@@ -281,6 +286,7 @@ OptionTable LabelTable(const std::string& planner, LabelSetup* setup) {
   }
   OptionTable label;
   label.Add(DataSetGroup(), &setup->data);
+  label.Add(RobustGroup(), &setup->data.robust);
   label.Append(std::move(table));
   return label;
 }
@@ -308,7 +314,13 @@ int LabelDataSet(const std::string& input, const LabelSetup& setup, int threads,
   const std::vector<int> mine = label::ShardObjects(objects, shard.k, shard.n);
   const nlohmann::json run = RunKey(setup);
   PrepareFolder(out, shard, run, objects);
-  const LabelledWith with = LabelledWithOf(setup);
+  std::error_code ignored;
+  const std::string label_root =
+      fs::absolute(
+          fs::is_directory(input, ignored) ? fs::path(input) : fs::path(input).parent_path(),
+          ignored)
+          .lexically_normal()
+          .generic_string();
 
   std::string index;  // this shard's lines, in list order
   Progress progress;
@@ -322,7 +334,7 @@ int LabelDataSet(const std::string& input, const LabelSetup& setup, int threads,
     key["mesh_hash"] = hash;
     key["scale"] = obj.scale;
     const std::string key_text = key.dump();
-    if (const auto head = ReadLabelsHead(path); head && head->key == key_text) {
+    if (const auto head = ReadLabelsHead(path); head && head->key_hash == KeyHash(key_text)) {
       index += head->index.dump() + "\n";  // finished by an earlier run: kept
       ++progress.kept;
       ++progress.done;
@@ -337,14 +349,16 @@ int LabelDataSet(const std::string& input, const LabelSetup& setup, int threads,
     line["seconds"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     labels.file = obj.name;
+    labels.label_root = label_root;
     labels.mesh_hash = hash;
     labels.scale = obj.scale;
     labels.planner = setup.data.planner;
+    labels.contact = ContactOf(setup);
     labels.settings = run["settings"];
     labels.key = key_text;
     labels.index = line;
-    labels.contacts = with.contacts;
-    labels.min_mu = with.min_mu;
+    labels.negatives = setup.data.negatives;
+    labels.robust_samples = setup.data.robust.samples;
     WriteObjectLabels(path, labels);  // a refused mesh gets a file too: its reason, kept
     index += line.dump() + "\n";
     ++progress.done;

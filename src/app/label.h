@@ -10,6 +10,7 @@
 
 #include "app/options.h"
 #include "app/planning_options.h"
+#include "app/robust.h"
 
 namespace trigrasp::app {
 
@@ -21,8 +22,12 @@ const std::vector<std::string>& LabelPlanners();  // "plan", "plan-jaw", "sample
 
 // What label adds to its planner's options.
 struct DataSetOptions {
-  std::string out;      // the folder of the labels
-  long grasps = 10;     // grasps per object: episodes with seeds S .. S+N-1
+  std::string out;         // the folder of the labels
+  long grasps = 0;         // grasps per object; 0: DefaultGrasps (200 for the jaw, 100 otherwise)
+  double negatives = 0.3;  // the share of negatives asked for, in [0, 1]
+  double min_distance = 0.02;  // no two grasps closer than this times rho (label_grasps.h)
+  double min_pfc = 0.5;        // with robust samples: a positive's least pfc
+  RobustOptions robust;
   std::string planner;  // one of LabelPlanners()
   std::string shard;    // "K/N"; "" for the environment's (Slurm's) or 1/1
   std::string merge;    // a folder whose shards to merge

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -45,41 +46,43 @@ hid_t TimelessCreation(hid_t cls) {
   return p;
 }
 
+// A variable-length UTF-8 string type: h5py reads it as str.
+hid_t Utf8Type() {
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  if (type >= 0) {
+    H5Tset_size(type, H5T_VARIABLE);
+    H5Tset_cset(type, H5T_CSET_UTF8);
+  }
+  return type;
+}
+
 void StringAttribute(hid_t object, const std::string& name, const std::string& value) {
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "make a string type");
-  Check(H5Tset_size(type, std::max<std::size_t>(1, value.size())), "size a string");
-  Check(H5Tset_strpad(type, H5T_STR_NULLPAD), "pad a string");
+  Handle type(Utf8Type(), H5Tclose, "make a string type");
   Handle space(H5Screate(H5S_SCALAR), H5Sclose, "make a scalar space");
   Handle attribute(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
                    H5Aclose, "create attribute " + name);
-  const std::string bytes = value.empty() ? std::string(1, '\0') : value;
-  Check(H5Awrite(attribute, type, bytes.data()), "write attribute " + name);
+  const char* text = value.c_str();
+  Check(H5Awrite(attribute, type, &text), "write attribute " + name);
 }
 
-std::optional<std::string> ReadStringAttribute(hid_t object, const std::string& name) {
-  if (H5Aexists(object, name.c_str()) <= 0) return std::nullopt;
-  const hid_t attribute = H5Aopen(object, name.c_str(), H5P_DEFAULT);
-  if (attribute < 0) return std::nullopt;
-  const hid_t type = H5Aget_type(attribute);
-  std::optional<std::string> out;
-  if (type >= 0 && H5Tget_class(type) == H5T_STRING && !H5Tis_variable_str(type)) {
-    std::string value(H5Tget_size(type), '\0');
-    if (H5Aread(attribute, type, value.data()) >= 0) {
-      value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));
-      out = value;
-    }
-  }
-  if (type >= 0) H5Tclose(type);
-  H5Aclose(attribute);
-  return out;
+template <typename T>
+void ScalarAttribute(hid_t object, const std::string& name, hid_t file_type, hid_t memory_type,
+                     T value) {
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "make a scalar space");
+  Handle attribute(H5Acreate2(object, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT),
+                   H5Aclose, "create attribute " + name);
+  Check(H5Awrite(attribute, memory_type, &value), "write attribute " + name);
 }
 
 void DoubleAttribute(hid_t object, const std::string& name, double value) {
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose, "make a scalar space");
-  Handle attribute(
-      H5Acreate2(object, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
-      "create attribute " + name);
-  Check(H5Awrite(attribute, H5T_NATIVE_DOUBLE, &value), "write attribute " + name);
+  ScalarAttribute(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, value);
+}
+void IntAttribute(hid_t object, const std::string& name, std::int64_t value) {
+  ScalarAttribute(object, name, H5T_STD_I64LE, H5T_NATIVE_INT64, value);
+}
+void BoolAttribute(hid_t object, const std::string& name, bool value) {
+  ScalarAttribute(object, name, H5T_STD_U8LE, H5T_NATIVE_UINT8,
+                  static_cast<std::uint8_t>(value ? 1 : 0));
 }
 
 template <typename T>
@@ -95,84 +98,214 @@ void Dataset(hid_t group, const std::string& name, hid_t file_type, hid_t memory
           "write dataset " + name);
 }
 
-double NumberOr(const nlohmann::json& value, double fallback) {
-  return value.is_number() ? value.get<double>() : fallback;
+void Doubles(hid_t group, const std::string& name, const std::vector<hsize_t>& dims,
+             const std::vector<double>& data) {
+  Dataset(group, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dims, data);
+}
+void Bytes(hid_t group, const std::string& name, const std::vector<hsize_t>& dims,
+           const std::vector<std::uint8_t>& data) {
+  Dataset(group, name, H5T_STD_U8LE, H5T_NATIVE_UINT8, dims, data);
 }
 
-void WriteFile(const std::string& path, const ObjectLabels& labels) {
-  Handle creation(TimelessCreation(H5P_GROUP_CREATE), H5Pclose, "make group properties");
-  Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-              "create " + path);
-  StringAttribute(file, "label", labels.key);
-  StringAttribute(file, "index", labels.index.dump());
-  {
-    Handle object(H5Gcreate2(file, "object", H5P_DEFAULT, creation, H5P_DEFAULT), H5Gclose,
-                  "create group object");
-    StringAttribute(object, "file", labels.file);
-    StringAttribute(object, "mesh_hash", labels.mesh_hash);
-    DoubleAttribute(object, "scale", labels.scale);
-    StringAttribute(object, "info", labels.info.dump());
+// The numbers of a JSON array of numbers (nested: row by row) and its shape, or false.
+bool NumericArray(const nlohmann::json& a, std::vector<hsize_t>* dims, std::vector<double>* out) {
+  if (!a.is_array() || a.empty()) return false;
+  if (a[0].is_array()) {
+    std::vector<hsize_t> inner;
+    for (const auto& row : a) {
+      std::vector<hsize_t> d;
+      if (!NumericArray(row, &d, out)) return false;
+      if (!inner.empty() && d != inner) return false;
+      inner = d;
+    }
+    dims->push_back(a.size());
+    dims->insert(dims->end(), inner.begin(), inner.end());
+    return true;
   }
-  Handle grasps(H5Gcreate2(file, "grasps", H5P_DEFAULT, creation, H5P_DEFAULT), H5Gclose,
-                "create group grasps");
-  StringAttribute(grasps, "planner", labels.planner);
-  StringAttribute(grasps, "settings", labels.settings.dump());
-  const hsize_t N = labels.records.size(), n = static_cast<hsize_t>(labels.contacts);
-  std::vector<std::uint64_t> seeds;
-  std::vector<double> q, seconds, bary, points, normals, min_mu, width, approach, pose;
-  std::vector<std::uint8_t> closure;
-  std::vector<std::int64_t> evaluations, faces;
-  const bool jaw = labels.planner == "plan-jaw";
-  for (const nlohmann::json& r : labels.records) {
-    seeds.push_back(r.value("seed", std::uint64_t{0}));
-    q.push_back(NumberOr(r.value("q", nlohmann::json()), kNaN));
-    closure.push_back(r.value("force_closure", false) ? 1 : 0);
-    evaluations.push_back(r.value("evaluations", 0L));
-    seconds.push_back(r.value("seconds", kNaN));
-    const nlohmann::json contacts = r.value("contacts", nlohmann::json::array());
-    for (hsize_t i = 0; i < n; ++i) {
-      const bool has = i < contacts.size();
-      const nlohmann::json c = has ? contacts[i] : nlohmann::json::object();
-      faces.push_back(has ? c.value("face", -1L) : -1);
-      for (int k = 0; k < 2; ++k) bary.push_back(has ? NumberOr(c["bary"][k], kNaN) : kNaN);
-      for (int k = 0; k < 3; ++k) points.push_back(has ? NumberOr(c["p"][k], kNaN) : kNaN);
-      for (int k = 0; k < 3; ++k) normals.push_back(has ? NumberOr(c["n"][k], kNaN) : kNaN);
-    }
-    if (labels.min_mu) {
-      const nlohmann::json mu = r.value("min_mu", nlohmann::json());
-      min_mu.push_back(mu.is_number()     ? mu.get<double>()
-                       : contacts.empty() ? kNaN
-                                          : std::numeric_limits<double>::infinity());
-    }
-    if (jaw) {
-      width.push_back(NumberOr(r.value("width", nlohmann::json()), kNaN));
-      const nlohmann::json a = r.value("approach", nlohmann::json());
-      for (int k = 0; k < 3; ++k) approach.push_back(a.is_array() ? NumberOr(a[k], kNaN) : kNaN);
-      const nlohmann::json m = r.value("pose", nlohmann::json());
-      for (int i = 0; i < 4; ++i) {
-        for (int k = 0; k < 4; ++k) pose.push_back(m.is_array() ? NumberOr(m[i][k], kNaN) : kNaN);
+  for (const auto& v : a) {
+    if (!v.is_number() && !v.is_null()) return false;
+    out->push_back(v.is_number() ? v.get<double>() : kNaN);
+  }
+  dims->push_back(a.size());
+  return true;
+}
+
+// A JSON object's fields as attributes of `group` (integers int64, other numbers float64, null
+// NaN, booleans uint8, strings UTF-8), nested objects' fields under their names joined by '_',
+// and arrays of numbers as float64 datasets. Other arrays (of objects) are left out.
+void WriteFlat(hid_t group, const std::string& prefix, const nlohmann::json& j) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string name = prefix + it.key();
+    const nlohmann::json& v = it.value();
+    if (v.is_object()) {
+      WriteFlat(group, name + "_", v);
+    } else if (v.is_boolean()) {
+      BoolAttribute(group, name, v.get<bool>());
+    } else if (v.is_number_integer()) {
+      IntAttribute(group, name, v.get<std::int64_t>());
+    } else if (v.is_number()) {
+      DoubleAttribute(group, name, v.get<double>());
+    } else if (v.is_null()) {
+      DoubleAttribute(group, name, kNaN);
+    } else if (v.is_string()) {
+      StringAttribute(group, name, v.get<std::string>());
+    } else if (v.is_array()) {
+      std::vector<hsize_t> dims;
+      std::vector<double> data;
+      if (NumericArray(v, &dims, &data)) {
+        Doubles(group, name, dims, data);
+      } else if (v.empty()) {
+        Doubles(group, name, {0}, {});
       }
     }
   }
-  const hid_t F64 = H5T_IEEE_F64LE, D = H5T_NATIVE_DOUBLE;
-  Dataset(grasps, "seeds", H5T_STD_U64LE, H5T_NATIVE_UINT64, {N}, seeds);
-  Dataset(grasps, "q", F64, D, {N}, q);
-  Dataset(grasps, "force_closure", H5T_STD_U8LE, H5T_NATIVE_UINT8, {N}, closure);
-  Dataset(grasps, "evaluations", H5T_STD_I64LE, H5T_NATIVE_INT64, {N}, evaluations);
-  Dataset(grasps, "seconds", F64, D, {N}, seconds);
+}
+
+hid_t MakeGroup(hid_t parent, const char* name) {
+  const hid_t creation = TimelessCreation(H5P_GROUP_CREATE);
+  const hid_t g = H5Gcreate2(parent, name, H5P_DEFAULT, creation, H5P_DEFAULT);
+  if (creation >= 0) H5Pclose(creation);
+  return g;
+}
+
+void WriteFile(const std::string& path, const ObjectLabels& labels) {
+  Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+              "create " + path);
+  StringAttribute(file, "format", "trigrasp-labels");
+  IntAttribute(file, "format_version", kLabelsFormatVersion);
+  StringAttribute(file, "run_key", KeyHash(labels.key));
+  {
+    Handle index(MakeGroup(file, "index"), H5Gclose, "create group index");
+    WriteFlat(index, "", labels.index);
+  }
+  {
+    Handle settings(MakeGroup(file, "settings"), H5Gclose, "create group settings");
+    WriteFlat(settings, "", labels.settings);
+  }
+  {
+    Handle object(MakeGroup(file, "object"), H5Gclose, "create group object");
+    StringAttribute(object, "file", labels.file);
+    StringAttribute(object, "label_root", labels.label_root);
+    StringAttribute(object, "mesh_hash", labels.mesh_hash);
+    DoubleAttribute(object, "scale", labels.scale);
+    StringAttribute(object, "units", labels.units);
+    WriteFlat(object, "", labels.info);
+  }
+  Handle grasps(MakeGroup(file, "grasps"), H5Gclose, "create group grasps");
+  const ObjectGraspLabels& l = labels.labels;
+  StringAttribute(grasps, "planner", labels.planner);
+  StringAttribute(grasps, "contact", labels.contact);
+  IntAttribute(grasps, "candidates", l.candidates);
+  IntAttribute(grasps, "duplicates", l.duplicates);
+  IntAttribute(grasps, "planner_episodes", l.planner_episodes);
+  DoubleAttribute(grasps, "min_distance", l.min_distance);
+  DoubleAttribute(grasps, "distance_scale", l.distance_scale);
+  DoubleAttribute(grasps, "negatives", labels.negatives);
+  IntAttribute(grasps, "robust_samples", labels.robust_samples);
+  const hsize_t N = l.grasps.size(), n = static_cast<hsize_t>(l.contacts);
+  std::vector<double> points, normals, bary, q, q_soft, min_mu, pfc, q_mean, q_p05;
+  std::vector<double> transforms, width, approach;
+  std::vector<std::int64_t> faces;
+  std::vector<std::uint8_t> closure, positive, source, collision_free;
+  const bool jaw = labels.planner == "plan-jaw";
+  for (const GraspLabel& g : l.grasps) {
+    for (hsize_t i = 0; i < n; ++i) {
+      for (int k = 0; k < 3; ++k) points.push_back(g.contacts[i].p[k]);
+      for (int k = 0; k < 3; ++k) normals.push_back(g.contacts[i].n_out[k]);
+      faces.push_back(g.locations[i].face);
+      bary.push_back(g.locations[i].alpha1);
+      bary.push_back(g.locations[i].alpha2);
+    }
+    q.push_back(g.q);
+    q_soft.push_back(g.q_soft);
+    closure.push_back(g.force_closure ? 1 : 0);
+    min_mu.push_back(g.min_mu);
+    pfc.push_back(g.pfc);
+    q_mean.push_back(g.q_mean);
+    q_p05.push_back(g.q_p05);
+    positive.push_back(g.positive ? 1 : 0);
+    source.push_back(static_cast<std::uint8_t>(g.source));
+    if (jaw) {
+      for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) transforms.push_back(g.pose.pose(r, c));
+      }
+      width.push_back(g.pose.width);
+      for (int k = 0; k < 3; ++k) approach.push_back(g.pose.approach[k]);
+      collision_free.push_back(g.collision_free ? 1 : 0);
+    }
+  }
+  Doubles(grasps, "contacts", {N, n, 3}, points);
+  Doubles(grasps, "normals", {N, n, 3}, normals);
   Dataset(grasps, "contacts_face", H5T_STD_I64LE, H5T_NATIVE_INT64, {N, n}, faces);
-  Dataset(grasps, "contacts_bary", F64, D, {N, n, 2}, bary);
-  Dataset(grasps, "points", F64, D, {N, n, 3}, points);
-  Dataset(grasps, "normals", F64, D, {N, n, 3}, normals);
-  if (labels.min_mu) Dataset(grasps, "min_mu", F64, D, {N}, min_mu);
+  Doubles(grasps, "contacts_bary", {N, n, 2}, bary);
+  Doubles(grasps, "q", {N}, q);
+  Doubles(grasps, "q_soft", {N}, q_soft);
+  Bytes(grasps, "force_closure", {N}, closure);
+  Doubles(grasps, "min_mu", {N}, min_mu);
+  Doubles(grasps, "pfc", {N}, pfc);
+  Doubles(grasps, "q_mean", {N}, q_mean);
+  Doubles(grasps, "q_p05", {N}, q_p05);
+  Bytes(grasps, "positive", {N}, positive);
+  Bytes(grasps, "source", {N}, source);
   if (jaw) {
-    Dataset(grasps, "width", F64, D, {N}, width);
-    Dataset(grasps, "approach", F64, D, {N, 3}, approach);
-    Dataset(grasps, "pose", F64, D, {N, 4, 4}, pose);
+    Doubles(grasps, "transforms", {N, 4, 4}, transforms);
+    Doubles(grasps, "width", {N}, width);
+    Doubles(grasps, "approach", {N, 3}, approach);
+    Bytes(grasps, "collision_free", {N}, collision_free);
   }
 }
 
+// The attributes of a group as a JSON object (what WriteFlat wrote of a flat object).
+struct AttributeReader {
+  nlohmann::json out = nlohmann::json::object();
+  bool ok = true;
+};
+
+herr_t ReadAttribute(hid_t location, const char* name, const H5A_info_t*, void* data) {
+  auto* reader = static_cast<AttributeReader*>(data);
+  const hid_t attribute = H5Aopen(location, name, H5P_DEFAULT);
+  if (attribute < 0) return reader->ok = false, -1;
+  const hid_t type = H5Aget_type(attribute);
+  const H5T_class_t cls = H5Tget_class(type);
+  if (cls == H5T_STRING && H5Tis_variable_str(type) > 0) {
+    const hid_t memory = Utf8Type();
+    char* text = nullptr;
+    if (H5Aread(attribute, memory, &text) >= 0 && text != nullptr) {
+      reader->out[name] = std::string(text);
+      H5free_memory(text);
+    } else {
+      reader->ok = false;
+    }
+    H5Tclose(memory);
+  } else if (cls == H5T_INTEGER) {
+    std::int64_t value = 0;
+    if (H5Aread(attribute, H5T_NATIVE_INT64, &value) >= 0) {
+      reader->out[name] = value;
+    } else {
+      reader->ok = false;
+    }
+  } else if (cls == H5T_FLOAT) {
+    double value = 0;
+    if (H5Aread(attribute, H5T_NATIVE_DOUBLE, &value) >= 0) {
+      reader->out[name] = value;
+    } else {
+      reader->ok = false;
+    }
+  }
+  H5Tclose(type);
+  H5Aclose(attribute);
+  return 0;
+}
+
 }  // namespace
+
+std::string KeyHash(const std::string& key) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const unsigned char c : key) h = (h ^ c) * 1099511628211ull;
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
+  return buffer;
+}
 
 void WriteObjectLabels(const std::string& path, const ObjectLabels& labels) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are ours to say, in one line
@@ -191,11 +324,17 @@ std::optional<LabelsHead> ReadLabelsHead(const std::string& path) {
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file < 0) return std::nullopt;
   std::optional<LabelsHead> head;
-  const auto key = ReadStringAttribute(file, "label");
-  const auto index = ReadStringAttribute(file, "index");
-  if (key && index) {
-    const nlohmann::json parsed = nlohmann::json::parse(*index, nullptr, false);
-    if (!parsed.is_discarded()) head = LabelsHead{*key, parsed};
+  AttributeReader root, index;
+  H5Aiterate2(file, H5_INDEX_NAME, H5_ITER_INC, nullptr, ReadAttribute, &root);
+  if (root.ok && root.out.value("format", "") == "trigrasp-labels" &&
+      root.out.value("format_version", 0) == kLabelsFormatVersion && root.out.contains("run_key") &&
+      H5Lexists(file, "index", H5P_DEFAULT) > 0) {
+    const hid_t group = H5Gopen2(file, "index", H5P_DEFAULT);
+    if (group >= 0) {
+      H5Aiterate2(group, H5_INDEX_NAME, H5_ITER_INC, nullptr, ReadAttribute, &index);
+      H5Gclose(group);
+      if (index.ok) head = LabelsHead{root.out["run_key"].get<std::string>(), index.out};
+    }
   }
   H5Fclose(file);
   return head;

@@ -1,18 +1,16 @@
 #pragma once
 
-// One object's grasp labels as an HDF5 file (libhdf5 inside label_store.cpp), in a layout modelled
-// on the ACRONYM data set's files:
-//   /object  attributes: file (the mesh as listed), mesh_hash, scale, info (`trigrasp info`'s JSON)
-//   /grasps  datasets (N grasps, n contacts): seeds (N) uint64, q (N), force_closure (N) uint8,
-//            evaluations (N) int64, seconds (N), contacts_face (N, n) int64 (-1: no contact),
-//            contacts_bary (N, n, 2), points (N, n, 3), normals (N, n, 3); with --min-mu
-//            min_mu (N) (inf: no mu up to 10 closes the grasp); for plan-jaw width (N),
-//            approach (N, 3) and pose (N, 4, 4). A value a grasp does not have is NaN.
-//            attributes: planner, settings (the run's settings as JSON)
-//   /        attributes: label (the run's key: what must match for a rerun to keep the file),
-//            index (the object's line of index.jsonl)
-// Objects' and datasets' modification times are not recorded, so the same labels give the same
-// bytes.
+// One object's grasp labels as an HDF5 file (libhdf5 inside label_store.cpp), in a layout made for
+// numpy and modelled on the ACRONYM data set's files: numbers as numeric datasets and attributes,
+// strings as UTF-8 strings, no JSON anywhere. docs/formats.md ("Label folders") is the schema:
+//   /object    attributes: file, label_root, mesh_hash, scale, units and `trigrasp info`'s fields
+//              (nested names joined by '_'); datasets center_of_mass (3), bbox_min, bbox_max (3)
+//   /grasps    datasets of the N grasps (label_grasps.h), attributes of how they were chosen
+//   /settings  attributes: the run's settings
+//   /index     attributes: the object's line of index.jsonl
+//   /          attributes: format, format_version, run_key (what a rerun must match)
+// A value that is missing is NaN. Objects' and datasets' modification times are not recorded, so
+// the same labels give the same bytes.
 
 #include <optional>
 #include <string>
@@ -20,31 +18,41 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/label_grasps.h"
+
 namespace trigrasp::app {
 
+inline constexpr int kLabelsFormatVersion = 2;
+
 struct ObjectLabels {
-  std::string file;       // the mesh as the input lists it
-  std::string mesh_hash;  // FileHash of the mesh file
+  std::string file;        // the mesh as the input lists it, relative to label_root
+  std::string label_root;  // the input folder, or the manifest's folder (absolute)
+  std::string mesh_hash;   // FileHash of the mesh file
   double scale = 1.0;
-  nlohmann::json info;  // MeshInfoJson of the (scaled) mesh
-  std::string planner;  // plan, plan-jaw or sample
+  std::string units = "m";  // the units of the mesh's coordinates after the scale
+  nlohmann::json info;      // MeshInfoJson of the (scaled) mesh
+  std::string planner;      // plan, plan-jaw or sample
+  std::string contact;      // the run's contact type: hard or soft (what force_closure is of)
   nlohmann::json settings;
-  std::string key;                      // the run's key
-  nlohmann::json index;                 // the object's index line
-  int contacts = 0;                     // n
-  std::vector<nlohmann::json> records;  // one per grasp, as the planner's command writes it
-  bool min_mu = false;
+  std::string key;       // the run's key (its hash is stored)
+  nlohmann::json index;  // the object's index line
+  ObjectGraspLabels labels;
+  double negatives = 0.0;  // the share of negatives asked for
+  long robust_samples = 0;
 };
 
 // Writes the labels to `path` (atomically: complete or absent). Throws InputError "PATH: why".
 void WriteObjectLabels(const std::string& path, const ObjectLabels& labels);
 
-// The root attributes label and index of a labels file, or nothing when the file is absent or
-// not a complete labels file.
+// The run key's hash and the index line of a labels file, or nothing when the file is absent or
+// not a complete labels file of this format.
 struct LabelsHead {
-  std::string key;
+  std::string key_hash;
   nlohmann::json index;
 };
 std::optional<LabelsHead> ReadLabelsHead(const std::string& path);
+
+// The hash that a file stores of a run key: FNV-1a (64 bits) as 16 hex digits.
+std::string KeyHash(const std::string& key);
 
 }  // namespace trigrasp::app

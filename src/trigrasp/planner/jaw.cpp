@@ -141,6 +141,39 @@ std::optional<std::pair<SurfacePoint, SurfacePoint>> JawScene::LineContacts(
                         ProjectToFace(mesh_, hi_face, hi_point));
 }
 
+std::optional<std::pair<SurfacePoint, SurfacePoint>> JawScene::ClosingContacts(
+    const Eigen::Vector3d& mid, const Eigen::Vector3d& x) const {
+  const Eigen::Vector3d u = x.normalized();
+  const Eigen::Vector3d from = mid - (options_.max_width / 2) * u;
+  const Kernel::Segment_3 segment(ToCgal(from), ToCgal(mid + (options_.max_width / 2) * u));
+  using Hit = AabbTree::Intersection_and_primitive_id<Kernel::Segment_3>::Type;
+  std::vector<Hit> hits;
+  tree_->tree.all_intersections(segment, std::back_inserter(hits));
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  int lo_face = -1, hi_face = -1;
+  Eigen::Vector3d lo_point, hi_point;
+  auto take = [&](const Point3& q, int face) {
+    const Eigen::Vector3d p = ToEigen(q);
+    const double t = (p - from).dot(u);
+    // The lowest face on a tie, so that the result does not depend on the tree's order.
+    if (t < lo || (t == lo && face < lo_face)) lo = t, lo_face = face, lo_point = p;
+    if (t > hi || (t == hi && face < hi_face)) hi = t, hi_face = face, hi_point = p;
+  };
+  for (const Hit& hit : hits) {
+    const int face = static_cast<int>(std::distance(
+        tree_->triangles.cbegin(), static_cast<Triangles::const_iterator>(hit.second)));
+    if (const Point3* q = boost::get<Point3>(&hit.first)) {
+      take(*q, face);
+    } else if (const Kernel::Segment_3* s = boost::get<Kernel::Segment_3>(&hit.first)) {
+      take(s->source(), face);
+      take(s->target(), face);
+    }
+  }
+  if (lo_face < 0 || !(hi - lo > 0.0)) return std::nullopt;
+  return std::make_pair(ProjectToFace(mesh_, lo_face, lo_point),
+                        ProjectToFace(mesh_, hi_face, hi_point));
+}
+
 bool JawScene::FingersCollide(const JawPose& pose) const {
   const JawOptions& o = options_;
   const Eigen::Matrix3d R = pose.pose.topLeftCorner<3, 3>();
@@ -175,20 +208,26 @@ bool JawScene::FingersCollide(const JawPose& pose) const {
   return false;
 }
 
-std::optional<JawPose> JawScene::Pose(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+bool JawScene::LineClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
   const JawOptions& o = options_;
   const double width = (b - a).norm();
-  if (!(width > 0.0) || width < o.min_width || width > o.max_width) return std::nullopt;
+  if (!(width > 0.0)) return false;
   const Eigen::Vector3d x = (b - a) / width;
   const Eigen::Vector3d mid = (a + b) / 2;
-  // The line of action: each finger, open at max_width / 2 from the midpoint, closes onto its
-  // contact through nothing but air.
   const double eps = 1e-7 * size_;
   if (o.max_width / 2 - width / 2 > eps) {
     const Kernel::Segment_3 to_a(ToCgal(a - eps * x), ToCgal(mid - (o.max_width / 2) * x));
     const Kernel::Segment_3 to_b(ToCgal(b + eps * x), ToCgal(mid + (o.max_width / 2) * x));
-    if (tree_->tree.do_intersect(to_a) || tree_->tree.do_intersect(to_b)) return std::nullopt;
+    if (tree_->tree.do_intersect(to_a) || tree_->tree.do_intersect(to_b)) return false;
   }
+  return true;
+}
+
+JawPose JawScene::PoseAt(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double angle) const {
+  const double width = (b - a).norm();
+  TRIGRASP_CHECK(width > 0.0, "a jaw's pose needs two distinct contacts");
+  const Eigen::Vector3d x = (b - a) / width;
+  const Eigen::Vector3d mid = (a + b) / 2;
   // The preferred approach: from outside towards the centre of mass, square to the axis.
   Eigen::Vector3d z0 = mesh_.center_of_mass() - mid;
   z0 -= z0.dot(x) * x;
@@ -199,21 +238,30 @@ std::optional<JawPose> JawScene::Pose(const Eigen::Vector3d& a, const Eigen::Vec
   }
   z0.normalize();
   const Eigen::Vector3d w0 = x.cross(z0);
+  JawPose pose;
+  pose.width = width;
+  pose.axis = x;
+  pose.approach = std::cos(angle) * z0 + std::sin(angle) * w0;
+  pose.approach_index = 0;
+  pose.pose.setIdentity();
+  pose.pose.block<3, 1>(0, 0) = x;
+  pose.pose.block<3, 1>(0, 1) = pose.approach.cross(x);
+  pose.pose.block<3, 1>(0, 2) = pose.approach;
+  pose.pose.block<3, 1>(0, 3) = mid;
+  return pose;
+}
+
+std::optional<JawPose> JawScene::Pose(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  const JawOptions& o = options_;
+  const double width = (b - a).norm();
+  if (!(width > 0.0) || width < o.min_width || width > o.max_width) return std::nullopt;
+  if (!LineClear(a, b)) return std::nullopt;
   const double step = 2 * M_PI / o.approaches;
   // 0, +1, -1, +2, -2, ...: nearest to the preferred direction first.
   for (int k = 0; k < o.approaches; ++k) {
     const int index = (k + 1) / 2 * (k % 2 == 1 ? 1 : -1);
-    const double angle = index * step;
-    JawPose pose;
-    pose.width = width;
-    pose.axis = x;
-    pose.approach = std::cos(angle) * z0 + std::sin(angle) * w0;
+    JawPose pose = PoseAt(a, b, index * step);
     pose.approach_index = (index + o.approaches) % o.approaches;
-    pose.pose.setIdentity();
-    pose.pose.block<3, 1>(0, 0) = x;
-    pose.pose.block<3, 1>(0, 1) = pose.approach.cross(x);
-    pose.pose.block<3, 1>(0, 2) = pose.approach;
-    pose.pose.block<3, 1>(0, 3) = mid;
     if (!FingersCollide(pose)) return pose;
   }
   return std::nullopt;

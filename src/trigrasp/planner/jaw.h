@@ -70,10 +70,25 @@ class JawScene {
   // none.
   std::optional<JawPose> Pose(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
 
+  // The pose of the jaw closing on a and b (a != b) with its approach turned by `angle` radians
+  // about the axis from the preferred direction (towards the centre of mass), whatever the
+  // opening, the line of action and the fingers' room; approach_index is 0.
+  JawPose PoseAt(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double angle) const;
+
+  // Whether each finger, open at max_width / 2 from the midpoint of a and b, closes onto its
+  // contact through nothing but air.
+  bool LineClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+
   // Where the line through p with direction d meets the surface first and last (the contacts of
   // a jaw closing along it), or none when it meets the surface in fewer than two points.
   std::optional<std::pair<SurfacePoint, SurfacePoint>> LineContacts(const Eigen::Vector3d& p,
                                                                     const Eigen::Vector3d& d) const;
+
+  // The contacts of the jaw, open at max_width and centred at `mid`, closing along the direction
+  // x: where the segment mid -+ (max_width / 2) x meets the surface nearest to either end, or
+  // none when it meets the surface in fewer than two points.
+  std::optional<std::pair<SurfacePoint, SurfacePoint>> ClosingContacts(
+      const Eigen::Vector3d& mid, const Eigen::Vector3d& x) const;
 
   // Whether the fingers' boxes at this pose (with their paths in) meet the mesh.
   bool FingersCollide(const JawPose& pose) const;
