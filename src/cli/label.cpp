@@ -25,12 +25,20 @@ constexpr const char* kHelp =
     R"(usage: trigrasp label INPUT --out DIR [--grasps N] [--planner P] [OPTIONS]
        trigrasp label --merge DIR
 
-Labels a data set: for each object, `trigrasp info` and N grasps (N episodes of the planner with
-seeds S .. S+N-1), written as one HDF5 file per object, DIR/objects/NAME.h5 (layout: see
-src/app/label_store.h; ACRONYM-like: /object with file, mesh_hash, scale, info; /grasps with
-seeds, q, force_closure, evaluations, seconds, contacts_face, contacts_bary, points, normals, and
-min_mu, width, approach, pose where they apply), and one line per object in DIR/index.jsonl
-(object, status labelled or refused, grasps, force_closure, triangles, seconds, error).
+Labels a data set: for each object, what `trigrasp info` says and N grasps (default 200 with
+--planner plan-jaw, 100 otherwise), written as one HDF5 file per object, DIR/objects/NAME.h5,
+and one line per object in DIR/index.jsonl (object, status labelled or refused, grasps,
+positives, negatives, force_closure, candidates, triangles, seconds, error).
+
+The grasps are candidates from the planner's restarts (their starts and their ends) and from a
+sampler (the jaw: closing lines in the friction cone and in the half space of the inward
+normal, at random approaches; n fingers: uniform points), each scored with hard and soft Q,
+force closure, min_mu, with --robust its robust scores, and for the jaw its pose and the whole
+gripper's collision; then chosen so that no two are closer than --min-distance, positives (in
+force closure, collision-free, with --robust a pfc of at least --min-pfc) by falling Q and
+negatives (the rest) for --negatives of them when there are enough. The layout (numeric
+datasets and UTF-8 attributes, no JSON; a missing value is NaN) is docs/formats.md's "Label
+folders"; read it with h5py or trigrasp.load_labels.
 
 INPUT is a folder (every .off, .obj, .stl and .ply below it, in the order of their paths) or a
 manifest: one mesh per line, a path (relative to the manifest's folder) and optionally a scale
@@ -71,9 +79,9 @@ std::string LabelHelp() {
       if (planners.size() == 1) merged.push_back(o);
     }
   }
-  const std::vector<std::string> order = {app::kDataSetSection, app::kModelSection,
-                                          app::kPlannerSection, app::kPaperSection,
-                                          app::kJawSection,     app::kOutputSection};
+  const std::vector<std::string> order = {
+      app::kDataSetSection, app::kModelSection,  app::kPlannerSection, app::kPaperSection,
+      app::kJawSection,     app::kRobustSection, app::kOutputSection};
   auto rank = [&](const app::Option& o) {
     return std::find(order.begin(), order.end(), o.section) - order.begin();
   };

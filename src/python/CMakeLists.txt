@@ -3,7 +3,7 @@
 # installed into the prefix's site-packages.
 # NO_EXTRAS: no link-time optimisation (the work is in the static libraries, built without it).
 pybind11_add_module(trigrasp_python MODULE NO_EXTRAS
-  batch.cpp convert.cpp keywords.cpp mesh.cpp module.cpp plan.cpp quality.cpp)
+  batch.cpp convert.cpp keywords.cpp labels.cpp mesh.cpp module.cpp plan.cpp quality.cpp)
 set_target_properties(trigrasp_python PROPERTIES
   OUTPUT_NAME trigrasp
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)

@@ -28,5 +28,7 @@ const Mesh& MeshArgument(const Call& call, const std::string& name, const std::s
 void BindMesh(py::module_& m);     // Mesh, load
 void BindPlan(py::module_& m);     // plan, sample, Result
 void BindQuality(py::module_& m);  // quality, min_mu, quality_of_wrenches
+// load_labels, to_graspnet, from_graspnet, to_acronym, from_acronym
+void BindLabels(py::module_& m);
 
 }  // namespace trigrasp::python

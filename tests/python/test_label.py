@@ -5,6 +5,7 @@ The files are read with h5py (Debian's python3-h5py), independently of the write
 import json
 import os
 import shutil
+import itertools
 import signal
 import subprocess
 import time
@@ -13,10 +14,12 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import mesh_path, run_trigrasp
+from conftest import mesh_path, read_off, run_trigrasp
 
 CLI = os.environ.get("TRIGRASP_CLI", "build/bin/trigrasp")
 OBJECTS = ["joystick", "c_shape", "teapot", "cube", "sphere"]
+# A small run: few grasps, a short planner.
+SMALL = ["--grasps", 12, "--K", 20, "--restarts", 2]
 
 
 def label(*args, **kwargs):
@@ -44,17 +47,16 @@ def without_timing(line):
 
 
 def datasets_of(path):
-    """Every dataset and attribute of an HDF5 file but the timings, as Python values."""
+    """Every dataset and attribute of an HDF5 file but the timings, bit for bit."""
     out = {}
     with h5py.File(path, "r") as f:
         def visit(name, obj):
             for key, value in obj.attrs.items():
-                value = value.decode() if isinstance(value, bytes) else value
-                if key == "index":
-                    value = without_timing(json.loads(value))
-                out[name + "@" + key] = value
+                if name == "index" and key == "seconds":
+                    continue
+                out[name + "@" + key] = repr(value)  # NaN equal to NaN
             if isinstance(obj, h5py.Dataset) and name != "grasps/seconds":
-                out[name] = obj[()].tolist()
+                out[name] = (obj.dtype.str, obj.shape, obj[()].tobytes())
         visit("/", f)
         f.visititems(visit)
     return out
@@ -73,7 +75,7 @@ def layout_of(path):
 def whole(dataset, tmp_path_factory):
     """One run over the whole data set on one machine."""
     out = tmp_path_factory.mktemp("whole")
-    label(dataset, "--out", out, "--grasps", 3, "--K", 20, "--restarts", 2, "--min-mu")
+    label(dataset, "--out", out, *SMALL)
     return out
 
 
@@ -86,54 +88,84 @@ def test_every_object_is_labelled_or_refused_with_its_reason(dataset, whole):
     assert broken["status"] == "refused" and broken["grasps"] == 0
     assert "broken.off" in broken["error"]
     for line in lines[1:]:
-        assert line["status"] == "labelled" and line["grasps"] == 3
-        assert line["force_closure"] == 3
+        assert line["status"] == "labelled" and line["grasps"] == 12
+        assert line["positives"] + line["negatives"] == 12
+        # 30% negatives asked for, round(0.3 * 12) = 4: random 4-finger grasps of these
+        # objects give plenty of both.
+        assert line["negatives"] >= 4 and line["positives"] >= 1
 
 
-def test_the_files_hold_the_planners_records(dataset, whole):
+def quality_of(mesh, grasps, *args):
+    """`trigrasp quality --mesh MESH` of grasps given by faces and barycentric coordinates."""
+    lines = "".join(json.dumps({"contacts": [{"face": int(f), "bary": [float(a), float(b)]}
+                                             for f, (a, b) in zip(faces, bary)]}) + "\n"
+                    for faces, bary in grasps)
+    out = subprocess.run([CLI, "quality", "--mesh", mesh, *args], input=lines,
+                         capture_output=True, text=True, check=True).stdout
+    return [json.loads(l) for l in out.splitlines()]
+
+
+def test_each_grasp_is_scored_as_the_quality_command_scores_it(dataset, whole):
     path = whole / "objects" / "tools__joystick.off.h5"
     with h5py.File(path, "r") as f:
-        grasps = f["grasps"]
-        assert grasps["seeds"][()].tolist() == [1, 2, 3]
-        assert grasps["contacts_face"].shape == (3, 4)
-        assert grasps["points"].shape == (3, 4, 3) and grasps["contacts_bary"].shape == (3, 4, 2)
-        assert f["object"].attrs["file"].decode() == "tools/joystick.off"
-        info = json.loads(f["object"].attrs["info"].decode())
-        q = grasps["q"][()]
-        faces = grasps["contacts_face"][()]
-        bary = grasps["contacts_bary"][()]
-        min_mu = grasps["min_mu"][()]
-        settings = json.loads(grasps.attrs["settings"].decode())
-    copy = str(dataset / "tools" / "joystick.off")  # without the patch file beside it
-    assert info == json.loads(subprocess.run([CLI, "info", copy], capture_output=True,
-                                             text=True).stdout)
-    for i, seed in enumerate((1, 2, 3)):
-        record = json.loads(subprocess.run(
-            [CLI, "plan", mesh_path("joystick"), "--K", "20", "--restarts", "2", "--seed",
-             str(seed), "--min-mu"], capture_output=True, text=True).stdout)
-        assert q[i] == record["q"]
-        assert faces[i].tolist() == [c["face"] for c in record["contacts"]]
-        assert bary[i].tolist() == [c["bary"] for c in record["contacts"]]
-        assert min_mu[i] == record["min_mu"]
-    assert settings["K"] == 20 and settings["restarts"] == 2
+        g = {k: v[()] for k, v in f["grasps"].items()}
+        assert f["object"].attrs["file"] == "tools/joystick.off"
+        assert f["object"].attrs["label_root"] == str(dataset)
+        assert f["grasps"].attrs["contact"] == "hard"
+    mesh = str(dataset / "tools" / "joystick.off")
+    grasps = list(zip(g["contacts_face"], g["contacts_bary"]))
+    hard = quality_of(mesh, grasps, "--min-mu")
+    soft = quality_of(mesh, grasps, "--contact", "soft")
+    assert g["q"].tolist() == [r["q"] for r in hard]
+    assert g["q_soft"].tolist() == [r["q"] for r in soft]
+    assert g["min_mu"].tolist() == [r["min_mu"] if r["min_mu"] is not None else np.inf
+                                    for r in hard]
+    assert (g["force_closure"] == (g["q"] > 0)).all()
+    assert (g["positive"] == g["force_closure"]).all()  # no gripper, no robust draws
+    # The contacts are the points of their faces and coordinates, the normals those faces'.
+    V, F = read_off(mesh)
+    tri = V[F[g["contacts_face"]]]  # (N, n, 3, 3)
+    p = tri[..., 0, :] + g["contacts_bary"][..., :1] * (tri[..., 1, :] - tri[..., 0, :]) + \
+        g["contacts_bary"][..., 1:] * (tri[..., 2, :] - tri[..., 0, :])
+    assert np.allclose(p, g["contacts"], atol=1e-12)
+    n = np.cross(tri[..., 1, :] - tri[..., 0, :], tri[..., 2, :] - tri[..., 0, :])
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    assert np.allclose(n, g["normals"], atol=1e-9)
+    # Without robust draws the robust scores are missing: NaN.
+    assert np.isnan(g["pfc"]).all() and np.isnan(g["q_mean"]).all() and np.isnan(g["q_p05"]).all()
+
+
+def test_no_two_grasps_are_closer_than_the_stated_distance(whole):
+    for path in (whole / "objects").glob("*.h5"):
+        with h5py.File(path, "r") as f:
+            P = f["grasps/contacts"][()]
+            d_min = f["grasps"].attrs["min_distance"]
+            rho = f["grasps"].attrs["distance_scale"]
+        if len(P) == 0:
+            continue
+        assert d_min == pytest.approx(0.02 * rho)
+        for i in range(len(P)):
+            for j in range(i):
+                d = min(np.linalg.norm(P[i] - P[j][list(perm)], axis=1).max()
+                        for perm in itertools.permutations(range(P.shape[1])))
+                assert d >= d_min, (path.name, i, j)
 
 
 def test_a_rerun_keeps_the_finished_objects(dataset, whole, tmp_path):
     out = tmp_path / "again"
     shutil.copytree(whole, out)
     stamps = {p.name: p.stat().st_mtime_ns for p in (out / "objects").iterdir()}
-    result = label(dataset, "--out", out, "--grasps", 3, "--K", 20, "--restarts", 2, "--min-mu")
+    result = label(dataset, "--out", out, *SMALL)
     assert "6 objects (6 kept from an earlier run, 0 refused)" in result.stderr
     assert {p.name: p.stat().st_mtime_ns for p in (out / "objects").iterdir()} == stamps
     # Other settings: every object is labelled again.
-    result = label(dataset, "--out", out, "--grasps", 2, "--K", 20, "--restarts", 2)
+    result = label(dataset, "--out", out, "--grasps", 10, "--K", 20, "--restarts", 2)
     assert "(0 kept from an earlier run, 1 refused)" in result.stderr
 
 
 def test_resume_after_sigkill_gives_the_uninterrupted_result(dataset, whole, tmp_path):
     out = tmp_path / "killed"
-    args = [CLI, "label", str(dataset), "--out", str(out), "--grasps", "3", "--K", "20",
-            "--restarts", "2", "--min-mu", "--threads", "1"]
+    args = [CLI, "label", str(dataset), "--out", str(out), *map(str, SMALL), "--threads", "1"]
     child = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     # Kill it once it has finished some objects but not all.
     deadline = time.time() + 120
@@ -159,7 +191,7 @@ def test_resume_after_sigkill_gives_the_uninterrupted_result(dataset, whole, tmp
 
 def test_sigterm_discards_the_object_under_way(dataset, tmp_path):
     out = tmp_path / "term"
-    args = [CLI, "label", str(dataset), "--out", str(out), "--grasps", "40", "--K", "20",
+    args = [CLI, "label", str(dataset), "--out", str(out), "--grasps", "400", "--K", "20",
             "--restarts", "2", "--threads", "1"]
     child = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 120
@@ -176,8 +208,7 @@ def test_shards_partition_the_list_and_their_union_is_the_whole(dataset, whole, 
     out = tmp_path / "sharded"
     parts = []
     for k in (1, 2, 3):
-        label(dataset, "--out", out, "--grasps", 3, "--K", 20, "--restarts", 2, "--min-mu",
-              "--shard", "%d/3" % k)
+        label(dataset, "--out", out, *SMALL, "--shard", "%d/3" % k)
         parts.append({json.loads(l)["object"] for l in
                       (out / "shards" / ("index-%d-of-3.jsonl" % k)).read_text().splitlines()})
     assert all(parts) and not (parts[0] & parts[1] or parts[0] & parts[2] or parts[1] & parts[2])
@@ -186,8 +217,7 @@ def test_shards_partition_the_list_and_their_union_is_the_whole(dataset, whole, 
     assert [without_timing(l) for l in index_lines(out)] == \
         [without_timing(l) for l in index_lines(whole)]
     for p in (whole / "objects").iterdir():
-        # The same layout and every value but the timings. (Not the same size: an object's index
-        # attribute is its JSON line, whose seconds take more or fewer characters.)
+        # The same layout and every value but the timings.
         assert layout_of(out / "objects" / p.name) == layout_of(p), p.name
         assert datasets_of(out / "objects" / p.name) == datasets_of(p), p.name
 
@@ -232,7 +262,8 @@ def test_a_manifest_with_scales(dataset, tmp_path):
     cube = [p for p in (out / "objects").iterdir() if "cube" in p.name][0]
     with h5py.File(cube, "r") as f:
         assert f["object"].attrs["scale"] == 2.0
-        assert json.loads(f["object"].attrs["info"].decode())["bbox"]["max"] == [0.05] * 3
+        assert f["object/bbox_max"][()].tolist() == [0.05] * 3
+        assert f["object"].attrs["label_root"] == str(tmp_path)
     bad = tmp_path / "bad.txt"
     bad.write_text("%s -1\n" % mesh_path("cube"))
     refused = label(bad, "--out", tmp_path / "x", check=False)
@@ -243,23 +274,51 @@ def test_a_manifest_with_scales(dataset, tmp_path):
 
 def test_jaw_labels(dataset, tmp_path):
     out = tmp_path / "jaw"
-    label(dataset, "--out", out, "--planner", "plan-jaw", "--max-width", 0.08, "--grasps", 2,
+    label(dataset, "--out", out, "--planner", "plan-jaw", "--max-width", 0.08, "--grasps", 40,
           "--K", 20, "--restarts", 2)
     with h5py.File(out / "objects" / "cube.off.h5", "r") as f:
-        assert f["grasps/pose"].shape == (2, 4, 4)
-        assert np.allclose(f["grasps/width"][()], 0.05, atol=1e-6)
-        assert f["grasps/contacts_face"].shape == (2, 2)
-        q = f["grasps/q"][()]
-        faces = f["grasps/contacts_face"][()]
-        width = f["grasps/width"][()]
-    # Each label is the episode of `trigrasp plan-jaw` with its seed, bit for bit.
-    for i, seed in enumerate((1, 2)):
-        record = json.loads(subprocess.run(
-            [CLI, "plan-jaw", mesh_path("cube"), "--max-width", "0.08", "--K", "20",
-             "--restarts", "2", "--seed", str(seed)], capture_output=True, text=True).stdout)
-        assert q[i] == record["q"]
-        assert faces[i].tolist() == [c["face"] for c in record["contacts"]]
-        assert width[i] == record["width"]
+        g = {k: v[()] for k, v in f["grasps"].items()}
+        assert f["grasps"].attrs["contact"] == "soft"
+        d_min, rho = f["grasps"].attrs["min_distance"], f["grasps"].attrs["distance_scale"]
+    N = len(g["q"])
+    assert N == 40 and g["transforms"].shape == (N, 4, 4) and g["contacts"].shape == (N, 2, 3)
+    T = g["transforms"]
+    # The frame: x from the first contact to the second, z the approach, origin their midpoint.
+    a, b = g["contacts"][:, 0], g["contacts"][:, 1]
+    assert np.allclose(T[:, :3, 3], (a + b) / 2, atol=1e-12)
+    assert np.allclose(T[:, :3, 0] * g["width"][:, None], b - a, atol=1e-12)
+    assert np.allclose(T[:, :3, 2], g["approach"], atol=1e-12)
+    R = T[:, :3, :3]
+    assert np.allclose(np.einsum("nji,njk->nik", R, R), np.eye(3), atol=1e-12)
+    assert np.allclose(np.linalg.det(R), 1.0)
+    assert (T[:, 3] == [0, 0, 0, 1]).all()
+    assert (g["width"] <= 0.08).all()
+    # A closing line in force closure crosses the cube's 0.05 m between opposite faces, within
+    # the friction cone (atan 0.5) of both normals.
+    fc = g["force_closure"].astype(bool)
+    assert (g["width"][fc] >= 0.05 - 1e-12).all()
+    assert (g["width"][fc] <= 0.05 * np.sqrt(1 + 0.5 ** 2) + 1e-12).all()
+    assert (g["positive"] == (g["force_closure"] & g["collision_free"])).all()
+    assert (g["force_closure"] == (g["q_soft"] > 0)).all()
+    assert g["positive"].sum() >= 1 and (1 - g["positive"]).sum() >= round(0.3 * N)
+    # The pose distance (with the fingers' swap) of every pair is at least the stated one.
+    flip = np.diag([-1.0, -1.0, 1.0])
+    for i in range(N):
+        for j in range(i):
+            M = R[i].T @ R[j]
+            angle = min(np.arccos(np.clip((np.trace(M) - 1) / 2, -1, 1)),
+                        np.arccos(np.clip((np.trace(M @ flip) - 1) / 2, -1, 1)))
+            assert np.linalg.norm(T[i, :3, 3] - T[j, :3, 3]) + rho * angle >= d_min
+
+
+def test_labels_are_the_same_on_any_number_of_threads(dataset, tmp_path):
+    runs = []
+    for threads in (1, 2, 3):
+        out = tmp_path / ("t%d" % threads)
+        label(dataset, "--out", out, "--planner", "plan-jaw", "--max-width", 0.08, "--grasps", 20,
+              "--K", 10, "--restarts", 2, "--robust", 5, "--threads", threads)
+        runs.append({p.name: datasets_of(p) for p in (out / "objects").glob("*.h5")})
+    assert runs[0] == runs[1] == runs[2]
 
 
 @pytest.mark.parametrize("args, message", [
@@ -269,7 +328,8 @@ def test_jaw_labels(dataset, tmp_path):
     (["DATA", "--out", "O", "--shard", "4/3"], "--shard: expected K/N with 1 <= K <= N, got '4/3'"),
     (["DATA", "--out", "O", "--shard", "2/"], "--shard: expected K/N with 1 <= K <= N, got '2/'"),
     (["DATA", "--out", "O", "--shard", "1/x"], "--shard: expected K/N with 1 <= K <= N, got '1/x'"),
-    (["DATA", "--out", "O", "--grasps", "0"], "--grasps: must be at least 1, got 0"),
+    (["DATA", "--out", "O", "--grasps", "0"], "--grasps: must be in [1, 1000000], got 0"),
+    (["DATA", "--out", "O", "--negatives", "1.5"], "--negatives: must be in [0, 1], got 1.5"),
     (["DATA", "--out", "O", "--planner", "plan-jaw"], "--max-width: required with --planner plan-jaw"),
     (["DATA"], "--out: required"),
 ])
