@@ -82,6 +82,7 @@ if(TRIGRASP_BUILD_TESTS)
   # The commands, run as a user runs them.
   trigrasp_add_test(flags_test LINKS trigrasp_cli_common)
   trigrasp_add_test(options_test LINKS trigrasp_app)
+  trigrasp_add_test(robust_test LINKS trigrasp_app)
   trigrasp_add_test(cli_main_test LINKS trigrasp RUNS trigrasp_cli)
   trigrasp_add_test(cli_info_test LINKS trigrasp RUNS trigrasp_cli)
   trigrasp_add_test(cli_plan_test LINKS trigrasp RUNS trigrasp_cli)

@@ -278,6 +278,8 @@ OptionTable LabelTable(const std::string& planner, LabelSetup* setup) {
   // Not the command's own output: its files, and the records' fields a label file has no place
   // for.
   table.Remove({"out", "episodes", "force", "trace", "curve", "min_mu"});
+  // The robust options are the data set's, for every planner.
+  for (const auto& o : RobustGroup().options) table.Remove({o.option.name});
   table["seed"].help = "seed of each object's first grasp (default 1)";
   table["threads"].help =
       "grasps labelled at once, 0 for all cores (default); the labels do not depend on it";

@@ -23,10 +23,9 @@ namespace trigrasp::app {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// The streams of the seed that the sampler's draws and the robust draws take (the planner's
-// episodes take the seeds S, S+1, ...), far apart so that they never meet.
+// The streams of the seed that the sampler's draws take (the planner's episodes take the seeds
+// S, S+1, ...; the robust draws kRobustStream + k), far apart so that they never meet.
 constexpr std::uint64_t kSamplerStreams = std::uint64_t{1} << 40;
-constexpr std::uint64_t kRobustStreams = std::uint64_t{1} << 41;
 // Sampler draws per round, as a multiple of the grasps asked for, and the rounds at most.
 constexpr long kDrawsPerGrasp = 2;
 constexpr int kMaxRounds = 5;
@@ -264,7 +263,7 @@ ObjectGraspLabels LabelObjectGrasps(const MeshInput& input, const LabelSetup& se
       }
       if (data.robust.samples > 0) {
         const std::vector<RobustDraw> d =
-            DrawPerturbations(data.robust, fingers, model.mu, seed, kRobustStreams + c.stream);
+            DrawPerturbations(data.robust, fingers, model.mu, seed, kRobustStream + c.stream);
         const RobustScores s =
             RobustQuality(mesh, jaw_scene, g.contacts, model, metric, evaluator, d);
         g.pfc = s.pfc, g.q_mean = s.q_mean, g.q_p05 = s.q_p05;

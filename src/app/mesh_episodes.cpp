@@ -3,10 +3,31 @@
 #include <cmath>
 #include <utility>
 
+#include "app/robust.h"
 #include "trigrasp/grasp/grasp_model.h"
 #include "trigrasp/grasp_quality.h"
 
 namespace trigrasp::app {
+
+namespace {
+
+// Adds the record's "robust" scores of the grasp found, when robust draws are asked for.
+void AddRobust(const TriangleMesh& mesh, const JawScene* scene,
+               const std::vector<Contact>& contacts, const GraspModel& model,
+               const PlannerOptions& o, const RobustOptions& robust, nlohmann::json* record) {
+  if (robust.samples <= 0 || contacts.empty()) return;
+  const std::vector<RobustDraw> draws =
+      DrawPerturbations(robust, static_cast<int>(contacts.size()), model.mu, o.seed, kRobustStream);
+  (*record)["settings"]["robust"] = {{"samples", robust.samples},
+                                     {"contact_std", robust.contact_std},
+                                     {"mu_std", robust.mu_std},
+                                     {"translation_std", robust.translation_std},
+                                     {"rotation_std", robust.rotation_std}};
+  (*record)["robust"] = RobustJson(
+      robust.samples, RobustQuality(mesh, scene, contacts, model, o.metric, o.evaluator, draws));
+}
+
+}  // namespace
 
 PlanEpisodes::PlanEpisodes(const MeshInput& input, const PlanSetup& setup)
     : input_(input),
@@ -22,11 +43,12 @@ Episode PlanEpisodes::Run(std::uint64_t seed, int threads) const {
   Episode episode;
   episode.brief = result.BriefReport();
   episode.record = PlanRecord(result, input_, angles_, setup_.model, o, setup_.output, "plan");
+  std::vector<Contact> contacts;
+  for (const SurfacePoint& p : result.contacts) contacts.push_back(surface_.ContactAt(p));
   if (setup_.output.min_mu) {
-    std::vector<Contact> contacts;
-    for (const SurfacePoint& p : result.contacts) contacts.push_back(surface_.ContactAt(p));
     episode.record["min_mu"] = MinMuJson(MinimumFriction(contacts, model_, o.metric, o.evaluator));
   }
+  AddRobust(input_.mesh, nullptr, contacts, model_, o, setup_.robust, &episode.record);
   episode.contacts = std::move(result.contacts);
   return episode;
 }
@@ -57,7 +79,9 @@ JawEpisodes::JawEpisodes(const MeshInput& input, const JawSetup& setup)
     : input_(input),
       setup_(setup),
       model_(MakeGraspModel(input.mesh, setup.model)),
-      angles_(input.mesh) {}
+      angles_(input.mesh) {
+  if (setup.robust.samples > 0) scene_ = std::make_unique<JawScene>(input.mesh, setup.jaw);
+}
 
 Episode JawEpisodes::Run(std::uint64_t seed, int threads) const {
   PlannerOptions o = EpisodeOptions(setup_.planner, setup_.model, setup_.output, seed, threads);
@@ -77,6 +101,9 @@ Episode JawEpisodes::Run(std::uint64_t seed, int threads) const {
     }
     episode.record["min_mu"] = MinMuJson(mu);
   }
+  std::vector<Contact> contacts;
+  for (const SurfacePoint& p : result.plan.contacts) contacts.push_back(ContactAt(input_.mesh, p));
+  AddRobust(input_.mesh, scene_.get(), contacts, model_, o, setup_.robust, &episode.record);
   episode.contacts = std::move(result.plan.contacts);
   return episode;
 }

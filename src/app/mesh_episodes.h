@@ -4,6 +4,7 @@
 // run per seed, what `trigrasp label` stores and what the Python module returns.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,7 @@ class JawEpisodes {
   const JawSetup& setup_;
   GraspModel model_;
   DihedralAngles angles_;
+  std::unique_ptr<JawScene> scene_;  // with robust draws: where the perturbed jaw closes
 };
 
 }  // namespace trigrasp::app

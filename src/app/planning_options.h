@@ -8,6 +8,7 @@
 #include <string>
 
 #include "app/options.h"
+#include "app/robust.h"
 #include "trigrasp/grasp/grasp_model.h"
 #include "trigrasp/planner/jaw.h"
 #include "trigrasp/planner/planner.h"
@@ -53,6 +54,7 @@ struct SampleOptions {
 struct PlanSetup {
   GraspModelOptions model;
   PlannerOptions planner;
+  RobustOptions robust;  // the record's "robust" scores of the grasp found
   OutputOptions output;
 };
 
@@ -74,6 +76,7 @@ struct JawSetup {
   GraspModelOptions model;
   PlannerOptions planner;
   JawOptions jaw;
+  RobustOptions robust;
   OutputOptions output;
 };
 

@@ -82,6 +82,7 @@ OptionTable PlanTable(PlanSetup* setup) {
   table.Add(PlannerGroup(), &setup->planner);
   table.Add(PolishGroup(), &setup->planner);
   table.Add(PaperGroup(), &setup->planner);
+  table.Add(RobustGroup(), &setup->robust);
   table.Add(OutputGroup(), &setup->output);
   return table;
 }
@@ -109,6 +110,7 @@ OptionTable JawTable(JawSetup* setup) {
   table.Add(JawPolishGroup(), &setup->planner);
   table.Add(PaperGroup(), &setup->planner);
   table.Add(JawGroup(), &setup->jaw);
+  table.Add(RobustGroup(), &setup->robust);
   table.Add(OutputGroup(), &setup->output);
   return table;
 }

@@ -58,7 +58,7 @@ Wrenches ParseWrenches(const json& value) {
   return W;
 }
 
-json Evaluate(const json& line, const QualitySettings& settings) {
+json Evaluate(const json& line, long number, const QualitySettings& settings) {
   if (!line.is_object()) throw InputError("expected a JSON object");
   const bool has_wrenches = line.contains("wrenches");
   const bool has_contacts = line.contains("contacts");
@@ -70,6 +70,7 @@ json Evaluate(const json& line, const QualitySettings& settings) {
   options.evaluator = settings.evaluator;
   Wrenches W;
   std::optional<double> min_mu;  // --min-mu, for a contacts line
+  json robust;                   // --robust, for a contacts line
   if (has_wrenches) {
     W = ParseWrenches(line["wrenches"]);
     options.group_size = line.contains("group_size") ? Integer(line["group_size"], "\"group_size\"")
@@ -139,6 +140,16 @@ json Evaluate(const json& line, const QualitySettings& settings) {
     if (settings.min_mu) {
       min_mu = MinimumFriction(contacts, model, settings.model.metric, settings.evaluator);
     }
+    if (settings.robust.samples > 0) {
+      if (!settings.mesh)
+        throw InputError("--robust needs --mesh: the surface the contacts move on");
+      const std::vector<RobustDraw> draws =
+          DrawPerturbations(settings.robust, static_cast<int>(contacts.size()), model.mu,
+                            settings.seed, kRobustStream + static_cast<std::uint64_t>(number));
+      robust = RobustJson(settings.robust.samples,
+                          RobustQuality(*settings.mesh, nullptr, contacts, model,
+                                        settings.model.metric, settings.evaluator, draws));
+    }
   }
   const QualityResult r = EvaluateQuality(W, options);
   json out;
@@ -154,6 +165,7 @@ json Evaluate(const json& line, const QualitySettings& settings) {
         {"offset", r.facet_offset}};
   }
   if (min_mu) out["min_mu"] = std::isfinite(*min_mu) ? json(*min_mu) : json(nullptr);
+  if (!robust.is_null()) out["robust"] = robust;
   return out;
 }
 
@@ -161,7 +173,7 @@ json Evaluate(const json& line, const QualitySettings& settings) {
 
 json QualityOfLine(const std::string& text, long number, const QualitySettings& settings) {
   try {
-    return Evaluate(json::parse(text), settings);
+    return Evaluate(json::parse(text), number, settings);
   } catch (const json::parse_error& e) {
     return {{"error", "line " + std::to_string(number) + ": invalid JSON: " + e.what()}};
   } catch (const std::exception& e) {
@@ -209,7 +221,17 @@ OptionTable QualityTable(QualitySettings* settings) {
   min_mu.section = "The evaluation";
   evaluation.options.push_back(
       {min_mu, [](const OptionValue& v, T* s) { s->min_mu = std::get<bool>(v); }});
+  Option seed;
+  seed.name = "seed";
+  seed.flag = "--seed";
+  seed.type = OptionType::kSeed;
+  seed.metavar = "S";
+  seed.help = "with --robust: seed of the draws; line N draws from its stream N (default 1)";
+  seed.section = kRobustSection;
+  evaluation.options.push_back(
+      {seed, [](const OptionValue& v, T* s) { s->seed = std::get<std::uint64_t>(v); }});
   table.Add(std::move(evaluation), settings);
+  table.Add(RobustGroup(), &settings->robust);
   return table;
 }
 

@@ -3,11 +3,13 @@
 // One line of a `trigrasp quality` batch: parsed, checked and evaluated (the command's loop and
 // the fuzzing harness both call it).
 
+#include <cstdint>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "app/options.h"
+#include "app/robust.h"
 #include "trigrasp/grasp/grasp_model.h"
 #include "trigrasp/mesh/triangle_mesh.h"
 #include "trigrasp/quality/quality.h"
@@ -23,6 +25,8 @@ struct QualitySettings {
   GraspModelOptions model;             // mu, cone_edges, metric, contact, torsion of it
   Evaluator evaluator = Evaluator::kFast;
   bool min_mu = false;
+  RobustOptions robust;    // with samples: contacts lines get "robust" (the mesh is needed)
+  std::uint64_t seed = 1;  // of the robust draws: line N takes stream kRobustStream + N
 };
 
 // `trigrasp quality`'s options, bound to *settings: the grasps (--mesh), the grasp model but for

@@ -138,6 +138,13 @@ RobustScores ScoresOf(std::vector<double> q) {
   return s;
 }
 
+nlohmann::json RobustJson(long samples, const RobustScores& scores) {
+  return {{"samples", samples},
+          {"pfc", scores.pfc},
+          {"q_mean", scores.q_mean},
+          {"q_p05", scores.q_p05}};
+}
+
 RobustScores RobustQuality(const TriangleMesh& mesh, const JawScene* scene,
                            const std::vector<Contact>& contacts, const GraspModel& model,
                            Metric metric, Evaluator evaluator,

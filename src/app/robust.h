@@ -20,6 +20,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "app/options.h"
 #include "trigrasp/grasp/contact_wrenches.h"
@@ -46,6 +47,15 @@ inline constexpr const char* kRobustSection = "Robust quality";
 
 // robust (--robust SAMPLES), contact_std, mu_std, translation_std, rotation_std.
 OptionGroup<RobustOptions> RobustGroup();
+
+// The stream of a seed that a grasp's robust draws take: a planning episode's (plan, plan-jaw)
+// this one of its seed, line N of a quality batch this + N of --seed, and a label's candidate k
+// this + k of the run's seed.
+inline constexpr std::uint64_t kRobustStream = std::uint64_t{1} << 41;
+
+// The "robust" object of a record: {"samples", "pfc", "q_mean", "q_p05"}.
+struct RobustScores;
+nlohmann::json RobustJson(long samples, const RobustScores& scores);
 
 // One draw's perturbation.
 struct RobustDraw {
