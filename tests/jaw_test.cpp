@@ -131,12 +131,13 @@ std::string CheckPose(const TriangleMesh& mesh, const JawOptions& o, const Eigen
 
 // --- The known answers. ---
 
-// The 5 cm cube in an 8 cm jaw: contacts on opposite faces, 5 cm apart, in force closure with
-// soft contacts, a pose with room.
+// The 5 cm cube in an 8 cm jaw of fingers alone: contacts on opposite faces, 5 cm apart, in force
+// closure with soft contacts, a pose with room.
 TEST(Jaw, CubeIsHeldAcrossOppositeFaces) {
   const TriangleMesh mesh = PaperMesh("cube");
   JawOptions jaw;
   jaw.max_width = 0.08;
+  jaw.palm_width = 0.0;
   const JawPlanResult r = PlanJawGrasp(mesh, SoftModel(mesh), jaw, Small(1));
   ASSERT_EQ(r.plan.contacts.size(), 2u) << r.plan.message;
   ASSERT_TRUE(r.pose.has_value());
@@ -173,6 +174,7 @@ TEST(Jaw, SphereIsHeldAcrossADiameter) {
   const double r_max = mesh.max_radius();
   JawOptions jaw;
   jaw.max_width = 3 * r_max;
+  jaw.palm_width = 0.0;  // fingers alone: a palm would meet the sphere behind a diameter
   const JawPlanResult r = PlanJawGrasp(mesh, SoftModel(mesh), jaw, Small(2));
   ASSERT_TRUE(r.pose.has_value()) << r.plan.message;
   EXPECT_TRUE(r.plan.force_closure);
@@ -214,6 +216,7 @@ TEST(Jaw, LineContactsAreTheFirstAndLastHits) {
   const TriangleMesh mesh = PaperMesh("cube");
   JawOptions jaw;
   jaw.max_width = 0.08;
+  jaw.palm_width = 0.0;  // fingers alone: a palm would meet the cube held across its middle
   const JawScene scene(mesh, jaw);
   const auto pair =
       scene.LineContacts(Eigen::Vector3d(0.3, 0.001, 0.002), Eigen::Vector3d::UnitX());
@@ -228,6 +231,30 @@ TEST(Jaw, LineContactsAreTheFirstAndLastHits) {
                    .Pose(Eigen::Vector3d(-0.025, 0, 0), Eigen::Vector3d(0.025, 0, 0))
                    .has_value());
   EXPECT_TRUE(scene.Pose(Eigen::Vector3d(-0.025, 0, 0), Eigen::Vector3d(0.025, 0, 0)).has_value());
+}
+
+// The palm: behind the fingers, 2 cm behind the contacts (half of the 4 cm finger depth), it meets
+// the 5 cm cube held across its middle from any side, but not held within 2 cm of a face it
+// approaches through; without it, the fingers alone have room.
+TEST(Jaw, ThePalmMeetsACubeHeldTooDeep) {
+  const TriangleMesh mesh = PaperMesh("cube");  // [-0.025, 0.025]^3
+  JawOptions jaw;
+  jaw.max_width = 0.08;
+  const JawScene scene(mesh, jaw);
+  ASSERT_EQ(scene.GripperBoxes().size(), 3u);
+  const Eigen::Vector3d a(-0.025, 0, 0), b(0.025, 0, 0);
+  EXPECT_FALSE(scene.Pose(a, b).has_value());  // the middle: 2.5 cm of cube behind the contacts
+  const Eigen::Vector3d up(0, 0, 0.01);           // 1.5 cm below the top face
+  const JawPose from_above = scene.PoseAt(a + up, b + up, 0.0);
+  ASSERT_NEAR(from_above.approach.z(), -1.0, 1e-12);  // towards the centre of mass
+  EXPECT_FALSE(scene.FingersCollide(from_above));
+  const Eigen::Vector3d down(0, 0, -0.01);  // the same pinch approached from above, too deep
+  EXPECT_TRUE(scene.FingersCollide(scene.PoseAt(a + down, b + down, M_PI)));
+  JawOptions fingers = jaw;
+  fingers.palm_width = 0.0;
+  const JawScene bare(mesh, fingers);
+  EXPECT_EQ(bare.GripperBoxes().size(), 2u);
+  EXPECT_TRUE(bare.Pose(a, b).has_value());
 }
 
 TEST(Jaw, BadOptionsAreRefusedByName) {

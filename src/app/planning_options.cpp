@@ -378,6 +378,15 @@ OptionGroup<JawOptions> JawGroup() {
          "its width across the axis and the approach, > 0 (default 0.02)", &T::finger_width);
   length("finger_thickness", "--finger-thickness", "T",
          "its thickness along the closing axis, > 0 (default 0.01)", &T::finger_thickness);
+  length("palm_length", "--palm-length", "L",
+         "the palm box's length along the closing axis, >= 0, at least the open fingers' span "
+         "(default 0.2)",
+         &T::palm_length);
+  length("palm_width", "--palm-width", "B",
+         "its width across the axis and the approach, >= 0; 0: no palm (default 0.06)",
+         &T::palm_width);
+  length("palm_depth", "--palm-depth", "H",
+         "its depth along the approach, behind the fingers, >= 0 (default 0.06)", &T::palm_depth);
   g.options.push_back(
       {MakeOption("approaches", "--approaches", OptionType::kInteger, "N",
                   "approach directions tried about the axis, 1 to 360 (default 8)", s),

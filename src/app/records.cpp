@@ -192,6 +192,9 @@ nlohmann::json JawSettingsJson(const JawOptions& jaw) {
           {"finger_depth", jaw.finger_depth},
           {"finger_width", jaw.finger_width},
           {"finger_thickness", jaw.finger_thickness},
+          {"palm_length", jaw.palm_length},
+          {"palm_width", jaw.palm_width},
+          {"palm_depth", jaw.palm_depth},
           {"approaches", jaw.approaches}};
 }
 

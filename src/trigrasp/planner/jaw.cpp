@@ -81,6 +81,12 @@ bool JawOptions::IsValid(std::string* error) const {
     why << "finger_width must be finite and > 0, got " << finger_width;
   else if (!(finger_thickness > 0.0) || !std::isfinite(finger_thickness))
     why << "finger_thickness must be finite and > 0, got " << finger_thickness;
+  else if (!(palm_length >= 0.0) || !std::isfinite(palm_length))
+    why << "palm_length must be finite and >= 0, got " << palm_length;
+  else if (!(palm_width >= 0.0) || !std::isfinite(palm_width))
+    why << "palm_width must be finite and >= 0, got " << palm_width;
+  else if (!(palm_depth >= 0.0) || !std::isfinite(palm_depth))
+    why << "palm_depth must be finite and >= 0, got " << palm_depth;
   else if (approaches < 1 || approaches > 360)
     why << "approaches must be in [1, 360], got " << approaches;
   else
@@ -174,16 +180,29 @@ std::optional<std::pair<SurfacePoint, SurfacePoint>> JawScene::ClosingContacts(
                         ProjectToFace(mesh_, hi_face, hi_point));
 }
 
-bool JawScene::FingersCollide(const JawPose& pose) const {
+std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> JawScene::GripperBoxes() const {
   const JawOptions& o = options_;
+  const double reach = size_;  // the path in: back along -z past the bounding box
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes;
+  const double x0 = o.max_width / 2, x1 = o.max_width / 2 + o.finger_thickness;
+  for (const double side : {-1.0, 1.0}) {
+    boxes.emplace_back(
+        Eigen::Vector3d(side > 0 ? x0 : -x1, -o.finger_width / 2, -(o.finger_depth / 2 + reach)),
+        Eigen::Vector3d(side > 0 ? x1 : -x0, o.finger_width / 2, o.finger_depth / 2));
+  }
+  if (o.palm_width > 0.0) {
+    const double half = std::max(o.palm_length / 2, x1);
+    boxes.emplace_back(
+        Eigen::Vector3d(-half, -o.palm_width / 2, -(o.finger_depth / 2 + o.palm_depth + reach)),
+        Eigen::Vector3d(half, o.palm_width / 2, -o.finger_depth / 2));
+  }
+  return boxes;
+}
+
+bool JawScene::FingersCollide(const JawPose& pose) const {
   const Eigen::Matrix3d R = pose.pose.topLeftCorner<3, 3>();
   const Eigen::Vector3d origin = pose.pose.topRightCorner<3, 1>();
-  const double reach = size_;  // the path in: back along -z past the bounding box
-  for (const double side : {-1.0, 1.0}) {
-    const double x0 = o.max_width / 2, x1 = o.max_width / 2 + o.finger_thickness;
-    const Eigen::Vector3d lo(side > 0 ? x0 : -x1, -o.finger_width / 2,
-                             -(o.finger_depth / 2 + reach));
-    const Eigen::Vector3d hi(side > 0 ? x1 : -x0, o.finger_width / 2, o.finger_depth / 2);
+  for (const auto& [lo, hi] : GripperBoxes()) {
     // A part of the mesh wholly inside the box meets none of its faces.
     for (const Eigen::Vector3d& v : tree_->part_points) {
       const Eigen::Vector3d local = R.transpose() * (v - origin);

@@ -8,10 +8,11 @@
 // surface from either side (the segments from the open fingers to the contacts are clear of the
 // mesh). Each finger is a box, `finger_thickness` along x (outward from the opening),
 // `finger_width` along y and `finger_depth` along the approach direction z, its inner face at the
-// open jaw's half width max_width / 2 from the midpoint, the contact at the middle of its depth.
-// The gripper reaches its pose along +z from outside the object: each box extends back along -z
-// past the object's bounding box (its path in), and neither may meet the mesh (CGAL's AABB tree
-// on the triangles; a whole part of the mesh inside a box counts too). The palm is not modelled.
+// open jaw's half width max_width / 2 from the midpoint, the contact at the middle of its depth;
+// behind the fingers the palm, a box (JawOptions::palm_*). The gripper reaches its pose along +z
+// from outside the object: each box extends back along -z past the object's bounding box (its
+// path in), and none may meet the mesh (CGAL's AABB tree on the triangles; a whole part of the
+// mesh inside a box counts too).
 // Of `approaches` directions evenly spaced about the axis, the one nearest to the direction from
 // the midpoint towards the object's centre of mass (from outside inwards) that has room is taken.
 
@@ -19,6 +20,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -38,6 +40,13 @@ struct JawOptions {
   double finger_depth = 0.04;
   double finger_width = 0.02;
   double finger_thickness = 0.01;
+  // The palm: a box behind the fingers, from z = -finger_depth / 2 back by palm_depth, palm_length
+  // along x (the closing axis; at least the open fingers' outer span, max_width + 2
+  // finger_thickness, whatever is given) and palm_width along y, centred on the axis. Each >= 0;
+  // palm_width = 0 is no palm. The defaults are about the Franka Hand's (0.2 x 0.06 x 0.06 m).
+  double palm_length = 0.2;
+  double palm_width = 0.06;
+  double palm_depth = 0.06;
   int approaches = 8;  // approach directions tried about the axis, at least 1
 
   // False, and says why in *error (naming the field), when an option is out of range.
@@ -90,10 +99,16 @@ class JawScene {
   std::optional<std::pair<SurfacePoint, SurfacePoint>> ClosingContacts(
       const Eigen::Vector3d& mid, const Eigen::Vector3d& x) const;
 
-  // Whether the fingers' boxes at this pose (with their paths in) meet the mesh.
+  // Whether the gripper's boxes at this pose, fingers and palm (with their paths in), meet the
+  // mesh.
   bool FingersCollide(const JawPose& pose) const;
 
   const JawOptions& options() const { return options_; }
+
+  // The gripper's boxes in its frame (fingers, then the palm when there is one), each as its
+  // lowest and highest corner, with the path in back along -z to z = -(finger_depth / 2 +
+  // reach); reach is the mesh's bounding-box diagonal.
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> GripperBoxes() const;
 
  private:
   struct Tree;
