@@ -30,8 +30,23 @@ nlohmann::json RunOk(const std::string& args) {
 
 Eigen::Vector3d Vec(const nlohmann::json& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
 
-TEST(CliJaw, CubeInAnEightCentimetreJaw) {
+// The palm 2 cm behind the contacts (half the 4 cm finger depth): the jaw pinches the 5 cm cube
+// within 2 cm of the face it approaches through, where the palm has room.
+TEST(CliJaw, ThePalmKeepsTheCubeGraspNearAFace) {
   const nlohmann::json r = RunOk("plan-jaw '" + kCube + "' --max-width 0.08 --K 40 --restarts 4");
+  EXPECT_TRUE(r["force_closure"]);
+  EXPECT_EQ(r["settings"]["jaw"]["palm_width"], 0.06);
+  const Eigen::Vector3d a = Vec(r["contacts"][0]["p"]), b = Vec(r["contacts"][1]["p"]);
+  const Eigen::Vector3d behind = -Vec(r["approach"]);
+  // How far the cube [-0.025, 0.025]^3 reaches behind the midpoint along -approach.
+  const double depth = 0.025 * behind.lpNorm<1>() - behind.dot((a + b) / 2);
+  EXPECT_LE(depth, 0.02 + 1e-12);
+  EXPECT_GT(depth, 0.0);
+}
+
+TEST(CliJaw, CubeInAnEightCentimetreJaw) {
+  const nlohmann::json r =
+      RunOk("plan-jaw '" + kCube + "' --max-width 0.08 --K 40 --restarts 4 --palm-width 0");
   EXPECT_EQ(r["planner"], "plan-jaw");
   EXPECT_TRUE(r["force_closure"]);
   ASSERT_EQ(r["contacts"].size(), 2u);

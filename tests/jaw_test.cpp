@@ -244,7 +244,7 @@ TEST(Jaw, ThePalmMeetsACubeHeldTooDeep) {
   ASSERT_EQ(scene.GripperBoxes().size(), 3u);
   const Eigen::Vector3d a(-0.025, 0, 0), b(0.025, 0, 0);
   EXPECT_FALSE(scene.Pose(a, b).has_value());  // the middle: 2.5 cm of cube behind the contacts
-  const Eigen::Vector3d up(0, 0, 0.01);           // 1.5 cm below the top face
+  const Eigen::Vector3d up(0, 0, 0.01);        // 1.5 cm below the top face
   const JawPose from_above = scene.PoseAt(a + up, b + up, 0.0);
   ASSERT_NEAR(from_above.approach.z(), -1.0, 1e-12);  // towards the centre of mass
   EXPECT_FALSE(scene.FingersCollide(from_above));

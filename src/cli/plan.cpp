@@ -95,8 +95,10 @@ at a time. A pair is taken only when the jaw admits it: the opening |b - a| in [
 max-width], the line from each open finger to its contact clear of the mesh, and for one of
 --approaches directions about the axis the two finger boxes (thickness T along the axis outward
 from the open jaw's faces at +-W/2, width A, depth D along the approach with the contact at the
-middle, extended back along the approach past the object: the path in) meet no triangle (CGAL
-AABB tree). The palm is not modelled. Lengths are in the mesh's units (metres for a mesh in
+middle) and the palm box behind them (--palm-length L along the axis, at least the fingers'
+span, --palm-width B, --palm-depth H along the approach, from D/2 behind the contacts; B = 0 for
+none), each extended back along the approach past the object (the path in), meet no triangle
+(CGAL AABB tree). Lengths are in the mesh's units (metres for a mesh in
 metres).
 
 Writes the record of `trigrasp plan` (q under the soft model, force_closure, contacts, ...) plus
