@@ -32,7 +32,7 @@ constexpr int kMaxRounds = 5;
 // Attempts of one sampler draw to find a closing line within the opening range.
 constexpr int kDrawAttempts = 10;
 // Planner episodes: one per this many grasps asked for (at least one).
-constexpr long kGraspsPerEpisode = 50;
+constexpr long kGraspsPerEpisode = 100;
 
 struct Candidate {
   std::vector<SurfacePoint> locations;
@@ -214,6 +214,13 @@ ObjectGraspLabels LabelObjectGrasps(const MeshInput& input, const LabelSetup& se
   }
   for (std::size_t i = 0; i < candidates.size(); ++i) candidates[i].stream = i;
 
+  // A grasp's robust scores, from the stream of its candidate number.
+  auto robust = [&](GraspLabel* g) {
+    const std::vector<RobustDraw> d =
+        DrawPerturbations(data.robust, fingers, model.mu, seed, kRobustStream + g->stream);
+    const RobustScores s = RobustQuality(mesh, jaw_scene, g->contacts, model, metric, evaluator, d);
+    g->pfc = s.pfc, g->q_mean = s.q_mean, g->q_p05 = s.q_p05;
+  };
   // The scores of the candidates, in their order (none for one the evaluator refuses).
   std::vector<std::optional<GraspLabel>> scored;
   std::uint64_t next_draw = 0;
@@ -261,15 +268,10 @@ ObjectGraspLabels LabelObjectGrasps(const MeshInput& input, const LabelSetup& se
         g.collision_free = jaw_scene->LineClear(g.contacts[0].p, g.contacts[1].p) &&
                            !jaw_scene->FingersCollide(g.pose);
       }
-      if (data.robust.samples > 0) {
-        const std::vector<RobustDraw> d =
-            DrawPerturbations(data.robust, fingers, model.mu, seed, kRobustStream + c.stream);
-        const RobustScores s =
-            RobustQuality(mesh, jaw_scene, g.contacts, model, metric, evaluator, d);
-        g.pfc = s.pfc, g.q_mean = s.q_mean, g.q_p05 = s.q_p05;
-      } else {
-        g.pfc = g.q_mean = g.q_p05 = kNaN;
-      }
+      // The robust draws decide only whether a grasp in force closure and free is a positive;
+      // a negative's are drawn once it is chosen (from its own stream: the same scores).
+      g.pfc = g.q_mean = g.q_p05 = kNaN;
+      if (data.robust.samples > 0 && g.force_closure && g.collision_free) robust(&g);
       g.positive = g.force_closure && g.collision_free &&
                    (data.robust.samples == 0 || g.pfc >= data.min_pfc);
       scored[from + k] = std::move(g);
@@ -322,6 +324,9 @@ ObjectGraspLabels LabelObjectGrasps(const MeshInput& input, const LabelSetup& se
         return scored[a]->positive && scored[a]->q_model > scored[b]->q_model;
       });
       for (const int i : chosen) out.grasps.push_back(*scored[i]);
+      ParallelFor(static_cast<int>(out.grasps.size()), threads, [&](int k) {
+        if (data.robust.samples > 0 && std::isnan(out.grasps[k].pfc)) robust(&out.grasps[k]);
+      });
       out.candidates = static_cast<long>(
           std::count_if(scored.begin(), scored.end(), [](const auto& g) { return g.has_value(); }));
       out.duplicates = duplicates;
