@@ -239,7 +239,7 @@ nlohmann::json CloudEpisodes::Record(const PlannerOptions& o, const PreparedClou
     }
   }
   if (!r.message.empty()) j["message"] = r.message;
-  if (setup_.output.curve) j["curve"] = r.curve;
+  AddCurve(r.curve, setup_.output, &j);
   return j;
 }
 

@@ -272,7 +272,7 @@ OptionTable LabelTable(const std::string& planner, LabelSetup* setup) {
                                             : PlanTable(&setup->plan);
   // Not the command's own output: its files, and the records' fields a label file has no place
   // for.
-  table.Remove({"out", "episodes", "force", "trace", "curve"});
+  table.Remove({"out", "episodes", "force", "trace", "curve", "curve_steps"});
   table["seed"].help = "seed of each object's first grasp (default 1)";
   table["threads"].help =
       "grasps labelled at once, 0 for all cores (default); the labels do not depend on it";

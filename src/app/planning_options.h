@@ -33,12 +33,13 @@ inline constexpr const char* kTorsionHelp =
 
 // What a planning command's records add to the result, and where its episodes go.
 struct OutputOptions {
-  long episodes = 0;    // 0: one episode, one record; N: seeds S .. S+N-1, one record each
-  bool min_mu = false;  // add "min_mu": the grasp's smallest friction for force closure
-  bool curve = false;   // add "curve": the best-so-far Q after every evaluation
-  bool trace = false;   // add "paths": every location each finger held
-  std::string out;      // the command line's file; "" for stdout
-  bool force = false;   // with episodes and out: recompute every episode the file holds
+  long episodes = 0;         // 0: one episode, one record; N: seeds S .. S+N-1, one record each
+  bool min_mu = false;       // add "min_mu": the grasp's smallest friction for force closure
+  bool curve = false;        // add "curve": the best-so-far Q after every evaluation
+  bool curve_steps = false;  // add "curve_steps": that curve as the evaluations where it rose
+  bool trace = false;        // add "paths": every location each finger held
+  std::string out;           // the command line's file; "" for stdout
+  bool force = false;        // with episodes and out: recompute every episode the file holds
 };
 
 // The random sampler's budget.

@@ -49,6 +49,12 @@ OptionGroup<OutputOptions> OutputGroup() {
        &T::min_mu);
   flag("curve", "--curve", "add \"curve\": the best-so-far Q after every evaluation",
        "record the best-so-far Q after every evaluation (the result's curve)", &T::curve);
+  flag("curve_steps", "--curve-steps",
+       "add \"curve_steps\": the curve of --curve as its length and the [evaluation, q] pairs "
+       "at which the best-so-far Q changed (a few hundred numbers instead of one per evaluation)",
+       "add the curve's steps to the record (to_dict()[\"curve_steps\"]): its length and the "
+       "[evaluation, q] pairs at which the best-so-far Q changed",
+       &T::curve_steps);
   flag("trace", "--trace", "add \"paths\": every location each finger held",
        "record every location each finger held (to_dict()[\"paths\"])", &T::trace);
   Option out = MakeOption("out", "--out", OptionType::kText, "FILE",
@@ -70,7 +76,7 @@ PlannerOptions EpisodeOptions(const PlannerOptions& planner, const GraspModelOpt
                               const OutputOptions& output, std::uint64_t seed, int threads) {
   PlannerOptions o = planner;
   o.metric = model.metric;
-  o.record_curve = output.curve;
+  o.record_curve = output.curve || output.curve_steps;
   o.seed = seed;
   o.threads = threads;
   return o;

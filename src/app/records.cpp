@@ -143,7 +143,7 @@ nlohmann::json PlanRecord(const PlanResult& result, const MeshInput& input,
     j["start_q"] = nullptr;
     j["restarts"] = RestartsJson(result.restarts, "triangles_visited");
     if (!result.message.empty()) j["message"] = result.message;
-    if (output.curve) j["curve"] = result.curve;
+    AddCurve(result.curve, output, &j);
     return j;
   }
   const RestartResult& best = result.restarts[result.best_restart];
@@ -167,7 +167,7 @@ nlohmann::json PlanRecord(const PlanResult& result, const MeshInput& input,
     j["start"] = start;
   }
   if (!result.message.empty()) j["message"] = result.message;
-  if (output.curve) j["curve"] = result.curve;
+  AddCurve(result.curve, output, &j);
   return j;
 }
 
@@ -182,8 +182,25 @@ nlohmann::json SampleRecord(const SampleResult& result, const MeshInput& input,
   j["settings"]["evaluations"] = sample.evaluations;
   if (result.failed_draws > 0) j["failed_draws"] = result.failed_draws;
   if (!result.message.empty()) j["message"] = result.message;
-  if (output.curve) j["curve"] = result.curve;
+  AddCurve(result.curve, output, &j);
   return j;
+}
+
+nlohmann::json CurveStepsJson(const std::vector<double>& curve) {
+  nlohmann::json steps = nlohmann::json::array();
+  for (std::size_t i = 0; i < curve.size(); ++i) {
+    const double q = curve[i];
+    // A step where the value differs from the previous one; NaN after NaN is no step.
+    const bool same = i > 0 && (curve[i - 1] == q || (std::isnan(q) && std::isnan(curve[i - 1])));
+    if (!same) steps.push_back({static_cast<long long>(i) + 1, q});
+  }
+  return {{"length", curve.size()}, {"steps", steps}};
+}
+
+void AddCurve(const std::vector<double>& curve, const OutputOptions& output,
+              nlohmann::json* record) {
+  if (output.curve) (*record)["curve"] = curve;
+  if (output.curve_steps) (*record)["curve_steps"] = CurveStepsJson(curve);
 }
 
 nlohmann::json JawSettingsJson(const JawOptions& jaw) {

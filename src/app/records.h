@@ -82,6 +82,16 @@ nlohmann::json JawRecord(const JawPlanResult& result, const MeshInput& input,
                          const DihedralAngles& angles, const JawSetup& setup,
                          const PlannerOptions& planner);
 
+// {"length": n, "steps": [[e, q], ...]} of a best-so-far curve of n values: the 1-based
+// evaluations e at which the value changed (the first always), with the value from there on, so
+// that the curve is curve[i] = q of the last pair with e <= i + 1. A NaN or an infinity is written
+// as null, as in "curve".
+nlohmann::json CurveStepsJson(const std::vector<double>& curve);
+
+// Adds "curve" (output.curve) and "curve_steps" (output.curve_steps) of the result's curve.
+void AddCurve(const std::vector<double>& curve, const OutputOptions& output,
+              nlohmann::json* record);
+
 // "min_mu" of a record: the number, or null when no mu up to 10 closes the grasp.
 nlohmann::json MinMuJson(double mu);
 

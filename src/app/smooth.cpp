@@ -238,7 +238,7 @@ OptionTable SmoothTable(SmoothSetup* setup) {
   table.Add(GraspModelGroup().Without({"contact", "torsion"}), &setup->model);
   table.Add(PlannerGroup().Without({"max_span"}), &setup->episode.planner);
   table.Add(PaperGroup(), &setup->episode.planner);
-  OptionGroup<OutputOptions> output = OutputGroup().Without({"min_mu", "curve"});
+  OptionGroup<OutputOptions> output = OutputGroup().Without({"min_mu", "curve", "curve_steps"});
   output["trace"].option.help =
       "add every contact's position at each Ipopt iterate of every restart";
   output["trace"].option.doc = "";
