@@ -1,7 +1,7 @@
 """Fig. 7: mean best-so-far Q against grasp evaluations, planner (red) vs random sampler (blue).
 
-Planner: the Tables II-IV setting with --curve (best-so-far Q after every evaluation, the K phase
-then the restarts in order), for the joystick and the teapot. Sampler: `trigrasp sample` with the
+Planner: the Tables II-IV episodes, whose records carry the best-so-far Q after every evaluation
+(the K phase then the restarts in order) as its steps (`--curve-steps`), for the joystick and the teapot. Sampler: `trigrasp sample` with the
 same mu, m and torque scale, 5000 evaluations (Sec. V-A) or, when the planner's mean evaluation
 count is larger, that count rounded up to a thousand, so that the two are compared at the
 planner's mean. Both averaged over the episodes (100). A planner episode that has finished keeps
@@ -33,8 +33,8 @@ def sampler_evaluations(args, planner):
 
 
 def planner_records(args, obj):
-    settings = pl.main_settings(args, obj, curve=True)
-    return pl.episodes(args, "plan", settings, args.episodes, label="fig7 planner %s" % obj)
+    """The Tables II-IV episodes, whose records carry their curves (pipeline.RECORD)."""
+    return pl.main_episodes(args, obj)
 
 
 def sampler_records(args, obj, evaluations):
@@ -49,14 +49,14 @@ def polished_records(args, obj):
     """The planner with --polish (its first POLISHED_EPISODES seeds). The curve runs restart by
     restart, each restart's walk followed by its polish's evaluations (the screen, and for the best
     3 the polish on), though the polish runs once every walk has ended."""
-    settings = pl.main_settings(args, obj, curve=True, polish=True)
+    settings = pl.main_settings(args, obj, polish=True)
     return pl.episodes(args, "plan", settings, min(args.episodes, POLISHED_EPISODES),
                        label="fig7 planner + polish %s" % obj)
 
 
 def best_planner_records(args, obj):
-    settings = pl.best_settings(args, obj, curve=True)
-    return pl.episodes(args, "plan", settings, args.episodes, label="fig7 best planner %s" % obj)
+    """The best reading's Tables II-IV episodes (Table II's), with their curves."""
+    return pl.best_episodes(args, obj)
 
 
 def best_sampler_records(args, obj, evaluations):
@@ -64,18 +64,15 @@ def best_sampler_records(args, obj, evaluations):
     return pl.episodes(args, "sample", settings, args.episodes, label="fig7 best sampler %s" % obj)
 
 
-def mean_curves(records, length):
-    """Mean best-so-far after e = 1..length evaluations (finished curves held) and running share."""
+def mean_curves(records, indices):
+    """Mean best-so-far after e = indices + 1 evaluations (finished curves held) and the share
+    of episodes still running there; indices: sorted 0-based evaluation indices."""
     import numpy as np
-    curves = np.full((len(records), length), np.nan)
-    running = np.zeros(length)
+    curves = np.empty((len(records), len(indices)))
+    running = np.zeros(len(indices))
     for i, record in enumerate(records):
-        curve = np.asarray(record["curve"], dtype=float)[:length]
-        if curve.size == 0:
-            common.fail("seed %s has an empty curve" % record.get("seed"))
-        curves[i, :curve.size] = curve
-        curves[i, curve.size:] = curve[-1]
-        running[:curve.size] += 1
+        curves[i] = pl.curve_at(record, indices)
+        running += indices < pl.curve_length(record)
     return curves.mean(axis=0), running / len(records)
 
 
@@ -84,7 +81,8 @@ def summarise(args, obj, planner, sampler):
     import numpy as np
     p_evals = np.array([r["evaluations"] for r in planner], dtype=float)
     p_final = np.array([r["q"] for r in planner], dtype=float)
-    s_curves = np.array([r["curve"] for r in sampler], dtype=float)
+    s_length = max(pl.curve_length(r) for r in sampler)
+    s_curves = np.array([pl.curve_at(r, np.arange(s_length)) for r in sampler])
     s_mean = s_curves.mean(axis=0)
     at_mean = int(round(p_evals.mean()))
     at = min(at_mean, s_mean.size)
@@ -130,42 +128,51 @@ def draw(args, name, planner_of, sampler_of, planner_label, title, dense=None, t
         n_samp[obj] = sampler_evaluations(args, planner)
         data[obj] = (planner, sampler_of(args, obj, n_samp[obj]))
     polished = {obj: polished_of(args, obj) for obj in FIG7_OBJECTS} if polished_of else {}
-    longest = max(len(r["curve"]) for obj in FIG7_OBJECTS for r in data[obj][0])
+    longest = max(pl.curve_length(r) for obj in FIG7_OBJECTS for r in data[obj][0])
     if polished:
-        longest = max([longest] + [len(r["curve"]) for v in polished.values() for r in v])
+        longest = max([longest] + [pl.curve_length(r) for v in polished.values() for r in v])
     length = max([longest] + list(n_samp.values()))
+    # Every evaluation up to the sampler's range (the paper's x axis), then every 50th: the long
+    # tail of the planner's slowest episodes would otherwise make the file megabytes. The curves
+    # are computed at those evaluations only, and at each curve's last one (the figure's top).
+    dense = dense or max(n_samp.values())
+    step = 50 if thin is None else max(50, length // thin)
+    e = np.arange(length, dtype=np.int64)
+    kept = e[(e < dense) | ((e + 1) % step == 0) | (e == length - 1)]
+    ends = {pl.curve_length(r) - 1 for obj in FIG7_OBJECTS for r in data[obj][0]}
+    ends |= {n - 1 for n in n_samp.values()}
+    if polished:
+        ends |= {pl.curve_length(r) - 1 for v in polished.values() for r in v}
+    at = np.union1d(kept, np.array(sorted(ends), dtype=np.int64))
     columns, header, summaries = [], ["evaluations"], []
     columns_polished, header_polished = [], []
     for obj in FIG7_OBJECTS:
         planner, sampler = data[obj]
-        p_mean, p_running = mean_curves(planner, length)
-        p_len = max(len(r["curve"]) for r in planner)
-        p_mean[p_len:] = np.nan
-        s_mean, _ = mean_curves(sampler, length)
-        s_mean[n_samp[obj]:] = np.nan
+        p_mean, p_running = mean_curves(planner, at)
+        p_len = max(pl.curve_length(r) for r in planner)
+        p_mean[at >= p_len] = np.nan
+        s_mean, _ = mean_curves(sampler, at)
+        s_mean[at >= n_samp[obj]] = np.nan
         columns += [p_mean, s_mean, p_running]
         header += ["%s_planner_mean_q" % obj, "%s_sampler_mean_q" % obj,
                    "%s_planner_running_fraction" % obj]
         if polished:
-            c_mean, _ = mean_curves(polished[obj], length)
-            c_mean[max(len(r["curve"]) for r in polished[obj]):] = np.nan
+            c_mean, _ = mean_curves(polished[obj], at)
+            c_mean[at >= max(pl.curve_length(r) for r in polished[obj])] = np.nan
             polished[obj] = (polished[obj], c_mean)
             columns_polished.append(c_mean)
             header_polished.append("%s_planner_polish_mean_q" % obj)
         summaries.append(summarise(args, obj, planner, sampler))
-    # Every evaluation up to the sampler's range (the paper's x axis), then every 50th: the long
-    # tail of the planner's slowest episodes would otherwise make the file megabytes.
-    dense = dense or max(n_samp.values())
-    step = 50 if thin is None else max(50, length // thin)
-    kept = [e for e in range(length) if e < dense or (e + 1) % step == 0 or e == length - 1]
-    rows = [[e + 1] + [float(c[e]) for c in columns + columns_polished] for e in kept]
+    rows_at = np.isin(at, kept)
+    rows = [[int(e) + 1] + [float(c[k]) for c in columns + columns_polished]
+            for k, e in enumerate(at) if rows_at[k]]
     common.write_csv(os.path.join(args.out_dir, name + ".csv"), header + header_polished, rows)
     keys = list(summaries[0].keys())
     common.write_csv(os.path.join(args.out_dir, name + "_summary.csv"), keys,
                      [[s[k] for k in keys] for s in summaries])
 
     fig, axes = plt.subplots(1, len(FIG7_OBJECTS), figsize=(10, 4.2))
-    x = np.arange(1, length + 1)
+    x = at + 1
     window = min(SAMPLER_EVALUATIONS, length)
     for ax, obj, k in zip(axes, FIG7_OBJECTS, range(len(FIG7_OBJECTS))):
         p_mean, s_mean = columns[3 * k], columns[3 * k + 1]
@@ -182,8 +189,10 @@ def draw(args, name, planner_of, sampler_of, planner_label, title, dense=None, t
                       label="planner mean evaluations (%.0f)" % mean_evals)
 
         draw(ax, 1.3)
-        shown = np.concatenate([p_mean[:window][np.isfinite(p_mean[:window])],
-                                s_mean[:window][np.isfinite(s_mean[:window])]])
+        # Every evaluation below the window is in `at` (dense >= the window).
+        inside = at < window
+        shown = np.concatenate([p_mean[inside][np.isfinite(p_mean[inside])],
+                                s_mean[inside][np.isfinite(s_mean[inside])]])
         lo = max(np.percentile(shown, 1), 0.0)
         hi = np.nanmax(np.concatenate([p_mean, s_mean] + ([polished[obj][1]] if polished else [])))
         ax.set_ylim(lo - 0.05 * (hi - lo), hi + 0.45 * (hi - lo))

@@ -14,15 +14,18 @@ The results cache
 A key is the SHA-256 (first 16 hex digits) of a JSON object holding every setting that changes
 what an episode computes or records: the command (plan | sample), the object, the SHA-256 of the
 mesh file and of its patch file, n, K, R, mu, m, metric, evaluator, convergence, torque scale,
-pruning, the record flags (--trace, --curve), the sampler's evaluation count, the first seed, the
+pruning, the record flags (--trace, --curve; --curve-steps only when on), the sampler's
+evaluation count, the first seed, the
 quick flag and the code version; and, only when they leave `trigrasp plan`'s defaults (so that
 turning one on leaves the default setting's keys alone), a reading's options (torque origin,
 finger order, step scope, restart start), the polish (`--polish`) and its effort (`--polish-effort
 thorough`; the default, fast, is not in the key). The episode count is not part of the key: a
 file holds every seed ever run for that key, a larger run extends it (the binary resumes, skipping
-seeds it already holds), and a reader takes the seeds it asked for. So the calibration's 20
-episodes of the chosen setting are the first 20 of the 100 that Tables II-IV use, and `table3`
-after `table2` runs nothing.
+seeds it already holds), and a reader takes the seeds it asked for. So the calibration's
+episodes of the chosen setting are the first of the 100 that Tables II-IV use, and `table3`
+after `table2` runs nothing. The Tables II-IV records carry what every reader needs (RECORD:
+the best restart's paths and the curve's steps), so that Figs. 5-7 and Tables V-VI read the
+same episodes too.
 Quick runs (--quick) carry "quick": true in the key and never share files with full runs.
 
 The code version is the SHA-256 of the `trigrasp` binary that produced the episodes. It changes
@@ -111,15 +114,22 @@ def run_target(target, body, description=None, extra=None):
     """
     try:
         args = parse_args(description or "trigrasp pipeline target %s" % target, extra)
-        start = time.time()
+        start, cpu_start = time.time(), cpu_seconds()
         body(args)
     except common.PipelineError as error:
         print("trigrasp: error: %s: %s" % (target, error), file=sys.stderr)
         sys.exit(2)
-    elapsed = time.time() - start
-    record_timing(args, target, elapsed)
-    log("%s done in %.1f s (%d episodes computed, %d from the cache)"
-        % (target, elapsed, RunStats.computed, RunStats.cached))
+    elapsed, cpu = time.time() - start, cpu_seconds() - cpu_start
+    record_timing(args, target, elapsed, cpu)
+    log("%s done in %.1f s, %.1f CPU s (%d episodes computed, %d from the cache)"
+        % (target, elapsed, cpu, RunStats.computed, RunStats.cached))
+
+
+def cpu_seconds():
+    """User + system CPU seconds of this process and of the commands it has waited for."""
+    import resource
+    return sum(u.ru_utime + u.ru_stime for u in (resource.getrusage(resource.RUSAGE_SELF),
+                                                 resource.getrusage(resource.RUSAGE_CHILDREN)))
 
 
 # ----------------------------------------------------------------------------------------------
@@ -227,12 +237,13 @@ def mesh_settings(args, mesh):
 def planner_settings(args, obj, mu, cone_edges, torque_scale, K=PAPER_K, restarts=PAPER_R,
                      fingers=PAPER_FINGERS, metric="l1", evaluator="fast", convergence="rounds",
                      prune=True, trace=False, curve=False, mesh=None, reading=None, polish=False,
-                     polish_effort=POLISH_EFFORTS[0]):
+                     polish_effort=POLISH_EFFORTS[0], curve_steps=False):
     """reading: further `trigrasp plan` options of a reading of the paper (READING_OPTIONS),
     e.g. {"torque_origin": "mesh-origin", "finger_order": "4,1,2,3"}; part of the key only when
     given, so the keys of the default setting stay what they were. polish: `--polish`, with
     polish_effort "fast" (its default) or "thorough" (`--polish-effort thorough`); the effort is
-    part of the key only when it is not the default."""
+    part of the key only when it is not the default. curve_steps: `--curve-steps` (the curve as
+    its steps, curve_of reads it), part of the key only when on."""
     mesh = mesh or mesh_path(args, obj)
     settings = {
         "command": "plan", "object": obj, **mesh_settings(args, mesh),
@@ -251,6 +262,8 @@ def planner_settings(args, obj, mu, cone_edges, torque_scale, K=PAPER_K, restart
                                                            ", ".join(POLISH_EFFORTS)))
     if polish_effort != POLISH_EFFORTS[0] and not polish:
         common.fail("polish effort %s without the polish" % polish_effort)
+    if curve_steps:  # part of the key only when on
+        settings["curve_steps"] = True
     if polish:  # part of the key only when on
         settings["polish"] = True
         if polish_effort != POLISH_EFFORTS[0]:
@@ -266,7 +279,7 @@ def sampler_settings(args, obj, mu, cone_edges, torque_scale, evaluations, finge
         "command": "sample", "object": obj, **mesh_settings(args, mesh),
         "fingers": fingers, "evaluations": evaluations, "mu": mu, "cone_edges": cone_edges,
         "metric": metric, "evaluator": evaluator, "torque_scale": torque_scale, "prune": prune,
-        "curve": True, "first_seed": args.seed, "quick": bool(args.quick),
+        "curve_steps": True, "first_seed": args.seed, "quick": bool(args.quick),
         "code": trigrasp_version(args),
     }
     origin = (reading or {}).get("torque_origin")
@@ -306,14 +319,16 @@ def command_line(args, settings, episodes, out):
     mesh = os.path.join(args.root, settings["mesh"])
     cmd = [args.trigrasp, settings["command"], mesh]
     if settings["command"] == "sample":
-        cmd += ["--evaluations", str(settings["evaluations"]), "--curve"]
+        cmd += ["--evaluations", str(settings["evaluations"])]
     else:
         cmd += ["--K", str(settings["K"]), "--restarts", str(settings["restarts"]),
                 "--convergence", settings["convergence"]]
         if settings["trace"]:
             cmd.append("--trace")
-        if settings["curve"]:
-            cmd.append("--curve")
+    if settings.get("curve"):
+        cmd.append("--curve")
+    if settings.get("curve_steps"):
+        cmd.append("--curve-steps")
     cmd += reading_flags(settings)
     if settings.get("polish"):
         cmd.append("--polish")
@@ -391,9 +406,17 @@ def episodes(args, experiment, settings, count, label=None, command=None, stem=N
     return [records[s] for s in wanted]
 
 
+# What a record of the Tables II-IV experiment carries beyond Q, so that one episode per
+# (object, setting, seed) serves every target: the paths of its best restart (Fig. 6) and its
+# best-so-far curve as steps (Fig. 7). The curve makes the walker evaluate each batch of
+# candidates in the paper's order rather than by their bounds: the same results and evaluation
+# counts, a few per cent more full evaluations.
+RECORD = {"trace": True, "curve_steps": True}
+
+
 def main_settings(args, obj, **overrides):
-    """The Tables II-IV experiment: the calibrated setting, K 100, R 10, 4 fingers."""
-    params = calibrated(args)
+    """The Tables II-IV experiment: the calibrated setting, K 100, R 10, 4 fingers, RECORD."""
+    params = dict(calibrated(args), **RECORD)
     params.update(overrides)
     return planner_settings(args, obj, **params)
 
@@ -463,7 +486,7 @@ def best_settings(args, obj, **overrides):
     best = best_reading(args)
     if best is None:
         common.fail("no fidelity.json: run ./reproduce fidelity first")
-    params = plan_params(best["cli_options"])
+    params = dict(plan_params(best["cli_options"]), **RECORD)
     params.update(overrides)
     return planner_settings(args, obj, mesh=os.path.join(args.root, best["meshes"][obj]), **params)
 
@@ -493,6 +516,36 @@ def settings_summary(args, settings):
                settings["cone_edges"], settings["torque_scale"], settings["metric"],
                settings["evaluator"], settings["convergence"], reading, polish,
                settings["first_seed"], settings["first_seed"] + args.episodes - 1))
+
+
+# ----------------------------------------------------------------------------------------------
+# Curves
+
+
+def curve_length(record):
+    """The number of values of a record's best-so-far curve ("curve_steps" or "curve")."""
+    if "curve_steps" in record:
+        return int(record["curve_steps"]["length"])
+    if "curve" in record:
+        return len(record["curve"])
+    common.fail("seed %s has no curve (--curve-steps)" % record.get("seed"))
+
+
+def curve_at(record, indices):
+    """The record's best-so-far curve at the 0-based evaluation indices (a sorted numpy int
+    array), holding its last value past its end: a float array, NaN where the record has null."""
+    import numpy as np
+    if "curve_steps" in record:
+        steps = record["curve_steps"]["steps"]
+        if not steps:
+            common.fail("seed %s has an empty curve" % record.get("seed"))
+        at = np.array([s[0] for s in steps], dtype=np.int64)
+        q = np.array([np.nan if s[1] is None else s[1] for s in steps], dtype=float)
+        return q[np.searchsorted(at, np.asarray(indices) + 1, side="right") - 1]
+    curve = np.array([np.nan if v is None else v for v in record.get("curve", [])], dtype=float)
+    if curve.size == 0:
+        common.fail("seed %s has an empty curve" % record.get("seed"))
+    return curve[np.minimum(np.asarray(indices), curve.size - 1)]
 
 
 # ----------------------------------------------------------------------------------------------
@@ -529,10 +582,11 @@ def timings_path(args):
     return os.path.join(args.results_dir, "timings.quick.json" if args.quick else "timings.json")
 
 
-def record_timing(args, target, elapsed):
+def record_timing(args, target, elapsed, cpu):
     path = timings_path(args)
     data = common.read_json(path, {}) or {}
-    data[target] = {"seconds": round(elapsed, 3), "episodes_computed": RunStats.computed,
+    data[target] = {"seconds": round(elapsed, 3), "cpu_seconds": round(cpu, 3),
+                    "episodes_computed": RunStats.computed,
                     "episodes_cached": RunStats.cached, "episodes_per_object": args.episodes,
                     "threads": args.threads, "finished": time.strftime("%Y-%m-%d %H:%M:%S")}
     common.write_json(path, data)

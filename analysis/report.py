@@ -140,14 +140,16 @@ def patch_kinds(args, obj):
 
 def timings(args):
     data = common.read_json(pl.timings_path(args), {}) or {}
-    rows, total = [], 0.0
+    rows, total, cpu = [], 0.0, 0.0
     for target in common.TARGETS + sorted(set(data) - set(common.TARGETS)):
         if target in data and target != "report":
             t = data[target]
             total += t["seconds"]
-            rows.append([target, "%.1f" % t["seconds"], t.get("episodes_computed", "-"),
-                         t.get("episodes_cached", "-")])
-    return rows, total
+            cpu += t.get("cpu_seconds", 0.0)
+            rows.append([target, "%.1f" % t["seconds"],
+                         "%.1f" % t["cpu_seconds"] if "cpu_seconds" in t else "-",
+                         t.get("episodes_computed", "-"), t.get("episodes_cached", "-")])
+    return rows, total, cpu
 
 
 def best_choice(data):
@@ -205,14 +207,16 @@ def write(args):
     md.append(beyond(args, csvs))
     md.append(calibration_section(args))
     md.append(AMBIGUITIES)
-    time_rows, total = timings(args)
+    time_rows, total, cpu = timings(args)
     md.append("## Time of the run\n")
-    md.append("Elapsed seconds of each target as last run (RESULTS/timings.json; 'computed' "
-              "episodes were run, 'cached' ones read back). Build and dataset generation are not "
-              "included.\n")
-    md.append(common.markdown_table(["Target", "Seconds", "Episodes computed", "Episodes cached"],
-                                    time_rows))
-    md.append("\nTotal: %.1f s (%.1f min) on %d threads.\n" % (total, total / 60, args.threads))
+    md.append("Elapsed seconds of each target as last run, and its CPU seconds (user + system, "
+              "the target's and its commands'), which other work on the machine inflates less "
+              "(RESULTS/timings.json; 'computed' episodes were run, 'cached' ones read back). "
+              "Build and dataset generation are not included.\n")
+    md.append(common.markdown_table(["Target", "Seconds", "CPU seconds", "Episodes computed",
+                                     "Episodes cached"], time_rows))
+    md.append("\nTotal: %.1f s (%.1f min), %.1f CPU s, on %d threads.\n"
+              % (total, total / 60, cpu, args.threads))
     common.write_text(os.path.join(out, "REPORT.md"), "\n".join(md))
 
 
@@ -737,11 +741,14 @@ def calibration_section(args):
     cal = common.read_json(os.path.join(args.out_dir, "calibration.json"))
     md = ["## Calibration (mu, m, torque scaling)\n"]
     if cal:
-        md.append("Chosen: mu %g, m %d, torque scale %s; RMS of the five mean-Q residuals %.4f "
-                  "over %d episodes per setting. The grid, every setting's residuals and the "
-                  "sensitivity of Tables II-IV: [calibration.md](calibration.md).\n"
+        se = cal.get("rms_mean_q_se")
+        md.append("Chosen by a coarse-to-fine search: mu %g, m %d, torque scale %s; RMS of the "
+                  "five mean-Q residuals %.4f%s over %d episodes per object. The search, every "
+                  "setting's residuals, their uncertainty and the sensitivity of Tables II-IV: "
+                  "[calibration.md](calibration.md).\n"
                   % (cal["chosen"]["mu"], cal["chosen"]["cone_edges"],
-                     cal["chosen"]["torque_scale"], cal["rms_mean_q"], cal["episodes_per_setting"]))
+                     cal["chosen"]["torque_scale"], cal["rms_mean_q"],
+                     " ± %.4f" % se if se is not None else "", cal["episodes_per_setting"]))
     else:
         md.append("Not run; the fallback mu %g, m %d, %s was used.\n"
                   % (pl.FALLBACK_CALIBRATION["mu"], pl.FALLBACK_CALIBRATION["cone_edges"],

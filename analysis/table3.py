@@ -66,7 +66,10 @@ def write(args):
           "\nSpeed-up = paper's mean time / ours. The machines differ (the paper's is a 2012 "
           "single-core run of an unoptimised qhull-based implementation; ours: this machine, "
           "evaluator `%s` with exact pruning, %d episodes in parallel, each on one thread), so "
-          "the ratio measures implementation and hardware together, not the algorithm.\n"
+          "the ratio measures implementation and hardware together, not the algorithm. The "
+          "episodes record Fig. 7's curve, so each batch of candidates is evaluated in the "
+          "paper's order, not by its bounds: \"Fully evaluated\" and the times count that "
+          "order (a few per cent more work than `trigrasp plan` without `--curve`).\n"
           % (settings["evaluator"], args.threads)]
     md.append("Times and evaluation counts are heavy-tailed, ours and (judging by its standard "
               "deviations) the paper's. Each restart draws random grasps until one reaches Thr, "
