@@ -15,12 +15,14 @@ each setting's episodes K 100, R 10, n 4, seeds S, S+1, ... The search, coarse t
 2. fine: mu halfway between the best coarse setting's mu and each of its neighbours, at the best
    setting's m and torque scale (the RMS is smooth in mu, a step of m or of the scale is not);
 3. in each stage the settings race: all start with EPISODES[0] episodes per object, and a
-   setting goes on to the next count of EPISODES only while its RMS is within Z standard errors
-   (of the difference) of the best one's at the same count; the episodes go where the decision
-   needs them. The best at the largest count the race reached is chosen (ties: the earlier).
+   setting goes on to the next count of EPISODES only while its RMS is within t standard errors
+   (of the difference; t Student's 0.975 quantile for n - 1 degrees of freedom) of the best
+   one's at the same count n; the episodes go where the decision needs them. The best at the
+   largest count the race reached is chosen (ties: the earlier).
 The standard error of an RMS is the delta method's over the five per-object means (the
-residuals' sample deviations / sqrt(n)); calibration.md states it, per object and for the
-chosen setting's margin over the runner-up. Writes OUT/calibration.md, OUT/calibration.csv and
+residuals' sample deviations / sqrt(n)). The chosen setting is then evaluated over the episodes
+of Tables II-IV (--episodes, 100), which they run anyway: calibration.md states its residuals
+with their standard errors, and its margin over the runner-up. Writes OUT/calibration.md, OUT/calibration.csv and
 OUT/calibration.json, and RESULTS/calibration.json, which every other target reads (fallback: mu
 0.5, m 8, max_radius). The episodes are those of the Tables II-IV experiment's records
 (pipeline.RECORD), so the chosen setting's are the first episodes of Tables II-IV (same cache
@@ -39,11 +41,18 @@ MUS = [0.3, 0.5, 0.7, 1.0]
 CONE_EDGES = [4, 8]
 TORQUE_SCALES = ["max_radius", "unit"]
 # Episodes per object of a setting still in the race, in turn.
-EPISODES = [2, 4, 8, 16]
-# A setting leaves the race when its RMS is more than Z standard errors above the best one's.
-Z = 2.0
+EPISODES = [4, 8, 16]
 QUICK_GRID = ([0.5], [4, 8], ["max_radius"])
-QUICK_EPISODES = [1, 2]
+QUICK_EPISODES = [2]
+
+
+def critical(df):
+    """Student's t 0.975 quantile for df degrees of freedom (Cornish-Fisher expansion about the
+    normal's 1.96; within 1% of the exact value from df 3 on): a setting whose RMS is more than
+    this many standard errors of the difference above the best one's leaves the race."""
+    z = 1.959964
+    return (z + (z ** 3 + z) / (4 * df) + (5 * z ** 5 + 16 * z ** 3 + 3 * z) / (96 * df ** 2)
+            + (3 * z ** 7 + 19 * z ** 5 + 17 * z ** 3 - 15 * z) / (384 * df ** 3))
 
 
 def add_options(parser):
@@ -97,9 +106,11 @@ def evaluate(args, mu, m, scale, count, paper):
 
 
 def separated(r, best):
-    """Whether r's RMS is more than Z standard errors of the difference above best's."""
+    """Whether r's RMS is more than critical(n - 1) standard errors of the difference above
+    best's, both over n episodes per object."""
     se = math.hypot(r["rms_se"], best["rms_se"])
-    return not math.isnan(se) and r["rms"] - best["rms"] > Z * se
+    n = r["episodes"]
+    return n > 1 and not math.isnan(se) and r["rms"] - best["rms"] > critical(n - 1) * se
 
 
 def race(args, candidates, counts, paper, stage, log):
@@ -165,10 +176,14 @@ def write(args):
     results, best, log = search(args, paper)
     for line in log:
         pl.log("calibrate: " + line)
+    if args.episodes > best["episodes"]:  # the chosen over Tables II-IV's episodes
+        final = dict(evaluate(args, *setting(best), args.episodes, paper), stage=best["stage"],
+                     left_at=None)
+        results = [final if r is best else r for r in results]
+        best = final
     chosen = {"mu": best["mu"], "cone_edges": best["cone_edges"],
               "torque_scale": best["torque_scale"]}
-    # The runner-up: the lowest RMS of the others at the chosen setting's episode count, else at
-    # the largest count they reached.
+    # The runner-up: the lowest RMS of the others at the largest count they reached.
     others = [r for r in results if r is not best]
     runner = min(others, key=lambda r: (-r["episodes"], r["rms"])) if others else None
     margin = None
@@ -189,7 +204,7 @@ def write(args):
                           "fine_mu": sorted({r["mu"] for r in results if r["stage"] == "fine"}),
                           "cone_edges": sorted({r["cone_edges"] for r in results}),
                           "torque_scale": sorted({r["torque_scale"] for r in results}),
-                          "episodes": counts, "z": Z,
+                          "episodes": counts,
                           "episodes_run": sum(len(common.OBJECTS) * r["episodes"]
                                               for r in results)},
                "code": pl.trigrasp_version(args), "quick": bool(args.quick)}
@@ -283,15 +298,17 @@ def write(args):
           "(1) coarse, every setting of mu in {%s}, m in {%s}, torque scale in {%s}; (2) fine, "
           "mu in {%s}, halfway from the best coarse mu to its neighbours, at the best m and "
           "scale. In each stage the settings race: all start at %d episodes per object, and "
-          "only those whose RMS is within %g standard errors (of the difference) of the best "
-          "one's go on, to %s episodes, so that the episodes go where the decision needs them: "
-          "%d episodes in all.\n"
+          "only those whose RMS is within t standard errors (of the difference; t Student's "
+          "0.975 quantile for n - 1 degrees of freedom at n episodes) of the best one's go on%s, "
+          "so that the episodes go where the decision needs them: %d episodes "
+          "in all, the chosen setting's over the %d episodes of Tables II-IV among them.\n"
           % (args.seed, args.seed + 1, ", ".join("%g" % v for v in searched["coarse_mu"]),
              ", ".join(str(v) for v in searched["cone_edges"]),
              ", ".join(searched["torque_scale"]),
              ", ".join("%g" % v for v in searched["fine_mu"]) or "none",
-             counts[0], Z, ", ".join(str(c) for c in counts[1:]) or "no more",
-             searched["episodes_run"]),
+             counts[0], ", to %s episodes" % ", ".join(str(c) for c in counts[1:])
+             if len(counts) > 1 else "",
+             searched["episodes_run"], best["episodes"]),
           "Torque scales: `max_radius` divides torques by the largest distance from the centre of "
           "mass to a vertex (trigrasp's default, docs/design.md \"Torque conventions\"; Q is "
           "scale-free); `unit` leaves raw torques in mesh units, which is what a reader might "
