@@ -120,6 +120,9 @@ def race(args, candidates, counts, paper, stage, log):
     alive = list(candidates)
     last = {}
     for count in counts:
+        pl.prefetch(args, [{"experiment": "plan", "count": count,
+                            "settings": setting_settings(args, obj, *c)}
+                           for c in alive for obj in common.OBJECTS])
         results = {c: evaluate(args, *c, count, paper) for c in alive}
         best = min((results[c] for c in alive), key=lambda r: r["rms"])
         for c in alive:
@@ -177,6 +180,9 @@ def write(args):
     for line in log:
         pl.log("calibrate: " + line)
     if args.episodes > best["episodes"]:  # the chosen over Tables II-IV's episodes
+        pl.prefetch(args, [{"experiment": "plan", "count": args.episodes,
+                            "settings": setting_settings(args, obj, *setting(best))}
+                           for obj in common.OBJECTS])
         final = dict(evaluate(args, *setting(best), args.episodes, paper), stage=best["stage"],
                      left_at=None)
         results = [final if r is best else r for r in results]

@@ -104,6 +104,21 @@ def summarise(args, obj, planner, sampler):
 
 
 def write(args):
+    # Every sampler and polished run at once (pipeline.prefetch); the planner's are Table II's.
+    best = pl.best_reading(args)
+    jobs = []
+    for obj in FIG7_OBJECTS:
+        evaluations = sampler_evaluations(args, planner_records(args, obj))
+        jobs += [{"experiment": "sample", "count": args.episodes,
+                  "settings": pl.sampler_settings(args, obj, evaluations=evaluations,
+                                                  **pl.calibrated(args))},
+                 {"experiment": "plan", "count": min(args.episodes, POLISHED_EPISODES),
+                  "settings": pl.main_settings(args, obj, polish=True)}]
+        if best:
+            evaluations = sampler_evaluations(args, best_planner_records(args, obj))
+            jobs.append({"experiment": "sample", "count": args.episodes,
+                         "settings": pl.best_sampler_settings(args, obj, evaluations)})
+    pl.prefetch(args, jobs)
     draw(args, "fig7", planner_records, sampler_records, "planner (K 100, R 10)",
          "Fig. 7: planner vs random sampler at equal evaluations", polished_of=polished_records)
     # The best reading's planner averages about 10^5 evaluations (a heavy tail), so its CSV

@@ -42,6 +42,9 @@ def jaw_command(args, settings, episodes, out):
 
 
 def rows(args):
+    pl.prefetch(args, [{"experiment": "grippers", "settings": jaw_settings(args, obj),
+                        "count": args.episodes, "command": jaw_command}
+                       for obj in common.OBJECTS])
     out = []
     for obj in common.OBJECTS:
         jaw = pl.episodes(args, "grippers", jaw_settings(args, obj), args.episodes,

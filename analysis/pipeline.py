@@ -43,6 +43,7 @@ files state results, and the version is in each entry's settings file.
 Beside each <key>.jsonl a <key>.settings.json records the settings the key hashes.
 """
 
+import argparse
 import hashlib
 import json
 import math
@@ -396,13 +397,16 @@ def episodes(args, experiment, settings, count, label=None, command=None, stem=N
         records = read_records(path)
         errors = [records[s]["error"] for s in wanted if s in records and "error" in records[s]]
         still = [s for s in wanted if s not in records]
+        PREFETCHED.pop(path, None)
         if result.returncode != 0 or errors or still:
             detail = errors[0] if errors else "exit code %d" % result.returncode
             common.fail("%s failed (%s); command: %s" % (label, detail, " ".join(cmd)))
         RunStats.computed += len(missing)
         log("%s: %d episodes in %.1f s" % (label, len(missing), time.time() - start))
     else:
-        RunStats.cached += count
+        computed = PREFETCHED.pop(path, 0)  # run by prefetch() in this target
+        RunStats.computed += computed
+        RunStats.cached += count - computed
     return [records[s] for s in wanted]
 
 
@@ -414,11 +418,64 @@ def episodes(args, experiment, settings, count, label=None, command=None, stem=N
 RECORD = {"trace": True, "curve_steps": True}
 
 
+PREFETCHED = {}  # path -> episodes prefetch() ran into it
+
+
+def prefetch(args, jobs):
+    """Runs the missing episodes of several settings at once, up to --threads commands at a time
+    with one thread each, so that one setting's slowest episodes overlap with the others' instead
+    of leaving cores idle at the end of each command (episodes are heavy-tailed). jobs: dicts of
+    episodes()'s arguments, {"experiment", "settings", "count"} and optionally "command" and
+    "stem". The results do not depend on it (every episode's result comes from its seed); the
+    targets then read the episodes with episodes(), which checks them and reruns nothing."""
+    one = argparse.Namespace(**dict(vars(args), threads=1))
+    pending = []
+    for job in jobs:
+        settings, count = job["settings"], job["count"]
+        folder = os.path.join(args.results_dir, job["experiment"])
+        stem = job.get("stem") or "%s-%s" % (settings["object"], settings_key(settings))
+        path = os.path.join(folder, stem + ".jsonl")
+        first = int(settings["first_seed"])
+        records = read_records(path)
+        missing = sum(1 for s in range(first, first + count)
+                      if s not in records or "error" in records[s])
+        if not missing:
+            continue
+        PREFETCHED[path] = missing
+        os.makedirs(folder, exist_ok=True)
+        settings_path = os.path.join(folder, stem + ".settings.json")
+        if not os.path.isfile(settings_path):
+            common.write_json(settings_path, settings)
+        pending.append((job.get("command") or command_line)(one, settings, count, path))
+    if len(pending) < 2 or args.threads < 2:
+        return  # episodes() runs it with every thread
+    log("running %d commands, %d at a time" % (len(pending), args.threads))
+    running = []
+    while pending or running:
+        while pending and len(running) < args.threads:
+            running.append(subprocess.Popen(pending.pop(0), stdout=subprocess.DEVNULL,
+                                            stderr=subprocess.DEVNULL))
+        time.sleep(0.05)
+        # A failure is left to episodes(), which reruns the command and reports it.
+        running = [p for p in running if p.poll() is None]
+
+
 def main_settings(args, obj, **overrides):
     """The Tables II-IV experiment: the calibrated setting, K 100, R 10, 4 fingers, RECORD."""
     params = dict(calibrated(args), **RECORD)
     params.update(overrides)
     return planner_settings(args, obj, **params)
+
+
+def main_jobs(args, **overrides):
+    """prefetch() jobs of the Tables II-IV experiment on every object, and of the best reading
+    when fidelity.json names one."""
+    jobs = [{"experiment": "plan", "settings": main_settings(args, obj, **overrides),
+             "count": args.episodes} for obj in common.OBJECTS]
+    if best_reading(args):
+        jobs += [{"experiment": "plan", "settings": best_settings(args, obj, **overrides),
+                  "count": args.episodes} for obj in common.OBJECTS]
+    return jobs
 
 
 def main_episodes(args, obj, **overrides):

@@ -31,6 +31,7 @@ def rows(args, episodes_of=pl.main_episodes):
 
 
 def write(args):
+    pl.prefetch(args, pl.main_jobs(args))
     table = rows(args)
     settings = pl.main_settings(args, "joystick")
     header = ["object", "paper_mean_q", "paper_std_q", "mean_q", "std_q", "diff_mean_q",

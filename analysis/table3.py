@@ -41,6 +41,7 @@ def rows(args, episodes_of=pl.main_episodes):
 
 
 def write(args):
+    pl.prefetch(args, pl.main_jobs(args))
     table = rows(args)
     values = common.paper_values(args.root)
     settings = pl.main_settings(args, "joystick")

@@ -45,6 +45,7 @@ def rows(args, episodes_of=pl.main_episodes):
 
 
 def write(args):
+    pl.prefetch(args, pl.main_jobs(args))
     table = rows(args)
     settings = pl.main_settings(args, "joystick")
     header = ["object", "contact", "paper_mean", "paper_std", "paper_max", "mean", "std", "max",
@@ -119,6 +120,12 @@ def write_best(args, default):
     table = rows(args, pl.best_episodes)
     order = dict(zip(best["cli_options"][::2], best["cli_options"][1::2])).get("--finger-order",
                                                                               "random")
+    if order != FIXED_ORDER:
+        params = pl.plan_params(best["cli_options"])
+        reading = dict(params["reading"], finger_order=FIXED_ORDER)
+        pl.prefetch(args, [{"experiment": "plan", "count": args.episodes,
+                            "settings": pl.best_settings(args, obj, reading=reading)}
+                           for obj in common.OBJECTS])
     fixed = rows(args, fixed_order_episodes) if order != FIXED_ORDER else table
     header = ["object", "contact", "paper_mean", "paper_std", "paper_max", "best_mean",
               "best_std", "best_max", "best_diff_mean", "fixed_order_mean", "default_rank_mean",

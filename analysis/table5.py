@@ -161,6 +161,18 @@ def rows(args):
     count = episode_count(args)
     known = best_known(args)
     calibrated = pl.calibrated(args)
+    jobs = []
+    for obj in common.OBJECTS:
+        walker = pl.episodes(args, "plan", pl.main_settings(args, obj), count)
+        evaluations = int(round(pl.mean(r["evaluations"] for r in walker)))
+        jobs += [{"experiment": "smooth", "settings": smooth_settings(args, obj), "count": count,
+                  "command": smooth_command},
+                 {"experiment": "plan", "settings": polish_settings(args, obj), "count": count},
+                 {"experiment": "plan", "settings": thorough_settings(args, obj), "count": count},
+                 {"experiment": "sample", "count": count,
+                  "settings": pl.sampler_settings(args, obj, evaluations=evaluations,
+                                                  **calibrated)}]
+    pl.prefetch(args, jobs)
     out = []
     for obj in common.OBJECTS:
         # The walker: Table II's episodes (the first `count` seeds of its cache).

@@ -71,6 +71,10 @@ def cloud_episodes(args, settings, count):
 
 
 def rows(args):
+    pl.prefetch(args, [{"experiment": "table6", "settings": cloud_settings(args, obj, noise),
+                        "count": cloud_episode_count(args), "command": cloud_command,
+                        "stem": pl.settings_key(cloud_settings(args, obj, noise))}
+                       for obj in common.OBJECTS for noise in NOISE_LEVELS])
     out = []
     for obj in common.OBJECTS:
         walker = [r["q"] for r in pl.main_episodes(args, obj)]
