@@ -278,7 +278,7 @@ def write(args):
     uncertainty = ("Per object, our mean Q minus the paper's, ± its standard error (the sample "
                    "deviation of Q / sqrt(%d)): %s. The RMS is %.4f ± %.4f (delta method over the "
                    "five means; the RMS of noisy residuals is biased up by about their mean "
-                   "variance, here %.4f in RMS^2)."
+                   "variance, here %.2g in RMS^2)."
                    % (n_best, ", ".join("%s %+.3f ± %.3f" % (common.DISPLAY_NAMES[o],
                                                              v["residual"], v["residual_se"])
                                         for o, v in best["objects"].items()),
