@@ -178,26 +178,77 @@ void BM_Agreement(benchmark::State& state) {
   tally.Report(state);
 }
 
-// Agreement on seeded random 4-finger grasps of a paper mesh (uniform contacts, mu in [0.2, 1],
-// 8 edges, torques about the centre of mass over the largest radius): 20,000 per mesh by
-// default, TRIGRASP_MESH_AGREEMENT_GRASPS=N to change, so the five meshes give 100,000.
-void BM_AgreementPaperMesh(benchmark::State& state, const char* name) {
+int PaperMeshGraspCount() {
   int count = 20000;
   if (const char* env = std::getenv("TRIGRASP_MESH_AGREEMENT_GRASPS")) count = std::atoi(env);
+  return count;
+}
+
+// Seeded random 4-finger grasps of a paper mesh (uniform contacts, mu in [0.2, 1], 8 edges,
+// torques about the centre of mass over the largest radius).
+std::vector<Wrenches> PaperMeshGrasps(const char* name, int count) {
   const TriangleMesh mesh =
       LoadMesh(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/" + name + ".off");
+  Rng rng = StreamRng(2026, 100 + mesh.num_faces());
+  std::vector<Wrenches> grasps;
+  for (int g = 0; g < count; ++g) {
+    std::vector<Contact> contacts;
+    for (int i = 0; i < 4; ++i) contacts.push_back(ContactAt(mesh, SampleSurfacePoint(mesh, rng)));
+    grasps.push_back(
+        ContactWrenches(contacts, MeshGraspModel(mesh, 0.2 + 0.8 * Uniform01(rng), 8)));
+  }
+  return grasps;
+}
+
+// Agreement on the paper mesh grasps: 20,000 per mesh by default,
+// TRIGRASP_MESH_AGREEMENT_GRASPS=N to change, so the five meshes give 100,000.
+void BM_AgreementPaperMesh(benchmark::State& state, const char* name) {
+  const std::vector<Wrenches> grasps = PaperMeshGrasps(name, PaperMeshGraspCount());
   AgreementTally tally;
   for (auto _ : state) {
-    Rng rng = StreamRng(2026, 100 + mesh.num_faces());
-    for (int g = 0; g < count; ++g) {
-      std::vector<Contact> contacts;
-      for (int i = 0; i < 4; ++i)
-        contacts.push_back(ContactAt(mesh, SampleSurfacePoint(mesh, rng)));
-      tally.Add(ContactWrenches(contacts, MeshGraspModel(mesh, 0.2 + 0.8 * Uniform01(rng), 8)));
-    }
+    for (const Wrenches& W : grasps) tally.Add(W);
   }
   tally.Report(state);
 }
+
+// The fast evaluator alone on the same grasps (no qhull in the loop, so a profiler such as
+// callgrind sees the fast evaluator only): median per grasp, also split by force closure, and
+// mean support queries and facets.
+void BM_FastPaperMesh(benchmark::State& state, const char* name) {
+  const std::vector<Wrenches> grasps = PaperMeshGrasps(name, PaperMeshGraspCount());
+  const QualityOptions options = Options(Evaluator::kFast);
+  std::vector<double> all, inside, outside;
+  double queries = 0.0, facets = 0.0;
+  for (auto _ : state) {
+    all.clear();
+    inside.clear();
+    outside.clear();
+    queries = facets = 0.0;
+    for (const Wrenches& W : grasps) {
+      const double t0 = ThreadMicroseconds();
+      const QualityResult r = EvaluateQuality(W, options);
+      const double us = ThreadMicroseconds() - t0;
+      benchmark::DoNotOptimize(r.q);
+      all.push_back(us);
+      (r.force_closure ? inside : outside).push_back(us);
+      queries += r.iterations;
+      facets += r.facets;
+    }
+  }
+  state.counters["grasps"] = static_cast<double>(grasps.size());
+  state.counters["force_closure"] = static_cast<double>(inside.size());
+  state.counters["median_us_fast"] = Median(all);
+  state.counters["median_us_fc"] = Median(inside);
+  state.counters["median_us_not_fc"] = Median(outside);
+  state.counters["mean_queries"] = queries / static_cast<double>(grasps.size());
+  state.counters["mean_facets"] = facets / static_cast<double>(grasps.size());
+}
+BENCHMARK_CAPTURE(BM_FastPaperMesh, joystick, "joystick")->Iterations(1);
+BENCHMARK_CAPTURE(BM_FastPaperMesh, c_shape, "c_shape")->Iterations(1);
+BENCHMARK_CAPTURE(BM_FastPaperMesh, teapot, "teapot")->Iterations(1);
+BENCHMARK_CAPTURE(BM_FastPaperMesh, cube, "cube")->Iterations(1);
+BENCHMARK_CAPTURE(BM_FastPaperMesh, sphere, "sphere")->Iterations(1);
+
 BENCHMARK_CAPTURE(BM_AgreementPaperMesh, joystick, "joystick")
     ->Iterations(1)
     ->Unit(benchmark::kSecond);

@@ -15,17 +15,18 @@ namespace trigrasp::internal {
 namespace {
 
 struct Facet {
-  // User-provided, so that facets.emplace_back() runs only the member initializers below instead
-  // of first zeroing the whole object (value-initialization of an aggregate-like class).
+  // User-provided and empty, so that facets.emplace_back() initialises nothing: every field is
+  // written when a facet is made (Start, Cone).
   Facet() {}
-  Wrench normal = Wrench::Zero();         // unit, outward
-  double offset = 0.0;                    // normal . x on the facet's plane
-  int vertex[6] = {0, 0, 0, 0, 0, 0};     // ascending (the apex of a new facet is the newest)
-  int neighbour[6] = {0, 0, 0, 0, 0, 0};  // across the ridge opposite vertex[i]
-  int seen = 0;                           // BFS stamp
-  double height = 0.0;                    // normal . apex - offset, set when seen
-  bool alive = true;
-  bool visible = false;
+  Wrench normal;           // unit, outward
+  double offset;           // normal . x on the facet's plane
+  double height;           // normal . apex - offset, set when seen
+  int neighbour[6];        // across the ridge opposite vertex[i]
+  std::int16_t vertex[6];  // ascending (the apex of a new facet is the newest)
+  std::int8_t mirror[6];   // the slot of neighbour[i] that points back here
+  bool alive;
+  bool visible;
+  int seen;  // BFS stamp
 };
 
 // A slot of the ridge-pairing table: a ridge of a new facet, by its key (the ridge's vertices
@@ -137,6 +138,7 @@ class Polytope {
   Workspace& ws_;
   PolytopeResult& out_;
   Wrench interior_ = Wrench::Zero();
+  double interior_norm_bound_ = 0.0;  // above |n . interior_| for every unit n
   double upper_ = std::numeric_limits<double>::infinity();  // least support value seen
   int stamp_ = 0;
   bool loosened_ = false;  // a visible set was taken at a looser threshold than the first
@@ -152,19 +154,23 @@ bool Polytope::Start(const SupportSimplex& simplex) {
     interior_ += simplex.col(i);
   }
   interior_ /= 7.0;
+  interior_norm_bound_ = interior_.norm() * (1.0 + 1e-12);
   for (int i = 0; i < 7; ++i) {
-    Facet f;
+    Facet& f = ws_.facets.emplace_back();
     int w = 0;
     for (int j = 0; j < 7; ++j) {
       if (j == i) continue;
-      f.vertex[w] = j;
+      f.vertex[w] = static_cast<std::int16_t>(j);
       f.neighbour[w] = j;  // the facet opposite vertex j shares every vertex but j
+      f.mirror[w] = static_cast<std::int8_t>(i < j ? i : i - 1);  // where i is in facet j
       ++w;
     }
+    f.normal.setZero();
+    f.offset = 0.0;
+    f.height = 0.0;
     f.seen = 0;
     f.alive = true;
     f.visible = false;
-    ws_.facets.push_back(f);
     if (!MakeFacet(i)) return Fail("ill-conditioned initial simplex");
     ++out_.facets;
     ws_.heap.emplace_back(ws_.facets[i].offset, i);
@@ -230,7 +236,7 @@ bool Polytope::MakeConeFacet(int facet_index, int visible, int outside) {
   const double length = n.norm();
   if (length > 0.0 && std::isfinite(length)) {
     n /= length;
-    const std::vector<Wrench>& v = ws_.vertices;
+    const Wrench* v = ws_.vertices.data();
     double lo = std::numeric_limits<double>::infinity();
     double hi = -lo;
     double sum = 0.0;
@@ -241,7 +247,10 @@ bool Polytope::MakeConeFacet(int facet_index, int visible, int outside) {
       sum += d;
     }
     const double offset = sum / 6.0;
-    if (hi - lo <= kConeTol * scale_ && offset > n.dot(interior_)) {
+    // offset > n . interior_, without the dot product when Cauchy-Schwarz already decides it
+    // (|n| = 1 to within a few ulps, so the bound carries a margin far above that).
+    if (hi - lo <= kConeTol * scale_ &&
+        (offset > interior_norm_bound_ || offset > n.dot(interior_))) {
       f.normal = n;
       f.offset = offset;
       return true;
@@ -292,26 +301,29 @@ bool Polytope::AddVertex(int from_facet, const Wrench& point) {
 // set is connected), into ws_.stack, and the horizon: each ridge between a visible and a kept
 // facet. `from_facet` is visible whatever the threshold (the point is beyond it).
 void Polytope::FindVisible(int from_facet, const Wrench& point, double threshold) {
-  ++stamp_;
-  std::vector<Facet>& facets = ws_.facets;
-  ws_.stack.clear();
-  ws_.horizon.clear();
-  facets[from_facet].seen = stamp_;
-  facets[from_facet].visible = true;
-  facets[from_facet].height = facets[from_facet].normal.dot(point) - facets[from_facet].offset;
-  ws_.stack.push_back(from_facet);
-  for (std::size_t i = 0; i < ws_.stack.size(); ++i) {
-    const int fi = ws_.stack[i];
+  const int stamp = ++stamp_;
+  Facet* facets = ws_.facets.data();
+  std::vector<int>& stack = ws_.stack;
+  std::vector<Horizon>& horizon = ws_.horizon;
+  stack.clear();
+  horizon.clear();
+  Facet& from = facets[from_facet];
+  from.seen = stamp;
+  from.visible = true;
+  from.height = from.normal.dot(point) - from.offset;
+  stack.push_back(from_facet);
+  for (std::size_t i = 0; i < stack.size(); ++i) {
+    const int fi = stack[i];
     for (int j = 0; j < 6; ++j) {
       const int gi = facets[fi].neighbour[j];
       Facet& g = facets[gi];
-      if (g.seen != stamp_) {
-        g.seen = stamp_;
+      if (g.seen != stamp) {
+        g.seen = stamp;
         g.height = g.normal.dot(point) - g.offset;
         g.visible = g.height > threshold;
-        if (g.visible) ws_.stack.push_back(gi);
+        if (g.visible) stack.push_back(gi);
       }
-      if (!g.visible) ws_.horizon.push_back({fi, j, gi});
+      if (!g.visible) horizon.push_back({fi, j, gi});
     }
   }
 }
@@ -337,6 +349,7 @@ Polytope::ConeEnd Polytope::Cone(int apex) {
     ws_.table_stamp = 1;
   }
   const std::uint32_t stamp = ws_.table_stamp;
+  TableSlot* table = ws_.table.data();
   std::size_t pairs = 0;
   const int first_new = static_cast<int>(facets.size());
   // Undo: the kept facets point back at the visible ones they were adjacent to, and the new
@@ -345,47 +358,46 @@ Polytope::ConeEnd Polytope::Cone(int apex) {
   const auto undo = [&] {
     for (int ni = first_new; ni < static_cast<int>(facets.size()); ++ni) {
       const Horizon& h = ws_.horizon[ni - first_new];
-      for (int& neighbour : facets[h.outside].neighbour) {
-        if (neighbour == ni) neighbour = h.visible;
-      }
+      Facet& g = facets[h.outside];
+      const int back = facets[ni].mirror[5];
+      g.neighbour[back] = h.visible;
+      g.mirror[back] = static_cast<std::int8_t>(h.slot);
     }
     facets.resize(first_new);
     return ConeEnd::kOpenHorizon;
   };
   for (const Horizon& h : ws_.horizon) {
     const int ni = static_cast<int>(facets.size());
-    facets.emplace_back();
-    Facet& n = facets.back();
+    Facet& n = facets.emplace_back();
     const Facet& f = facets[h.visible];
-    int w = 0;
-    for (int j = 0; j < 6; ++j) {
-      if (j != h.slot) n.vertex[w++] = f.vertex[j];
-    }
-    n.vertex[5] = apex;
-    n.neighbour[5] = h.outside;
+    // The visible facet's vertices but the one at h.slot (off the ridge), then the apex.
+    for (int j = 0; j < 5; ++j) n.vertex[j] = f.vertex[j < h.slot ? j : j + 1];
+    n.vertex[5] = static_cast<std::int16_t>(apex);
     n.seen = 0;
     n.alive = true;
     n.visible = false;
+    // The kept facet across the ridge now points at the new facet, through the slot that pointed
+    // at the visible one.
+    const int back = f.mirror[h.slot];
     Facet& g = facets[h.outside];
-    int back = -1;
-    for (int j = 0; j < 6; ++j) {
-      if (g.neighbour[j] == h.visible) back = j;
-    }
-    if (back < 0) return ConeFailed("inconsistent polytope adjacency");
+    if (g.neighbour[back] != h.visible) return ConeFailed("inconsistent polytope adjacency");
     g.neighbour[back] = ni;
+    g.mirror[back] = 5;
+    n.neighbour[5] = h.outside;
+    n.mirror[5] = static_cast<std::int8_t>(back);
+    // The ridge through the apex opposite vertex t is keyed by the other four of the five ridge
+    // vertices, 12 bits each (ids < kMaxVertices <= 4096), ascending.
+    const std::uint64_t r0 = n.vertex[0], r1 = n.vertex[1], r2 = n.vertex[2], r3 = n.vertex[3],
+                        r4 = n.vertex[4];
+    const std::uint64_t tail = (r2 << 24) | (r3 << 12) | r4;  // r2 r3 r4
+    const std::uint64_t keys[5] = {
+        (r1 << 36) | tail, (r0 << 36) | tail, (r0 << 36) | (r1 << 24) | (r3 << 12) | r4,
+        (r0 << 36) | (r1 << 24) | (r2 << 12) | r4, (r0 << 36) | (r1 << 24) | (r2 << 12) | r3};
     for (int t = 0; t < 5; ++t) {
-      int ids[4];
-      int c = 0;
-      for (int j = 0; j < 5; ++j) {
-        if (j != t) ids[c++] = n.vertex[j];
-      }
-      const std::uint64_t key =
-          (static_cast<std::uint64_t>(ids[0]) << 48) | (static_cast<std::uint64_t>(ids[1]) << 32) |
-          (static_cast<std::uint64_t>(ids[2]) << 16) | static_cast<std::uint64_t>(ids[3]);
+      const std::uint64_t key = keys[t];
       std::size_t slot = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> (64 - bits));
-      while (ws_.table[slot].stamp == stamp && ws_.table[slot].key != key)
-        slot = (slot + 1) & (size - 1);
-      TableSlot& entry = ws_.table[slot];
+      while (table[slot].stamp == stamp && table[slot].key != key) slot = (slot + 1) & (size - 1);
+      TableSlot& entry = table[slot];
       if (entry.stamp != stamp) {
         entry = TableSlot{key, ni, static_cast<std::int16_t>(t), false, stamp};
         continue;
@@ -393,8 +405,11 @@ Polytope::ConeEnd Polytope::Cone(int apex) {
       if (entry.paired) return undo();  // a third facet on one ridge
       entry.paired = true;
       ++pairs;
-      facets[entry.facet].neighbour[entry.slot] = ni;
-      facets[ni].neighbour[t] = entry.facet;
+      Facet& other = facets[entry.facet];
+      other.neighbour[entry.slot] = ni;
+      other.mirror[entry.slot] = static_cast<std::int8_t>(t);
+      n.neighbour[t] = entry.facet;
+      n.mirror[t] = static_cast<std::int8_t>(entry.slot);
     }
   }
   if (2 * pairs != ridges) return undo();  // a ridge with one facet

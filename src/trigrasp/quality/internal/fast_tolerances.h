@@ -22,7 +22,7 @@ constexpr double kConeTol = 1e-13;     // spread of a combined normal over its f
 // An upper bound must be below cutoff - kCutoffMargin to prove Q < cutoff.
 constexpr double kCutoffMargin = 1e-12;
 constexpr int kMaxWolfeIterations = 1000;
-constexpr int kMaxVertices = 4000;  // vertex ids are packed in 16 bits in ridge keys
+constexpr int kMaxVertices = 4000;  // vertex ids are packed in 12 bits in ridge keys
 constexpr int kMaxFacets = 400000;
 
 }  // namespace trigrasp::internal
