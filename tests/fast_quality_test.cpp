@@ -17,6 +17,7 @@
 #include "trigrasp/mesh/triangle_mesh.h"
 #include "trigrasp/quality/internal/fast_evaluation.h"
 #include "trigrasp/quality/internal/support.h"
+#include "trigrasp/quality/internal/validate_input.h"
 #include "trigrasp/quality/min_norm_point.h"
 #include "trigrasp/quality/qhull_quality.h"
 #include "trigrasp/quality/quality.h"
@@ -459,6 +460,29 @@ TEST(FastQualityWithFacetDeathTest, UncheckedInputIsTheCallersInvariant) {
   linf.group_size = 0;
   EXPECT_DEATH(internal::FastQualityWithFacet(Wrenches::Ones(6, 8), linf, nullptr),
                "needs input that ValidateQualityInput accepts");
+}
+
+// The scaled copies are this thread's reusable buffers: scaled sets alive at once each keep
+// their own, and a buffer given back serves the next set of another size.
+TEST(UnitScaled, NestedScaledSetsKeepTheirOwnCopies) {
+  Rng rng = StreamRng(6, 9);
+  const Wrenches a = 3.0 * RandomGrasp(rng, 4, 8, false);     // entries up to 3 sqrt(2): 2^-3
+  const Wrenches b = 0.01 * RandomGrasp(rng, 3, 5, true);     // 2^7
+  const Wrenches c = 1000.0 * RandomGrasp(rng, 5, 6, false);  // 2^-11
+  const internal::UnitScaled outer(a);
+  {
+    const internal::UnitScaled inner(b);
+    EXPECT_EQ(inner.wrenches(), std::ldexp(1.0, -inner.exponent()) * b);
+    EXPECT_EQ(outer.wrenches(), std::ldexp(1.0, -outer.exponent()) * a);
+  }
+  const internal::UnitScaled next(c);
+  EXPECT_EQ(next.wrenches(), std::ldexp(1.0, -next.exponent()) * c);
+  EXPECT_EQ(outer.wrenches(), std::ldexp(1.0, -outer.exponent()) * a);
+  for (const internal::UnitScaled* unit : {&outer, &next}) {
+    EXPECT_NE(unit->exponent(), 0);  // a copy, not the input itself
+    EXPECT_GE(unit->wrenches().cwiseAbs().maxCoeff(), 0.5);
+    EXPECT_LT(unit->wrenches().cwiseAbs().maxCoeff(), 1.0);
+  }
 }
 
 TEST(FastQuality, RejectsBadInputInTheWordsOfEvaluateQuality) {

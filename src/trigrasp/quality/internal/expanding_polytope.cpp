@@ -62,31 +62,32 @@ Workspace& ThreadWorkspace() {
   return workspace;
 }
 
-// Solve a x = e_5 by Gaussian elimination with partial pivoting, unrolled for 6 by 6 (the hot
-// loop creates hundreds of facets per call). False when a pivot vanishes.
-bool SolveForLastUnit(double a[6][6], double x[6]) {
-  double b[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 1.0};
+// [a | b], padded to whole vector registers: a 6 by 6, b the right-hand side in column 6.
+using Augmented = Eigen::Matrix<double, 6, 8, Eigen::RowMajor>;
+
+// Solve a x = b ([a | b] in *m, overwritten) by Gaussian elimination with partial pivoting. The
+// elimination updates whole rows, the entries left of the pivot too: those are never read again,
+// and every entry that is read gets the same operations in the same order as in an entry-by-entry
+// elimination, so x is the same to the bit. False when a pivot vanishes.
+bool Solve(Augmented* m, double x[6]) {
+  Augmented& a = *m;
   for (int c = 0; c < 6; ++c) {
     int p = c;
     for (int r = c + 1; r < 6; ++r) {
-      if (std::abs(a[r][c]) > std::abs(a[p][c])) p = r;
+      if (std::abs(a(r, c)) > std::abs(a(p, c))) p = r;
     }
-    if (!(std::abs(a[p][c]) > 0.0)) return false;
-    if (p != c) {
-      for (int k = 0; k < 6; ++k) std::swap(a[p][k], a[c][k]);
-      std::swap(b[p], b[c]);
-    }
-    const double inv = 1.0 / a[c][c];
+    if (!(std::abs(a(p, c)) > 0.0)) return false;
+    if (p != c) a.row(p).swap(a.row(c));
+    const double inv = 1.0 / a(c, c);
     for (int r = c + 1; r < 6; ++r) {
-      const double f = a[r][c] * inv;
-      for (int k = c + 1; k < 6; ++k) a[r][k] -= f * a[c][k];
-      b[r] -= f * b[c];
+      const double f = a(r, c) * inv;
+      a.row(r) -= f * a.row(c);
     }
   }
   for (int c = 5; c >= 0; --c) {
-    double v = b[c];
-    for (int k = c + 1; k < 6; ++k) v -= a[c][k] * x[k];
-    x[c] = v / a[c][c];
+    double v = a(c, 6);
+    for (int k = c + 1; k < 6; ++k) v -= a(c, k) * x[k];
+    x[c] = v / a(c, c);
   }
   return true;
 }
@@ -203,14 +204,13 @@ bool Polytope::MakeFacet(int facet_index) {
     centroid += vi;
   }
   centroid /= 6.0;
-  const Wrench out = centroid - interior_;
-  double a[6][6];
-  for (int r = 0; r < 5; ++r) {
-    for (int k = 0; k < 6; ++k) a[r][k] = edges(r, k);
-  }
-  for (int k = 0; k < 6; ++k) a[5][k] = out(k);
+  Augmented a;
+  a.topLeftCorner<5, 6>() = edges;
+  a.block<1, 6>(5, 0) = (centroid - interior_).transpose();
+  a.rightCols<2>().setZero();
+  a(5, 6) = 1.0;
   Wrench n;
-  if (!SolveForLastUnit(a, n.data())) return false;
+  if (!Solve(&a, n.data())) return false;
   const double length = n.norm();
   if (!(length > 0.0) || !std::isfinite(length)) return false;
   n /= length;

@@ -1,8 +1,11 @@
 #include "trigrasp/quality/internal/validate_input.h"
 
 #include <cmath>
+#include <memory>
 #include <string>
+#include <vector>
 
+#include "trigrasp/check.h"
 #include "trigrasp/error.h"
 
 namespace trigrasp::internal {
@@ -36,16 +39,44 @@ void ValidateQualityInput(const Wrenches& W, const QualityOptions& options) {
   }
 }
 
+namespace {
+
+// This thread's buffers for scaled copies, one per UnitScaled alive on it (nested evaluations
+// take the next one); each keeps its allocation for the next evaluation of as many wrenches.
+struct ScaledBuffers {
+  std::vector<std::unique_ptr<Wrenches>> buffers;
+  std::size_t in_use = 0;
+};
+
+ScaledBuffers& ThreadScaledBuffers() {
+  thread_local ScaledBuffers buffers;
+  return buffers;
+}
+
+}  // namespace
+
 UnitScaled::UnitScaled(const Wrenches& W) : original_(W) {
   const double largest = W.size() == 0 ? 0.0 : W.cwiseAbs().maxCoeff();
   if (!(largest > 0.0) || !std::isfinite(largest)) return;  // all zero: nothing to scale
   std::frexp(largest, &e_);                                 // largest = f 2^e with f in [0.5, 1)
+  if (e_ == 0) return;
+  ScaledBuffers& pool = ThreadScaledBuffers();
+  if (pool.in_use == pool.buffers.size()) pool.buffers.push_back(std::make_unique<Wrenches>());
+  scaled_ = pool.buffers[pool.in_use++].get();
   // 2^-e is a finite double except for subnormal entries (e < -1021), scaled in two halves.
   if (e_ < -1000) {
-    scaled_ = (W * std::ldexp(1.0, -e_ / 2)) * std::ldexp(1.0, -e_ + e_ / 2);
-  } else if (e_ != 0) {
-    scaled_ = W * std::ldexp(1.0, -e_);
+    *scaled_ = (W * std::ldexp(1.0, -e_ / 2)) * std::ldexp(1.0, -e_ + e_ / 2);
+  } else {
+    *scaled_ = W * std::ldexp(1.0, -e_);
   }
+}
+
+UnitScaled::~UnitScaled() {
+  if (scaled_ == nullptr) return;
+  ScaledBuffers& pool = ThreadScaledBuffers();
+  TRIGRASP_CHECK(pool.in_use > 0 && pool.buffers[pool.in_use - 1].get() == scaled_,
+                 "UnitScaled objects end in the reverse order of their construction");
+  --pool.in_use;
 }
 
 QualityOptions UnitScaled::Scale(QualityOptions options) const {

@@ -26,8 +26,15 @@ void ValidateQualityInput(const Wrenches& W, const QualityOptions& options);
 class UnitScaled {
  public:
   explicit UnitScaled(const Wrenches& W);
+  ~UnitScaled();
+  // The scaled copy is one of this thread's reusable buffers, taken and given back in the order
+  // of construction and destruction (so an evaluation does not allocate once they have grown):
+  // a UnitScaled lives on the stack, never copied or moved.
+  UnitScaled(const UnitScaled&) = delete;
+  UnitScaled& operator=(const UnitScaled&) = delete;
+
   // The scaled wrenches (W itself when e = 0, without a copy).
-  const Wrenches& wrenches() const { return e_ == 0 ? original_ : scaled_; }
+  const Wrenches& wrenches() const { return scaled_ == nullptr ? original_ : *scaled_; }
   int exponent() const { return e_; }
   // options with the cutoff in the scaled units.
   QualityOptions Scale(QualityOptions options) const;
@@ -38,7 +45,7 @@ class UnitScaled {
 
  private:
   const Wrenches& original_;
-  Wrenches scaled_;
+  Wrenches* scaled_ = nullptr;  // a buffer of this thread's when e != 0
   int e_ = 0;
 };
 
