@@ -36,10 +36,12 @@ void PivotedLeastSquares(Wrench a[6], int c, Wrench b, double beta[6]) {
     for (int j = k + 1; j < c; ++j) {
       if (norm2[j] > norm2[p]) p = j;
     }
-    std::swap(a[k], a[p]);
-    std::swap(perm[k], perm[p]);
-    std::swap(norm2[k], norm2[p]);
-    for (int i = 0; i < k; ++i) std::swap(r[i][k], r[i][p]);
+    if (p != k) {
+      std::swap(a[k], a[p]);
+      std::swap(perm[k], perm[p]);
+      std::swap(norm2[k], norm2[p]);
+      for (int i = 0; i < k; ++i) std::swap(r[i][k], r[i][p]);
+    }
     const double length = a[k].norm();  // recomputed: the running norms only choose the pivot
     if (k == 0) first = length;
     if (!(length > 6.0 * std::numeric_limits<double>::epsilon() * first)) break;
@@ -173,8 +175,10 @@ End Search<Support>::Wolfe(const Wrench& start_direction) {
       lambda.minCoeff(&drop);
       for (int i = 0; i < lambda.size(); ++i) {
         if (i == drop || lambda(i) <= kBaryTol) continue;
-        corral_.col(write) = corral_.col(i);
-        lambda(write) = lambda(i);
+        if (write != i) {
+          corral_.col(write) = corral_.col(i);
+          lambda(write) = lambda(i);
+        }
         ++write;
       }
       corral_.conservativeResize(6, write);
