@@ -2,7 +2,10 @@
 // evaluation (thread CPU time) for 4 contacts x 8 cone edges on random sphere and cube grasps
 // (median over grasps, split by force closure), and an agreement run over many seeded grasps that
 // reports max |Q_fast - Q_qhull| and how often the fast evaluator fell back to the reference, on
-// random sphere and cube contacts and on random grasps of the five paper meshes.
+// random sphere and cube contacts and on random grasps of the five paper meshes (PaperMesh: the
+// agreement runs, and the fast evaluator alone on the same grasps, which a profiler can run
+// without qhull: valgrind --tool=callgrind bench_fast_quality
+// --benchmark_filter=FastPaperMesh/sphere).
 //   bench_fast_quality [--benchmark_filter=...]   TRIGRASP_AGREEMENT_GRASPS=N (default 100000)
 //   TRIGRASP_MESH_AGREEMENT_GRASPS=N (per paper mesh, default 20000)
 #include <benchmark/benchmark.h>

@@ -1,3 +1,5 @@
+// Over 500 lines as one unit: the polytope (facets, adjacency, ridge pairing, planes) and the two
+// searches over it share the per-thread workspace and the Polytope class, which nothing else uses.
 #include "trigrasp/quality/internal/expanding_polytope.h"
 
 #include <Eigen/Core>
