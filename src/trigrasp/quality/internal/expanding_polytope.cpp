@@ -55,6 +55,7 @@ struct Workspace {
   std::vector<std::pair<double, int>> heap;  // (offset, facet), nearest on top
   std::vector<int> stack;
   std::vector<Horizon> horizon;
+  std::vector<char> planar;  // per new facet of a cone: ConeNormal gave a normal
   std::vector<TableSlot> table;
   std::uint32_t table_stamp = 0;
 };
@@ -126,7 +127,13 @@ class Polytope {
   };
   void FindVisible(int from_facet, const Wrench& point, double threshold);
   ConeEnd Cone(int apex);
-  bool MakeConeFacet(int facet_index, int visible, int outside);
+  // The plane of a new facet of the cone, in two steps that the cone runs over all its facets in
+  // turn (each loop short, so that the facets' divisions, square roots and dot products overlap):
+  // the unit normal from the two old normals at its horizon ridge, then its offset, when that
+  // normal is planar on the facet's vertices and outward. False when it is not, and the facet's
+  // plane is then solved from its vertices (MakeFacet).
+  bool ConeNormal(int facet_index, int visible, int outside);
+  bool ConeOffset(int facet_index);
   bool Fail(const char* why) {
     out_.failure = why;
     return false;
@@ -230,35 +237,39 @@ bool Polytope::MakeFacet(int facet_index) {
 // n = a n_o - b n_v. Six dot products instead of a 6 by 6 solve; when the result is not planar
 // on the facet's vertices to within kConeTol (rounding inherited from the parents) or is not
 // oriented outward, the facet is solved from its vertices instead.
-bool Polytope::MakeConeFacet(int facet_index, int visible, int outside) {
+bool Polytope::ConeNormal(int facet_index, int visible, int outside) {
   Facet& f = ws_.facets[facet_index];
   const Facet& fv = ws_.facets[visible];
   const Facet& fo = ws_.facets[outside];
-  Wrench n = fv.height * fo.normal - fo.height * fv.normal;
+  const Wrench n = fv.height * fo.normal - fo.height * fv.normal;
   const double length = n.norm();
-  if (length > 0.0 && std::isfinite(length)) {
-    n /= length;
-    const Wrench* v = ws_.vertices.data();
-    double lo = std::numeric_limits<double>::infinity();
-    double hi = -lo;
-    double sum = 0.0;
-    for (int i = 0; i < 6; ++i) {
-      const double d = n.dot(v[f.vertex[i]]);
-      lo = std::min(lo, d);
-      hi = std::max(hi, d);
-      sum += d;
-    }
-    const double offset = sum / 6.0;
-    // offset > n . interior_, without the dot product when Cauchy-Schwarz already decides it
-    // (|n| = 1 to within a few ulps, so the bound carries a margin far above that).
-    if (hi - lo <= kConeTol * scale_ &&
-        (offset > interior_norm_bound_ || offset > n.dot(interior_))) {
-      f.normal = n;
-      f.offset = offset;
-      return true;
-    }
+  if (!(length > 0.0 && std::isfinite(length))) return false;
+  f.normal = n / length;
+  return true;
+}
+
+bool Polytope::ConeOffset(int facet_index) {
+  Facet& f = ws_.facets[facet_index];
+  const Wrench& n = f.normal;
+  const Wrench* v = ws_.vertices.data();
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  double sum = 0.0;
+  for (int i = 0; i < 6; ++i) {
+    const double d = n.dot(v[f.vertex[i]]);
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+    sum += d;
   }
-  return MakeFacet(facet_index);
+  const double offset = sum / 6.0;
+  // offset > n . interior_, without the dot product when Cauchy-Schwarz already decides it
+  // (|n| = 1 to within a few ulps, so the bound carries a margin far above that).
+  if (!(hi - lo <= kConeTol * scale_ &&
+        (offset > interior_norm_bound_ || offset > n.dot(interior_)))) {
+    return false;
+  }
+  f.offset = offset;
+  return true;
 }
 
 // The visible set is decided within rounding (a facet the point is above by more than
@@ -416,13 +427,21 @@ Polytope::ConeEnd Polytope::Cone(int apex) {
   }
   if (2 * pairs != ridges) return undo();  // a ridge with one facet
   for (const int fi : ws_.stack) facets[fi].alive = false;
-  const double tol = kEpaTol * scale_;
-  for (std::size_t i = 0; i < ws_.horizon.size(); ++i) {
-    const int ni = first_new + static_cast<int>(i);
-    if (!MakeConeFacet(ni, ws_.horizon[i].visible, ws_.horizon[i].outside)) {
+  const int made = static_cast<int>(ws_.horizon.size());
+  std::vector<char>& planar = ws_.planar;
+  planar.resize(made);
+  for (int i = 0; i < made; ++i) {
+    planar[i] = ConeNormal(first_new + i, ws_.horizon[i].visible, ws_.horizon[i].outside);
+  }
+  for (int i = 0; i < made; ++i) {
+    const int ni = first_new + i;
+    if (!(planar[i] && ConeOffset(ni)) && !MakeFacet(ni)) {
       return ConeFailed("ill-conditioned facet");
     }
     ++out_.facets;
+  }
+  const double tol = kEpaTol * scale_;
+  for (int ni = first_new; ni < first_new + made; ++ni) {
     // A facet farther than a known upper bound on Q is never the nearest alive one (the polytope,
     // inside the hull, always has a facet no farther than Q), so it is never popped: leave it out.
     if (facets[ni].offset > upper_ + slack_ + tol) continue;
