@@ -75,8 +75,9 @@ if(TRIGRASP_BUILD_SMOOTH)
   add_subdirectory(baselines/smooth_ipopt)
 endif()
 if(TRIGRASP_BUILD_CLOUD)
-  add_subdirectory(baselines/pointcloud_pcl)
+  add_subdirectory(src/cloud)
 endif()
+add_subdirectory(src/app)  # what the command line and the Python module share
 add_subdirectory(src/cli)  # installs the command executables beside each other
 add_subdirectory(src/viewer)  # the browser view's asset (three.js, npm), when Node.js is found
 if(TRIGRASP_BUILD_PYTHON)
@@ -109,8 +110,10 @@ install(TARGETS trigrasp EXPORT trigraspTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The public headers only: a module's internal/ units are not part of the API (docs/design.md,
+# "Layers"), and no public header includes one.
 install(DIRECTORY src/trigrasp/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/trigrasp
-        FILES_MATCHING PATTERN "*.h")
+        FILES_MATCHING PATTERN "*.h" PATTERN "internal" EXCLUDE)
 install(EXPORT trigraspTargets NAMESPACE trigrasp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trigrasp)
 configure_package_config_file(src/trigrasp/trigraspConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/trigraspConfig.cmake

@@ -9,27 +9,20 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/quality_lines.h"
 #include "cli/args.h"
 #include "cli/command.h"
-#include "cli/plan_common.h"
-#include "cli/quality_lines.h"
+#include "cli/flags.h"
 #include "trigrasp/error.h"
-#include "trigrasp/grasp/contact_wrenches.h"
-#include "trigrasp/grasp_quality.h"
 #include "trigrasp/mesh/load_mesh.h"
-#include "trigrasp/mesh/surface_point.h"
-#include "trigrasp/quality/quality.h"
 
 namespace trigrasp::cli {
 namespace {
 
 using nlohmann::json;
 
-constexpr const char* kDefaultEvaluator = "fast";
-
 const char* const kHelp =
-    "usage: trigrasp quality [--mesh MESH] [--metric l1|linf] [--evaluator fast|qhull]\n"
-    "                        [--mu X] [--cone-edges M] [FILE|-]\n\n"
+    "usage: trigrasp quality [--mesh MESH] [OPTIONS] [FILE|-]\n\n"
     "Ferrari-Canny quality Q of each grasp in FILE (JSON Lines; standard input when FILE is\n"
     "absent or '-'). Each input line is one of\n"
     "  {\"wrenches\": [[w1, ..., w6], ...]}             Q of these wrenches as given\n"
@@ -46,19 +39,11 @@ const char* const kHelp =
     "line gets {\"error\": \"line N: ...\"} and the batch goes on; the exit code is then 1.\n"
     "Limits: a line of at most 16 MB and 4096 wrenches (512 contacts of 8 edges); with\n"
     "--evaluator qhull at most 512 wrenches (a full 6-D hull grows as N^3). Q is exact and\n"
-    "scales with the wrenches over the whole finite range of double.\n\n"
-    "options:\n"
-    "  --mesh MESH         OFF/OBJ/STL/PLY mesh for face/bary contacts and c, rho\n"
-    "  --metric NAME       l1 (default, the paper's) or linf\n"
-    "  --evaluator NAME    fast or qhull (the reference); default fast when built\n"
-    "  --mu X              friction coefficient in [0, 100] (default 0.5)\n"
-    "  --cone-edges M      friction cone edges, 3 to 256 (default 8)\n"
-    "  --contact hard|soft contacts lines: point contacts (default) or soft fingers, which\n"
-    "                      also resist a torsion of up to gamma times the normal force\n"
-    "  --torsion G         soft: gamma, a length or a multiple of rho like 0.02rho\n"
-    "                      (default 0.05rho; rho the line's or mesh's torque scale)\n"
-    "  --min-mu            contacts lines also get \"min_mu\": the smallest mu in force\n"
-    "                      closure, by bisection to 1e-4 (null when no mu up to 10 is)\n";
+    "scales with the wrenches over the whole finite range of double.\n\n";
+
+const char* const kHelpFooter =
+    "\nLengths are in mesh units: the units of the coordinates. Bad input (a bad option, an\n"
+    "unreadable FILE or MESH): one line 'trigrasp: error: ...' on stderr, exit code 2.\n";
 
 // A line of a batch is at most this long; a longer one is one bad line, skipped unread.
 constexpr std::size_t kMaxLineBytes = std::size_t{1} << 24;
@@ -85,39 +70,22 @@ LineRead ReadLine(std::istream& in, std::string* text) {
 }
 
 int RunQuality(const std::vector<std::string>& argv) {
-  const Args args(
-      argv, {"--mesh", "--metric", "--evaluator", "--mu", "--cone-edges", "--contact", "--torsion"},
-      {"--min-mu"});
+  app::QualitySettings settings;
+  app::OptionTable options = app::QualityTable(&settings);
+  const FlagTable flags(&options);
+  const Args args = flags.Parse(argv);
   if (args.help()) {
-    std::cout << kHelp;
+    std::cout << kHelp << flags.Help() << kHelpFooter;
     return 0;
   }
   if (args.positionals().size() > 1) {
     throw InputError("expected at most one input FILE, got " +
                      std::to_string(args.positionals().size()));
   }
-  QualitySettings settings;
-  settings.options.metric = ParseMetric(args.String("--metric", "l1"));
-  settings.options.evaluator = ParseEvaluator(args.String("--evaluator", kDefaultEvaluator));
-  settings.mu = args.Double("--mu", 0.5);
-  settings.cone_edges = args.Int("--cone-edges", 8);
-  settings.contact = ParseContactType(args.String("--contact", "hard"));
-  settings.torsion = args.String("--torsion", "");
-  settings.min_mu = args.Has("--min-mu");
-  if (!settings.torsion.empty() && settings.contact != ContactType::kSoft) {
-    throw InputError("--torsion: applies to soft contacts only (--contact soft)");
-  }
-  TorsionOf(settings.torsion, 1.0);  // its syntax; its range once a line's rho is known
-  {
-    GraspModel check;
-    check.mu = settings.mu;
-    check.cone_edges = settings.cone_edges;
-    std::string why;
-    if (!check.IsValid(&why)) throw InputError(why);
-  }
+  flags.Validate(args);
   std::optional<TriangleMesh> mesh;
-  if (const auto path = args.Value("--mesh")) {
-    mesh.emplace(LoadMesh(*path));
+  if (!settings.mesh_path.empty()) {
+    mesh.emplace(LoadMesh(settings.mesh_path));
     settings.mesh = &*mesh;
   }
 
@@ -141,7 +109,7 @@ int RunQuality(const std::vector<std::string>& argv) {
     } else if (text.find_first_not_of(" \t\r") == std::string::npos) {
       continue;
     } else {
-      out = QualityOfLine(text, number, settings);
+      out = app::QualityOfLine(text, number, settings);
     }
     failed = failed || out.contains("error");
     // A message may quote the line's bytes: invalid UTF-8 in it is replaced, not fatal.
@@ -154,6 +122,7 @@ int RunQuality(const std::vector<std::string>& argv) {
 
 }  // namespace
 
-TRIGRASP_COMMAND(quality, "quality", "Ferrari-Canny Q of grasps given as JSON Lines", RunQuality);
+TRIGRASP_COMMAND(quality, "quality", kMeshesAndGrasps,
+                 "Ferrari-Canny Q of grasps given as JSON Lines", RunQuality);
 
 }  // namespace trigrasp::cli

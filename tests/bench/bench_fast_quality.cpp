@@ -7,7 +7,8 @@
 // without qhull: valgrind --tool=callgrind bench_fast_quality
 // --benchmark_filter=FastPaperMesh/sphere).
 //   bench_fast_quality [--benchmark_filter=...]   TRIGRASP_AGREEMENT_GRASPS=N (default 100000)
-//   TRIGRASP_MESH_AGREEMENT_GRASPS=N (per paper mesh, default 20000)
+//   TRIGRASP_MESH_AGREEMENT_GRASPS=N (per paper mesh, both evaluators; default 20000)
+//   TRIGRASP_MESH_FAST_GRASPS=N (per paper mesh, the fast evaluator alone; default the same)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -143,6 +144,14 @@ class AgreementTally {
     lower_dimensional_ += fast.degeneracy.find("lower-dimensional") != std::string::npos;
     sign_mismatch_ += (fast.q > 0) != (ref.q > 0);
   }
+  // The fast evaluator alone, as the planner calls it: one evaluation after another, with no
+  // qhull run between them to evict its data from the caches.
+  void AddFastOnly(const Wrenches& W) {
+    const double t0 = ThreadMicroseconds();
+    const QualityResult fast = EvaluateQuality(W, Options(Evaluator::kFast));
+    benchmark::DoNotOptimize(fast.q);
+    fast_only_us_.push_back(ThreadMicroseconds() - t0);
+  }
   void Report(benchmark::State& state) const {
     state.counters["grasps"] = static_cast<double>(fast_us_.size());
     state.counters["max_abs_diff"] = max_diff_;
@@ -151,12 +160,18 @@ class AgreementTally {
     state.counters["force_closure"] = force_closure_;
     state.counters["lower_dim"] = lower_dimensional_;
     state.counters["fc_mismatch"] = sign_mismatch_;
-    state.counters["median_us_fast"] = Median(fast_us_);
     state.counters["median_us_qhull"] = Median(qhull_us_);
+    state.counters["median_us_fast_paired"] = Median(fast_us_);
+    if (fast_only_us_.empty()) {
+      state.counters["median_us_fast"] = Median(fast_us_);
+    } else {
+      state.counters["fast_grasps"] = static_cast<double>(fast_only_us_.size());
+      state.counters["median_us_fast"] = Median(fast_only_us_);
+    }
   }
 
  private:
-  std::vector<double> fast_us_, qhull_us_;
+  std::vector<double> fast_us_, qhull_us_, fast_only_us_;
   double max_diff_ = 0.0;
   int fallbacks_ = 0, restarts_ = 0, force_closure_ = 0, lower_dimensional_ = 0, sign_mismatch_ = 0;
 };
@@ -181,14 +196,16 @@ void BM_Agreement(benchmark::State& state) {
   tally.Report(state);
 }
 
-int PaperMeshGraspCount() {
-  int count = 20000;
-  if (const char* env = std::getenv("TRIGRASP_MESH_AGREEMENT_GRASPS")) count = std::atoi(env);
-  return count;
+int EnvCount(const char* name, int fallback) {
+  if (const char* env = std::getenv(name)) return std::atoi(env);
+  return fallback;
 }
 
+int PaperMeshGraspCount() { return EnvCount("TRIGRASP_MESH_AGREEMENT_GRASPS", 20000); }
+
 // Seeded random 4-finger grasps of a paper mesh (uniform contacts, mu in [0.2, 1], 8 edges,
-// torques about the centre of mass over the largest radius).
+// torques about the centre of mass over the largest radius); the first N of a longer sequence
+// are the N of a shorter one.
 std::vector<Wrenches> PaperMeshGrasps(const char* name, int count) {
   const TriangleMesh mesh =
       LoadMesh(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/" + name + ".off");
@@ -204,12 +221,18 @@ std::vector<Wrenches> PaperMeshGrasps(const char* name, int count) {
 }
 
 // Agreement on the paper mesh grasps: 20,000 per mesh by default,
-// TRIGRASP_MESH_AGREEMENT_GRASPS=N to change, so the five meshes give 100,000.
+// TRIGRASP_MESH_AGREEMENT_GRASPS=N to change, so the five meshes give 100,000. Then the fast
+// evaluator alone on the first TRIGRASP_MESH_FAST_GRASPS of the same sequence (default: as many):
+// `median_us_fast` is that run's median, which more grasps make steadier at little cost, and
+// `median_us_fast_paired` the paired run's.
 void BM_AgreementPaperMesh(benchmark::State& state, const char* name) {
-  const std::vector<Wrenches> grasps = PaperMeshGrasps(name, PaperMeshGraspCount());
+  const int count = PaperMeshGraspCount();
+  const int fast_count = EnvCount("TRIGRASP_MESH_FAST_GRASPS", count);
+  const std::vector<Wrenches> grasps = PaperMeshGrasps(name, std::max(count, fast_count));
   AgreementTally tally;
   for (auto _ : state) {
-    for (const Wrenches& W : grasps) tally.Add(W);
+    for (int g = 0; g < count; ++g) tally.Add(grasps[g]);
+    for (int g = 0; g < fast_count; ++g) tally.AddFastOnly(grasps[g]);
   }
   tally.Report(state);
 }

@@ -7,6 +7,7 @@ import pytest
 
 import trigrasp
 from conftest import cli_json, mesh_path, run_cli
+from test_cli_doc import docstring_sections, help_sections, keyword_of, signature_keywords
 
 
 def random_grasps(mesh, count, n=4, seed=7):
@@ -146,7 +147,7 @@ def test_bad_shapes_and_options_raise(meshes):
         trigrasp.quality(mesh, faces, bary, mu=-1.0)
     with pytest.raises(ValueError, match="^cone_edges: cone_edges must be"):
         trigrasp.quality(mesh, faces, bary, cone_edges=300)
-    with pytest.raises(ValueError, match=r"^unknown metric 'l3' \(expected l1 or linf\)$"):
+    with pytest.raises(ValueError, match=r"^metric: unknown metric 'l3' \(expected l1 or linf\)$"):
         trigrasp.quality(mesh, faces, bary, metric="l3")
     assert len(trigrasp.quality(mesh, faces[:0], bary[:0])) == 0
 
@@ -164,7 +165,7 @@ def test_bad_wrenches_raise_the_librarys_message():
          "the L-infinity metric needs whole contacts: 12 wrenches are not a multiple of "
          "group_size 5"),
         (np.ones((6, 4097)), {}, "at most 4096 wrenches (e.g. 512 contacts of 8 cone edges), got 4097"),
-        (W, {"threads": -2}, "threads must be non-negative, got -2"),
+        (W, {"threads": -2}, "threads: threads must be non-negative, got -2"),
     ]
     for w, kwargs, message in expect:
         with pytest.raises(ValueError) as raised:
@@ -192,3 +193,26 @@ def test_soft_contacts_and_min_mu_are_the_commands(meshes):
     with pytest.raises(ValueError) as raised:
         trigrasp.quality(mesh, faces, bary, contact="soft", torsion="2e6rho")
     assert str(raised.value).startswith("torsion: torsion must be > 0 and at most 1000000 times")
+
+
+def test_the_docstrings_list_their_keywords_in_the_sections_of_the_commands_help():
+    # Every keyword documented, and no other.
+    for function in (trigrasp.quality, trigrasp.min_mu, trigrasp.quality_of_wrenches):
+        documented = docstring_sections(function.__doc__)
+        assert sorted(documented) == sorted(signature_keywords(function)), function.__name__
+    # A keyword that is a flag of `trigrasp quality` is in that flag's section; the model's
+    # torque_scale and torque_origin, which the command reads from each line, in plan's.
+    _, quality_help, _ = run_cli("quality", "--help")
+    _, plan_help, _ = run_cli("plan", "--help")
+    plan_sections = help_sections(plan_help)
+    in_help = {keyword_of(flag): section for flag, section in help_sections(quality_help).items()}
+    for flag in ("--torque-scale", "--torque-origin"):
+        in_help[keyword_of(flag)] = plan_sections[flag]
+    for function in (trigrasp.quality, trigrasp.min_mu):
+        documented = docstring_sections(function.__doc__)
+        for keyword, section in documented.items():
+            if keyword in in_help:
+                assert section == in_help[keyword], (function.__name__, keyword)
+        assert documented["faces"] == documented["bary"] == "The grasps"
+        assert documented["threads"] == "The evaluation"
+    assert docstring_sections(trigrasp.quality.__doc__)["torque_origin"] == "The grasp model"
