@@ -105,7 +105,8 @@ if(TRIGRASP_BUILD_TESTS)
   endforeach()
 endif()
 
-# Microbenchmarks: built, never run by ctest.
+# Microbenchmarks, and evaluator_fingerprint (the fast evaluator's every result on a fixed set, to
+# compare two builds byte for byte): built, never run by ctest.
 find_package(benchmark QUIET)
 if(TRIGRASP_BUILD_BENCHMARKS AND benchmark_FOUND)
   file(GLOB TRIGRASP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
