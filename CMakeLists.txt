@@ -13,6 +13,7 @@ option(TRIGRASP_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ON
 option(TRIGRASP_BUILD_SMOOTH "Build the Ipopt smooth-surface baseline" ON)
 option(TRIGRASP_BUILD_CLOUD "Build the PCL point-cloud variant" ON)
 option(TRIGRASP_BUILD_LABEL "Build trigrasp label, the data-set labeller (when HDF5 is found)" ON)
+option(TRIGRASP_BUILD_SIMULATE "Build trigrasp simulate, grasps in physics (when MuJoCo is found)" ON)
 option(TRIGRASP_BUILD_PYTHON "Build the Python module (when pybind11 is found)" ON)
 option(TRIGRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TRIGRASP_FUZZ "Build the libFuzzer harnesses (clang; ASan and UBSan on everything)" OFF)

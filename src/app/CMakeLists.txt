@@ -5,7 +5,7 @@
 # target of their own, so that `trigrasp` and the Python module link none of them.
 add_library(trigrasp_app STATIC
   batch.cpp files.cpp grasp_scores.cpp mesh_episodes.cpp mesh_input.cpp options.cpp planning_options.cpp planning_tables.cpp
-  quality_lines.cpp records.cpp view.cpp)
+  quality_lines.cpp records.cpp simulate.cpp view.cpp)
 trigrasp_target_defaults(trigrasp_app)
 trigrasp_sanitizer_build_unoptimised(trigrasp_app)
 target_include_directories(trigrasp_app PUBLIC ${PROJECT_SOURCE_DIR}/src)
@@ -44,4 +44,23 @@ else()
     message(STATUS "HDF5 not found: trigrasp label is not built (apt-get install libhdf5-dev)")
   endif()
   set(TRIGRASP_BUILT_LABEL OFF PARENT_SCOPE)
+endif()
+
+# `trigrasp simulate`: grasps in physics (MuJoCo, Debian's libmujoco-dev), the prisms' walls by
+# CGAL's AABB tree. Its options are in the core layer (simulate.cpp), so that the command line's
+# --help and Python's keywords need no MuJoCo.
+if(TRIGRASP_BUILD_SIMULATE)
+  find_package(mujoco QUIET)
+endif()
+if(TRIGRASP_BUILD_SIMULATE AND mujoco_FOUND)
+  add_library(trigrasp_app_simulate STATIC simulate_physics.cpp simulate_run.cpp)
+  trigrasp_target_defaults(trigrasp_app_simulate)
+  target_link_libraries(trigrasp_app_simulate PUBLIC trigrasp_app PRIVATE mujoco::mujoco CGAL::CGAL)
+  set_target_properties(trigrasp_app_simulate PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set(TRIGRASP_BUILT_SIMULATE ON PARENT_SCOPE)
+else()
+  if(TRIGRASP_BUILD_SIMULATE)
+    message(STATUS "MuJoCo not found: trigrasp simulate is not built (apt-get install libmujoco-dev)")
+  endif()
+  set(TRIGRASP_BUILT_SIMULATE OFF PARENT_SCOPE)
 endif()

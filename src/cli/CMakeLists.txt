@@ -2,8 +2,8 @@
 #
 # `trigrasp` (info, plan, plan-jaw, quality, sample, view) links the core library and the core
 # application layer only, so that it starts in milliseconds; `trigrasp smooth`, `trigrasp
-# plan-cloud` and `trigrasp label` exec trigrasp-smooth (Ipopt, Ceres), trigrasp-plan-cloud (PCL,
-# VTK) and trigrasp-label (HDF5), which are put beside it in bin/ and installed beside it.
+# plan-cloud`, `trigrasp label` and `trigrasp simulate` exec trigrasp-smooth (Ipopt, Ceres),
+# trigrasp-plan-cloud (PCL, VTK), trigrasp-label (HDF5) and trigrasp-simulate (MuJoCo), which are put beside it in bin/ and installed beside it.
 
 # The command line's own part: argument parsing, the flags of an option table, --help, and the
 # subcommands' entry.
@@ -21,7 +21,8 @@ target_link_libraries(trigrasp_cli PRIVATE trigrasp_cli_common)
 target_compile_definitions(trigrasp_cli PRIVATE
   TRIGRASP_BUILT_SMOOTH=$<BOOL:${TRIGRASP_BUILD_SMOOTH}>
   TRIGRASP_BUILT_CLOUD=$<BOOL:${TRIGRASP_BUILD_CLOUD}>
-  TRIGRASP_BUILT_LABEL=$<BOOL:${TRIGRASP_BUILT_LABEL}>)
+  TRIGRASP_BUILT_LABEL=$<BOOL:${TRIGRASP_BUILT_LABEL}>
+  TRIGRASP_BUILT_SIMULATE=$<BOOL:${TRIGRASP_BUILT_SIMULATE}>)
 set(TRIGRASP_CLI_EXECUTABLES trigrasp_cli)
 
 if(TARGET trigrasp_app_smooth)
@@ -46,6 +47,14 @@ if(TARGET trigrasp_app_label)
   trigrasp_target_defaults(trigrasp_label_cli)
   target_link_libraries(trigrasp_label_cli PRIVATE trigrasp_cli_common trigrasp_app_label)
   list(APPEND TRIGRASP_CLI_EXECUTABLES trigrasp_label_cli)
+endif()
+
+if(TARGET trigrasp_app_simulate)
+  add_executable(trigrasp_simulate_cli simulate.cpp)
+  set_target_properties(trigrasp_simulate_cli PROPERTIES OUTPUT_NAME trigrasp-simulate)
+  trigrasp_target_defaults(trigrasp_simulate_cli)
+  target_link_libraries(trigrasp_simulate_cli PRIVATE trigrasp_cli_common trigrasp_app_simulate)
+  list(APPEND TRIGRASP_CLI_EXECUTABLES trigrasp_simulate_cli)
 endif()
 
 # Every command executable, for the tests (which run `trigrasp` and through it the others) and

@@ -40,6 +40,9 @@ struct ExternalCommand {
 #ifndef TRIGRASP_BUILT_CLOUD
 #define TRIGRASP_BUILT_CLOUD 0
 #endif
+#ifndef TRIGRASP_BUILT_SIMULATE
+#define TRIGRASP_BUILT_SIMULATE 0
+#endif
 
 const ExternalCommand kExternal[] = {
     {"smooth", CommandGroup::kBaselines,
@@ -51,6 +54,9 @@ const ExternalCommand kExternal[] = {
     {"label", CommandGroup::kDataSets,
      "grasp labels for a data set: HDF5 per object, resumable, sharded (Slurm)", "trigrasp-label",
      TRIGRASP_BUILT_LABEL != 0, "TRIGRASP_BUILD_LABEL", "libhdf5-dev"},
+    {"simulate", CommandGroup::kMeshesAndGrasps,
+     "every grasp of a result in physics (MuJoCo): held, resisted wrenches, q_sim",
+     "trigrasp-simulate", TRIGRASP_BUILT_SIMULATE != 0, "TRIGRASP_BUILD_SIMULATE", "libmujoco-dev"},
 };
 
 const char* GroupTitle(CommandGroup group) {

@@ -1,0 +1,230 @@
+// `trigrasp simulate`'s run: the grasps of a result file, each simulated (simulate_physics.h).
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "app/mesh_input.h"
+#include "app/simulate.h"
+#include "trigrasp/error.h"
+#include "trigrasp/grasp/grasp_model.h"
+#include "trigrasp/grasp_quality.h"
+
+namespace trigrasp::app {
+namespace {
+
+// The records of a result file: one JSON object, or JSON Lines of them.
+std::vector<nlohmann::json> ReadRecords(const std::string& path, bool* single) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  const nlohmann::json whole = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (!whole.is_discarded()) {
+    if (!whole.is_object()) throw InputError(path + ": not a trigrasp result (not a JSON object)");
+    *single = true;
+    return {whole};
+  }
+  *single = false;
+  std::vector<nlohmann::json> records;
+  std::istringstream lines(text);
+  std::string line;
+  int number = 0;
+  while (std::getline(lines, line)) {
+    ++number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) {
+      throw InputError(path + ": line " + std::to_string(number) +
+                       " is not a JSON object (expected a result or JSON Lines of results)");
+    }
+    records.push_back(j);
+  }
+  if (records.empty()) throw InputError(path + ": no records");
+  return records;
+}
+
+Eigen::Vector3d ReadVec3(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_array() || j.size() != 3) throw InputError(where + " is not [x, y, z]");
+  Eigen::Vector3d v;
+  for (int k = 0; k < 3; ++k) {
+    if (!j[k].is_number()) throw InputError(where + " is not [x, y, z]");
+    v(k) = j[k].get<double>();
+  }
+  if (!v.allFinite()) throw InputError(where + " is not finite");
+  return v;
+}
+
+// The contacts of a record: each contact's "p" and "n" (a cloud contact's "true" mesh point
+// when it has one).
+std::vector<Contact> RecordContacts(const nlohmann::json& record, const std::string& where) {
+  std::vector<Contact> contacts;
+  if (!record.contains("contacts")) return contacts;
+  if (!record["contacts"].is_array()) throw InputError(where + ": \"contacts\" is not an array");
+  for (size_t i = 0; i < record["contacts"].size(); ++i) {
+    const nlohmann::json* c = &record["contacts"][i];
+    if (c->is_object() && c->contains("true") && (*c)["true"].is_object()) c = &(*c)["true"];
+    const std::string at = where + ": contact " + std::to_string(i);
+    if (!c->is_object() || !c->contains("p") || !c->contains("n")) {
+      throw InputError(at + " has no \"p\" and \"n\"");
+    }
+    Contact contact{ReadVec3((*c)["p"], at + " \"p\""), ReadVec3((*c)["n"], at + " \"n\"")};
+    if (std::abs(contact.n_out.norm() - 1.0) > 1e-6)
+      throw InputError(at + " \"n\" is not a unit vector");
+    contacts.push_back(contact);
+  }
+  return contacts;
+}
+
+// The grasp model a record was planned under (its "settings"; plan's defaults for what it does
+// not say).
+GraspModelOptions RecordModel(const nlohmann::json& record, const std::string& where) {
+  GraspModelOptions o;
+  if (!record.contains("settings") || !record["settings"].is_object()) return o;
+  const nlohmann::json& s = record["settings"];
+  try {
+    if (s.contains("mu")) o.mu = s["mu"].get<double>();
+    if (s.contains("cone_edges")) o.cone_edges = s["cone_edges"].get<int>();
+    if (s.contains("metric")) o.metric = ParseMetric(s["metric"].get<std::string>());
+    if (s.contains("torque_scale"))
+      o.torque_scale = ParseTorqueScale(s["torque_scale"].get<std::string>());
+    if (s.contains("torque_origin"))
+      o.torque_origin = ParseTorqueOrigin(s["torque_origin"].get<std::string>());
+    if (s.contains("contact")) o.contact = ParseContactType(s["contact"].get<std::string>());
+    if (s.contains("torsion")) o.torsion = ParseTorsion(s["torsion"].get<std::string>());
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(where + ": \"settings\" has a field of the wrong type");
+  } catch (const InputError& e) {
+    throw InputError(where + ": settings: " + e.what());
+  }
+  std::string error;
+  if (!o.IsValid(&error)) throw InputError(where + ": settings: " + error);
+  return o;
+}
+
+nlohmann::json Vec6Json(const Eigen::Matrix<double, 6, 1>& v) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int k = 0; k < 6; ++k) j.push_back(v(k));
+  return j;
+}
+
+nlohmann::json NumberOrNull(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+}
+
+}  // namespace
+
+SimulateOutput RunSimulate(const std::string& mesh_path, const std::string& result_path,
+                           const SimulateSetup& setup) {
+  std::string error;
+  if (!PhysicsOptionsValid(setup.physics, &error)) throw InputError(error);
+  SimulateOutput output;
+  const std::vector<nlohmann::json> records = ReadRecords(result_path, &output.single);
+  const MeshInput input = LoadMeshInput(mesh_path);
+  const PhysicsScene scene(input.mesh, setup.physics);
+
+  // Each grasp's contacts, model and Q (the exact evaluator, for its nearest facet).
+  struct Job {
+    GraspToSimulate grasp;
+    GraspModel model;
+    GraspModelOptions options;
+    double q = std::numeric_limits<double>::quiet_NaN();
+  };
+  std::vector<Job> jobs(records.size());
+  for (size_t r = 0; r < records.size(); ++r) {
+    const std::string where =
+        result_path + (output.single ? "" : ": line " + std::to_string(r + 1));
+    Job& job = jobs[r];
+    job.grasp.contacts = RecordContacts(records[r], where);
+    job.options = RecordModel(records[r], where);
+    job.model = MakeGraspModel(input.mesh, job.options);
+    job.grasp.mu = job.model.mu;
+    job.grasp.torsion = job.model.contact == ContactType::kSoft ? job.model.torsion : 0.0;
+    job.grasp.torque_scale = job.model.torque_scale;
+    if (!job.grasp.contacts.empty()) {
+      const QualityResult q =
+          GraspQuality(job.grasp.contacts, job.model, job.options.metric, Evaluator::kQhull);
+      job.q = q.q;
+      if (q.has_facet) job.grasp.facet_normal = q.facet_normal;
+    }
+  }
+
+  std::vector<nlohmann::json> out(records.size());
+  const nlohmann::json settings = PhysicsSettingsJson(setup.physics);
+  auto simulate = [&](size_t r) {
+    const Job& job = jobs[r];
+    nlohmann::json j;
+    j["simulator"] = PhysicsVersion();
+    j["mesh"] = mesh_path;
+    j["mesh_hash"] = input.hash;
+    j["result"] = result_path;
+    j["grasp"] = r;
+    if (records[r].contains("planner")) j["planner"] = records[r]["planner"];
+    if (records[r].contains("seed")) j["grasp_seed"] = records[r]["seed"];
+    if (records[r].contains("q")) j["q_record"] = records[r]["q"];
+    j["q"] = NumberOrNull(job.q);
+    j["contact"] = ContactTypeName(job.model.contact);
+    j["settings"] = settings;
+    if (job.grasp.contacts.empty()) {
+      j["held"] = false;
+      j["failed"] = "no_contacts";
+      j["message"] = "the record holds no grasp";
+      out[r] = j;
+      return;
+    }
+    const SimulationResult s = scene.Simulate(job.grasp);
+    j["held"] = s.held;
+    j["failed"] = s.held ? nlohmann::json() : nlohmann::json(SimulationOutcomeName(s.outcome));
+    if (!s.message.empty()) j["message"] = s.message;
+    j["contacts"] = nlohmann::json::array();
+    for (const FingerContactError& f : s.fingers) {
+      j["contacts"].push_back(
+          {{"touching", f.touching},
+           {"distance", f.touching ? nlohmann::json(f.distance) : nlohmann::json()},
+           {"normal_angle", f.touching ? nlohmann::json(f.normal_angle) : nlohmann::json()}});
+    }
+    j["gravity_held"] = s.gravity_held;
+    j["directions"] = nlohmann::json::array();
+    for (const auto& u : s.directions) j["directions"].push_back(Vec6Json(u));
+    j["loads"] = s.loads;
+    j["q_sim"] = s.loads.empty() ? nlohmann::json() : nlohmann::json(s.q_sim);
+    j["q_sim_facet"] = NumberOrNull(s.q_sim_facet);
+    j["penetration"] = s.penetration;
+    j["penetration_warning"] = s.penetration_warning;
+    j["prisms"] = s.prisms;
+    j["mass"] = s.mass;
+    j["grip"] = s.grip;
+    j["fingertip_radius"] = s.fingertip_radius;
+    if (s.physics_warnings > 0) j["physics_warnings"] = s.physics_warnings;
+    j["seconds"] = s.seconds;
+    out[r] = j;
+  };
+  int threads = setup.threads > 0
+                    ? setup.threads
+                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::min<int>(threads, static_cast<int>(records.size()));
+  std::atomic<size_t> next{0};
+  std::vector<std::string> errors(threads);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&, t] {
+      try {
+        for (size_t r; (r = next++) < records.size();) simulate(r);
+      } catch (const std::exception& e) {
+        errors[t] = e.what();
+        next = records.size();
+      }
+    });
+  }
+  for (std::thread& t : pool) t.join();
+  for (const std::string& e : errors) {
+    if (!e.empty()) throw InputError(e);
+  }
+  output.records = std::move(out);
+  return output;
+}
+
+}  // namespace trigrasp::app
