@@ -28,7 +28,8 @@ function(trigrasp_add_test name)
     TRIGRASP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     TRIGRASP_BUILT_SMOOTH=$<BOOL:${TRIGRASP_BUILD_SMOOTH}>
     TRIGRASP_BUILT_CLOUD=$<BOOL:${TRIGRASP_BUILD_CLOUD}>
-    TRIGRASP_BUILT_LABEL=$<BOOL:${TRIGRASP_BUILT_LABEL}>)
+    TRIGRASP_BUILT_LABEL=$<BOOL:${TRIGRASP_BUILT_LABEL}>
+    TRIGRASP_BUILT_SIMULATE=$<BOOL:${TRIGRASP_BUILT_SIMULATE}>)
   if(T_RUNS)
     target_compile_definitions(${name} PRIVATE TRIGRASP_CLI="$<TARGET_FILE:trigrasp_cli>")
     add_dependencies(${name} ${T_RUNS})
@@ -77,6 +78,7 @@ if(TRIGRASP_BUILD_TESTS)
   trigrasp_add_test(cloud_surface_test LINKS trigrasp_cloud)
   trigrasp_add_test(datasets_test LINKS trigrasp_datasets)
   trigrasp_add_test(native_frames_test LINKS trigrasp)
+  trigrasp_add_test(simulate_test LINKS trigrasp_app_simulate)
   trigrasp_add_test(smooth_patch_test LINKS trigrasp_smooth)
   trigrasp_add_test(smooth_ipopt_test LINKS trigrasp_smooth RUNS trigrasp_cli trigrasp_smooth_cli)
   # The commands, run as a user runs them.
@@ -91,6 +93,7 @@ if(TRIGRASP_BUILD_TESTS)
   trigrasp_add_test(cli_hand_test LINKS trigrasp RUNS trigrasp_cli)
   trigrasp_add_test(cli_golden_test LINKS trigrasp RUNS ${TRIGRASP_CLI_EXECUTABLES})
   trigrasp_add_test(cloud_cli_test LINKS trigrasp RUNS trigrasp_cli trigrasp_plan_cloud_cli)
+  trigrasp_add_test(simulate_cli_test LINKS trigrasp RUNS trigrasp_cli trigrasp_simulate_cli)
   trigrasp_add_test(fuzz_regression_test LINKS trigrasp_fuzz_harnesses)
 
   # A test file without a line above would silently not be built.

@@ -60,7 +60,7 @@ void ExpectNoHeavyLibrary(const std::string& args) {
       << args << ": no libraries listed";
   for (const std::string& name : names) {
     for (const char* heavy : {"libpcl", "libvtk", "libipopt", "libceres", "libboost", "libflann",
-                              "libdmumps", "libglog", "libhdf5"}) {
+                              "libdmumps", "libglog", "libhdf5", "libmujoco"}) {
       EXPECT_NE(name.rfind(heavy, 0), 0u) << args << " loads " << name;
     }
   }
@@ -81,6 +81,7 @@ TEST(CliMain, HelpListsEveryCommandWithItsSummary) {
   const std::string smooth_state = TRIGRASP_BUILT_SMOOTH ? "" : " [not built]";
   const std::string cloud_state = TRIGRASP_BUILT_CLOUD ? "" : " [not built]";
   const std::string label_state = TRIGRASP_BUILT_LABEL ? "" : " [not built]";
+  const std::string simulate_state = TRIGRASP_BUILT_SIMULATE ? "" : " [not built]";
   // By concern, each group's commands in the order of their names.
   EXPECT_THAT(run.out,
               HasSubstr("\nPlanning:\n"
@@ -109,6 +110,10 @@ TEST(CliMain, HelpListsEveryCommandWithItsSummary) {
                         "Meshes, grasps and results:\n"
                         "  info          print what the mesh core sees in a mesh file (JSON)\n"
                         "  quality       Ferrari-Canny Q of grasps given as JSON Lines\n"
+                        "  simulate      every grasp of a result in physics (MuJoCo): held, "
+                        "resisted wrenches, q_sim" +
+                        simulate_state +
+                        "\n"
                         "  view          a result as one self-contained web page (three.js, "
                         "offline)\n\n"));
   EXPECT_EQ(RunTrigrasp(TempDir(), "").exit_code, 2);  // no command: the list, and exit 2
@@ -136,7 +141,9 @@ TEST(CliMain, AMissingCommandExecutableIsOneClearLine) {
   for (const Case& c : {Case{"smooth", "trigrasp-smooth", TRIGRASP_BUILT_SMOOTH != 0,
                              "TRIGRASP_BUILD_SMOOTH", "Ipopt and Ceres"},
                         Case{"plan-cloud", "trigrasp-plan-cloud", TRIGRASP_BUILT_CLOUD != 0,
-                             "TRIGRASP_BUILD_CLOUD", "PCL"}}) {
+                             "TRIGRASP_BUILD_CLOUD", "PCL"},
+                        Case{"simulate", "trigrasp-simulate", TRIGRASP_BUILT_SIMULATE != 0,
+                             "TRIGRASP_BUILD_SIMULATE", "libmujoco-dev"}}) {
     const std::string out = dir + "/out.txt", err = dir + "/err.txt";
     const std::string command =
         "cd '" + dir + "' && ./trigrasp " + c.command + " --help >'" + out + "' 2>'" + err + "'";
