@@ -34,8 +34,10 @@ MassProperties PolyhedronMassProperties(const TriangleMesh& mesh, double density
 Eigen::VectorXd PrismDepths(const TriangleMesh& mesh, double nominal_depth, double wall_fraction);
 
 // How far the prism's inner triangle is drawn towards the face's centroid: its vertices lie
-// below points of the face's interior, whose rays measured the wall.
-inline constexpr double kPrismInset = 0.3;
+// below points of the face's interior, whose rays measured the wall. Small, because the prisms
+// around a vertex leave grooves between them as wide as their taper, and a fingertip planned at
+// a vertex sank between more strongly tapered ones.
+inline constexpr double kPrismInset = 0.05;
 
 // The six vertices of face f's prism (rows): the face's three, then the inner triangle's, moved
 // by depth along -n from the face's vertices drawn kPrismInset towards its centroid.
