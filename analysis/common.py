@@ -42,7 +42,7 @@ DISPLAY_NAMES = {"joystick": "Joystick", "c_shape": "C shape", "teapot": "Teapot
 # The pipeline targets (analysis/TARGET.py) in the order of ALL_TARGETS in ./reproduce.
 TARGETS = ["table1", "fig4", "calibrate", "fidelity", "table2", "table3", "table4", "fig5",
            "fig6", "fig7", "fig_scaling", "best_known", "table5", "fig6b", "table6", "grippers",
-           "report", "label_bench"]
+           "physics", "report", "label_bench"]
 
 # An edge is sharp when its two faces' normals differ by more than this (degrees).
 SHARP_ANGLE_DEG = 30.0

@@ -3,7 +3,7 @@
 Writes OUT/physics.md, OUT/physics.csv (one row per object and planner), OUT/physics_grasps.csv
 (one row per grasp) and OUT/physics.png (Q against the simulated resistance). Per closed paper
 object (the teapot is an open mesh: it bounds no volume, so it has no mass and inertia and is not
-simulated), 20 seeds (3 with --quick) of each planner's episodes, cached as the tables' are:
+simulated), 10 seeds (3 with --quick; --episodes N takes fewer) of each planner's episodes, cached as the tables' are:
 - walker: `trigrasp plan` in the calibrated model of Tables II-IV (K 100, R 10, 4 hard fingers);
 - walker + polish: the same with --polish;
 - sampler: `trigrasp sample --evaluations 100` (the best of 100 random grasps), in force closure
@@ -30,7 +30,7 @@ import common  # noqa: E402
 import grippers  # noqa: E402
 import pipeline as pl  # noqa: E402
 
-SEEDS = 20
+SEEDS = 10
 SIMULATE_FLAGS = ["--directions", "12", "--bisections", "6"]
 SAMPLER_EVALUATIONS = 100
 PLANNERS = ["walker", "walker_polish", "sampler", "jaw"]
@@ -68,38 +68,60 @@ def simulate_binary(args):
 
 
 def simulated(args, obj, planner, records):
-    """The simulate records of these grasps, cached under RESULTS/physics/ by a key of the grasps'
-    bytes, the flags, the mesh and the trigrasp-simulate binary."""
+    """The simulate records of these grasps, in their order. Cached per grasp under
+    RESULTS/physics/<object>-<planner>-<key>.jsonl, the key hashing the flags, the mesh and the
+    trigrasp-simulate binary, each record with the SHA-256 of its grasp's JSON: a run simulates
+    only the grasps the file does not hold, so a larger run extends a smaller one."""
     folder = os.path.join(args.results_dir, "physics")
     os.makedirs(folder, exist_ok=True)
-    text = "".join(json.dumps(r, sort_keys=True) + "\n" for r in records)
     settings = {"object": obj, "planner": planner, "flags": SIMULATE_FLAGS,
                 "mesh_sha256": pl.sha256_file(pl.mesh_path(args, obj)),
-                "grasps_sha256": hashlib.sha256(text.encode()).hexdigest(),
-                "code": pl.sha256_file(simulate_binary(args))}
+                "code": pl.sha256_file(simulate_binary(args)), "quick": bool(args.quick)}
     stem = "%s-%s-%s" % (obj, planner, pl.settings_key(settings))
-    out = os.path.join(folder, stem + ".jsonl")
-    if os.path.isfile(out):
+    path = os.path.join(folder, stem + ".jsonl")
+    if not os.path.isfile(os.path.join(folder, stem + ".settings.json")):
+        common.write_json(os.path.join(folder, stem + ".settings.json"), settings)
+    lines = [json.dumps(r, sort_keys=True) for r in records]
+    shas = [hashlib.sha256(line.encode()).hexdigest() for line in lines]
+    cached = {}
+    if os.path.isfile(path):
+        with open(path) as handle:
+            for line in handle:
+                try:
+                    r = json.loads(line)
+                except ValueError:
+                    continue  # a torn last line
+                cached[r["grasp_sha256"]] = r
+    missing = [i for i, sha in enumerate(shas) if sha not in cached]
+    if missing:
+        grasps = os.path.join(folder, stem + ".grasps.jsonl")
+        common.write_text(grasps, "".join(lines[i] + "\n" for i in missing))
+        out = os.path.join(folder, stem + ".out.jsonl")
+        cmd = [args.trigrasp, "simulate", pl.mesh_path(args, obj), grasps, *SIMULATE_FLAGS,
+               "--threads", str(args.threads), "--out", out]
+        start = time.time()
+        pl.log("physics %s %s: %d of %d grasps cached, simulating %d"
+               % (obj, planner, len(records) - len(missing), len(records), len(missing)))
+        result = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        if result.returncode != 0:
+            common.fail("physics %s %s failed: %s; command: %s"
+                        % (obj, planner, result.stderr.strip(), " ".join(cmd)))
         with open(out) as handle:
-            lines = [json.loads(line) for line in handle if line.strip()]
-        if len(lines) == len(records):
-            pl.RunStats.cached += len(lines)
-            return lines
-    grasps = os.path.join(folder, stem + ".grasps.jsonl")
-    common.write_text(grasps, text)
-    common.write_json(os.path.join(folder, stem + ".settings.json"), settings)
-    cmd = [args.trigrasp, "simulate", pl.mesh_path(args, obj), grasps, *SIMULATE_FLAGS,
-           "--threads", str(args.threads), "--out", out]
-    start = time.time()
-    pl.log("physics %s %s: simulating %d grasps" % (obj, planner, len(records)))
-    result = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    if result.returncode != 0:
-        common.fail("physics %s %s failed: %s; command: %s"
-                    % (obj, planner, result.stderr.strip(), " ".join(cmd)))
-    pl.log("physics %s %s: %d grasps in %.1f s" % (obj, planner, len(records), time.time() - start))
-    pl.RunStats.computed += len(records)
-    with open(out) as handle:
-        return [json.loads(line) for line in handle if line.strip()]
+            new = [json.loads(line) for line in handle if line.strip()]
+        with open(path, "a") as handle:
+            for i, r in zip(missing, new):
+                r["grasp_sha256"] = shas[i]
+                r.pop("result", None)
+                r.pop("grasp", None)
+                cached[shas[i]] = r
+                handle.write(json.dumps(r, sort_keys=True) + "\n")
+        os.remove(out)
+        os.remove(grasps)
+        pl.log("physics %s %s: %d grasps in %.1f s" % (obj, planner, len(missing),
+                                                       time.time() - start))
+        pl.RunStats.computed += len(missing)
+    pl.RunStats.cached += len(records) - len(missing)
+    return [cached[sha] for sha in shas]
 
 
 def ranks(values):
@@ -205,7 +227,7 @@ def figure(args, data):
 
 
 def write(args):
-    count = pl.QUICK_EPISODES if args.quick else SEEDS
+    count = min(args.episodes, pl.QUICK_EPISODES if args.quick else SEEDS)
     if not os.path.isfile(simulate_binary(args)):
         common.fail("physics needs trigrasp simulate (apt-get install libmujoco-dev, then build)")
     objs = closed_objects(args)

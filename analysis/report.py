@@ -715,6 +715,8 @@ def beyond(args, csvs):
               "generated (`./reproduce table6`).*\n")
     md.append(read_md(args, "grippers.md") or "*The grippers table (plan-jaw beside the 4-finger "
               "planner) not generated (`./reproduce grippers`).*\n")
+    md.append(read_md(args, "physics.md") or "*The physics table (does Q predict what holds in "
+              "MuJoCo?) not generated (`./reproduce physics`).*\n")
     fs = csvs["fig_scaling"]
     md.append("### Scaling: episode time against mesh size\n")
     if fs:

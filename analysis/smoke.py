@@ -40,6 +40,7 @@ ARTIFACTS = {
     "fig6b": ["fig6b*.png"],
     "table6": ["table6.md"],
     "grippers": ["grippers.md", "grippers.csv"],
+    "physics": ["physics.md", "physics.csv", "physics.png"],
     "label_bench": ["label_bench.md", "label_bench.csv"],
     "report": ["REPORT.md"],
 }
@@ -53,6 +54,7 @@ SMOKE_OPTIONS = {
     "table5": ["--smooth-episodes", "1"],
     "table6": ["--episodes", "1"],
     "grippers": ["--episodes", "1"],
+    "physics": ["--episodes", "1"],
 }
 
 

@@ -41,4 +41,10 @@ struct SimulateOutput {
 SimulateOutput RunSimulate(const std::string& mesh_path, const std::string& result_path,
                            const SimulateSetup& setup);
 
+// The same for records in memory (Python's dicts); `where` names them in messages.
+std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
+                                            const std::vector<nlohmann::json>& records,
+                                            const std::string& where, bool single,
+                                            const SimulateSetup& setup);
+
 }  // namespace trigrasp::app

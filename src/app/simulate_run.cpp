@@ -123,6 +123,16 @@ SimulateOutput RunSimulate(const std::string& mesh_path, const std::string& resu
   if (!PhysicsOptionsValid(setup.physics, &error)) throw InputError(error);
   SimulateOutput output;
   const std::vector<nlohmann::json> records = ReadRecords(result_path, &output.single);
+  output.records = SimulateRecords(mesh_path, records, result_path, output.single, setup);
+  return output;
+}
+
+std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
+                                            const std::vector<nlohmann::json>& records,
+                                            const std::string& result_path, bool single,
+                                            const SimulateSetup& setup) {
+  std::string error;
+  if (!PhysicsOptionsValid(setup.physics, &error)) throw InputError(error);
   const MeshInput input = LoadMeshInput(mesh_path);
   const PhysicsScene scene(input.mesh, setup.physics);
 
@@ -135,8 +145,7 @@ SimulateOutput RunSimulate(const std::string& mesh_path, const std::string& resu
   };
   std::vector<Job> jobs(records.size());
   for (size_t r = 0; r < records.size(); ++r) {
-    const std::string where =
-        result_path + (output.single ? "" : ": line " + std::to_string(r + 1));
+    const std::string where = result_path + (single ? "" : ": line " + std::to_string(r + 1));
     Job& job = jobs[r];
     job.grasp.contacts = RecordContacts(records[r], where);
     job.options = RecordModel(records[r], where);
@@ -223,8 +232,7 @@ SimulateOutput RunSimulate(const std::string& mesh_path, const std::string& resu
   for (const std::string& e : errors) {
     if (!e.empty()) throw InputError(e);
   }
-  output.records = std::move(out);
-  return output;
+  return out;
 }
 
 }  // namespace trigrasp::app

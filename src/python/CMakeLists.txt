@@ -3,7 +3,7 @@
 # installed into the prefix's site-packages.
 # NO_EXTRAS: no link-time optimisation (the work is in the static libraries, built without it).
 pybind11_add_module(trigrasp_python MODULE NO_EXTRAS
-  batch.cpp convert.cpp keywords.cpp mesh.cpp module.cpp plan.cpp quality.cpp)
+  batch.cpp convert.cpp keywords.cpp mesh.cpp module.cpp plan.cpp quality.cpp simulate.cpp)
 set_target_properties(trigrasp_python PROPERTIES
   OUTPUT_NAME trigrasp
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
@@ -27,3 +27,18 @@ execute_process(
 set(TRIGRASP_PYTHON_INSTALL_DIR "${TRIGRASP_PYTHON_SITE}" CACHE STRING
     "Where cmake --install puts the Python module, relative to the prefix")
 install(TARGETS trigrasp_python LIBRARY DESTINATION ${TRIGRASP_PYTHON_INSTALL_DIR})
+
+# trigrasp.simulate's run, a module of its own beside trigrasp (MuJoCo), which trigrasp imports
+# on the first call: `import trigrasp` loads no MuJoCo, and works on a build without it.
+if(TARGET trigrasp_app_simulate)
+  pybind11_add_module(trigrasp_simulate_python MODULE NO_EXTRAS
+    simulate_module.cpp simulate.cpp convert.cpp keywords.cpp)
+  set_target_properties(trigrasp_simulate_python PROPERTIES
+    OUTPUT_NAME trigrasp_simulate
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  trigrasp_target_defaults(trigrasp_simulate_python)
+  trigrasp_sanitizer_build_unoptimised(trigrasp_simulate_python)
+  target_link_libraries(trigrasp_simulate_python PRIVATE trigrasp_app_simulate)
+  target_link_options(trigrasp_simulate_python PRIVATE -Wl,--exclude-libs,ALL)
+  install(TARGETS trigrasp_simulate_python LIBRARY DESTINATION ${TRIGRASP_PYTHON_INSTALL_DIR})
+endif()

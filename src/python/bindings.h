@@ -28,5 +28,9 @@ const Mesh& MeshArgument(const Call& call, const std::string& name, const std::s
 void BindMesh(py::module_& m);     // Mesh, load
 void BindPlan(py::module_& m);     // plan, sample, Result
 void BindQuality(py::module_& m);  // quality, min_mu, quality_of_wrenches
+void BindSimulate(py::module_& m);  // simulate (its run in the module trigrasp_simulate)
+
+// trigrasp.simulate's signature, from simulate's option table.
+const Signature& SimulateSignature();
 
 }  // namespace trigrasp::python

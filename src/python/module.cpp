@@ -38,4 +38,5 @@ raises TypeError naming the nearest one.)";
   trigrasp::python::BindMesh(m);
   trigrasp::python::BindPlan(m);
   trigrasp::python::BindQuality(m);
+  trigrasp::python::BindSimulate(m);
 }

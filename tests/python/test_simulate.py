@@ -1,0 +1,65 @@
+"""trigrasp.simulate: the command's records, from a path or from Results, and its errors; the
+module imports without MuJoCo (the run is the module trigrasp_simulate, loaded on the first
+call)."""
+
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+import trigrasp
+from conftest import MESHES, run_cli
+
+CUBE = os.path.join(MESHES, "cube.off")
+HAS_PHYSICS = importlib.util.find_spec("trigrasp_simulate") is not None
+needs_physics = pytest.mark.skipif(not HAS_PHYSICS, reason="built without MuJoCo")
+FAST = {"directions": 2, "bisections": 3, "threads": 1}
+
+
+def test_import_loads_no_physics():
+    code = "import sys, trigrasp; print('trigrasp_simulate' in sys.modules, callable(trigrasp.simulate))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "True"]
+
+
+def test_the_keywords_are_the_commands_options():
+    doc = trigrasp.simulate.__doc__
+    assert doc.startswith("simulate(mesh: str, result: str | dict | Result | list, *, density: ")
+    for keyword in ("fingertip_radius", "grip_weights", "min_q_sim", "directions", "seed"):
+        assert keyword + ":" in doc
+    with pytest.raises(TypeError, match="did you mean 'directions'"):
+        trigrasp.simulate(CUBE, {}, directons=3)
+
+
+@needs_physics
+def test_a_result_gives_the_commands_record(tmp_path):
+    mesh = trigrasp.load(CUBE)
+    result = trigrasp.plan(mesh, seed=1)
+    path = tmp_path / "g.json"
+    path.write_text(json.dumps(result.to_dict()))
+    from_result = trigrasp.simulate(CUBE, result, **FAST)
+    from_path = trigrasp.simulate(CUBE, str(path), **FAST)
+    code, out, err = run_cli("simulate", CUBE, path, "--directions", 2, "--bisections", 3,
+                             "--threads", 1)
+    assert code == 0, err
+    from_cli = json.loads(out)
+    for r in (from_result, from_path, from_cli):
+        r.pop("seconds")
+        r.pop("result")
+    assert from_path == from_cli
+    assert from_result == from_cli
+    assert from_cli["held"] is True
+    assert abs(from_cli["q"] - result.q) < 1e-6
+    both = trigrasp.simulate(CUBE, [result, result.to_dict()], **FAST)
+    assert isinstance(both, list) and len(both) == 2
+
+
+@needs_physics
+def test_a_bad_value_is_the_commands_message():
+    with pytest.raises(ValueError, match=r"^timestep: timestep must be > 0, got -1$"):
+        trigrasp.simulate(CUBE, {"contacts": []}, timestep=-1.0)
+    with pytest.raises(ValueError, match="not a unit vector"):
+        trigrasp.simulate(CUBE, {"contacts": [{"p": [0.025, 0, 0], "n": [2, 0, 0]}]})
