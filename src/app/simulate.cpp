@@ -91,15 +91,14 @@ OptionTable SimulateTable(SimulateSetup* setup) {
   const char* body = kBodySection;
   const char* test = kTestSection;
   g.options.push_back(Number("density", "--density", "KG_M3",
-                             "the object's density in kg/m^3 (default " + Shortest(d.density) +
-                                 "), when --mass is not given",
+                             "the object's density in kg/m^3 (default 500), when --mass is not given",
                              body, &PhysicsOptions::density));
   g.options.push_back(Number("mass", "--mass", "KG",
                              "the object's mass in kg (default: from --density and the volume)",
                              body, &PhysicsOptions::mass));
   g.options.push_back(Number("grip", "--grip", "N",
                              "each fingertip's pressing force in newtons (default: --grip-weights "
-                             "times the\nobject's weight, shared by the fingers)",
+                             "times the object's weight, shared by the fingers)",
                              body, &PhysicsOptions::grip));
   g.options.push_back(Number("grip_weights", "--grip-weights", "X",
                              "the total grip as a multiple of the weight, when --grip is not "
@@ -144,7 +143,7 @@ OptionTable SimulateTable(SimulateSetup* setup) {
              test, &PhysicsOptions::turn_threshold));
   g.options.push_back(Integer("directions", "--directions", "N",
                               "random unit wrench directions (force, torque / largest radius), "
-                              "besides Q's\nnearest facet's (default " +
+                              "besides Q's nearest facet's (default " +
                                   std::to_string(d.directions) + ")",
                               test, &PhysicsOptions::directions));
   g.options.push_back(Integer("bisections", "--bisections", "N",
@@ -161,7 +160,7 @@ OptionTable SimulateTable(SimulateSetup* setup) {
              test, &PhysicsOptions::max_load));
   g.options.push_back(Number("min_q_sim", "--min-q-sim", "X",
                              "the wrench test passes when q_sim, the least load held over the "
-                             "directions\nover the total grip, is at least X (default " +
+                             "directions over the total grip, is at least X (default " +
                                  Shortest(d.min_q_sim) + ")",
                              test, &PhysicsOptions::min_q_sim));
   g.options.push_back(Number("penetration_warning", "--penetration-warning", "X",

@@ -17,6 +17,8 @@ alternating, so that the machine's state (other processes, its clock) is the sam
   python_quality  bench_python_quality.py: the Python module's batch Q and the C++ loop
   episodes        `trigrasp plan` in the calibrated setting (paper_figures/calibration.json),
                   1 thread: the walk alone, --polish and --polish-effort thorough, same seeds
+  simulate        `trigrasp simulate` (its defaults, one thread) of planned grasps on UV spheres
+                  of about 1k, 10k and 100k triangles: seconds per grasp (when MuJoCo is built)
 
 The JSON files go to DIR (default build/bench; with --quick build/bench-quick), with run.json
 (the machine, the counts, every command); then tests/bench/report.py writes the report from them:
@@ -47,6 +49,8 @@ FULL = {
     "startup_runs": 30,
     "python_grasps": 50000, "python_repeats": 5,
     "episodes": 51, "episode_chunks": 3,
+    # Grasps per size (by SIMULATE_SPHERES index): the 100k sphere's grasp takes minutes.
+    "simulate_grasps": {0: 3, 1: 2, 2: 1},
 }
 QUICK = {
     "q_qhull_grasps": 10, "q_fast_grasps": 100,
@@ -55,6 +59,8 @@ QUICK = {
     "startup_runs": 3,
     "python_grasps": 200, "python_repeats": 2,
     "episodes": 2, "episode_chunks": 1,
+    "simulate_grasps": {0: 1}, "simulate_flags": ["--directions", "2",
+                                                                    "--bisections", "2"],
 }
 # (segments, rings) of bench_load's spheres, by size index: their triangles.
 LOAD_TRIANGLES = {0: 1024, 1: 10000, 2: 99840, 3: 1046528}
@@ -271,7 +277,86 @@ def episodes(r, counts, commands):
         json.dump(result, f, indent=1)
 
 
-STEPS = [q_evaluation, cli_quality, loading, startup, python_quality, episodes]
+# (segments, rings) of the UV spheres `simulate` uses, by size index (their triangles are
+# LOAD_TRIANGLES'), radius 5 cm.
+SIMULATE_SPHERES = {0: (32, 17), 1: (100, 51), 2: (312, 161)}
+
+
+def write_uv_sphere(path, segments, rings, radius=0.05):
+    """A closed UV sphere: 2 poles and rings - 1 rings of `segments` vertices;
+    2 segments (rings - 1) outward triangles."""
+    import math
+    v = [(0.0, 0.0, radius)]
+    for i in range(1, rings):
+        theta = math.pi * i / rings
+        for j in range(segments):
+            phi = 2 * math.pi * j / segments
+            v.append((radius * math.sin(theta) * math.cos(phi),
+                      radius * math.sin(theta) * math.sin(phi), radius * math.cos(theta)))
+    v.append((0.0, 0.0, -radius))
+    south = len(v) - 1
+    f = []
+    ring = lambda i, j: 1 + (i - 1) * segments + j % segments  # noqa: E731
+    for j in range(segments):
+        f.append((0, ring(1, j), ring(1, j + 1)))
+        f.append((south, ring(rings - 1, j + 1), ring(rings - 1, j)))
+    for i in range(1, rings - 1):
+        for j in range(segments):
+            a, b = ring(i, j), ring(i, j + 1)
+            c, d = ring(i + 1, j), ring(i + 1, j + 1)
+            f += [(a, c, d), (a, d, b)]
+    with open(path, "w") as out:
+        out.write("OFF\n%d %d 0\n" % (len(v), len(f)))
+        out.writelines("%.17g %.17g %.17g\n" % p for p in v)
+        out.writelines("3 %d %d %d\n" % t for t in f)
+    return len(f)
+
+
+def simulate(r, counts, commands):
+    trigrasp = r.binary("trigrasp")
+    if not os.access(os.path.join(r.build, "bin", "trigrasp-simulate"), os.X_OK):
+        log("simulate: trigrasp-simulate not built (MuJoCo missing): step skipped")
+        return
+    flags = counts.get("simulate_flags", [])
+    result = {"threads": 1, "flags": flags, "sizes": []}
+    for size, n in sorted(counts["simulate_grasps"].items()):
+        segments, rings = SIMULATE_SPHERES[size]
+        mesh = os.path.join(r.out, "uv_sphere_%d.off" % size)
+        triangles = write_uv_sphere(mesh, segments, rings)
+        grasps = os.path.join(r.out, "simulate_grasps.jsonl")
+        r.run([trigrasp, "plan", mesh, "--seed", "1", "--episodes", str(n), "--threads", "1",
+               "--out", grasps])
+        sims = os.path.join(r.out, "simulate.jsonl")
+        argv = [trigrasp, "simulate", mesh, grasps, "--threads", "1", "--out", sims] + flags
+        import resource
+        cpu0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        start = time.perf_counter()
+        r.run(argv)
+        wall = time.perf_counter() - start
+        cpu1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (cpu1.ru_utime - cpu0.ru_utime) + (cpu1.ru_stime - cpu0.ru_stime)
+        with open(sims) as f:  # one record is written as one object, more as JSON Lines
+            text = f.read()
+        try:
+            records = [json.loads(text)]
+        except ValueError:
+            records = [json.loads(line) for line in text.splitlines() if line.strip()]
+        result["sizes"].append({
+            "triangles": triangles, "grasps": n, "process_seconds": wall,
+            "process_cpu_seconds": cpu,
+            "seconds": [rec["seconds"] for rec in records],
+            "prisms": [rec["prisms"] for rec in records],
+            "held": [rec["held"] for rec in records]})
+        for path in (mesh, grasps, sims):
+            os.remove(path)
+    result["command"] = r.text([trigrasp, "simulate", "SPHERE.off", "GRASPS.jsonl", "--threads",
+                                "1"] + flags)
+    commands["simulate"] = result["command"]
+    with open(os.path.join(r.out, "simulate.json"), "w") as f:
+        json.dump(result, f, indent=1)
+
+
+STEPS = [q_evaluation, cli_quality, loading, startup, python_quality, episodes, simulate]
 
 
 def machine():

@@ -366,8 +366,36 @@ def section_polish(data):
                    text, rows)
 
 
+def section_simulate(data):
+    path = os.path.join(data.json_dir, "simulate.json")
+    if not os.path.isfile(path):  # trigrasp-simulate not built (MuJoCo missing)
+        return None
+    sim = data.load("simulate.json")
+    rows = []
+    for size in sim["sizes"]:
+        rows.append(Row(
+            "UV sphere, %s triangles: one grasp" % format(size["triangles"], ","),
+            Figure(median(size["seconds"]),
+                   note="median of %d (%s prisms; the process: %s wall, %s CPU per grasp)" % (
+                       len(size["seconds"]), "-".join(str(p) for p in sorted(set(
+                           [min(size["prisms"]), max(size["prisms"])]))),
+                       format_seconds(size["process_seconds"]),
+                       format_seconds(size["process_cpu_seconds"] / len(size["seconds"])))),
+            None, code(sim["command"]) if not rows else "the same, per mesh"))
+    text = (
+        "`trigrasp simulate` with its defaults (settle 0.3 s, gravity 0.5 s along each of six "
+        "directions, 24 random wrench directions and Q's facet's, 8 bisections each; timestep "
+        "1 ms) on one thread, of the grasps `trigrasp plan --seed 1 --episodes N` finds on UV "
+        "spheres of radius 5 cm; the time is the record's `seconds` (model, settle, gravity and "
+        "wrench tests of one grasp), beside it the prisms of the faces a fingertip can reach "
+        "and the whole process (the mesh's loading, its mass properties and the prisms' wall "
+        "ray casts), its CPU time per grasp beside it: on a shared machine the wall time "
+        "includes waiting for a core. MuJoCo has no reference here: no other tool simulates these grasps.")
+    return Section("Grasps in physics: `trigrasp simulate` per grasp", text, rows)
+
+
 SECTIONS = [section_q_evaluation, section_cli_quality, section_loading, section_startup,
-            section_python_quality, section_episodes, section_polish]
+            section_python_quality, section_episodes, section_polish, section_simulate]
 
 
 def introduction(data):
@@ -416,6 +444,8 @@ def render(data):
     parts = [introduction(data)]
     for make in SECTIONS:
         section = make(data)
+        if section is None:
+            continue
         parts.append("## %s\n\n%s\n\n%s\n" % (section.title, section.text, table(section.rows)))
     return "\n".join(parts)
 

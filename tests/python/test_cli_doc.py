@@ -1,7 +1,7 @@
 """docs/cli.md lists exactly the options that each command's --help lists, in the same sections.
 
 The command is TRIGRASP_CLI (conftest.cli_path). A command whose executable was not built
-(smooth without Ipopt, plan-cloud without PCL, label without HDF5) is skipped, saying so.
+(smooth without Ipopt, plan-cloud without PCL, label without HDF5, simulate without MuJoCo) is skipped, saying so.
 """
 
 import os
@@ -15,7 +15,7 @@ from conftest import ROOT, cli_path
 DOC = os.path.join(ROOT, "docs", "cli.md")
 
 COMMANDS = ["info", "plan", "plan-jaw", "sample", "smooth", "plan-cloud", "quality", "view",
-            "label"]
+            "label", "simulate"]
 
 # An option line of --help: two spaces, the flag, perhaps its value, then at least two spaces
 # before its text (the column). Wrapped text is joined by single spaces, so a note line that
