@@ -50,7 +50,7 @@ FULL = {
     "python_grasps": 50000, "python_repeats": 5,
     "episodes": 51, "episode_chunks": 3,
     # Grasps per size (by SIMULATE_SPHERES index): the 100k sphere's grasp takes minutes.
-    "simulate_grasps": {0: 3, 1: 2, 2: 1},
+    "simulate_grasps": {0: 2, 1: 1, 2: 1},
 }
 QUICK = {
     "q_qhull_grasps": 10, "q_fast_grasps": 100,
@@ -349,11 +349,12 @@ def simulate(r, counts, commands):
             "held": [rec["held"] for rec in records]})
         for path in (mesh, grasps, sims):
             os.remove(path)
-    result["command"] = r.text([trigrasp, "simulate", "SPHERE.off", "GRASPS.jsonl", "--threads",
-                                "1"] + flags)
-    commands["simulate"] = result["command"]
-    with open(os.path.join(r.out, "simulate.json"), "w") as f:
-        json.dump(result, f, indent=1)
+        # After each size, so that an interrupted run keeps the sizes it measured.
+        result["command"] = r.text([trigrasp, "simulate", "SPHERE.off", "GRASPS.jsonl",
+                                    "--threads", "1"] + flags)
+        commands["simulate"] = result["command"]
+        with open(os.path.join(r.out, "simulate.json"), "w") as f:
+            json.dump(result, f, indent=1)
 
 
 STEPS = [q_evaluation, cli_quality, loading, startup, python_quality, episodes, simulate]

@@ -5,7 +5,8 @@ import sys
 
 import trigrasp
 
-PUBLIC = ["Mesh", "Result", "load", "plan", "sample", "quality", "quality_of_wrenches", "min_mu"]
+PUBLIC = ["Mesh", "Result", "load", "plan", "sample", "quality", "quality_of_wrenches", "min_mu",
+          "simulate"]
 
 
 def test_import_needs_nothing_beyond_numpy():
