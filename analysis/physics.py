@@ -33,6 +33,8 @@ import pipeline as pl  # noqa: E402
 SEEDS = 10
 SIMULATE_FLAGS = ["--directions", "12", "--bisections", "6"]
 SAMPLER_EVALUATIONS = 100
+# The factor the bisection's last bracket spans (simulate's --min-load 0.001, --max-load 2).
+BRACKET = (2.0 / 0.001) ** (1.0 / 2 ** 6)
 PLANNERS = ["walker", "walker_polish", "sampler", "jaw"]
 PLANNER_NAMES = {"walker": "walker", "walker_polish": "walker + polish",
                  "sampler": "random sampler (best of %d)" % SAMPLER_EVALUATIONS,
@@ -329,7 +331,10 @@ def write(args):
               ["Object", "Planner", "Held", "Held (FC)", "Held (not FC)", "Rank corr. Q, q_sim",
                "Rank corr. Q, q_sim_facet", "q_sim_facet / Q (10th-90th)",
                "Largest contact error (mm)", "Median s per grasp"], table),
-          "\n\"Largest contact error\": the distance between a planned contact and where its "
+          "\nEach load is the low end of the bisection's last bracket, which spans a factor of "
+          "%.3f (the bracket 0.001-2 times the grip halved 6 times in log scale): a load is low "
+          "by up to %.0f%% of itself, so q_sim_facet / Q is too.\n" % (BRACKET, 100 * (1 - 1 / BRACKET)),
+          "\"Largest contact error\": the distance between a planned contact and where its "
           "fingertip touched after the settle. The seconds are wall time per grasp on a shared "
           "machine (grasps run two at a time).\n",
           "![Q against the simulated resistance](physics.png)\n"]

@@ -390,7 +390,12 @@ def section_simulate(data):
         "wrench tests of one grasp), beside it the prisms of the faces a fingertip can reach "
         "and the whole process (the mesh's loading, its mass properties and the prisms' wall "
         "ray casts), its CPU time per grasp beside it: on a shared machine the wall time "
-        "includes waiting for a core. MuJoCo has no reference here: no other tool simulates these grasps.")
+        "includes waiting for a core. MuJoCo has no reference here: no other tool simulates "
+        "these grasps.")
+    if len(sim["sizes"]) < 3:
+        text += (" The run that wrote this section was stopped before the larger spheres (of the "
+                 "bench's 1k, 10k and 100k triangles) had finished: only the sizes listed were "
+                 "measured.")
     return Section("Grasps in physics: `trigrasp simulate` per grasp", text, rows)
 
 
