@@ -90,9 +90,10 @@ OptionTable SimulateTable(SimulateSetup* setup) {
   g.is_valid = [](const T& s, std::string* error) { return PhysicsOptionsValid(s.physics, error); };
   const char* body = kBodySection;
   const char* test = kTestSection;
-  g.options.push_back(Number("density", "--density", "KG_M3",
-                             "the object's density in kg/m^3 (default 500), when --mass is not given",
-                             body, &PhysicsOptions::density));
+  g.options.push_back(
+      Number("density", "--density", "KG_M3",
+             "the object's density in kg/m^3 (default 500), when --mass is not given", body,
+             &PhysicsOptions::density));
   g.options.push_back(Number("mass", "--mass", "KG",
                              "the object's mass in kg (default: from --density and the volume)",
                              body, &PhysicsOptions::mass));

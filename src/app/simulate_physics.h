@@ -130,7 +130,7 @@ class PhysicsScene {
   const Eigen::VectorXd& prism_depths() const { return depths_; }
   double fingertip_radius() const { return radius_; }
   // The faces whose prisms a test includes: those within reach of a fingertip before any test
-  // is decided (PhysicsScene.cpp says how).
+  // is decided (simulate_physics.cpp says how, and docs/design.md).
   std::vector<int> ReachableFaces(const std::vector<Contact>& contacts) const;
   // The MJCF text of the grasp's model.
   std::string ModelXml(const GraspToSimulate& grasp) const;
