@@ -30,5 +30,9 @@ void BindPlan(py::module_& m);     // plan, sample, Result
 void BindQuality(py::module_& m);  // quality, min_mu, quality_of_wrenches
 // load_labels, to_graspnet, from_graspnet, to_acronym, from_acronym
 void BindLabels(py::module_& m);
+void BindSimulate(py::module_& m);  // simulate (its run in the module trigrasp_simulate)
+
+// trigrasp.simulate's signature, from simulate's option table.
+const Signature& SimulateSignature();
 
 }  // namespace trigrasp::python

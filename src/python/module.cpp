@@ -39,4 +39,5 @@ raises TypeError naming the nearest one.)";
   trigrasp::python::BindPlan(m);
   trigrasp::python::BindQuality(m);
   trigrasp::python::BindLabels(m);
+  trigrasp::python::BindSimulate(m);
 }
