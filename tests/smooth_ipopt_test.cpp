@@ -1,5 +1,6 @@
 // The smooth baseline on Ipopt: derivatives, a known optimum on a sphere, contacts held on their
 // patches, statuses for failing solves, episodes and the command line.
+#include <dlfcn.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -211,6 +212,33 @@ TEST(OptimizeOnPatches, FailingSolvesAreReportedNotThrown) {
   SmoothOptions bad;
   bad.fd_step = 0.0;
   EXPECT_THROW(OptimizeOnPatches(set, start, SphereModel(), bad), InputError);
+}
+
+// MUMPS's save-size routine (baselines/smooth_ipopt/mumps/skip_save_size.cpp): the definition the
+// dynamic linker binds, and so the one MUMPS's own calls reach through its PLT, is the program's,
+// not MUMPS's.
+TEST(SmoothMumps, TheSaveSizeRoutineBoundIsTheProgramsReplacement) {
+#if defined(TRIGRASP_SMOOTH_SKIPS_MUMPS_SAVE_SIZE)
+  const char* kName = "__dmumps_save_restore_MOD_dmumps_compute_memory_save";
+  void* bound = dlsym(RTLD_DEFAULT, kName);
+  void* marker = dlsym(RTLD_DEFAULT, "trigrasp_smooth_skips_mumps_save_size");
+  ASSERT_NE(bound, nullptr);
+  ASSERT_NE(marker, nullptr) << "the replacement is not exported";
+  Dl_info bound_info, marker_info;
+  ASSERT_NE(dladdr(bound, &bound_info), 0);
+  ASSERT_NE(dladdr(marker, &marker_info), 0);
+  EXPECT_EQ(bound_info.dli_fbase, marker_info.dli_fbase)
+      << kName << " binds to " << bound_info.dli_fname;
+  // MUMPS's own definition is still in its library: the program's is another function.
+  void* mumps = dlopen("libdmumps_seq-5.5.so", RTLD_NOW | RTLD_NOLOAD);
+  ASSERT_NE(mumps, nullptr) << "MUMPS is not loaded";
+  void* own = dlsym(mumps, kName);
+  dlclose(mumps);
+  ASSERT_NE(own, nullptr);
+  EXPECT_NE(own, bound);
+#else
+  GTEST_SKIP() << "built with a MUMPS other than 5.5: MUMPS keeps its own routine";
+#endif
 }
 
 TEST(RunSmoothEpisode, AssignedPatchesHoldEveryContactAndAreDeterministic) {

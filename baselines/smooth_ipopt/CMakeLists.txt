@@ -40,3 +40,30 @@ set_target_properties(trigrasp_smooth PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(TRIGRASP_REFERENCE_BLAS_LINK_OPTIONS)
   target_link_options(trigrasp_smooth INTERFACE ${TRIGRASP_REFERENCE_BLAS_LINK_OPTIONS})
 endif()
+
+# MUMPS 5.5 computes, at the end of every call, the size of a saved instance (for a save that Ipopt
+# never makes) by comparing the names of its structure's members as strings: on the baseline's
+# small systems that costs more than the linear algebra. mumps/skip_save_size.cpp replaces the
+# routine in every program that links the baseline (the objects of an OBJECT library, always
+# linked), exported so that MUMPS's call through its PLT binds to it. Its signature is MUMPS 5.5's:
+# with another MUMPS the program keeps MUMPS's own.
+set(TRIGRASP_MUMPS_VERSION "")
+find_file(TRIGRASP_DMUMPS_HEADER dmumps_c.h PATH_SUFFIXES mumps mumps_seq)
+if(TRIGRASP_DMUMPS_HEADER)
+  file(STRINGS ${TRIGRASP_DMUMPS_HEADER} version_line REGEX "^#define MUMPS_VERSION \"")
+  string(REGEX REPLACE ".*\"([0-9.]+)\".*" "\\1" TRIGRASP_MUMPS_VERSION "${version_line}")
+endif()
+if(TRIGRASP_MUMPS_VERSION MATCHES "^5\\.5\\.")
+  add_library(trigrasp_smooth_mumps OBJECT mumps/skip_save_size.cpp)
+  trigrasp_target_defaults(trigrasp_smooth_mumps)
+  set_target_properties(trigrasp_smooth_mumps PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(trigrasp_smooth INTERFACE $<TARGET_OBJECTS:trigrasp_smooth_mumps>)
+  add_dependencies(trigrasp_smooth trigrasp_smooth_mumps)
+  target_link_options(trigrasp_smooth INTERFACE
+    "LINKER:--export-dynamic-symbol=__dmumps_save_restore_MOD_dmumps_compute_memory_save"
+    "LINKER:--export-dynamic-symbol=trigrasp_smooth_skips_mumps_save_size")
+  target_compile_definitions(trigrasp_smooth INTERFACE TRIGRASP_SMOOTH_SKIPS_MUMPS_SAVE_SIZE=1)
+else()
+  message(STATUS "MUMPS ${TRIGRASP_MUMPS_VERSION} (not 5.5): the smooth baseline keeps MUMPS's "
+                 "save-size computation")
+endif()
