@@ -561,6 +561,11 @@ SmoothSolveResult OptimizeOnPatches(const PatchSet& patches, const std::vector<P
     // After kMaxTrialSteps trials the step is taken as it is (the best iterate is kept, and the
     // stop rule ends a solve that no longer rises).
     app->Options()->SetIntegerValue("accept_after_max_steps", kMaxTrialSteps);
+    // No second-order corrections: they correct a trial step for the curvature of the constraints,
+    // and these constraints (the boxes and the polygons' edges) are linear, so a correction cannot
+    // lower their violation; each one cost a solve and an evaluation of Q, in the line search of
+    // nearly every iteration at a kink of Q, and was almost never the step taken.
+    app->Options()->SetIntegerValue("max_soc", 0);
     app->Options()->SetStringValue("jac_c_constant", "yes");
     app->Options()->SetStringValue("jac_d_constant", "yes");
     app->Options()->SetNumericValue("bound_relax_factor", 0.0);
