@@ -17,6 +17,9 @@ alternating, so that the machine's state (other processes, its clock) is the sam
   python_quality  bench_python_quality.py: the Python module's batch Q and the C++ loop
   episodes        `trigrasp plan` in the calibrated setting (paper_figures/calibration.json),
                   1 thread: the walk alone, --polish and --polish-effort thorough, same seeds
+  smooth          `trigrasp smooth` in Table V's setting and seeds (analysis/table5.py), 1
+                  thread: the CPU time of its episodes and their Q; and one episode per mesh
+                  under callgrind (valgrind), its instructions by what spends them
 
 The JSON files go to DIR (default build/bench; with --quick build/bench-quick), with run.json
 (the machine, the counts, every command); then tests/bench/report.py writes the report from them:
@@ -28,7 +31,9 @@ import json
 import os
 import platform
 import re
+import resource
 import shlex
+import shutil
 import subprocess
 import sys
 import time
@@ -47,6 +52,7 @@ FULL = {
     "startup_runs": 30,
     "python_grasps": 50000, "python_repeats": 5,
     "episodes": 51, "episode_chunks": 3,
+    "smooth_episodes": None,  # Table V's (analysis/table5.py's SMOOTH_EPISODES)
 }
 QUICK = {
     "q_qhull_grasps": 10, "q_fast_grasps": 100,
@@ -55,6 +61,7 @@ QUICK = {
     "startup_runs": 3,
     "python_grasps": 200, "python_repeats": 2,
     "episodes": 2, "episode_chunks": 1,
+    "smooth_episodes": 1, "smooth_restarts": 2, "smooth_max_iter": 5,
 }
 # (segments, rings) of bench_load's spheres, by size index: their triangles.
 LOAD_TRIANGLES = {0: 1024, 1: 10000, 2: 99840, 3: 1046528}
@@ -271,7 +278,125 @@ def episodes(r, counts, commands):
         json.dump(result, f, indent=1)
 
 
-STEPS = [q_evaluation, cli_quality, loading, startup, python_quality, episodes]
+# What spends an episode's instructions (callgrind's inclusive counts, by function and by call):
+SOLVES = "trigrasp::smooth::OptimizeOnPatches("  # a restart's solve, its set-up and its check
+NLP = "trigrasp::smooth::(anonymous namespace)::GraspNlp::"
+INCLUSIVE = {  # part: functions whose inclusive counts it sums
+    "q": [NLP + "eval_f(", NLP + "eval_grad_f("],  # Q and its gradient at Ipopt's request
+    "mumps": ["dmumps_c ["],  # Ipopt's linear algebra (MUMPS)
+    "solves": [SOLVES],
+    "projections": ["trigrasp::smooth::ProjectToPatch("],  # the starts onto their patches
+    "walker": ["trigrasp::PlanGrasp("],  # the walker's run that gives the starts
+}
+CALLS = {  # part: (caller, callee) calls whose counts it sums
+    "q": [(SOLVES, NLP + "Quality(")],  # Q at each restart's start and end
+    "check": [(SOLVES, "trigrasp::GraspQuality(")],  # the result again with qhull
+}
+
+
+def callgrind_parts(annotated):
+    """{part: instructions} of `callgrind_annotate --inclusive=yes --tree=caller`, and the
+    program's total: each block lists the callers of a function (`<` lines, the count of their
+    calls) and then the function (`*`, its inclusive count)."""
+    def name(text):
+        text = text.strip()
+        return text.split(":", 1)[1] if text.startswith("???:") or "/" in text.split(":", 1)[0] \
+            else text
+
+    total, parts, callers = None, {}, []
+    for line in annotated.splitlines():
+        m = re.match(r"^\s*([\d,]+) (?:\([ \d.]+%\)\s+)?([<*] )?\s*(.*)$", line)
+        if not m:
+            callers = []
+            continue
+        count, mark, rest = int(m.group(1).replace(",", "")), m.group(2), m.group(3)
+        if rest.startswith("PROGRAM TOTALS"):
+            total = count
+        elif mark == "< ":
+            callers.append((name(rest), count))
+        elif mark == "* ":
+            function = name(rest)
+            for part, names in INCLUSIVE.items():
+                if any(function.startswith(n) for n in names):
+                    parts[part] = parts.get(part, 0) + count
+            for part, pairs in CALLS.items():
+                for caller, callee in pairs:
+                    if function.startswith(callee):
+                        parts[part] = parts.get(part, 0) + sum(
+                            c for who, c in callers if who.startswith(caller))
+            callers = []
+    if total is None:
+        fail("callgrind_annotate printed no program total")
+    return total, parts
+
+
+def smooth_setting(root, counts):
+    """Table V's smooth baseline: its settings (analysis/table5.py) in the calibrated setting."""
+    sys.path.insert(0, os.path.join(root, "analysis"))
+    import table5  # noqa: E402  (analysis/table5.py: its constants, no run)
+    with open(os.path.join(root, "paper_figures", "calibration.json")) as f:
+        chosen = json.load(f)["chosen"]
+    max_iter = counts.get("smooth_max_iter", table5.SMOOTH_MAX_ITER)
+    flags = ["--K", "100", "--restarts", str(counts.get("smooth_restarts", 10)),
+             "--fingers", "4", "--mu", "%g" % chosen["mu"],
+             "--cone-edges", str(chosen["cone_edges"]),
+             "--torque-scale", chosen["torque_scale"], "--gradient", table5.SMOOTH_GRADIENT,
+             "--max-iter", str(max_iter), "--tol", repr(float(table5.SMOOTH_TOL))]
+    episodes = counts["smooth_episodes"] or table5.SMOOTH_EPISODES
+    return chosen, flags, episodes, max_iter
+
+
+def smooth(r, counts, commands):
+    """The smooth baseline's episodes on one thread (their CPU time and Q) and one episode per
+    mesh under callgrind."""
+    trigrasp, program = r.binary("trigrasp"), r.binary("trigrasp-smooth")
+    for tool in ("valgrind", "callgrind_annotate"):
+        if shutil.which(tool) is None:
+            fail("%s: not found (the smooth baseline's profile needs valgrind)" % tool)
+    chosen, flags, n, max_iter = smooth_setting(r.root, counts)
+    result = {"episodes": n, "threads": 1, "seed": 1, "setting": chosen, "flags": flags,
+              "max_iter": max_iter, "meshes": {}, "commands": {}}
+    for mesh in MESHES:
+        path = os.path.join(r.root, "datasets", "meshes", mesh + ".off")
+        out = os.path.join(r.out, "smooth.jsonl")
+        argv = [trigrasp, "smooth", path] + flags + ["--seed", "1", "--episodes", str(n),
+                                                     "--threads", "1", "--out", out, "--force"]
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        r.run(argv, log_name="smooth.log")
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+        records = []
+        for line in open(out):
+            rec = json.loads(line)
+            if "q" not in rec:
+                continue
+            records.append({"seed": rec["seed"], "q": rec["q"], "seconds": rec["seconds"],
+                            "evaluations": rec["evaluations"],
+                            "iterations": [x["iterations"] for x in rec["restarts"]],
+                            "statuses": [x["status"] for x in rec["restarts"]]})
+        os.remove(out)
+        # One episode (the first seed) under callgrind, its instructions by function.
+        profile = os.path.join(r.out, "callgrind.out")
+        r.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=" + profile, program, path]
+              + flags + ["--seed", "1", "--threads", "1"], log_name="callgrind.log")
+        annotated = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--tree=caller",
+                                    "--threshold=100", profile], capture_output=True, text=True, check=True).stdout
+        os.remove(profile)
+        total, parts = callgrind_parts(annotated)
+        result["meshes"][mesh] = {"cpu_seconds": cpu, "records": records,
+                                  "instructions": total, "parts": parts}
+    result["commands"]["episodes"] = r.text(
+        [trigrasp, "smooth", "datasets/meshes/MESH.off"] + flags +
+        ["--seed", "1", "--episodes", str(n), "--threads", "1"])
+    result["commands"]["profile"] = r.text(
+        ["valgrind", "--tool=callgrind", program, "datasets/meshes/MESH.off"] + flags +
+        ["--seed", "1", "--threads", "1"]) + "; callgrind_annotate --inclusive=yes --tree=caller"
+    commands["smooth"] = result["commands"]["episodes"]
+    with open(os.path.join(r.out, "smooth.json"), "w") as f:
+        json.dump(result, f, indent=1)
+
+
+STEPS = [q_evaluation, cli_quality, loading, startup, python_quality, episodes, smooth]
 
 
 def machine():

@@ -4,8 +4,9 @@
     python3 tests/bench/report.py JSON_DIR [--out FILE] [--root ROOT]
 
 JSON_DIR holds Google Benchmark's output (q_evaluation.json, loading.json), bench.py's own
-files (cli_quality.json, startup.json, python_quality.json, episodes.json) and run.json (the
-machine, the counts, the commands). Every figure in the page is computed here from those files.
+files (cli_quality.json, startup.json, python_quality.json, episodes.json, smooth.json) and
+run.json (the machine, the counts, the commands). Every figure in the page is computed here from
+those files.
 
 The page is a short introduction and one table per topic, each row
     measurement | trigrasp | reference | ratio | command
@@ -366,8 +367,83 @@ def section_polish(data):
                    text, rows)
 
 
+def smooth_shares(mesh_data):
+    """The parts of one profiled episode, in % of its instructions, as the page words them."""
+    total, parts = mesh_data["instructions"], mesh_data["parts"]
+    get = lambda k: parts.get(k, 0)
+    own = get("solves") - get("q") - get("check") - get("mumps")
+    rest = total - get("solves") - get("projections") - get("walker")
+    shares = [("Q and its gradient", get("q")), ("MUMPS (Ipopt's linear algebra)", get("mumps")),
+              ("Ipopt's own", own), ("the result again with qhull", get("check")),
+              ("projections", get("projections")), ("the walker's starts", get("walker")),
+              ("the rest (start-up, loading, output)", rest)]
+    return [(label, 100.0 * count / total) for label, count in shares]
+
+
+def section_smooth(data):
+    sm = data.load("smooth.json")
+    q = benchmark_rows(data.load("q_evaluation.json"))
+    rows = []
+    for mesh in PAPER_MESHES:
+        m = sm["meshes"][mesh]
+        records = m["records"]
+        evaluations = statistics.mean(r["evaluations"] for r in records)
+        b = q.get("BM_AgreementPaperMesh/%s/iterations:1" % mesh)
+        if b is None:
+            raise ReportError("q_evaluation.json: no BM_AgreementPaperMesh/%s" % mesh)
+        rows.append(Row(
+            "%s: one episode (CPU time); mean Q" % MESH_NAMES[mesh],
+            Figure(m["cpu_seconds"] / len(records),
+                   note="; Q %.4f" % statistics.mean(r["q"] for r in records)),
+            Figure(evaluations * b["median_us_fast"] * 1e-6,
+                   note="(%s evaluations of Q at the median above)" % format_number(evaluations)),
+            code(sm["commands"]["episodes"].replace("MESH", mesh)) if not rows else
+            "the same, per mesh"))
+    flags = sm["flags"]
+    text = (
+        "`trigrasp smooth` (the Ipopt baseline on analytic patches) in Table V's setting "
+        "(`analysis/table5.py`: {s}; K {k}, R {r}, 4 fingers, Danskin's gradient, at most {it} "
+        "Ipopt iterations per restart and the stop rule's defaults), on one thread, seeds 1 to "
+        "{n}: Table V's episodes and its mean Q. The time is the process's CPU time per "
+        "episode (user and system, loading and the walker's run that gives the starts "
+        "included), so other processes on the machine count little. The reference is what the "
+        "episode's Q evaluations alone would take at the fast evaluator's median per grasp on "
+        "the mesh (the first table): the ratio is the share of the episode that evaluating Q, "
+        "the function it optimises, would explain."
+    ).format(s=setting_words(sm["setting"]), k=flags[flags.index("--K") + 1],
+             r=flags[flags.index("--restarts") + 1], it=sm["max_iter"], n=sm["episodes"])
+    return Section("The smooth baseline: an episode on one thread", text, rows)
+
+
+def section_smooth_profile(data):
+    sm = data.load("smooth.json")
+    rows = []
+    for mesh in PAPER_MESHES:
+        m = sm["meshes"][mesh]
+        shares = ", ".join("%s %.1f%%" % (label, share) for label, share in smooth_shares(m))
+        rows.append(Row("%s: one episode (seed 1)" % MESH_NAMES[mesh],
+                        Figure(text="%s instructions" % format_number(m["instructions"]),
+                               note="; " + shares),
+                        command=code(sm["commands"]["profile"].replace("MESH", mesh))
+                        if not rows else "the same, per mesh"))
+    text = (
+        "The first episode of each mesh above run again under callgrind (valgrind), which counts "
+        "the instructions every function executes: a count that does not depend on the "
+        "machine's load. Each share is a part of the episode's instructions: Q and its gradient "
+        "(the evaluations Ipopt asks for, and Q at each restart's start and end), MUMPS (the "
+        "factorisations and solves of Ipopt's linear systems), Ipopt's own (the rest of the "
+        "restarts' solves: its iterations, line search and the solve's set-up), the result "
+        "again with qhull (each restart's optimum re-evaluated with the reference), the "
+        "projections of the starts onto their patches, the walker's run that gives the starts, "
+        "and the rest of the process."
+    )
+    return Section("The smooth baseline's profile: where an episode's instructions go", text,
+                   rows)
+
+
 SECTIONS = [section_q_evaluation, section_cli_quality, section_loading, section_startup,
-            section_python_quality, section_episodes, section_polish]
+            section_python_quality, section_episodes, section_polish, section_smooth,
+            section_smooth_profile]
 
 
 def introduction(data):

@@ -26,7 +26,8 @@ MESHES = ["joystick", "c_shape", "teapot", "cube", "sphere"]
 
 # The sections in the page's order: a word of each title, and the rows each table has.
 SECTIONS = [("Q evaluation", 6), ("`trigrasp quality`", 3), ("Loading", 6), ("Start-up", 2),
-            ("Python", 5), ("paper-protocol episode", 5), ("Polishing", 10)]
+            ("Python", 5), ("paper-protocol episode", 5), ("Polishing", 10),
+            ("smooth baseline: an episode", 5), ("smooth baseline's profile", 5)]
 UNITS = {"ns": 1e-9, "µs": 1e-6, "ms": 1e-3, "s": 1.0}
 TIME = re.compile(r"^(-?[\d,]+(?:\.\d+)?(?:e[-+]?\d+)?) (ns|µs|ms|s)(?:[\s;)]|$)")
 
@@ -85,7 +86,7 @@ def check_page(text):
             shown = float(ratio.rstrip("x").replace(",", ""))
             assert shown == pytest.approx(theirs / ours, rel=0.01), (title, measurement)
             ratios += 1
-    assert ratios == 5 + 2 + 6 + 2 + 5 + 5 + 10
+    assert ratios == 5 + 2 + 6 + 2 + 5 + 5 + 10 + 5
     return tables
 
 
@@ -162,6 +163,25 @@ def test_the_page_from_a_recorded_run(tmp_path):
             assert "Q %.4f" % statistics.mean(r["q"] for r in records[label]) in row[1]
             assert close(row[2], statistics.median(r["seconds"] for r in records["walk"]))
             assert "Q %.4f" % statistics.mean(r["q"] for r in records["walk"]) in row[2]
+    # The smooth baseline: its CPU time per episode and mean Q beside its Q evaluations' cost at
+    # the evaluator's median ...
+    sm = load("smooth.json")
+    for mesh, row in zip(MESHES, rows_of(tables, "smooth baseline: an episode")):
+        m = sm["meshes"][mesh]
+        assert close(row[1], m["cpu_seconds"] / len(m["records"]))
+        assert "Q %.4f" % statistics.mean(r["q"] for r in m["records"]) in row[1]
+        b = q["BM_AgreementPaperMesh/%s/iterations:1" % mesh]
+        evaluations = statistics.mean(r["evaluations"] for r in m["records"])
+        assert close(row[2], evaluations * b["median_us_fast"] * 1e-6)
+    # ... and its profile: the instructions and their parts, which add up to the whole.
+    for mesh, row in zip(MESHES, rows_of(tables, "smooth baseline's profile")):
+        m, parts = sm["meshes"][mesh], sm["meshes"][mesh]["parts"]
+        assert row[1].startswith("{:,} instructions; ".format(m["instructions"]))
+        shares = [float(x) for x in re.findall(r" (-?\d+\.\d)%", row[1])]
+        assert len(shares) == 7 and sum(shares) == pytest.approx(100.0, abs=0.5), row[1]
+        assert shares[0] == pytest.approx(100.0 * parts["q"] / m["instructions"], abs=0.05)
+        assert shares[1] == pytest.approx(100.0 * parts["mumps"] / m["instructions"], abs=0.05)
+        assert all(x >= 0.0 for x in shares), row[1]
 
 
 def test_the_committed_page_is_whole():
@@ -188,7 +208,8 @@ def test_a_missing_input_is_one_clear_error(tmp_path):
 def bench_build():
     build = os.environ.get("TRIGRASP_BUILD_DIR", os.path.join(ROOT, "build"))
     needed = [os.path.join(build, "bin", n) for n in
-              ("trigrasp", "bench_fast_quality", "bench_load", "bench_batch_quality")]
+              ("trigrasp", "trigrasp-smooth", "bench_fast_quality", "bench_load",
+               "bench_batch_quality")]
     has_module = os.path.isdir(os.path.join(build, "python")) and any(
         n.startswith("trigrasp.") for n in os.listdir(os.path.join(build, "python")))
     return build if all(os.access(p, os.X_OK) for p in needed) and has_module else None
@@ -204,5 +225,5 @@ def test_a_quick_bench_run_writes_the_whole_page(tmp_path):
     check_page(text)
     assert "This is a `--quick` run" in text
     for name in ("run", "q_evaluation", "cli_quality", "loading", "startup", "python_quality",
-                 "episodes"):
+                 "episodes", "smooth"):
         assert (tmp_path / (name + ".json")).is_file(), name
