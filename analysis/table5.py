@@ -15,9 +15,11 @@ Per object, over the same episodes (seeds S..S+M-1):
 - smooth: `trigrasp smooth` (baselines/smooth_ipopt): each restart starts from the walker's restart
   start of the same seed (the random grasp that passed Thr), each contact projected onto its face's
   patch and held there while Ipopt maximises Q (L-BFGS; Danskin's gradient of Q through the
-  patch's Jacobian, or with --smooth-gradient fd central differences of Q), at most
-  --smooth-max-iter Ipopt iterations per restart (default SMOOTH_MAX_ITER, where Ipopt has
-  stalled at Q's kink in most restarts); its episode is the best of the R restarts. The
+  patch's Jacobian, or with --smooth-gradient fd central differences of Q), each restart ending
+  by `trigrasp smooth`'s stop rule (once its best Q has risen by at most --stall-tol over
+  --stall-iter iterations; the records carry both, and the caption states them) or at
+  --smooth-max-iter Ipopt iterations (default SMOOTH_MAX_ITER, a safeguard the stop rule ends
+  restarts well before); its episode is the best of the R restarts. The
   record carries the walker's q of the same seed, which must equal the cached walker episode (the
   pairing is checked, not assumed); "moved onto the mesh" is its grasp with each contact at the
   nearest point of its patch's faces;
@@ -46,8 +48,8 @@ import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 SMOOTH_EPISODES = 10
-# Ipopt runs until it stalls at Q's non-smooth optimum or converges: with the analytic gradient a
-# restart stalls after 120-320 iterations on the joystick; MAX_ITER is the safeguard.
+# A restart ends by the command's stop rule at Q's non-smooth optimum (its best Q no longer
+# rising), or converges; MAX_ITER is the safeguard.
 SMOOTH_MAX_ITER = 300
 SMOOTH_TOL = 1e-6
 SMOOTH_GRADIENT = "analytic"
@@ -217,6 +219,9 @@ def rows(args):
             "smooth_converged": statuses.get("converged", 0) / restarts,
             "smooth_stalled": statuses.get("stalled", 0) / restarts,
             "smooth_iteration_limit": statuses.get("iteration_limit", 0) / restarts,
+            # The stop rule the records were run with (trigrasp smooth's --stall-iter, --stall-tol).
+            "smooth_stop_rule": sorted({(r["settings"].get("stall_iter", 0),
+                                         r["settings"].get("stall_tol", 0.0)) for r in smooth}),
             "smooth_failed": (statuses.get("infeasible", 0)
                               + statuses.get("failure", 0)) / restarts,
             "sampler_evaluations": evaluations,
@@ -339,6 +344,18 @@ def diff_cell(r, prefix):
                                      common.pct(r[prefix + "_behind"]))
 
 
+def stop_rule_words(table, max_iter):
+    """How a restart of the smooth baseline ends, from the stop rule its records carry."""
+    rules = sorted({rule for r in table for rule in r["smooth_stop_rule"]})
+    limit = "after at most %d iterations" % max_iter
+    if rules == [(0, 0.0)] or not rules:
+        return limit
+    words = " or ".join("once its best Q has risen by at most %g over %d iterations" % (tol, n)
+                        for n, tol in rules if n > 0)
+    return "%s (the stop rule at Q's non-smooth optimum) or after %d iterations" % (words,
+                                                                                    max_iter)
+
+
 def write(args):
     table = rows(args)
     common.write_csv(os.path.join(args.out_dir, "table5.csv"), HEADER,
@@ -361,8 +378,8 @@ def write(args):
           "restart's walk polished for at most 7 steps, the best 3 then polished on to a local "
           "optimum of Q on the mesh, with one hop). Smooth: `trigrasp smooth`, every restart "
           "from the walker's restart start of the same seed, each contact held on the analytic "
-          "patch of its face while Ipopt (L-BFGS, %s gradients of Q, at most %d iterations per "
-          "restart) maximises Q, the best of the %d restarts; its time counts the projections "
+          "patch of its face while Ipopt (L-BFGS, %s gradients of Q) maximises Q, each restart "
+          "ending %s, the best of the %d restarts; its time counts the projections "
           "and Ipopt. Moved onto the mesh: that grasp with each contact at the nearest point of "
           "its patch's faces (the same on the cube and the C shape, whose patches are their "
           "faces). Sampler: the best of E random grasps, E the walker's mean evaluation count. "
@@ -376,7 +393,8 @@ def write(args):
              "%.0f-%.0f s here" % (min(r["smooth_mean_s"] for r in table),
                                   max(r["smooth_mean_s"] for r in table)),
              "Danskin's (analytic)" if args.smooth_gradient == "analytic"
-             else "central finite-difference", max_iter, pl.PAPER_R, TIE),
+             else "central finite-difference", stop_rule_words(table, max_iter), pl.PAPER_R,
+             TIE),
           common.markdown_table(
               ["Object", "Walker", "Walker + polish", "Smooth on its patches",
                "Smooth moved onto the mesh", "Sampler", "Polish - smooth",
