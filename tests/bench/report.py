@@ -382,34 +382,27 @@ def smooth_shares(mesh_data):
 
 def section_smooth(data):
     sm = data.load("smooth.json")
-    q = benchmark_rows(data.load("q_evaluation.json"))
     rows = []
     for mesh in PAPER_MESHES:
         m = sm["meshes"][mesh]
         records = m["records"]
-        evaluations = statistics.mean(r["evaluations"] for r in records)
-        b = q.get("BM_AgreementPaperMesh/%s/iterations:1" % mesh)
-        if b is None:
-            raise ReportError("q_evaluation.json: no BM_AgreementPaperMesh/%s" % mesh)
         rows.append(Row(
             "%s: one episode (CPU time); mean Q" % MESH_NAMES[mesh],
             Figure(m["cpu_seconds"] / len(records),
-                   note="; Q %.4f" % statistics.mean(r["q"] for r in records)),
-            Figure(evaluations * b["median_us_fast"] * 1e-6,
-                   note="(%s evaluations of Q at the median above)" % format_number(evaluations)),
-            code(sm["commands"]["episodes"].replace("MESH", mesh)) if not rows else
+                   note="; Q %.4f; %s evaluations of Q" % (
+                       statistics.mean(r["q"] for r in records),
+                       format_number(statistics.mean(r["evaluations"] for r in records)))),
+            command=code(sm["commands"]["episodes"].replace("MESH", mesh)) if not rows else
             "the same, per mesh"))
     flags = sm["flags"]
     text = (
         "`trigrasp smooth` (the Ipopt baseline on analytic patches) in Table V's setting "
         "(`analysis/table5.py`: {s}; K {k}, R {r}, 4 fingers, Danskin's gradient, at most {it} "
         "Ipopt iterations per restart and the stop rule's defaults), on one thread, seeds 1 to "
-        "{n}: Table V's episodes and its mean Q. The time is the process's CPU time per "
-        "episode (user and system, loading and the walker's run that gives the starts "
-        "included), so other processes on the machine count little. The reference is what the "
-        "episode's Q evaluations alone would take at the fast evaluator's median per grasp on "
-        "the mesh (the first table): the ratio is the share of the episode that evaluating Q, "
-        "the function it optimises, would explain."
+        "{n}: Table V's episodes, their mean Q and their mean number of evaluations of Q. The "
+        "time is the process's CPU time per episode (user and system, loading and the walker's "
+        "run that gives the starts included), so other processes on the machine count little. "
+        "No reference is measured here: the next table says what the time is spent on."
     ).format(s=setting_words(sm["setting"]), k=flags[flags.index("--K") + 1],
              r=flags[flags.index("--restarts") + 1], it=sm["max_iter"], n=sm["episodes"])
     return Section("The smooth baseline: an episode on one thread", text, rows)
@@ -421,16 +414,22 @@ def section_smooth_profile(data):
     for mesh in PAPER_MESHES:
         m = sm["meshes"][mesh]
         shares = ", ".join("%s %.1f%%" % (label, share) for label, share in smooth_shares(m))
-        rows.append(Row("%s: one episode (seed 1)" % MESH_NAMES[mesh],
+        first = next(r for r in m["records"] if r["seed"] == sm["seed"])
+        per_q = m["parts"].get("q", 0) / max(1, first["evaluations"])
+        rows.append(Row("%s: one episode (seed %d)" % (MESH_NAMES[mesh], sm["seed"]),
                         Figure(text="%s instructions" % format_number(m["instructions"]),
-                               note="; " + shares),
+                               note="; %s; %s instructions per evaluation of Q" % (
+                                   shares, format_number(per_q))),
                         command=code(sm["commands"]["profile"].replace("MESH", mesh))
                         if not rows else "the same, per mesh"))
     text = (
         "The first episode of each mesh above run again under callgrind (valgrind), which counts "
         "the instructions every function executes: a count that does not depend on the "
         "machine's load. Each share is a part of the episode's instructions: Q and its gradient "
-        "(the evaluations Ipopt asks for, and Q at each restart's start and end), MUMPS (the "
+        "(the evaluations Ipopt asks for, and Q at each restart's start and end; per evaluation, "
+        "its instructions over the episode's evaluations: the grasps an optimiser visits are in "
+        "force closure with many near-tied facets, dearer than the random grasps of the first "
+        "table), MUMPS (the "
         "factorisations and solves of Ipopt's linear systems), Ipopt's own (the rest of the "
         "restarts' solves: its iterations, line search and the solve's set-up), the result "
         "again with qhull (each restart's optimum re-evaluated with the reference), the "

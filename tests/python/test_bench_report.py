@@ -86,7 +86,7 @@ def check_page(text):
             shown = float(ratio.rstrip("x").replace(",", ""))
             assert shown == pytest.approx(theirs / ours, rel=0.01), (title, measurement)
             ratios += 1
-    assert ratios == 5 + 2 + 6 + 2 + 5 + 5 + 10 + 5
+    assert ratios == 5 + 2 + 6 + 2 + 5 + 5 + 10
     return tables
 
 
@@ -163,16 +163,16 @@ def test_the_page_from_a_recorded_run(tmp_path):
             assert "Q %.4f" % statistics.mean(r["q"] for r in records[label]) in row[1]
             assert close(row[2], statistics.median(r["seconds"] for r in records["walk"]))
             assert "Q %.4f" % statistics.mean(r["q"] for r in records["walk"]) in row[2]
-    # The smooth baseline: its CPU time per episode and mean Q beside its Q evaluations' cost at
-    # the evaluator's median ...
+    # The smooth baseline: its CPU time per episode, mean Q and evaluations ...
     sm = load("smooth.json")
     for mesh, row in zip(MESHES, rows_of(tables, "smooth baseline: an episode")):
         m = sm["meshes"][mesh]
         assert close(row[1], m["cpu_seconds"] / len(m["records"]))
         assert "Q %.4f" % statistics.mean(r["q"] for r in m["records"]) in row[1]
-        b = q["BM_AgreementPaperMesh/%s/iterations:1" % mesh]
         evaluations = statistics.mean(r["evaluations"] for r in m["records"])
-        assert close(row[2], evaluations * b["median_us_fast"] * 1e-6)
+        assert "; %s evaluations of Q" % ("%.3g" % evaluations if evaluations < 1000 else
+                                          "{:,}".format(int(round(evaluations)))) in row[1]
+        assert row[2] == "—"
     # ... and its profile: the instructions and their parts, which add up to the whole.
     for mesh, row in zip(MESHES, rows_of(tables, "smooth baseline's profile")):
         m, parts = sm["meshes"][mesh], sm["meshes"][mesh]["parts"]
@@ -182,6 +182,11 @@ def test_the_page_from_a_recorded_run(tmp_path):
         assert shares[0] == pytest.approx(100.0 * parts["q"] / m["instructions"], abs=0.05)
         assert shares[1] == pytest.approx(100.0 * parts["mumps"] / m["instructions"], abs=0.05)
         assert all(x >= 0.0 for x in shares), row[1]
+        first = next(r for r in m["records"] if r["seed"] == sm["seed"])
+        per_q = re.search(r"; ([\d,.e+]+) instructions per evaluation of Q$", row[1])
+        assert per_q, row[1]
+        assert float(per_q.group(1).replace(",", "")) == pytest.approx(
+            parts["q"] / first["evaluations"], rel=0.005)
 
 
 def test_the_committed_page_is_whole():
