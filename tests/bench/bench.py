@@ -44,7 +44,8 @@ import report  # noqa: E402  (tests/bench/report.py)
 
 MESHES = report.PAPER_MESHES
 
-# The counts of a full run (about 10 minutes on 2 cores) and of --quick (a smoke run).
+# The counts of a full run (about 15 minutes on 2 cores, 4 of them the smooth baseline's episodes
+# and profiles) and of --quick (a smoke run).
 FULL = {
     "q_qhull_grasps": 2000, "q_fast_grasps": 20000,
     "cli_qhull_grasps": 2000, "cli_fast_grasps": 20000, "cli_repeats": 3,
@@ -380,7 +381,8 @@ def smooth(r, counts, commands):
         r.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=" + profile, program, path]
               + flags + ["--seed", "1", "--threads", "1"], log_name="callgrind.log")
         annotated = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--tree=caller",
-                                    "--threshold=100", profile], capture_output=True, text=True, check=True).stdout
+                                    "--threshold=100", profile],
+                                   capture_output=True, text=True, check=True).stdout
         os.remove(profile)
         total, parts = callgrind_parts(annotated)
         result["meshes"][mesh] = {"cpu_seconds": cpu, "records": records,
