@@ -1,5 +1,5 @@
-// Linked into every program that links the smooth baseline (an INTERFACE source of
-// trigrasp_smooth): MUMPS 5.5's DMUMPS_COMPUTE_MEMORY_SAVE, replaced.
+// Linked into every program that links the smooth baseline (the objects of the OBJECT library
+// trigrasp_smooth_mumps): MUMPS 5.5's DMUMPS_COMPUTE_MEMORY_SAVE, replaced.
 //
 // Why: at the end of every MUMPS call (analysis, factorisation, each solve) MUMPS 5.5 computes how
 // large a saved instance would be (for its JOB=7 save, which Ipopt never uses), by walking its
@@ -8,8 +8,8 @@
 // (docs/performance.md's profile of an episode). MUMPS calls it through its PLT, so this definition
 // in the program is the one bound. The sizes it returns are reported only (RINFO(7:8),
 // RINFOG(17:18), KEEP8(55:58)); no factorisation, solve or pivot reads them, so every solve is the
-// same to the last bit. CMake adds this file only when it finds MUMPS 5.5, whose routine has this
-// signature (CHECK_MUMPS_SAVE_SIZE in baselines/smooth_ipopt/CMakeLists.txt).
+// same to the last bit. CMake adds this file only when dmumps_c.h says MUMPS 5.5, whose routine has
+// this signature (baselines/smooth_ipopt/CMakeLists.txt).
 #include <cstdint>
 
 extern "C" {
