@@ -21,6 +21,7 @@
 #include <sys/stat.h>
 
 #include "trigrasp/error.h"
+#include "trigrasp/mesh/load_options.h"
 #include "trigrasp/mesh/read_soup.h"
 #include "trigrasp/random.h"
 
@@ -277,6 +278,13 @@ void ExpectError(const std::string& path, const std::string& reason) {
   EXPECT_THAT([&] { LoadMesh(path); }, ThrowsMessage<InputError>(path + ": " + reason));
 }
 
+// The same with LoadOptions::strict, which keeps the refusals of a loader without the repairs.
+void ExpectStrictError(const std::string& path, const std::string& reason) {
+  LoadOptions strict;
+  strict.strict = true;
+  EXPECT_THAT([&] { LoadMesh(path, {}, strict); }, ThrowsMessage<InputError>(path + ": " + reason));
+}
+
 TEST(LoadMesh, ExactErrorTextForEachKindOfBadInput) {
   const std::string dir = TempDir();
   ExpectError(dir + "/missing.off", "cannot open file");
@@ -319,10 +327,11 @@ TEST(LoadMesh, ExactErrorTextForEachKindOfBadInput) {
   const float nan = std::nanf("");
   std::memcpy(&nan_stl[84 + 12 + 4], &nan, 4);  // y of the first corner of the first triangle
   ExpectError(Write(dir, "nan.stl", nan_stl), "vertex 0 has a non-finite coordinate (nan)");
-  ExpectError(Write(dir, "nonmanifold.off",
-                    "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n"),
-              "1 non-manifold edge(s) (shared by more than two faces), e.g. the edge between "
-              "vertices 0 and 1");
+  ExpectStrictError(
+      Write(dir, "nonmanifold.off",
+            "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n"),
+      "1 non-manifold edge(s) (shared by more than two faces), e.g. the edge between "
+      "vertices 0 and 1");
   ExpectError(Write(dir, "nofaces.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n"), "no faces");
   ExpectError(Write(dir, "points.obj", "v 0 0 0\nv 1 0 0\n"), "no faces");
   ExpectError(Write(dir, "line.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n"),
@@ -355,7 +364,7 @@ TEST(LoadMesh, ExactErrorTextForEveryRefusalReason) {
       {"off_face_count.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\nthree 0 1 2\n",
        "cannot parse OFF: line 6: face 0: expected a vertex count, got 'three'"},
       {"off_two_sided.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n",
-       "cannot parse OFF: line 6: face 0 has 2 vertices (at least 3 needed)"},
+       "no faces (all 1 faces have fewer than 3 vertices)"},
       {"off_index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 one 2\n",
        "cannot parse OFF: line 6: face 0: expected a vertex index, got 'one'"},
       {"off_negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n",
@@ -365,7 +374,7 @@ TEST(LoadMesh, ExactErrorTextForEveryRefusalReason) {
       {"obj_coordinate.obj", "v 0 0 zero\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
        "cannot parse OBJ: line 1: expected a coordinate, got 'zero'"},
       {"obj_two_sided.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n",
-       "cannot parse OBJ: line 4: face 0 has 2 vertices (at least 3 needed)"},
+       "no faces (all 1 faces have fewer than 3 vertices)"},
       {"obj_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 x 3\n",
        "cannot parse OBJ: line 4: expected a vertex index, got 'x'"},
       {"obj_negative.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n",
@@ -403,7 +412,7 @@ TEST(LoadMesh, ExactErrorTextForEveryRefusalReason) {
        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty "
        "float z\nelement face 1\nproperty list uchar int corners\nend_header\n0 0 0\n1 0 0\n0 1 "
        "0\n3 0 1 2\n",
-       "cannot parse PLY file"},
+       "cannot parse PLY: the face element has no list vertex_indices (or vertex_index)"},
       {"off_all_degenerate.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 0 0\n3 0 1 2\n",
        "no faces (all polygons are degenerate)"},
       // Positions missing: every vertex read as the origin, every face "degenerate".
@@ -446,13 +455,89 @@ TEST(LoadMesh, ExactErrorTextForEveryRefusalReason) {
        "cannot parse OFF: unknown keyword 'XOFF'"},
       {"off_binary_n.off", "nOFF BINARY\n",
        "cannot parse OFF: a binary nOFF (n-dimensional) is not read"},
-      {"ply_integer_y.ply",
-       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty uint32 y\nproperty "
-       "float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 "
+      {"ply_list_y.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty list uchar float "
+       "y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+       "end_header\n0 1 0 0\n1 1 0 0\n0 1 1 0\n3 0 1 2\n",
+       "cannot parse PLY: vertex property y is a list"},
+      {"ply_float_indices.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty "
+       "float z\nelement face 1\nproperty list uchar float vertex_indices\nend_header\n0 0 0\n1 "
+       "0 0\n0 1 0\n3 0 1 2\n",
+       "cannot parse PLY: the face list vertex_indices has values of type 'float'; vertex indices "
+       "are integers"},
+      {"ply_float_count.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty "
+       "float z\nelement face 1\nproperty list float int vertex_indices\nend_header\n0 0 0\n1 0 "
        "0\n0 1 0\n3 0 1 2\n",
-       "cannot parse PLY: vertex property y has type 'uint32'; x, y and z must be float or double"},
+       "cannot parse PLY: element 'face': a list count of type 'float'"},
+      {"ply_bad_value.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty "
+       "float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 "
+       "zero 0\n0 1 0\n3 0 1 2\n",
+       "cannot parse PLY: element 'vertex' item 1: expected a float for y, got 'zero'"},
+      {"ply_short_line.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty "
+       "float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 "
+       "0\n0 1 0\n3 0 1 2\n",
+       "cannot parse PLY: truncated: element 'vertex' item 1 is cut short"},
+      {"stl_quad_facet.stl",
+       "solid q\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\n"
+       "vertex 0 1 0\nendloop\nendfacet\nendsolid q\n",
+       "cannot parse STL: facet 0 has more than 3 vertices (an STL facet is a triangle)"},
   };
   for (const auto& [name, bytes, reason] : cases) ExpectError(Write(dir, name, bytes), reason);
+}
+
+// The tetrahedron (0,0,0), (1,0,0), (0,1,0), (0,0,1) in ASCII STL, with a facet of two vertices
+// after its second triangle.
+std::string TetrahedronStlWithAShortFacet() {
+  const char* const corners[4] = {"0 0 0", "1 0 0", "0 1 0", "0 0 1"};
+  const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  std::string s = "solid t\n";
+  for (int f = 0; f < 4; ++f) {
+    s += "facet normal 0 0 0\nouter loop\n";
+    for (int k = 0; k < 3; ++k) s += std::string("vertex ") + corners[faces[f][k]] + "\n";
+    s += "endloop\nendfacet\n";
+    if (f == 1)
+      s += "facet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\n";
+  }
+  return s + "endsolid t\n";
+}
+
+// What LoadOptions::strict refuses that the repair accepts, each with the text of a loader
+// without the repairs.
+TEST(LoadMesh, StrictKeepsTheRefusalsOfFacesOfFewerThanThreeCornersAndNonManifoldEdges) {
+  const std::string dir = TempDir();
+  const std::string tetrahedron = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
+  const std::vector<std::array<std::string, 3>> cases = {
+      {"short.off",
+       "OFF\n4 5 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n2 0 1\n"
+       "3 0 3 2\n3 1 2 3\n",
+       "cannot parse OFF: line 9: face 2 has 2 vertices (at least 3 needed)"},
+      {"short.obj", tetrahedron + "f 1 3 2\nf 1 2 4\nf 1 3\nf 1 4 3\nf 2 3 4\n",
+       "cannot parse OBJ: line 7: face 2 has 2 vertices (at least 3 needed)"},
+      {"short.ply",
+       "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty "
+       "float z\nelement face 5\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 "
+       "0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n1 2\n3 0 3 2\n3 1 2 3\n",
+       "face 2 has 1 vertices (at least 3 needed)"},
+      {"short.stl", TetrahedronStlWithAShortFacet(), "cannot parse STL file"},
+      {"fin.obj", tetrahedron + "v 1 1 0\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nf 1 2 5\n",
+       "1 non-manifold edge(s) (shared by more than two faces), e.g. the edge between vertices 0 "
+       "and 1"},
+  };
+  for (const auto& [name, bytes, reason] : cases) {
+    const std::string path = Write(dir, name, bytes);
+    ExpectStrictError(path, reason);
+    const TriangleMesh mesh = LoadMesh(path);
+    const MeshDiagnostics& d = mesh.diagnostics();
+    EXPECT_EQ(d.faces_skipped_short + d.non_manifold_edges_split, 1) << name;
+    if (name != "fin.obj") {
+      EXPECT_TRUE(mesh.closed()) << name;
+      EXPECT_NEAR(*mesh.volume(), 1.0 / 6.0, 1e-15) << name;
+    }
+  }
 }
 
 template <typename T>

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "trigrasp/error.h"
+#include "trigrasp/mesh/repair_soup.h"
 
 namespace trigrasp {
 namespace {
@@ -245,13 +246,30 @@ TEST(TriangleMesh, TwoBoxesAreTwoComponents) {
   EXPECT_NEAR(mesh.center_of_mass().x(), (0.5 + 32.0) / 9.0, 1e-13);
 }
 
-TEST(TriangleMesh, NonManifoldEdgeIsRefused) {
+// Three triangles on the edge 0-1: each becomes a sheet of its own, with its own copy of the
+// edge, which is a boundary edge of each; LoadOptions::strict refuses the edge instead.
+TEST(TriangleMesh, NonManifoldEdgeIsSplitIntoSheetsOrRefusedWhenStrict) {
   Eigen::MatrixX3d V(5, 3);
   V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1;
   Eigen::MatrixX3i F(3, 3);
   F << 0, 1, 2, 1, 0, 3, 0, 1, 4;
-  EXPECT_THAT([&] { TriangleMesh(V, F); },
-              ThrowsMessage<InputError>(HasSubstr("1 non-manifold edge(s)")));
+  LoadOptions strict;
+  strict.strict = true;
+  EXPECT_THAT([&] { TriangleMesh{RepairTriangles(V, F, {}, {}, strict)}; },
+              ThrowsMessage<InputError>(
+                  "1 non-manifold edge(s) (shared by more than two faces), e.g. the edge between "
+                  "vertices 0 and 1"));
+  const TriangleMesh mesh(V, F);
+  EXPECT_EQ(mesh.diagnostics().non_manifold_edges_split, 1);
+  EXPECT_EQ(mesh.diagnostics().non_manifold_vertices, 0);
+  EXPECT_EQ(mesh.diagnostics().components, 3);
+  EXPECT_EQ(mesh.diagnostics().boundary_edges, 9);
+  EXPECT_EQ(mesh.num_vertices(), 9);  // the edge's two ends in each of the three sheets
+  for (int f = 0; f < 3; ++f)
+    for (int e = 0; e < 3; ++e) EXPECT_EQ(mesh.neighbours()(f, e), kNoFace);
+  // Each sheet keeps its geometry: the same three corners, each face's area 1/2.
+  for (int f = 0; f < 3; ++f) EXPECT_NEAR(mesh.face_areas()(f), 0.5, 1e-15);
+  ExpectNeighboursConsistent(mesh);
 }
 
 TEST(TriangleMesh, NonManifoldVertexIsSplitAndCounted) {

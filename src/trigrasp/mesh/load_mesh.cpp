@@ -17,10 +17,15 @@ namespace trigrasp {
 using internal::Extension;
 using internal::Lower;
 
-TriangleMesh LoadMesh(const std::string& path, const std::vector<int>& patch_ids) {
-  const PolygonSoup soup = ReadPolygonSoup(path);  // its errors name the path already
+TriangleMesh LoadMesh(const std::string& path, const std::vector<int>& patch_ids,
+                      const LoadOptions& options) {
+  {
+    std::string why;
+    if (!options.IsValid(&why)) throw InputError(why);
+  }
+  const PolygonSoup soup = ReadPolygonSoup(path, options);  // its errors name the path already
   try {
-    return TriangleMesh(RepairPolygonSoup(soup, patch_ids));
+    return TriangleMesh(RepairPolygonSoup(soup, patch_ids, options));
   } catch (const InputError& e) {
     throw InputError(path + ": " + e.what());
   } catch (const std::bad_alloc&) {

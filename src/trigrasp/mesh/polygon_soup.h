@@ -9,12 +9,16 @@
 namespace trigrasp {
 
 // Points and polygons of point indices, as a file lists them: nothing merged, dropped, split or
-// reoriented. Polygon p has the corners indices[starts[p]] .. indices[starts[p + 1] - 1].
+// reoriented (a polygon may have fewer than 3 corners; the repair skips it). Polygon p has the
+// corners indices[starts[p]] .. indices[starts[p + 1] - 1].
 struct PolygonSoup {
   std::vector<std::array<double, 3>> points;
   std::vector<int> starts{0};  // #polygons + 1 offsets into indices
   std::vector<int> indices;
   std::string format;  // "OFF", "OBJ", "STL" or "PLY"
+  // What the reader skipped: the line (l) and point (p) elements of an OBJ file.
+  int line_elements_ignored = 0;
+  int point_elements_ignored = 0;
 
   int num_polygons() const { return static_cast<int>(starts.size()) - 1; }
   int polygon_size(int p) const { return starts[p + 1] - starts[p]; }

@@ -4,11 +4,10 @@
 #include "trigrasp/mesh/read_soup.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/IO/OBJ.h>
 #include <CGAL/IO/OFF.h>
-#include <CGAL/IO/PLY.h>
 #include <CGAL/IO/STL.h>
 
+#include <algorithm>
 #include <array>
 #include <climits>
 #include <cmath>
@@ -121,64 +120,88 @@ std::string FormatOf(const std::string& path) {
                   "' (expected .off, .obj, .stl or .ply)");
 }
 
-// The check, CGAL's reader, and the soup's own validity.
-PolygonSoup ReferenceOrReadError(const std::string& text, const std::string& format) {
-  std::vector<Point3> points;
-  std::vector<Polygon> polygons;
-  bool ok = false;
-  {
-    std::istringstream in(text, std::ios::in | std::ios::binary);
-    SilenceCerr silence;
+// The check, the reference reader (CGAL's for OFF and STL, trigrasp's own for OBJ and PLY), and
+// the soup's own validity.
+PolygonSoup ReferenceOrReadError(std::string text, const std::string& format, bool strict) {
+  internal::RawSoup raw;
+  if (format == "OBJ") {
+    raw = internal::ReadObj(text, strict);
+  } else if (format == "PLY") {
+    raw = internal::ReadPly(text);
+  } else {
+    std::vector<Point3> points;
+    std::vector<Polygon> polygons;
+    bool ok = false;
+    std::vector<std::size_t> short_facets;
     if (format == "OFF") {
-      internal::PrecheckOff(text);
-      ok = CGAL::IO::read_OFF(in, points, polygons);
-    } else if (format == "OBJ") {
-      internal::PrecheckObj(text);
-      ok = CGAL::IO::read_OBJ(in, points, polygons);
-    } else if (format == "STL") {
-      internal::PrecheckStl(text);
-      std::vector<std::array<std::size_t, 3>> triangles;
-      ok = CGAL::IO::read_STL(in, points, triangles);
-      for (const auto& t : triangles) polygons.push_back({t[0], t[1], t[2]});
+      internal::PrecheckOff(text, strict);
     } else {
-      internal::PrecheckPly(text);
-      ok = CGAL::IO::read_PLY(in, points, polygons);
+      short_facets = internal::PrecheckStl(&text, strict);
+    }
+    {
+      std::istringstream in(text, std::ios::in | std::ios::binary);
+      SilenceCerr silence;
+      if (format == "OFF") {
+        ok = CGAL::IO::read_OFF(in, points, polygons);
+      } else {
+        std::vector<std::array<std::size_t, 3>> triangles;
+        ok = CGAL::IO::read_STL(in, points, triangles);
+        // The facets of fewer than 3 vertices, blanked for CGAL, are empty polygons where they
+        // stood.
+        const std::size_t facets = triangles.size() + short_facets.size();
+        for (std::size_t facet = 0, next = 0; facet < facets; ++facet) {
+          if (next < triangles.size() &&
+              !std::binary_search(short_facets.begin(), short_facets.end(), facet)) {
+            const auto& t = triangles[next++];
+            polygons.push_back({t[0], t[1], t[2]});
+          } else {
+            polygons.emplace_back();
+          }
+        }
+      }
+    }
+    if (!ok) throw ReadError("cannot parse " + format + " file");
+    raw.points.resize(points.size());
+    for (size_t v = 0; v < points.size(); ++v)
+      raw.points[v] = {points[v].x(), points[v].y(), points[v].z()};
+    for (const Polygon& polygon : polygons) {
+      for (const std::size_t index : polygon) raw.indices.push_back(static_cast<long long>(index));
+      raw.starts.push_back(raw.indices.size());
     }
   }
-  if (!ok) throw ReadError("cannot parse " + format + " file");
 
+  const std::vector<std::array<double, 3>>& points = raw.points;
   for (size_t v = 0; v < points.size(); ++v)
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite(points[v][k]))
         throw ReadError(
             internal::NonFinite(static_cast<long long>(v), std::to_string(points[v][k])));
-  for (size_t f = 0; f < polygons.size(); ++f) {
-    if (polygons[f].size() < 3)
-      throw ReadError("face " + std::to_string(f) + " has " + std::to_string(polygons[f].size()) +
+  const std::size_t num_polygons = raw.starts.size() - 1;
+  const long long nv = static_cast<long long>(points.size());
+  for (size_t f = 0; f < num_polygons; ++f) {
+    const std::size_t size = raw.starts[f + 1] - raw.starts[f];
+    if (strict && size < 3)
+      throw ReadError("face " + std::to_string(f) + " has " + std::to_string(size) +
                       " vertices (at least 3 needed)");
-    for (std::size_t index : polygons[f])
-      if (index >= points.size())
-        throw ReadError(internal::OutOfRange(static_cast<long long>(f),
-                                             static_cast<long long>(index),
-                                             static_cast<long long>(points.size())));
+    for (std::size_t i = raw.starts[f]; i < raw.starts[f + 1]; ++i)
+      if (raw.indices[i] < 0 || raw.indices[i] >= nv)
+        throw ReadError(internal::OutOfRange(static_cast<long long>(f), raw.indices[i], nv));
   }
-  if (polygons.empty()) throw ReadError("no faces");
-  if (points.size() > static_cast<std::size_t>(INT_MAX))
+  if (num_polygons == 0) throw ReadError("no faces");
+  if (points.size() > static_cast<std::size_t>(INT_MAX) ||
+      raw.indices.size() > static_cast<std::size_t>(INT_MAX))
     throw ReadError("more than " + std::to_string(INT_MAX) + " vertices");
   PolygonSoup soup;
   soup.format = format;
-  soup.points.resize(points.size());
-  for (size_t v = 0; v < points.size(); ++v)
-    soup.points[v] = {points[v].x(), points[v].y(), points[v].z()};
-  soup.starts.reserve(polygons.size() + 1);
-  for (const Polygon& polygon : polygons) {
-    for (const std::size_t index : polygon) soup.indices.push_back(static_cast<int>(index));
-    soup.starts.push_back(static_cast<int>(soup.indices.size()));
-  }
+  soup.points = std::move(raw.points);
+  soup.starts.assign(raw.starts.begin(), raw.starts.end());
+  soup.indices.assign(raw.indices.begin(), raw.indices.end());
+  soup.line_elements_ignored = raw.line_elements_ignored;
+  soup.point_elements_ignored = raw.point_elements_ignored;
   return soup;
 }
 
-PolygonSoup ReadOrReadError(const std::string& path, bool fast) {
+PolygonSoup ReadOrReadError(const std::string& path, bool fast, bool strict) {
   const std::string format = FormatOf(path);
   const MappedFile file(path);
   const std::string_view bytes = file.bytes();
@@ -188,7 +211,7 @@ PolygonSoup ReadOrReadError(const std::string& path, bool fast) {
         bytes, format, [&file](std::size_t offset) { file.Release(offset); });
     if (soup) return std::move(*soup);
   }
-  return ReferenceOrReadError(std::string(bytes), format);
+  return ReferenceOrReadError(std::string(bytes), format, strict);
 }
 
 // Runs `read`, turning whatever it throws into InputError "PATH: reason".
@@ -210,14 +233,14 @@ PolygonSoup WithPath(const std::string& path, Read read) {
 
 }  // namespace
 
-PolygonSoup ReadPolygonSoup(const std::string& path) {
-  return WithPath(path, [&] { return ReadOrReadError(path, true); });
+PolygonSoup ReadPolygonSoup(const std::string& path, const LoadOptions& options) {
+  return WithPath(path, [&] { return ReadOrReadError(path, true, options.strict); });
 }
 
 namespace internal {
 
-PolygonSoup ReadPolygonSoupReference(const std::string& path) {
-  return WithPath(path, [&] { return ReadOrReadError(path, false); });
+PolygonSoup ReadPolygonSoupReference(const std::string& path, const LoadOptions& options) {
+  return WithPath(path, [&] { return ReadOrReadError(path, false, options.strict); });
 }
 
 }  // namespace internal

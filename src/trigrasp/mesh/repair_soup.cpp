@@ -4,6 +4,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <Eigen/Geometry>
@@ -12,7 +13,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
+#include <limits>
+#include <map>
 #include <numeric>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -56,8 +61,9 @@ std::string NonFinite(int vertex, double x) {
          ")";
 }
 
-// The reader's guarantees, for a soup from anywhere.
-void ValidateSoup(const PolygonSoup& soup) {
+// The reader's guarantees, for a soup from anywhere. A polygon of fewer than 3 corners is refused
+// when strict and otherwise skipped by the repair (its indices must still be in range).
+void ValidateSoup(const PolygonSoup& soup, bool strict) {
   const long long nv = static_cast<long long>(soup.points.size());
   for (long long v = 0; v < nv; ++v)
     for (int k = 0; k < 3; ++k)
@@ -67,10 +73,10 @@ void ValidateSoup(const PolygonSoup& soup) {
       soup.starts.back() != static_cast<int>(soup.indices.size()))
     throw InputError("the polygon starts do not cover the indices");
   for (int p = 0; p < soup.num_polygons(); ++p) {
-    if (soup.polygon_size(p) < 3)
+    if (soup.polygon_size(p) < 0) throw InputError("the polygon starts decrease");
+    if (strict && soup.polygon_size(p) < 3)
       throw InputError("face " + std::to_string(p) + " has " +
-                       std::to_string(std::max(0, soup.polygon_size(p))) +
-                       " vertices (at least 3 needed)");
+                       std::to_string(soup.polygon_size(p)) + " vertices (at least 3 needed)");
     for (int i = 0; i < soup.polygon_size(p); ++i) {
       const int index = soup.polygon(p)[i];
       if (index < 0 || index >= nv)
@@ -187,6 +193,82 @@ std::vector<char> RepeatedTriangles(const std::vector<std::array<int, 3>>& trian
         if (!repeated[*j] && keys[*j] == keys[*i]) repeated[*i] = 1;
   }
   return repeated;
+}
+
+// Of the repeated triangles (RepeatedTriangles), those that make up the wall between two solids
+// glued there: a patch of repeated triangles, joined across edges that only they are on (two of
+// them), whose every other edge is on exactly two faces listed once (one of each solid). Keeping
+// one copy would leave those rim edges on three faces; dropping every copy leaves them on two.
+// A surface written twice over has no such rim and is not a wall. Returns, per triangle, whether
+// it is the first (kept) copy of a wall's triangle.
+std::vector<char> InnerWalls(const std::vector<std::array<int, 3>>& triangles,
+                             const std::vector<char>& repeated) {
+  const auto key = [&](std::size_t t) {
+    std::array<int, 3> k = triangles[t];
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  std::map<std::array<int, 3>, int> first;  // the repeated keys, and their first triangle
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    if (repeated[t]) first[key(t)] = -1;
+  if (first.empty()) return {};
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    if (repeated[t]) continue;
+    const auto it = first.find(key(t));
+    if (it != first.end()) it->second = static_cast<int>(t);
+  }
+  // The edges of those: the distinct triangles on each, listed once and repeated.
+  struct Faces {
+    int once = 0;
+    std::vector<int> repeated;  // first copies
+  };
+  std::map<std::pair<int, int>, Faces> faces_on;
+  const auto edge = [](int a, int b) { return std::make_pair(std::min(a, b), std::max(a, b)); };
+  for (const auto& [k, t] : first)
+    for (int e = 0; e < 3; ++e) faces_on[edge(k[e], k[(e + 1) % 3])] = Faces{};
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    if (repeated[t]) continue;  // the first copy stands for all of them
+    const bool once = first.count(key(t)) == 0;
+    for (int e = 0; e < 3; ++e) {
+      const auto it = faces_on.find(edge(triangles[t][e], triangles[t][(e + 1) % 3]));
+      if (it == faces_on.end()) continue;
+      if (once)
+        ++it->second.once;
+      else
+        it->second.repeated.push_back(static_cast<int>(t));
+    }
+  }
+  // Patches: union-find over the first copies, across inner edges.
+  std::map<int, int> parent;
+  for (const auto& [k, t] : first) parent[t] = t;
+  const auto find = [&](int t) {
+    while (parent[t] != t) t = parent[t] = parent[parent[t]];
+    return t;
+  };
+  std::map<int, bool> wall;  // per patch root: a wall so far; and whether it has a rim
+  std::map<int, bool> rim;
+  for (const auto& [e, f] : faces_on)
+    if (f.once == 0 && f.repeated.size() == 2) {
+      const int a = find(f.repeated[0]), b = find(f.repeated[1]);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  for (const auto& [k, t] : first) {
+    const int root = find(t);
+    if (!wall.count(root)) wall[root] = true;
+    for (int e = 0; e < 3; ++e) {
+      const Faces& f = faces_on[edge(k[e], k[(e + 1) % 3])];
+      const bool inner = f.once == 0 && f.repeated.size() == 2;
+      const bool rim_edge = f.once == 2 && f.repeated.size() == 1;
+      if (rim_edge) rim[root] = true;
+      if (!inner && !rim_edge) wall[root] = false;
+    }
+  }
+  std::vector<char> out(triangles.size(), 0);
+  for (const auto& [k, t] : first) {
+    const int root = find(t);
+    out[t] = wall[root] && rim.count(root) > 0;
+  }
+  return out;
 }
 
 // Every flip reverses the corner list, (a, b, c) to (c, b, a), as CGAL's orient_polygon_soup
@@ -322,18 +404,205 @@ bool OrientShells(const Eigen::MatrixX3d& V, Eigen::MatrixX3i& F) {
   return flipped_any;
 }
 
-CleanTriangles RepairTrianglesOf(CleanTriangles in) {
+// Keeps the faces `keep` (in order), with their patch ids and source polygons.
+void KeepFaces(CleanTriangles& in, const std::vector<int>& keep) {
+  Eigen::MatrixX3i kept(static_cast<Eigen::Index>(keep.size()), 3);
+  for (std::size_t i = 0; i < keep.size(); ++i) kept.row(i) = in.F.row(keep[i]);
+  in.F = std::move(kept);
+  for (std::vector<int>* ids : {&in.patch_ids, &in.source_polygon}) {
+    if (ids->empty()) continue;
+    std::vector<int> kept_ids(keep.size());
+    for (std::size_t i = 0; i < keep.size(); ++i) kept_ids[i] = (*ids)[keep[i]];
+    *ids = std::move(kept_ids);
+  }
+}
+
+// Drops the vertices no face uses, keeping the order of the others.
+void DropUnusedVertices(CleanTriangles& in) {
+  std::vector<int> new_index(static_cast<std::size_t>(in.V.rows()), -1);
+  for (Eigen::Index f = 0; f < in.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) new_index[in.F(f, k)] = 0;
+  int used = 0;
+  for (int& index : new_index)
+    if (index == 0) index = used++;
+  if (used == in.V.rows()) return;
+  Eigen::MatrixX3d V(used, 3);
+  for (Eigen::Index v = 0; v < in.V.rows(); ++v)
+    if (new_index[v] >= 0) V.row(new_index[v]) = in.V.row(v);
+  for (Eigen::Index f = 0; f < in.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) in.F(f, k) = new_index[in.F(f, k)];
+  in.V = std::move(V);
+}
+
+// The largest absolute coordinate of the vertices the faces use.
+double LargestCoordinate(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F) {
+  double largest = 0.0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) largest = std::max(largest, V.row(F(f, k)).cwiseAbs().maxCoeff());
+  return largest;
+}
+
+// Step 2 of RepairTriangles: the vertices on boundary edges (one face; an edge of more faces is
+// not a boundary) merged within `relative` times the largest absolute coordinate. Each, in
+// increasing index order, takes every later one within the distance that no earlier one took,
+// so a cluster is at most that distance across and the result does not depend on the order of
+// the search. Returns whether a vertex was merged.
+bool MergeBoundaryVertices(CleanTriangles& in, const internal::EdgeTable& edges, double relative) {
+  const Eigen::MatrixX3d& V = in.V;
+  Eigen::MatrixX3i& F = in.F;
+  MeshDiagnostics& diagnostics = in.diagnostics;
+  const int nv = static_cast<int>(V.rows()), nf = static_cast<int>(F.rows());
+  const double distance = relative * LargestCoordinate(V, F);
+  if (!(distance > 0.0) || !std::isfinite(distance)) return false;
+  diagnostics.merge_distance = distance;
+  const auto non_manifold = [&](int a, int b) {
+    return std::binary_search(edges.non_manifold_edges.begin(), edges.non_manifold_edges.end(),
+                              std::make_pair(std::min(a, b), std::max(a, b)));
+  };
+  std::vector<char> on_boundary(static_cast<std::size_t>(nv), 0);
+  for (int f = 0; f < nf; ++f)
+    for (int e = 0; e < 3; ++e) {
+      if (edges.neighbours(f, e) != kNoFace) continue;
+      const int a = F(f, e), b = F(f, (e + 1) % 3);
+      if (non_manifold(a, b)) continue;
+      on_boundary[a] = on_boundary[b] = 1;
+    }
+  // The boundary vertices sorted by their cell of a grid of that spacing (then by index): the
+  // vertices within the distance of one are in its cell and the 26 around it.
+  using Cell = std::array<std::int64_t, 3>;
+  constexpr double kCellLimit = 4.0e18;  // within int64; only absurd tolerances reach it
+  const auto cell_of = [&](int v) {
+    Cell c;
+    for (int k = 0; k < 3; ++k)
+      c[k] = static_cast<std::int64_t>(
+          std::clamp(std::floor(V(v, k) / distance), -kCellLimit, kCellLimit));
+    return c;
+  };
+  std::vector<std::pair<Cell, int>> grid;
+  for (int v = 0; v < nv; ++v)
+    if (on_boundary[v]) grid.emplace_back(cell_of(v), v);
+  std::sort(grid.begin(), grid.end());
+  std::vector<int> representative(static_cast<std::size_t>(nv));
+  std::iota(representative.begin(), representative.end(), 0);
+  int merged = 0;
+  for (int v = 0; v < nv; ++v) {
+    if (!on_boundary[v] || representative[v] != v) continue;
+    const Cell c = cell_of(v);
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const Cell n{c[0] + dx, c[1] + dy, c[2] + dz};
+          auto it = std::lower_bound(grid.begin(), grid.end(), std::make_pair(n, v + 1));
+          for (; it != grid.end() && it->first == n; ++it) {
+            const int u = it->second;
+            if (representative[u] != u || (V.row(u) - V.row(v)).norm() > distance) continue;
+            representative[u] = v;
+            ++merged;
+          }
+        }
+  }
+  if (merged == 0) return false;
+  Eigen::MatrixX3i merged_faces = F;
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) merged_faces(f, k) = representative[F(f, k)];
+  // The faces this makes degenerate, then the repeated ones (the first kept).
+  std::vector<int> keep;
+  keep.reserve(nf);
+  for (int f = 0; f < nf; ++f)
+    if (!internal::IsDegenerateFace(V, merged_faces, f)) keep.push_back(f);
+  std::vector<std::array<int, 3>> triangles(keep.size());
+  for (std::size_t i = 0; i < keep.size(); ++i)
+    triangles[i] = {merged_faces(keep[i], 0), merged_faces(keep[i], 1), merged_faces(keep[i], 2)};
+  const std::vector<char> repeated = RepeatedTriangles(triangles, static_cast<std::size_t>(nv));
+  std::vector<int> kept;
+  kept.reserve(keep.size());
+  for (std::size_t i = 0; i < keep.size(); ++i)
+    if (!repeated[i]) kept.push_back(keep[i]);
+  // A mesh smaller than the tolerance would vanish: it is left as it is.
+  if (kept.empty()) return false;
+  diagnostics.vertices_merged_within_tolerance += merged;
+  diagnostics.degenerate_faces_dropped += nf - static_cast<int>(keep.size());
+  diagnostics.duplicate_faces_dropped += static_cast<int>(keep.size() - kept.size());
+  F = std::move(merged_faces);
+  KeepFaces(in, kept);
+  DropUnusedVertices(in);
+  return true;
+}
+
+// Records the vertices CGAL's orient_polygon_soup splits (it copies the visitor: the list is
+// held by pointer).
+struct SplitVertices : CGAL::Polygon_mesh_processing::Default_orientation_visitor {
+  std::vector<std::size_t>* split = nullptr;
+  void non_manifold_vertex(std::size_t v, std::size_t) { split->push_back(v); }
+};
+
+// Step 5 of RepairTriangles: CGAL's triangulate_hole on every boundary loop at most
+// `max_perimeter` long, into in.hole_faces (in the orientation of the faces).
+void FillHoles(CleanTriangles& in, double max_perimeter) {
+  const Eigen::MatrixX3d& V = in.V;
+  const Eigen::MatrixX3i& F = in.F;
+  SurfaceMesh sm;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) sm.add_vertex(Point3(V(v, 0), V(v, 1), V(v, 2)));
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    if (sm.add_face(VertexIndex(F(f, 0)), VertexIndex(F(f, 1)), VertexIndex(F(f, 2))) ==
+        SurfaceMesh::null_face())
+      return;  // not a manifold surface CGAL can hold: nothing is filled
+  const int first_new_face = static_cast<int>(sm.number_of_faces());
+  std::vector<SurfaceMesh::Halfedge_index> small;
+  std::vector<char> seen(sm.number_of_halfedges(), 0);
+  for (const SurfaceMesh::Halfedge_index h : sm.halfedges()) {
+    if (!sm.is_border(h) || seen[h]) continue;
+    double perimeter = 0.0;
+    for (const SurfaceMesh::Halfedge_index g : CGAL::halfedges_around_face(h, sm)) {
+      seen[g] = 1;
+      perimeter +=
+          std::sqrt(CGAL::squared_distance(sm.point(sm.source(g)), sm.point(sm.target(g))));
+    }
+    if (perimeter <= max_perimeter) small.push_back(h);
+  }
+  int filled = 0;
+  for (const SurfaceMesh::Halfedge_index h : small) {
+    std::vector<FaceIndex> patch;
+    std::size_t corners = 0;
+    for (auto g : CGAL::halfedges_around_face(h, sm)) {
+      static_cast<void>(g);
+      ++corners;
+    }
+    // The search of the best triangulation is cubic in the corners when Delaunay's fails: long
+    // loops are tried with Delaunay's only.
+    constexpr std::size_t kCubicSearchCorners = 200;
+    CGAL::Polygon_mesh_processing::triangulate_hole(
+        sm, h, std::back_inserter(patch),
+        CGAL::parameters::do_not_use_cubic_algorithm(corners > kCubicSearchCorners));
+    filled += !patch.empty();
+  }
+  in.diagnostics.holes_filled = filled;
+  const int faces = static_cast<int>(sm.number_of_faces());
+  in.hole_faces.resize(faces - first_new_face, 3);
+  for (int f = first_new_face; f < faces; ++f) {
+    int k = 0;
+    for (const VertexIndex v : CGAL::vertices_around_face(sm.halfedge(FaceIndex(f)), sm)) {
+      TRIGRASP_CHECK(k < 3, "triangulate_hole adds triangles");
+      in.hole_faces(f - first_new_face, k++) = static_cast<int>(v);
+    }
+  }
+}
+
+CleanTriangles RepairTrianglesOf(CleanTriangles in, const LoadOptions& options) {
+  {
+    std::string why;
+    if (!options.IsValid(&why)) throw InputError(why);
+  }
   Eigen::MatrixX3d& V = in.V;
   Eigen::MatrixX3i& F = in.F;
   MeshDiagnostics& diagnostics = in.diagnostics;
-  const int nv = static_cast<int>(V.rows());
   if (diagnostics.input_vertices == 0 && diagnostics.input_polygons == 0) {
-    diagnostics.input_vertices = nv;
+    diagnostics.input_vertices = static_cast<int>(V.rows());
     diagnostics.input_polygons = static_cast<int>(F.rows());
   }
   internal::ValidateTriangleArrays(V, F, in.patch_ids);
 
-  // Drop degenerate faces, keeping patch ids and sources aligned with the faces that remain.
+  // 1. Drop degenerate faces, keeping patch ids and sources aligned with the faces that remain.
   {
     std::vector<int> keep;
     keep.reserve(F.rows());
@@ -343,36 +612,51 @@ CleanTriangles RepairTrianglesOf(CleanTriangles in) {
     if (keep.empty())
       throw InputError("no faces (all " + std::to_string(F.rows()) + " are degenerate)");
     if (dropped > 0) {
-      Eigen::MatrixX3i kept(keep.size(), 3);
-      for (size_t i = 0; i < keep.size(); ++i) kept.row(i) = F.row(keep[i]);
-      F = std::move(kept);
-      for (std::vector<int>* ids : {&in.patch_ids, &in.source_polygon}) {
-        if (ids->empty()) continue;
-        std::vector<int> kept_ids(keep.size());
-        for (size_t i = 0; i < keep.size(); ++i) kept_ids[i] = (*ids)[keep[i]];
-        *ids = std::move(kept_ids);
-      }
+      KeepFaces(in, keep);
       diagnostics.degenerate_faces_dropped += dropped;
     }
   }
+  internal::EdgeTable edges = internal::BuildEdgeTable(F, static_cast<int>(V.rows()));
+
+  // 2. Seams: boundary vertices within the tolerance merged.
+  if (!options.strict && options.merge_tolerance > 0.0 && edges.boundary > 0 &&
+      MergeBoundaryVertices(in, edges, options.merge_tolerance))
+    edges = internal::BuildEdgeTable(F, static_cast<int>(V.rows()));
+  const int nv = static_cast<int>(V.rows());
   const int nf = static_cast<int>(F.rows());
 
-  internal::EdgeTable edges = internal::BuildEdgeTable(F, nv);
-  internal::RefuseNonManifoldEdges(edges);
-  diagnostics.non_manifold_vertices = internal::CountNonManifoldVertices(F, edges, nv);
-
-  // Inconsistent orientation or non-manifold vertices: let CGAL orient the soup. It keeps the
-  // polygon order (reversing some) and appends copies of vertices it has to split.
-  if (!edges.consistent || diagnostics.non_manifold_vertices > 0) {
+  // 3. Non-manifold edges and vertices split, the orientation made consistent: CGAL orients the
+  // soup, keeping the polygon order (reversing some) and appending copies of the vertices it
+  // splits, which at a non-manifold edge gives each sheet its own copy of the edge.
+  if (edges.non_manifold > 0) {
+    if (options.strict) internal::RefuseNonManifoldEdges(edges);
+    diagnostics.non_manifold_edges_split = edges.non_manifold;
+  } else {
+    diagnostics.non_manifold_vertices = internal::CountNonManifoldVertices(F, edges, nv);
+  }
+  if (!edges.consistent || diagnostics.non_manifold_vertices > 0 || edges.non_manifold > 0) {
     std::vector<Point3> points(nv);
     for (int v = 0; v < nv; ++v) points[v] = Point3(V(v, 0), V(v, 1), V(v, 2));
     std::vector<std::vector<std::size_t>> polygons(nf);
     for (int f = 0; f < nf; ++f)
       polygons[f] = {static_cast<std::size_t>(F(f, 0)), static_cast<std::size_t>(F(f, 1)),
                      static_cast<std::size_t>(F(f, 2))};
-    CGAL::Polygon_mesh_processing::orient_polygon_soup(points, polygons);
+    std::vector<std::size_t> split;
+    SplitVertices visitor;
+    visitor.split = &split;
+    CGAL::Polygon_mesh_processing::orient_polygon_soup(points, polygons,
+                                                       CGAL::parameters::visitor(visitor));
     TRIGRASP_CHECK(static_cast<int>(polygons.size()) == nf,
                    "orient_polygon_soup keeps the number of faces");
+    if (edges.non_manifold > 0) {
+      // The ends of a non-manifold edge are split with it; the others are non-manifold vertices.
+      std::vector<char> on_edge(static_cast<std::size_t>(nv), 0);
+      for (const auto& [a, b] : edges.non_manifold_edges) on_edge[a] = on_edge[b] = 1;
+      std::sort(split.begin(), split.end());
+      split.erase(std::unique(split.begin(), split.end()), split.end());
+      diagnostics.non_manifold_vertices = static_cast<int>(
+          std::count_if(split.begin(), split.end(), [&](std::size_t v) { return !on_edge[v]; }));
+    }
     Eigen::MatrixX3d V2(points.size(), 3);
     for (size_t v = 0; v < points.size(); ++v)
       V2.row(v) << points[v].x(), points[v].y(), points[v].z();
@@ -385,10 +669,20 @@ CleanTriangles RepairTrianglesOf(CleanTriangles in) {
     V = std::move(V2);
     F = std::move(F2);
     edges = internal::BuildEdgeTable(F, static_cast<int>(V.rows()));
+    if (edges.non_manifold > 0)
+      throw InputError(std::to_string(edges.non_manifold) +
+                       " non-manifold edge(s) could not be split, e.g. the edge between "
+                       "vertices " +
+                       std::to_string(edges.example.first) + " and " +
+                       std::to_string(edges.example.second));
+    if (!edges.consistent)
+      throw InputError(
+          "the surface cannot be oriented: it is one-sided (a closed Moebius band, a Klein "
+          "bottle)");
   }
 
-  // A closed mesh faces outward: one shell by the sign of its volume, several by CGAL. An open
-  // one faces outward by OrientOpenComponents' rule, each component on its own.
+  // 4. A closed mesh faces outward: one shell by the sign of its volume, several by CGAL. An
+  // open one faces outward by OrientOpenComponents' rule, each component on its own.
   if (edges.boundary == 0) {
     if (internal::CountComponents(edges) > 1) {
       diagnostics.reoriented |= OrientShells(V, F);
@@ -398,6 +692,16 @@ CleanTriangles RepairTrianglesOf(CleanTriangles in) {
     }
   } else {
     diagnostics.reoriented |= OrientOpenComponents(V, F, edges, &diagnostics.orientation_ambiguous);
+    // 5. Holes closed for the centre of mass, when asked.
+    if (options.fill_holes) {
+      Eigen::Vector3d lo = V.row(F(0, 0)), hi = lo;
+      for (int f = 0; f < nf; ++f)
+        for (int k = 0; k < 3; ++k) {
+          lo = lo.cwiseMin(V.row(F(f, k)).transpose());
+          hi = hi.cwiseMax(V.row(F(f, k)).transpose());
+        }
+      FillHoles(in, options.max_hole_perimeter * (hi - lo).norm());
+    }
   }
   return in;
 }
@@ -458,14 +762,34 @@ std::vector<int> MergeIdenticalPoints(const std::vector<std::array<double, 3>>& 
 
 }  // namespace internal
 
-CleanTriangles RepairTriangles(Eigen::MatrixX3d V, Eigen::MatrixX3i F, std::vector<int> patch_ids,
-                               MeshDiagnostics diagnostics) {
-  return RepairTrianglesOf(
-      CleanTriangles{std::move(V), std::move(F), std::move(patch_ids), {}, diagnostics});
+bool LoadOptions::IsValid(std::string* error) const {
+  std::ostringstream why;
+  why.precision(17);
+  if (!(merge_tolerance >= 0.0 && merge_tolerance <= 1e-3))
+    why << "merge_tolerance must be in [0, 0.001] (relative to the largest coordinate), got "
+        << merge_tolerance;
+  else if (!(max_hole_perimeter > 0.0) || std::isnan(max_hole_perimeter))
+    why << "max_hole_perimeter must be > 0 (relative to the bounding box's diagonal), got "
+        << max_hole_perimeter;
+  if (why.tellp() == 0) return true;
+  if (error != nullptr) *error = why.str();
+  return false;
 }
 
-CleanTriangles RepairPolygonSoup(const PolygonSoup& soup, const std::vector<int>& patch_ids) {
-  ValidateSoup(soup);
+CleanTriangles RepairTriangles(Eigen::MatrixX3d V, Eigen::MatrixX3i F, std::vector<int> patch_ids,
+                               MeshDiagnostics diagnostics, const LoadOptions& options) {
+  return RepairTrianglesOf(
+      CleanTriangles{std::move(V), std::move(F), std::move(patch_ids), {}, {}, diagnostics},
+      options);
+}
+
+CleanTriangles RepairPolygonSoup(const PolygonSoup& soup, const std::vector<int>& patch_ids,
+                                 const LoadOptions& options) {
+  {
+    std::string why;
+    if (!options.IsValid(&why)) throw InputError(why);
+  }
+  ValidateSoup(soup, options.strict);
   const int num_polygons = soup.num_polygons();
   if (!patch_ids.empty() && patch_ids.size() != static_cast<std::size_t>(num_polygons))
     throw InputError(std::to_string(patch_ids.size()) + " patch ids for " +
@@ -473,6 +797,8 @@ CleanTriangles RepairPolygonSoup(const PolygonSoup& soup, const std::vector<int>
   MeshDiagnostics diagnostics;
   diagnostics.input_vertices = static_cast<int>(soup.points.size());
   diagnostics.input_polygons = num_polygons;
+  diagnostics.line_elements_ignored = soup.line_elements_ignored;
+  diagnostics.point_elements_ignored = soup.point_elements_ignored;
 
   // 1. Merge points with identical coordinates (a mesh saved per patch repeats its seams).
   std::vector<std::array<double, 3>> unique_points;
@@ -487,6 +813,10 @@ CleanTriangles RepairPolygonSoup(const PolygonSoup& soup, const std::vector<int>
   source.reserve(soup.indices.size() / 3);
   std::vector<std::size_t> corners;
   for (int p = 0; p < num_polygons; ++p) {
+    if (soup.polygon_size(p) < 3) {
+      ++diagnostics.faces_skipped_short;
+      continue;
+    }
     corners.clear();
     for (int i = 0; i < soup.polygon_size(p); ++i) {
       const std::size_t v = static_cast<std::size_t>(remap[soup.polygon(p)[i]]);
@@ -520,13 +850,20 @@ CleanTriangles RepairPolygonSoup(const PolygonSoup& soup, const std::vector<int>
       source.push_back(p);
     }
   }
-  // 4. Drop repeated triangles (the same three vertices), keeping the first.
+  // 4. Drop repeated triangles (the same three vertices), keeping the first; unless strict, a
+  // repeated triangle that is the wall between two solids glued there goes with all its copies.
   {
     const std::vector<char> repeated = RepeatedTriangles(triangles, unique_points.size());
+    const std::vector<char> wall =
+        options.strict ? std::vector<char>() : InnerWalls(triangles, repeated);
     std::size_t kept = 0;
     for (std::size_t t = 0; t < triangles.size(); ++t) {
       if (repeated[t]) {
         ++diagnostics.duplicate_faces_dropped;
+        continue;
+      }
+      if (!wall.empty() && wall[t]) {
+        ++diagnostics.inner_faces_dropped;
         continue;
       }
       triangles[kept] = triangles[t];
@@ -536,6 +873,9 @@ CleanTriangles RepairPolygonSoup(const PolygonSoup& soup, const std::vector<int>
     triangles.resize(kept);
     source.resize(kept);
   }
+  if (triangles.empty() && diagnostics.faces_skipped_short == num_polygons)
+    throw InputError("no faces (all " + std::to_string(num_polygons) +
+                     " faces have fewer than 3 vertices)");
   if (triangles.empty()) throw InputError("no faces (all polygons are degenerate)");
   // 5. Drop vertices no face uses, keeping the order of the others.
   std::vector<int> new_index(unique_points.size(), -1);
@@ -558,7 +898,7 @@ CleanTriangles RepairPolygonSoup(const PolygonSoup& soup, const std::vector<int>
   }
   out.source_polygon = std::move(source);
   out.diagnostics = diagnostics;
-  return RepairTrianglesOf(std::move(out));
+  return RepairTrianglesOf(std::move(out), options);
 }
 
 }  // namespace trigrasp

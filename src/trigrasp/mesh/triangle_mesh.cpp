@@ -52,10 +52,35 @@ TriangleMesh::TriangleMesh(CleanTriangles clean)
     throw InputError("the faces are not consistently oriented (RepairTriangles orients them)");
   diagnostics_.boundary_edges = edges.boundary;
   diagnostics_.components = internal::CountComponents(edges);
+  diagnostics_.holes = internal::CountBoundaryLoops(F, edges, static_cast<int>(V.rows()));
   const int border_halfedges = edges.boundary;
   if (border_halfedges == 0 && internal::SignedVolume(V, F) < 0.0)
     throw InputError("the closed mesh faces inward (RepairTriangles turns it outward)");
   Eigen::MatrixX3i adj = edges.neighbours;
+
+  // The faces that enclose the volume: F itself when it is closed, F with the hole faces when
+  // together they are closed, consistently oriented and enclose a positive volume; none else.
+  const Eigen::MatrixX3i& H = clean.hole_faces;
+  for (Eigen::Index h = 0; h < H.rows(); ++h)
+    for (int k = 0; k < 3; ++k)
+      if (H(h, k) < 0 || H(h, k) >= V.rows())
+        throw InputError("hole face " + std::to_string(h) + " has vertex index " +
+                         std::to_string(H(h, k)) + " out of range (" + std::to_string(V.rows()) +
+                         " vertices)");
+  Eigen::MatrixX3i closed_faces;
+  bool filled = false;
+  if (border_halfedges > 0 && H.rows() > 0) {
+    Eigen::MatrixX3i all(F.rows() + H.rows(), 3);
+    all << F, H;
+    const internal::EdgeTable closure = internal::BuildEdgeTable(all, static_cast<int>(V.rows()));
+    if (closure.boundary == 0 && closure.non_manifold == 0 && closure.consistent &&
+        internal::SignedVolume(V, all) > 0.0) {
+      closed_faces = std::move(all);
+      filled = true;
+    }
+  }
+  const bool encloses = border_halfedges == 0 || filled;
+  const Eigen::MatrixX3i& FV = filled ? closed_faces : F;
 
   // Every quantity is derived from Vs = V 2^-k, with k = 0 unless the coordinates are so large or
   // small that areas or volumes would leave double's range. A power of two scales every
@@ -113,20 +138,24 @@ TriangleMesh::TriangleMesh(CleanTriangles clean)
     area_centroid += A(f) * (Vs.row(F(f, 0)) + Vs.row(F(f, 1)) + Vs.row(F(f, 2))).transpose() / 3.0;
   area_centroid /= area;
   Eigen::Vector3d com = area_centroid;
-  if (border_halfedges == 0) {
+  com_basis_ = CenterOfMassBasis::kArea;
+  if (encloses) {
     double vol = 0.0;
     Eigen::Vector3d moment = Eigen::Vector3d::Zero();
-    for (int f = 0; f < nf; ++f) {
-      const Eigen::Vector3d a = Vs.row(F(f, 0)).transpose() - ref,
-                            b = Vs.row(F(f, 1)).transpose() - ref,
-                            c = Vs.row(F(f, 2)).transpose() - ref;
+    for (Eigen::Index f = 0; f < FV.rows(); ++f) {
+      const Eigen::Vector3d a = Vs.row(FV(f, 0)).transpose() - ref,
+                            b = Vs.row(FV(f, 1)).transpose() - ref,
+                            c = Vs.row(FV(f, 2)).transpose() - ref;
       const double tet = a.dot(b.cross(c)) / 6.0;
       vol += tet;
       moment += tet * (a + b + c) / 4.0;
     }
     volume_ = std::ldexp(vol, 3 * k);
     const double diag = (hi - lo).norm();
-    if (std::abs(vol) > kZeroVolumeRelative * diag * diag * diag) com = ref + moment / vol;
+    if (std::abs(vol) > kZeroVolumeRelative * diag * diag * diag) {
+      com = ref + moment / vol;
+      com_basis_ = filled ? CenterOfMassBasis::kVolumeFilledHoles : CenterOfMassBasis::kVolume;
+    }
   }
   double radius = 0.0;
   for (int v = 0; v < Vs.rows(); ++v)

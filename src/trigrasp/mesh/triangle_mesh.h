@@ -10,6 +10,14 @@ namespace trigrasp {
 
 inline constexpr int kNoFace = -1;
 
+// What a mesh's centre of mass is the centroid of.
+enum class CenterOfMassBasis {
+  kVolume,             // the volume a closed mesh encloses
+  kVolumeFilledHoles,  // the volume an open mesh encloses once its holes are closed
+                       // (LoadOptions::fill_holes)
+  kArea,               // the surface: an open mesh, or a closed one enclosing no volume
+};
+
 struct CleanTriangles;  // repair_soup.h
 
 // A triangle mesh as the planner reads it: flat arrays, built once.
@@ -23,16 +31,18 @@ class TriangleMesh {
   // V  #V by 3 vertex positions
   // F  #F by 3 vertex indices
   // patch_ids  empty, or #F patch ids (one per face)
-  // RepairTriangles (repair_soup.h) first, then the mesh of the clean triangles: degenerate
-  // faces are dropped, the orientation made consistent and outward. Throws InputError for what
-  // the planner cannot use (see MeshDiagnostics).
+  // RepairTriangles (repair_soup.h) with the default LoadOptions first, then the mesh of the
+  // clean triangles: degenerate faces are dropped, non-manifold edges and vertices split, the
+  // orientation made consistent and outward. Throws InputError for what the planner cannot use
+  // (see MeshDiagnostics).
   TriangleMesh(Eigen::MatrixX3d V, Eigen::MatrixX3i F, std::vector<int> patch_ids = {},
                MeshDiagnostics diagnostics = {});
   // The mesh of triangles that are clean already (RepairPolygonSoup, RepairTriangles): it only
   // validates them and derives the rest (neighbours, normals, areas, centre of mass, radius).
   // Throws InputError when they are not clean: no faces, a non-finite coordinate, an index out
   // of range, a degenerate face, a non-manifold edge, an inconsistent orientation, a closed
-  // mesh facing inward, or an extent beyond double's range.
+  // mesh facing inward, hole faces out of range, or an extent beyond double's range. Hole faces
+  // count for the volume and the centre of mass only when with the faces they close the mesh.
   explicit TriangleMesh(CleanTriangles clean);
 
   int num_vertices() const { return static_cast<int>(V_.rows()); }
@@ -59,13 +69,17 @@ class TriangleMesh {
   // Empty, or per face the polygon of the input it came from (RepairPolygonSoup's face map).
   const std::vector<int>& source_polygons() const { return source_polygons_; }
 
+  // No boundary edge (the faces the planner walks on; hole faces do not count).
   bool closed() const { return diagnostics_.boundary_edges == 0; }
   // Infinite or zero beyond double's range, as face_areas().
   double area() const { return area_; }
-  // Enclosed volume, for a closed mesh only; infinite or zero beyond double's range.
+  // Enclosed volume, for a closed mesh (or one closed by its hole faces) only; infinite or zero
+  // beyond double's range.
   std::optional<double> volume() const { return volume_; }
-  // Volume centroid of a closed mesh, area centroid of an open one.
+  // Volume centroid of a closed mesh (or of one closed by its hole faces), area centroid of an
+  // open one and of a closed one that encloses no volume: center_of_mass_basis() says which.
   const Eigen::Vector3d& center_of_mass() const { return com_; }
+  CenterOfMassBasis center_of_mass_basis() const { return com_basis_; }
   // Largest distance from the centre of mass to a vertex.
   double max_radius() const { return max_radius_; }
   const Eigen::Vector3d& bbox_min() const { return bbox_min_; }
@@ -85,6 +99,7 @@ class TriangleMesh {
   double area_ = 0.0;
   std::optional<double> volume_;
   Eigen::Vector3d com_ = Eigen::Vector3d::Zero();
+  CenterOfMassBasis com_basis_ = CenterOfMassBasis::kArea;
   double max_radius_ = 0.0;
   Eigen::Vector3d bbox_min_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d bbox_max_ = Eigen::Vector3d::Zero();

@@ -57,8 +57,9 @@ EdgeTable BuildEdgeTable(const Eigen::MatrixX3i& F, int num_vertices) {
         if ((from(a) < to(a)) == (from(b) < to(b))) out.consistent = false;
         out.neighbours(a / 3, a % 3) = b / 3;
         out.neighbours(b / 3, b % 3) = a / 3;
-      } else if (out.non_manifold++ == 0) {
-        out.example = {v, upper(*run)};
+      } else {
+        if (out.non_manifold++ == 0) out.example = {v, upper(*run)};
+        out.non_manifold_edges.emplace_back(v, upper(*run));
       }
       run = stop;
     }
@@ -92,6 +93,23 @@ int CountNonManifoldVertices(const Eigen::MatrixX3i& F, const EdgeTable& edges, 
   for (int c = 0; c < 3 * nf; ++c)
     if (Find(parent, c) == c) ++fans[F(c / 3, c % 3)];
   return static_cast<int>(std::count_if(fans.begin(), fans.end(), [](int n) { return n > 1; }));
+}
+
+int CountBoundaryLoops(const Eigen::MatrixX3i& F, const EdgeTable& edges, int num_vertices) {
+  TRIGRASP_CHECK(edges.non_manifold == 0, "boundary loops are counted on manifold edges only");
+  std::vector<int> parent(static_cast<std::size_t>(num_vertices));
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<char> on_boundary(static_cast<std::size_t>(num_vertices), 0);
+  for (int f = 0; f < F.rows(); ++f)
+    for (int e = 0; e < 3; ++e) {
+      if (edges.neighbours(f, e) != kNoFace) continue;
+      const int a = F(f, e), b = F(f, (e + 1) % 3);
+      on_boundary[a] = on_boundary[b] = 1;
+      Union(parent, a, b);
+    }
+  int loops = 0;
+  for (int v = 0; v < num_vertices; ++v) loops += on_boundary[v] && Find(parent, v) == v;
+  return loops;
 }
 
 std::vector<int> ComponentLabels(const EdgeTable& edges, int* count) {

@@ -12,8 +12,9 @@ namespace trigrasp::internal {
 struct EdgeTable {
   int non_manifold = 0;                 // edges with more than two faces
   std::pair<int, int> example{-1, -1};  // the first of them in (lower, upper) vertex order
-  bool consistent = true;               // every edge with two faces is run in opposite directions
-  int boundary = 0;                     // edges with one face
+  std::vector<std::pair<int, int>> non_manifold_edges;  // all of them, (lower, upper), sorted
+  bool consistent = true;  // every edge with two faces is run in opposite directions
+  int boundary = 0;        // edges with one face
   // neighbours(f, e): the face across local edge e of face f (from F(f, e) to F(f, (e + 1) % 3)),
   // kNoFace on a boundary edge and on an edge with more than two faces.
   Eigen::MatrixX3i neighbours;
@@ -26,6 +27,10 @@ EdgeTable BuildEdgeTable(const Eigen::MatrixX3i& F, int num_vertices);
 // Vertices whose faces form more than one edge-connected fan (union-find over the corners of
 // faces that share an edge). Needs a table without non-manifold edges.
 int CountNonManifoldVertices(const Eigen::MatrixX3i& F, const EdgeTable& edges, int num_vertices);
+
+// Boundary loops: the connected pieces of the graph of boundary edges (a loop through a vertex
+// where two holes touch counts once). Needs a table without non-manifold edges.
+int CountBoundaryLoops(const Eigen::MatrixX3i& F, const EdgeTable& edges, int num_vertices);
 
 // Edge-connected components of the faces.
 int CountComponents(const EdgeTable& edges);

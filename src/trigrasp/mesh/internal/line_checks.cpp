@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace trigrasp::internal {
@@ -180,7 +181,7 @@ void PrecheckBinaryOff(const std::string& text, const std::string& keyword) {
 
 // CGAL's OFF reader accepts a file with fewer faces than its header promises and says nothing
 // about why it fails otherwise, so an ASCII OFF is checked here first, line by line.
-void PrecheckOff(const std::string& text) {
+void PrecheckOff(const std::string& text, bool strict) {
   const std::vector<Line> lines = TokenLines(text);
   if (lines.empty()) throw ReadError("empty file");
   const std::string keyword = lines[0].tokens[0];
@@ -277,7 +278,7 @@ void PrecheckOff(const std::string& text) {
     if (!ParseInt(l.tokens[0], &k))
       throw ReadError("cannot parse OFF: line " + std::to_string(l.number) + ": face " +
                       std::to_string(f) + ": expected a vertex count, got " + Quote(l.tokens[0]));
-    if (k < 3)
+    if (k < 0 || (strict && k < 3))
       throw ReadError("cannot parse OFF: line " + std::to_string(l.number) + ": face " +
                       std::to_string(f) + " has " + std::to_string(k) +
                       " vertices (at least 3 needed)");
@@ -295,12 +296,57 @@ void PrecheckOff(const std::string& text) {
   }
 }
 
-// CGAL's OBJ reader wraps an index 0 around and gives no reason on failure; this gives one.
-void PrecheckObj(const std::string& text) {
-  static const std::set<std::string> kIgnored = {"vt", "vn", "vp",     "g",
-                                                 "o",  "s",  "usemtl", "mtllib"};
-  const std::vector<Line> lines = TokenLines(text);
+// The statements of OBJ that hold no polygon (and free-form geometry, which is not read).
+const std::set<std::string>& IgnoredObjStatements() {
+  static const std::set<std::string> kIgnored = {
+      "vt",     "vn",         "vp",        "g",      "o",        "s",        "mg",   "usemtl",
+      "mtllib", "maplib",     "usemap",    "bevel",  "c_interp", "d_interp", "lod",  "ctech",
+      "stech",  "shadow_obj", "trace_obj", "cstype", "deg",      "bmat",     "step", "curv",
+      "curv2",  "surf",       "parm",      "trim",   "hole",     "scrv",     "sp",   "end",
+      "con",    "call",       "csh",       "bsp",    "bzp",      "cdc",      "cdp",  "res"};
+  return kIgnored;
+}
+
+// The logical lines of an OBJ file: a line ending in a backslash goes on on the next one (the
+// backslash becomes a blank), comments ('#' to the end of the line) removed, empty lines left
+// out; each numbered by its first physical line.
+std::vector<Line> ObjLines(const std::string& text) {
+  std::vector<Line> lines;
+  int number = 0;
+  std::size_t pos = 0;
+  std::string logical;
+  int first = 0;
+  while (pos <= text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    ++number;
+    std::string line = text.substr(pos, end - pos);
+    pos = end + 1;
+    if (logical.empty()) first = number;
+    std::size_t last = line.find_last_not_of(" \t\r");
+    if (last != std::string::npos && line[last] == '\\' && pos <= text.size()) {
+      line.resize(last);
+      logical += line + " ";
+      continue;
+    }
+    logical += line;
+    if (const auto hash = logical.find('#'); hash != std::string::npos) logical.resize(hash);
+    std::istringstream in(logical);
+    Line l{first, {}};
+    std::string token;
+    while (in >> token) l.tokens.push_back(token);
+    if (!l.tokens.empty()) lines.push_back(std::move(l));
+    logical.clear();
+  }
+  return lines;
+}
+
+// OBJ: v (the first three numbers), f (the vertex index before each '/'; negative ones count
+// back from the last vertex read), l and p counted, the statements above skipped.
+RawSoup ReadObj(const std::string& text, bool strict) {
+  const std::vector<Line> lines = ObjLines(text);
   if (lines.empty()) throw ReadError("empty file");
+  RawSoup soup;
   long long nv = 0, nf = 0;
   std::vector<std::pair<long long, long long>> positive;  // (face, 1-based index), checked at end
   for (const Line& l : lines) {
@@ -308,15 +354,16 @@ void PrecheckObj(const std::string& text) {
     const std::string at = "cannot parse OBJ: line " + std::to_string(l.number) + ": ";
     if (tag == "v") {
       if (l.tokens.size() < 4) throw ReadError(at + "a vertex needs 3 coordinates");
+      std::array<double, 3> p;
       for (int k = 1; k <= 3; ++k) {
-        double x = 0.0;
-        if (!ParseDouble(l.tokens[k], &x))
+        if (!ParseDouble(l.tokens[k], &p[k - 1]))
           throw ReadError(at + "expected a coordinate, got " + Quote(l.tokens[k]));
-        if (!std::isfinite(x)) throw ReadError(NonFinite(nv, l.tokens[k]));
+        if (!std::isfinite(p[k - 1])) throw ReadError(NonFinite(nv, l.tokens[k]));
       }
+      soup.points.push_back(p);
       ++nv;
     } else if (tag == "f") {
-      if (l.tokens.size() < 4)
+      if (strict && l.tokens.size() < 4)
         throw ReadError(at + "face " + std::to_string(nf) + " has " +
                         std::to_string(l.tokens.size() - 1) + " vertices (at least 3 needed)");
       for (size_t i = 1; i < l.tokens.size(); ++i) {
@@ -326,20 +373,28 @@ void PrecheckObj(const std::string& text) {
           throw ReadError(at + "expected a vertex index, got " + Quote(l.tokens[i]));
         if (index < 0) {
           if (-index > nv) throw ReadError(OutOfRange(nf, index, nv));
+          soup.indices.push_back(nv + index);
         } else if (index == 0) {
           throw ReadError(OutOfRange(nf, index, nv) + "; OBJ indices start at 1");
         } else {
           positive.emplace_back(nf, index);
+          soup.indices.push_back(index - 1);
         }
       }
+      soup.starts.push_back(soup.indices.size());
       ++nf;
-    } else if (!kIgnored.count(tag)) {
+    } else if (tag == "l") {
+      ++soup.line_elements_ignored;
+    } else if (tag == "p") {
+      ++soup.point_elements_ignored;
+    } else if (!IgnoredObjStatements().count(tag)) {
       throw ReadError(at + "unsupported element " + Quote(tag));
     }
   }
   for (const auto& [face, index] : positive)
     if (index > nv) throw ReadError(OutOfRange(face, index, nv));
-  if (nf == 0) throw ReadError("no faces");  // CGAL's reader fails without saying why
+  if (nf == 0) throw ReadError("no faces");
+  return soup;
 }
 
 std::uint32_t ReadU32(const std::string& text, size_t offset) {
@@ -352,14 +407,63 @@ bool LooksBinaryStl(const std::string& text) {
   return text.size() >= 84 && text.size() == 84 + 50ull * ReadU32(text, 80);
 }
 
+// ASCII STL as CGAL's reader walks it (whitespace-separated words; "facet" to "endfacet", three
+// numbers after each "vertex"): the facets of fewer than 3 vertices blanked out of *text unless
+// strict, their positions returned; one of more than 3 refused.
+std::vector<std::size_t> ShortStlFacets(std::string* text, bool strict) {
+  const std::string& t = *text;
+  std::size_t p = 0;
+  const auto word = [&]() {
+    while (p < t.size() && std::isspace(static_cast<unsigned char>(t[p]))) ++p;
+    const std::size_t begin = p;
+    while (p < t.size() && !std::isspace(static_cast<unsigned char>(t[p]))) ++p;
+    return std::string_view(t).substr(begin, p - begin);
+  };
+  std::vector<std::size_t> short_facets;
+  std::vector<std::pair<std::size_t, std::size_t>> blanks;
+  std::size_t facets = 0;
+  bool in_solid = false;
+  for (std::string_view w = word(); !w.empty(); w = word()) {
+    if (w == "solid") {
+      if (in_solid) break;
+      in_solid = true;
+    }
+    if (w == "endsolid") in_solid = false;
+    if (w != "facet") continue;
+    const std::size_t begin = p - 5;
+    int count = 0;
+    for (std::string_view v = word(); !v.empty(); v = word()) {
+      if (v == "endfacet") {
+        if (count < 3) {
+          short_facets.push_back(facets);
+          blanks.emplace_back(begin, p);
+        }
+        break;
+      }
+      if (v != "vertex") continue;
+      if (++count > 3) {
+        if (strict) return {};  // CGAL's reader refuses it
+        throw ReadError("cannot parse STL: facet " + std::to_string(facets) +
+                        " has more than 3 vertices (an STL facet is a triangle)");
+      }
+      for (int k = 0; k < 3; ++k) word();
+    }
+    ++facets;
+  }
+  if (strict) return {};
+  for (const auto& [begin, end] : blanks) text->replace(begin, end - begin, end - begin, ' ');
+  return short_facets;
+}
+
 // CGAL accepts an ASCII STL cut short after the last complete facet.
-void PrecheckStl(const std::string& text) {
+std::vector<std::size_t> PrecheckStl(std::string* text_in, bool strict) {
+  const std::string& text = *text_in;
   const auto first = text.find_first_not_of(" \t\r\n");
   const bool ascii = text.compare(first, 5, "solid") == 0 && !LooksBinaryStl(text);
   if (ascii) {
     if (text.find("endsolid") == std::string::npos)
       throw ReadError("cannot parse STL: truncated ASCII STL (no 'endsolid')");
-    return;
+    return ShortStlFacets(text_in, strict);
   }
   if (text.size() < 84)
     throw ReadError("cannot parse STL: truncated: " + std::to_string(text.size()) +
@@ -379,208 +483,7 @@ void PrecheckStl(const std::string& text) {
         if (!std::isfinite(x))
           throw ReadError(NonFinite(static_cast<long long>(3 * t + k), std::to_string(x)));
       }
-}
-
-size_t PlyTypeSize(const std::string& type) {
-  static const std::map<std::string, size_t> kSizes = {
-      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
-      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
-      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
-  const auto it = kSizes.find(type);
-  if (it == kSizes.end()) throw ReadError("cannot parse PLY: unknown property type " + Quote(type));
-  return it->second;
-}
-
-struct PlyProperty {
-  bool list = false;
-  std::string count_type;  // a list's
-  std::size_t value_size = 0;
-};
-
-struct PlyElement {
-  std::string name;
-  unsigned long long count = 0;
-  std::vector<PlyProperty> properties;
-};
-
-// Walks the elements as the header lays them out, so that no list count asks CGAL's reader for
-// more values than the file holds (it allocates the count first), and no element of many items
-// with nothing in them makes it loop.
-void WalkPlyBody(const std::string& text, std::size_t p, const std::string& format,
-                 const std::vector<PlyElement>& elements) {
-  const bool ascii = format == "ascii", big_endian = format == "binary_big_endian";
-  auto too_many = [&](const PlyElement& e, unsigned long long item, long double count) {
-    throw ReadError("cannot parse PLY: element " + Quote(e.name) + " item " + std::to_string(item) +
-                    " has a list of " + std::to_string(static_cast<long long>(count)) +
-                    " values, more than the file holds");
-  };
-  auto truncated = [&](const PlyElement& e, unsigned long long item) {
-    throw ReadError("cannot parse PLY: truncated: element " + Quote(e.name) + " item " +
-                    std::to_string(item) + " is cut short");
-  };
-  for (const PlyElement& e : elements) {
-    if (e.count > 0 && e.properties.empty())
-      throw ReadError("cannot parse PLY: element " + Quote(e.name) + " has " +
-                      std::to_string(e.count) + " items and no properties");
-    for (unsigned long long item = 0; item < e.count; ++item) {
-      for (const PlyProperty& property : e.properties) {
-        if (ascii) {
-          // A token, then for a list as many as its count says.
-          auto token = [&]() {
-            while (p < text.size() && std::isspace(static_cast<unsigned char>(text[p]))) ++p;
-            const std::size_t begin = p;
-            while (p < text.size() && !std::isspace(static_cast<unsigned char>(text[p]))) ++p;
-            return text.substr(begin, p - begin);
-          };
-          const std::string first = token();
-          if (first.empty()) return;  // short: CGAL's reader says so
-          if (!property.list) continue;
-          long long count = 0;
-          if (!ParseInt(first, &count) || count < 0) return;  // CGAL's reader refuses it
-          if (static_cast<unsigned long long>(count) > (text.size() - p) / 2 + 1)
-            too_many(e, item, count);
-          for (long long k = 0; k < count; ++k) token();
-          continue;
-        }
-        if (!property.list) {
-          if (text.size() - p < property.value_size) truncated(e, item);
-          p += property.value_size;
-          continue;
-        }
-        const std::size_t size = PlyTypeSize(property.count_type);
-        if (text.size() - p < size) truncated(e, item);
-        unsigned char bytes[8] = {0};
-        for (std::size_t i = 0; i < size; ++i)
-          bytes[big_endian ? size - 1 - i : i] = static_cast<unsigned char>(text[p + i]);
-        p += size;
-        long double count = 0;
-        const std::string& type = property.count_type;
-        if (type == "float" || type == "float32" || type == "double" || type == "float64")
-          throw ReadError("cannot parse PLY: element " + Quote(e.name) + ": a list count of type " +
-                          Quote(type));
-        const bool is_signed = type == "char" || type == "int8" || type == "short" ||
-                               type == "int16" || type == "int" || type == "int32";
-        std::uint64_t raw = 0;
-        std::memcpy(&raw, bytes, size);  // little-endian host, as the readers assume
-        if (is_signed && (raw >> (8 * size - 1)) & 1) {
-          count = -1;
-        } else {
-          count = static_cast<long double>(raw);
-        }
-        if (count < 0)
-          throw ReadError("cannot parse PLY: element " + Quote(e.name) + " item " +
-                          std::to_string(item) + " has a list with a negative count");
-        if (count > static_cast<long double>((text.size() - p) / property.value_size))
-          too_many(e, item, count);
-        p += static_cast<std::size_t>(count) * property.value_size;
-      }
-    }
-  }
-}
-
-// Checks the header strictly (CGAL's reader dereferences a missing element when a property
-// comes first) and that the body is long enough for the element counts it declares, so that
-// garbage counts cannot make CGAL's reader allocate or loop for long.
-void PrecheckPly(const std::string& text) {
-  if (text.compare(0, 3, "ply") != 0) throw ReadError("cannot parse PLY: no 'ply' magic word");
-  // The header ends at the line "end_header" (a comment may hold the words).
-  std::size_t header_end = text.find("end_header");
-  while (header_end != std::string::npos &&
-         !((header_end > 0 && text[header_end - 1] == '\n') &&
-           (header_end + 10 == text.size() || text[header_end + 10] == '\n' ||
-            text[header_end + 10] == '\r' || text[header_end + 10] == ' ')))
-    header_end = text.find("end_header", header_end + 1);
-  if (header_end == std::string::npos) throw ReadError("cannot parse PLY: no end_header");
-  const auto body_start = text.find('\n', header_end);
-  const size_t body_bytes = body_start == std::string::npos ? 0 : text.size() - body_start - 1;
-  std::istringstream header(text.substr(0, header_end));
-  std::string line, format;
-  unsigned long long min_bytes = 0, min_lines = 0, current_count = 0;
-  bool in_element = false;
-  std::vector<PlyElement> elements;
-  std::map<std::string, std::string> vertex_properties;  // name -> type
-  int number = 0;
-  while (std::getline(header, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const std::string at = "cannot parse PLY: line " + std::to_string(number) + ": ";
-    std::istringstream in(line);
-    std::string word;
-    in >> word;
-    if (number == 1) {
-      if (word != "ply" || (in >> word)) throw ReadError(at + "expected 'ply'");
-    } else if (word == "format") {
-      in >> format;
-      if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
-        throw ReadError(at + "unknown format " + Quote(format));
-    } else if (word == "comment" || word == "obj_info" || word.empty()) {
-      continue;
-    } else if (word == "element") {
-      std::string name, count_text;
-      in >> name >> count_text;
-      long long count = 0;
-      if (name.empty() || !ParseInt(count_text, &count) || count < 0)
-        throw ReadError(at + "element " + Quote(name) + " has count " + Quote(count_text));
-      current_count = static_cast<unsigned long long>(count);
-      in_element = true;
-      elements.push_back({name, current_count, {}});
-      min_lines = std::min<unsigned long long>(min_lines + current_count, 1ull << 62);
-    } else if (word == "property") {
-      if (!in_element) throw ReadError(at + "a property before any element");
-      std::string type, name;
-      in >> type;
-      PlyProperty property;
-      if (type == "list") {
-        std::string index_type;
-        in >> type >> index_type;  // the count type; a list has at least its count
-        PlyTypeSize(index_type);
-        property.list = true;
-        property.count_type = type;
-        property.value_size = PlyTypeSize(index_type);
-      }
-      in >> name;
-      if (name.empty()) throw ReadError(at + "a property without a name");
-      if (elements.back().name == "vertex") vertex_properties[name] = property.list ? "list" : type;
-      const unsigned long long size = PlyTypeSize(type);
-      if (!property.list) property.value_size = size;
-      elements.back().properties.push_back(property);
-      min_bytes = std::min<unsigned long long>(min_bytes + current_count * size, 1ull << 62);
-    } else {
-      throw ReadError(at + "unexpected " + Quote(word) + " in the header");
-    }
-  }
-  if (format.empty()) throw ReadError("cannot parse PLY: no format line");
-  if (format == "ascii") {
-    unsigned long long lines = 0;
-    for (size_t i = body_start == std::string::npos ? text.size() : body_start + 1; i < text.size();
-         ++i)
-      lines += text[i] == '\n';
-    if (!text.empty() && text.back() != '\n') ++lines;
-    if (lines < min_lines)
-      throw ReadError("cannot parse PLY: truncated: the header promises " +
-                      std::to_string(min_lines) + " lines of elements, the file has " +
-                      std::to_string(lines));
-  } else if (body_bytes < min_bytes) {
-    throw ReadError("cannot parse PLY: truncated: the header promises at least " +
-                    std::to_string(min_bytes) + " bytes of elements, the file has " +
-                    std::to_string(body_bytes));
-  }
-  WalkPlyBody(text, body_start == std::string::npos ? text.size() : body_start + 1, format,
-              elements);
-  // Without positions every vertex would read as the origin (and every face as degenerate).
-  const bool has_vertices = std::any_of(elements.begin(), elements.end(),
-                                        [](const PlyElement& e) { return e.name == "vertex"; });
-  if (!has_vertices) throw ReadError("cannot parse PLY: no vertex element");
-  for (const char* axis : {"x", "y", "z"}) {
-    const auto it = vertex_properties.find(axis);
-    if (it == vertex_properties.end())
-      throw ReadError(std::string("cannot parse PLY: the vertex element has no property ") + axis);
-    // CGAL reads positions as float or double only (another type reached a null reader).
-    static const std::set<std::string> kReal = {"float", "float32", "double", "float64"};
-    if (!kReal.count(it->second))
-      throw ReadError(std::string("cannot parse PLY: vertex property ") + axis + " has type " +
-                      Quote(it->second) + "; x, y and z must be float or double");
-  }
+  return {};
 }
 
 }  // namespace trigrasp::internal

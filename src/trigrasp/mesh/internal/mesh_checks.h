@@ -45,8 +45,8 @@ struct EdgeTable;
 void RefuseNonManifoldEdges(const EdgeTable& edges);
 
 // The volume the faces enclose, signed (positive when they face outward), from signed tetrahedra
-// on the mean of the faces' corners, in units of 2^(3K) for K = CoordinateExponent(V, F): its sign is
-// right for any finite coordinates (the volume itself may be beyond double's range).
+// on the mean of the faces' corners, in units of 2^(3K) for K = CoordinateExponent(V, F): its sign
+// is right for any finite coordinates (the volume itself may be beyond double's range).
 double SignedVolume(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
 
 }  // namespace trigrasp::internal

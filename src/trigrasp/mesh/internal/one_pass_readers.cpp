@@ -2,11 +2,11 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
-#include <limits>
 #include <climits>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -127,8 +127,8 @@ std::optional<PolygonSoup> FastOff(std::string_view bytes) {
   return soup;
 }
 
-// OBJ: "v x y z", "f i i/t i/t/n i//n ..." with positive indices separated by spaces, comment
-// lines and the elements the check ignores.
+// OBJ: "v x y z", "f i i/t i/t/n i//n ..." with positive indices separated by spaces (at least
+// 3), comment lines and the elements the check ignores (l and p counted).
 std::optional<PolygonSoup> FastObj(std::string_view bytes) {
   Text t(bytes);
   PolygonSoup soup;
@@ -162,9 +162,15 @@ std::optional<PolygonSoup> FastObj(std::string_view bytes) {
       if (corners.size() < 3) return std::nullopt;
       soup.AddPolygon(corners.data(), static_cast<int>(corners.size()));
     } else if (tag[0] == '#' || tag == "vt" || tag == "vn" || tag == "vp" || tag == "g" ||
-               tag == "o" || tag == "s" || tag == "usemtl" || tag == "mtllib") {
+               tag == "o" || tag == "s" || tag == "usemtl" || tag == "mtllib" || tag == "l" ||
+               tag == "p") {
       const std::string_view rest = t.RestOfLine();
       if (rest.find('\r') != std::string_view::npos) return std::nullopt;
+      // A line continued on the next one (a backslash at its end) is the reference's to join.
+      const std::size_t last = rest.find_last_not_of(" \t");
+      if (last != std::string_view::npos && rest[last] == '\\') return std::nullopt;
+      if (tag == "l") ++soup.line_elements_ignored;
+      if (tag == "p") ++soup.point_elements_ignored;
     } else {
       return std::nullopt;
     }
