@@ -2,7 +2,8 @@
 // written in each format the loader reads, load to the vertices, faces and derived quantities
 // recorded here (a 64-bit FNV-1a hash of all of them). The hashes were recorded with the loader
 // built on CGAL's readers and a CGAL Surface_mesh; the fast readers and the plain adjacency that
-// replaced them must not change a bit.
+// replaced them must not change a bit, and neither must the repairs added since (the tolerance
+// merge, the split of non-manifold edges), which find nothing to do on these meshes.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -81,6 +82,18 @@ const std::map<std::string, std::uint64_t>& Golden() {
   return kGolden;
 }
 
+// The repairs a strict load would not make (LoadOptions): none of them touches these meshes, so
+// the repairing default reads them as the strict loader does (the hashes hold either way).
+void ExpectNoNewRepair(const TriangleMesh& mesh, const std::string& name) {
+  const MeshDiagnostics& d = mesh.diagnostics();
+  EXPECT_EQ(d.vertices_merged_within_tolerance, 0) << name;
+  EXPECT_EQ(d.non_manifold_edges_split, 0) << name;
+  EXPECT_EQ(d.inner_faces_dropped, 0) << name;
+  EXPECT_EQ(d.faces_skipped_short, 0) << name;
+  EXPECT_EQ(d.line_elements_ignored + d.point_elements_ignored, 0) << name;
+  EXPECT_EQ(d.holes_filled, 0) << name;
+}
+
 TEST(LoadMesh, EveryDatasetMeshAndEveryEncodingLoadsBitIdentically) {
   const std::string dir = TempDir();
   std::map<std::string, std::uint64_t> got;
@@ -91,12 +104,20 @@ TEST(LoadMesh, EveryDatasetMeshAndEveryEncodingLoadsBitIdentically) {
       const std::string name = fs::relative(entry.path(), meshes).string();
       const TriangleMesh mesh = LoadMesh(entry.path().string());
       got[name] = Hash(mesh);
+      ExpectNoNewRepair(mesh, name);
+      LoadOptions strict;
+      strict.strict = true;
+      EXPECT_EQ(Hash(LoadMesh(entry.path().string(), {}, strict)), got[name]) << name;
       if (folder != meshes) continue;
       const std::string stem = dir + "/" + entry.path().stem().string();
       testing_meshes::WriteEncodings(mesh, stem);
       for (const char* suffix :
            {".obj", "_ascii.ply", "_binary.ply", "_ascii.stl", "_binary.stl"}) {
-        got[entry.path().stem().string() + suffix] = Hash(LoadMesh(stem + suffix));
+        const std::string encoded = entry.path().stem().string() + suffix;
+        const TriangleMesh loaded = LoadMesh(stem + suffix);
+        got[encoded] = Hash(loaded);
+        ExpectNoNewRepair(loaded, encoded);
+        EXPECT_EQ(Hash(LoadMesh(stem + suffix, {}, strict)), got[encoded]) << encoded;
       }
     }
   }
