@@ -77,15 +77,37 @@ std::string CheckMesh(const TriangleMesh& mesh) {
 }
 
 // A mesh file of format `ext`: the loader accepts it with the mesh's invariants or refuses it in
-// words, and the one-pass reader, when it reads it, reads exactly what the reference reads.
+// words, with the repairs (and closing holes) and without them (strict; what strict accepts the
+// repairs accept too), and the one-pass reader, when it reads it, reads exactly what the
+// reference reads.
 std::string Mesh(const std::uint8_t* data, std::size_t size, const char* ext, const char* format) {
   const std::string path = WriteScratch(std::string("input.") + ext, data, size);
   std::string problem;
+  LoadOptions strict, fill;
+  strict.strict = true;
+  fill.fill_holes = true;
+  bool strict_accepts = false, repair_accepts = false;
+  try {
+    problem = CheckMesh(LoadMesh(path, {}, strict));
+    strict_accepts = true;
+  } catch (const InputError&) {
+  }
+  if (!problem.empty()) return "strict: " + problem;
   try {
     problem = CheckMesh(LoadMesh(path));
+    repair_accepts = true;
   } catch (const InputError&) {
   }
   if (!problem.empty()) return problem;
+  if (strict_accepts && !repair_accepts) return "strict accepts a file the repair refuses";
+  if (repair_accepts) {
+    try {
+      problem = CheckMesh(LoadMesh(path, {}, fill));
+    } catch (const InputError& e) {
+      return std::string("closing holes refuses a file the repair accepts: ") + e.what();
+    }
+    if (!problem.empty()) return "fill_holes: " + problem;
+  }
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   std::optional<PolygonSoup> fast;
   try {
@@ -99,6 +121,9 @@ std::string Mesh(const std::uint8_t* data, std::size_t size, const char* ext, co
     if (reference.points != fast->points) return "one pass and reference read different points";
     if (reference.starts != fast->starts || reference.indices != fast->indices)
       return "one pass and reference read different polygons";
+    if (reference.line_elements_ignored != fast->line_elements_ignored ||
+        reference.point_elements_ignored != fast->point_elements_ignored)
+      return "one pass and reference counted different line or point elements";
   } catch (const InputError& e) {
     return std::string("the one pass read a file the reference refuses: ") + e.what();
   }

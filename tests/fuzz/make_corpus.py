@@ -2,7 +2,8 @@
 """Writes the fuzzing harnesses' seed corpus (tests/fuzz/corpus/NAME/) from the project's own
 test inputs: the small dataset meshes and their patch files, a tetrahedron and a cube in every
 encoding the loader reads, the quality lines and command lines of the CLI tests, and small point
-clouds. Run from anywhere; the corpus is committed, this script is how it was made."""
+clouds; and the files of the repairs and the readers' extras (--new: those alone). Run from
+anywhere; the corpus is committed, this script is how it was made."""
 import os
 import struct
 import sys
@@ -77,7 +78,52 @@ def ply(V, F, binary):
     return b + b"".join(struct.pack("<B", len(f)) + struct.pack("<" + "i" * len(f), *f) for f in F)
 
 
+def ply_extras(V, F, fmt):
+    """Extra vertex and face properties (scalars and lists), an element between and after."""
+    head = ("ply\nformat %s 1.0\nelement vertex %d\nproperty uchar red\nproperty float x\n"
+            "property float y\nproperty float z\nproperty list uchar ushort wedge\n"
+            "element material 1\nproperty short shine\nelement face %d\nproperty uchar flags\n"
+            "property list uchar uint vertex_indices\nproperty list uchar float texcoord\n"
+            "element edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n"
+            % (fmt, len(V), len(F)))
+    if fmt == "ascii":
+        return (head + "".join("9 %r %r %r 1 7\n" % tuple(map(float, v)) for v in V) + "3\n"
+                + "".join("1 %d %s 2 0.5 0.5\n" % (len(f), " ".join(map(str, f))) for f in F)
+                + "0 1\n")
+    e = ">" if fmt == "binary_big_endian" else "<"
+    b = head.encode() + b"".join(struct.pack(e + "BfffBH", 9, *v, 1, 7) for v in V)
+    b += struct.pack(e + "h", 3)
+    for f in F:
+        b += struct.pack(e + "BB", 1, len(f)) + struct.pack(e + "I" * len(f), *f)
+        b += struct.pack(e + "Bff", 2, 0.5, 0.5)
+    return b + struct.pack(e + "ii", 0, 1)
+
+
+def obj_extras(V, F):
+    """Continued lines, line and point elements, a face of two corners, negative indices."""
+    s = "# extras\nmtllib a.mtl\n" + "".join("v %r %r \\\n %r\n" % tuple(map(float, v)) for v in V)
+    s += "vt 0 0\nl 1 2 3\np 1\nf 1 2\n"
+    return s + "".join("f " + " ".join(str(i - len(V)) for i in f) + "\n" for f in F)
+
+
 def main():
+    # What the repair mends: a fin on an edge of the cube, a face of two corners, a short STL
+    # facet, the cube's faces each with their own, slightly moved vertices.
+    fin_V = CUBE_V + [(0, -3, -3)]
+    write("mesh_off", "fin.off", off(fin_V, CUBE_Q + [(0, 1, 8)]))
+    write("mesh_off", "short_face.off", off(TET_V, TET_F + [(0, 1)]))
+    write("mesh_stl", "short_facet.stl", stl_ascii(TET_V, TET_F).replace(
+        "endsolid", "facet normal 0 0 0\nouter loop\nvertex 0 0 0\nendloop\nendfacet\nendsolid"))
+    seam_V, seam_F = [], []
+    for q, quad in enumerate(CUBE_Q):
+        seam_F.append(tuple(len(seam_V) + k for k in range(4)))
+        seam_V += [tuple(c + 1e-7 * q for c in CUBE_V[i]) for i in quad]
+    write("mesh_stl", "seams.stl", stl_binary(seam_V, seam_F))
+    write("mesh_obj", "extras.obj", obj_extras(TET_V, TET_F))
+    for fmt in ("ascii", "binary_little_endian", "binary_big_endian"):
+        write("mesh_ply", "extras_%s.ply" % fmt, ply_extras(TET_V, TET_F, fmt))
+    if "--new" in sys.argv:
+        return 0
     for name, V, F in (("tet", TET_V, TET_F), ("cube", CUBE_V, CUBE_Q)):
         write("mesh_off", name + ".off", off(V, F))
         write("mesh_off", name + "_coff.off", off(V, F, "COFF").replace(" 1\n", "\n"))
