@@ -88,6 +88,7 @@ void ExpectNoNewRepair(const TriangleMesh& mesh, const std::string& name) {
   const MeshDiagnostics& d = mesh.diagnostics();
   EXPECT_EQ(d.vertices_merged_within_tolerance, 0) << name;
   EXPECT_EQ(d.non_manifold_edges_split, 0) << name;
+  EXPECT_EQ(d.one_sided_edges_cut, 0) << name;
   EXPECT_EQ(d.inner_faces_dropped, 0) << name;
   EXPECT_EQ(d.faces_skipped_short, 0) << name;
   EXPECT_EQ(d.line_elements_ignored + d.point_elements_ignored, 0) << name;

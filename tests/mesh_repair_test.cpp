@@ -493,6 +493,27 @@ TEST(Repair, AnInwardInconsistentSheetIsTurnedConsistentlyOutwardAndPlans) {
   ExpectPlansOnItsSheets(mesh, 9);
 }
 
+// The projective plane in 6 vertices and 10 triangles (each edge on two of them), at seeded
+// points: a closed surface with one side only, which no winding of its faces orients. It is cut
+// open along edges until it can be, and says so; each cut edge is a boundary edge of both faces.
+TEST(Repair, AOneSidedSurfaceIsCutOpenToBeOrientedAndSaysSo) {
+  const std::string dir = TempDir();
+  Rng rng(606);
+  Soup soup;
+  for (int v = 0; v < 6; ++v)
+    soup.Add(Eigen::Vector3d(Uniform01(rng), Uniform01(rng), Uniform01(rng)));
+  soup.faces = {{0, 1, 3}, {0, 1, 5}, {0, 2, 3}, {0, 2, 4}, {0, 4, 5},
+                {1, 2, 4}, {1, 2, 5}, {1, 3, 4}, {2, 3, 5}, {3, 4, 5}};
+  const TriangleMesh mesh = LoadMesh(soup.Write(dir, "projective_plane.off"));
+  const MeshDiagnostics& d = mesh.diagnostics();
+  EXPECT_GT(d.one_sided_edges_cut, 0);
+  EXPECT_EQ(d.boundary_edges, 2 * d.one_sided_edges_cut);
+  EXPECT_EQ(d.non_manifold_edges_split + d.non_manifold_vertices, 0);
+  EXPECT_GT(mesh.num_vertices(), 6);
+  EXPECT_EQ(mesh.num_faces(), 10);
+  ExpectPlansOnItsSheets(mesh, 12);
+}
+
 // The UV sphere without its top fan: a small hole, a regular polygon of `segments` sides at
 // z = cos(pi / rings). Filled for the centre of mass (the faces stay open), the volume is the
 // closed sphere's less the pyramid over the hole, and the centre of mass moves accordingly.

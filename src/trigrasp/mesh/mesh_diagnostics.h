@@ -35,6 +35,9 @@ struct MeshDiagnostics {
   int vertices_merged_within_tolerance = 0;
   double merge_distance = 0.0;
   int non_manifold_edges_split = 0;
+  // Edges cut open (each a boundary edge of both its faces) where a surface is one-sided (a
+  // Moebius band, a projective plane) and could not be oriented otherwise.
+  int one_sided_edges_cut = 0;
   // Boundary loops of the faces, and those closed for the centre of mass (LoadOptions::
   // fill_holes).
   int holes = 0;

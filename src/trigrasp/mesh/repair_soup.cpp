@@ -666,6 +666,17 @@ CleanTriangles RepairTrianglesOf(CleanTriangles in, const LoadOptions& options) 
       for (int k = 0; k < 3; ++k) F2(f, k) = static_cast<int>(polygons[f][k]);
       if (FaceCross(V2, F2, f).dot(FaceCross(V, F, f)) < 0.0) diagnostics.reoriented = true;
     }
+    // Edges of two faces that no longer join them: cut open because the surface around them is
+    // one-sided (CGAL cannot orient a Moebius band or a projective plane otherwise).
+    for (int f = 0; f < nf; ++f)
+      for (int e = 0; e < 3; ++e) {
+        const int g = edges.neighbours(f, e);
+        if (g == kNoFace || g < f) continue;
+        int shared = 0;
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) shared += F2(f, i) == F2(g, j);
+        diagnostics.one_sided_edges_cut += shared < 2;
+      }
     V = std::move(V2);
     F = std::move(F2);
     edges = internal::BuildEdgeTable(F, static_cast<int>(V.rows()));
@@ -676,9 +687,7 @@ CleanTriangles RepairTrianglesOf(CleanTriangles in, const LoadOptions& options) 
                        std::to_string(edges.example.first) + " and " +
                        std::to_string(edges.example.second));
     if (!edges.consistent)
-      throw InputError(
-          "the surface cannot be oriented: it is one-sided (a closed Moebius band, a Klein "
-          "bottle)");
+      throw InputError("the surface is one-sided (as a Klein bottle is) and cannot be oriented");
   }
 
   // 4. A closed mesh faces outward: one shell by the sign of its volume, several by CGAL. An

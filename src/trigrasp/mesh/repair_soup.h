@@ -60,8 +60,8 @@ CleanTriangles RepairPolygonSoup(const PolygonSoup& soup, const std::vector<int>
 //     triangulate_hole into hole_faces.
 // A flipped face (a, b, c) becomes (c, b, a), so reversing every face of the input changes
 // nothing. Throws InputError for invalid options, no faces, a wrong number of patch ids, a
-// non-finite coordinate, an index out of range, a surface that cannot be oriented (a Moebius
-// strip closed on itself), or with strict a non-manifold edge.
+// non-finite coordinate, an index out of range, a one-sided surface (a Klein bottle), or with
+// strict a non-manifold edge.
 CleanTriangles RepairTriangles(Eigen::MatrixX3d V, Eigen::MatrixX3i F,
                                std::vector<int> patch_ids = {}, MeshDiagnostics diagnostics = {},
                                const LoadOptions& options = {});
