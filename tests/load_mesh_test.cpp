@@ -355,6 +355,10 @@ TEST(LoadMesh, ExactErrorTextForEveryRefusalReason) {
   const std::string dir = TempDir();
   const std::vector<std::array<std::string, 3>> cases = {
       {"off_after_keyword.off", "OFF\n", "cannot parse OFF: truncated after the keyword"},
+      // CGAL's reader would take the next line's first number for the edge count, and the
+      // following one, 500000000000001, for the corners of the face "0".
+      {"off_no_edge_count.off", "OFF\n0 1\n0\n500000000000001\n0 0 0\n",
+       "cannot parse OFF: line 2: expected the vertex, face and edge counts, got two numbers"},
       {"off_counts.off", "OFF\nabc 1 0\n",
        "cannot parse OFF: line 2: expected the vertex and face counts, got 'abc'"},
       {"off_coordinate.off", "OFF\n3 1 0\n0 0 0\n1 x 0\n0 1 0\n3 0 1 2\n",

@@ -132,11 +132,11 @@ PolygonSoup ReferenceOrReadError(std::string text, const std::string& format, bo
     std::vector<Point3> points;
     std::vector<Polygon> polygons;
     bool ok = false;
-    std::vector<std::size_t> short_facets;
+    internal::StlFacets facets;
     if (format == "OFF") {
       internal::PrecheckOff(text, strict);
     } else {
-      short_facets = internal::PrecheckStl(&text, strict);
+      facets = internal::PrecheckStl(text);
     }
     {
       std::istringstream in(text, std::ios::in | std::ios::binary);
@@ -146,12 +146,22 @@ PolygonSoup ReferenceOrReadError(std::string text, const std::string& format, bo
       } else {
         std::vector<std::array<std::size_t, 3>> triangles;
         ok = CGAL::IO::read_STL(in, points, triangles);
-        // The facets of fewer than 3 vertices, blanked for CGAL, are empty polygons where they
-        // stood.
-        const std::size_t facets = triangles.size() + short_facets.size();
-        for (std::size_t facet = 0, next = 0; facet < facets; ++facet) {
-          if (next < triangles.size() &&
-              !std::binary_search(short_facets.begin(), short_facets.end(), facet)) {
+        // CGAL's reader refuses a facet of fewer than 3 vertices: unless strict, they are
+        // blanked out for it and read again, and become empty polygons where they stood.
+        std::vector<std::size_t> empty;
+        if (!ok && !strict && !facets.short_facets.empty()) {
+          std::string blanked = text;
+          for (const auto& [begin, end] : facets.short_bytes)
+            blanked.replace(begin, end - begin, end - begin, ' ');
+          std::istringstream again(blanked, std::ios::in | std::ios::binary);
+          points.clear();
+          triangles.clear();
+          ok = CGAL::IO::read_STL(again, points, triangles);
+          empty = facets.short_facets;
+        }
+        const std::size_t count = triangles.size() + empty.size();
+        for (std::size_t facet = 0, next = 0; facet < count; ++facet) {
+          if (next < triangles.size() && !std::binary_search(empty.begin(), empty.end(), facet)) {
             const auto& t = triangles[next++];
             polygons.push_back({t[0], t[1], t[2]});
           } else {
@@ -160,6 +170,9 @@ PolygonSoup ReferenceOrReadError(std::string text, const std::string& format, bo
         }
       }
     }
+    if (!ok && !strict && facets.first_long_facet >= 0)
+      throw ReadError("cannot parse STL: facet " + std::to_string(facets.first_long_facet) +
+                      " has more than 3 vertices (an STL facet is a triangle)");
     if (!ok) throw ReadError("cannot parse " + format + " file");
     raw.points.resize(points.size());
     for (size_t v = 0; v < points.size(); ++v)

@@ -244,9 +244,13 @@ void PrecheckOff(const std::string& text, bool strict) {
         nf < 0)
       throw ReadError("cannot parse OFF: line " + std::to_string(counts_line) +
                       ": expected the vertex and face counts, got " + Quote(counts[0]));
+    // CGAL's reader takes the edge count from the next line when this one has none, and reads
+    // the file from there shifted by a number.
+    if (counts.size() < 3)
+      throw ReadError("cannot parse OFF: line " + std::to_string(counts_line) +
+                      ": expected the vertex, face and edge counts, got two numbers");
     long long ne = 0;
-    if (counts.size() > 2 && ParseInt(counts[2], &ne))
-      CheckEdgeCount(ne, "line " + std::to_string(counts_line) + ": ");
+    if (ParseInt(counts[2], &ne)) CheckEdgeCount(ne, "line " + std::to_string(counts_line) + ": ");
   }
   const long long remaining = static_cast<long long>(lines.size() - next);
   if (nv > remaining)
@@ -408,10 +412,8 @@ bool LooksBinaryStl(const std::string& text) {
 }
 
 // ASCII STL as CGAL's reader walks it (whitespace-separated words; "facet" to "endfacet", three
-// numbers after each "vertex"): the facets of fewer than 3 vertices blanked out of *text unless
-// strict, their positions returned; one of more than 3 refused.
-std::vector<std::size_t> ShortStlFacets(std::string* text, bool strict) {
-  const std::string& t = *text;
+// numbers after each "vertex"): the facets of fewer than 3 vertices, and the first of more.
+StlFacets ScanStlFacets(const std::string& t) {
   std::size_t p = 0;
   const auto word = [&]() {
     while (p < t.size() && std::isspace(static_cast<unsigned char>(t[p]))) ++p;
@@ -419,8 +421,7 @@ std::vector<std::size_t> ShortStlFacets(std::string* text, bool strict) {
     while (p < t.size() && !std::isspace(static_cast<unsigned char>(t[p]))) ++p;
     return std::string_view(t).substr(begin, p - begin);
   };
-  std::vector<std::size_t> short_facets;
-  std::vector<std::pair<std::size_t, std::size_t>> blanks;
+  StlFacets out;
   std::size_t facets = 0;
   bool in_solid = false;
   for (std::string_view w = word(); !w.empty(); w = word()) {
@@ -435,35 +436,29 @@ std::vector<std::size_t> ShortStlFacets(std::string* text, bool strict) {
     for (std::string_view v = word(); !v.empty(); v = word()) {
       if (v == "endfacet") {
         if (count < 3) {
-          short_facets.push_back(facets);
-          blanks.emplace_back(begin, p);
+          out.short_facets.push_back(facets);
+          out.short_bytes.emplace_back(begin, p);
         }
         break;
       }
       if (v != "vertex") continue;
-      if (++count > 3) {
-        if (strict) return {};  // CGAL's reader refuses it
-        throw ReadError("cannot parse STL: facet " + std::to_string(facets) +
-                        " has more than 3 vertices (an STL facet is a triangle)");
-      }
+      if (++count > 3 && out.first_long_facet < 0)
+        out.first_long_facet = static_cast<long long>(facets);
       for (int k = 0; k < 3; ++k) word();
     }
     ++facets;
   }
-  if (strict) return {};
-  for (const auto& [begin, end] : blanks) text->replace(begin, end - begin, end - begin, ' ');
-  return short_facets;
+  return out;
 }
 
 // CGAL accepts an ASCII STL cut short after the last complete facet.
-std::vector<std::size_t> PrecheckStl(std::string* text_in, bool strict) {
-  const std::string& text = *text_in;
+StlFacets PrecheckStl(const std::string& text) {
   const auto first = text.find_first_not_of(" \t\r\n");
   const bool ascii = text.compare(first, 5, "solid") == 0 && !LooksBinaryStl(text);
   if (ascii) {
     if (text.find("endsolid") == std::string::npos)
       throw ReadError("cannot parse STL: truncated ASCII STL (no 'endsolid')");
-    return ShortStlFacets(text_in, strict);
+    return ScanStlFacets(text);
   }
   if (text.size() < 84)
     throw ReadError("cannot parse STL: truncated: " + std::to_string(text.size()) +

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace trigrasp::internal {
@@ -39,10 +40,15 @@ struct RawSoup {
 // Each throws ReadError with the reason when the file is not one its reader reads right.
 // A face of fewer than 3 corners is refused with its line when strict.
 void PrecheckOff(const std::string& text, bool strict);
-// For ASCII STL also the facets of fewer than 3 vertices, which CGAL's reader refuses: unless
-// strict they are blanked out of *text (CGAL then reads the others) and their positions among
-// the facets returned. A facet of more than 3 vertices is refused.
-std::vector<std::size_t> PrecheckStl(std::string* text, bool strict);
+// For ASCII STL also the facets of fewer than 3 vertices, which CGAL's reader refuses (their
+// positions among the facets and their bytes, to be blanked out for it), and the first facet of
+// more than 3, the reason when CGAL's reader fails.
+struct StlFacets {
+  std::vector<std::size_t> short_facets;
+  std::vector<std::pair<std::size_t, std::size_t>> short_bytes;  // [begin, end) of each
+  long long first_long_facet = -1;
+};
+StlFacets PrecheckStl(const std::string& text);
 
 // trigrasp's own readers (read_obj in line_checks.cpp, read_ply.cpp): OBJ with line
 // continuations, l and p elements counted and skipped; PLY with every property of every element

@@ -413,11 +413,12 @@ RawSoup ReadPly(const std::string& text) {
   }
   // Without positions every vertex would read as the origin (and every face as degenerate).
   if (vertex == nullptr) throw ReadError("cannot parse PLY: no vertex element");
-  for (const auto& [axis, role] : {std::pair{"x", Role::kX}, {"y", Role::kY}, {"z", Role::kZ}}) {
+  for (const auto& axis : {std::pair{"x", Role::kX}, {"y", Role::kY}, {"z", Role::kZ}}) {
     const auto it = std::find_if(vertex->properties.begin(), vertex->properties.end(),
-                                 [&](const PlyProperty& q) { return q.role == role; });
+                                 [&](const PlyProperty& q) { return q.role == axis.second; });
     if (it == vertex->properties.end())
-      throw ReadError(std::string("cannot parse PLY: the vertex element has no property ") + axis);
+      throw ReadError(std::string("cannot parse PLY: the vertex element has no property ") +
+                      axis.first);
   }
   if (face != nullptr && face->count > 0 &&
       std::none_of(face->properties.begin(), face->properties.end(),
