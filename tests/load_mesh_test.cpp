@@ -629,6 +629,8 @@ bool ExpectFastAgreesWithReference(const std::string& path) {
     EXPECT_EQ(fast->starts, reference.starts) << path;
     EXPECT_EQ(fast->indices, reference.indices) << path;
     EXPECT_EQ(fast->format, reference.format) << path;
+    EXPECT_EQ(fast->line_elements_ignored, reference.line_elements_ignored) << path;
+    EXPECT_EQ(fast->point_elements_ignored, reference.point_elements_ignored) << path;
   } catch (const InputError& e) {
     ADD_FAILURE() << path << ": the one pass read it, the reference refused it: " << e.what();
   }
@@ -654,6 +656,7 @@ TEST(ReadPolygonSoup, TheOnePassReadsThePlainLayoutsAsTheReferenceDoes) {
        "property list uchar uint vertex_index\nend_header\n0.1 0.2 0.3\n1 0 0\n"
        "0 1 0\n3 0 1 2\n"},
       {"solid_named_binary.stl", "solid" + CubeStlBinary().substr(5)},
+      {"lines.obj", CubeObj() + "l 1 2 3\nl 4 5\np 6\n"},
   };
   for (const auto& [name, bytes] : files)
     EXPECT_TRUE(ExpectFastAgreesWithReference(Write(dir, name, bytes))) << name;
@@ -665,6 +668,18 @@ TEST(ReadPolygonSoup, TheOnePassReadsThePlainLayoutsAsTheReferenceDoes) {
   EXPECT_FALSE(ExpectFastAgreesWithReference(Write(dir, "crlf.obj", crlf)));
   EXPECT_FALSE(
       ExpectFastAgreesWithReference(Write(dir, "big.ply", PlyHeader("binary_big_endian", 8, 12))));
+  // Continued lines (in a face, and in a comment, which takes the next line with it), a face of
+  // two corners.
+  std::string continued = CubeObj();
+  continued.replace(continued.find("f 1//1 3//1 4//1"), 16, "f 1//1 3//1 \\\n 4//1");
+  EXPECT_FALSE(ExpectFastAgreesWithReference(Write(dir, "continued.obj", continued)));
+  const TriangleMesh joined = LoadMesh(dir + "/continued.obj");
+  EXPECT_EQ(joined.num_faces(), 12);
+  EXPECT_FALSE(ExpectFastAgreesWithReference(
+      Write(dir, "comment.obj", "# two lines \\\nf 1 2 3\n" + CubeObj())));
+  EXPECT_EQ(LoadMesh(dir + "/comment.obj").num_faces(), 12);
+  EXPECT_FALSE(ExpectFastAgreesWithReference(Write(dir, "short.obj", CubeObj() + "f 1 2\n")));
+  EXPECT_EQ(LoadMesh(dir + "/short.obj").diagnostics().faces_skipped_short, 1);
 }
 
 // Whatever the bytes, LoadMesh returns a mesh or throws InputError naming the file; it never

@@ -1,7 +1,8 @@
 #pragma once
 
-// The line-by-line checks that stand before CGAL's readers (read_soup.cpp): they let through what
-// the readers read right and give the reason for everything else, which the readers do not say.
+// The reference readers' units (read_soup.cpp): the line-by-line checks that stand before CGAL's
+// readers of OFF and STL (they let through what those read right and give the reason for
+// everything else, which the readers do not say), and trigrasp's own readers of OBJ and PLY.
 
 #include <array>
 #include <cstddef>
@@ -50,7 +51,7 @@ struct StlFacets {
 };
 StlFacets PrecheckStl(const std::string& text);
 
-// trigrasp's own readers (read_obj in line_checks.cpp, read_ply.cpp): OBJ with line
+// trigrasp's own readers (ReadObj in line_checks.cpp, read_ply.cpp): OBJ with line
 // continuations, l and p elements counted and skipped; PLY with every property of every element
 // in every encoding, what is not x, y, z or the face list skipped.
 RawSoup ReadObj(const std::string& text, bool strict);
