@@ -1,6 +1,7 @@
 // The loader: read (read_soup.h), repair (repair_soup.h), then the TriangleMesh; and the writer.
 #include "trigrasp/mesh/load_mesh.h"
 
+#include <cmath>
 #include <new>
 #include <ostream>
 #include <string>
@@ -23,7 +24,19 @@ TriangleMesh LoadMesh(const std::string& path, const std::vector<int>& patch_ids
     std::string why;
     if (!options.IsValid(&why)) throw InputError(why);
   }
-  const PolygonSoup soup = ReadPolygonSoup(path, options);  // its errors name the path already
+  PolygonSoup soup = ReadPolygonSoup(path, options);  // its errors name the path already
+  if (options.scale != 1.0) {
+    for (auto& p : soup.points) {
+      for (double& x : p) {
+        x *= options.scale;
+        // Finite as read; a scale can take a coordinate past double's range.
+        if (!std::isfinite(x)) {
+          throw InputError(path + ": a coordinate times the scale " + FormatFull(options.scale) +
+                           " is beyond double's range");
+        }
+      }
+    }
+  }
   try {
     return TriangleMesh(RepairPolygonSoup(soup, patch_ids, options));
   } catch (const InputError& e) {

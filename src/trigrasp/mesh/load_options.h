@@ -35,6 +35,10 @@ struct LoadOptions {
   bool fill_holes = false;
   // In (0, inf).
   double max_hole_perimeter = kDefaultMaxHolePerimeter;
+  // Every coordinate is multiplied by this as it is read, before the repairs (LoadMesh only): the
+  // file's unit in metres (1e-3 for a file in millimetres), so that the mesh is in metres. Finite
+  // and > 0. The tolerances above are relative, so a scale does not change what is repaired.
+  double scale = 1.0;
 
   // False with the reason in *error (when not null) for a value out of its range.
   bool IsValid(std::string* error) const;

@@ -780,6 +780,8 @@ bool LoadOptions::IsValid(std::string* error) const {
   else if (!(max_hole_perimeter > 0.0) || std::isnan(max_hole_perimeter))
     why << "max_hole_perimeter must be > 0 (relative to the bounding box's diagonal), got "
         << max_hole_perimeter;
+  else if (!(scale > 0.0) || !std::isfinite(scale))
+    why << "scale must be finite and > 0, got " << scale;
   if (why.tellp() == 0) return true;
   if (error != nullptr) *error = why.str();
   return false;
