@@ -4,8 +4,10 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -35,6 +37,15 @@ template <typename Location>
 void NoStart(BasicRestartResult<Location>* out) {
   out->q = out->start_q = out->walk_q = -kInf;
   out->threshold_reached = false;
+}
+
+// A restart that the time limit stopped before its start search: no draws, no grasp.
+template <typename Location>
+void NotBegun(int fingers, BasicRestartResult<Location>* out) {
+  NoStart(out);
+  out->termination = RestartTermination::kTimeLimit;
+  out->paths.assign(fingers, {});
+  out->triangles_visited.assign(fingers, 0);
 }
 
 // The K phase (Algorithm 1, lines 3-7): the best Q of K random grasps, drawn from stream 0, the
@@ -113,12 +124,15 @@ ThresholdPhase Threshold(const BasicGraspSurface<Location>& surface, const Grasp
 template <typename Location>
 std::vector<BasicRestartResult<Location>> RunRestarts(
     double thr, const BasicGraspSurface<Location>& surface, const GraspModel& model,
-    const PlannerOptions& options, const internal::GraspRules<Location>& rules, int threads) {
+    const std::vector<PlannerOptions>& restart_options,
+    const std::vector<internal::RestartBounds>& bounds, const internal::GraspRules<Location>& rules,
+    int threads) {
   using DrawSearch = internal::DrawSearch<Location>;
+  const PlannerOptions& options = restart_options[0];
   const int R = options.restarts;
   std::vector<std::unique_ptr<DrawSearch>> searches(R);
   for (int r = 0; r < R; ++r) {
-    searches[r] = std::make_unique<DrawSearch>(r, thr, surface, options, rules);
+    searches[r] = std::make_unique<DrawSearch>(r, thr, surface, restart_options[r], rules);
   }
   std::vector<BasicRestartResult<Location>> results(R);
   std::atomic<int> next{0};
@@ -130,6 +144,10 @@ std::vector<BasicRestartResult<Location>> RunRestarts(
       typename DrawSearch::Block block;
       while (!failed.load()) {
         int r = next++;
+        if (r < R && bounds[r].Past()) {  // the time limit passed before this restart began
+          NotBegun(options.fingers, &results[r]);
+          continue;
+        }
         if (r < R) {
           searches[r]->Start();
         } else {
@@ -148,7 +166,7 @@ std::vector<BasicRestartResult<Location>> RunRestarts(
             results[r] = std::move(*search.result());
             if (!search.start().empty()) {
               internal::Restart<Location>(surface, model, options, rules, search.start(),
-                                          search.rng(), &results[r])
+                                          search.rng(), &results[r], bounds[r])
                   .Walk();
             } else {
               NoStart(&results[r]);
@@ -172,8 +190,11 @@ std::vector<BasicRestartResult<Location>> RunRestarts(
 template <typename Location>
 std::vector<BasicRestartResult<Location>> RunRestartsInOrder(
     double thr, const BasicGraspSurface<Location>& surface, const GraspModel& model,
-    const PlannerOptions& options, const internal::GraspRules<Location>& rules) {
+    const std::vector<PlannerOptions>& restart_options,
+    const std::vector<internal::RestartBounds>& bounds,
+    const internal::GraspRules<Location>& rules) {
   using DrawSearch = internal::DrawSearch<Location>;
+  const PlannerOptions& options = restart_options[0];
   const int R = options.restarts;
   std::vector<BasicRestartResult<Location>> results(R);
   internal::GraspEvaluator<Location> draws(surface, model, options);
@@ -181,17 +202,21 @@ std::vector<BasicRestartResult<Location>> RunRestartsInOrder(
   internal::StepState* carried =
       options.paper.step_scope == StepScope::kEpisode ? &episode : nullptr;
   for (int r = 0; r < R; ++r) {
+    if (bounds[r].Past()) {  // the time limit passed before this restart began
+      NotBegun(options.fingers, &results[r]);
+      continue;
+    }
     if (r > 0 && options.paper.restart_start == RestartStart::kContinue &&
         !results[r - 1].contacts.empty()) {
       // The previous optimum reaches Thr (every walk ends at or above its start), so line 12's
       // loop draws nothing; the walk draws from the restart's own stream.
       Rng rng = StreamRng(options.seed, static_cast<std::uint64_t>(r) + 1);
       internal::Restart<Location>(surface, model, options, rules, results[r - 1].contacts, rng,
-                                  &results[r])
+                                  &results[r], bounds[r])
           .Walk(carried);
       continue;
     }
-    DrawSearch search(r, thr, surface, options, rules);
+    DrawSearch search(r, thr, surface, restart_options[r], rules);
     search.Start();
     typename DrawSearch::Block block;
     bool found = false;
@@ -206,7 +231,7 @@ std::vector<BasicRestartResult<Location>> RunRestartsInOrder(
       continue;
     }
     internal::Restart<Location>(surface, model, options, rules, search.start(), search.rng(),
-                                &results[r])
+                                &results[r], bounds[r])
         .Walk(carried);
   }
   return results;
@@ -219,7 +244,8 @@ std::vector<BasicRestartResult<Location>> RunRestartsInOrder(
 // its restart alone, so the result is the same for any number of threads.
 void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
                      const PlannerOptions& options, const internal::GraspRules<SurfacePoint>& rules,
-                     int threads, std::vector<RestartResult>* restarts) {
+                     const internal::RestartBounds& bounds, int threads,
+                     std::vector<RestartResult>* restarts) {
   std::vector<int> order;
   for (int r = 0; r < static_cast<int>(restarts->size()); ++r) {
     if (!(*restarts)[r].contacts.empty()) order.push_back(r);
@@ -232,7 +258,7 @@ void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
     screening.polish_options.hops = 0;
     screening.polish_options.smooth_steps = 0;
     ParallelFor(static_cast<int>(order.size()), threads, [&](int i) {
-      internal::PolishRestart(surface, model, screening, rules, &(*restarts)[order[i]]);
+      internal::PolishRestart(surface, model, screening, rules, &(*restarts)[order[i]], bounds);
     });
   }
   // After a screen, q is the screen's Q.
@@ -254,12 +280,12 @@ void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
                 order.end());
   }
   ParallelFor(static_cast<int>(order.size()), threads, [&](int i) {
-    internal::PolishRestart(surface, model, options, rules, &(*restarts)[order[i]]);
+    internal::PolishRestart(surface, model, options, rules, &(*restarts)[order[i]], bounds);
   });
 }
 
 void PolishBestWalks(const CloudGraspSurface&, const GraspModel&, const PlannerOptions&,
-                     const internal::GraspRules<CloudPoint>&, int,
+                     const internal::GraspRules<CloudPoint>&, const internal::RestartBounds&, int,
                      std::vector<BasicRestartResult<CloudPoint>>*) {
   TRIGRASP_CHECK(false, "polish on a point cloud passed validation");
 }
@@ -282,6 +308,8 @@ std::string SafeguardMessage(const BasicPlanResult<Location>& result,
                              const PlannerOptions& options) {
   std::string draws, moves;
   for (std::size_t r = 0; r < result.restarts.size(); ++r) {
+    const RestartTermination t = result.restarts[r].termination;
+    if (t == RestartTermination::kEvaluationLimit || t == RestartTermination::kTimeLimit) continue;
     if (!result.restarts[r].threshold_reached) draws += " restart " + std::to_string(r);
     if (result.restarts[r].move_limit_hits > 0) moves += " restart " + std::to_string(r);
   }
@@ -297,6 +325,32 @@ std::string SafeguardMessage(const BasicPlanResult<Location>& result,
                std::to_string(options.max_moves_per_improve) + " moves) in" + moves;
   }
   return message;
+}
+
+// What the bounds did, for PlanResult::message, and the termination they give (kCompleted when
+// neither ended a restart): the time limit's before the evaluations'.
+template <typename Location>
+PlanTermination BoundMessage(const BasicPlanResult<Location>& result, const PlannerOptions& options,
+                             std::string* message) {
+  std::string evaluations, time;
+  for (std::size_t r = 0; r < result.restarts.size(); ++r) {
+    const RestartTermination t = result.restarts[r].termination;
+    if (t == RestartTermination::kEvaluationLimit) evaluations += " " + std::to_string(r);
+    if (t == RestartTermination::kTimeLimit) time += " " + std::to_string(r);
+  }
+  std::string said;
+  if (!time.empty()) {
+    char limit[64];
+    std::snprintf(limit, sizeof limit, "%g", options.time_limit);
+    said = std::string("the time limit (") + limit + " s) ended restarts" + time;
+  }
+  if (!evaluations.empty()) {
+    said += std::string(said.empty() ? "" : "; ") + "the evaluation bound (" +
+            std::to_string(options.max_evaluations) + " evaluations) ended restarts" + evaluations;
+  }
+  if (said.empty()) return PlanTermination::kCompleted;
+  *message = said + "; the best grasp found within the bound was kept";
+  return time.empty() ? PlanTermination::kEvaluationLimit : PlanTermination::kTimeLimit;
 }
 
 }  // namespace
@@ -334,12 +388,46 @@ BasicPlanResult<Location> PlanWithRules(const BasicGraspSurface<Location>& surfa
     return no_grasp("none of the K = " + std::to_string(options.K) +
                     " random draws found a grasp with " + rules.Describe());
   }
+  // The bounds: what the K phase left of max_evaluations, shared out in restart order (the first
+  // ones the remainder); a restart's start search draws no more grasps than its share.
+  const int R = options.restarts;
+  std::vector<PlannerOptions> restart_options(R, options);
+  std::vector<internal::RestartBounds> bounds(R);
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  if (options.time_limit > 0.0) {
+    deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double>(options.time_limit));
+  }
+  for (int r = 0; r < R; ++r) bounds[r].deadline = deadline;
+  if (options.max_evaluations > 0) {
+    const long left = options.max_evaluations - k_phase.tally.evaluations;
+    TRIGRASP_CHECK(left >= R, "max_evaluations below K + restarts passed validation");
+    for (int r = 0; r < R; ++r) {
+      bounds[r].evaluations = left / R + (r < left % R ? 1 : 0);
+      restart_options[r].max_draws_per_restart =
+          std::min(options.max_draws_per_restart, bounds[r].evaluations);
+    }
+  }
   const bool in_order = options.paper.step_scope == StepScope::kEpisode ||
                         options.paper.restart_start == RestartStart::kContinue;
-  result.restarts = in_order ? RunRestartsInOrder(k_phase.thr, surface, model, options, rules)
-                             : RunRestarts(k_phase.thr, surface, model, options, rules, threads);
+  result.restarts =
+      in_order ? RunRestartsInOrder(k_phase.thr, surface, model, restart_options, bounds, rules)
+               : RunRestarts(k_phase.thr, surface, model, restart_options, bounds, rules, threads);
+  for (int r = 0; r < R; ++r) {
+    BasicRestartResult<Location>& rr = result.restarts[r];
+    rr.evaluation_budget = bounds[r].evaluations;
+    // A start search that drew its share without reaching Thr was ended by the bound, not by
+    // the safeguard.
+    if (bounds[r].evaluations > 0 && !rr.threshold_reached &&
+        rr.draws >= restart_options[r].max_draws_per_restart &&
+        restart_options[r].max_draws_per_restart < options.max_draws_per_restart) {
+      rr.termination = RestartTermination::kEvaluationLimit;
+    }
+  }
   if (options.polish && options.polish_options.best_restarts > 0) {
-    PolishBestWalks(surface, model, options, rules, threads, &result.restarts);
+    internal::RestartBounds polish_bounds;
+    polish_bounds.deadline = deadline;
+    PolishBestWalks(surface, model, options, rules, polish_bounds, threads, &result.restarts);
   }
 
   const int n = options.fingers;
@@ -362,6 +450,13 @@ BasicPlanResult<Location> PlanWithRules(const BasicGraspSurface<Location>& surfa
   }
   TRIGRASP_CHECK(result.best_restart >= 0, "a plan without a best restart");
   if (result.restarts[result.best_restart].contacts.empty()) {
+    std::string bound_message;
+    const PlanTermination bound = BoundMessage(result, options, &bound_message);
+    if (bound == PlanTermination::kTimeLimit) {  // no restart began in time
+      no_grasp(bound_message);
+      result.termination = bound;
+      return result;
+    }
     // Every restart's search came out empty (the K phase found some, the draws after it none).
     return no_grasp("no restart drew a grasp with " + rules.Describe() + " in " +
                     std::to_string(options.max_draws_per_restart) + " draws");
@@ -377,6 +472,12 @@ BasicPlanResult<Location> PlanWithRules(const BasicGraspSurface<Location>& surfa
   result.message = SafeguardMessage(result, options);
   result.termination =
       result.message.empty() ? PlanTermination::kCompleted : PlanTermination::kSafeguardReached;
+  std::string bound_message;
+  const PlanTermination bound = BoundMessage(result, options, &bound_message);
+  if (bound != PlanTermination::kCompleted) {
+    result.termination = bound;
+    result.message = result.message.empty() ? bound_message : bound_message + "; " + result.message;
+  }
   if (options.record_curve) {
     double running = -kInf;
     AppendCurve(k_phase.evaluated_q, &running, &result.curve);

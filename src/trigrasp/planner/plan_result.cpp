@@ -38,6 +38,10 @@ const char* RestartTerminationName(RestartTermination t) {
       return "no_improvement";
     case RestartTermination::kStepBelowMinimum:
       return "step_below_minimum";
+    case RestartTermination::kEvaluationLimit:
+      return "evaluation_limit";
+    case RestartTermination::kTimeLimit:
+      return "time_limit";
   }
   return "?";
 }
@@ -50,6 +54,10 @@ const char* PlanTerminationName(PlanTermination t) {
       return "safeguard_reached";
     case PlanTermination::kNoAdmissibleGrasp:
       return "no_admissible_grasp";
+    case PlanTermination::kEvaluationLimit:
+      return "evaluation_limit";
+    case PlanTermination::kTimeLimit:
+      return "time_limit";
   }
   return "?";
 }
@@ -82,13 +90,16 @@ std::string BasicPlanResult<Location>::BriefReport() const {
                        std::to_string(evaluations) + " evaluations (" +
                        std::to_string(full_evaluations) + " full), " +
                        std::to_string(restarts.size()) + " restarts";
-  int no_improvement = 0, step = 0;
+  int no_improvement = 0, step = 0, bounded = 0;
   for (const auto& r : restarts) {
-    (r.termination == RestartTermination::kNoImprovement ? no_improvement : step) += 1;
+    (r.termination == RestartTermination::kNoImprovement      ? no_improvement
+     : r.termination == RestartTermination::kStepBelowMinimum ? step
+                                                              : bounded) += 1;
   }
   if (!restarts.empty()) {
     report += " (" + std::to_string(no_improvement) + " no improvement, " + std::to_string(step) +
-              " step below minimum)";
+              " step below minimum" +
+              (bounded > 0 ? ", " + std::to_string(bounded) + " ended by a bound" : "") + ")";
   }
   report += ", " + Milliseconds(seconds);
   if (termination != PlanTermination::kCompleted) report += "; " + message;

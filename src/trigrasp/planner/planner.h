@@ -89,6 +89,21 @@ struct PlannerOptions {
   // PlanTermination::kSafeguardReached and a message.
   long max_draws_per_restart = 1000000;  // random grasps drawn to pass Thr
   int max_moves_per_improve = 100000;    // accepted moves of one finger in one Improve call
+  // A bound on an episode's evaluations (the result's `evaluations`), 0 for none; otherwise at
+  // least K + restarts. Deterministic: the K phase is evaluated whole, and what is left is shared
+  // out equally among the restarts in their order (the first ones getting the remainder), each
+  // restart's start search, walk and polish keeping within its share; a restart's walk checks it
+  // before each grasp it evaluates and ends there with RestartTermination::kEvaluationLimit, its
+  // best grasp so far kept. The same seed gives the same result on any number of threads. A
+  // restart's polish takes at most as many steps as its share has evaluations left for (at most
+  // 3 evaluations a step, 2 for the end's check, per hop one more), and is not run without them.
+  long max_evaluations = 0;
+  // A bound on an episode's wall time in seconds, 0 for none, > 0 otherwise. Not deterministic:
+  // where it stops depends on the machine's speed and load. Checked before each grasp a start
+  // search or a walk evaluates; a walk past it ends with RestartTermination::kTimeLimit, its best
+  // grasp so far kept, a restart not started by then draws nothing (no grasp), and no polish
+  // starts after it.
+  double time_limit = 0.0;
   // 0: all cores. Threads take restarts, help the searches for a start still running once none
   // is left, and share the K phase; the result and every count are the same for any number.
   // With StepScope::kEpisode or RestartStart::kContinue a restart depends on the one before, so
@@ -140,6 +155,11 @@ enum class RestartTermination {
   kNoImprovement,
   // The step S fell below min_step (S -> 0 as the improvements shrink, Sec. IV).
   kStepBelowMinimum,
+  // The restart's share of PlannerOptions::max_evaluations was spent (in the start search or the
+  // walk): the walk ended at its best grasp so far.
+  kEvaluationLimit,
+  // PlannerOptions::time_limit passed: the walk ended at its best grasp so far.
+  kTimeLimit,
 };
 
 // How a plan ended. The grasp's own quality (force closure or not) is in q, not here.
@@ -151,6 +171,12 @@ enum class PlanTermination {
   // No random grasp obeyed the rules (PlannerOptions::max_span, a jaw's opening and room): the
   // result has no contacts, q is -infinity and `message` says what was asked.
   kNoAdmissibleGrasp,
+  // PlannerOptions::max_evaluations ended some restart early; the result is the best grasp found
+  // within the bound, and `message` says which restarts it ended.
+  kEvaluationLimit,
+  // PlannerOptions::time_limit ended some restart early (or before it started); the result is
+  // the best grasp found in time.
+  kTimeLimit,
 };
 
 // How the random sampler ended.
@@ -161,7 +187,7 @@ enum class SampleTermination {
 };
 
 const char* RestartTerminationName(RestartTermination t);  // "no_improvement", ...
-// "completed", "safeguard_reached", "no_admissible_grasp"
+// "completed", "safeguard_reached", "no_admissible_grasp", "evaluation_limit", "time_limit"
 const char* PlanTerminationName(PlanTermination t);
 const char* SampleTerminationName(SampleTermination t);  // "evaluations_spent", ...
 const char* ConvergenceName(Convergence c);              // "rounds", "literal"
@@ -198,6 +224,8 @@ struct BasicRestartResult {
   // PolishOptions::screen_steps: whether the polish went on past the screen (`polish` then
   // counts both stages: steps, evaluations, crossings; its termination is the last stage's).
   bool polish_continued = false;
+  // This restart's share of PlannerOptions::max_evaluations (0: no bound).
+  long evaluation_budget = 0;
 
   // One line: "q 0.3796 from 0.2011, 3 rounds, 212 evaluations (31 full), no improvement".
   std::string BriefReport() const;

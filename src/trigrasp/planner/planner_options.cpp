@@ -51,6 +51,12 @@ bool PlannerOptions::IsValid(std::string* error) const {
     why << "max_draws_per_restart must be at least 1, got " << max_draws_per_restart;
   else if (max_moves_per_improve < 1)
     why << "max_moves_per_improve must be at least 1, got " << max_moves_per_improve;
+  else if (max_evaluations != 0 && max_evaluations < static_cast<long>(K) + restarts)
+    why << "max_evaluations must be 0 (no bound) or at least K + restarts = " << K + restarts
+        << " (the K phase is evaluated whole, then each restart evaluates its start), got "
+        << max_evaluations;
+  else if (!(time_limit >= 0.0) || std::isinf(time_limit))
+    why << "time_limit must be finite and >= 0 seconds (0: no limit), got " << time_limit;
   else if (threads < 0)
     why << "threads must be non-negative, got " << threads;
   else if (!(max_span > 0.0))

@@ -32,6 +32,7 @@ double Restart<Location>::Improve(int finger, double step, double value) {
       *best_q = value + options_.min_improvement;
       for (const int j : order_) {
         if (!refused_.empty() && refused_[j]) continue;
+        if (OutOfBounds()) return -1;  // the batch is left unfinished: the finger stays
         double q;
         if (options_.prune &&
             evaluator_.bound(j) < *best_q - GraspEvaluator<Location>::kPruneMargin) {
@@ -59,7 +60,7 @@ double Restart<Location>::Improve(int finger, double step, double value) {
       refused_[best] = 1;
       best = choose(&best_q);
     }
-    if (best < 0) return value;  // no candidate beats the grasp: the finger stays
+    if (best < 0 || stop_) return value;  // no candidate beats the grasp: the finger stays
     grasp_[finger] = candidates_[best];
     evaluator_.CommitBest(finger);
     value = best_q;

@@ -14,7 +14,8 @@ namespace trigrasp::internal {
 template <typename Location>
 Restart<Location>::Restart(const BasicGraspSurface<Location>& surface, const GraspModel& model,
                            const PlannerOptions& options, const GraspRules<Location>& rules,
-                           std::vector<Location> start, Rng& rng, BasicRestartResult<Location>* out)
+                           std::vector<Location> start, Rng& rng, BasicRestartResult<Location>* out,
+                           RestartBounds bounds)
     : surface_(surface),
       model_(model),
       options_(options),
@@ -23,11 +24,26 @@ Restart<Location>::Restart(const BasicGraspSurface<Location>& surface, const Gra
       grasp_(std::move(start)),
       visited_(options.fingers),
       rng_(rng),
-      out_(out) {}
+      out_(out),
+      bounds_(bounds) {}
+
+template <typename Location>
+bool Restart<Location>::OutOfBounds() {
+  if (stop_) return true;
+  if (walk_budget_ >= 0 && tally_.evaluations >= walk_budget_) {
+    stop_ = RestartTermination::kEvaluationLimit;
+  } else if (bounds_.Past()) {
+    stop_ = RestartTermination::kTimeLimit;
+  }
+  return stop_.has_value();
+}
 
 template <typename Location>
 void Restart<Location>::Walk(StepState* episode) {
   const int n = options_.fingers;
+  out_->evaluation_budget = bounds_.evaluations;
+  // The start search's evaluations are out_'s already; the walk has the rest of the share.
+  if (bounds_.evaluations > 0) walk_budget_ = std::max(0L, bounds_.evaluations - out_->evaluations);
   double value = evaluator_.SetGrasp(grasp_);  // exact, also when the safeguard took a pruned draw
   out_->start = grasp_;
   out_->start_q = value;
@@ -57,8 +73,13 @@ void Restart<Location>::Walk(StepState* episode) {
       } else {
         some_finger_failed = true;
       }
+      if (stop_) break;
     }
     out_->improved_fingers.push_back(improved);
+    if (stop_) {
+      out_->termination = *stop_;
+      break;
+    }
     const bool converged =
         options_.paper.convergence == Convergence::kLiteral ? some_finger_failed : improved == 0;
     if (converged) {
@@ -80,7 +101,7 @@ void Restart<Location>::Walk(StepState* episode) {
   for (int i = 0; i < n; ++i) out_->triangles_visited[i] = static_cast<int>(visited_[i].size());
   if (options_.polish && options_.polish_options.best_restarts == 0) {
     if constexpr (std::is_same_v<Location, SurfacePoint>) {
-      PolishRestart(surface_, model_, options_, rules_, out_);
+      PolishRestart(surface_, model_, options_, rules_, out_, bounds_);
     } else {
       TRIGRASP_CHECK(false, "polish on a point cloud passed validation");
     }
@@ -89,11 +110,21 @@ void Restart<Location>::Walk(StepState* episode) {
 
 void PolishRestart(const GraspSurface& surface, const GraspModel& model,
                    const PlannerOptions& options, const GraspRules<SurfacePoint>& rules,
-                   RestartResult* out) {
+                   RestartResult* out, const RestartBounds& bounds) {
   const TriangleMesh* mesh = surface.triangle_mesh();
   TRIGRASP_CHECK(mesh != nullptr, "polish on a surface without a mesh passed validation");
   TRIGRASP_CHECK(!out->contacts.empty(), "polish of a restart without a grasp");
+  if (bounds.Past()) return;
   PolishOptions o = options.polish_options;
+  if (out->evaluation_budget > 0) {
+    // An ascent evaluates its start, at most 3 trials a step (PolishGrasp's step kinds) and its
+    // end's check twice; the ascent on blended normals adds its own start.
+    const long steps = (out->evaluation_budget - out->evaluations - 4) / 3;
+    if (steps < 1) return;
+    o.hops = 0;
+    o.smooth_steps = static_cast<int>(std::min<long>(o.smooth_steps, steps / 2));
+    o.max_iterations = static_cast<int>(std::min<long>(o.max_iterations, steps - o.smooth_steps));
+  }
   o.metric = options.metric;
   o.record_values = options.record_curve;
   if (!rules.free()) {

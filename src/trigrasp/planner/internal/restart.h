@@ -3,6 +3,8 @@
 // One restart's walk from its start (Algorithm 1, lines 14-23, with Algorithm 2 for each finger).
 // Internal to the planner.
 
+#include <chrono>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -23,6 +25,14 @@ struct StepState {
   double step = 0.0;
 };
 
+// The bounds of one restart (PlannerOptions::max_evaluations and time_limit).
+struct RestartBounds {
+  long evaluations = 0;  // the restart's share, its start search's included; 0: no bound
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+
+  bool Past() const { return deadline && std::chrono::steady_clock::now() >= *deadline; }
+};
+
 // Owns everything a restart's walk changes: the grasp, the elements each finger visited, the
 // tally of evaluations, the candidate scratch, the evaluator holding the current wrenches and the
 // generator the walk draws from. Walk() is Algorithm 1's loop over rounds (restart.cpp); Improve()
@@ -35,7 +45,8 @@ class Restart {
   // Candidates that break `rules` are not taken.
   Restart(const BasicGraspSurface<Location>& surface, const GraspModel& model,
           const PlannerOptions& options, const GraspRules<Location>& rules,
-          std::vector<Location> start, Rng& rng, BasicRestartResult<Location>* out);
+          std::vector<Location> start, Rng& rng, BasicRestartResult<Location>* out,
+          RestartBounds bounds = {});
 
   // Algorithm 1, lines 14-23: rounds over the fingers until the restart ends (out->termination).
   // With `episode` null, S and Best start afresh (StepScope::kRestart); otherwise they start from
@@ -45,6 +56,8 @@ class Restart {
  private:
   // Algorithm 2: moves `finger` while a candidate at step S beats `value`; returns the new value.
   double Improve(int finger, double step, double value);
+  // Whether a bound ends the walk before its next evaluation (and which, in stop_).
+  bool OutOfBounds();
 
   const BasicGraspSurface<Location>& surface_;
   const GraspModel& model_;
@@ -59,6 +72,9 @@ class Restart {
   std::vector<Location> candidates_;  // scratch of Improve
   std::vector<int> order_;            // scratch of Improve
   std::vector<char> refused_;         // scratch of Improve: candidates the rules refused
+  RestartBounds bounds_;
+  long walk_budget_ = -1;  // evaluations the walk may make (-1: no bound)
+  std::optional<RestartTermination> stop_;
 };
 
 // PlannerOptions::polish: PolishGrasp from the end of the finished restart *out (its contacts
@@ -67,8 +83,11 @@ class Restart {
 // calls it as its walk ends; with PolishOptions::best_restarts the planner calls it once every walk
 // has ended. Called again on a polished restart (PolishOptions::screen_steps), the polish goes on
 // from where the first ended, and `polish` counts both.
+// Under bounds, a polish keeps within what out->evaluation_budget leaves (no hops; its steps
+// capped at 3 evaluations each, 4 more for its start and its end's check) and does not start past
+// the deadline or without evaluations left for a step.
 void PolishRestart(const GraspSurface& surface, const GraspModel& model,
                    const PlannerOptions& options, const GraspRules<SurfacePoint>& rules,
-                   RestartResult* out);
+                   RestartResult* out, const RestartBounds& bounds = {});
 
 }  // namespace trigrasp::internal
