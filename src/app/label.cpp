@@ -93,6 +93,12 @@ class ObjectEpisodes {
       plan_.emplace(input, setup.plan);
     }
   }
+  // The likely unit mismatch of the mesh and the planner's hand, or "".
+  const std::string& warning() const {
+    if (jaw_) return jaw_->warning();
+    if (sample_) return sample_->warning();
+    return plan_->warning();
+  }
   // The record of the episode with this seed, planned on one thread.
   nlohmann::json Run(std::uint64_t seed) const {
     if (jaw_) return jaw_->Run(seed, 1).record;
@@ -105,6 +111,14 @@ class ObjectEpisodes {
   std::optional<JawEpisodes> jaw_;
   std::optional<SampleEpisodes> sample_;
 };
+
+// How the chosen planner's set-up reads the meshes.
+const MeshInputOptions& MeshOptionsOf(const LabelSetup& setup) {
+  const std::string& planner = setup.data.planner;
+  return planner == "plan-jaw" ? setup.jaw.mesh
+         : planner == "sample" ? setup.sample.mesh
+                               : setup.plan.mesh;
+}
 
 // What a finished object's file must match to be kept: the planner, its settings, the grasps
 // and the first seed.
@@ -130,6 +144,7 @@ nlohmann::json RunKey(const LabelSetup& setup) {
   } else {
     settings_of(setup.plan.model, setup.plan.planner, setup.plan.output);
   }
+  AddMeshSettings(MeshOptionsOf(setup), &settings);
   return {{"planner", data.planner},
           {"grasps", data.grasps},
           {"first_seed", seed},
@@ -197,15 +212,15 @@ ObjectOutcome LabelObject(const Object& obj, const LabelSetup& setup, int thread
   const long grasps = setup.data.grasps;
   const std::uint64_t first_seed = LabelledWithOf(setup).first_seed;
   try {
-    MeshInput input = LoadMeshInput(obj.path);
-    if (obj.scale != 1.0) {
-      input.mesh = TriangleMesh(input.mesh.vertices() * obj.scale, input.mesh.faces(),
-                                input.mesh.patch_ids());
-    }
+    const MeshInput input = LoadMeshInput(obj.path, "", MeshOptionsOf(setup), obj.scale);
     labels->info = MeshInfoJson(input);
     std::vector<nlohmann::json> records(grasps);
     std::atomic<bool> stopped{false};
     const ObjectEpisodes episodes(input, setup);
+    if (!episodes.warning().empty()) {
+      (*line)["units_warning"] = episodes.warning();
+      std::cerr << "[label] " << obj.name << ": warning: " << episodes.warning() << "\n";
+    }
     ParallelFor(static_cast<int>(grasps), threads, [&](int g) {
       if (stop.load()) return stopped.store(true);
       records[g] = episodes.Run(first_seed + g);
@@ -279,6 +294,8 @@ OptionTable LabelTable(const std::string& planner, LabelSetup* setup) {
   for (const Option& o : table.options()) {
     if (o.required) table[o.name].required_message = "required with --planner " + planner;
   }
+  // Every object is read with them, whichever face labels (a label has its paths, not Meshes).
+  for (const char* name : {"units", "strict", "fill_holes"}) table[name].face = Face::kBoth;
   OptionTable label;
   label.Add(DataSetGroup(), &setup->data);
   label.Append(std::move(table));

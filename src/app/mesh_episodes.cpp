@@ -1,5 +1,6 @@
 #include "app/mesh_episodes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -13,7 +14,8 @@ PlanEpisodes::PlanEpisodes(const MeshInput& input, const PlanSetup& setup)
       setup_(setup),
       surface_(input.mesh),
       model_(MakeGraspModel(input.mesh, setup.model)),
-      angles_(input.mesh) {}
+      angles_(input.mesh),
+      warning_(UnitMismatch(input, setup.planner.max_span, 0.0)) {}
 
 Episode PlanEpisodes::Run(std::uint64_t seed, int threads) const {
   const PlannerOptions o =
@@ -27,6 +29,7 @@ Episode PlanEpisodes::Run(std::uint64_t seed, int threads) const {
     for (const SurfacePoint& p : result.contacts) contacts.push_back(surface_.ContactAt(p));
     episode.record["min_mu"] = MinMuJson(MinimumFriction(contacts, model_, o.metric, o.evaluator));
   }
+  if (!warning_.empty()) episode.record["units_warning"] = warning_;
   episode.contacts = std::move(result.contacts);
   return episode;
 }
@@ -35,7 +38,8 @@ SampleEpisodes::SampleEpisodes(const MeshInput& input, const SampleSetup& setup)
     : input_(input),
       setup_(setup),
       surface_(input.mesh),
-      model_(MakeGraspModel(input.mesh, setup.model)) {}
+      model_(MakeGraspModel(input.mesh, setup.model)),
+      warning_(UnitMismatch(input, setup.planner.max_span, 0.0)) {}
 
 Episode SampleEpisodes::Run(std::uint64_t seed, int threads) const {
   const PlannerOptions o =
@@ -49,6 +53,7 @@ Episode SampleEpisodes::Run(std::uint64_t seed, int threads) const {
     for (const SurfacePoint& p : result.contacts) contacts.push_back(surface_.ContactAt(p));
     episode.record["min_mu"] = MinMuJson(MinimumFriction(contacts, model_, o.metric, o.evaluator));
   }
+  if (!warning_.empty()) episode.record["units_warning"] = warning_;
   episode.contacts = std::move(result.contacts);
   return episode;
 }
@@ -57,7 +62,11 @@ JawEpisodes::JawEpisodes(const MeshInput& input, const JawSetup& setup)
     : input_(input),
       setup_(setup),
       model_(MakeGraspModel(input.mesh, setup.model)),
-      angles_(input.mesh) {}
+      angles_(input.mesh),
+      warning_(UnitMismatch(
+          input, setup.jaw.max_width,
+          std::min({setup.jaw.finger_depth, setup.jaw.finger_width, setup.jaw.finger_thickness}))) {
+}
 
 Episode JawEpisodes::Run(std::uint64_t seed, int threads) const {
   PlannerOptions o = EpisodeOptions(setup_.planner, setup_.model, setup_.output, seed, threads);
@@ -77,6 +86,7 @@ Episode JawEpisodes::Run(std::uint64_t seed, int threads) const {
     }
     episode.record["min_mu"] = MinMuJson(mu);
   }
+  if (!warning_.empty()) episode.record["units_warning"] = warning_;
   episode.contacts = std::move(result.plan.contacts);
   return episode;
 }

@@ -21,7 +21,7 @@ namespace trigrasp::app {
 // One episode: its record, the grasp it found (no contacts when none obeyed the rules) and the
 // result's one-line report.
 struct Episode {
-  nlohmann::json record;
+  nlohmann::json record;  // with "units_warning" when the set-up's warning is not empty
   std::vector<SurfacePoint> contacts;
   std::string brief;
 };
@@ -34,6 +34,8 @@ class PlanEpisodes {
   PlanEpisodes(const MeshInput& input, const PlanSetup& setup);
   // The episode with this seed on `threads` threads (PlanRecord).
   Episode Run(std::uint64_t seed, int threads) const;
+  // The likely unit mismatch of the mesh and the hand's reach (max_span), or "" (UnitMismatch).
+  const std::string& warning() const { return warning_; }
 
  private:
   const MeshInput& input_;
@@ -41,30 +43,36 @@ class PlanEpisodes {
   MeshSurface surface_;
   GraspModel model_;
   DihedralAngles angles_;
+  std::string warning_;
 };
 
 class SampleEpisodes {
  public:
   SampleEpisodes(const MeshInput& input, const SampleSetup& setup);
-  Episode Run(std::uint64_t seed, int threads) const;  // SampleRecord
+  Episode Run(std::uint64_t seed, int threads) const;      // SampleRecord
+  const std::string& warning() const { return warning_; }  // as PlanEpisodes'
 
  private:
   const MeshInput& input_;
   const SampleSetup& setup_;
   MeshSurface surface_;
   GraspModel model_;
+  std::string warning_;
 };
 
 class JawEpisodes {
  public:
   JawEpisodes(const MeshInput& input, const JawSetup& setup);
   Episode Run(std::uint64_t seed, int threads) const;  // JawRecord
+  // The likely unit mismatch of the mesh and the jaw (its max_width, its fingers), or "".
+  const std::string& warning() const { return warning_; }
 
  private:
   const MeshInput& input_;
   const JawSetup& setup_;
   GraspModel model_;
   DihedralAngles angles_;
+  std::string warning_;
 };
 
 }  // namespace trigrasp::app

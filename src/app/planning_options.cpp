@@ -89,7 +89,7 @@ OptionGroup<GraspModelOptions> GraspModelGroup() {
   Option scale = MakeOption(
       "torque_scale", "--torque-scale", OptionType::kNameOrNumber, "S",
       "rho of the torques (p - c) x f / rho: max_radius (default) or mean_radius, the largest or "
-      "mean vertex distance from the centre of mass; unit (1); or a number in mesh units; within "
+      "mean vertex distance from the centre of mass; unit (1); or a number in metres; within "
       "1e-6 to 1e6 times max_radius",
       s);
   scale.choices = {"max_radius", "mean_radius", "unit"};
@@ -198,15 +198,40 @@ OptionGroup<PlannerOptions> PlannerGroup() {
   g.options.push_back({prune, [](const OptionValue& v, T* o) { o->prune = Flag(v); },
                        [](const T& o) { return OptionValue(o.prune); }});
   Option span = MakeOption("max_span", "--max-span", OptionType::kNumber, "D",
-                           "a hand's reach: every pair of contacts at most D apart, > 0, in mesh "
-                           "units (default: no bound)",
+                           "a hand's reach: every pair of contacts at most D apart, > 0, in "
+                           "metres (default: no bound)",
                            s);
   span.doc =
-      "a hand's reach: every pair of contacts at most this far apart, > 0, in mesh units "
+      "a hand's reach: every pair of contacts at most this far apart, > 0, in metres "
       "(default: no bound). When no random draw finds a grasp within it, the result has no "
       "contacts, q is -inf and its termination \"no_admissible_grasp\"";
   span.none_default = true;
   g.options.push_back({span, [](const OptionValue& v, T* o) { o->max_span = Number(v); }});
+  return g;
+}
+
+OptionGroup<PlannerOptions> BoundsGroup() {
+  using T = PlannerOptions;
+  OptionGroup<T> g;
+  g.check_name = "planner";
+  g.is_valid = [](const T& o, std::string* error) { return o.IsValid(error); };
+  const std::string s = kPlannerSection;
+  Option evaluations =
+      MakeOption("max_evaluations", "--max-evaluations", OptionType::kCount, "N",
+                 "at most N evaluations in the episode, 0 for no bound (default), else at least "
+                 "K + restarts: the K phase whole, the rest shared equally among the restarts; "
+                 "deterministic (termination \"evaluation_limit\", the best grasp so far)",
+                 s);
+  g.options.push_back(
+      {evaluations, [](const OptionValue& v, T* o) { o->max_evaluations = Integer(v); },
+       [](const T& o) { return OptionValue(static_cast<long long>(o.max_evaluations)); }});
+  Option time = MakeOption("time_limit", "--time-limit", OptionType::kNumber, "SECONDS",
+                           "stop the episode's walks after SECONDS of wall time, 0 for no limit "
+                           "(default); not deterministic: where it stops depends on the machine "
+                           "(termination \"time_limit\", the best grasp so far)",
+                           s);
+  g.options.push_back({time, [](const OptionValue& v, T* o) { o->time_limit = Number(v); },
+                       [](const T& o) { return OptionValue(o.time_limit); }});
   return g;
 }
 
@@ -366,14 +391,15 @@ OptionGroup<JawOptions> JawGroup() {
                          [field](const OptionValue& v, T* o) { o->*field = Number(v); },
                          [field](const T& o) { return OptionValue(o.*field); }});
   };
-  length("max_width", "--max-width", "W",
-         "the jaw's largest opening, > 0, in mesh units (required)", &T::max_width);
+  length("max_width", "--max-width", "W", "the jaw's largest opening, > 0, in metres (required)",
+         &T::max_width);
   g.options.back().option.required = true;
   g.options.back().get = nullptr;  // no default: it is required
   length("min_width", "--min-width", "w", "the smallest opening it holds, in [0, W] (default 0)",
          &T::min_width);
   length("finger_depth", "--finger-depth", "D",
-         "each finger box's depth along the approach, > 0 (default 0.04)", &T::finger_depth);
+         "each finger box's depth along the approach, > 0, in metres (default 0.04)",
+         &T::finger_depth);
   length("finger_width", "--finger-width", "A",
          "its width across the axis and the approach, > 0 (default 0.02)", &T::finger_width);
   length("finger_thickness", "--finger-thickness", "T",

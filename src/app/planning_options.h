@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 
+#include "app/mesh_input.h"
 #include "app/options.h"
 #include "trigrasp/grasp/grasp_model.h"
 #include "trigrasp/planner/jaw.h"
@@ -28,7 +29,7 @@ inline constexpr const char* kOutputSection = "Episodes and output";
 
 // --torsion's text, after what a command says of the contacts it applies to ("soft contacts: ").
 inline constexpr const char* kTorsionHelp =
-    "gamma, a length in mesh units or a multiple of rho such as 0.02rho, > 0 and at most 1e6 rho "
+    "gamma, a length in metres or a multiple of rho such as 0.02rho, > 0 and at most 1e6 rho "
     "(default 0.05rho)";
 
 // What a planning command's records add to the result, and where its episodes go.
@@ -51,6 +52,7 @@ struct SampleOptions {
 
 // `trigrasp plan` and `trigrasp.plan`: Algorithm 1 on a mesh.
 struct PlanSetup {
+  MeshInputOptions mesh;
   GraspModelOptions model;
   PlannerOptions planner;
   OutputOptions output;
@@ -58,6 +60,7 @@ struct PlanSetup {
 
 // `trigrasp sample`: the random-sampling baseline.
 struct SampleSetup {
+  MeshInputOptions mesh;
   GraspModelOptions model;
   PlannerOptions planner;  // fingers, seed, threads, evaluator, prune, max_span of it
   SampleOptions sample;
@@ -71,6 +74,7 @@ struct JawSetup {
   // the command's episode.
   JawSetup();
 
+  MeshInputOptions mesh;
   GraspModelOptions model;
   PlannerOptions planner;
   JawOptions jaw;
@@ -81,6 +85,8 @@ struct JawSetup {
 OptionGroup<GraspModelOptions> GraspModelGroup();  // mu .. torsion
 // fingers, K, restarts, step, min_step, seed, threads, evaluator, prune, max_span.
 OptionGroup<PlannerOptions> PlannerGroup();
+// max_evaluations, time_limit: the bounds of an episode.
+OptionGroup<PlannerOptions> BoundsGroup();
 OptionGroup<PlannerOptions> PaperGroup();   // convergence, step_scope, restart_start, finger_order
 OptionGroup<PlannerOptions> PolishGroup();  // polish, polish_effort
 // A jaw's polish, on by default: polish (--no-polish turns it off).
@@ -93,6 +99,10 @@ OptionGroup<OutputOptions> OutputGroup();
 // The descriptors of the options that other tables take too: the evaluator and the threads.
 Option EvaluatorOption();
 Option ThreadsOption();
+
+// The mesh's options of a command whose mesh is a path: on the command line only, since Python's
+// commands take a Mesh, which trigrasp.load read with these options.
+OptionGroup<MeshInputOptions> CommandMeshGroup();
 
 // The options of each command, bound to *setup, in the order of their --help.
 OptionTable PlanTable(PlanSetup* setup);

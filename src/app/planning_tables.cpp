@@ -76,10 +76,18 @@ PlannerOptions EpisodeOptions(const PlannerOptions& planner, const GraspModelOpt
   return o;
 }
 
+OptionGroup<MeshInputOptions> CommandMeshGroup() {
+  OptionGroup<MeshInputOptions> g = MeshInputGroup();
+  for (OptionSpec<MeshInputOptions>& spec : g.options) spec.option.face = Face::kCommandLine;
+  return g;
+}
+
 OptionTable PlanTable(PlanSetup* setup) {
   OptionTable table;
+  table.Add(CommandMeshGroup(), &setup->mesh);
   table.Add(GraspModelGroup(), &setup->model);
   table.Add(PlannerGroup(), &setup->planner);
+  table.Add(BoundsGroup(), &setup->planner);
   table.Add(PolishGroup(), &setup->planner);
   table.Add(PaperGroup(), &setup->planner);
   table.Add(OutputGroup(), &setup->output);
@@ -88,6 +96,7 @@ OptionTable PlanTable(PlanSetup* setup) {
 
 OptionTable SampleTable(SampleSetup* setup) {
   OptionTable table;
+  table.Add(CommandMeshGroup(), &setup->mesh);
   table.Add(GraspModelGroup(), &setup->model);
   table.Add(SampleGroup(), &setup->sample);
   table.Add(PlannerGroup(), &setup->planner);
@@ -102,10 +111,12 @@ OptionTable SampleTable(SampleSetup* setup) {
 
 OptionTable JawTable(JawSetup* setup) {
   OptionTable table;
+  table.Add(CommandMeshGroup(), &setup->mesh);
   OptionGroup<GraspModelOptions> model = GraspModelGroup().Without({"contact"});  // two soft
   model["torsion"].option.help = kTorsionHelp;
   table.Add(std::move(model), &setup->model);
   table.Add(PlannerGroup().Without({"fingers", "max_span"}), &setup->planner);  // a jaw has two
+  table.Add(BoundsGroup(), &setup->planner);
   table.Add(JawPolishGroup(), &setup->planner);
   table.Add(PaperGroup(), &setup->planner);
   table.Add(JawGroup(), &setup->jaw);

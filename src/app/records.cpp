@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "trigrasp/check.h"
+
 namespace trigrasp::app {
 
 nlohmann::json Vec3Json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -75,6 +77,8 @@ nlohmann::json SettingsJson(const GraspModelOptions& model, const PlannerOptions
   }
   if (output.min_mu) j["min_mu"] = true;
   if (!std::isinf(o.max_span)) j["max_span"] = o.max_span;
+  if (o.max_evaluations > 0) j["max_evaluations"] = o.max_evaluations;
+  if (o.time_limit > 0.0) j["time_limit"] = o.time_limit;
   return j;
 }
 
@@ -120,6 +124,8 @@ nlohmann::json RecordHead(const Result& result, const MeshInput& input,
   j["seconds"] = result.seconds;
   j["seed"] = planner.seed;
   j["settings"] = SettingsJson(model, planner, output);
+  AddMeshSettings(input.options, &j["settings"]);
+  j["mesh_input"] = MeshInputJson(input);
   return j;
 }
 
@@ -231,6 +237,31 @@ std::string Summary(const nlohmann::json& record) {
   return buf;
 }
 
+const char* CenterOfMassBasisName(CenterOfMassBasis basis) {
+  switch (basis) {
+    case CenterOfMassBasis::kVolume:
+      return "volume";
+    case CenterOfMassBasis::kVolumeFilledHoles:
+      return "volume_filled_holes";
+    case CenterOfMassBasis::kArea:
+      return "area";
+  }
+  TRIGRASP_CHECK(false, "unknown centre of mass basis");
+}
+
+std::string OpenMeshNote(const TriangleMesh& mesh) {
+  const int holes = mesh.diagnostics().holes;
+  const std::string loops = std::to_string(holes) + (holes == 1 ? " hole" : " holes");
+  if (mesh.center_of_mass_basis() == CenterOfMassBasis::kVolumeFilledHoles) {
+    return "open mesh (" + loops +
+           "): the centre of mass and the torque origin are those of the volume its holes, "
+           "closed by --fill-holes, enclose";
+  }
+  return "open mesh (" + loops +
+         "): the centre of mass and the torque origin are the area centroid of its surface, not "
+         "of a solid (--fill-holes closes small holes for them)";
+}
+
 nlohmann::ordered_json MeshInfoJson(const MeshInput& input) {
   const TriangleMesh& mesh = input.mesh;
   const MeshDiagnostics& d = mesh.diagnostics();
@@ -262,6 +293,13 @@ nlohmann::ordered_json MeshInfoJson(const MeshInput& input) {
   out["bbox"] = {{"min", vec(mesh.bbox_min())}, {"max", vec(mesh.bbox_max())}};
   if (!out_of_range.empty()) out["out_of_range"] = out_of_range;
   if (input.patches_path) out["patches"] = input.patches.size();
+  out["center_of_mass_basis"] = CenterOfMassBasisName(mesh.center_of_mass_basis());
+  out["units"] = input.options.units;
+  out["scale"] = input.scale;
+  out["repairs"] = MeshRepairsJson(d);
+  if (!mesh.closed()) {
+    out["notes"] = {OpenMeshNote(mesh)};
+  }
   return out;
 }
 

@@ -94,6 +94,11 @@ std::string Summary(const nlohmann::json& record);
 // out_of_range and patches (see `trigrasp info --help`).
 nlohmann::ordered_json MeshInfoJson(const MeshInput& input);
 
+// "volume", "volume_filled_holes", "area".
+const char* CenterOfMassBasisName(CenterOfMassBasis basis);
+// What `info` notes of an open mesh: whose centroid its centre of mass (the torque origin) is.
+std::string OpenMeshNote(const TriangleMesh& mesh);
+
 // ---- Implementation of the templates.
 
 template <typename Location>

@@ -21,7 +21,7 @@ int RunCommandMain(CommandFn run, int argc, char** argv, int first) {
 }
 
 const char* const kPlanHelpFooter =
-    "\nLengths are in mesh units: the units of the mesh file's coordinates.\n"
+    "\nLengths are in metres: the mesh is scaled to metres as it is read (--units).\n"
     "Bad input: one line 'trigrasp: error: ...' on stderr, exit code 2. A mesh on which\n"
     "no force-closure grasp was found is not an error: force_closure is false, exit 0.\n";
 

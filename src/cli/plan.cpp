@@ -56,8 +56,10 @@ int RunOnMesh(const std::vector<std::string>& argv, const char* command, const c
   // for this mesh); its error names the option, which the table spells as the flag.
   return flags.Run([&] {
     const std::string& path = args.positionals()[0];
-    const app::MeshInput input = app::LoadMeshInput(path);
+    const app::MeshInput input = app::LoadMeshInput(path, "", setup->mesh);
     const Episodes episodes(input, *setup);
+    if (!episodes.warning().empty())
+      std::cerr << "trigrasp: warning: " << episodes.warning() << "\n";
     // A single episode (no --episodes) runs on this thread; its result's BriefReport is the
     // summary line on stderr.
     std::string brief;
@@ -96,13 +98,13 @@ max-width], the line from each open finger to its contact clear of the mesh, and
 --approaches directions about the axis the two finger boxes (thickness T along the axis outward
 from the open jaw's faces at +-W/2, width A, depth D along the approach with the contact at the
 middle, extended back along the approach past the object: the path in) meet no triangle (CGAL
-AABB tree). The palm is not modelled. Lengths are in the mesh's units (metres for a mesh in
-metres).
+AABB tree). The palm is not modelled. Lengths are in metres (the mesh is scaled to metres by
+--units).
 
 Writes the record of `trigrasp plan` (q under the soft model, force_closure, contacts, ...) plus
 width, approach (the chosen direction, unit), approach_index and pose: the 4x4 gripper frame,
 origin midway between the contacts, columns x (the closing axis, contact 1 to 2), y, z (the
-approach), in mesh units. When no antipodal draw gives a pair the jaw admits, contacts is empty,
+approach), in metres. When no antipodal draw gives a pair the jaw admits, contacts is empty,
 q, width, approach and pose are null, force_closure false, termination "no_admissible_grasp" and
 the exit code 0.
 

@@ -71,9 +71,10 @@ Mesh MeshOfArrays(const py::handle& vertices, const py::handle& faces,
   return Mesh{std::move(input)};
 }
 
-Mesh Load(const std::string& path, const std::string& patches) {
+Mesh Load(const std::string& path, const std::string& patches,
+          const app::MeshInputOptions& options) {
   py::gil_scoped_release release;
-  return Mesh{std::make_shared<app::MeshInput>(app::LoadMeshInput(path, patches))};
+  return Mesh{std::make_shared<app::MeshInput>(app::LoadMeshInput(path, patches, options))};
 }
 
 // Mesh(...) and load(...): their parameters are arrays and paths, none an option of a command.
@@ -89,12 +90,16 @@ const Signature& MeshSignature() {
   return signature;
 }
 
+// load(...)'s options: the mesh's of the commands (units, strict, fill_holes).
 const Signature& LoadSignature() {
-  static const Signature signature(
-      "load",
-      {{"path", "str", "the mesh file", ""},
-       {"patches", "str", "a patch file ('': the one beside the mesh, if any)", "", "''"}},
-      kNoOptions, "Mesh");
+  static const Signature signature = [] {
+    app::MeshInputOptions options;
+    return Signature(
+        "load",
+        {{"path", "str", "the mesh file", ""},
+         {"patches", "str", "a patch file ('': the one beside the mesh, if any)", "", "''"}},
+        app::MeshInputTable(&options), "Mesh");
+  }();
   return signature;
 }
 
@@ -211,13 +216,17 @@ when present out_of_range and patches.)")
       "load",
       [](const py::args& args, const py::kwargs& kwargs) {
         const Call call = LoadSignature().Bind(args, kwargs);
-        return Load(PathArgument(call, "path", "load"), PathArgument(call, "patches", "load"));
+        app::MeshInputOptions options;
+        app::OptionTable table = app::MeshInputTable(&options);
+        Signature::Apply(call, &table);
+        return Load(PathArgument(call, "path", "load"), PathArgument(call, "patches", "load"),
+                    options);
       },
       (LoadSignature().Text() + R"(
 
 Reads a mesh file as the command line does: OFF, OBJ, STL or PLY (by extension, any case),
-repaired as Mesh(...) says, with the patch file PATH.patches.json beside it when there is one
-(or `patches`, a patch file's path). Raises ValueError "PATH: reason", the CLI's message, for a
+scaled to metres from `units`, repaired as Mesh(...) says unless strict=True, with the patch file
+PATH.patches.json beside it when there is one (or `patches`, a patch file's path). Raises ValueError "PATH: reason", the CLI's message, for a
 missing, unreadable or invalid file.)")
           .c_str());
 }

@@ -163,7 +163,7 @@ with '_' for '-' (--cone-edges is cone_edges, --no-prune is prune=False, --curve
 seed, q and the contacts are bit for bit the command's, on any number of threads. The Result holds
 q, force_closure, evaluations, seconds, the contacts as faces (n,), bary (n, 2), points (n, 3)
 and normals (n, 3), and to_dict(), the command's record; with episodes=N a list of N Results.
-Lengths are in mesh units (the units of the mesh's coordinates).)";
+Lengths are in metres (trigrasp.load scales a mesh to metres: units=).)";
 
 constexpr const char* kRaises =
     R"(Raises ValueError with the command's message, naming the keyword ("fingers: fingers must be
@@ -189,7 +189,8 @@ void BindPlan(py::module_& m) {
     seconds        wall time of planning
     seed           the episode's seed
     planner        "plan" or "sample"
-    termination    how it ended ("completed", "safeguard_reached", "evaluations_spent")
+    termination    how it ended ("completed", "safeguard_reached", "evaluation_limit",
+                   "time_limit", "no_admissible_grasp", "evaluations_spent")
     faces          (n,) int64: the face of each contact
     bary           (n, 2) float64: its barycentric coordinates (alpha1, alpha2)
     points         (n, 3) float64: its position
