@@ -41,8 +41,8 @@ def help_sections(text):
 
 
 # The section titles of the Python module's docstrings: those of the commands' --help.
-DOCSTRING_TITLES = {"The grasps", "The grasp model", "The planner", "The paper's readings",
-                    "The jaw", "Episodes and output", "The evaluation"}
+DOCSTRING_TITLES = {"The mesh", "The grasps", "The grasp model", "The planner",
+                    "The paper's readings", "The jaw", "Episodes and output", "The evaluation"}
 # A keyword line of a docstring: four spaces, one keyword or several ("mu, cone_edges, ..."),
 # then two spaces before its text or the end of the line.
 DOCSTRING_KEYWORDS = re.compile(r"^    (\w+(?:, \w+)*)(?:\s{2,}|$)")
