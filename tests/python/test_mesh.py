@@ -36,7 +36,15 @@ def test_arrays_go_through_the_loaders_repair(tmp):
             f.write(struct.pack("<12fH", 0, 0, 0, *tri.ravel(), 0))
     from_file = trigrasp.load(path)
     from_arrays = trigrasp.Mesh(soup_V.astype(np.float32), soup_F)
-    assert from_arrays.info() == from_file.info() == cli_json("info", path)
+    # The same mesh and the same repairs, but for the corners merged: the arrays list every
+    # triangle's corners as points of their own, which the repair merges and counts, while an
+    # STL's reader numbers equal corners as one point as it reads (the format has no indices).
+    arrays_info, file_info = from_arrays.info(), from_file.info()
+    assert arrays_info["repairs"].pop("duplicate_vertices_merged") == 3 * len(F) - len(V)
+    assert file_info["repairs"].pop("duplicate_vertices_merged") == 0
+    cli_info = cli_json("info", path)
+    cli_info["repairs"].pop("duplicate_vertices_merged")
+    assert arrays_info == file_info == cli_info
     assert np.array_equal(from_arrays.vertices, from_file.vertices)
     assert np.array_equal(from_arrays.faces, from_file.faces)
 
@@ -99,9 +107,11 @@ BAD_MESHES = {
     "no_faces": (TETRA_V, np.zeros((0, 3), dtype=int)),
     "not_finite": (np.array([[0, 0, 0], [1, 0, float("inf")], [0, 1, 0]]), [[0, 1, 2]]),
     "degenerate": (np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0]]), [[0, 1, 2]]),
-    "non_manifold": ([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1]],
-                     [[0, 1, 2], [1, 0, 3], [0, 1, 4]]),
 }
+
+# Three faces on one edge: split by the repair, refused by a strict load.
+NON_MANIFOLD = ([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1]],
+                [[0, 1, 2], [1, 0, 3], [0, 1, 4]])
 
 
 @pytest.mark.parametrize("name", sorted(BAD_MESHES))
@@ -112,6 +122,19 @@ def test_bad_meshes_raise_the_loaders_message(tmp, name):
     with pytest.raises(ValueError) as raised:
         trigrasp.Mesh(V, F)
     assert path + ": " + str(raised.value) == cli_error("info", path)
+
+
+def test_a_non_manifold_edge_is_split_and_refused_when_strict(tmp):
+    V, F = NON_MANIFOLD
+    path = os.path.join(tmp, "non_manifold.off")
+    write_off(path, np.asarray(V, dtype=float), np.asarray(F, dtype=int))
+    mesh = trigrasp.Mesh(V, F)
+    assert mesh.info()["repairs"]["non_manifold_edges_split"] == 1
+    assert mesh.info() == trigrasp.load(path).info()
+    with pytest.raises(ValueError) as raised:
+        trigrasp.load(path, strict=True)
+    assert str(raised.value) == cli_error("info", path, "--strict")
+    assert "1 non-manifold edge(s) (shared by more than two faces)" in str(raised.value)
 
 
 def test_patch_ids_are_checked():
