@@ -101,17 +101,26 @@ def test_options_are_the_commands(meshes, options):
         assert r.curve is None
 
 
+# The mesh's options of the commands, which Python's load() takes.
+MESH_FLAGS = ("--units", "--strict", "--fill-holes")
+
+
 def test_every_plan_flag_is_a_keyword():
     _, out, _ = __import__("conftest").run_cli("plan", "--help")
     flags = re.findall(r"^  (--[\w-]+)", out, flags=re.M)
     assert "--cone-edges" in flags and "--polish" in flags
     signature = trigrasp.plan.__doc__.splitlines()[0]
     keywords = set(re.findall(r"(\w+): ", signature))
+    # How the mesh is read is load()'s: plan takes a Mesh.
+    load_keywords = set(re.findall(r"(\w+): ", trigrasp.load.__doc__.splitlines()[0]))
     for flag in flags:
         if flag in ("--out", "--force", "--help"):
             continue  # the command's result files
         keyword = "prune" if flag == "--no-prune" else flag[2:].replace("-", "_")
-        assert keyword in keywords, flag
+        if flag in MESH_FLAGS:
+            assert keyword in load_keywords and keyword not in keywords, flag
+        else:
+            assert keyword in keywords, flag
 
 
 @pytest.mark.parametrize("command", ["plan", "sample"])
@@ -124,6 +133,9 @@ def test_the_docstring_lists_its_keywords_in_the_sections_of_the_commands_help(c
     for flag, section in help_sections(out).items():
         if flag in ("--out", "--force"):
             continue  # the command's result files
+        if flag in MESH_FLAGS:
+            assert section == "The mesh" and keyword_of(flag) not in documented, flag
+            continue  # load()'s keywords
         assert documented.get(keyword_of(flag)) == section, (flag, section)
     assert documented["mesh"] is None
 
