@@ -13,7 +13,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import mesh_path, run_trigrasp
+from conftest import mesh_path, read_off, run_trigrasp
 
 CLI = os.environ.get("TRIGRASP_CLI", "build/bin/trigrasp")
 OBJECTS = ["joystick", "c_shape", "teapot", "cube", "sphere"]
@@ -260,6 +260,45 @@ def test_jaw_labels(dataset, tmp_path):
         assert q[i] == record["q"]
         assert faces[i].tolist() == [c["face"] for c in record["contacts"]]
         assert width[i] == record["width"]
+
+
+def write_off(path, V, F):
+    with open(path, "w") as f:
+        f.write(f"OFF\n{len(V)} {len(F)} 0\n")
+        for v in V:
+            f.write(" ".join(repr(float(x)) for x in v) + "\n")
+        for face in F:
+            f.write(f"{len(face)} " + " ".join(map(str, face)) + "\n")
+
+
+def test_units_label_a_millimetre_folder_and_a_forgotten_unit_is_named(tmp_path):
+    """The cube and the C shape in millimetres: with --units mm the jaw labels them as the metre
+    meshes; without, each object's index line and stderr name the likely unit."""
+    folder = tmp_path / "mm"
+    folder.mkdir()
+    for name in ("cube", "c_shape"):
+        V, F = read_off(mesh_path(name))
+        write_off(str(folder / (name + ".off")), V * 1000.0, F)
+    jaw = ["--planner", "plan-jaw", "--max-width", 0.08, "--grasps", 2, "--K", 20, "--restarts", 2]
+    label(folder, "--out", tmp_path / "with_units", "--units", "mm", *jaw)
+    with h5py.File(tmp_path / "with_units" / "objects" / "cube.off.h5", "r") as f:
+        info = json.loads(f["object"].attrs["info"].decode())
+        assert info["units"] == "mm" and info["scale"] == 0.001
+        assert np.allclose(info["bbox"]["max"], [0.025] * 3, atol=1e-15)
+        assert np.allclose(f["grasps/width"][()], 0.05, atol=1e-6)
+        q = f["grasps/q"][()]
+    for i, seed in enumerate((1, 2)):
+        record = json.loads(subprocess.run(
+            [CLI, "plan-jaw", mesh_path("cube"), "--max-width", "0.08", "--K", "20",
+             "--restarts", "2", "--seed", str(seed)], capture_output=True, text=True).stdout)
+        assert abs(q[i] - record["q"]) <= 1e-9 * abs(record["q"])
+    forgot = label(folder, "--out", tmp_path / "without", *jaw)
+    lines = {line["object"]: line for line in index_lines(tmp_path / "without")}
+    for name in ("cube.off", "c_shape.off"):
+        assert "is it in mm? (--units mm)" in lines[name]["units_warning"]
+        assert "[label] %s: warning: %s\n" % (name, lines[name]["units_warning"]) in forgot.stderr
+    assert lines["cube.off"]["units_warning"] == \
+        "the mesh is 50 m across; is it in mm? (--units mm)"
 
 
 @pytest.mark.parametrize("args, message", [
