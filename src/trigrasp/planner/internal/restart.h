@@ -77,17 +77,4 @@ class Restart {
   std::optional<RestartTermination> stop_;
 };
 
-// PlannerOptions::polish: PolishGrasp from the end of the finished restart *out (its contacts
-// under `rules`), keeping its grasp if Q rose; out's contacts, q, paths, accepted_q, curve,
-// triangles_visited and counts follow, and polished and polish say how it went. Restart::Walk
-// calls it as its walk ends; with PolishOptions::best_restarts the planner calls it once every walk
-// has ended. Called again on a polished restart (PolishOptions::screen_steps), the polish goes on
-// from where the first ended, and `polish` counts both.
-// Under bounds, a polish keeps within what out->evaluation_budget leaves (no hops; its steps
-// capped at 3 evaluations each, 4 more for its start and its end's check) and does not start past
-// the deadline or without evaluations left for a step.
-void PolishRestart(const GraspSurface& surface, const GraspModel& model,
-                   const PlannerOptions& options, const GraspRules<SurfacePoint>& rules,
-                   RestartResult* out, const RestartBounds& bounds = {});
-
 }  // namespace trigrasp::internal
