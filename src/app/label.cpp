@@ -108,6 +108,26 @@ OptionGroup<DataSetOptions> DataSetGroup() {
   return g;
 }
 
+// How the chosen planner's set-up reads the meshes.
+const MeshInputOptions& MeshOptionsOf(const LabelSetup& setup) {
+  const std::string& planner = setup.data.planner;
+  return planner == "plan-jaw" ? setup.jaw.mesh
+         : planner == "sample" ? setup.sample.mesh
+                               : setup.plan.mesh;
+}
+
+// The likely unit mismatch of the mesh and the chosen planner's hand, or "" (UnitMismatch).
+std::string UnitWarning(const MeshInput& input, const LabelSetup& setup) {
+  const std::string& planner = setup.data.planner;
+  if (planner == "plan-jaw") {
+    const JawOptions& jaw = setup.jaw.jaw;
+    return UnitMismatch(input, jaw.max_width,
+                        std::min({jaw.finger_depth, jaw.finger_width, jaw.finger_thickness}));
+  }
+  if (planner == "sample") return UnitMismatch(input, setup.sample.planner.max_span, 0.0);
+  return UnitMismatch(input, setup.plan.planner.max_span, 0.0);
+}
+
 // What a finished object's file must match to be kept: the planner, its settings, the grasps
 // and the first seed.
 nlohmann::json RunKey(const LabelSetup& setup) {
@@ -141,6 +161,7 @@ nlohmann::json RunKey(const LabelSetup& setup) {
                         {"mu_std", data.robust.mu_std},
                         {"translation_std", data.robust.translation_std},
                         {"rotation_std", data.robust.rotation_std}};
+  AddMeshSettings(MeshOptionsOf(setup), &settings);
   return {{"planner", data.planner},
           {"format_version", kLabelsFormatVersion},
           {"first_seed", seed},
@@ -197,12 +218,13 @@ ObjectOutcome LabelObject(const Object& obj, const LabelSetup& setup, int thread
                           const std::atomic<bool>& stop, ObjectLabels* labels,
                           nlohmann::json* line) {
   try {
-    MeshInput input = LoadMeshInput(obj.path);
-    if (obj.scale != 1.0) {
-      input.mesh = TriangleMesh(input.mesh.vertices() * obj.scale, input.mesh.faces(),
-                                input.mesh.patch_ids());
-    }
+    const MeshInput input = LoadMeshInput(obj.path, "", MeshOptionsOf(setup), obj.scale);
     labels->info = MeshInfoJson(input);
+    const std::string warning = UnitWarning(input, setup);
+    if (!warning.empty()) {
+      (*line)["units_warning"] = warning;
+      std::cerr << "[label] " << obj.name << ": warning: " << warning << "\n";
+    }
     ObjectGraspLabels grasps = LabelObjectGrasps(input, setup, threads, stop);
     if (stop.load()) return ObjectOutcome::kStopped;
     long closed = 0, positives = 0;
@@ -286,6 +308,8 @@ OptionTable LabelTable(const std::string& planner, LabelSetup* setup) {
   for (const Option& o : table.options()) {
     if (o.required) table[o.name].required_message = "required with --planner " + planner;
   }
+  // Every object is read with them, whichever face labels (a label has its paths, not Meshes).
+  for (const char* name : {"units", "strict", "fill_holes"}) table[name].face = Face::kBoth;
   OptionTable label;
   label.Add(DataSetGroup(), &setup->data);
   label.Add(RobustGroup(), &setup->data.robust);

@@ -11,11 +11,21 @@ namespace trigrasp::internal {
 
 void PolishRestart(const GraspSurface& surface, const GraspModel& model,
                    const PlannerOptions& options, const GraspRules<SurfacePoint>& rules,
-                   RestartResult* out) {
+                   RestartResult* out, const RestartBounds& bounds) {
   const TriangleMesh* mesh = surface.triangle_mesh();
   TRIGRASP_CHECK(mesh != nullptr, "polish on a surface without a mesh passed validation");
   TRIGRASP_CHECK(!out->contacts.empty(), "polish of a restart without a grasp");
+  if (bounds.Past()) return;
   PolishOptions o = options.polish_options;
+  if (out->evaluation_budget > 0) {
+    // An ascent evaluates its start, at most 3 trials a step (PolishGrasp's step kinds) and its
+    // end's check twice; the ascent on blended normals adds its own start.
+    const long steps = (out->evaluation_budget - out->evaluations - 4) / 3;
+    if (steps < 1) return;
+    o.hops = 0;
+    o.smooth_steps = static_cast<int>(std::min<long>(o.smooth_steps, steps / 2));
+    o.max_iterations = static_cast<int>(std::min<long>(o.max_iterations, steps - o.smooth_steps));
+  }
   o.metric = options.metric;
   o.record_values = options.record_curve;
   if (!rules.free()) {
@@ -65,7 +75,8 @@ void PolishRestart(const GraspSurface& surface, const GraspModel& model,
 // its restart alone, so the result is the same for any number of threads.
 void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
                      const PlannerOptions& options, const GraspRules<SurfacePoint>& rules,
-                     int threads, std::vector<RestartResult>* restarts) {
+                     const RestartBounds& bounds, int threads,
+                     std::vector<RestartResult>* restarts) {
   std::vector<int> order;
   for (int r = 0; r < static_cast<int>(restarts->size()); ++r) {
     if (!(*restarts)[r].contacts.empty()) order.push_back(r);
@@ -78,7 +89,7 @@ void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
     screening.polish_options.hops = 0;
     screening.polish_options.smooth_steps = 0;
     ParallelFor(static_cast<int>(order.size()), threads, [&](int i) {
-      PolishRestart(surface, model, screening, rules, &(*restarts)[order[i]]);
+      PolishRestart(surface, model, screening, rules, &(*restarts)[order[i]], bounds);
     });
   }
   // After a screen, q is the screen's Q.
@@ -100,7 +111,7 @@ void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
                 order.end());
   }
   ParallelFor(static_cast<int>(order.size()), threads, [&](int i) {
-    PolishRestart(surface, model, options, rules, &(*restarts)[order[i]]);
+    PolishRestart(surface, model, options, rules, &(*restarts)[order[i]], bounds);
   });
 }
 

@@ -9,6 +9,7 @@
 
 #include "trigrasp/planner/grasp_surface.h"
 #include "trigrasp/planner/internal/grasp_rules.h"
+#include "trigrasp/planner/internal/restart.h"
 #include "trigrasp/planner/planner.h"
 
 namespace trigrasp::internal {
@@ -18,10 +19,13 @@ namespace trigrasp::internal {
 // triangles_visited and counts follow, and polished and polish say how it went. Restart::Walk
 // calls it as its walk ends; with PolishOptions::best_restarts the planner calls it once every walk
 // has ended. Called again on a polished restart (PolishOptions::screen_steps), the polish goes on
-// from where the first ended, and `polish` counts both.
+// from where the first ended, and `polish` counts both. Under bounds, a polish keeps within what
+// out->evaluation_budget leaves (no hops; its steps capped at 3 evaluations each, 4 more for its
+// start and its end's check) and does not start past the deadline or without evaluations left for
+// a step.
 void PolishRestart(const GraspSurface& surface, const GraspModel& model,
                    const PlannerOptions& options, const GraspRules<SurfacePoint>& rules,
-                   RestartResult* out);
+                   RestartResult* out, const RestartBounds& bounds = {});
 
 // PolishOptions::best_restarts: once every walk has ended, the polish of the best_restarts restarts
 // whose walks ended highest (ties: the earlier restart), on the threads; with screen_steps, every
@@ -30,6 +34,7 @@ void PolishRestart(const GraspSurface& surface, const GraspModel& model,
 // its restart alone, so the result is the same for any number of threads.
 void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
                      const PlannerOptions& options, const GraspRules<SurfacePoint>& rules,
-                     int threads, std::vector<RestartResult>* restarts);
+                     const RestartBounds& bounds, int threads,
+                     std::vector<RestartResult>* restarts);
 
 }  // namespace trigrasp::internal
