@@ -17,6 +17,7 @@ if(TARGET trigrasp_smooth)
   add_library(trigrasp_app_smooth STATIC smooth.cpp)
   trigrasp_target_defaults(trigrasp_app_smooth)
   trigrasp_sanitizer_build_unoptimised(trigrasp_app_smooth)
+  set_target_properties(trigrasp_app_smooth PROPERTIES POSITION_INDEPENDENT_CODE ON)  # trigrasp.smooth
   target_link_libraries(trigrasp_app_smooth PUBLIC trigrasp_app trigrasp_smooth)
 endif()
 
@@ -25,6 +26,7 @@ if(TARGET trigrasp_cloud)
   add_library(trigrasp_app_cloud STATIC cloud.cpp)
   trigrasp_target_defaults(trigrasp_app_cloud)
   trigrasp_sanitizer_build_unoptimised(trigrasp_app_cloud)
+  set_target_properties(trigrasp_app_cloud PROPERTIES POSITION_INDEPENDENT_CODE ON)  # trigrasp.plan_cloud
   target_link_libraries(trigrasp_app_cloud PUBLIC trigrasp_app trigrasp_cloud)
 endif()
 
@@ -36,6 +38,7 @@ if(TRIGRASP_BUILD_LABEL AND HDF5_FOUND)
   add_library(trigrasp_app_label STATIC label.cpp label_objects.cpp label_store.cpp)
   trigrasp_target_defaults(trigrasp_app_label)
   trigrasp_sanitizer_build_unoptimised(trigrasp_app_label)
+  set_target_properties(trigrasp_app_label PROPERTIES POSITION_INDEPENDENT_CODE ON)  # trigrasp.label
   target_include_directories(trigrasp_app_label SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
   target_link_libraries(trigrasp_app_label PUBLIC trigrasp_app PRIVATE ${HDF5_LIBRARIES})
   set(TRIGRASP_BUILT_LABEL ON PARENT_SCOPE)

@@ -1,22 +1,46 @@
-# The `trigrasp` Python module (pybind11), built when pybind11 is found: into build/python/, so
-# that PYTHONPATH=build/python python3 -c "import trigrasp" works from the build tree, and
+# The `trigrasp` Python package (pybind11), built when pybind11 is found: into build/python/trigrasp/,
+# so that PYTHONPATH=build/python python3 -c "import trigrasp" works from the build tree, and
 # installed into the prefix's site-packages.
-# NO_EXTRAS: no link-time optimisation (the work is in the static libraries, built without it).
-pybind11_add_module(trigrasp_python MODULE NO_EXTRAS
-  batch.cpp convert.cpp keywords.cpp mesh.cpp module.cpp plan.cpp quality.cpp)
-set_target_properties(trigrasp_python PROPERTIES
-  OUTPUT_NAME trigrasp
-  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
-trigrasp_target_defaults(trigrasp_python)
-trigrasp_sanitizer_build_unoptimised(trigrasp_python)
-target_compile_definitions(trigrasp_python PRIVATE TRIGRASP_VERSION="${PROJECT_VERSION}")
-# The application layer, not the command line's library: the module and the commands are two faces
-# of it (docs/design.md, "Layers").
-target_link_libraries(trigrasp_python PRIVATE trigrasp_app)
-# The static libraries' symbols stay inside the module: not exported, so their calls bind
-# directly instead of through the PLT: batch quality per grasp went from 1.01-1.14x the C++
-# loop to 1.00-1.06x (tests/bench/bench_python_quality.py).
-target_link_options(trigrasp_python PRIVATE -Wl,--exclude-libs,ALL)
+#
+# The package is trigrasp/__init__.py over extension modules: _core (the mesh, plan, plan_jaw,
+# sample, quality, min_mu, view; the trigrasp library and the core application layer only), and
+# one module per command whose library is heavy, _smooth (Ipopt), _cloud (PCL) and _label (HDF5),
+# each imported by __init__.py when its function is first used, so that `import trigrasp` loads
+# none of those libraries and a build without one still imports (docs/design.md, "Layers").
+
+# What every extension module shares: keywords from option tables, numpy conversions, batches that
+# release the GIL, the errors' translation. Hidden like the modules' own code.
+add_library(trigrasp_python_common STATIC batch.cpp convert.cpp errors.cpp keywords.cpp
+                                          record_result.cpp)
+trigrasp_target_defaults(trigrasp_python_common)
+trigrasp_sanitizer_build_unoptimised(trigrasp_python_common)
+target_link_libraries(trigrasp_python_common PUBLIC pybind11::pybind11 trigrasp_app)
+set_target_properties(trigrasp_python_common PROPERTIES POSITION_INDEPENDENT_CODE ON
+                      CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
+set(TRIGRASP_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/trigrasp)
+
+# trigrasp_python_module(TARGET NAME SOURCES... LIBRARIES ...): the extension module trigrasp.NAME.
+function(trigrasp_python_module target name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  # NO_EXTRAS: no link-time optimisation (the work is in the static libraries, built without it).
+  pybind11_add_module(${target} MODULE NO_EXTRAS ${ARG_SOURCES})
+  set_target_properties(${target} PROPERTIES
+    OUTPUT_NAME ${name}
+    LIBRARY_OUTPUT_DIRECTORY ${TRIGRASP_PYTHON_PACKAGE_DIR})
+  trigrasp_target_defaults(${target})
+  trigrasp_sanitizer_build_unoptimised(${target})
+  target_compile_definitions(${target} PRIVATE TRIGRASP_VERSION="${PROJECT_VERSION}")
+  # The application layer, not the command line's library: the module and the commands are two
+  # faces of it (docs/design.md, "Layers").
+  target_link_libraries(${target} PRIVATE trigrasp_python_common ${ARG_LIBRARIES})
+  # The static libraries' symbols stay inside the module: not exported, so their calls bind
+  # directly instead of through the PLT (tests/bench/bench_python_quality.py compares batch
+  # quality per grasp with the C++ loop).
+  target_link_options(${target} PRIVATE -Wl,--exclude-libs,ALL)
+  install(TARGETS ${target} LIBRARY DESTINATION ${TRIGRASP_PYTHON_INSTALL_DIR}/trigrasp)
+  add_dependencies(trigrasp_python ${target})
+endfunction()
 
 # site-packages under the install prefix: the prefix scheme's path, named dist-packages when
 # this Python is Debian's (whose sys.path lists /usr/local/lib/python3.X/dist-packages).
@@ -25,5 +49,27 @@ execute_process(
           "import sysconfig; p = sysconfig.get_path('platlib', 'posix_prefix', vars={'platbase': '', 'base': ''}).lstrip('/'); print(p.replace('site-packages', 'dist-packages') if 'dist-packages' in sysconfig.get_path('platlib') else p)"
   OUTPUT_VARIABLE TRIGRASP_PYTHON_SITE OUTPUT_STRIP_TRAILING_WHITESPACE)
 set(TRIGRASP_PYTHON_INSTALL_DIR "${TRIGRASP_PYTHON_SITE}" CACHE STRING
-    "Where cmake --install puts the Python module, relative to the prefix")
-install(TARGETS trigrasp_python LIBRARY DESTINATION ${TRIGRASP_PYTHON_INSTALL_DIR})
+    "Where cmake --install puts the Python package, relative to the prefix")
+
+# `trigrasp_python` builds the package: __init__.py and every extension module of this build.
+add_custom_target(trigrasp_python ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${TRIGRASP_PYTHON_PACKAGE_DIR}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/trigrasp/__init__.py
+          ${TRIGRASP_PYTHON_PACKAGE_DIR}/__init__.py
+  COMMENT "the trigrasp Python package in ${TRIGRASP_PYTHON_PACKAGE_DIR}")
+install(FILES trigrasp/__init__.py DESTINATION ${TRIGRASP_PYTHON_INSTALL_DIR}/trigrasp)
+
+trigrasp_python_module(trigrasp_python_core _core
+  SOURCES mesh.cpp module.cpp plan.cpp quality.cpp view.cpp)
+if(TARGET trigrasp_app_smooth)
+  trigrasp_python_module(trigrasp_python_smooth _smooth SOURCES smooth.cpp
+                         LIBRARIES trigrasp_app_smooth)
+endif()
+if(TARGET trigrasp_app_cloud)
+  trigrasp_python_module(trigrasp_python_cloud _cloud SOURCES cloud.cpp
+                         LIBRARIES trigrasp_app_cloud)
+endif()
+if(TARGET trigrasp_app_label)
+  trigrasp_python_module(trigrasp_python_label _label SOURCES label.cpp
+                         LIBRARIES trigrasp_app_label)
+endif()

@@ -26,7 +26,8 @@ struct Mesh {
 const Mesh& MeshArgument(const Call& call, const std::string& name, const std::string& function);
 
 void BindMesh(py::module_& m);     // Mesh, load
-void BindPlan(py::module_& m);     // plan, sample, Result
+void BindPlan(py::module_& m);     // plan, plan_jaw, sample, Result
 void BindQuality(py::module_& m);  // quality, min_mu, quality_of_wrenches
+void BindView(py::module_& m);     // view
 
 }  // namespace trigrasp::python

@@ -267,11 +267,24 @@ std::string Nearest(const std::string& word, const std::vector<std::string>& wor
 
 Signature::Signature(std::string function, std::vector<Parameter> positional,
                      const app::OptionTable& table, std::string returns)
+    : Signature(std::move(function), std::move(positional),
+                std::vector<const app::OptionTable*>{&table}, std::move(returns)) {}
+
+Signature::Signature(std::string function, std::vector<Parameter> positional,
+                     const std::vector<const app::OptionTable*>& tables, std::string returns)
     : function_(std::move(function)),
       positional_(std::move(positional)),
       returns_(std::move(returns)) {
+  for (const app::OptionTable* t : tables) AddOptions(*t);
+}
+
+void Signature::AddOptions(const app::OptionTable& table) {
   for (const Option& o : table.options()) {
     if (!o.in_python()) continue;
+    if (std::any_of(options_.begin(), options_.end(),
+                    [&](const Option& x) { return x.name == o.name; })) {
+      continue;
+    }
     options_.push_back(o);
     if (o.none_default) {
       defaults_[o.name] = "None";

@@ -39,6 +39,10 @@ class Signature {
   // `table` gives the options (those in Python) in its order, their types and defaults.
   Signature(std::string function, std::vector<Parameter> positional, const app::OptionTable& table,
             std::string returns);
+  // The options of several tables (label's, one per planner): each name as the first table that
+  // offers it in Python gives it, in the order they first appear.
+  Signature(std::string function, std::vector<Parameter> positional,
+            const std::vector<const app::OptionTable*>& tables, std::string returns);
 
   // Matches a call's arguments: raises TypeError (pybind11::type_error) for too many positional
   // arguments, a keyword that is not the function's ("plan() got an unexpected keyword argument
@@ -60,6 +64,8 @@ class Signature {
   std::string Doc(const std::string& intro, const std::string& outro) const;
 
  private:
+  void AddOptions(const app::OptionTable& table);
+
   std::string function_;
   std::vector<Parameter> positional_;
   std::vector<app::Option> options_;             // the table's options offered in Python

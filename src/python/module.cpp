@@ -1,11 +1,11 @@
-// The `trigrasp` Python module: the library and the application layer on numpy arrays (README,
-// "Python").
+// trigrasp._core, the `trigrasp` package's core: the library and the application layer on numpy
+// arrays (README, "Quick start: Python"; docs/python.md).
 #include <pybind11/pybind11.h>
 
 #include "bindings.h"
-#include "trigrasp/error.h"
+#include "errors.h"
 
-PYBIND11_MODULE(trigrasp, m) {
+PYBIND11_MODULE(_core, m) {
   namespace py = pybind11;
   // Each function's docstring starts with its signature, written from its option table
   // (keywords.h): the functions take *args and **kwargs, so that an unknown keyword is refused in
@@ -24,18 +24,9 @@ The same planner, defaults and results as the `trigrasp` command line; a bad val
 ValueError with the command's message, its keyword first, and a keyword a function does not take
 raises TypeError naming the nearest one.)";
   m.attr("__version__") = TRIGRASP_VERSION;
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const trigrasp::OptionError& e) {
-      // What the library finds where it is called (a torque scale out of range for the mesh),
-      // named by its option: the keyword.
-      PyErr_SetString(PyExc_ValueError, (e.option() + ": " + e.what()).c_str());
-    } catch (const trigrasp::InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
-    }
-  });
+  trigrasp::python::RegisterErrors();
   trigrasp::python::BindMesh(m);
   trigrasp::python::BindPlan(m);
   trigrasp::python::BindQuality(m);
+  trigrasp::python::BindView(m);
 }

@@ -1,5 +1,5 @@
-// trigrasp.plan and trigrasp.sample: the commands' episodes (app/mesh_episodes.h), their options
-// given as keywords of the commands' tables.
+// trigrasp.plan, trigrasp.plan_jaw and trigrasp.sample: the commands' episodes
+// (app/mesh_episodes.h), their options given as keywords of the commands' tables.
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
@@ -16,6 +16,7 @@
 #include "bindings.h"
 #include "convert.h"
 #include "keywords.h"
+#include "record_result.h"
 #include "trigrasp/error.h"
 
 namespace trigrasp::python {
@@ -34,12 +35,9 @@ struct Result {
   py::object faces, bary, points, normals;  // (n,), (n, 2), (n, 3), (n, 3)
   py::object curve = py::none();            // (E,) or None
   py::object min_mu = py::none();           // float or None
+  // plan_jaw: the opening, the approach (3,) and the gripper frame (4, 4); None when no pair.
+  py::object width = py::none(), approach = py::none(), pose = py::none();
 };
-
-py::object ReadOnly(py::array a) {
-  a.attr("setflags")(py::arg("write") = false);
-  return std::move(a);
-}
 
 // The Result of an episode on `mesh`. Call with the GIL held.
 Result MakeResult(app::Episode episode, const TriangleMesh& mesh) {
@@ -77,6 +75,17 @@ Result MakeResult(app::Episode episode, const TriangleMesh& mesh) {
   if (j.contains("min_mu")) {
     r.min_mu = py::float_(j["min_mu"].is_null() ? std::numeric_limits<double>::infinity()
                                                 : j["min_mu"].get<double>());
+  }
+  if (j.contains("width") && j["width"].is_number()) r.width = py::float_(j["width"].get<double>());
+  if (j.contains("approach") && j["approach"].is_array()) {
+    r.approach = ReadOnly(NewArray(j["approach"].get<std::vector<double>>(), {3}));
+  }
+  if (j.contains("pose") && j["pose"].is_array()) {
+    std::vector<double> pose;
+    for (const auto& row : j["pose"]) {
+      for (const auto& x : row) pose.push_back(x.get<double>());
+    }
+    r.pose = ReadOnly(NewArray(pose, {4, 4}));
   }
   r.record = std::move(episode.record);
   return r;
@@ -135,6 +144,23 @@ const Signature& SampleSignature() {
   return signature;
 }
 
+const Signature& JawSignature() {
+  static const Signature signature = [] {
+    app::JawSetup setup;
+    return Signature("plan_jaw", {kMeshParameter}, app::JawTable(&setup), "Result | list[Result]");
+  }();
+  return signature;
+}
+
+py::object PlanJaw(const py::args& args, const py::kwargs& kwargs) {
+  const Call call = JawSignature().Bind(args, kwargs);
+  const Mesh& mesh = MeshArgument(call, "mesh", "plan_jaw");
+  app::JawSetup setup;
+  app::OptionTable table = app::JawTable(&setup);
+  Signature::Apply(call, &table);
+  return RunOnMesh<app::JawEpisodes>(mesh, setup);
+}
+
 py::object Plan(const py::args& args, const py::kwargs& kwargs) {
   const Call call = PlanSignature().Bind(args, kwargs);
   const Mesh& mesh = MeshArgument(call, "mesh", "plan");
@@ -165,6 +191,18 @@ q, force_closure, evaluations, seconds, the contacts as faces (n,), bary (n, 2),
 and normals (n, 3), and to_dict(), the command's record; with episodes=N a list of N Results.
 Lengths are in mesh units (the units of the mesh's coordinates).)";
 
+constexpr const char* kJawIntro =
+    R"(Plans a parallel-jaw grasp: two soft contacts on the line the jaw closes along.
+
+The same planner, defaults and result as `trigrasp plan-jaw MESH --max-width W`: the triangle
+walker on antipodal pairs, a pair taken only when the jaw admits it (its opening in
+[min_width, max_width], the fingers' paths and boxes clear of the mesh for one of the approach
+directions). Every option of the command is a keyword, in the sections of `trigrasp plan-jaw
+--help`, its name the flag's without the dashes and with '_' for '-'; --out and --force have no
+keyword. The Result holds plan()'s fields and width, approach (3,) and pose (4, 4), the gripper
+frame (None when no pair was admitted: termination "no_admissible_grasp", contacts empty);
+with episodes=N a list of N Results. Lengths are in mesh units.)";
+
 constexpr const char* kRaises =
     R"(Raises ValueError with the command's message, naming the keyword ("fingers: fingers must be
 at least 2, got 1"), and TypeError for a keyword the function does not take (naming the nearest
@@ -188,12 +226,13 @@ void BindPlan(py::module_& m) {
     evaluations    Q evaluations the paper would count
     seconds        wall time of planning
     seed           the episode's seed
-    planner        "plan" or "sample"
+    planner        "plan", "plan-jaw" or "sample"
     termination    how it ended ("completed", "safeguard_reached", "evaluations_spent")
     faces          (n,) int64: the face of each contact
     bary           (n, 2) float64: its barycentric coordinates (alpha1, alpha2)
     points         (n, 3) float64: its position
     normals        (n, 3) float64: the outward unit normal there
+    width, approach, pose  plan_jaw's opening, (3,) approach and (4, 4) gripper frame, else None
     curve          (E,) float64 best-so-far Q after every evaluation (curve=True), else None
     to_dict()      the record exactly as the command writes it (json.loads of its output))")
       .def_readonly("q", &Result::q,
@@ -203,7 +242,7 @@ void BindPlan(py::module_& m) {
                     "Q evaluations the paper would count (int)")
       .def_readonly("seconds", &Result::seconds, "wall time of planning (float)")
       .def_readonly("seed", &Result::seed, "the episode's seed (int)")
-      .def_readonly("planner", &Result::planner, "\"plan\" or \"sample\"")
+      .def_readonly("planner", &Result::planner, "\"plan\", \"plan-jaw\" or \"sample\"")
       .def_readonly("termination", &Result::termination,
                     "how it ended: \"completed\", \"safeguard_reached\", \"evaluations_spent\" or\n"
                     "\"no_admissible_grasp\"")
@@ -218,6 +257,13 @@ void BindPlan(py::module_& m) {
       .def_readonly("min_mu", &Result::min_mu,
                     "min_mu=True: the smallest mu at which the grasp is in force closure (inf when "
                     "no mu up to 10 is); else None")
+      .def_readonly("width", &Result::width,
+                    "plan_jaw: the jaw's opening |b - a| (float; None when no pair); else None")
+      .def_readonly("approach", &Result::approach,
+                    "plan_jaw: (3,) float64, the approach direction (unit); else None")
+      .def_readonly("pose", &Result::pose,
+                    "plan_jaw: (4, 4) float64, the gripper frame (origin midway between the "
+                    "contacts, columns x the closing axis, y, z the approach); else None")
       .def(
           "to_dict", [](const Result& r) { return ToPython(r.record); },
           "to_dict() -> dict: the record exactly as the command writes it")
@@ -225,6 +271,7 @@ void BindPlan(py::module_& m) {
            [](const Result& r) { return "<trigrasp.Result " + app::Summary(r.record) + ">"; });
 
   m.def("plan", &Plan, PlanSignature().Doc(kPlanIntro, kRaises).c_str());
+  m.def("plan_jaw", &PlanJaw, JawSignature().Doc(kJawIntro, kRaises).c_str());
   m.def("sample", &Sample, SampleSignature().Doc(kSampleIntro, kRaises).c_str());
 }
 
