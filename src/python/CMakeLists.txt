@@ -57,7 +57,20 @@ add_custom_target(trigrasp_python ALL
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/trigrasp/__init__.py
           ${TRIGRASP_PYTHON_PACKAGE_DIR}/__init__.py
   COMMENT "the trigrasp Python package in ${TRIGRASP_PYTHON_PACKAGE_DIR}")
-install(FILES trigrasp/__init__.py DESTINATION ${TRIGRASP_PYTHON_INSTALL_DIR}/trigrasp)
+# What __init__.py needs to know of the build: the reference BLAS and LAPACK of smooth
+# (_build.py.in says why), found where baselines/smooth_ipopt finds them.
+set(TRIGRASP_PYTHON_SMOOTH_PRELOAD "")
+if(TARGET trigrasp_app_smooth)
+  foreach(lib blas/libblas.so.3 lapack/liblapack.so.3)
+    set(path /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/${lib})
+    if(CMAKE_LIBRARY_ARCHITECTURE AND EXISTS ${path})
+      string(APPEND TRIGRASP_PYTHON_SMOOTH_PRELOAD "\"${path}\", ")
+    endif()
+  endforeach()
+endif()
+configure_file(trigrasp/_build.py.in ${TRIGRASP_PYTHON_PACKAGE_DIR}/_build.py @ONLY)
+install(FILES trigrasp/__init__.py ${TRIGRASP_PYTHON_PACKAGE_DIR}/_build.py
+        DESTINATION ${TRIGRASP_PYTHON_INSTALL_DIR}/trigrasp)
 
 trigrasp_python_module(trigrasp_python_core _core
   SOURCES mesh.cpp module.cpp plan.cpp quality.cpp view.cpp)

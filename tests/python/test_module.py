@@ -27,7 +27,7 @@ def test_import_needs_nothing_beyond_numpy():
             "print('\\n'.join(sorted(set(sys.modules) - before)))")
     new = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.split()
-    outside = [m for m in new if m not in ("trigrasp", "trigrasp._core")
+    outside = [m for m in new if m not in ("trigrasp", "trigrasp._core", "trigrasp._build")
                and m.split(".")[0] != "numpy"
                and m.split(".")[0] not in sys.stdlib_module_names]
     assert outside == []

@@ -23,8 +23,10 @@ build without one of those libraries still imports, and its function raises Impo
 what is missing.
 """
 
+import ctypes
 import importlib
 
+from trigrasp import _build
 from trigrasp._core import (Mesh, Result, __version__, load, min_mu, plan, plan_jaw,
                             quality, quality_of_wrenches, sample, view)
 
@@ -36,17 +38,20 @@ class _Deferred:
     """A function of an extension module that is imported when first called: its library is
     loaded then, not by `import trigrasp`."""
 
-    def __init__(self, name, module, library, build_option):
+    def __init__(self, name, module, library, build_option, preload=()):
         self.__name__ = self.__qualname__ = name
         self.__module__ = "trigrasp"
         self._module = module
         self._library = library
         self._build_option = build_option
+        self._preload = preload
         self._function = None
 
     def _load(self):
         if self._function is None:
             try:
+                for path in self._preload:
+                    ctypes.CDLL(path, mode=ctypes.RTLD_GLOBAL)
                 module = importlib.import_module("trigrasp." + self._module)
             except ModuleNotFoundError as e:
                 if e.name != "trigrasp." + self._module:
@@ -56,7 +61,7 @@ class _Deferred:
                     "off or %s was not found when it was built)"
                     % (self.__name__, self._library, self._module, self._build_option,
                        self._library)) from None
-            except ImportError as e:
+            except (ImportError, OSError) as e:
                 raise ImportError("trigrasp.%s needs %s, which cannot be loaded: %s"
                                   % (self.__name__, self._library, e)) from None
             self._function = getattr(module, self.__name__)
@@ -76,6 +81,7 @@ class _Deferred:
         return "<function trigrasp.%s (%s)>" % (self.__name__, self._library)
 
 
-smooth = _Deferred("smooth", "_smooth", "Ipopt", "TRIGRASP_BUILD_SMOOTH")
+smooth = _Deferred("smooth", "_smooth", "Ipopt", "TRIGRASP_BUILD_SMOOTH",
+                   _build.SMOOTH_PRELOAD)
 plan_cloud = _Deferred("plan_cloud", "_cloud", "PCL", "TRIGRASP_BUILD_CLOUD")
 label = _Deferred("label", "_label", "HDF5", "TRIGRASP_BUILD_LABEL")
