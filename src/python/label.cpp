@@ -158,6 +158,15 @@ py::object Label(const py::args& args, const py::kwargs& kwargs) {
   } catch (const OptionError& e) {
     throw InputError("planner: " + std::string(e.what()));
   }
+  // What the planner requires, unless the call merges (which needs none).
+  if (call.options.count("merge") == 0) {
+    for (const app::Option& o : table.options()) {
+      if (o.required && o.in_python() && call.options.count(o.name) == 0) {
+        throw py::type_error("label() missing required argument: '" + o.name + "'" +
+                             (o.name == "out" ? "" : " (required with planner='" + planner + "')"));
+      }
+    }
+  }
   Signature::Apply(call, &table);
   const auto input = call.parameters.find("input");
   const bool has_input = input != call.parameters.end() && !input->second.is_none();
@@ -167,12 +176,6 @@ py::object Label(const py::args& args, const py::kwargs& kwargs) {
     const std::string dir = setup.data.merge;
     RunStoppable(&stop, [&] { return app::MergeShards(dir); });
     return ReadIndex(dir);
-  }
-  for (const app::Option& o : table.options()) {
-    if (o.required && o.in_python() && call.options.count(o.name) == 0) {
-      throw py::type_error("label() missing required argument: '" + o.name + "'" +
-                           (o.name == "out" ? "" : " (required with planner='" + planner + "')"));
-    }
   }
   if (!has_input) throw py::type_error("label() missing required argument: 'input'");
   std::unique_ptr<ListManifest> manifest;
