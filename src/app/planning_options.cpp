@@ -236,8 +236,8 @@ OptionGroup<PlannerOptions> PolishGroup() {
       MakeOption("polish_effort", "--polish-effort", OptionType::kChoice, "fast|thorough",
                  "the polish (implied): fast (default) screens every restart's polish "
                  "for 7 steps and polishes the best 3 on, with one hop; thorough "
-                 "polishes every restart, with up to 3 hops (about twice the time, a "
-                 "higher Q)",
+                 "polishes every restart, with up to 3 hops (two to three times the "
+                 "time, a higher Q)",
                  kPlannerSection);
   effort.choices = {"fast", "thorough"};
   effort.none_default = true;

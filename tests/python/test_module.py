@@ -107,3 +107,23 @@ def test_a_function_of_a_missing_module_names_what_is_missing(tmp_path):
     assert lines[1] == ("trigrasp.smooth needs Ipopt, and this build of trigrasp has no "
                         "trigrasp._smooth (TRIGRASP_BUILD_SMOOTH was off or Ipopt was not found "
                         "when it was built)")
+
+
+def test_the_readme_and_the_python_page_list_every_function():
+    import os
+    import re
+    from conftest import ROOT
+    with open(os.path.join(ROOT, "README.md")) as f:
+        readme = f.read()
+    section = readme[readme.index("## Quick start: Python"):]
+    section = section[:section.index("\n## ", 1)]
+    listed = section[section.index("The functions are"):]
+    listed = listed[:listed.index(";")]
+    with open(os.path.join(ROOT, "docs", "python.md")) as f:
+        page = f.read()
+    table = re.findall(r"^\| `(\w+)\(", page, re.M)
+    functions = sorted(set(trigrasp.__all__) - {"Result"})  # the functions and Mesh
+    assert sorted(set(PUBLIC) - {"Result"}) == functions
+    assert sorted(re.findall(r"`(\w+)`", listed)) == functions
+    assert sorted(table) == functions
+    assert "docs/python.md" in readme

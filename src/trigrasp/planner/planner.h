@@ -124,7 +124,7 @@ enum class PolishEffort {
   // three times the walk's time.
   kFast,
   // Every restart's walk polished to its end, each ascent followed by up to 3 hops: a higher Q
-  // (the best-known reference's setting) for about twice the fast setting's time.
+  // (the best-known reference's setting) for two to three times the fast setting's time.
   kThorough,
 };
 const char* PolishEffortName(PolishEffort e);  // "fast", "thorough"
