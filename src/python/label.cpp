@@ -11,6 +11,7 @@
 #include <chrono>
 #include <exception>
 #include <fstream>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "errors.h"
 #include "keywords.h"
 #include "record_result.h"
+#include "trigrasp/check.h"
 #include "trigrasp/error.h"
 
 namespace trigrasp::python {
@@ -35,6 +37,21 @@ const Signature& LabelSignature() {
       tables.push_back(app::LabelTable(app::LabelPlanners()[i], &setups[i]));
       for (const app::Option& o : tables.back().options()) {
         if (o.required) tables.back()[o.name].required = false;
+      }
+    }
+    // A keyword only some planners take says which, as label's --help does.
+    std::map<std::string, std::vector<std::string>> planners_of;
+    for (std::size_t i = 0; i < tables.size(); ++i) {
+      for (const app::Option& o : tables[i].options()) {
+        if (o.in_python()) planners_of[o.name].push_back("'" + app::LabelPlanners()[i] + "'");
+      }
+    }
+    for (app::OptionTable& t : tables) {
+      for (const app::Option& o : t.options()) {
+        const std::vector<std::string>& planners = planners_of[o.name];
+        if (!o.in_python() || planners.size() == app::LabelPlanners().size()) continue;
+        t[o.name].doc =
+            (o.doc.empty() ? o.help : o.doc) + " (with planner=" + app::OneOf(planners) + ")";
       }
     }
     std::vector<const app::OptionTable*> pointers;
@@ -203,7 +220,9 @@ py::object Label(const py::args& args, const py::kwargs& kwargs) {
     }
     throw InputError(what);
   }
-  if (code == 130) throw py::error_already_set();  // not reached: a stop is an interrupt
+  // A stopped run (130) raised KeyboardInterrupt above; a finished one merged its shard or has
+  // none to merge.
+  TRIGRASP_CHECK(code == 0, "label: a run that was not stopped ends with 0");
   const app::Shard shard = app::ShardOfRun(setup.data);
   if (shard.n == 1) return ReadIndex(setup.data.out);
   return py::none();

@@ -19,9 +19,8 @@ py::object FieldOf(const nlohmann::json& record, const std::string& key) {
   if (!record.contains(key)) return py::none();
   const nlohmann::json& v = record[key];
   if (v.is_boolean()) return py::bool_(v.get<bool>());
-  if (v.is_number_integer() && key != "q" && key.rfind("q_", 0) != 0) {
-    return py::int_(v.get<long long>());
-  }
+  if (v.is_number_unsigned()) return py::int_(v.get<std::uint64_t>());
+  if (v.is_number_integer()) return py::int_(v.get<long long>());
   if (v.is_number()) return py::float_(v.get<double>());
   if (v.is_string()) return py::str(v.get<std::string>());
   return py::none();
@@ -111,10 +110,6 @@ py::object RunRecords(long episodes, std::uint64_t seed, int threads,
   }
   return py::cast(make(std::move(record)));
 }
-
-}  // namespace trigrasp::python
-
-namespace trigrasp::python {
 
 std::string FileArgument(const py::handle& value, const std::string& name,
                          const std::string& function) {

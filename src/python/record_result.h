@@ -1,7 +1,8 @@
 #pragma once
 
-// Results read from a command's record (smooth, plan-cloud): the record, kept for to_dict(), and
-// its fields and arrays, each built once when the result is made.
+// What the modules of smooth and plan-cloud share: results read from a command's record (the
+// record, kept for to_dict(), and its fields and arrays, each built once when the result is made),
+// the running of one episode or a batch, and file arguments.
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -65,10 +66,6 @@ void BindRecordResult(py::module_& m, const char* name, const std::string& doc,
 py::object RunRecords(long episodes, std::uint64_t seed, int threads,
                       const std::function<nlohmann::json(std::uint64_t seed, int threads)>& run,
                       const std::function<RecordResult(nlohmann::json)>& make);
-
-}  // namespace trigrasp::python
-
-namespace trigrasp::python {
 
 // A file argument: a str, an os.PathLike (os.fspath), or a trigrasp.Mesh loaded from a file (its
 // path). TypeError "FUNCTION(): NAME must be a str, os.PathLike or trigrasp.Mesh, got T";

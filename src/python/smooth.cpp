@@ -3,6 +3,7 @@
 // smooth is first used).
 #include <pybind11/pybind11.h>
 
+#include <memory>
 #include <string>
 
 #include "app/smooth.h"

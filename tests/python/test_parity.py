@@ -334,3 +334,26 @@ def test_view_is_the_commands_page(meshes, tmp_path):
     result.write_text(json.dumps(r.to_dict()))
     run_cli_ok(["view", mesh_path("sphere"), result, "--out", tmp_path / "sphere.html"])
     assert trigrasp.view(meshes["sphere"], r) == (tmp_path / "sphere.html").read_text()
+
+
+@needs_label
+def test_label_shards_and_their_merge_are_the_commands(tmp_path):
+    import shutil
+    data = tmp_path / "meshes"
+    data.mkdir()
+    for name in ("cube", "c_shape", "sphere"):
+        shutil.copy(mesh_path(name), data / (name + ".off"))
+    py_out, cli_out = tmp_path / "py", tmp_path / "cli"
+    options = {"grasps": 1, "K": 8, "restarts": 1}
+    for k in (1, 2):
+        # One shard of several returns nothing: the index is the merge's.
+        assert trigrasp.label(data, out=py_out, shard="%d/2" % k, **options) is None
+        run_cli_ok(["label", data, "--out", cli_out, "--shard", "%d/2" % k, *flags_of(options)])
+    assert not (py_out / "index.jsonl").exists()
+    index = trigrasp.label(merge=py_out)
+    run_cli_ok(["label", "--merge", cli_out])
+    assert label_files(py_out) == label_files(cli_out)
+    assert [without_times(l) for l in index] == label_files(cli_out)["index.jsonl"]
+    with pytest.raises(ValueError) as raised:
+        trigrasp.label(data, merge=py_out)
+    assert str(raised.value) == "merge: takes no input"
