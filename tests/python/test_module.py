@@ -127,3 +127,23 @@ def test_the_readme_and_the_python_page_list_every_function():
     assert sorted(re.findall(r"`(\w+)`", listed)) == functions
     assert sorted(table) == functions
     assert "docs/python.md" in readme
+
+
+def test_the_package_is_built_on_the_application_layer_not_on_the_command_line():
+    import glob
+    import os
+    from conftest import ROOT
+    sources = glob.glob(os.path.join(ROOT, "src", "python", "**", "*.*"), recursive=True)
+    assert sources
+    for path in sources:
+        with open(path) as f:
+            text = f.read()
+        assert '"cli/' not in text and "trigrasp_cli" not in text, path
+    # And no extension module is linked with the command line's library (the Makefiles' link
+    # lines of the build under test, when it has them).
+    build = os.environ.get("TRIGRASP_BUILD_DIR")
+    links = glob.glob(os.path.join(build, "src", "python", "CMakeFiles", "*", "link.txt")) \
+        if build else []
+    for link in links:
+        with open(link) as f:
+            assert "trigrasp_cli" not in f.read(), link
