@@ -1,4 +1,6 @@
-# GoogleTest suite: one executable per tests/<unit>_test.cpp, each test case its own ctest entry.
+# GoogleTest suite: one executable per tests/*_test.cpp, each test case its own ctest entry. A file
+# is named after what it tests: a public header (<header>_test.cpp), a feature or a command
+# (docs/design.md, "Tests", says where each unit's tests are).
 if(TRIGRASP_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
@@ -28,7 +30,8 @@ function(trigrasp_add_test name)
     TRIGRASP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     TRIGRASP_BUILT_SMOOTH=$<BOOL:${TRIGRASP_BUILD_SMOOTH}>
     TRIGRASP_BUILT_CLOUD=$<BOOL:${TRIGRASP_BUILD_CLOUD}>
-    TRIGRASP_BUILT_LABEL=$<BOOL:${TRIGRASP_BUILT_LABEL}>)
+    TRIGRASP_BUILT_LABEL=$<BOOL:${TRIGRASP_BUILT_LABEL}>
+    TRIGRASP_BUILT_SIMULATE=$<BOOL:${TRIGRASP_BUILT_SIMULATE}>)
   if(T_RUNS)
     target_compile_definitions(${name} PRIVATE TRIGRASP_CLI="$<TARGET_FILE:trigrasp_cli>")
     add_dependencies(${name} ${T_RUNS})
@@ -72,16 +75,21 @@ if(TRIGRASP_BUILD_TESTS)
   trigrasp_add_test(surface_point_test LINKS trigrasp)
   trigrasp_add_test(triangle_mesh_test LINKS trigrasp)
   trigrasp_add_test(worker_pool_test LINKS trigrasp)
+  trigrasp_add_test(metric_test LINKS trigrasp)
+  trigrasp_add_test(random_test LINKS trigrasp)
+  trigrasp_add_test(hull_facets_test LINKS trigrasp)
   # The optional parts and the dataset generator.
   trigrasp_add_test(cloud_normals_test LINKS trigrasp_cloud)
   trigrasp_add_test(cloud_surface_test LINKS trigrasp_cloud)
   trigrasp_add_test(datasets_test LINKS trigrasp_datasets)
   trigrasp_add_test(native_frames_test LINKS trigrasp)
+  trigrasp_add_test(simulate_test LINKS trigrasp_app_simulate)
   trigrasp_add_test(smooth_patch_test LINKS trigrasp_smooth)
   trigrasp_add_test(smooth_ipopt_test LINKS trigrasp_smooth RUNS trigrasp_cli trigrasp_smooth_cli)
   # The commands, run as a user runs them.
   trigrasp_add_test(flags_test LINKS trigrasp_cli_common)
   trigrasp_add_test(options_test LINKS trigrasp_app)
+  trigrasp_add_test(robust_test LINKS trigrasp_app)
   trigrasp_add_test(cli_main_test LINKS trigrasp RUNS trigrasp_cli)
   trigrasp_add_test(cli_info_test LINKS trigrasp RUNS trigrasp_cli)
   trigrasp_add_test(cli_plan_test LINKS trigrasp RUNS trigrasp_cli)
@@ -91,6 +99,7 @@ if(TRIGRASP_BUILD_TESTS)
   trigrasp_add_test(cli_hand_test LINKS trigrasp RUNS trigrasp_cli)
   trigrasp_add_test(cli_golden_test LINKS trigrasp RUNS ${TRIGRASP_CLI_EXECUTABLES})
   trigrasp_add_test(cloud_cli_test LINKS trigrasp RUNS trigrasp_cli trigrasp_plan_cloud_cli)
+  trigrasp_add_test(simulate_cli_test LINKS trigrasp RUNS trigrasp_cli trigrasp_simulate_cli)
   trigrasp_add_test(fuzz_regression_test LINKS trigrasp_fuzz_harnesses)
 
   # A test file without a line above would silently not be built.
@@ -105,7 +114,8 @@ if(TRIGRASP_BUILD_TESTS)
   endforeach()
 endif()
 
-# Microbenchmarks: built, never run by ctest.
+# Microbenchmarks, and evaluator_fingerprint (the fast evaluator's every result on a fixed set, to
+# compare two builds byte for byte): built, never run by ctest.
 find_package(benchmark QUIET)
 if(TRIGRASP_BUILD_BENCHMARKS AND benchmark_FOUND)
   file(GLOB TRIGRASP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "app/options.h"
+#include "app/robust.h"
 #include "trigrasp/grasp/grasp_model.h"
 #include "trigrasp/planner/jaw.h"
 #include "trigrasp/planner/planner.h"
@@ -33,12 +34,13 @@ inline constexpr const char* kTorsionHelp =
 
 // What a planning command's records add to the result, and where its episodes go.
 struct OutputOptions {
-  long episodes = 0;    // 0: one episode, one record; N: seeds S .. S+N-1, one record each
-  bool min_mu = false;  // add "min_mu": the grasp's smallest friction for force closure
-  bool curve = false;   // add "curve": the best-so-far Q after every evaluation
-  bool trace = false;   // add "paths": every location each finger held
-  std::string out;      // the command line's file; "" for stdout
-  bool force = false;   // with episodes and out: recompute every episode the file holds
+  long episodes = 0;         // 0: one episode, one record; N: seeds S .. S+N-1, one record each
+  bool min_mu = false;       // add "min_mu": the grasp's smallest friction for force closure
+  bool curve = false;        // add "curve": the best-so-far Q after every evaluation
+  bool curve_steps = false;  // add "curve_steps": that curve as the evaluations where it rose
+  bool trace = false;        // add "paths": every location each finger held
+  std::string out;           // the command line's file; "" for stdout
+  bool force = false;        // with episodes and out: recompute every episode the file holds
 };
 
 // The random sampler's budget.
@@ -53,6 +55,7 @@ struct SampleOptions {
 struct PlanSetup {
   GraspModelOptions model;
   PlannerOptions planner;
+  RobustOptions robust;  // the record's "robust" scores of the grasp found
   OutputOptions output;
 };
 
@@ -74,6 +77,7 @@ struct JawSetup {
   GraspModelOptions model;
   PlannerOptions planner;
   JawOptions jaw;
+  RobustOptions robust;
   OutputOptions output;
 };
 

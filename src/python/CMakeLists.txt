@@ -73,7 +73,7 @@ install(FILES trigrasp/__init__.py ${TRIGRASP_PYTHON_PACKAGE_DIR}/_build.py
         DESTINATION ${TRIGRASP_PYTHON_INSTALL_DIR}/trigrasp)
 
 trigrasp_python_module(trigrasp_python_core _core
-  SOURCES mesh.cpp module.cpp plan.cpp quality.cpp view.cpp)
+  SOURCES labels.cpp mesh.cpp module.cpp plan.cpp quality.cpp simulate.cpp view.cpp)
 if(TARGET trigrasp_app_smooth)
   trigrasp_python_module(trigrasp_python_smooth _smooth SOURCES smooth.cpp
                          LIBRARIES trigrasp_app_smooth)
@@ -85,4 +85,19 @@ endif()
 if(TARGET trigrasp_app_label)
   trigrasp_python_module(trigrasp_python_label _label SOURCES label.cpp
                          LIBRARIES trigrasp_app_label)
+endif()
+
+# trigrasp.simulate's run, a module of its own beside the package (MuJoCo), which trigrasp imports
+# on the first call: `import trigrasp` loads no MuJoCo, and works on a build without it.
+if(TARGET trigrasp_app_simulate)
+  pybind11_add_module(trigrasp_simulate_python MODULE NO_EXTRAS
+    simulate_module.cpp simulate.cpp convert.cpp keywords.cpp)
+  set_target_properties(trigrasp_simulate_python PROPERTIES
+    OUTPUT_NAME trigrasp_simulate
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  trigrasp_target_defaults(trigrasp_simulate_python)
+  trigrasp_sanitizer_build_unoptimised(trigrasp_simulate_python)
+  target_link_libraries(trigrasp_simulate_python PRIVATE trigrasp_app_simulate)
+  target_link_options(trigrasp_simulate_python PRIVATE -Wl,--exclude-libs,ALL)
+  install(TARGETS trigrasp_simulate_python LIBRARY DESTINATION ${TRIGRASP_PYTHON_INSTALL_DIR})
 endif()

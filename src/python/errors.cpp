@@ -8,8 +8,8 @@
 namespace trigrasp::python {
 
 void RegisterErrors() {
-  // Local to the module: its own copy of the exception types is the one its code throws.
-  pybind11::register_local_exception_translator([](std::exception_ptr p) {
+  // Global: it also serves a module that registers none (trigrasp_simulate).
+  pybind11::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const OptionError& e) {

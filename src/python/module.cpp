@@ -29,4 +29,6 @@ raises TypeError naming the nearest one.)";
   trigrasp::python::BindPlan(m);
   trigrasp::python::BindQuality(m);
   trigrasp::python::BindView(m);
+  trigrasp::python::BindLabels(m);
+  trigrasp::python::BindSimulate(m);
 }

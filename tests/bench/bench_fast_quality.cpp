@@ -2,7 +2,10 @@
 // evaluation (thread CPU time) for 4 contacts x 8 cone edges on random sphere and cube grasps
 // (median over grasps, split by force closure), and an agreement run over many seeded grasps that
 // reports max |Q_fast - Q_qhull| and how often the fast evaluator fell back to the reference, on
-// random sphere and cube contacts and on random grasps of the five paper meshes.
+// random sphere and cube contacts and on random grasps of the five paper meshes (PaperMesh: the
+// agreement runs, and the fast evaluator alone on the same grasps, which a profiler can run
+// without qhull: valgrind --tool=callgrind bench_fast_quality
+// --benchmark_filter=FastPaperMesh/sphere).
 //   bench_fast_quality [--benchmark_filter=...]   TRIGRASP_AGREEMENT_GRASPS=N (default 100000)
 //   TRIGRASP_MESH_AGREEMENT_GRASPS=N (per paper mesh, both evaluators; default 20000)
 //   TRIGRASP_MESH_FAST_GRASPS=N (per paper mesh, the fast evaluator alone; default the same)
@@ -193,33 +196,85 @@ void BM_Agreement(benchmark::State& state) {
   tally.Report(state);
 }
 
-// Agreement on seeded random 4-finger grasps of a paper mesh (uniform contacts, mu in [0.2, 1],
-// 8 edges, torques about the centre of mass over the largest radius): 20,000 per mesh by
-// default, TRIGRASP_MESH_AGREEMENT_GRASPS=N to change, so the five meshes give 100,000. Then the
-// fast evaluator alone on the first TRIGRASP_MESH_FAST_GRASPS of the same sequence (default: as
-// many; the first N are the same grasps): `median_us_fast` is that run's median, which more
-// grasps make steadier at little cost, and `median_us_fast_paired` the paired run's.
-void BM_AgreementPaperMesh(benchmark::State& state, const char* name) {
-  int count = 20000;
-  if (const char* env = std::getenv("TRIGRASP_MESH_AGREEMENT_GRASPS")) count = std::atoi(env);
-  int fast_count = count;
-  if (const char* env = std::getenv("TRIGRASP_MESH_FAST_GRASPS")) fast_count = std::atoi(env);
+int EnvCount(const char* name, int fallback) {
+  if (const char* env = std::getenv(name)) return std::atoi(env);
+  return fallback;
+}
+
+int PaperMeshGraspCount() { return EnvCount("TRIGRASP_MESH_AGREEMENT_GRASPS", 20000); }
+
+// Seeded random 4-finger grasps of a paper mesh (uniform contacts, mu in [0.2, 1], 8 edges,
+// torques about the centre of mass over the largest radius); the first N of a longer sequence
+// are the N of a shorter one.
+std::vector<Wrenches> PaperMeshGrasps(const char* name, int count) {
   const TriangleMesh mesh =
       LoadMesh(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/" + name + ".off");
-  auto next_grasp = [&mesh](Rng& rng) {
+  Rng rng = StreamRng(2026, 100 + mesh.num_faces());
+  std::vector<Wrenches> grasps;
+  for (int g = 0; g < count; ++g) {
     std::vector<Contact> contacts;
     for (int i = 0; i < 4; ++i) contacts.push_back(ContactAt(mesh, SampleSurfacePoint(mesh, rng)));
-    return ContactWrenches(contacts, MeshGraspModel(mesh, 0.2 + 0.8 * Uniform01(rng), 8));
-  };
+    grasps.push_back(
+        ContactWrenches(contacts, MeshGraspModel(mesh, 0.2 + 0.8 * Uniform01(rng), 8)));
+  }
+  return grasps;
+}
+
+// Agreement on the paper mesh grasps: 20,000 per mesh by default,
+// TRIGRASP_MESH_AGREEMENT_GRASPS=N to change, so the five meshes give 100,000. Then the fast
+// evaluator alone on the first TRIGRASP_MESH_FAST_GRASPS of the same sequence (default: as many):
+// `median_us_fast` is that run's median, which more grasps make steadier at little cost, and
+// `median_us_fast_paired` the paired run's.
+void BM_AgreementPaperMesh(benchmark::State& state, const char* name) {
+  const int count = PaperMeshGraspCount();
+  const int fast_count = EnvCount("TRIGRASP_MESH_FAST_GRASPS", count);
+  const std::vector<Wrenches> grasps = PaperMeshGrasps(name, std::max(count, fast_count));
   AgreementTally tally;
   for (auto _ : state) {
-    Rng rng = StreamRng(2026, 100 + mesh.num_faces());
-    for (int g = 0; g < count; ++g) tally.Add(next_grasp(rng));
-    Rng again = StreamRng(2026, 100 + mesh.num_faces());
-    for (int g = 0; g < fast_count; ++g) tally.AddFastOnly(next_grasp(again));
+    for (int g = 0; g < count; ++g) tally.Add(grasps[g]);
+    for (int g = 0; g < fast_count; ++g) tally.AddFastOnly(grasps[g]);
   }
   tally.Report(state);
 }
+
+// The fast evaluator alone on the same grasps (no qhull in the loop, so a profiler such as
+// callgrind sees the fast evaluator only): median per grasp, also split by force closure, and
+// mean support queries and facets.
+void BM_FastPaperMesh(benchmark::State& state, const char* name) {
+  const std::vector<Wrenches> grasps = PaperMeshGrasps(name, PaperMeshGraspCount());
+  const QualityOptions options = Options(Evaluator::kFast);
+  std::vector<double> all, inside, outside;
+  double queries = 0.0, facets = 0.0;
+  for (auto _ : state) {
+    all.clear();
+    inside.clear();
+    outside.clear();
+    queries = facets = 0.0;
+    for (const Wrenches& W : grasps) {
+      const double t0 = ThreadMicroseconds();
+      const QualityResult r = EvaluateQuality(W, options);
+      const double us = ThreadMicroseconds() - t0;
+      benchmark::DoNotOptimize(r.q);
+      all.push_back(us);
+      (r.force_closure ? inside : outside).push_back(us);
+      queries += r.iterations;
+      facets += r.facets;
+    }
+  }
+  state.counters["grasps"] = static_cast<double>(grasps.size());
+  state.counters["force_closure"] = static_cast<double>(inside.size());
+  state.counters["median_us_fast"] = Median(all);
+  state.counters["median_us_fc"] = Median(inside);
+  state.counters["median_us_not_fc"] = Median(outside);
+  state.counters["mean_queries"] = queries / static_cast<double>(grasps.size());
+  state.counters["mean_facets"] = facets / static_cast<double>(grasps.size());
+}
+BENCHMARK_CAPTURE(BM_FastPaperMesh, joystick, "joystick")->Iterations(1);
+BENCHMARK_CAPTURE(BM_FastPaperMesh, c_shape, "c_shape")->Iterations(1);
+BENCHMARK_CAPTURE(BM_FastPaperMesh, teapot, "teapot")->Iterations(1);
+BENCHMARK_CAPTURE(BM_FastPaperMesh, cube, "cube")->Iterations(1);
+BENCHMARK_CAPTURE(BM_FastPaperMesh, sphere, "sphere")->Iterations(1);
+
 BENCHMARK_CAPTURE(BM_AgreementPaperMesh, joystick, "joystick")
     ->Iterations(1)
     ->Unit(benchmark::kSecond);

@@ -9,7 +9,8 @@ import trigrasp
 from conftest import mesh_path
 
 PUBLIC = ["Mesh", "Result", "load", "plan", "plan_jaw", "sample", "quality", "quality_of_wrenches",
-          "min_mu", "view", "smooth", "plan_cloud", "label"]
+          "min_mu", "view", "smooth", "plan_cloud", "label", "load_labels", "to_acronym",
+          "from_acronym", "to_graspnet", "from_graspnet", "simulate"]
 
 # The functions whose library is loaded when they are first called: the extension module, the
 # shared library it needs (as /proc/self/maps names it) and a call that loads it.

@@ -12,6 +12,7 @@
     s = trigrasp.smooth("part.off")               # the Ipopt baseline on the mesh's patches
     c = trigrasp.plan_cloud(from_mesh="part.off") # a point cloud with PCL normals
     trigrasp.label("meshes/", out="labels")       # HDF5 labels of a data set
+    L = trigrasp.load_labels("labels/objects/part.off.h5")  # one object's labels (h5py)
 
 The same planners, defaults and records as the command line (to_dict() is the command's record);
 a bad value raises ValueError with the command's message, its keyword first, and a keyword a
@@ -27,11 +28,13 @@ import ctypes
 import importlib
 
 from trigrasp import _build
-from trigrasp._core import (Mesh, Result, __version__, load, min_mu, plan, plan_jaw,
-                            quality, quality_of_wrenches, sample, view)
+from trigrasp._core import (Mesh, Result, __version__, from_acronym, from_graspnet, load,
+                            load_labels, min_mu, plan, plan_jaw, quality, quality_of_wrenches,
+                            sample, simulate, to_acronym, to_graspnet, view)
 
 __all__ = ["Mesh", "Result", "load", "plan", "plan_jaw", "sample", "quality", "min_mu",
-           "quality_of_wrenches", "view", "smooth", "plan_cloud", "label"]
+           "quality_of_wrenches", "view", "smooth", "plan_cloud", "label", "load_labels",
+           "to_acronym", "from_acronym", "to_graspnet", "from_graspnet", "simulate"]
 
 
 class _Deferred:
