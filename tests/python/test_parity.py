@@ -300,7 +300,13 @@ def test_label_writes_the_commands_files(tmp_path):
     trigrasp.label([paths[0], trigrasp.load(paths[1]), (paths[2], 2.5)], out=py_out, grasps=2,
                    K=10, restarts=1)
     run_cli_ok(["label", manifest, "--out", cli_out, "--grasps", 2, "--K", 10, "--restarts", 1])
-    assert label_files(py_out) == label_files(cli_out)
+    # But for label_root, the manifest's folder: a list's is the temporary one of its manifest.
+    py_files, cli_files = label_files(py_out), label_files(cli_out)
+    for files in (py_files, cli_files):
+        for name, content in files.items():
+            if name.endswith(".h5"):
+                content.pop("object@label_root")
+    assert py_files == cli_files
 
 
 def run_cli_ok(args):
