@@ -26,8 +26,9 @@ struct Mesh {
 const Mesh& MeshArgument(const Call& call, const std::string& name, const std::string& function);
 
 void BindMesh(py::module_& m);     // Mesh, load
-void BindPlan(py::module_& m);     // plan, sample, Result
+void BindPlan(py::module_& m);     // plan, plan_jaw, sample, Result
 void BindQuality(py::module_& m);  // quality, min_mu, quality_of_wrenches
+void BindView(py::module_& m);     // view
 // load_labels, to_graspnet, from_graspnet, to_acronym, from_acronym
 void BindLabels(py::module_& m);
 void BindSimulate(py::module_& m);  // simulate (its run in the module trigrasp_simulate)
