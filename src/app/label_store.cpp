@@ -187,9 +187,14 @@ void WriteFile(const std::string& path, const ObjectLabels& labels) {
     StringAttribute(object, "file", labels.file);
     StringAttribute(object, "label_root", labels.label_root);
     StringAttribute(object, "mesh_hash", labels.mesh_hash);
-    DoubleAttribute(object, "scale", labels.scale);
-    StringAttribute(object, "units", labels.units);
-    WriteFlat(object, "", labels.info);
+    // The loader's record of the units and the scale it read the file with (the unit's times the
+    // manifest's) is the one written, once.
+    nlohmann::json info = labels.info.is_object() ? labels.info : nlohmann::json::object();
+    DoubleAttribute(object, "scale", info.value("scale", labels.scale));
+    StringAttribute(object, "units", info.value("units", labels.units));
+    info.erase("scale");
+    info.erase("units");
+    if (labels.info.is_object()) WriteFlat(object, "", info);
   }
   Handle grasps(MakeGroup(file, "grasps"), H5Gclose, "create group grasps");
   const ObjectGraspLabels& l = labels.labels;

@@ -70,6 +70,14 @@ def check_page(text):
     assert re.search(r"\*\*Machine\.\*\* .+, \d+ cores, ", text)
     tables = sections(text)
     titles = list(tables)
+    # The physics section is there only when the bench's build has trigrasp-simulate (MuJoCo):
+    # one row per sphere size it measured, none with a reference.
+    if titles and "Grasps in physics" in titles[-1]:
+        physics = tables.pop(titles.pop())
+        assert 1 <= len(physics) <= 3, physics
+        for measurement, trigrasp, reference, ratio, command in physics:
+            assert "triangles" in measurement and seconds(trigrasp) is not None, measurement
+            assert reference == "—" and ratio == "—", measurement
     assert len(titles) == len(SECTIONS), titles
     for (word, rows), title in zip(SECTIONS, titles):
         assert word in title, (word, title)

@@ -340,17 +340,23 @@ def test_units_label_a_millimetre_folder_and_a_forgotten_unit_is_named(tmp_path)
         write_off(str(folder / (name + ".off")), V * 1000.0, F)
     jaw = ["--planner", "plan-jaw", "--max-width", 0.08, "--grasps", 2, "--K", 20, "--restarts", 2]
     label(folder, "--out", tmp_path / "with_units", "--units", "mm", *jaw)
-    with h5py.File(tmp_path / "with_units" / "objects" / "cube.off.h5", "r") as f:
-        info = json.loads(f["object"].attrs["info"].decode())
-        assert info["units"] == "mm" and info["scale"] == 0.001
-        assert np.allclose(info["bbox"]["max"], [0.025] * 3, atol=1e-15)
-        assert np.allclose(f["grasps/width"][()], 0.05, atol=1e-6)
-        q = f["grasps/q"][()]
-    for i, seed in enumerate((1, 2)):
-        record = json.loads(subprocess.run(
-            [CLI, "plan-jaw", mesh_path("cube"), "--max-width", "0.08", "--K", "20",
-             "--restarts", "2", "--seed", str(seed)], capture_output=True, text=True).stdout)
-        assert abs(q[i] - record["q"]) <= 1e-9 * abs(record["q"])
+    metre = tmp_path / "m"
+    metre.mkdir()
+    for name in ("cube", "c_shape"):
+        shutil.copy(mesh_path(name), metre / (name + ".off"))
+    label(metre, "--out", tmp_path / "metres", *jaw)
+    for name in ("cube", "c_shape"):
+        with h5py.File(tmp_path / "with_units" / "objects" / (name + ".off.h5"), "r") as f, \
+                h5py.File(tmp_path / "metres" / "objects" / (name + ".off.h5"), "r") as g:
+            assert f["object"].attrs["units"] == "mm" and f["object"].attrs["scale"] == 0.001
+            assert g["object"].attrs["units"] == "m" and g["object"].attrs["scale"] == 1.0
+            assert np.allclose(f["object/bbox_max"][()], g["object/bbox_max"][()], atol=1e-15)
+            # The same grasps as the metre mesh's, to the last bits the x1000 then x1e-3 moves.
+            q, q_metre = f["grasps/q"][()], g["grasps/q"][()]
+            assert q.shape == q_metre.shape and len(q) > 0
+            assert np.allclose(q, q_metre, rtol=1e-9, atol=1e-12, equal_nan=True)
+            assert np.allclose(f["grasps/width"][()], g["grasps/width"][()], atol=1e-9,
+                               equal_nan=True)
     forgot = label(folder, "--out", tmp_path / "without", *jaw)
     lines = {line["object"]: line for line in index_lines(tmp_path / "without")}
     for name in ("cube.off", "c_shape.off"):
