@@ -108,9 +108,11 @@ def write(args):
                 "%.1f" % (1000 * r["hand_median_s"])] for r in table]),
           "\n\"Preferred approach\": the share of grasps whose first approach direction (from "
           "outside towards the centre of mass, square to the axis) had room; the others took "
-          "the nearest free one of the 8. The widths are the objects' own: the cube's 5 cm "
-          "faces, the sphere's 8 cm diameter (to its facets), the C shape's 4 cm depth, the "
-          "joystick's and the teapot's narrow parts (their bodies are wider than the jaw).\n"]
+          "the nearest free one of the 8. With the palm behind the fingers (--palm-length, "
+          "--palm-width, --palm-depth: about the Franka Hand's), a jaw closes only where its "
+          "4 cm fingers reach past the palm: the cube across its 5 cm faces, the sphere on a "
+          "chord short of its 8 cm diameter, the C shape, the joystick and the teapot on their "
+          "narrower parts (their bodies are wider than the jaw).\n"]
     common.write_text(os.path.join(args.out_dir, "grippers.md"), "\n".join(md))
 
 
