@@ -108,8 +108,13 @@ def simulated(args, obj, planner, records):
         if result.returncode != 0:
             common.fail("physics %s %s failed: %s; command: %s"
                         % (obj, planner, result.stderr.strip(), " ".join(cmd)))
+        # simulate writes one JSON object for a file of one grasp, else JSON Lines.
         with open(out) as handle:
-            new = [json.loads(line) for line in handle if line.strip()]
+            text = handle.read()
+        try:
+            new = [json.loads(text)]
+        except ValueError:
+            new = [json.loads(line) for line in text.splitlines() if line.strip()]
         with open(path, "a") as handle:
             for i, r in zip(missing, new):
                 r["grasp_sha256"] = shas[i]
