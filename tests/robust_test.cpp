@@ -131,8 +131,8 @@ TEST(RobustTest, FourFingersOnASphereEqualTheBruteForceMonteCarlo) {
   const TriangleMesh mesh = UvSphere(16, 10);
   GraspModel model = MeshGraspModel(mesh, 0.5, 8);
   std::vector<Contact> contacts;
-  for (const Eigen::Vector3d p : {Eigen::Vector3d(1, 0, 0.1), Eigen::Vector3d(-1, 0.1, 0),
-                                  Eigen::Vector3d(0, 1, -0.1), Eigen::Vector3d(0.1, -1, 0.2)}) {
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(1, 0, 0.1), Eigen::Vector3d(-1, 0.1, 0),
+                                   Eigen::Vector3d(0, 1, -0.1), Eigen::Vector3d(0.1, -1, 0.2)}) {
     contacts.push_back(Nearest(mesh, p));
   }
   const RobustOptions o = Perturbations(40);

@@ -176,7 +176,9 @@ TEST(SimulatePrisms, EveryPrismVertexIsOnOrInsideTheSurface) {
     EXPECT_EQ(inner, 3 * mesh.num_faces());
     if (name == "plate") {  // the two large faces, 1 mm apart (the edges' faces have room)
       for (int f = 0; f < mesh.num_faces(); ++f) {
-        if (std::abs(mesh.face_normals()(f, 2)) > 0.5) EXPECT_NEAR(depth(f), 0.45 * 0.001, 1e-9);
+        if (std::abs(mesh.face_normals()(f, 2)) > 0.5) {
+          EXPECT_NEAR(depth(f), 0.45 * 0.001, 1e-9);
+        }
       }
     }
   }

@@ -1,6 +1,7 @@
 #include "app/options.h"
 
 #include <algorithm>
+#include <sstream>
 #include <utility>
 
 #include "trigrasp/error.h"
@@ -150,6 +151,25 @@ const std::string& Choose(const OptionValue& value, const std::vector<std::strin
     throw InputError("expected " + OneOf(choices) + ", got '" + text + "'");
   }
   return text;
+}
+
+std::vector<std::string> WrapText(const std::string& text, std::size_t width) {
+  std::vector<std::string> lines;
+  std::istringstream paragraphs(text);
+  std::string paragraph;
+  while (std::getline(paragraphs, paragraph)) {
+    std::istringstream words(paragraph);
+    std::string word, line;
+    while (words >> word) {
+      if (!line.empty() && line.size() + 1 + word.size() > width) {
+        lines.push_back(line);
+        line.clear();
+      }
+      line += (line.empty() ? "" : " ") + word;
+    }
+    lines.push_back(line);
+  }
+  return lines;
 }
 
 }  // namespace trigrasp::app

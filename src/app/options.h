@@ -174,6 +174,10 @@ const std::string& Choose(const OptionValue& value, const std::vector<std::strin
 // "a", "a or b", "a, b or c".
 std::string OneOf(const std::vector<std::string>& names);
 
+// `text` as lines of at most `width` characters (a longer word alone on its line), broken at
+// spaces; a line break in `text` always starts a new line. For --help and the docstrings alike.
+std::vector<std::string> WrapText(const std::string& text, std::size_t width);
+
 // ---- Implementation of the templates.
 
 template <typename T>

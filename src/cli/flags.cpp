@@ -15,27 +15,6 @@ using app::OptionValue;
 // An option as --help lists it: "--fingers N".
 std::string Head(const Option& o) { return o.flag + (o.metavar.empty() ? "" : " " + o.metavar); }
 
-// `text` as lines of at most `width` characters (a longer word alone on its line), broken at
-// spaces; a line break in `text` always starts a new line.
-std::vector<std::string> Wrap(const std::string& text, size_t width) {
-  std::vector<std::string> lines;
-  std::istringstream paragraphs(text);
-  std::string paragraph;
-  while (std::getline(paragraphs, paragraph)) {
-    std::istringstream words(paragraph);
-    std::string word, line;
-    while (words >> word) {
-      if (!line.empty() && line.size() + 1 + word.size() > width) {
-        lines.push_back(line);
-        line.clear();
-      }
-      line += (line.empty() ? "" : " ") + word;
-    }
-    lines.push_back(line);
-  }
-  return lines;
-}
-
 bool OnCommandLine(const Option& o) { return !o.flag.empty(); }
 
 // The value of a given flag, read from its text as its option's type says.
@@ -83,7 +62,8 @@ std::string HelpText(const std::vector<Option>& options) {
       const size_t title_end = section.find('\n');
       out << section.substr(0, title_end) << ":\n";
       if (title_end != std::string::npos) {
-        for (const std::string& line : Wrap(section.substr(title_end + 1), kHelpWidth - 2)) {
+        for (const std::string& line :
+             app::WrapText(section.substr(title_end + 1), kHelpWidth - 2)) {
           out << "  " << line << "\n";
         }
       }
@@ -92,7 +72,7 @@ std::string HelpText(const std::vector<Option>& options) {
       if (!o.listed() || !OnCommandLine(o) || o.section != section) continue;
       const std::string head = "  " + Head(o);
       bool first = true;
-      for (const std::string& line : Wrap(o.help, width)) {
+      for (const std::string& line : app::WrapText(o.help, width)) {
         out << (first ? head + std::string(column - head.size(), ' ') : std::string(column, ' '))
             << line << "\n";
         first = false;

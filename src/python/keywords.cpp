@@ -24,29 +24,10 @@ constexpr std::size_t kIndent = 4;
 constexpr std::size_t kTextColumn = 19;
 constexpr std::size_t kDocWidth = 96;
 
-std::vector<std::string> Wrap(const std::string& text, std::size_t width) {
-  std::vector<std::string> lines;
-  std::istringstream paragraphs(text);
-  std::string paragraph;
-  while (std::getline(paragraphs, paragraph)) {
-    std::istringstream words(paragraph);
-    std::string word, line;
-    while (words >> word) {
-      if (!line.empty() && line.size() + 1 + word.size() > width) {
-        lines.push_back(line);
-        line.clear();
-      }
-      line += (line.empty() ? "" : " ") + word;
-    }
-    lines.push_back(line);
-  }
-  return lines;
-}
-
 // A keyword and its text as docstring lines: the text beside the keyword when it fits, below it
 // otherwise.
 std::string DocLines(const std::string& keyword, const std::string& text) {
-  const std::vector<std::string> lines = Wrap(text, kDocWidth - kTextColumn);
+  const std::vector<std::string> lines = app::WrapText(text, kDocWidth - kTextColumn);
   const std::string head = std::string(kIndent, ' ') + keyword;
   std::string out;
   std::size_t first = 0;
@@ -424,7 +405,8 @@ std::string Signature::Doc(const std::string& intro, const std::string& outro) c
     const std::size_t title_end = section.find('\n');
     doc += "\n" + section.substr(0, title_end) + "\n";
     if (title_end != std::string::npos) {
-      for (const std::string& line : Wrap(section.substr(title_end + 1), kDocWidth - kIndent)) {
+      for (const std::string& line :
+           app::WrapText(section.substr(title_end + 1), kDocWidth - kIndent)) {
         doc += std::string(kIndent, ' ') + line + "\n";
       }
     }
