@@ -127,7 +127,13 @@ TEST(EstimateNormals, TooFewPointsForTheNeighbourhood) {
   EXPECT_THAT([&] { EstimateNormals(s.P, o); },
               ThrowsMessage<InputError>(
                   HasSubstr("10 of 10 points have fewer than 3 neighbours within radius 0.01")));
+  // k neighbours always exist; points on a line have no plane through them.
+  Eigen::MatrixX3d line(20, 3);
+  for (int i = 0; i < 20; ++i) line.row(i) << 0.01 * i, 0.0, 0.0;
   o.radius = 0.0;
+  EXPECT_THAT([&] { EstimateNormals(line, o); },
+              ThrowsMessage<InputError>(HasSubstr("20 of 20 points have no normal: their 16 "
+                                                  "nearest neighbours coincide or lie on a line")));
   o.k = 2;
   EXPECT_THAT(
       [&] { EstimateNormals(s.P, o); },
@@ -174,6 +180,32 @@ TEST_F(CloudFile, ReadsAsciiPcdAndRoundTripsBinaryPcdAndPly) {
     WritePointCloud(out, P);
     EXPECT_EQ(LoadPointCloud(out), P) << ext;
   }
+}
+
+TEST_F(CloudFile, CoordinatesInEveryStoredTypeReadAsTheirValues) {
+  // Doubles (as Open3D writes a PLY), integers and floats beside extra fields: each coordinate is
+  // its stored value, at full precision for a double.
+  const double x = 0.1234567890123;  // not a float
+  const std::string ply = Write(
+      "double.ply",
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
+      "property double z\nproperty uchar red\nend_header\n0.1234567890123 -2 3e-3 7\n1 2 3 9\n");
+  const Eigen::MatrixX3d P = LoadPointCloud(ply);
+  ASSERT_EQ(P.rows(), 2);
+  EXPECT_EQ(P(0, 0), x);
+  EXPECT_EQ(P(0, 1), -2.0);
+  EXPECT_EQ(P(0, 2), 3e-3);
+  EXPECT_EQ(P(1, 2), 3.0);
+  const std::string pcd =
+      Write("mixed.pcd",
+            "VERSION 0.7\nFIELDS i x y z\nSIZE 4 8 4 2\nTYPE U F F I\nCOUNT 1 1 1 1\nWIDTH 2\n"
+            "HEIGHT 1\nPOINTS 2\nDATA ascii\n5 0.1234567890123 0.5 -7\n6 1 2 3\n");
+  const Eigen::MatrixX3d Q = LoadPointCloud(pcd);
+  ASSERT_EQ(Q.rows(), 2);
+  EXPECT_EQ(Q(0, 0), x);
+  EXPECT_EQ(Q(0, 1), 0.5);
+  EXPECT_EQ(Q(0, 2), -7.0);
+  EXPECT_EQ(Q(1, 0), 1.0);
 }
 
 TEST_F(CloudFile, NanPointsAreRefusedWithTheirCount) {

@@ -86,10 +86,16 @@ Eigen::MatrixX3d EstimateNormals(const Eigen::MatrixX3d& P, const NormalOptions&
     }
     N.row(i) = v.normalized().transpose();
   }
-  if (missing > 0) {
+  if (missing > 0 && options.radius > 0.0) {
     throw InputError(std::to_string(missing) + " of " + std::to_string(n) +
                      " points have fewer than 3 neighbours within radius " +
                      FormatShortest(options.radius) + " (choose a larger radius)");
+  }
+  if (missing > 0) {
+    // k neighbours always exist; no plane through them means they coincide or lie on a line.
+    throw InputError(std::to_string(missing) + " of " + std::to_string(n) +
+                     " points have no normal: their " + std::to_string(options.k) +
+                     " nearest neighbours coincide or lie on a line (choose a larger k)");
   }
   OrientNormalsOutward(P, options.orient_k, &N);
   return N;

@@ -1,6 +1,7 @@
 #include "cloud/point_cloud.h"
 
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/common/io.h>
 #include <pcl/console/print.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
@@ -11,6 +12,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -113,6 +116,36 @@ std::string PcdHeaderProblem(std::ifstream& in, std::uintmax_t file_bytes) {
   return "no DATA line in the header";
 }
 
+// One value of a cloud's field, stored as PCL's `datatype` at `at`, as a double.
+double FieldValue(const std::uint8_t* at, std::uint8_t datatype) {
+  const auto read = [at](auto x) {
+    std::memcpy(&x, at, sizeof x);
+    return static_cast<double>(x);
+  };
+  switch (datatype) {
+    case pcl::PCLPointField::INT8:
+      return read(std::int8_t{});
+    case pcl::PCLPointField::UINT8:
+      return read(std::uint8_t{});
+    case pcl::PCLPointField::INT16:
+      return read(std::int16_t{});
+    case pcl::PCLPointField::UINT16:
+      return read(std::uint16_t{});
+    case pcl::PCLPointField::INT32:
+      return read(std::int32_t{});
+    case pcl::PCLPointField::UINT32:
+      return read(std::uint32_t{});
+    case pcl::PCLPointField::INT64:
+      return read(std::int64_t{});
+    case pcl::PCLPointField::UINT64:
+      return read(std::uint64_t{});
+    case pcl::PCLPointField::FLOAT64:
+      return read(double{});
+    default:
+      return read(float{});
+  }
+}
+
 // PCL reports through its console by default; the project reports through exceptions.
 void SilencePcl() { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
 
@@ -160,19 +193,31 @@ Eigen::MatrixX3d LoadPointCloud(const std::string& path) {
   if (static_cast<std::size_t>(blob.width) * blob.height == 0 || blob.data.empty()) {
     throw InputError(path + ": no points");
   }
-  pcl::PointCloud<pcl::PointXYZ> cloud;
-  pcl::fromPCLPointCloud2(blob, cloud);
-  if (cloud.empty()) throw InputError(path + ": no points");
-  Eigen::MatrixX3d P(static_cast<Eigen::Index>(cloud.size()), 3);
-  long non_finite = 0;
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const auto& q = cloud[i];
-    P.row(static_cast<Eigen::Index>(i)) << q.x, q.y, q.z;
-    if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) ++non_finite;
+  // x, y and z are read from the blob in the type the file stores them in: PCL's conversion to
+  // typed points copies only the fields whose type is the point's float, and leaves a double
+  // (Open3D's PLY, a PCD of TYPE F SIZE 8) at zero.
+  const std::size_t count = static_cast<std::size_t>(blob.width) * blob.height;
+  Eigen::MatrixX3d P(static_cast<Eigen::Index>(count), 3);
+  for (int k = 0; k < 3; ++k) {
+    const char* name = k == 0 ? "x" : k == 1 ? "y" : "z";
+    const auto field = std::find_if(blob.fields.begin(), blob.fields.end(),
+                                    [&](const pcl::PCLPointField& f) { return f.name == name; });
+    if (field == blob.fields.end()) throw InputError(path + ": no " + name + " field");
+    const std::size_t size = pcl::getFieldSize(field->datatype);
+    if (size == 0 || field->offset + size > blob.point_step ||
+        static_cast<std::size_t>(blob.point_step) * count > blob.data.size()) {
+      throw InputError(path + ": cannot read the point cloud (its " + name +
+                       " field is malformed)");
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::uint8_t* at = blob.data.data() + i * blob.point_step + field->offset;
+      P(static_cast<Eigen::Index>(i), k) = FieldValue(at, field->datatype);
+    }
   }
+  long non_finite = 0;
+  for (Eigen::Index i = 0; i < P.rows(); ++i) non_finite += !P.row(i).allFinite();
   if (non_finite > 0) {
-    throw InputError(path + ": " + std::to_string(non_finite) + " of " +
-                     std::to_string(cloud.size()) +
+    throw InputError(path + ": " + std::to_string(non_finite) + " of " + std::to_string(count) +
                      " points are not finite (NaN or infinite); remove them first");
   }
   return P;
