@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "smooth_ipopt/patch_point.h"
+#include "trigrasp/check.h"
 #include "trigrasp/error.h"
 
 namespace trigrasp::smooth {
@@ -209,6 +210,36 @@ Patch ParsePatch(const nlohmann::json& j, const std::string& origin, size_t inde
 }
 
 }  // namespace
+
+void ScalePatches(double scale, PatchSet* patches) {
+  TRIGRASP_CHECK(scale > 0.0, "a patch scale that is not positive");
+  for (Patch& p : patches->patches) {
+    switch (p.kind) {
+      case PatchKind::kPlane:
+        p.point *= scale;
+        for (Eigen::Vector2d& q : p.polygon) q *= scale;
+        for (CircleHole& h : p.holes) {
+          h.center *= scale;
+          h.radius *= scale;
+        }
+        break;
+      case PatchKind::kCylinder:
+        p.axis_point *= scale;
+        p.radius *= scale;
+        p.lower[1] *= scale;  // the height range; the angle's stays
+        p.upper[1] *= scale;
+        break;
+      case PatchKind::kSphere:
+        p.center *= scale;
+        p.radius *= scale;
+        break;
+      case PatchKind::kBezier:
+        for (Eigen::Vector3d& q : p.control_points) q *= scale;
+        break;
+    }
+    p.Finish();  // the bounds, constraints and parameter scales of the scaled definition
+  }
+}
 
 const char* PatchKindName(PatchKind kind) {
   switch (kind) {
@@ -420,6 +451,10 @@ PatchSet ParsePatches(const std::string& text, const std::string& origin) {
   if (!j.is_object()) throw InputError(origin + ": expected a JSON object");
   PatchSet set;
   set.object = j.value("object", std::string());
+  if (j.contains("units")) {
+    if (!j.at("units").is_string()) throw InputError(origin + ": \"units\" is not a string");
+    set.units = j.at("units").get<std::string>();
+  }
   if (!j.contains("patches") || !j.at("patches").is_array() || j.at("patches").empty()) {
     throw InputError(origin + ": missing or empty \"patches\"");
   }

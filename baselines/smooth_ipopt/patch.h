@@ -102,6 +102,7 @@ struct Patch {
 // An object's patches and the patch of each face of its mesh.
 struct PatchSet {
   std::string object;
+  std::string units;  // the file's "units" (its lengths' unit, as the mesh's), "" when not given
   std::vector<Patch> patches;
   std::vector<int> face_patch;  // patch id per face of the mesh file, in file order
 
@@ -115,6 +116,11 @@ struct PatchSet {
 PatchSet LoadPatches(const std::string& path);
 // The same from the text of a patches file; `origin` names it in error messages.
 PatchSet ParsePatches(const std::string& text, const std::string& origin);
+
+// The patches of the same object with every length multiplied by `scale` > 0 (a mesh read in
+// millimetres and scaled to metres takes its patch file with it): points, radii, plane polygons and
+// holes, cylinder heights and Bezier control points; angles, normals and face_patch stay.
+void ScalePatches(double scale, PatchSet* patches);
 
 // The default patches file beside a mesh: DIR/NAME.patches.json for DIR/NAME.EXT.
 std::string DefaultPatchPath(const std::string& mesh_path);

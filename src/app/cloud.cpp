@@ -53,7 +53,7 @@ OptionGroup<CloudOptions> CloudGroup() {
        [](const T& c) { return OptionValue(static_cast<long long>(c.normals.k)); }});
   g.options.push_back(
       {option("radius", "--radius", OptionType::kNumber, "R",
-              "every point within R (> 0, mesh units) per normal, instead of --k"),
+              "every point within R (> 0, metres) per normal, instead of --k"),
        [](const OptionValue& v, T* c) { c->normals.radius = std::get<double>(v); }});
   g.options.push_back(
       {option("orient_k", "--orient-k", OptionType::kInteger, "K",
@@ -78,6 +78,13 @@ OptionTable CloudTable(CloudSetup* setup) {
   OptionTable table;
   // The cloud's own options first, in --help too.
   table.Add(CloudGroup(), &setup->cloud);
+  OptionGroup<MeshInputOptions> input = MeshInputGroup();
+  input["units"].option.help =
+      "the unit of the cloud file's and the meshes' coordinates, m, cm, mm or in (default m): "
+      "they are scaled to metres as they are read, and every length of the result and of the "
+      "options is in metres";
+  input["strict"].option.help = "refuse instead of repair the meshes (as `trigrasp info --strict`)";
+  table.Add(std::move(input), &setup->input);
   table.Add(GraspModelGroup(), &setup->model);
   table.Add(PlannerGroup().Without({"max_span"}), &setup->planner);
   table.Add(PaperGroup(), &setup->planner);
@@ -89,13 +96,14 @@ CloudEpisodes::CloudEpisodes(const CloudSetup& setup, const std::string& cloud_p
     : setup_(setup), cloud_path_(cloud_path) {
   const CloudOptions& cs = setup.cloud;
   if (!cs.from_mesh.empty()) {
-    mesh_ = LoadMeshInput(cs.from_mesh);
+    mesh_ = LoadMeshInput(cs.from_mesh, "", setup.input);
   } else if (!cs.mesh.empty()) {
-    mesh_ = LoadMeshInput(cs.mesh);
+    mesh_ = LoadMeshInput(cs.mesh, "", setup.input);
   }
   // A file cloud is read and prepared once; a sampled one is drawn per episode.
   if (cs.from_mesh.empty()) {
-    const Eigen::MatrixX3d P = cloud::LoadPointCloud(cloud_path_);
+    const Eigen::MatrixX3d P =
+        cloud::LoadPointCloud(cloud_path_) * MetresPerUnit(setup.input.units);
     file_cloud_ = Prepare(P, nullptr);
     file_model_ = ModelFor(P);
   }
@@ -174,6 +182,9 @@ nlohmann::json CloudEpisodes::Record(const PlannerOptions& o, const PreparedClou
   j["cloud"] = sampled ? nlohmann::json(nullptr) : nlohmann::json(cloud_path_);
   j["mesh"] = mesh_ ? nlohmann::json(mesh_->path) : nlohmann::json(nullptr);
   if (mesh_) j["mesh_hash"] = mesh_->hash;  // what `view` checks
+  j["mesh_input"] = mesh_ ? MeshInputJson(*mesh_)
+                          : nlohmann::json{{"units", setup_.input.units},
+                                           {"scale", MetresPerUnit(setup_.input.units)}};
   j["points"] = surface.num_elements();
   j["q"] = r.q;
   j["force_closure"] = r.force_closure;
@@ -217,6 +228,7 @@ nlohmann::json CloudEpisodes::Record(const PlannerOptions& o, const PreparedClou
   j["seconds"] = r.seconds;
   j["seed"] = o.seed;
   nlohmann::json settings = SettingsJson(setup_.model, o, setup_.output);
+  AddMeshSettings(setup_.input, &settings);
   settings["points"] = sampled ? cs.sampling.points : surface.num_elements();
   settings["noise"] = cs.sampling.noise;
   settings["k"] = cs.normals.radius > 0.0 ? nlohmann::json(nullptr) : nlohmann::json(cs.normals.k);

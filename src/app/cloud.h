@@ -34,6 +34,9 @@ struct CloudOptions {
 };
 
 struct CloudSetup {
+  // The unit of the cloud file's and the meshes' coordinates (all scaled to metres as they are
+  // read), and how the meshes are read.
+  MeshInputOptions input;
   GraspModelOptions model;
   PlannerOptions planner;
   CloudOptions cloud;
@@ -56,7 +59,8 @@ struct PreparedCloud {
 class CloudEpisodes {
  public:
   // Reads the mesh (from_mesh, or the file cloud's mesh) and the cloud file (`cloud_path`, "" with
-  // from_mesh). Throws InputError "PATH: why" for a bad file.
+  // from_mesh), scaled to metres from setup.input.units. Throws InputError "PATH: why" for a bad
+  // file.
   CloudEpisodes(const CloudSetup& setup, const std::string& cloud_path);
 
   // The record of the episode with this seed on `threads` threads.

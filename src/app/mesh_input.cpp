@@ -99,14 +99,21 @@ MeshInput LoadMeshInput(const std::string& mesh_path, const std::string& explici
       }
     }
   }
+  MeshInput input = LoadMeshWithPatchIds(mesh_path, face_patch, options, extra_scale);
+  input.patches_path = std::move(patches_path);
+  input.patches = std::move(patches);
+  return input;
+}
+
+MeshInput LoadMeshWithPatchIds(const std::string& mesh_path, const std::vector<int>& face_patch,
+                               const MeshInputOptions& options, double extra_scale) {
   LoadOptions load;
   load.strict = options.strict;
   load.fill_holes = options.fill_holes;
   load.scale = MetresPerUnit(options.units) * extra_scale;
   TriangleMesh mesh = LoadMesh(mesh_path, face_patch, load);
-  return MeshInput{mesh_path,    FileHash(mesh_path), std::move(mesh),
-                   patches_path, std::move(patches),  options,
-                   load.scale};
+  return MeshInput{mesh_path, FileHash(mesh_path), std::move(mesh), std::nullopt, nullptr,
+                   options,   load.scale};
 }
 
 nlohmann::ordered_json MeshRepairsJson(const MeshDiagnostics& d) {
@@ -134,6 +141,30 @@ void AddMeshSettings(const MeshInputOptions& options, nlohmann::json* settings) 
   if (options.units != "m") (*settings)["units"] = options.units;
   if (options.strict) (*settings)["strict"] = true;
   if (options.fill_holes) (*settings)["fill_holes"] = true;
+}
+
+MeshInputOptions RecordMeshOptions(const nlohmann::json& record, const std::string& where) {
+  MeshInputOptions options;
+  if (!record.is_object() || !record.contains("settings") || !record["settings"].is_object()) {
+    return options;
+  }
+  const nlohmann::json& settings = record["settings"];
+  if (settings.contains("units")) {
+    const nlohmann::json& units = settings["units"];
+    const std::vector<std::string>& known = MeshUnits();
+    if (!units.is_string() ||
+        std::find(known.begin(), known.end(), units.get<std::string>()) == known.end()) {
+      throw InputError(where + ": settings.units is " + units.dump() +
+                       ", not one of m, cm, mm, in");
+    }
+    options.units = units.get<std::string>();
+  }
+  const auto flag = [&](const char* key) {
+    return settings.contains(key) && settings[key].is_boolean() && settings[key].get<bool>();
+  };
+  options.strict = flag("strict");
+  options.fill_holes = flag("fill_holes");
+  return options;
 }
 
 nlohmann::json MeshInputJson(const MeshInput& input) {

@@ -55,9 +55,20 @@ std::optional<std::string> PatchFileBeside(const std::string& mesh_path);
 MeshInput LoadMeshInput(const std::string& mesh_path, const std::string& explicit_patches = "",
                         const MeshInputOptions& options = {}, double extra_scale = 1.0);
 
+// The mesh alone, its faces' patch ids given (from a patch file its caller read: smooth's), with
+// no patch file recorded.
+MeshInput LoadMeshWithPatchIds(const std::string& mesh_path, const std::vector<int>& face_patch,
+                               const MeshInputOptions& options = {}, double extra_scale = 1.0);
+
 // Adds to a record's settings the mesh's options that are not their defaults ("units" but "m",
 // "strict", "fill_holes"), so that records read with the defaults keep their bytes.
 void AddMeshSettings(const MeshInputOptions& options, nlohmann::json* settings);
+
+// The mesh options a result's record was made with: its settings' "units", "strict" and
+// "fill_holes" (AddMeshSettings), the defaults where absent, so that a command reading a result
+// (view, simulate) reads its mesh as the result's command did. A unit that is not one of
+// MeshUnits() is an InputError naming `where`.
+MeshInputOptions RecordMeshOptions(const nlohmann::json& record, const std::string& where);
 
 // A record's "mesh_input": {"units", "scale", "repairs": {what the loader repaired, counted}}.
 nlohmann::json MeshInputJson(const MeshInput& input);

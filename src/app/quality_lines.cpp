@@ -76,6 +76,7 @@ json Evaluate(const json& line, long number, const QualitySettings& settings) {
     options.group_size = line.contains("group_size") ? Integer(line["group_size"], "\"group_size\"")
                                                      : settings.model.cone_edges;
   } else {
+    const double metres = MetresPerUnit(settings.input.units);  // per unit of the line's lengths
     GraspModel model;
     model.mu = settings.model.mu;
     model.cone_edges = settings.model.cone_edges;
@@ -88,10 +89,10 @@ json Evaluate(const json& line, long number, const QualitySettings& settings) {
       model.cone_edges = Integer(line["cone_edges"], "\"cone_edges\"");
     }
     if (line.contains("torque_origin")) {
-      model.torque_origin = Vector3(line["torque_origin"], "\"torque_origin\"");
+      model.torque_origin = metres * Vector3(line["torque_origin"], "\"torque_origin\"");
     }
     if (line.contains("torque_scale")) {
-      model.torque_scale = Number(line["torque_scale"], "\"torque_scale\"");
+      model.torque_scale = metres * Number(line["torque_scale"], "\"torque_scale\"");
     }
     model.contact = settings.model.contact;
     if (model.contact == ContactType::kSoft) {
@@ -127,7 +128,7 @@ json Evaluate(const json& line, long number, const QualitySettings& settings) {
         } else {
           if (!c.contains("p") || !c.contains("n")) throw InputError("expected \"p\" and \"n\"");
           Contact contact;
-          contact.p = Vector3(c["p"], "\"p\"");
+          contact.p = metres * Vector3(c["p"], "\"p\"");
           contact.n_out = Vector3(c["n"], "\"n\"");
           contacts.push_back(contact);
         }
@@ -195,6 +196,13 @@ OptionTable QualityTable(QualitySettings* settings) {
   grasps.options.push_back(
       {mesh, [](const OptionValue& v, T* s) { s->mesh_path = std::get<std::string>(v); }});
   table.Add(std::move(grasps), settings);
+  OptionGroup<MeshInputOptions> input = MeshInputGroup();
+  input["units"].option.help =
+      "the unit of the mesh's coordinates and of each contacts line's p, torque_origin and "
+      "torque_scale, m, cm, mm or in (default m): they are scaled to metres as they are read "
+      "(wrenches lines are taken as they are)";
+  for (OptionSpec<MeshInputOptions>& spec : input.options) spec.option.face = Face::kCommandLine;
+  table.Add(std::move(input), &settings->input);
   // The torque convention is each line's (or the mesh's).
   OptionGroup<GraspModelOptions> model =
       GraspModelGroup().Without({"torque_scale", "torque_origin"});

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/mesh_input.h"
 #include "app/options.h"
 #include "app/robust.h"
 #include "trigrasp/grasp/grasp_model.h"
@@ -20,8 +21,11 @@ namespace trigrasp::app {
 // the grasp model (a line may set its own mu, cone_edges, torque_origin and torque_scale), the
 // evaluator and whether contacts lines get min_mu.
 struct QualitySettings {
-  std::string mesh_path;               // --mesh; "" for none
-  const TriangleMesh* mesh = nullptr;  // that mesh, once loaded
+  std::string mesh_path;  // --mesh; "" for none
+  // The unit of the mesh's and the lines' lengths (p, torque_origin, torque_scale), all scaled to
+  // metres as they are read; wrenches lines are taken as they are.
+  MeshInputOptions input;
+  const TriangleMesh* mesh = nullptr;  // that mesh, once loaded (in metres)
   GraspModelOptions model;             // mu, cone_edges, metric, contact, torsion of it
   Evaluator evaluator = Evaluator::kFast;
   bool min_mu = false;

@@ -133,7 +133,18 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
                                             const SimulateSetup& setup) {
   std::string error;
   if (!PhysicsOptionsValid(setup.physics, &error)) throw InputError(error);
-  const MeshInput input = LoadMeshInput(mesh_path);
+  // The mesh as the grasps' command read it (its unit and loader choices), the same for all.
+  const MeshInputOptions mesh_options =
+      records.empty() ? MeshInputOptions{} : RecordMeshOptions(records[0], result_path);
+  for (size_t r = 1; r < records.size(); ++r) {
+    const MeshInputOptions o = RecordMeshOptions(records[r], result_path);
+    if (o.units != mesh_options.units || o.strict != mesh_options.strict ||
+        o.fill_holes != mesh_options.fill_holes) {
+      throw InputError(result_path + ": line " + std::to_string(r + 1) +
+                       " read its mesh with other --units/--strict/--fill-holes than line 1");
+    }
+  }
+  const MeshInput input = LoadMeshInput(mesh_path, "", mesh_options);
   const PhysicsScene scene(input.mesh, setup.physics);
 
   // Each grasp's contacts, model and Q (the exact evaluator, for its nearest facet).

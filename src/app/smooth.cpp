@@ -40,14 +40,15 @@ nlohmann::json ContactJson(const TriangleMesh& mesh, const PatchSet& patches, co
 
 // The record of one episode: the fields of `plan` that apply, each contact with its patch, and
 // Ipopt's ending per restart.
-nlohmann::json EpisodeJson(const TriangleMesh& mesh, const std::string& mesh_path,
-                           const std::string& mesh_hash, const PatchSet& patches,
-                           const GraspModel& model, const smooth::SmoothEpisodeOptions& options,
+nlohmann::json EpisodeJson(const MeshInput& input, const PatchSet& patches, const GraspModel& model,
+                           const smooth::SmoothEpisodeOptions& options,
                            const nlohmann::json& settings, const smooth::SmoothEpisodeResult& r) {
+  const TriangleMesh& mesh = input.mesh;
   nlohmann::json j;
   j["planner"] = "smooth";
-  j["mesh"] = mesh_path;
-  j["mesh_hash"] = mesh_hash;  // what `view` checks
+  j["mesh"] = input.path;
+  j["mesh_hash"] = input.hash;  // what `view` checks
+  j["mesh_input"] = MeshInputJson(input);
   j["q"] = r.q;
   j["force_closure"] = r.force_closure;
   j["contacts"] = nlohmann::json::array();
@@ -211,21 +212,28 @@ OptionGroup<SmoothSetup> SmoothGroup() {
   return g;
 }
 
-// The mesh with the patch file's face ids.
-TriangleMesh LoadPatchedMesh(const std::string& mesh_path, const PatchSet& patches,
-                             const std::string& patch_path) {
-  TriangleMesh mesh = LoadMesh(mesh_path, patches.face_patch);
+// The mesh with the patch file's face ids, scaled to metres.
+MeshInput LoadPatchedMesh(const std::string& mesh_path, const PatchSet& patches,
+                          const std::string& patch_path, const MeshInputOptions& options) {
+  MeshInput input = LoadMeshWithPatchIds(mesh_path, patches.face_patch, options);
   if (!patches.face_patch.empty() &&
-      static_cast<int>(mesh.patch_ids().size()) != mesh.num_faces()) {
+      static_cast<int>(input.mesh.patch_ids().size()) != input.mesh.num_faces()) {
     throw InputError(patch_path + ": \"face_patch\" does not match the faces of " + mesh_path);
   }
-  return mesh;
+  return input;
 }
 
-// The patches, each id of `assign` checked to be one of them.
-PatchSet LoadAssignedPatches(const std::string& patch_path, const std::vector<int>& assign) {
+// The patches, each id of `assign` checked to be one of them, scaled to metres like the mesh.
+PatchSet LoadAssignedPatches(const std::string& patch_path, const std::vector<int>& assign,
+                             const MeshInputOptions& options) {
   PatchSet patches = smooth::LoadPatches(patch_path);
   for (int id : assign) patches.IndexOf(id);
+  // Its lengths are in the mesh file's unit; a file that names another one is not this reading.
+  if (!patches.units.empty() && patches.units != options.units) {
+    throw InputError(patch_path + ": its lengths are in " + patches.units +
+                     " (\"units\"), the mesh is read in " + options.units + " (--units)");
+  }
+  if (options.units != "m") smooth::ScalePatches(MetresPerUnit(options.units), &patches);
   return patches;
 }
 
@@ -235,6 +243,7 @@ OptionTable SmoothTable(SmoothSetup* setup) {
   OptionTable table;
   // smooth's own options first, in --help too.
   table.Add(SmoothGroup(), setup);
+  table.Add(MeshInputGroup(), &setup->mesh);
   table.Add(GraspModelGroup().Without({"contact", "torsion"}), &setup->model);
   table.Add(PlannerGroup().Without({"max_span"}), &setup->episode.planner);
   table.Add(PaperGroup(), &setup->episode.planner);
@@ -251,16 +260,16 @@ SmoothEpisodes::SmoothEpisodes(const std::string& mesh_path, const SmoothSetup& 
       setup_(setup),
       options_(setup.episode),
       patch_path_(setup.patches.empty() ? smooth::DefaultPatchPath(mesh_path) : setup.patches),
-      patches_(LoadAssignedPatches(patch_path_, setup.episode.assign)),
-      mesh_(LoadPatchedMesh(mesh_path, patches_, patch_path_)),
-      model_(MakeGraspModel(mesh_, setup.model)),
-      mesh_hash_(FileHash(mesh_path)) {
+      patches_(LoadAssignedPatches(patch_path_, setup.episode.assign, setup.mesh)),
+      input_(LoadPatchedMesh(mesh_path, patches_, patch_path_, setup.mesh)),
+      model_(MakeGraspModel(input_.mesh, setup.model)) {
   options_.planner.metric = setup.model.metric;
   options_.planner.record_curve = false;
   options_.solver.metric = setup.model.metric;
   options_.solver.evaluator = options_.planner.evaluator;
   options_.solver.record_path = setup.output.trace;
   settings_ = SettingsJson(setup.model, options_.planner, setup.output);
+  AddMeshSettings(setup.mesh, &settings_);
   settings_.erase("threads");
   settings_["max_iter"] = options_.solver.max_iterations;
   settings_["tol"] = options_.solver.tolerance;
@@ -277,8 +286,8 @@ nlohmann::json SmoothEpisodes::Run(std::uint64_t seed, int threads) const {
   smooth::SmoothEpisodeOptions o = options_;
   o.planner.seed = seed;
   o.planner.threads = threads;
-  return EpisodeJson(mesh_, mesh_path_, mesh_hash_, patches_, model_, o, settings_,
-                     smooth::RunSmoothEpisode(mesh_, patches_, model_, o));
+  return EpisodeJson(input_, patches_, model_, o, settings_,
+                     smooth::RunSmoothEpisode(input_.mesh, patches_, model_, o));
 }
 
 }  // namespace trigrasp::app

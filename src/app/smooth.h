@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/mesh_input.h"
 #include "app/options.h"
 #include "app/planning_options.h"
 #include "smooth_ipopt/patch.h"
@@ -18,6 +19,7 @@
 namespace trigrasp::app {
 
 struct SmoothSetup {
+  MeshInputOptions mesh;    // the mesh's unit (its patch file is in the same unit), strict, fill
   GraspModelOptions model;  // hard contacts: a patch contact has no torsion
   // The walker's options (planner: fingers, K, restarts, seed, threads, ...), Ipopt's (solver:
   // its metric and evaluator are the model's and the planner's) and the starts (assign).
@@ -34,7 +36,8 @@ OptionTable SmoothTable(SmoothSetup* setup);
 class SmoothEpisodes {
  public:
   // Loads the patch file (setup.patches, or the one beside the mesh) and the mesh with its
-  // patches. Throws InputError "PATH: why" for a bad file.
+  // patches, both scaled to metres from setup.mesh.units. Throws InputError "PATH: why" for a
+  // bad file.
   SmoothEpisodes(const std::string& mesh_path, const SmoothSetup& setup);
 
   // The record of the episode with this seed on `threads` threads.
@@ -49,9 +52,8 @@ class SmoothEpisodes {
   smooth::SmoothEpisodeOptions options_;
   std::string patch_path_;
   smooth::PatchSet patches_;
-  TriangleMesh mesh_;
+  MeshInput input_;
   GraspModel model_;
-  std::string mesh_hash_;
   nlohmann::json settings_;
 };
 

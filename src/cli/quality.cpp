@@ -9,12 +9,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/mesh_input.h"
 #include "app/quality_lines.h"
 #include "cli/args.h"
 #include "cli/command.h"
 #include "cli/flags.h"
 #include "trigrasp/error.h"
-#include "trigrasp/mesh/load_mesh.h"
 
 namespace trigrasp::cli {
 namespace {
@@ -42,8 +42,9 @@ const char* const kHelp =
     "scales with the wrenches over the whole finite range of double.\n\n";
 
 const char* const kHelpFooter =
-    "\nLengths are in mesh units: the units of the coordinates. Bad input (a bad option, an\n"
-    "unreadable FILE or MESH): one line 'trigrasp: error: ...' on stderr, exit code 2.\n";
+    "\nLengths are in metres: the mesh and the lines' lengths are scaled to metres as they are\n"
+    "read (--units). Bad input (a bad option, an unreadable FILE or MESH): one line\n"
+    "'trigrasp: error: ...' on stderr, exit code 2.\n";
 
 // A line of a batch is at most this long; a longer one is one bad line, skipped unread.
 constexpr std::size_t kMaxLineBytes = std::size_t{1} << 24;
@@ -83,10 +84,10 @@ int RunQuality(const std::vector<std::string>& argv) {
                      std::to_string(args.positionals().size()));
   }
   flags.Validate(args);
-  std::optional<TriangleMesh> mesh;
+  std::optional<app::MeshInput> mesh;
   if (!settings.mesh_path.empty()) {
-    mesh.emplace(LoadMesh(settings.mesh_path));
-    settings.mesh = &*mesh;
+    mesh.emplace(app::LoadMeshInput(settings.mesh_path, "", settings.input));
+    settings.mesh = &mesh->mesh;
   }
 
   const std::string path = args.positionals().empty() ? "-" : args.positionals()[0];

@@ -77,18 +77,8 @@ int RunView(const std::vector<std::string>& argv) {
     const std::string& result_path = args.positionals()[1];
     const nlohmann::json record = app::ReadResultRecord(result_path, view.episode);
     // The mesh as the result's command read it: its unit and loader choices are in its settings.
-    app::MeshInputOptions mesh_options;
-    const nlohmann::json settings = record.value("settings", nlohmann::json::object());
-    if (settings.is_object()) {
-      const std::string units = settings.value("units", std::string("m"));
-      if (std::find(app::MeshUnits().begin(), app::MeshUnits().end(), units) !=
-          app::MeshUnits().end()) {
-        mesh_options.units = units;
-      }
-      mesh_options.strict = settings.value("strict", false);
-      mesh_options.fill_holes = settings.value("fill_holes", false);
-    }
-    const app::MeshInput input = app::LoadMeshInput(args.positionals()[0], "", mesh_options);
+    const app::MeshInput input =
+        app::LoadMeshInput(args.positionals()[0], "", app::RecordMeshOptions(record, result_path));
     app::CheckSameMesh(record, input, result_path);
     const std::string out = view.out.empty() ? app::DefaultPagePath(result_path) : view.out;
     const nlohmann::json data = app::PageData(record, input, result_path);

@@ -66,8 +66,8 @@ Mesh MeshOfArrays(const py::handle& vertices, const py::handle& faces,
     }
   }
   py::gil_scoped_release release;
-  auto input = std::make_shared<app::MeshInput>(
-      app::MeshInput{"", "", TriangleMesh(RepairPolygonSoup(soup, patches)), std::nullopt, {}});
+  auto input = std::make_shared<app::MeshInput>(app::MeshInput{
+      "", "", TriangleMesh(RepairPolygonSoup(soup, patches)), std::nullopt, {}, {}, 1.0});
   return Mesh{std::move(input)};
 }
 
@@ -185,6 +185,17 @@ coordinate, a non-manifold edge). Arrays of the repaired mesh are read-only view
             return py::str(self.input->path);
           },
           "the file it was loaded from, or None for a mesh built from arrays")
+      .def_property_readonly(
+          "load_options",
+          [](const Mesh& self) {
+            py::dict d;
+            d["units"] = self.input->options.units;
+            d["strict"] = self.input->options.strict;
+            d["fill_holes"] = self.input->options.fill_holes;
+            return d;
+          },
+          "dict: the units, strict and fill_holes it was loaded with (a Mesh built from arrays: "
+          "the defaults); smooth() and plan_cloud() read its file with them")
       .def_property_readonly(
           "num_vertices", [](const Mesh& self) { return self.mesh().num_vertices(); },
           "number of vertices after repair")

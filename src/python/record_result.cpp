@@ -132,4 +132,22 @@ std::string FileArgument(const py::handle& value, const std::string& name,
                        " must be a str, os.PathLike or trigrasp.Mesh, got " + type);
 }
 
+std::string MeshFileArgument(const Call& call, const std::string& name, const std::string& function,
+                             app::MeshInputOptions* options) {
+  const py::object& value = call.parameters.at(name);
+  const std::string path = FileArgument(value, name, function);
+  if (!py::hasattr(value, "load_options")) return path;
+  for (const char* key : {"units", "strict", "fill_holes"}) {
+    if (call.options.count(key)) {
+      throw InputError(std::string(key) + ": the Mesh was loaded with its own " + key +
+                       "; give it to trigrasp.load(), or give " + function + "() the path");
+    }
+  }
+  const py::dict loaded = value.attr("load_options");
+  options->units = loaded["units"].cast<std::string>();
+  options->strict = loaded["strict"].cast<bool>();
+  options->fill_holes = loaded["fill_holes"].cast<bool>();
+  return path;
+}
+
 }  // namespace trigrasp::python

@@ -15,7 +15,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/mesh_input.h"
 #include "batch.h"
+#include "keywords.h"
 
 namespace trigrasp::python {
 
@@ -72,5 +74,12 @@ py::object RunRecords(long episodes, std::uint64_t seed, int threads,
 // InputError "NAME: ..." for a Mesh built from arrays, which has no file.
 std::string FileArgument(const py::handle& value, const std::string& name,
                          const std::string& function);
+
+// The mesh file of a function that reads it as the command does (FileArgument of the parameter
+// `name`), and how to read it: a trigrasp.Mesh gives its file and its load_options, and then the
+// call may not give units, strict or fill_holes too (InputError "units: ..."); a path keeps the
+// call's options.
+std::string MeshFileArgument(const Call& call, const std::string& name, const std::string& function,
+                             app::MeshInputOptions* options);
 
 }  // namespace trigrasp::python

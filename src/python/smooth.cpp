@@ -19,8 +19,9 @@ const Signature& SmoothSignature() {
     app::SmoothSetup setup;
     return Signature("smooth",
                      {{"mesh", "str | Mesh",
-                       "the mesh file, or a Mesh loaded from one (the command reads the file; its "
-                       "patches are NAME.patches.json beside it unless patches= says)",
+                       "the mesh file, or a Mesh loaded from one (the command reads the file with "
+                       "the Mesh's load_options; its patches are NAME.patches.json beside it "
+                       "unless patches= says)",
                        ""}},
                      app::SmoothTable(&setup), "SmoothResult | list[SmoothResult]");
   }();
@@ -47,8 +48,8 @@ RecordResult MakeSmoothResult(nlohmann::json record) {
 
 py::object Smooth(const py::args& args, const py::kwargs& kwargs) {
   const Call call = SmoothSignature().Bind(args, kwargs);
-  const std::string mesh = FileArgument(call.parameters.at("mesh"), "mesh", "smooth");
   app::SmoothSetup setup;
+  const std::string mesh = MeshFileArgument(call, "mesh", "smooth", &setup.mesh);
   app::OptionTable table = app::SmoothTable(&setup);
   Signature::Apply(call, &table);
   std::unique_ptr<const app::SmoothEpisodes> episodes;

@@ -58,9 +58,11 @@ py::object View(const py::args& args, const py::kwargs& kwargs) {
   Signature::Apply(call, &table);
   const bool to_file = call.options.count("out") > 0;
 
-  // The mesh: a Mesh as it is, or its file loaded as the command loads it.
+  // The mesh: a Mesh as it is, or its file loaded as the command loads it (once the record says
+  // how its command read it).
   const py::object& mesh_arg = call.parameters.at("mesh");
   std::shared_ptr<const app::MeshInput> input;
+  std::string mesh_path;
   if (py::isinstance<Mesh>(mesh_arg)) {
     input = mesh_arg.cast<const Mesh&>().input;
   } else {
@@ -73,9 +75,7 @@ py::object View(const py::args& args, const py::kwargs& kwargs) {
           "view(): mesh must be a trigrasp.Mesh or a str, got " +
           py::str(py::type::handle_of(mesh_arg).attr("__name__")).cast<std::string>());
     }
-    const std::string p = path.cast<std::string>();
-    py::gil_scoped_release release;
-    input = std::make_shared<const app::MeshInput>(app::LoadMeshInput(p));
+    mesh_path = path.cast<std::string>();
   }
 
   // The record: a result file read as the command reads it, or a result's record.
@@ -106,6 +106,10 @@ py::object View(const py::args& args, const py::kwargs& kwargs) {
   std::string page;
   {
     py::gil_scoped_release release;
+    if (!input) {
+      input = std::make_shared<const app::MeshInput>(
+          app::LoadMeshInput(mesh_path, "", app::RecordMeshOptions(record, result_path)));
+    }
     app::CheckSameMesh(record, *input, result_path);
     const nlohmann::json data = app::PageData(record, *input, result_path);
     page = app::ViewPage(data, app::ReadFileText(asset, "the viewer asset"));
