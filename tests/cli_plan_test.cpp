@@ -203,7 +203,9 @@ TEST(CliPlan, HelpListsTheFlagsOfEachCommandBySection) {
   for (const std::string& title : titles) at.push_back(plan.out.find(title));
   for (std::size_t i = 0; i < at.size(); ++i) {
     ASSERT_NE(at[i], std::string::npos) << titles[i];
-    if (i > 0) EXPECT_LT(at[i - 1], at[i]) << titles[i];
+    if (i > 0) {
+      EXPECT_LT(at[i - 1], at[i]) << titles[i];
+    }
   }
   auto section_of = [&](const std::string& flag) {
     const std::size_t p = plan.out.find("\n  " + flag + " ");

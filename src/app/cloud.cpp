@@ -86,7 +86,7 @@ OptionTable CloudTable(CloudSetup* setup) {
   input["strict"].option.help = "refuse instead of repair the meshes (as `trigrasp info --strict`)";
   table.Add(std::move(input), &setup->input);
   table.Add(GraspModelGroup(), &setup->model);
-  table.Add(PlannerGroup().Without({"max_span"}), &setup->planner);
+  table.Add(PlannerGroup().Without({"max_span", "fingertip_radius"}), &setup->planner);
   table.Add(PaperGroup(), &setup->planner);
   table.Add(OutputGroup().Without({"min_mu"}), &setup->output);
   return table;

@@ -207,6 +207,19 @@ OptionGroup<PlannerOptions> PlannerGroup() {
       "contacts, q is -inf and its termination \"no_admissible_grasp\"";
   span.none_default = true;
   g.options.push_back({span, [](const OptionValue& v, T* o) { o->max_span = Number(v); }});
+  Option fingertip = MakeOption(
+      "fingertip_radius", "--fingertip-radius", OptionType::kNumber, "R",
+      "a fingertip's size: a contact only where a sphere of radius R in metres touching the "
+      "surface there cuts no other part of the mesh, >= 0 (default 0: a point)",
+      s);
+  fingertip.doc =
+      "a fingertip's size: a contact only where a sphere of this radius in metres, touching the "
+      "surface there from outside, cuts no other part of the mesh (not in a groove or an inner "
+      "corner narrower than the sphere); >= 0, default 0 (a point fingertip, the paper's). "
+      "trigrasp.simulate uses the same radius for the record's fingertips";
+  g.options.push_back({fingertip,
+                       [](const OptionValue& v, T* o) { o->fingertip_radius = Number(v); },
+                       [](const T& o) { return OptionValue(o.fingertip_radius); }});
   return g;
 }
 

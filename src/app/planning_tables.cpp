@@ -122,7 +122,8 @@ OptionTable JawTable(JawSetup* setup) {
   OptionGroup<GraspModelOptions> model = GraspModelGroup().Without({"contact"});  // two soft
   model["torsion"].option.help = kTorsionHelp;
   table.Add(std::move(model), &setup->model);
-  table.Add(PlannerGroup().Without({"fingers", "max_span"}), &setup->planner);  // a jaw has two
+  // A jaw has two fingers, its boxes.
+  table.Add(PlannerGroup().Without({"fingers", "max_span", "fingertip_radius"}), &setup->planner);
   table.Add(BoundsGroup(), &setup->planner);
   table.Add(JawPolishGroup(), &setup->planner);
   table.Add(PaperGroup(), &setup->planner);

@@ -77,6 +77,7 @@ nlohmann::json SettingsJson(const GraspModelOptions& model, const PlannerOptions
   }
   if (output.min_mu) j["min_mu"] = true;
   if (!std::isinf(o.max_span)) j["max_span"] = o.max_span;
+  if (o.fingertip_radius > 0.0) j["fingertip_radius"] = o.fingertip_radius;
   if (o.max_evaluations > 0) j["max_evaluations"] = o.max_evaluations;
   if (o.time_limit > 0.0) j["time_limit"] = o.time_limit;
   return j;

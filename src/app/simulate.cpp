@@ -107,8 +107,9 @@ OptionTable SimulateTable(SimulateSetup* setup) {
                                  Shortest(d.grip_weights) + ")",
                              body, &PhysicsOptions::grip_weights));
   g.options.push_back(Number("fingertip_radius", "--fingertip-radius", "M",
-                             "the fingertip spheres' radius in m (default min(5 mm, 0.1 x the "
-                             "largest radius))",
+                             "the fingertip spheres' radius in m (default: the record's "
+                             "planned --fingertip-radius, else min(5 mm, 0.1 x the largest "
+                             "radius))",
                              body, &PhysicsOptions::fingertip_radius));
   g.options.push_back(Number("preload", "--preload", "M",
                              "each finger's spring rests this far below the surface, in m "

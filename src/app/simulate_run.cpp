@@ -145,7 +145,27 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
     }
   }
   const MeshInput input = LoadMeshInput(mesh_path, "", mesh_options);
-  const PhysicsScene scene(input.mesh, setup.physics);
+  // The fingertips the grasps were planned for (the planner's --fingertip-radius), unless
+  // --fingertip-radius says: one radius for all, as the scene is one.
+  PhysicsOptions physics = setup.physics;
+  if (!(physics.fingertip_radius > 0.0) && !records.empty()) {
+    const auto planned = [](const nlohmann::json& record) {
+      const nlohmann::json* s = record.contains("settings") ? &record["settings"] : nullptr;
+      return s != nullptr && s->is_object() && s->contains("fingertip_radius") &&
+                     (*s)["fingertip_radius"].is_number()
+                 ? (*s)["fingertip_radius"].get<double>()
+                 : 0.0;
+    };
+    physics.fingertip_radius = planned(records[0]);
+    for (size_t r = 1; r < records.size(); ++r) {
+      if (planned(records[r]) != physics.fingertip_radius) {
+        throw InputError(result_path + ": line " + std::to_string(r + 1) +
+                         " was planned for another --fingertip-radius than line 1; give "
+                         "simulate --fingertip-radius");
+      }
+    }
+  }
+  const PhysicsScene scene(input.mesh, physics);
 
   // Each grasp's contacts, model and Q (the exact evaluator, for its nearest facet).
   struct Job {
@@ -173,7 +193,7 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
   }
 
   std::vector<nlohmann::json> out(records.size());
-  const nlohmann::json settings = PhysicsSettingsJson(setup.physics);
+  const nlohmann::json settings = PhysicsSettingsJson(physics);
   auto simulate = [&](size_t r) {
     const Job& job = jobs[r];
     nlohmann::json j;

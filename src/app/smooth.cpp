@@ -245,7 +245,7 @@ OptionTable SmoothTable(SmoothSetup* setup) {
   table.Add(SmoothGroup(), setup);
   table.Add(MeshInputGroup(), &setup->mesh);
   table.Add(GraspModelGroup().Without({"contact", "torsion"}), &setup->model);
-  table.Add(PlannerGroup().Without({"max_span"}), &setup->episode.planner);
+  table.Add(PlannerGroup().Without({"max_span", "fingertip_radius"}), &setup->episode.planner);
   table.Add(PaperGroup(), &setup->episode.planner);
   OptionGroup<OutputOptions> output = OutputGroup().Without({"min_mu", "curve", "curve_steps"});
   output["trace"].option.help =

@@ -79,6 +79,7 @@ OPTION_SETS = [
     {"contact": "soft", "torsion": "0.02rho", "min_mu": True},
     {"fingers": 3, "contact": "soft", "torsion": 0.004, "metric": "linf", "cone_edges": 4},
     {"max_span": 0.09, "polish": True},
+    {"fingertip_radius": 0.008, "polish": True},
     {"polish_effort": "thorough"},
     {"polish": True, "polish_effort": "fast", "restarts": 4},
 ]

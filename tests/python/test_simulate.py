@@ -63,3 +63,26 @@ def test_a_bad_value_is_the_commands_message():
         trigrasp.simulate(CUBE, {"contacts": []}, timestep=-1.0)
     with pytest.raises(ValueError, match="not a unit vector"):
         trigrasp.simulate(CUBE, {"contacts": [{"p": [0.025, 0, 0], "n": [2, 0, 0]}]})
+
+
+@needs_physics
+def test_the_fingertips_are_the_radius_the_grasp_was_planned_for(tmp_path):
+    result = trigrasp.plan(trigrasp.load(CUBE), seed=2, K=20, restarts=2, fingertip_radius=0.004)
+    assert result.to_dict()["settings"]["fingertip_radius"] == 0.004
+    planned = trigrasp.simulate(CUBE, result, **FAST)
+    assert planned["fingertip_radius"] == 0.004
+    assert planned["settings"]["fingertip_radius"] == 0.004
+    given = trigrasp.simulate(CUBE, result, fingertip_radius=0.003, **FAST)
+    assert given["fingertip_radius"] == 0.003
+    point = trigrasp.simulate(CUBE, trigrasp.plan(trigrasp.load(CUBE), seed=2, K=20, restarts=2),
+                              **FAST)
+    assert point["fingertip_radius"] == pytest.approx(min(5e-3, 0.1 * 0.025 * 3 ** 0.5))
+    # Two grasps planned for other fingertips cannot share one scene.
+    path = tmp_path / "two.jsonl"
+    path.write_text(json.dumps(result.to_dict()) + "\n" +
+                    json.dumps(trigrasp.plan(trigrasp.load(CUBE), seed=3, K=20, restarts=2,
+                                             fingertip_radius=0.002).to_dict()) + "\n")
+    code, out, err = run_cli("simulate", CUBE, path, "--directions", 2)
+    assert code == 2
+    assert err.strip().endswith("line 2 was planned for another --fingertip-radius than line 1; "
+                                "give simulate --fingertip-radius"), err

@@ -360,6 +360,9 @@ JawPlanResult PlanJawGrasp(const TriangleMesh& mesh, const GraspModel& model, co
   if (!std::isinf(options.max_span)) {
     throw InputError("max_span: a jaw's reach is its max_width");
   }
+  if (options.fingertip_radius != 0.0) {
+    throw InputError("fingertip_radius: a jaw's fingers are its boxes (finger_*, palm_*)");
+  }
   PlannerOptions o = options;
   o.fingers = 2;
   const JawScene scene(mesh, jaw);

@@ -453,15 +453,13 @@ template CloudPlanResult PlanWithRules(const CloudGraspSurface&, const GraspMode
 
 namespace {
 
-// The rules PlannerOptions sets: a reach, or none.
+// The rules PlannerOptions sets (WithOptionRules).
 template <typename Location>
 BasicPlanResult<Location> Plan(const BasicGraspSurface<Location>& surface, const GraspModel& model,
                                const PlannerOptions& options) {
-  if (std::isinf(options.max_span) || !(options.max_span > 0.0)) {
-    return internal::PlanWithRules(surface, model, options, internal::FreeRules<Location>());
-  }
-  return internal::PlanWithRules(surface, model, options,
-                                 internal::SpanRules<Location>(surface, options.max_span));
+  return internal::WithOptionRules(surface, options, [&](const internal::GraspRules<Location>& r) {
+    return internal::PlanWithRules(surface, model, options, r);
+  });
 }
 
 }  // namespace

@@ -116,6 +116,12 @@ struct PlannerOptions {
   // by contact), the walk and the polish take no move beyond it, and a plan whose K draws found
   // no grasp within it ends with PlanTermination::kNoAdmissibleGrasp.
   double max_span = std::numeric_limits<double>::infinity();
+  // A fingertip's size: a sphere of this radius (mesh units), > 0, touching the surface at each
+  // contact on its outside cuts no other part of the mesh (internal/fingertip_rules.h: CGAL's
+  // AABB distance from its centre); 0, the default, is a point fingertip, the paper's. Random
+  // grasps are drawn with every contact reachable (rejection of whole draws), the walk and the
+  // polish take no move to a point it cannot reach. Meshes only.
+  double fingertip_radius = 0.0;
   // Where the paper is ambiguous: the planner's readings of it (their defaults) or the others.
   PaperReadings paper;
   // After each restart's walk, move all contacts together to a local optimum of Q on the mesh

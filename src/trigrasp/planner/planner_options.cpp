@@ -61,6 +61,9 @@ bool PlannerOptions::IsValid(std::string* error) const {
     why << "threads must be non-negative, got " << threads;
   else if (!(max_span > 0.0))
     why << "max_span must be > 0 (infinity: no bound), got " << max_span;
+  else if (!(fingertip_radius >= 0.0) || std::isinf(fingertip_radius))
+    why << "fingertip_radius must be finite and >= 0 (0: a point fingertip), got "
+        << fingertip_radius;
   else if (polish_options.best_restarts < 0)
     why << "polish_options.best_restarts must be non-negative (0: every restart), got "
         << polish_options.best_restarts;

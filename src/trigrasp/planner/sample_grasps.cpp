@@ -7,6 +7,7 @@
 #include "trigrasp/error.h"
 #include "trigrasp/planner/internal/grasp_evaluator.h"
 #include "trigrasp/planner/internal/grasp_rules.h"
+#include "trigrasp/planner/internal/plan_with_rules.h"
 #include "trigrasp/planner/internal/validate.h"
 #include "trigrasp/planner/planner.h"
 
@@ -62,11 +63,9 @@ template <typename Location>
 BasicSampleResult<Location> Sample(const BasicGraspSurface<Location>& surface,
                                    const GraspModel& model, const PlannerOptions& options,
                                    long evaluations) {
-  if (std::isinf(options.max_span) || !(options.max_span > 0.0)) {
-    return Sample(surface, model, options, internal::FreeRules<Location>(), evaluations);
-  }
-  return Sample(surface, model, options, internal::SpanRules<Location>(surface, options.max_span),
-                evaluations);
+  return internal::WithOptionRules(surface, options, [&](const internal::GraspRules<Location>& r) {
+    return Sample(surface, model, options, r, evaluations);
+  });
 }
 
 }  // namespace
