@@ -5,8 +5,8 @@
 #   trigrasp label --merge OUT        # once every task has ended (or: sbatch --dependency)
 #
 # Task i labels shard i+1 of the array's N tasks (trigrasp label reads SLURM_ARRAY_TASK_ID and
-# SLURM_ARRAY_TASK_COUNT), on SLURM_CPUS_PER_TASK threads; the shards are balanced by triangle
-# count and never write the same file, and a task that is cancelled or fails resumes where it
+# SLURM_ARRAY_TASK_COUNT), on SLURM_CPUS_PER_TASK threads; the shards are balanced by estimated
+# cost (longest first) and never write the same file, and a task that is cancelled or fails resumes where it
 # stopped when it runs again. The trigrasp executable is $TRIGRASP when set, else trigrasp on
 # PATH, else build/bin/trigrasp of the checkout this script is in (Slurm runs a copy of the
 # script, so the checkout is found from the job's command, or from the folder sbatch ran in).

@@ -182,8 +182,11 @@ std::string ContactOf(const LabelSetup& setup) {
 // and the shard count, for the merge) and removes the temporaries of a killed run.
 void PrepareFolder(const std::string& out, const Shard& shard, const nlohmann::json& run,
                    const std::vector<Object>& objects) {
-  nlohmann::json names = nlohmann::json::array();
-  for (const Object& obj : objects) names.push_back(obj.name);
+  nlohmann::json names = nlohmann::json::array(), costs = nlohmann::json::array();
+  for (const Object& obj : objects) {
+    names.push_back(obj.name);
+    costs.push_back(obj.cost);
+  }
   std::error_code probe;
   if (fs::exists(out, probe) &&
       (!fs::is_directory(out, probe) ||
@@ -197,7 +200,10 @@ void PrepareFolder(const std::string& out, const Shard& shard, const nlohmann::j
   WriteFileAtomically(
       out + "/shards/run-" + std::to_string(shard.k + 1) + "-of-" + std::to_string(shard.n) +
           ".json",
-      nlohmann::json({{"run", run}, {"shards", shard.n}, {"objects", names}}).dump(1) + "\n");
+      nlohmann::json(
+          {{"run", run}, {"shards", shard.n}, {"objects", names}, {"estimated_costs", costs}})
+              .dump(1) +
+          "\n");
   // Temporaries of a killed run are complete or absent by construction; remove any left.
   std::error_code ignored;
   for (const auto& entry : fs::directory_iterator(out + "/objects", ignored)) {
@@ -337,6 +343,10 @@ int LabelDataSet(const std::string& input, const LabelSetup& setup, int threads,
   std::vector<Object> objects = label::ListObjects(input);
   ParallelFor(static_cast<int>(objects.size()), threads,
               [&](int i) { objects[i].triangles = label::CountTriangles(objects[i].path); });
+  const long grasps = setup.data.grasps > 0 ? setup.data.grasps : DefaultGrasps(setup.data.planner);
+  for (Object& obj : objects) {
+    obj.cost = label::EstimatedCost(obj.triangles, grasps, setup.data.robust.samples);
+  }
   const std::vector<int> mine = label::ShardObjects(objects, shard.k, shard.n);
   const nlohmann::json run = RunKey(setup);
   PrepareFolder(out, shard, run, objects);

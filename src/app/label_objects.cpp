@@ -120,16 +120,24 @@ long CountTriangles(const std::string& path) {
   }
 }
 
+double EstimatedCost(long triangles, long grasps, long robust_samples) {
+  if (triangles <= 0) return 0.0;
+  const double t = static_cast<double>(triangles);
+  return static_cast<double>(grasps) * (1.0 + static_cast<double>(robust_samples)) *
+             std::log2(2.0 + t) +
+         t;
+}
+
 std::vector<int> ShardObjects(const std::vector<Object>& objects, int k, int n) {
   std::vector<int> order(objects.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return objects[a].triangles > objects[b].triangles; });
-  std::vector<long> load(n, 0);
+                   [&](int a, int b) { return objects[a].cost > objects[b].cost; });
+  std::vector<double> load(n, 0.0);
   std::vector<int> mine;
   for (const int i : order) {
     const int s = static_cast<int>(std::min_element(load.begin(), load.end()) - load.begin());
-    load[s] += std::max(1L, objects[i].triangles);
+    load[s] += objects[i].cost;
     if (s == k) mine.push_back(i);
   }
   std::sort(mine.begin(), mine.end());

@@ -16,6 +16,7 @@ struct Object {
   std::string path;  // the file to read
   double scale = 1.0;
   long triangles = 0;  // for balancing the shards (0 when the file cannot be read)
+  double cost = 0.0;   // the estimated cost of labelling it (EstimatedCost)
 };
 
 // The meshes of a folder (every .off, .obj, .stl and .ply below it, in the order of their paths)
@@ -30,9 +31,17 @@ std::string FileStem(const std::string& name);
 // The triangles of a mesh file's polygons (0 when it cannot be read), for balancing the shards.
 long CountTriangles(const std::string& path);
 
-// The objects of shard k (0-based) of n: the list in order of falling triangle count (then
-// name), each to the shard with the fewest triangles so far (the lowest on a tie); returned in
-// list order.
+// The estimated cost of labelling an object of `triangles` triangles with `grasps` grasps of
+// `robust_samples` robust samples each, in units of one grasp evaluation:
+//   grasps (1 + robust_samples) log2(2 + triangles) + triangles,
+// the grasps' evaluations, each with AABB-tree queries of about log2 of the triangles, plus the
+// mesh's reading, repair and tree, linear in its triangles. A file that cannot be read as a mesh
+// (0 triangles) costs 0: it is refused at once.
+double EstimatedCost(long triangles, long grasps, long robust_samples);
+
+// The objects of shard k (0-based) of n by longest processing time first: the list in order of
+// falling Object::cost (then list order), each to the shard with the least cost so far (the
+// lowest shard on a tie); returned in list order. Deterministic: it depends on the costs alone.
 std::vector<int> ShardObjects(const std::vector<Object>& objects, int k, int n);
 
 // DIR/shards/index-K-of-N.jsonl.

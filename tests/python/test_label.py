@@ -222,6 +222,87 @@ def test_shards_partition_the_list_and_their_union_is_the_whole(dataset, whole, 
         assert datasets_of(out / "objects" / p.name) == datasets_of(p), p.name
 
 
+def uv_sphere_off(rings, segments, radius=0.05):
+    """A closed UV sphere as OFF text, and its triangle count 2 segments (rings - 1)."""
+    V = [(0.0, 0.0, radius), (0.0, 0.0, -radius)]
+    for i in range(1, rings):
+        t = np.pi * i / rings
+        for j in range(segments):
+            p = 2 * np.pi * j / segments
+            V.append((radius * np.sin(t) * np.cos(p), radius * np.sin(t) * np.sin(p),
+                      radius * np.cos(t)))
+    ring = lambda i, j: 2 + (i - 1) * segments + j % segments
+    F = []
+    for j in range(segments):
+        F.append((0, ring(1, j), ring(1, j + 1)))
+        F.append((1, ring(rings - 1, j + 1), ring(rings - 1, j)))
+        for i in range(1, rings - 1):
+            a, b = ring(i, j), ring(i, j + 1)
+            c, d = ring(i + 1, j), ring(i + 1, j + 1)
+            F += [(a, c, d), (a, d, b)]
+    text = "OFF\n%d %d 0\n" % (len(V), len(F))
+    text += "".join("%.17g %.17g %.17g\n" % v for v in V)
+    text += "".join("3 %d %d %d\n" % f for f in F)
+    return text, len(F)
+
+
+def lpt_shards(costs, n):
+    """Longest processing time first, written here independently: each index, by falling cost
+    (equal costs in list order), to the shard with the least total (the lowest on a tie)."""
+    load = [0.0] * n
+    shard_of = {}
+    for i in sorted(range(len(costs)), key=lambda i: (-costs[i], i)):
+        s = min(range(n), key=lambda s: (load[s], s))
+        load[s] += costs[i]
+        shard_of[i] = s
+    return shard_of
+
+
+def test_shards_are_the_longest_first_assignment_of_the_estimated_costs(tmp_path):
+    grasps, robust = 4, 20
+    sizes = [(3, 8), (21, 10), (6, 10), (41, 50), (11, 100), (4, 5), (31, 15), (16, 30)]
+    lines, triangles = [], []
+    for k, (rings, segments) in enumerate(sizes):
+        text, count = uv_sphere_off(rings, segments)
+        (tmp_path / ("ball%d.off" % k)).write_text(text)
+        lines.append("ball%d.off" % k)
+        triangles.append(count)
+    (tmp_path / "broken.off").write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n")  # cannot be read
+    lines.insert(3, "broken.off")
+    triangles.insert(3, 0)
+    manifest = tmp_path / "list.txt"
+    manifest.write_text("\n".join(lines) + "\n")
+    # The documented estimate (docs/formats.md, "Label folders").
+    costs = [0.0 if t == 0 else grasps * (1 + robust) * np.log2(2.0 + t) + t for t in triangles]
+    args = ["--grasps", grasps, "--robust", robust, "--K", 5, "--restarts", 1]
+    for n in (2, 3):
+        out = tmp_path / ("sharded%d" % n)
+        expected = lpt_shards(costs, n)
+        # The sizes are such that balancing by triangles alone would share them out otherwise.
+        assert expected != lpt_shards([max(1, t) for t in triangles], n)
+        held = {}
+        for k in range(1, n + 1):
+            label(manifest, "--out", out, *args, "--shard", "%d/%d" % (k, n))
+            names = [json.loads(l)["object"] for l in
+                     (out / "shards" / ("index-%d-of-%d.jsonl" % (k, n))).read_text().splitlines()]
+            for name in names:
+                assert name not in held, name  # in exactly one shard
+                held[name] = k - 1
+            run = json.loads((out / "shards" / ("run-%d-of-%d.json" % (k, n))).read_text())
+            assert run["objects"] == lines
+            assert np.allclose(run["estimated_costs"], costs, rtol=1e-12, atol=0)
+        assert held == {lines[i]: s for i, s in expected.items()}
+        label("--merge", out)
+    whole = tmp_path / "whole"
+    label(manifest, "--out", whole, *args)
+    for n in (2, 3):
+        out = tmp_path / ("sharded%d" % n)
+        assert [without_timing(l) for l in index_lines(out)] == \
+            [without_timing(l) for l in index_lines(whole)]
+        for p in (whole / "objects").iterdir():
+            assert datasets_of(out / "objects" / p.name) == datasets_of(p), p.name
+
+
 def test_the_slurm_variables_choose_the_shard(dataset, tmp_path):
     out = tmp_path / "slurm"
     env = dict(os.environ, SLURM_ARRAY_TASK_ID="1", SLURM_ARRAY_TASK_COUNT="3")
