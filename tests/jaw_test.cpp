@@ -1,6 +1,7 @@
 // The parallel-jaw planner (jaw.h): the cube's and the sphere's known answers, nothing when the
 // jaw is too small, and on real meshes every pose checked against every triangle by a brute-force
-// separating-axis test of its own (not CGAL's tree).
+// separating-axis test of its own (not CGAL's tree); a gripper mesh of the boxes colliding as the
+// boxes do, in any frame its transform maps back.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -255,6 +256,93 @@ TEST(Jaw, ThePalmMeetsACubeHeldTooDeep) {
   const JawScene bare(mesh, fingers);
   EXPECT_EQ(bare.GripperBoxes().size(), 2u);
   EXPECT_TRUE(bare.Pose(a, b).has_value());
+}
+
+// The boxes of `o` at their own extent (no path in) as one closed mesh: 12 triangles each.
+void BoxesAsMesh(const JawOptions& o, JawOptions* with_mesh) {
+  const double x0 = o.max_width / 2, x1 = x0 + o.finger_thickness;
+  const double half = std::max(o.palm_length / 2, x1), d = o.finger_depth / 2;
+  const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes = {
+      {{x0, -o.finger_width / 2, -d}, {x1, o.finger_width / 2, d}},
+      {{-x1, -o.finger_width / 2, -d}, {-x0, o.finger_width / 2, d}},
+      {{-half, -o.palm_width / 2, -d - o.palm_depth}, {half, o.palm_width / 2, -d}}};
+  static constexpr int kQuads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
+                                       {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  with_mesh->gripper_vertices.resize(8 * boxes.size(), 3);
+  with_mesh->gripper_faces.resize(12 * boxes.size(), 3);
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const auto& [lo, hi] = boxes[i];
+    for (int k = 0; k < 8; ++k) {
+      with_mesh->gripper_vertices.row(8 * i + k) << ((k & 1) ? hi.x() : lo.x()),
+          ((k & 2) ? hi.y() : lo.y()), ((k & 4) ? hi.z() : lo.z());
+    }
+    for (int q = 0; q < 6; ++q) {
+      const int* c = kQuads[q];
+      with_mesh->gripper_faces.row(12 * i + 2 * q) << 8 * i + c[0], 8 * i + c[1], 8 * i + c[2];
+      with_mesh->gripper_faces.row(12 * i + 2 * q + 1) << 8 * i + c[0], 8 * i + c[2], 8 * i + c[3];
+    }
+  }
+}
+
+TEST(Jaw, AGripperMeshOfTheBoxesCollidesAsTheBoxes) {
+  for (const char* name : {"teapot", "joystick", "cube"}) {
+    const TriangleMesh mesh = PaperMesh(name);
+    JawOptions jaw;
+    jaw.max_width = 0.08;
+    JawOptions with_mesh = jaw;
+    BoxesAsMesh(jaw, &with_mesh);
+    // The same boxes moved and turned in the mesh's file, the transform taking them back.
+    JawOptions moved = with_mesh;
+    Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+    M.topLeftCorner<3, 3>() =
+        Eigen::AngleAxisd(0.9, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix() * 1000;
+    M.topRightCorner<3, 1>() << 0.1, -0.2, 0.3;
+    const Eigen::Matrix4d inverse = M.inverse();
+    for (int v = 0; v < moved.gripper_vertices.rows(); ++v) {
+      moved.gripper_vertices.row(v) =
+          (inverse.topLeftCorner<3, 3>() * with_mesh.gripper_vertices.row(v).transpose() +
+           inverse.topRightCorner<3, 1>())
+              .transpose();
+    }
+    moved.gripper_transform = M;
+    const JawScene boxes(mesh, jaw), gripper(mesh, with_mesh), back(mesh, moved);
+    std::srand(7);
+    int colliding = 0, free = 0;
+    for (int i = 0; i < 1000; ++i) {
+      // A point of the mesh and one up to 4 cm from it: the gripper near the surface.
+      const int fa = std::rand() % mesh.num_faces();
+      const Eigen::Vector3d a = mesh.vertices().row(mesh.faces()(fa, 0)).transpose();
+      const Eigen::Vector3d b = a + 0.04 * Eigen::Vector3d::Random();
+      if ((a - b).norm() < 1e-6) continue;
+      const JawPose pose = boxes.PoseAt(a, b, 2 * M_PI * (std::rand() % 360) / 360.0);
+      const bool expected = boxes.FingersCollide(pose);
+      EXPECT_EQ(gripper.FingersCollide(pose), expected) << name << " pose " << i;
+      EXPECT_EQ(back.FingersCollide(pose), expected) << name << " pose " << i;
+      (expected ? colliding : free) += 1;
+    }
+    EXPECT_GT(colliding, 20) << name;
+    EXPECT_GT(free, 20) << name;
+  }
+}
+
+TEST(Jaw, AnObjectInsideTheGripperMeshCollides) {
+  // A 1 cm cube whose every face misses the gripper: wholly inside the palm, or on its path in.
+  TriangleMesh cube = PaperMesh("cube");  // [-0.025, 0.025]^3
+  Eigen::MatrixX3d V = cube.vertices() * 0.2;
+  const TriangleMesh small(V, cube.faces());
+  JawOptions jaw;
+  jaw.max_width = 0.08;
+  BoxesAsMesh(jaw, &jaw);
+  const JawScene scene(small, jaw);
+  JawPose pose;  // the grasp frame at the origin of the mesh, turned about nothing
+  for (const double z : {0.05, 0.09}) {  // inside the palm, and behind it on its path in
+    pose.pose.topRightCorner<3, 1>() << 0, 0, z;
+    EXPECT_TRUE(scene.FingersCollide(pose)) << z;
+  }
+  pose.pose.topRightCorner<3, 1>() << 0, 0, -0.05;  // the cube in front of the gripper
+  EXPECT_FALSE(scene.FingersCollide(pose));
+  pose.pose.topRightCorner<3, 1>() << 0, 0.2, 0.05;  // beside it
+  EXPECT_FALSE(scene.FingersCollide(pose));
 }
 
 TEST(Jaw, BadOptionsAreRefusedByName) {

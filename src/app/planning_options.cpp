@@ -1,10 +1,16 @@
 #include "app/planning_options.h"
 
+#include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <sstream>
 #include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "trigrasp/error.h"
+#include "trigrasp/mesh/load_mesh.h"
 
 namespace trigrasp::app {
 namespace {
@@ -379,6 +385,58 @@ OptionGroup<SampleOptions> SampleGroup() {
   return g;
 }
 
+Eigen::Matrix4d ParseGripperTransform(const std::string& text) {
+  std::vector<double> numbers;
+  std::string words = text;
+  for (char& c : words) c = c == ',' ? ' ' : c;
+  std::istringstream in(words);
+  std::string word;
+  bool all_numbers = true;
+  while (in >> word) {
+    char* end = nullptr;
+    const double x = std::strtod(word.c_str(), &end);
+    if (*end != '\0' || !std::isfinite(x)) {
+      all_numbers = false;
+      break;
+    }
+    numbers.push_back(x);
+  }
+  if (!all_numbers) {  // a JSON file: [[4 numbers] x 4] or 16 numbers, row by row
+    numbers.clear();
+    std::ifstream file(text);
+    if (!file) {
+      throw InputError("expected 16 numbers (row by row) or a JSON file of a 4x4, got '" + text +
+                       "'");
+    }
+    const nlohmann::json j = nlohmann::json::parse(file, nullptr, false);
+    const nlohmann::json flat = j.is_array() && j.size() == 4 && j[0].is_array()
+                                    ? [&] {
+                                        nlohmann::json f = nlohmann::json::array();
+                                        for (const auto& row : j) {
+                                          for (const auto& x : row) f.push_back(x);
+                                        }
+                                        return f;
+                                      }()
+                                    : j;
+    if (flat.is_array()) {
+      for (const auto& x : flat) {
+        if (!x.is_number()) break;
+        numbers.push_back(x.get<double>());
+      }
+    }
+    if (!flat.is_array() || numbers.size() != flat.size()) numbers.clear();
+    if (numbers.size() != 16) {
+      throw InputError(text + ": expected a JSON 4x4 (4 rows of 4 numbers) or 16 numbers");
+    }
+  }
+  if (numbers.size() != 16) {
+    throw InputError("expected 16 numbers (row by row), got " + std::to_string(numbers.size()));
+  }
+  Eigen::Matrix4d T;
+  for (int i = 0; i < 16; ++i) T(i / 4, i % 4) = numbers[i];
+  return T;
+}
+
 OptionGroup<JawOptions> JawGroup() {
   using T = JawOptions;
   OptionGroup<T> g;
@@ -418,6 +476,23 @@ OptionGroup<JawOptions> JawGroup() {
                   "approach directions tried about the axis, 1 to 360 (default 8)", s),
        [](const OptionValue& v, T* o) { o->approaches = static_cast<int>(Integer(v)); },
        [](const T& o) { return OptionValue(static_cast<long long>(o.approaches)); }});
+  g.options.push_back(
+      {MakeOption("gripper_mesh", "--gripper-mesh", OptionType::kText, "FILE",
+                  "a closed mesh of the whole gripper (.stl, .off, .obj, .ply), collision-checked "
+                  "instead of the finger and palm boxes; the contacts stay the fingers' (default: "
+                  "the boxes)",
+                  s),
+       [](const OptionValue& v, T* o) {
+         const TriangleMesh gripper = LoadMesh(Text(v));
+         o->gripper_vertices = gripper.vertices();
+         o->gripper_faces = gripper.faces();
+       }});
+  g.options.push_back(
+      {MakeOption("gripper_transform", "--gripper-transform", OptionType::kText, "M",
+                  "the 4x4 from the gripper mesh's frame to the grasp frame (metres): 16 numbers "
+                  "row by row, or a JSON file of 4 rows of 4 (default: the identity)",
+                  s),
+       [](const OptionValue& v, T* o) { o->gripper_transform = ParseGripperTransform(Text(v)); }});
   return g;
 }
 

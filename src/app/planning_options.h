@@ -96,7 +96,11 @@ OptionGroup<PlannerOptions> PolishGroup();  // polish, polish_effort
 // A jaw's polish, on by default: polish (--no-polish turns it off).
 OptionGroup<PlannerOptions> JawPolishGroup();
 OptionGroup<SampleOptions> SampleGroup();  // evaluations
-OptionGroup<JawOptions> JawGroup();        // max_width .. approaches
+OptionGroup<JawOptions> JawGroup();
+
+// --gripper-transform's value: 16 numbers (row by row, separated by spaces or commas) or a JSON
+// file of a 4x4 (4 rows of 4 numbers, or 16 numbers). Throws InputError saying what it expected.
+Eigen::Matrix4d ParseGripperTransform(const std::string& text);  // max_width .. approaches
 // episodes, min_mu, curve, trace, out, force.
 OptionGroup<OutputOptions> OutputGroup();
 

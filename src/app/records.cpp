@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 #include "trigrasp/check.h"
@@ -210,15 +211,37 @@ void AddCurve(const std::vector<double>& curve, const OutputOptions& output,
 }
 
 nlohmann::json JawSettingsJson(const JawOptions& jaw) {
-  return {{"max_width", jaw.max_width},
-          {"min_width", jaw.min_width},
-          {"finger_depth", jaw.finger_depth},
-          {"finger_width", jaw.finger_width},
-          {"finger_thickness", jaw.finger_thickness},
-          {"palm_length", jaw.palm_length},
-          {"palm_width", jaw.palm_width},
-          {"palm_depth", jaw.palm_depth},
-          {"approaches", jaw.approaches}};
+  nlohmann::json j = {{"max_width", jaw.max_width},
+                      {"min_width", jaw.min_width},
+                      {"finger_depth", jaw.finger_depth},
+                      {"finger_width", jaw.finger_width},
+                      {"finger_thickness", jaw.finger_thickness},
+                      {"palm_length", jaw.palm_length},
+                      {"palm_width", jaw.palm_width},
+                      {"palm_depth", jaw.palm_depth},
+                      {"approaches", jaw.approaches}};
+  if (jaw.gripper_faces.rows() > 0) {
+    // The mesh by its counts and a hash of its arrays (FNV-1a, 64 bits), and the transform.
+    std::uint64_t hash = 1469598103934665603ULL;
+    auto mix = [&hash](const void* data, std::size_t bytes) {
+      const auto* p = static_cast<const unsigned char*>(data);
+      for (std::size_t i = 0; i < bytes; ++i) hash = (hash ^ p[i]) * 1099511628211ULL;
+    };
+    mix(jaw.gripper_vertices.data(), sizeof(double) * jaw.gripper_vertices.size());
+    mix(jaw.gripper_faces.data(), sizeof(int) * jaw.gripper_faces.size());
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+    nlohmann::json transform = nlohmann::json::array();
+    for (int r = 0; r < 4; ++r) {
+      transform.push_back({jaw.gripper_transform(r, 0), jaw.gripper_transform(r, 1),
+                           jaw.gripper_transform(r, 2), jaw.gripper_transform(r, 3)});
+    }
+    j["gripper_mesh"] = {{"vertices", jaw.gripper_vertices.rows()},
+                         {"faces", jaw.gripper_faces.rows()},
+                         {"hash", hex},
+                         {"transform", transform}};
+  }
+  return j;
 }
 
 nlohmann::json JawRecord(const JawPlanResult& result, const MeshInput& input,

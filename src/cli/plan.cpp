@@ -100,8 +100,10 @@ from the open jaw's faces at +-W/2, width A, depth D along the approach with the
 middle) and the palm box behind them (--palm-length L along the axis, at least the fingers'
 span, --palm-width B, --palm-depth H along the approach, from D/2 behind the contacts; B = 0 for
 none), each extended back along the approach past the object (the path in), meet no triangle
-(CGAL AABB tree). Lengths are in metres (the mesh is scaled to metres by
---units).
+(CGAL AABB tree). With --gripper-mesh FILE a closed mesh of the whole gripper, mapped into the
+grasp frame by --gripper-transform, is checked instead of the boxes, swept along its path in the
+same way; the finger boxes still place the contacts. Lengths are in metres (the mesh is scaled to
+metres by --units).
 
 Writes the record of `trigrasp plan` (q under the soft model, force_closure, contacts, ...) plus
 width, approach (the chosen direction, unit), approach_index and pose: the 4x4 gripper frame,

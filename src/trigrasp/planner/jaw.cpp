@@ -3,9 +3,11 @@
 #include "trigrasp/planner/jaw.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iterator>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <sstream>
 #include <vector>
@@ -16,6 +18,8 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
 
 #include "trigrasp/check.h"
 #include "trigrasp/error.h"
@@ -31,6 +35,7 @@ using Triangle3 = Kernel::Triangle_3;
 using Triangles = std::vector<Triangle3>;
 using Primitive = CGAL::AABB_triangle_primitive<Kernel, Triangles::const_iterator>;
 using AabbTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+using SurfaceMesh = CGAL::Surface_mesh<Point3>;
 
 namespace {
 
@@ -68,6 +73,61 @@ struct JawScene::Tree {
   std::vector<Eigen::Vector3d> part_points;  // a vertex of each connected part
 };
 
+// A gripper mesh in the grasp frame: its faces in an AABB tree and a closed surface for the
+// inside test, and the surface of its sweep along -z (its path in) as triangles to meet the
+// object with.
+struct JawScene::Gripper {
+  Triangles faces;  // the mesh
+  AabbTree tree;    // of faces
+  SurfaceMesh surface;
+  std::unique_ptr<CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>> side;
+  // What bounds the swept mesh: the mesh, the mesh moved back by the reach, and the sweep of each
+  // edge between a face turned towards +z and one turned away (or sideways): a silhouette edge.
+  std::vector<std::array<Eigen::Vector3d, 3>> swept;
+  double reach = 0.0;
+};
+
+namespace {
+
+// Whether the gripper mesh of `o`, if any, is one: finite vertices, faces indexing them, closed
+// (each edge in two faces), and an invertible affine transform; otherwise says why in *why.
+bool GripperMeshValid(const JawOptions& o, std::ostringstream* why) {
+  const Eigen::Matrix4d& T = o.gripper_transform;
+  if (!T.allFinite() || T.row(3) != Eigen::RowVector4d(0, 0, 0, 1) ||
+      !(std::abs(T.topLeftCorner<3, 3>().determinant()) > 0.0)) {
+    *why << "gripper_transform must be a finite affine 4x4 (last row 0 0 0 1) with an invertible "
+            "3x3 part";
+    return false;
+  }
+  if (o.gripper_faces.rows() == 0) return true;
+  if (!o.gripper_vertices.allFinite()) {
+    *why << "gripper_vertices must be finite";
+    return false;
+  }
+  const int n = static_cast<int>(o.gripper_vertices.rows());
+  if (o.gripper_faces.minCoeff() < 0 || o.gripper_faces.maxCoeff() >= n) {
+    *why << "gripper_faces must index gripper_vertices' " << n << " rows";
+    return false;
+  }
+  std::map<std::pair<int, int>, int> edges;
+  for (int f = 0; f < o.gripper_faces.rows(); ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = o.gripper_faces(f, k), b = o.gripper_faces(f, (k + 1) % 3);
+      ++edges[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  long open = 0;
+  for (const auto& [edge, count] : edges) open += count == 2 ? 0 : 1;
+  if (open > 0) {
+    *why << "gripper_faces must close the gripper mesh (each edge in two faces), got " << open
+         << " edges in one face or in more than two";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 bool JawOptions::IsValid(std::string* error) const {
   std::ostringstream why;
   why.precision(17);
@@ -89,7 +149,7 @@ bool JawOptions::IsValid(std::string* error) const {
     why << "palm_depth must be finite and >= 0, got " << palm_depth;
   else if (approaches < 1 || approaches > 360)
     why << "approaches must be in [1, 360], got " << approaches;
-  else
+  else if (GripperMeshValid(*this, &why))
     return true;
   if (error) *error = why.str();
   return false;
@@ -112,6 +172,55 @@ JawScene::JawScene(const TriangleMesh& mesh, const JawOptions& options)
   tree_->tree.insert(tree_->triangles.begin(), tree_->triangles.end());
   tree_->tree.build();
   for (const int v : PartRepresentatives(mesh)) tree_->part_points.push_back(V.row(v).transpose());
+  if (options.gripper_faces.rows() > 0) {
+    gripper_ = std::make_unique<Gripper>();
+    Gripper& g = *gripper_;
+    g.reach = size_;
+    const Eigen::Matrix3d A = options.gripper_transform.topLeftCorner<3, 3>();
+    const Eigen::Vector3d t = options.gripper_transform.topRightCorner<3, 1>();
+    std::vector<SurfaceMesh::Vertex_index> handles;
+    std::vector<Eigen::Vector3d> points;
+    for (int v = 0; v < options.gripper_vertices.rows(); ++v) {
+      points.push_back(A * options.gripper_vertices.row(v).transpose() + t);
+      handles.push_back(g.surface.add_vertex(ToCgal(points.back())));
+    }
+    // Each edge's faces' normals along z: an edge whose faces' signs differ is a silhouette.
+    std::map<std::pair<int, int>, std::vector<double>> edge_z;
+    const Eigen::Vector3d down = -g.reach * Eigen::Vector3d::UnitZ();
+    for (int f = 0; f < options.gripper_faces.rows(); ++f) {
+      const Eigen::Vector3i F3 = options.gripper_faces.row(f).transpose();
+      const Eigen::Vector3d &a = points[F3[0]], &b = points[F3[1]], &c = points[F3[2]];
+      const Eigen::Vector3d normal = (b - a).cross(c - a);
+      if (!(normal.norm() > 0.0)) continue;  // a degenerate face bounds nothing
+      g.faces.emplace_back(ToCgal(a), ToCgal(b), ToCgal(c));
+      if (g.surface.add_face(handles[F3[0]], handles[F3[1]], handles[F3[2]]) ==
+          SurfaceMesh::null_face()) {
+        throw InputError(
+            "gripper_faces: the gripper mesh is not an oriented manifold surface (face " +
+            std::to_string(f) + ")");
+      }
+      g.swept.push_back({a, b, c});
+      g.swept.push_back({a + down, b + down, c + down});
+      for (int k = 0; k < 3; ++k) {
+        const int u = F3[k], w = F3[(k + 1) % 3];
+        edge_z[{std::min(u, w), std::max(u, w)}].push_back(normal.normalized().z());
+      }
+    }
+    for (const auto& [edge, z] : edge_z) {
+      const bool silhouette = z.size() != 2 || z[0] * z[1] <= 0.0;
+      const Eigen::Vector3d &a = points[edge.first], &b = points[edge.second];
+      // An edge along z sweeps no area.
+      if (!silhouette || !((b - a).cross(Eigen::Vector3d::UnitZ()).norm() > 1e-12 * size_)) {
+        continue;
+      }
+      g.swept.push_back({a, b, b + down});
+      g.swept.push_back({a, b + down, a + down});
+    }
+    g.tree.insert(g.faces.begin(), g.faces.end());
+    g.tree.build();
+    g.side = std::make_unique<CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel>>(g.surface);
+    (*g.side)(Point3(0, 0, 0));  // builds its tree now, not on the first (concurrent) query
+  }
 }
 
 JawScene::~JawScene() = default;
@@ -199,7 +308,43 @@ std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> JawScene::GripperBoxes(
   return boxes;
 }
 
+bool JawScene::MeshGripperCollides(const JawPose& pose) const {
+  const Gripper& g = *gripper_;
+  const Eigen::Matrix3d R = pose.pose.topLeftCorner<3, 3>();
+  const Eigen::Vector3d origin = pose.pose.topRightCorner<3, 1>();
+  // The swept gripper's bounding box first: an object meeting none of it meets nothing.
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  std::vector<std::array<Point3, 3>> world(g.swept.size());
+  for (std::size_t i = 0; i < g.swept.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d p = origin + R * g.swept[i][k];
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+      world[i][k] = ToCgal(p);
+    }
+  }
+  if (!tree_->tree.do_intersect(CGAL::Bbox_3(lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()))) {
+    return false;
+  }
+  // A part of the mesh wholly inside the swept gripper: its point p is inside the mesh moved
+  // back by some t in [0, reach], that is p inside the mesh or the segment p .. p + reach z
+  // meeting the mesh's surface.
+  for (const Eigen::Vector3d& v : tree_->part_points) {
+    const Eigen::Vector3d local = R.transpose() * (v - origin);
+    if ((*g.side)(ToCgal(local)) != CGAL::ON_UNBOUNDED_SIDE) return true;
+    const Kernel::Segment_3 up(ToCgal(local), ToCgal(local + g.reach * Eigen::Vector3d::UnitZ()));
+    if (g.tree.do_intersect(up)) return true;
+  }
+  for (const auto& t : world) {
+    const Triangle3 triangle(t[0], t[1], t[2]);
+    if (!triangle.is_degenerate() && tree_->tree.do_intersect(triangle)) return true;
+  }
+  return false;
+}
+
 bool JawScene::FingersCollide(const JawPose& pose) const {
+  if (gripper_) return MeshGripperCollides(pose);
   const Eigen::Matrix3d R = pose.pose.topLeftCorner<3, 3>();
   const Eigen::Vector3d origin = pose.pose.topRightCorner<3, 1>();
   for (const auto& [lo, hi] : GripperBoxes()) {

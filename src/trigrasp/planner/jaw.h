@@ -48,6 +48,15 @@ struct JawOptions {
   double palm_width = 0.06;
   double palm_depth = 0.06;
   int approaches = 8;  // approach directions tried about the axis, at least 1
+  // A gripper mesh instead of the finger and palm boxes (the fingers' contacts and their line of
+  // action stay the model's above): a closed triangle mesh, gripper_vertices (rows x, y, z) and
+  // gripper_faces (rows of three vertex indices), in its own frame, and gripper_transform, the
+  // 4x4 affine map from that frame to the grasp frame (JawPose::pose's: origin midway between
+  // the contacts, x the closing axis, z the approach; mesh units). No faces: the boxes. Like
+  // the boxes it has its path in: the mesh swept back along -z past the object's bounding box.
+  Eigen::MatrixX3d gripper_vertices;
+  Eigen::MatrixX3i gripper_faces;
+  Eigen::Matrix4d gripper_transform = Eigen::Matrix4d::Identity();
 
   // False, and says why in *error (naming the field), when an option is out of range.
   bool IsValid(std::string* error) const;
@@ -99,8 +108,10 @@ class JawScene {
   std::optional<std::pair<SurfacePoint, SurfacePoint>> ClosingContacts(
       const Eigen::Vector3d& mid, const Eigen::Vector3d& x) const;
 
-  // Whether the gripper's boxes at this pose, fingers and palm (with their paths in), meet the
-  // mesh.
+  // Whether the gripper at this pose, its boxes (fingers and palm) or its mesh
+  // (JawOptions::gripper_faces), with the path in, meets the mesh: a face of the mesh meets the
+  // gripper's surface or that of its path, or a connected part of the mesh lies inside the
+  // gripper or its path.
   bool FingersCollide(const JawPose& pose) const;
 
   const JawOptions& options() const { return options_; }
@@ -112,10 +123,14 @@ class JawScene {
 
  private:
   struct Tree;
+  struct Gripper;
+  bool MeshGripperCollides(const JawPose& pose) const;
+
   const TriangleMesh& mesh_;
   JawOptions options_;
   double size_ = 0.0;  // the bounding box's diagonal
   std::unique_ptr<Tree> tree_;
+  std::unique_ptr<Gripper> gripper_;  // with a gripper mesh
 };
 
 struct JawPlanResult {
