@@ -124,8 +124,8 @@ double EstimatedCost(long triangles, long grasps, long robust_samples) {
   if (triangles <= 0) return 0.0;
   const double t = static_cast<double>(triangles);
   return static_cast<double>(grasps) * (1.0 + static_cast<double>(robust_samples)) *
-             std::log2(2.0 + t) +
-         t;
+             (1.0 + std::log2(2.0 + t) / 8.0) +
+         t / 100.0;
 }
 
 std::vector<int> ShardObjects(const std::vector<Object>& objects, int k, int n) {

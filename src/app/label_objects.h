@@ -32,11 +32,12 @@ std::string FileStem(const std::string& name);
 long CountTriangles(const std::string& path);
 
 // The estimated cost of labelling an object of `triangles` triangles with `grasps` grasps of
-// `robust_samples` robust samples each, in units of one grasp evaluation:
-//   grasps (1 + robust_samples) log2(2 + triangles) + triangles,
-// the grasps' evaluations, each with AABB-tree queries of about log2 of the triangles, plus the
-// mesh's reading, repair and tree, linear in its triangles. A file that cannot be read as a mesh
-// (0 triangles) costs 0: it is refused at once.
+// `robust_samples` robust samples each, in units of one evaluation of a grasp:
+//   grasps (1 + robust_samples) (1 + log2(2 + triangles) / 8) + triangles / 100,
+// the grasps' evaluations, each with AABB-tree queries that grow as log2 of the triangles, plus
+// the mesh's reading, repair and trees, linear in its triangles (the constants are those that
+// fit the labelling times of Debian's CGAL meshes with plan-jaw). A file that cannot be read as
+// a mesh (0 triangles) costs 0: it is refused at once.
 double EstimatedCost(long triangles, long grasps, long robust_samples);
 
 // The objects of shard k (0-based) of n by longest processing time first: the list in order of

@@ -51,12 +51,12 @@ after discarding the object under way (exit 130).
 
 Sharded: --shard K/N labels the K-th (1-based) of N parts of the object list, balanced by
 estimated cost, longest first (each object, in order of falling cost, to the part with the least
-so far; a cost is G (1 + R) log2(2 + T) + T for G grasps, R robust samples and T triangles, and 0
-for a file that cannot be read); without --shard, SLURM_ARRAY_TASK_ID (0-based) and SLURM_ARRAY_TASK_COUNT choose
-it when set. Each shard writes DIR/shards/index-K-of-N.jsonl and its description
-run-K-of-N.json; `trigrasp label --merge DIR` checks that the shards ran on one list with one
-set of settings, that every object was labelled exactly once, and writes DIR/index.jsonl. A run
-of one shard (the default) merges by itself.
+so far; a cost is G (1 + R) (1 + log2(2 + T) / 8) + T / 100 for G grasps, R robust samples and T
+triangles, and 0 for a file that cannot be read); without --shard, SLURM_ARRAY_TASK_ID (0-based)
+and SLURM_ARRAY_TASK_COUNT choose it when set. Each shard writes DIR/shards/index-K-of-N.jsonl
+and its description run-K-of-N.json; `trigrasp label --merge DIR` checks that the shards ran on
+one list with one set of settings, that every object was labelled exactly once, and writes
+DIR/index.jsonl. A run of one shard (the default) merges by itself.
 
 The planner's options are those of its command (`trigrasp plan --help` etc.) that apply to a data
 set; a planner refuses the options of the others.

@@ -273,7 +273,8 @@ def test_shards_are_the_longest_first_assignment_of_the_estimated_costs(tmp_path
     manifest = tmp_path / "list.txt"
     manifest.write_text("\n".join(lines) + "\n")
     # The documented estimate (docs/formats.md, "Label folders").
-    costs = [0.0 if t == 0 else grasps * (1 + robust) * np.log2(2.0 + t) + t for t in triangles]
+    costs = [0.0 if t == 0 else grasps * (1 + robust) * (1 + np.log2(2.0 + t) / 8) + t / 100
+             for t in triangles]
     args = ["--grasps", grasps, "--robust", robust, "--K", 5, "--restarts", 1]
     for n in (2, 3):
         out = tmp_path / ("sharded%d" % n)
