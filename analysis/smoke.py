@@ -41,7 +41,7 @@ ARTIFACTS = {
     "table6": ["table6.md"],
     "grippers": ["grippers.md", "grippers.csv"],
     "physics": ["physics.md", "physics.csv", "physics.png"],
-    "label_bench": ["label_bench.md", "label_bench.csv"],
+    "label_bench": ["label_bench.md", "label_bench.json", "label_bench.csv"],
     "report": ["REPORT.md"],
 }
 
