@@ -153,6 +153,9 @@ def test_a_gripper_mesh_of_the_boxes_labels_as_the_boxes(dataset, tmp_path):
         assert len(boxes[name]["q"]) > 0, name
         for key in ("transforms", "collision_free", "positive", "q_soft"):
             assert np.array_equal(mesh[name][key], boxes[name][key]), (name, key)
+    with h5py.File(next((with_mesh / "objects").iterdir()), "r") as f:
+        assert f["settings"].attrs["jaw_gripper_mesh_faces"] == 36
+        assert (f["settings/jaw_gripper_mesh_transform"][()] == np.eye(4)).all()
     flags = np.concatenate([boxes[n]["collision_free"] for n in OBJECTS]).astype(bool)
     assert flags.any() and not flags.all()  # both kinds among the labels
     # plan-jaw chooses its approach with the same check.
