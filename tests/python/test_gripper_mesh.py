@@ -1,9 +1,10 @@
 """A gripper mesh (`--gripper-mesh`, `--gripper-transform`) in the jaw's collision checks.
 
 The gripper meshes are written here as STL: the default finger and palm boxes exactly, and the
-same with a protrusion. The labels' collision flags are checked against the boxes' and against an
-independent test written here (separating axes of a triangle and a box, a segment against the
-triangles), which sees the gripper as boxes swept back along -z (its path in).
+same with a protrusion, square to the gripper's axes or turned. The labels' collision flags are
+checked against the boxes' and against an independent test written here (separating axes of a
+triangle and a box swept back along -z, its path in; a segment against the triangles for the
+fingers' line of action).
 """
 import json
 import os
@@ -43,18 +44,20 @@ def box_triangles(lo, hi):
     return [c[[q[0], q[1], q[2]]] for q in quads] + [c[[q[0], q[2], q[3]]] for q in quads]
 
 
-def write_stl(path, boxes, transform=None):
-    """An ASCII STL of the boxes, each vertex mapped by the inverse of `transform` (so that the
-    transform maps the file back into the grasp frame)."""
+def write_stl(path, boxes, transform=None, turned=()):
+    """An ASCII STL of the boxes, and of the turned boxes (R, lo, hi: the box [lo, hi] of the
+    frame whose axes are R's columns), each vertex mapped by the inverse of `transform` (so that
+    the transform maps the file back into the grasp frame)."""
     inverse = np.linalg.inv(transform) if transform is not None else np.eye(4)
     lines = ["solid gripper"]
-    for lo, hi in boxes:
-        for tri in box_triangles(lo, hi):
-            lines += ["facet normal 0 0 0", " outer loop"]
-            for v in tri:
-                p = inverse @ np.append(v, 1.0)
-                lines.append("  vertex %.17g %.17g %.17g" % tuple(p[:3]))
-            lines += [" endloop", "endfacet"]
+    triangles = [t for lo, hi in boxes for t in box_triangles(lo, hi)]
+    triangles += [t @ R.T for R, lo, hi in turned for t in box_triangles(lo, hi)]
+    for tri in triangles:
+        lines += ["facet normal 0 0 0", " outer loop"]
+        for v in tri:
+            p = inverse @ np.append(v, 1.0)
+            lines.append("  vertex %.17g %.17g %.17g" % tuple(p[:3]))
+        lines += [" endloop", "endfacet"]
     lines.append("endsolid gripper")
     path.write_text("\n".join(lines) + "\n")
     return path
@@ -93,6 +96,32 @@ def triangle_meets_box(tri, lo, hi):
         p = np.einsum("mkd,md->mk", v, a)
         r = np.abs(a) @ half
         overlap &= ~((p.min(axis=1) > r) | (p.max(axis=1) < -r))
+    return overlap
+
+
+def triangle_meets_swept_box(tri, lo, hi, d):
+    """Separating axis test of triangles (M, 3, 3) against the box [lo, hi] swept along the
+    vector d (the box's Minkowski sum with the segment 0..d, a convex polytope): its faces'
+    normals (the box's, and its edges crossed with d), the triangle's normal, and the
+    triangle's edges crossed with the polytope's edges (the box's and d)."""
+    centre, half = (np.asarray(lo) + hi) / 2, (np.asarray(hi) - lo) / 2
+    v = tri - centre
+    e = np.stack([v[:, 1] - v[:, 0], v[:, 2] - v[:, 1], v[:, 0] - v[:, 2]], axis=1)
+    m = len(tri)
+    axes = [np.broadcast_to(np.eye(3)[k], (m, 3)) for k in range(3)]
+    axes += [np.broadcast_to(np.cross(np.eye(3)[k], d), (m, 3)) for k in range(3)]
+    axes.append(np.cross(e[:, 0], e[:, 1]))
+    for j in range(3):
+        axes.append(np.cross(np.broadcast_to(d, (m, 3)), e[:, j]))
+        for i in range(3):
+            axes.append(np.cross(np.eye(3)[i], e[:, j]))
+    overlap = np.ones(m, dtype=bool)
+    for a in axes:
+        p = np.einsum("mkd,md->mk", v, a)
+        r = np.abs(a) @ half
+        s = a @ d  # the sweep moves the box's interval by 0..s
+        low, high = -r + np.minimum(0, s), r + np.maximum(0, s)
+        overlap &= ~((p.min(axis=1) > high) | (p.max(axis=1) < low))
     return overlap
 
 
@@ -241,3 +270,42 @@ def test_a_bad_transform_is_one_line(transform, message):
                         transform, check=False)
     assert done.returncode == 2
     assert done.stderr == "trigrasp: error: %s\n" % message
+
+
+def rotation(ax, ay):
+    cx, sx, cy, sy = np.cos(ax), np.sin(ax), np.cos(ay), np.sin(ay)
+    return np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]]) @ \
+        np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
+
+
+def test_a_turned_protrusion_is_swept_along_the_approach(dataset, tmp_path):
+    """A box turned out of the gripper's axes: its sweep along -z is bounded by the bands of its
+    slanted silhouette edges. Checked here by separating axes of the swept box (a convex
+    polytope) and each triangle."""
+    R = rotation(0.5, 0.35)
+    lo, hi = np.array([-0.015, -0.01, -0.012]), np.array([0.015, 0.01, 0.012])
+    centre = np.array([0.0, 0.03, 0.035])  # ahead of the fingers, beside their plane, leaning
+    turned = (R, lo + R.T @ centre, hi + R.T @ centre)
+    stl = write_stl(tmp_path / "turned.stl", gripper_boxes(), turned=[turned])
+    two = tmp_path / "two.txt"
+    two.write_text("".join("%s %g\n" % (mesh_path(n), SCALE) for n in ("teapot", "sphere", "joystick")))
+    out = tmp_path / "turned"
+    run_trigrasp("label", two, "--out", out, *ARGS, "--gripper-mesh", stl)
+    caught = 0
+    for name, g in labels(out).items():
+        tri = object_triangles(name)
+        flat = tri.reshape(-1, 3)
+        reach = np.linalg.norm(flat.max(axis=0) - flat.min(axis=0))
+        d = R.T @ np.array([0.0, 0.0, -reach])  # its path in, in its axes
+        flagged = ~g["collision_free"].astype(bool)
+        boxes_grown, boxes_shrunk, clear = independent_flags(name, g, gripper_boxes(), 1e-9)
+        for i, pose in enumerate(g["transforms"]):
+            box_frame = ((tri - pose[:3, 3]) @ pose[:3, :3]) @ R  # the turned box's axes
+            grown, shrunk = (triangle_meets_swept_box(box_frame, turned[1] - m, turned[2] + m,
+                                                      d).any() for m in (1e-9, -1e-9))
+            if not flagged[i]:
+                assert not (boxes_shrunk[i] or shrunk or not clear[i]), (name, i)
+            elif clear[i]:
+                assert boxes_grown[i] or grown, (name, i)
+            caught += int(flagged[i] and clear[i] and not boxes_grown[i] and shrunk)
+    assert caught >= 3
