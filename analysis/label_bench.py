@@ -232,8 +232,9 @@ def write(args):
                "Grasps", "Grasps per object (mean / min / max)", "Positives", "Negatives",
                "Labelled / refused"], table),
           "\nThe runs' labels are %s (index.jsonl but the timings). An object gives fewer "
-          "grasps than asked when its candidates are too few once no two may be closer than "
-          "`--min-distance` (small or thin objects). The refused meshes and the loader's "
+          "grasps than asked when it gives too few candidates: a flat patch (a triangle, a "
+          "plane) none, as no closing line meets it twice; another when too few are left once "
+          "no two may be closer than `--min-distance`. The refused meshes and the loader's "
           "reasons (each is recorded in index.jsonl and the run goes on):\n"
           % ("the same" if same else "NOT the same"),
           common.markdown_table(["Mesh", "Reason"],
