@@ -6,8 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "test_meshes.h"
+#include "trigrasp/mesh/load_mesh.h"
+#include "trigrasp/mesh/sample_surface.h"
 #include "trigrasp/random.h"
 
 namespace trigrasp {
@@ -157,6 +161,35 @@ TEST(ClosestPoint, TiesGoToTheLowestFace) {
   const TriangleMesh cube = testing_meshes::Cube();
   // The centre is at distance 1 from all twelve faces.
   EXPECT_EQ(ClosestPoint(cube, Eigen::Vector3d::Zero()).face, 0);
+}
+
+// The tree's answers are ClosestPoint's, to the bit: the same face (ties too), the same
+// coordinates, for points around, on and inside the paper's meshes.
+TEST(ClosestPoints, AreClosestPointsAnswersToTheBit) {
+  for (const char* name : {"cube", "sphere", "joystick", "c_shape", "teapot"}) {
+    const TriangleMesh mesh =
+        LoadMesh(std::string(TRIGRASP_SOURCE_DIR) + "/datasets/meshes/" + name + ".off");
+    const ClosestPoints nearest(mesh);
+    std::vector<Eigen::Vector3d> points = Queries(mesh, 11);
+    Rng rng(12);
+    for (int i = 0; i < 200; ++i) {  // on the surface, and just off it
+      const SurfacePoint s = SampleSurfacePoint(mesh, rng);
+      points.push_back(s.Position(mesh));
+      points.push_back(s.Position(mesh) +
+                       1e-4 * (Uniform01(rng) - 0.5) * mesh.face_normals().row(s.face).transpose());
+    }
+    points.push_back(mesh.center_of_mass());
+    for (int v = 0; v < mesh.num_vertices(); v += 7) points.push_back(mesh.vertices().row(v));
+    for (const Eigen::Vector3d& p : points) {
+      const SurfacePoint want = ClosestPoint(mesh, p), got = nearest(p);
+      ASSERT_EQ(got.face, want.face) << name << " " << p.transpose();
+      EXPECT_EQ(got.alpha1, want.alpha1);
+      EXPECT_EQ(got.alpha2, want.alpha2);
+    }
+  }
+  // The cube's centre, equally far from all twelve faces: the lowest face, as ClosestPoint.
+  const TriangleMesh cube = testing_meshes::Cube();
+  EXPECT_EQ(ClosestPoints(cube)(Eigen::Vector3d::Zero()).face, 0);
 }
 
 }  // namespace

@@ -164,6 +164,9 @@ ObjectGraspLabels LabelObjectGrasps(const MeshInput& input, const LabelSetup& se
   std::optional<JawScene> scene;
   if (run.jaw) scene.emplace(mesh, setup.jaw.jaw);
   const JawScene* jaw_scene = scene ? &*scene : nullptr;
+  // n fingers' perturbed contacts go to the nearest mesh points: a tree, asked many times.
+  std::optional<ClosestPoints> nearest;
+  if (!run.jaw && data.robust.samples > 0) nearest.emplace(mesh);
 
   ObjectGraspLabels out;
   out.contacts = fingers;
@@ -218,7 +221,8 @@ ObjectGraspLabels LabelObjectGrasps(const MeshInput& input, const LabelSetup& se
   auto robust = [&](GraspLabel* g) {
     const std::vector<RobustDraw> d =
         DrawPerturbations(data.robust, fingers, model.mu, seed, kRobustStream + g->stream);
-    const RobustScores s = RobustQuality(mesh, jaw_scene, g->contacts, model, metric, evaluator, d);
+    const RobustScores s = RobustQuality(mesh, jaw_scene, g->contacts, model, metric, evaluator, d,
+                                         nearest ? &*nearest : nullptr);
     g->pfc = s.pfc, g->q_mean = s.q_mean, g->q_p05 = s.q_p05;
   };
   // The scores of the candidates, in their order (none for one the evaluator refuses).

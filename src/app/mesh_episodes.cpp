@@ -15,7 +15,8 @@ namespace {
 // Adds the record's "robust" scores of the grasp found, when robust draws are asked for.
 void AddRobust(const TriangleMesh& mesh, const JawScene* scene,
                const std::vector<Contact>& contacts, const GraspModel& model,
-               const PlannerOptions& o, const RobustOptions& robust, nlohmann::json* record) {
+               const PlannerOptions& o, const RobustOptions& robust, nlohmann::json* record,
+               const ClosestPoints* nearest = nullptr) {
   if (robust.samples <= 0 || contacts.empty()) return;
   const std::vector<RobustDraw> draws =
       DrawPerturbations(robust, static_cast<int>(contacts.size()), model.mu, o.seed, kRobustStream);
@@ -25,7 +26,8 @@ void AddRobust(const TriangleMesh& mesh, const JawScene* scene,
                                      {"translation_std", robust.translation_std},
                                      {"rotation_std", robust.rotation_std}};
   (*record)["robust"] = RobustJson(
-      robust.samples, RobustQuality(mesh, scene, contacts, model, o.metric, o.evaluator, draws));
+      robust.samples,
+      RobustQuality(mesh, scene, contacts, model, o.metric, o.evaluator, draws, nearest));
 }
 
 }  // namespace
@@ -36,7 +38,9 @@ PlanEpisodes::PlanEpisodes(const MeshInput& input, const PlanSetup& setup)
       surface_(input.mesh),
       model_(MakeGraspModel(input.mesh, setup.model)),
       angles_(input.mesh),
-      warning_(UnitMismatch(input, setup.planner.max_span, 0.0)) {}
+      warning_(UnitMismatch(input, setup.planner.max_span, 0.0)) {
+  if (setup.robust.samples > 0) nearest_ = std::make_unique<ClosestPoints>(input.mesh);
+}
 
 Episode PlanEpisodes::Run(std::uint64_t seed, int threads) const {
   const PlannerOptions o =
@@ -50,7 +54,8 @@ Episode PlanEpisodes::Run(std::uint64_t seed, int threads) const {
   if (setup_.output.min_mu) {
     episode.record["min_mu"] = MinMuJson(MinimumFriction(contacts, model_, o.metric, o.evaluator));
   }
-  AddRobust(input_.mesh, nullptr, contacts, model_, o, setup_.robust, &episode.record);
+  AddRobust(input_.mesh, nullptr, contacts, model_, o, setup_.robust, &episode.record,
+            nearest_.get());
   if (!warning_.empty()) episode.record["units_warning"] = warning_;
   episode.contacts = std::move(result.contacts);
   return episode;

@@ -14,6 +14,7 @@
 #include "app/planning_options.h"
 #include "app/records.h"
 #include "trigrasp/grasp/contact_wrenches.h"
+#include "trigrasp/mesh/closest_point.h"
 #include "trigrasp/planner/jaw.h"
 #include "trigrasp/planner/planner.h"
 
@@ -44,6 +45,7 @@ class PlanEpisodes {
   MeshSurface surface_;
   GraspModel model_;
   DihedralAngles angles_;
+  std::unique_ptr<ClosestPoints> nearest_;  // with robust draws: where perturbed contacts go
   std::string warning_;
 };
 

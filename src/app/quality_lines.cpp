@@ -147,9 +147,10 @@ json Evaluate(const json& line, long number, const QualitySettings& settings) {
       const std::vector<RobustDraw> draws =
           DrawPerturbations(settings.robust, static_cast<int>(contacts.size()), model.mu,
                             settings.seed, kRobustStream + static_cast<std::uint64_t>(number));
-      robust = RobustJson(settings.robust.samples,
-                          RobustQuality(*settings.mesh, nullptr, contacts, model,
-                                        settings.model.metric, settings.evaluator, draws));
+      robust =
+          RobustJson(settings.robust.samples,
+                     RobustQuality(*settings.mesh, nullptr, contacts, model, settings.model.metric,
+                                   settings.evaluator, draws, settings.nearest));
     }
   }
   const QualityResult r = EvaluateQuality(W, options);

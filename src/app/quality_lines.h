@@ -12,6 +12,7 @@
 #include "app/options.h"
 #include "app/robust.h"
 #include "trigrasp/grasp/grasp_model.h"
+#include "trigrasp/mesh/closest_point.h"
 #include "trigrasp/mesh/triangle_mesh.h"
 #include "trigrasp/quality/quality.h"
 
@@ -25,8 +26,9 @@ struct QualitySettings {
   // The unit of the mesh's and the lines' lengths (p, torque_origin, torque_scale), all scaled to
   // metres as they are read; wrenches lines are taken as they are.
   MeshInputOptions input;
-  const TriangleMesh* mesh = nullptr;  // that mesh, once loaded (in metres)
-  GraspModelOptions model;             // mu, cone_edges, metric, contact, torsion of it
+  const TriangleMesh* mesh = nullptr;      // that mesh, once loaded (in metres)
+  const ClosestPoints* nearest = nullptr;  // its tree, for --robust (null: ClosestPoint)
+  GraspModelOptions model;                 // mu, cone_edges, metric, contact, torsion of it
   Evaluator evaluator = Evaluator::kFast;
   bool min_mu = false;
   RobustOptions robust;    // with samples: contacts lines get "robust" (the mesh is needed)

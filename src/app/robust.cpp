@@ -91,8 +91,8 @@ std::vector<RobustDraw> DrawPerturbations(const RobustOptions& options, int cont
 }
 
 std::vector<Contact> PerturbedContacts(const TriangleMesh& mesh, const JawScene* scene,
-                                       const std::vector<Contact>& contacts,
-                                       const RobustDraw& draw) {
+                                       const std::vector<Contact>& contacts, const RobustDraw& draw,
+                                       const ClosestPoints* nearest) {
   const Eigen::Vector3d c = mesh.center_of_mass();
   auto moved = [&](const Eigen::Vector3d& p) {
     return Eigen::Vector3d(draw.rotation * (p - c) + c + draw.translation);
@@ -114,7 +114,8 @@ std::vector<Contact> PerturbedContacts(const TriangleMesh& mesh, const JawScene*
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     const Eigen::Vector3d& n = contacts[i].n_out;
     const Eigen::Vector3d& e = draw.offsets[i];
-    out.push_back(ContactAt(mesh, ClosestPoint(mesh, moved(contacts[i].p) + (e - e.dot(n) * n))));
+    const Eigen::Vector3d p = moved(contacts[i].p) + (e - e.dot(n) * n);
+    out.push_back(ContactAt(mesh, nearest != nullptr ? (*nearest)(p) : ClosestPoint(mesh, p)));
   }
   return out;
 }
@@ -147,13 +148,13 @@ nlohmann::json RobustJson(long samples, const RobustScores& scores) {
 
 RobustScores RobustQuality(const TriangleMesh& mesh, const JawScene* scene,
                            const std::vector<Contact>& contacts, const GraspModel& model,
-                           Metric metric, Evaluator evaluator,
-                           const std::vector<RobustDraw>& draws) {
+                           Metric metric, Evaluator evaluator, const std::vector<RobustDraw>& draws,
+                           const ClosestPoints* nearest) {
   std::vector<double> q;
   q.reserve(draws.size());
   GraspModel perturbed = model;
   for (const RobustDraw& d : draws) {
-    const std::vector<Contact> moved = PerturbedContacts(mesh, scene, contacts, d);
+    const std::vector<Contact> moved = PerturbedContacts(mesh, scene, contacts, d, nearest);
     if (moved.empty()) {
       q.push_back(0.0);
       continue;

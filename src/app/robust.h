@@ -25,6 +25,7 @@
 #include "app/options.h"
 #include "trigrasp/grasp/contact_wrenches.h"
 #include "trigrasp/grasp/metric.h"
+#include "trigrasp/mesh/closest_point.h"
 #include "trigrasp/mesh/triangle_mesh.h"
 #include "trigrasp/planner/jaw.h"
 #include "trigrasp/quality/quality.h"
@@ -71,10 +72,12 @@ std::vector<RobustDraw> DrawPerturbations(const RobustOptions& options, int cont
                                           std::uint64_t seed, std::uint64_t stream);
 
 // The contacts of a grasp perturbed by a draw (see above): `scene` for a jaw (two contacts), null
-// for n fingers. Empty when the jaw meets the surface in fewer than two points.
+// for n fingers, whose moved points go to the mesh's nearest (`nearest`, the tree of the mesh,
+// when given; ClosestPoint's same answers otherwise). Empty when the jaw meets the surface in
+// fewer than two points.
 std::vector<Contact> PerturbedContacts(const TriangleMesh& mesh, const JawScene* scene,
-                                       const std::vector<Contact>& contacts,
-                                       const RobustDraw& draw);
+                                       const std::vector<Contact>& contacts, const RobustDraw& draw,
+                                       const ClosestPoints* nearest = nullptr);
 
 struct RobustScores {
   double pfc = 0.0;     // the share of draws in force closure
@@ -89,7 +92,7 @@ RobustScores ScoresOf(std::vector<double> q);
 // draw's mu, by `evaluator` (the fast one by default: one wrench matrix reused for the draws).
 RobustScores RobustQuality(const TriangleMesh& mesh, const JawScene* scene,
                            const std::vector<Contact>& contacts, const GraspModel& model,
-                           Metric metric, Evaluator evaluator,
-                           const std::vector<RobustDraw>& draws);
+                           Metric metric, Evaluator evaluator, const std::vector<RobustDraw>& draws,
+                           const ClosestPoints* nearest = nullptr);
 
 }  // namespace trigrasp::app

@@ -85,9 +85,11 @@ int RunQuality(const std::vector<std::string>& argv) {
   }
   flags.Validate(args);
   std::optional<app::MeshInput> mesh;
+  std::optional<ClosestPoints> nearest;
   if (!settings.mesh_path.empty()) {
     mesh.emplace(app::LoadMeshInput(settings.mesh_path, "", settings.input));
     settings.mesh = &mesh->mesh;
+    if (settings.robust.samples > 0) settings.nearest = &nearest.emplace(mesh->mesh);
   }
 
   const std::string path = args.positionals().empty() ? "-" : args.positionals()[0];
