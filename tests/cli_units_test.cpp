@@ -114,7 +114,7 @@ TEST(CliUnits, AForgottenUnitIsNamedOnStderrAndInTheRecord) {
       RunOk(dir, "plan '" + cube_mm + "' --max-span 0.1 --K 20 --restarts 2", &err);
   EXPECT_EQ(span["units_warning"], text);
   // No warning where the sizes agree, and none without a hand's size.
-  for (const std::string args :
+  for (const std::string& args :
        {"plan-jaw '" + kMeshes + "cube.off' --max-width 0.08 --K 20 --restarts 2",
         "plan '" + cube_mm + "' --K 20 --restarts 2",
         "plan '" + cube_mm + "' --units mm --max-span 0.1 --K 20 --restarts 2"}) {
@@ -263,7 +263,9 @@ TEST(CliBounds, MaxEvaluationsBoundsTheEpisodeDeterministically) {
     const nlohmann::json& rf = free["restarts"][r];
     EXPECT_LE(rb["evaluations"].get<long>(), 60) << "restart " << r;
     EXPECT_LE(rb["q"].get<double>(), rf["q"].get<double>()) << "restart " << r;
-    if (rb["draws"] == rf["draws"]) EXPECT_EQ(rb["start_q"], rf["start_q"]);
+    if (rb["draws"] == rf["draws"]) {
+      EXPECT_EQ(rb["start_q"], rf["start_q"]);
+    }
     if (rb["evaluations"] == rf["evaluations"]) {
       EXPECT_EQ(rb["q"], rf["q"]) << "restart " << r;
     } else {
@@ -311,14 +313,28 @@ TEST(CliBounds, BoundsOutOfRangeAreRefusedNamingTheFlag) {
             "limit), got -1\n");
 }
 
-// A time limit that has passed before the restarts begin: no restart starts, and the plan says
-// why. (Where a limit stops a walk depends on the machine; this one cannot be met.)
+// A time limit that has passed before the K phase's first grasp: no restart begins, and the plan
+// says why. (Where a limit stops a walk depends on the machine; this one cannot be met.)
 TEST(CliBounds, APassedTimeLimitEndsThePlanWithItsTermination) {
   const nlohmann::json r =
       RunOk(TempDir(), "plan '" + kMeshes + "joystick.off' --K 100 --restarts 4 --time-limit 1e-9");
   EXPECT_EQ(r["termination"], "time_limit");
-  EXPECT_NE(r["message"].get<std::string>().find("the time limit (1e-09 s) ended restarts"),
-            std::string::npos);
+  EXPECT_EQ(r["message"],
+            "the time limit (1e-09 s) passed in the K phase, after 0 of its 100 random grasps "
+            "evaluated; no restart began, so there is no grasp");
+  EXPECT_TRUE(r["contacts"].empty());
+}
+
+// The time limit interrupts a long search: a K phase of a million random grasps (far more than
+// a second's work) ends when the limit passes, before it has evaluated them all, with the time
+// limit's termination and no grasp.
+TEST(CliBounds, TheTimeLimitInterruptsTheKPhase) {
+  const nlohmann::json r = RunOk(
+      TempDir(), "plan '" + kMeshes + "joystick.off' --K 1000000 --restarts 2 --time-limit 0.5");
+  EXPECT_EQ(r["termination"], "time_limit");
+  EXPECT_LT(r["evaluations"].get<long>(), 1000000);
+  EXPECT_NE(r["message"].get<std::string>().find("passed in the K phase"), std::string::npos);
+  EXPECT_TRUE(r["restarts"].empty());
 }
 
 }  // namespace

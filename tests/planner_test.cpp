@@ -15,6 +15,9 @@
 #include "test_meshes.h"
 #include "trigrasp/error.h"
 #include "trigrasp/mesh/triangle_mesh.h"
+#include "trigrasp/planner/internal/draw_search.h"
+#include "trigrasp/planner/internal/grasp_evaluator.h"
+#include "trigrasp/planner/internal/grasp_rules.h"
 #include "trigrasp/planner/internal/random_grasp.h"
 #include "trigrasp/quality/quality.h"
 #include "trigrasp/random.h"
@@ -330,6 +333,58 @@ TEST(PlanGrasp, DrawSafeguardIsReportedAndThreadIndependent) {
     o.threads = threads;
     ExpectSameResult(PlanGrasp(surface, model, o), one);
   }
+}
+
+// The time limit ends a start search between its blocks of draws (the planner calls Expire once
+// the limit has passed): the search hands out no more draws and starts the walk from its best draw
+// so far, saying that the limit (not the safeguard) ended it. Thr = +infinity: no draw reaches it,
+// so without the limit the search would draw until max_draws_per_restart.
+TEST(DrawSearch, ExpireEndsTheSearchAtItsBestDrawSoFar) {
+  using Search = internal::DrawSearch<SurfacePoint>;
+  const TriangleMesh mesh = Sphere(16, 8);
+  const MeshSurface surface(mesh);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  PlannerOptions o = SmallOptions(3);
+  const internal::FreeRules<SurfacePoint> rules;
+  internal::GraspEvaluator<SurfacePoint> evaluator(surface, model, o);
+  const double inf = std::numeric_limits<double>::infinity();
+
+  // Nothing pending: Expire itself ends the search.
+  Search search(0, inf, surface, o, rules);
+  search.Start();
+  Search::Block block;
+  for (int b = 0; b < 3; ++b) {
+    ASSERT_TRUE(search.Claim(&block));
+    search.Evaluate(&evaluator, &block);
+    EXPECT_FALSE(search.Finish(block));
+  }
+  // Every draw is proved below Thr without its Q (pruned), so the best draw is the last one.
+  const std::vector<SurfacePoint> last = block.grasps.back();
+  EXPECT_TRUE(search.open());
+  EXPECT_TRUE(search.Expire());
+  EXPECT_TRUE(search.timed_out());
+  EXPECT_FALSE(search.open());
+  EXPECT_FALSE(search.Claim(&block));
+  EXPECT_EQ(search.result()->draws, 3 * Search::kDrawBlock);
+  EXPECT_FALSE(search.result()->threshold_reached);
+  ASSERT_EQ(search.start().size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(search.start()[i].face, last[i].face);
+    EXPECT_EQ(search.start()[i].alpha1, last[i].alpha1);
+  }
+
+  // A block pending when the limit passes: Expire leaves it to that block's Finish.
+  Search pending(1, inf, surface, o, rules);
+  pending.Start();
+  ASSERT_TRUE(pending.Claim(&block));
+  EXPECT_FALSE(pending.Expire());
+  Search::Block other;
+  EXPECT_FALSE(pending.Claim(&other));
+  pending.Evaluate(&evaluator, &block);
+  EXPECT_TRUE(pending.Finish(block));
+  EXPECT_TRUE(pending.timed_out());
+  EXPECT_EQ(pending.result()->draws, Search::kDrawBlock);
+  EXPECT_EQ(pending.start().size(), 4u);
 }
 
 // A finger stopped by max_moves_per_improve is counted in its restart and named in the message;

@@ -226,9 +226,10 @@ OptionGroup<PlannerOptions> BoundsGroup() {
       {evaluations, [](const OptionValue& v, T* o) { o->max_evaluations = Integer(v); },
        [](const T& o) { return OptionValue(static_cast<long long>(o.max_evaluations)); }});
   Option time = MakeOption("time_limit", "--time-limit", OptionType::kNumber, "SECONDS",
-                           "stop the episode's walks after SECONDS of wall time, 0 for no limit "
-                           "(default); not deterministic: where it stops depends on the machine "
-                           "(termination \"time_limit\", the best grasp so far)",
+                           "stop the episode (its K phase, start searches and walks) after "
+                           "SECONDS of wall time, 0 for no limit (default); not deterministic: "
+                           "where it stops depends on the machine (termination \"time_limit\", "
+                           "the best grasp so far)",
                            s);
   g.options.push_back({time, [](const OptionValue& v, T* o) { o->time_limit = Number(v); },
                        [](const T& o) { return OptionValue(o.time_limit); }});

@@ -50,27 +50,59 @@ void NotBegun(int fingers, BasicRestartResult<Location>* out) {
   out->triangles_visited.assign(fingers, 0);
 }
 
+// After restart r's start search ended (*out holds its counts): the walk from its start, or no
+// grasp when it has none (and then, when the time limit ended the search, that termination).
+template <typename Location>
+void WalkFromSearch(const BasicGraspSurface<Location>& surface, const GraspModel& model,
+                    const PlannerOptions& options, const internal::GraspRules<Location>& rules,
+                    internal::DrawSearch<Location>* search, const internal::RestartBounds& bounds,
+                    BasicRestartResult<Location>* out, internal::StepState* carried = nullptr) {
+  if (search->start().empty()) {
+    if (search->timed_out()) {
+      NotBegun(options.fingers, out);
+    } else {
+      NoStart(out);
+    }
+    return;
+  }
+  // A search the time limit ended gives the walk its best draw; the walk, past the limit too,
+  // ends there with RestartTermination::kTimeLimit.
+  internal::Restart<Location>(surface, model, options, rules, search->start(), search->rng(), out,
+                              bounds)
+      .Walk(carried);
+}
+
 // The K phase (Algorithm 1, lines 3-7): the best Q of K random grasps, drawn from stream 0, the
 // same stream as the random sampler, so both start from the same grasps. The grasps are evaluated
 // in blocks of kThresholdBlock, each with the best Q of its own block so far as the cutoff, so the
 // blocks can run on any threads and the counts do not depend on how many there are. Thr is that
 // of evaluating the K grasps one by one. A draw that found no grasp under the rules is not
 // evaluated; when none found one, Thr stays -infinity.
+// PlannerOptions::time_limit is checked before every kThresholdCheck-th grasp of a block; past
+// it, the phase evaluates no more (the restarts then do not begin).
 struct ThresholdPhase {
   double thr = -kInf;
   int admissible = 0;  // draws that found a grasp under the rules
   Tally tally;
   std::vector<double> evaluated_q;  // record_curve
+  bool timed_out = false;           // the time limit passed during the phase
 };
+constexpr int kThresholdCheck = 16;
 
 template <typename Location>
 ThresholdPhase Threshold(const BasicGraspSurface<Location>& surface, const GraspModel& model,
                          const PlannerOptions& options, const internal::GraspRules<Location>& rules,
-                         int threads) {
+                         const internal::RestartBounds& bounds, int threads) {
   Rng rng = StreamRng(options.seed, 0);
   std::vector<std::vector<Location>> grasps(options.K);
   ThresholdPhase phase;
-  for (auto& g : grasps) phase.admissible += rules.Draw(surface, options.fingers, rng, &g) ? 1 : 0;
+  for (int k = 0; k < options.K; ++k) {
+    if (k % kThresholdCheck == 0 && bounds.Past()) {
+      phase.timed_out = true;
+      return phase;
+    }
+    phase.admissible += rules.Draw(surface, options.fingers, rng, &grasps[k]) ? 1 : 0;
+  }
 
   struct Block {
     Tally tally;
@@ -83,11 +115,16 @@ ThresholdPhase Threshold(const BasicGraspSurface<Location>& surface, const Grasp
   std::vector<double> q_of(exact ? options.K : 0, -kInf);
   const int blocks = (options.K + kThresholdBlock - 1) / kThresholdBlock;
   std::vector<Block> results(blocks);
+  std::atomic<bool> timed_out{false};
   ParallelFor(blocks, threads, [&](int b) {
     internal::GraspEvaluator<Location> evaluator(surface, model, options);
     Block& block = results[b];
     const int end = std::min(options.K, (b + 1) * kThresholdBlock);
     for (int k = b * kThresholdBlock; k < end; ++k) {
+      if ((k - b * kThresholdBlock) % kThresholdCheck == 0 && (timed_out.load() || bounds.Past())) {
+        timed_out.store(true);
+        return;
+      }
       if (grasps[k].empty()) continue;
       const double q = evaluator.EvaluateGrasp(grasps[k], exact ? -kInf : block.best, &block.tally);
       if (exact) q_of[k] = q;
@@ -96,6 +133,7 @@ ThresholdPhase Threshold(const BasicGraspSurface<Location>& surface, const Grasp
     }
   });
 
+  phase.timed_out = timed_out.load();
   for (const Block& block : results) {
     phase.tally.Add(block.tally);
     phase.evaluated_q.insert(phase.evaluated_q.end(), block.q.begin(), block.q.end());
@@ -162,19 +200,17 @@ std::vector<BasicRestartResult<Location>> RunRestarts(
           if (r < 0) return;
         }
         DrawSearch& search = *searches[r];
-        while (!failed.load() && search.Claim(&block)) {
-          search.Evaluate(&draws, &block);
-          if (search.Finish(block)) {
-            results[r] = std::move(*search.result());
-            if (!search.start().empty()) {
-              internal::Restart<Location>(surface, model, options, rules, search.start(),
-                                          search.rng(), &results[r], bounds[r])
-                  .Walk();
-            } else {
-              NoStart(&results[r]);
-            }
-            break;
+        // The time limit is checked before each block of draws (kDrawBlock of them).
+        while (!failed.load()) {
+          const bool ended = bounds[r].Past() && search.Expire();
+          if (!ended) {
+            if (!search.Claim(&block)) break;
+            search.Evaluate(&draws, &block);
+            if (!search.Finish(block)) continue;
           }
+          results[r] = std::move(*search.result());
+          WalkFromSearch(surface, model, options, rules, &search, bounds[r], &results[r]);
+          break;
         }
       }
     } catch (...) {
@@ -222,19 +258,18 @@ std::vector<BasicRestartResult<Location>> RunRestartsInOrder(
     search.Start();
     typename DrawSearch::Block block;
     bool found = false;
-    while (!found && search.Claim(&block)) {
+    while (!found) {
+      if (bounds[r].Past() && search.Expire()) {
+        found = true;
+        break;
+      }
+      if (!search.Claim(&block)) break;
       search.Evaluate(&draws, &block);
       found = search.Finish(block);
     }
     TRIGRASP_CHECK(found, "a start search ended without a start");
     results[r] = std::move(*search.result());
-    if (search.start().empty()) {
-      NoStart(&results[r]);
-      continue;
-    }
-    internal::Restart<Location>(surface, model, options, rules, search.start(), search.rng(),
-                                &results[r], bounds[r])
-        .Walk(carried);
+    WalkFromSearch(surface, model, options, rules, &search, bounds[r], &results[r], carried);
   }
   return results;
 }
@@ -276,6 +311,13 @@ std::string SafeguardMessage(const BasicPlanResult<Location>& result,
   return message;
 }
 
+// "the time limit (0.5 s)".
+std::string TimeLimitText(const PlannerOptions& options) {
+  char limit[64];
+  std::snprintf(limit, sizeof limit, "%g", options.time_limit);
+  return std::string("the time limit (") + limit + " s)";
+}
+
 // What the bounds did, for PlanResult::message, and the termination they give (kCompleted when
 // neither ended a restart): the time limit's before the evaluations'.
 template <typename Location>
@@ -288,11 +330,7 @@ PlanTermination BoundMessage(const BasicPlanResult<Location>& result, const Plan
     if (t == RestartTermination::kTimeLimit) time += " " + std::to_string(r);
   }
   std::string said;
-  if (!time.empty()) {
-    char limit[64];
-    std::snprintf(limit, sizeof limit, "%g", options.time_limit);
-    said = std::string("the time limit (") + limit + " s) ended restarts" + time;
-  }
+  if (!time.empty()) said = TimeLimitText(options) + " ended restarts" + time;
   if (!evaluations.empty()) {
     said += std::string(said.empty() ? "" : "; ") + "the evaluation bound (" +
             std::to_string(options.max_evaluations) + " evaluations) ended restarts" + evaluations;
@@ -317,7 +355,14 @@ BasicPlanResult<Location> PlanWithRules(const BasicGraspSurface<Location>& surfa
   const auto t0 = std::chrono::steady_clock::now();
 
   const int threads = ThreadCount(options.threads, options.restarts);
-  const ThresholdPhase k_phase = Threshold(surface, model, options, rules, threads);
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  if (options.time_limit > 0.0) {
+    deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double>(options.time_limit));
+  }
+  internal::RestartBounds k_bounds;
+  k_bounds.deadline = deadline;
+  const ThresholdPhase k_phase = Threshold(surface, model, options, rules, k_bounds, threads);
   BasicPlanResult<Location> result;
   result.threshold = k_phase.thr;
   auto no_grasp = [&](const std::string& message) {
@@ -332,6 +377,16 @@ BasicPlanResult<Location> PlanWithRules(const BasicGraspSurface<Location>& surfa
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return result;
   };
+  if (k_phase.timed_out) {
+    result.evaluations = k_phase.tally.evaluations;
+    result.full_evaluations = k_phase.tally.full;
+    result.pruned_evaluations = k_phase.tally.pruned;
+    no_grasp(TimeLimitText(options) + " passed in the K phase, after " +
+             std::to_string(k_phase.tally.evaluations) + " of its " + std::to_string(options.K) +
+             " random grasps evaluated; no restart began, so there is no grasp");
+    result.termination = PlanTermination::kTimeLimit;
+    return result;
+  }
   if (k_phase.admissible == 0) {
     result.evaluations = result.full_evaluations = result.pruned_evaluations = 0;
     return no_grasp("none of the K = " + std::to_string(options.K) +
@@ -342,11 +397,6 @@ BasicPlanResult<Location> PlanWithRules(const BasicGraspSurface<Location>& surfa
   const int R = options.restarts;
   std::vector<PlannerOptions> restart_options(R, options);
   std::vector<internal::RestartBounds> bounds(R);
-  std::optional<std::chrono::steady_clock::time_point> deadline;
-  if (options.time_limit > 0.0) {
-    deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                        std::chrono::duration<double>(options.time_limit));
-  }
   for (int r = 0; r < R; ++r) bounds[r].deadline = deadline;
   if (options.max_evaluations > 0) {
     const long left = options.max_evaluations - k_phase.tally.evaluations;
@@ -409,8 +459,9 @@ BasicPlanResult<Location> PlanWithRules(const BasicGraspSurface<Location>& surfa
   if (result.restarts[result.best_restart].contacts.empty()) {
     std::string bound_message;
     const PlanTermination bound = BoundMessage(result, options, &bound_message);
-    if (bound == PlanTermination::kTimeLimit) {  // no restart began in time
-      no_grasp(bound_message);
+    if (bound == PlanTermination::kTimeLimit) {  // no restart had a grasp in time
+      no_grasp(TimeLimitText(options) +
+               " passed before any restart's start search found a grasp; there is no grasp");
       result.termination = bound;
       return result;
     }

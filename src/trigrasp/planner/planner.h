@@ -99,10 +99,12 @@ struct PlannerOptions {
   // 3 evaluations a step, 2 for the end's check, per hop one more), and is not run without them.
   long max_evaluations = 0;
   // A bound on an episode's wall time in seconds, 0 for none, > 0 otherwise. Not deterministic:
-  // where it stops depends on the machine's speed and load. Checked before each grasp a start
-  // search or a walk evaluates; a walk past it ends with RestartTermination::kTimeLimit, its best
-  // grasp so far kept, a restart not started by then draws nothing (no grasp), and no polish
-  // starts after it.
+  // where it stops depends on the machine's speed and load. Checked every 16 grasps the K phase
+  // draws or evaluates, before each block of 16 draws of a start search and before each grasp a
+  // walk evaluates. Past it, the K phase ends the plan with no grasp
+  // (PlanTermination::kTimeLimit and a message saying so); a start search ends at its best draw so
+  // far, and a walk at its best grasp so far, with RestartTermination::kTimeLimit; a restart not
+  // started by then draws nothing (no grasp), and no polish starts after it.
   double time_limit = 0.0;
   // 0: all cores. Threads take restarts, help the searches for a start still running once none
   // is left, and share the K phase; the result and every count are the same for any number.
@@ -158,7 +160,8 @@ enum class RestartTermination {
   // The restart's share of PlannerOptions::max_evaluations was spent (in the start search or the
   // walk): the walk ended at its best grasp so far.
   kEvaluationLimit,
-  // PlannerOptions::time_limit passed: the walk ended at its best grasp so far.
+  // PlannerOptions::time_limit passed: the start search ended at its best draw so far (no grasp
+  // when it had none), or the walk at its best grasp so far.
   kTimeLimit,
 };
 
@@ -175,7 +178,8 @@ enum class PlanTermination {
   // within the bound, and `message` says which restarts it ended.
   kEvaluationLimit,
   // PlannerOptions::time_limit ended some restart early (or before it started); the result is
-  // the best grasp found in time.
+  // the best grasp found in time, or none (the limit passed in the K phase, or before any start
+  // search had a draw), and `message` says which.
   kTimeLimit,
 };
 

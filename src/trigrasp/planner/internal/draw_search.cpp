@@ -12,7 +12,8 @@ template <typename Location>
 bool DrawSearch<Location>::Claim(Block* block) {
   std::lock_guard<std::mutex> lock(mutex_);
   const long generated = generated_.load();
-  if (done_ || generated >= options_.max_draws_per_restart || pass_.load() < generated) {
+  if (done_ || timed_out_.load() || generated >= options_.max_draws_per_restart ||
+      pass_.load() < generated) {
     return false;
   }
   const long count = std::min<long>(kDrawBlock, options_.max_draws_per_restart - generated);
@@ -83,17 +84,32 @@ bool DrawSearch<Location>::Finish(const Block& block) {
     if (!b.last_grasp.empty()) last_draw_ = b.last_grasp;
     pending_.pop_front();
   }
-  if (pending_.empty() && generated_.load() >= options_.max_draws_per_restart) {
-    // The safeguard: no draw reached Thr; the walk starts from the best draw.
-    out_.threshold_reached = false;
-    start_ = best_draw_.empty() ? last_draw_ : best_draw_;
-    if (!start_.empty() && !rules_.draws_admitted() && !rules_.AdmitsGrasp(start_)) {
-      start_.clear();  // the rules refuse it: the restart has no start
-    }
-    done_ = true;
+  if (pending_.empty() &&
+      (timed_out_.load() || generated_.load() >= options_.max_draws_per_restart)) {
+    // The safeguard, or the time limit: no draw reached Thr; the walk starts from the best draw.
+    EndAtBestDraw();
     return true;
   }
   return false;
+}
+
+template <typename Location>
+bool DrawSearch<Location>::Expire() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  timed_out_.store(true);
+  if (done_ || !pending_.empty()) return false;  // the last pending block's Finish ends it
+  EndAtBestDraw();
+  return true;
+}
+
+template <typename Location>
+void DrawSearch<Location>::EndAtBestDraw() {
+  out_.threshold_reached = false;
+  start_ = best_draw_.empty() ? last_draw_ : best_draw_;
+  if (!start_.empty() && !rules_.draws_admitted() && !rules_.AdmitsGrasp(start_)) {
+    start_.clear();  // the rules refuse it: the restart has no start
+  }
+  done_ = true;
 }
 
 template <typename Location>

@@ -66,11 +66,18 @@ class DrawSearch {
   const std::vector<Location>& start() const { return start_; }
   Rng& rng() { return rng_; }
 
+  // PlannerOptions::time_limit passed: the search hands out no more blocks and ends, once the
+  // blocks handed out are back, at its best draw so far (as the safeguard does; timed_out() then
+  // says why). True when this call ended it (nothing was pending): the caller then goes on as
+  // after a Finish that returned true.
+  bool Expire();
+  bool timed_out() const { return timed_out_.load(); }
+
   // For choosing which search an idle thread helps: started, not over, and how far drawn.
   void Start() { started_.store(true); }
   bool open() const {
-    return started_.load() && generated_.load() < options_.max_draws_per_restart &&
-           pass_.load() == kNone;
+    return started_.load() && !timed_out_.load() &&
+           generated_.load() < options_.max_draws_per_restart && pass_.load() == kNone;
   }
   long generated() const { return generated_.load(); }
 
@@ -94,6 +101,9 @@ class DrawSearch {
   };
 
   void Summarize(const Block& block, Summary* summary) const;
+  // With the mutex held, once no block is pending and no draw reached Thr: the start is the best
+  // draw (the earliest on a tie), or the last one when none was evaluated.
+  void EndAtBestDraw();
   static constexpr long kNone = std::numeric_limits<long>::max();
 
   const double thr_;
@@ -105,6 +115,7 @@ class DrawSearch {
   std::atomic<long> generated_{0};
   std::atomic<long> pass_{kNone};  // the smallest index of a draw found to reach Thr
   std::atomic<bool> started_{false};
+  std::atomic<bool> timed_out_{false};
   bool done_ = false;
   std::deque<Pending> pending_;  // claimed blocks not yet taken, in the stream's order
   BasicRestartResult<Location> out_;
