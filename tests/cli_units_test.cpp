@@ -297,6 +297,48 @@ TEST(CliBounds, MaxEvaluationsBoundsTheJawAndItsPolish) {
   ASSERT_EQ(bounded["contacts"].size(), 2u);  // the best grasp so far
 }
 
+// With --polish the bound covers the polish too: the walks share half of what the K phase leaves
+// (beyond one evaluation per restart), the polish gets the rest, and it takes steps and hops while
+// that allows. Both efforts: never more evaluations than the bound, the same result on 1 and 2
+// threads, and hops under the bound; a bound above what the episode takes changes nothing.
+TEST(CliBounds, MaxEvaluationsBoundsThePolishWhichHopsWithinIt) {
+  const std::string dir = TempDir();
+  const std::string mesh = "plan '" + kMeshes + "joystick.off' --seed 5 --K 100 --restarts 10";
+  for (const std::string effort : {"fast", "thorough"}) {
+    SCOPED_TRACE(effort);
+    const std::string polish = mesh + " --polish --polish-effort " + effort;
+    const nlohmann::json free = RunOk(dir, polish + " --threads 1");
+    const long bound = 1500;
+    ASSERT_GT(free["evaluations"].get<long>(), bound);  // what the bound cuts
+    const std::string bounded = polish + " --max-evaluations " + std::to_string(bound);
+    const nlohmann::json one = RunOk(dir, bounded + " --threads 1");
+    const nlohmann::json two = RunOk(dir, bounded + " --threads 2");
+    EXPECT_LE(one["evaluations"].get<long>(), bound);
+    EXPECT_EQ(one["termination"], "evaluation_limit");
+    long evaluations = 100, hops = 0, polished = 0;
+    for (const nlohmann::json& r : one["restarts"]) {
+      evaluations += r["evaluations"].get<long>();
+      if (!r.contains("polish")) continue;
+      ++polished;
+      hops += r["polish"]["hops"].get<long>();
+      EXPECT_LE(r["polish"]["evaluations"].get<long>(), r["evaluations"].get<long>());
+    }
+    EXPECT_EQ(evaluations, one["evaluations"].get<long>());  // the K phase and the restarts
+    EXPECT_GT(polished, 0);
+    EXPECT_GT(hops, 0);
+    nlohmann::json a = WithoutTimes(one), b = WithoutTimes(two);
+    a["settings"].erase("threads");
+    b["settings"].erase("threads");
+    EXPECT_EQ(a, b);
+    nlohmann::json loose =
+        WithoutTimes(RunOk(dir, polish + " --threads 1 --max-evaluations 1000000"));
+    nlohmann::json unbounded = WithoutTimes(free);
+    EXPECT_EQ(loose["termination"], "completed");
+    loose["settings"].erase("max_evaluations");
+    EXPECT_EQ(loose, unbounded);
+  }
+}
+
 TEST(CliBounds, BoundsOutOfRangeAreRefusedNamingTheFlag) {
   const std::string dir = TempDir();
   const std::string cube = "plan '" + kMeshes + "cube.off' --K 20 --restarts 2";

@@ -674,6 +674,58 @@ TEST(PolishGrasp, RefusesBadOptionsInItsOwnWords) {
   o.smooth_steps = -2;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_EQ(error, "smooth_steps must be non-negative (0: none), got -2");
+  o = PolishOptions{};
+  o.max_evaluations = 5;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error,
+            "max_evaluations must be 0 (no bound) or at least 6 (the start, a step of up to 3 "
+            "evaluations and the end's check of up to 2), got 5");
+}
+
+// max_evaluations bounds the whole polish (the ascent on blended normals, the ascent, its hops and
+// the end's check): from every bound between the least and what the unbounded polish spends, the
+// polish evaluates no more than the bound, ends with kEvaluationLimit, never below its start,
+// and is the same when run again; the polish goes on hopping while the bound allows (a bound that
+// leaves room for the first ascent and a hop has hops); a bound above what it spends changes
+// nothing.
+TEST(PolishGrasp, MaxEvaluationsBoundsEveryStageOfThePolish) {
+  const TriangleMesh mesh = UvSphere(16, 8);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  int hopped_under_a_bound = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const std::vector<SurfacePoint> start = WalkerOptimum(mesh, model, seed, 2, 30).contacts;
+    PolishOptions o;
+    o.hops = 3;
+    o.smooth_steps = seed % 2 == 0 ? 5 : 0;
+    const PolishResult free = PolishGrasp(mesh, model, start, o);
+    ASSERT_GT(free.evaluations, 20) << free.BriefReport();
+    // The first ascent's own cost (the polish without hops), and a bound between it and the whole.
+    PolishOptions ascent = o;
+    ascent.hops = 0;
+    const long first = PolishGrasp(mesh, model, start, ascent).evaluations;
+    for (const long bound : {kMinPolishEvaluations, kMinPolishEvaluations + 7, free.evaluations / 2,
+                             first + 12, free.evaluations - 1}) {
+      if (bound < kMinPolishEvaluations || bound >= free.evaluations) continue;
+      SCOPED_TRACE("seed " + std::to_string(seed) + ", bound " + std::to_string(bound));
+      o.max_evaluations = bound;
+      const PolishResult r = PolishGrasp(mesh, model, start, o);
+      EXPECT_LE(r.evaluations, bound) << r.BriefReport();
+      EXPECT_EQ(r.termination, PolishTermination::kEvaluationLimit) << r.BriefReport();
+      EXPECT_GE(r.q, r.start_q);
+      EXPECT_EQ(r.q, QualityOf(mesh, model, r.contacts, Metric::kL1));
+      ExpectValid(mesh, r.contacts);
+      const PolishResult again = PolishGrasp(mesh, model, start, o);
+      EXPECT_EQ(again.q, r.q);
+      EXPECT_EQ(again.evaluations, r.evaluations);
+      if (bound == first + 12 && r.hops > 0) ++hopped_under_a_bound;
+    }
+    o.max_evaluations = free.evaluations + 100;
+    const PolishResult loose = PolishGrasp(mesh, model, start, o);
+    EXPECT_EQ(loose.q, free.q);
+    EXPECT_EQ(loose.evaluations, free.evaluations);
+    EXPECT_EQ(loose.termination, free.termination);
+  }
+  EXPECT_GT(hopped_under_a_bound, 0);
 }
 
 // Near its end an ascent of linear steps zigzags along a ridge of few facets: the linear

@@ -325,9 +325,13 @@ PlanTermination BoundMessage(const BasicPlanResult<Location>& result, const Plan
                              std::string* message) {
   std::string evaluations, time;
   for (std::size_t r = 0; r < result.restarts.size(); ++r) {
-    const RestartTermination t = result.restarts[r].termination;
-    if (t == RestartTermination::kEvaluationLimit) evaluations += " " + std::to_string(r);
-    if (t == RestartTermination::kTimeLimit) time += " " + std::to_string(r);
+    const BasicRestartResult<Location>& rr = result.restarts[r];
+    const bool polish_cut =
+        rr.polished && rr.polish.termination == PolishTermination::kEvaluationLimit;
+    if (rr.termination == RestartTermination::kEvaluationLimit || polish_cut) {
+      evaluations += " " + std::to_string(r);
+    }
+    if (rr.termination == RestartTermination::kTimeLimit) time += " " + std::to_string(r);
   }
   std::string said;
   if (!time.empty()) said = TimeLimitText(options) + " ended restarts" + time;
@@ -401,8 +405,14 @@ BasicPlanResult<Location> PlanWithRules(const BasicGraspSurface<Location>& surfa
   if (options.max_evaluations > 0) {
     const long left = options.max_evaluations - k_phase.tally.evaluations;
     TRIGRASP_CHECK(left >= R, "max_evaluations below K + restarts passed validation");
+    // With the polish, half of what is left beyond one evaluation per restart is the polish's:
+    // the walks share the rest, and the polish gets its half and what the walks leave of theirs.
+    const long polish = options.polish ? (left - R) / 2 : 0;
+    const long walks = left - polish;
+    const bool polish_each = options.polish && options.polish_options.best_restarts == 0;
     for (int r = 0; r < R; ++r) {
-      bounds[r].evaluations = left / R + (r < left % R ? 1 : 0);
+      bounds[r].evaluations = walks / R + (r < walks % R ? 1 : 0);
+      if (polish_each) bounds[r].polish = polish / R + (r < polish % R ? 1 : 0);
       restart_options[r].max_draws_per_restart =
           std::min(options.max_draws_per_restart, bounds[r].evaluations);
     }
@@ -414,7 +424,7 @@ BasicPlanResult<Location> PlanWithRules(const BasicGraspSurface<Location>& surfa
                : RunRestarts(k_phase.thr, surface, model, restart_options, bounds, rules, threads);
   for (int r = 0; r < R; ++r) {
     BasicRestartResult<Location>& rr = result.restarts[r];
-    rr.evaluation_budget = bounds[r].evaluations;
+    rr.evaluation_budget = std::max(rr.evaluation_budget, bounds[r].evaluations);
     // A start search that drew its share without reaching Thr was ended by the bound, not by
     // the safeguard.
     if (bounds[r].evaluations > 0 && !rr.threshold_reached &&
@@ -427,7 +437,13 @@ BasicPlanResult<Location> PlanWithRules(const BasicGraspSurface<Location>& surfa
     if constexpr (std::is_same_v<Location, SurfacePoint>) {
       internal::RestartBounds polish_bounds;
       polish_bounds.deadline = deadline;
-      internal::PolishBestWalks(surface, model, options, rules, polish_bounds, threads,
+      // What the K phase and the walks left of the bound is the polish's.
+      long left = -1;
+      if (options.max_evaluations > 0) {
+        left = options.max_evaluations - k_phase.tally.evaluations;
+        for (const auto& rr : result.restarts) left -= rr.evaluations;
+      }
+      internal::PolishBestWalks(surface, model, options, rules, polish_bounds, left, threads,
                                 &result.restarts);
     } else {
       TRIGRASP_CHECK(false, "polish on a point cloud passed validation");

@@ -94,9 +94,15 @@ struct PlannerOptions {
   // out equally among the restarts in their order (the first ones getting the remainder), each
   // restart's start search, walk and polish keeping within its share; a restart's walk checks it
   // before each grasp it evaluates and ends there with RestartTermination::kEvaluationLimit, its
-  // best grasp so far kept. The same seed gives the same result on any number of threads. A
-  // restart's polish takes at most as many steps as its share has evaluations left for (at most
-  // 3 evaluations a step, 2 for the end's check, per hop one more), and is not run without them.
+  // best grasp so far kept. The same seed gives the same result on any number of threads. With
+  // the polish, the restarts share half of what the K phase leaves beyond one evaluation per
+  // restart, and the polish the rest with what the walks leave of theirs: polishing each walk as
+  // it ends (PolishOptions::best_restarts 0), restart r's polish gets r's equal share of that half
+  // and what r's walk left; polishing the best walks, each stage (the screens, then the polishes
+  // that go on) shares what is left when it begins equally among its restarts in its order. A
+  // polish keeps within its share (PolishOptions::max_evaluations: steps and hops while it
+  // allows), is not run with fewer than kMinPolishEvaluations, and one the bound stopped ends
+  // with PolishTermination::kEvaluationLimit.
   long max_evaluations = 0;
   // A bound on an episode's wall time in seconds, 0 for none, > 0 otherwise. Not deterministic:
   // where it stops depends on the machine's speed and load. Checked every 16 grasps the K phase

@@ -44,10 +44,14 @@ PolishTermination Polisher::BlendedThenAscend(const std::vector<SurfacePoint>& s
   out->contacts = start;
   out->start_q = out->q = x.q;
   if (std::isnan(x.q)) return PolishTermination::kNoGradient;
+  // Both ascents' starts and a step (PolishOptions::max_evaluations).
+  if (!Affords(2 + kTrialsPerStep)) return PolishTermination::kEvaluationLimit;
   PolishResult blended;
   blended_ = true;
   step_limit_ = options_.smooth_steps;
+  ++reserve_;  // the next ascent's start
   Ascend(start, -std::numeric_limits<double>::infinity(), &blended);
+  --reserve_;
   blended_ = false;
   step_limit_ = 0;
   PolishResult faces;
@@ -87,6 +91,7 @@ void Polisher::Hop(PolishResult* out) {
         hopped[i] = ProjectToFace(mesh_, across, p.Position(mesh_));
         if (!AllFinite(hopped)) continue;  // overflowed, as in Ascend
         if (options_.admissible && !options_.admissible(hopped)) continue;
+        if (!Affords(1 + kTrialsPerStep)) return;  // the hop's start and a step
         PolishResult sub;
         Ascend(hopped, out->q + options_.min_gain, &sub);
         AddPolishWork(sub, out);
@@ -105,6 +110,8 @@ void Polisher::Hop(PolishResult* out) {
 
 PolishResult Polisher::Finish(PolishTermination t, PolishResult* out) const {
   Verify(out);
+  // The bound stopped an ascent or a hop (the first ascent may have ended on its own before).
+  if (limited_ && t != PolishTermination::kNoGradient) t = PolishTermination::kEvaluationLimit;
   out->termination = t;
   switch (t) {
     case PolishTermination::kConverged:
@@ -119,6 +126,11 @@ PolishResult Polisher::Finish(PolishTermination t, PolishResult* out) const {
     case PolishTermination::kNoGradient:
       out->message = std::isnan(out->q) ? "Q of the start cannot be evaluated (" + refused_ + ")"
                                         : "Q has no facet to follow (a lower-dimensional hull)";
+      break;
+    case PolishTermination::kEvaluationLimit:
+      out->message = "max_evaluations = " + std::to_string(options_.max_evaluations) +
+                     " left too few evaluations for the next step or hop (the grasp is valid, "
+                     "possibly not yet a local optimum)";
       break;
   }
   return std::move(*out);
@@ -177,6 +189,10 @@ bool PolishOptions::IsValid(std::string* error) const {
     why << "hops must be non-negative, got " << hops;
   else if (smooth_steps < 0)
     why << "smooth_steps must be non-negative (0: none), got " << smooth_steps;
+  else if (max_evaluations < 0 || (max_evaluations > 0 && max_evaluations < kMinPolishEvaluations))
+    why << "max_evaluations must be 0 (no bound) or at least " << kMinPolishEvaluations
+        << " (the start, a step of up to 3 evaluations and the end's check of up to 2), got "
+        << max_evaluations;
   else
     return true;
   if (error) *error = why.str();
@@ -191,6 +207,8 @@ const char* PolishTerminationName(PolishTermination t) {
       return "iteration_limit";
     case PolishTermination::kNoGradient:
       return "no_gradient";
+    case PolishTermination::kEvaluationLimit:
+      return "evaluation_limit";
   }
   return "?";
 }

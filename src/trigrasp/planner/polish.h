@@ -44,6 +44,12 @@ struct PolishOptions {
   // on the faces' normals goes on from where this one ended, and the polish ends at the better of
   // that and the start. 0: none.
   int smooth_steps = 0;
+  // A bound on the polish's evaluations (PolishResult::evaluations), 0 for none; otherwise at least
+  // kMinPolishEvaluations. The polish takes a step, a hop or the ascent on blended normals only
+  // while what is left of the bound covers it and the check of its end (a step at most 3
+  // evaluations, a hop's or an ascent's start 1, the end's check 2), and ends at its best grasp so
+  // far with PolishTermination::kEvaluationLimit when the bound stopped it. Deterministic.
+  long max_evaluations = 0;
   // At most this many facets (the nearest, then those within the trust region's reach, nearest
   // first) make the model; a local optimum of n contacts has up to 2n + 1 active facets.
   int bundle_size = 64;
@@ -72,12 +78,18 @@ struct PolishOptions {
   bool IsValid(std::string* error) const;
 };
 
+// The least PolishOptions::max_evaluations other than 0: the start, one step and the end's check.
+inline constexpr long kMinPolishEvaluations = 6;
+
 enum class PolishTermination {
   kConverged,       // no step of at least min_gain in Q exists within the trust region (as the
                     // model, and a failed crossing's shortfall, promise)
   kIterationLimit,  // max_iterations steps were tried
   kNoGradient,      // Q has no facet to follow (a lower-dimensional hull), or Q of the start
                     // cannot be evaluated (PolishResult::unevaluable): the grasp stays
+  // PolishOptions::max_evaluations left too few evaluations for the next step or hop: the grasp
+  // is the best so far (valid, possibly not yet a local optimum).
+  kEvaluationLimit,
 };
 const char* PolishTerminationName(PolishTermination t);  // "converged", ...
 

@@ -33,6 +33,7 @@ PolishTermination Polisher::Ascend(const std::vector<SurfacePoint>& start, doubl
   s.costs.resize(start.size());
   const int limit = step_limit_ > 0 ? step_limit_ : options_.max_iterations;
   while (out.iterations < limit) {
+    if (!Affords(kTrialsPerStep)) return PolishTermination::kEvaluationLimit;
     ++out.iterations;
     const PolishModel model = BuildModel(&s);
     const CandidateSteps steps = SolveSteps(s, model);

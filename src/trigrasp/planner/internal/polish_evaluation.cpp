@@ -47,6 +47,7 @@ GraspState Polisher::Evaluate(GraspState e, PolishResult* out, double width,
   // facet's offset is below the largest wrench's norm.
   if (radius_at) width = 2.0 * W.colwise().norm().maxCoeff();
   ++out->evaluations;
+  ++spent_;
   FacetsNearNearest near;
   QualityResult r;
   try {
@@ -121,6 +122,15 @@ double Polisher::MaxOffsetChange(const GraspState& x, double radius) const {
   const int n = static_cast<int>(x.contacts.size());
   for (int i = 0; i < n; ++i) reach += x.gradient.segment<3>(3 * i).norm();
   return 2.0 * std::sqrt(2.0) * radius * reach;
+}
+
+bool Polisher::Affords(long evaluations) {
+  if (options_.max_evaluations <= 0 ||
+      spent_ + evaluations + reserve_ <= options_.max_evaluations) {
+    return true;
+  }
+  limited_ = true;
+  return false;
 }
 
 }  // namespace trigrasp::internal

@@ -11,20 +11,16 @@ namespace trigrasp::internal {
 
 void PolishRestart(const GraspSurface& surface, const GraspModel& model,
                    const PlannerOptions& options, const GraspRules<SurfacePoint>& rules,
-                   RestartResult* out, const RestartBounds& bounds) {
+                   RestartResult* out, const RestartBounds& bounds, long allotment) {
   const TriangleMesh* mesh = surface.triangle_mesh();
   TRIGRASP_CHECK(mesh != nullptr, "polish on a surface without a mesh passed validation");
   TRIGRASP_CHECK(!out->contacts.empty(), "polish of a restart without a grasp");
   if (bounds.Past()) return;
   PolishOptions o = options.polish_options;
-  if (out->evaluation_budget > 0) {
-    // An ascent evaluates its start, at most 3 trials a step (PolishGrasp's step kinds) and its
-    // end's check twice; the ascent on blended normals adds its own start.
-    const long steps = (out->evaluation_budget - out->evaluations - 4) / 3;
-    if (steps < 1) return;
-    o.hops = 0;
-    o.smooth_steps = static_cast<int>(std::min<long>(o.smooth_steps, steps / 2));
-    o.max_iterations = static_cast<int>(std::min<long>(o.max_iterations, steps - o.smooth_steps));
+  if (allotment >= 0) {
+    if (allotment < kMinPolishEvaluations) return;
+    o.max_evaluations = allotment;
+    out->evaluation_budget = out->evaluations + allotment;
   }
   o.metric = options.metric;
   o.record_values = options.record_curve;
@@ -75,8 +71,28 @@ void PolishRestart(const GraspSurface& surface, const GraspModel& model,
 // its restart alone, so the result is the same for any number of threads.
 void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
                      const PlannerOptions& options, const GraspRules<SurfacePoint>& rules,
-                     const RestartBounds& bounds, int threads,
+                     const RestartBounds& bounds, long left, int threads,
                      std::vector<RestartResult>* restarts) {
+  // What is left of the bound, shared equally among a stage's restarts in its order.
+  auto shares = [&](const std::vector<int>& stage) {
+    std::vector<long> share(stage.size(), -1);
+    if (left < 0 || stage.empty()) return share;
+    const long count = static_cast<long>(stage.size());
+    for (long i = 0; i < count; ++i) share[i] = left / count + (i < left % count ? 1 : 0);
+    return share;
+  };
+  auto spend = [&](const std::vector<int>& stage, const std::vector<long>& before) {
+    if (left < 0) return;
+    for (std::size_t i = 0; i < stage.size(); ++i) {
+      left -= (*restarts)[stage[i]].evaluations - before[i];
+    }
+    TRIGRASP_CHECK(left >= 0, "a polish spent more than its share of max_evaluations");
+  };
+  auto counts = [&](const std::vector<int>& stage) {
+    std::vector<long> c;
+    for (const int r : stage) c.push_back((*restarts)[r].evaluations);
+    return c;
+  };
   std::vector<int> order;
   for (int r = 0; r < static_cast<int>(restarts->size()); ++r) {
     if (!(*restarts)[r].contacts.empty()) order.push_back(r);
@@ -88,9 +104,11 @@ void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
         std::min(options.polish_options.screen_steps, options.polish_options.max_iterations);
     screening.polish_options.hops = 0;
     screening.polish_options.smooth_steps = 0;
+    const std::vector<long> share = shares(order), before = counts(order);
     ParallelFor(static_cast<int>(order.size()), threads, [&](int i) {
-      PolishRestart(surface, model, screening, rules, &(*restarts)[order[i]], bounds);
+      PolishRestart(surface, model, screening, rules, &(*restarts)[order[i]], bounds, share[i]);
     });
+    spend(order, before);
   }
   // After a screen, q is the screen's Q.
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
@@ -110,9 +128,11 @@ void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
                                }),
                 order.end());
   }
+  const std::vector<long> share = shares(order), before = counts(order);
   ParallelFor(static_cast<int>(order.size()), threads, [&](int i) {
-    PolishRestart(surface, model, options, rules, &(*restarts)[order[i]], bounds);
+    PolishRestart(surface, model, options, rules, &(*restarts)[order[i]], bounds, share[i]);
   });
+  spend(order, before);
 }
 
 }  // namespace trigrasp::internal

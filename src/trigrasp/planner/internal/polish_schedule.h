@@ -19,22 +19,26 @@ namespace trigrasp::internal {
 // triangles_visited and counts follow, and polished and polish say how it went. Restart::Walk
 // calls it as its walk ends; with PolishOptions::best_restarts the planner calls it once every walk
 // has ended. Called again on a polished restart (PolishOptions::screen_steps), the polish goes on
-// from where the first ended, and `polish` counts both. Under bounds, a polish keeps within what
-// out->evaluation_budget leaves (no hops; its steps capped at 3 evaluations each, 4 more for its
-// start and its end's check) and does not start past the deadline or without evaluations left for
-// a step.
+// from where the first ended, and `polish` counts both. `allotment`: the evaluations this polish
+// may make under PlannerOptions::max_evaluations (PolishOptions::max_evaluations; -1: no bound);
+// out->evaluation_budget grows by it. The polish does not start past the deadline or with fewer
+// than kMinPolishEvaluations allotted.
 void PolishRestart(const GraspSurface& surface, const GraspModel& model,
                    const PlannerOptions& options, const GraspRules<SurfacePoint>& rules,
-                   RestartResult* out, const RestartBounds& bounds = {});
+                   RestartResult* out, const RestartBounds& bounds = {}, long allotment = -1);
 
 // PolishOptions::best_restarts: once every walk has ended, the polish of the best_restarts restarts
 // whose walks ended highest (ties: the earlier restart), on the threads; with screen_steps, every
 // restart's screen first, and the best_restarts highest after it go on (a screen whose ascent
 // converged within its steps, and will not hop, has nothing to go on with). Each polish depends on
-// its restart alone, so the result is the same for any number of threads.
+// its restart alone, so the result is the same for any number of threads. Under
+// PlannerOptions::max_evaluations, `left` is what the K phase and the walks left of the bound:
+// each stage (the screens, then the polishes that go on) shares what is left of it when the stage
+// begins equally among its restarts, in the stage's order (the first ones the remainder); -1: no
+// bound.
 void PolishBestWalks(const GraspSurface& surface, const GraspModel& model,
                      const PlannerOptions& options, const GraspRules<SurfacePoint>& rules,
-                     const RestartBounds& bounds, int threads,
+                     const RestartBounds& bounds, long left, int threads,
                      std::vector<RestartResult>* restarts);
 
 }  // namespace trigrasp::internal

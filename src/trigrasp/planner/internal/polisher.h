@@ -28,6 +28,11 @@ namespace trigrasp::internal {
 // sharp_crossings).
 constexpr double kCosSharp = 0.86602540378443865;
 
+// PolishOptions::max_evaluations: an iteration evaluates at most this many trial steps (the
+// confined, curved and free steps of TrySteps), and the check of the end (Verify) at most 2.
+constexpr long kTrialsPerStep = 3;
+constexpr long kCheckEvaluations = 2;
+
 // Facets followed at once; the oldest is dropped beyond this.
 constexpr std::size_t kMaxFollowedFacets = 32;
 
@@ -196,6 +201,10 @@ class Polisher {
   Eigen::VectorXd TangentGradient(const GraspState& e, const Wrenches& dq_dw) const;
   FacetPlane FacetPlaneAt(const GraspState& e, const std::vector<std::vector<int>>& points) const;
   double MaxOffsetChange(const GraspState& x, double radius) const;
+  // PolishOptions::max_evaluations: whether `evaluations` more leave the evaluations reserved
+  // (the end's check, and during the ascent on blended normals the next ascent's start); when not,
+  // limited_ is set.
+  bool Affords(long evaluations);
 
   const TriangleMesh& mesh_;
   const GraspModel& model_;
@@ -206,6 +215,9 @@ class Polisher {
   QualityOptions quality_;
   std::vector<double>* values_ = nullptr;  // record_values: where Evaluate appends each Q
   std::string refused_;                    // why the first unevaluable grasp was refused
+  long spent_ = 0;                         // evaluations so far, of every stage
+  long reserve_ = kCheckEvaluations;       // kept for what must follow (Affords)
+  bool limited_ = false;                   // PolishOptions::max_evaluations stopped something
 };
 
 // Whether the step within the faces stops contact i on an edge of its face: only then can a step

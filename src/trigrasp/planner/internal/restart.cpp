@@ -101,7 +101,10 @@ void Restart<Location>::Walk(StepState* episode) {
   for (int i = 0; i < n; ++i) out_->triangles_visited[i] = static_cast<int>(visited_[i].size());
   if (options_.polish && options_.polish_options.best_restarts == 0) {
     if constexpr (std::is_same_v<Location, SurfacePoint>) {
-      PolishRestart(surface_, model_, options_, rules_, out_, bounds_);
+      // What the walk left of its share, and the share set aside for the polish.
+      const long allotment =
+          bounds_.evaluations > 0 ? bounds_.evaluations + bounds_.polish - out_->evaluations : -1;
+      PolishRestart(surface_, model_, options_, rules_, out_, bounds_, allotment);
     } else {
       TRIGRASP_CHECK(false, "polish on a point cloud passed validation");
     }

@@ -28,6 +28,9 @@ struct StepState {
 // The bounds of one restart (PlannerOptions::max_evaluations and time_limit).
 struct RestartBounds {
   long evaluations = 0;  // the restart's share, its start search's included; 0: no bound
+  // With a bound and the polish of every walk as it ends (PolishOptions::best_restarts 0): the
+  // evaluations set aside for the restart's polish, beside what its walk leaves of its share.
+  long polish = 0;
   std::optional<std::chrono::steady_clock::time_point> deadline;
 
   bool Past() const { return deadline && std::chrono::steady_clock::now() >= *deadline; }
