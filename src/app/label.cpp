@@ -239,6 +239,8 @@ ObjectOutcome LabelObject(const Object& obj, const LabelSetup& setup, int thread
     (*line)["positives"] = positives;
     (*line)["negatives"] = count - positives;
     (*line)["candidates"] = grasps.candidates;
+    (*line)["evaluations"] = grasps.evaluations;
+    (*line)["termination"] = grasps.termination;
     (*line)["triangles"] = input.mesh.num_faces();
     labels->labels = std::move(grasps);
     return ObjectOutcome::kLabelled;
@@ -303,6 +305,18 @@ OptionTable LabelTable(const std::string& planner, LabelSetup* setup) {
   // The robust options are the data set's, for every planner.
   for (const auto& o : RobustGroup().options) table.Remove({o.option.name});
   table["seed"].help = "seed of each object's first grasp (default 1)";
+  // The bounds are the object's (CheckObjectBounds, label_grasps.h).
+  if (table.Find("max_evaluations") != nullptr) {
+    table["max_evaluations"].help =
+        "at most N evaluations for each object, 0 for no bound (default): shared equally among "
+        "its planner episodes (one per 100 grasps), each at least K + restarts; deterministic "
+        "(the object's termination \"evaluation_limit\" when it ended a restart)";
+    table["time_limit"].help =
+        "stop labelling each object after SECONDS of wall time, 0 for no limit (default): its "
+        "planner episodes have the first half, and no candidate is scored after it; not "
+        "deterministic (the object's termination \"time_limit\", the grasps chosen from those "
+        "scored)";
+  }
   table["threads"].help =
       "grasps labelled at once, 0 for all cores (default); the labels do not depend on it";
   for (const Option& o : table.options()) {
@@ -333,6 +347,7 @@ Shard ShardOfRun(const DataSetOptions& data) {
 int LabelDataSet(const std::string& input, const LabelSetup& setup, int threads,
                  const std::atomic<bool>& stop) {
   const std::string& out = setup.data.out;
+  CheckObjectBounds(setup);
   const Shard shard = ShardOfRun(setup.data);
   std::vector<Object> objects = label::ListObjects(input);
   ParallelFor(static_cast<int>(objects.size()), threads,

@@ -2,6 +2,7 @@
 #include "app/label_grasps.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -121,6 +122,25 @@ GraspModel ModelWith(const TriangleMesh& mesh, GraspModelOptions options, Contac
 
 long DefaultGrasps(const std::string& planner) { return planner == "plan-jaw" ? 200 : 100; }
 
+int PlannerEpisodes(const DataSetOptions& data) {
+  const long wanted = data.grasps > 0 ? data.grasps : DefaultGrasps(data.planner);
+  return static_cast<int>(std::max(1L, (wanted + kGraspsPerEpisode - 1) / kGraspsPerEpisode));
+}
+
+void CheckObjectBounds(const LabelSetup& setup) {
+  const PlannerOptions& p = *PartsOf(setup).planner;
+  if (p.max_evaluations <= 0) return;
+  const long episodes = PlannerEpisodes(setup.data);
+  const long least = episodes * (static_cast<long>(p.K) + p.restarts);
+  if (p.max_evaluations >= least) return;
+  throw OptionError("max_evaluations",
+                    "the bound is per object, shared among its " + std::to_string(episodes) +
+                        " planner episode" + (episodes == 1 ? "" : "s") +
+                        " (one per 100 grasps), each at least K + restarts = " +
+                        std::to_string(p.K + p.restarts) + ": at least " + std::to_string(least) +
+                        ", got " + std::to_string(p.max_evaluations));
+}
+
 double JawPoseDistance(const Eigen::Matrix4d& a, const Eigen::Matrix4d& b, double rho) {
   const Eigen::Matrix3d Ra = a.topLeftCorner<3, 3>(), Rb = b.topLeftCorner<3, 3>();
   auto angle = [](const Eigen::Matrix3d& R) {
@@ -170,14 +190,45 @@ ObjectGraspLabels LabelObjectGrasps(const MeshInput& input, const LabelSetup& se
   out.distance_scale = model.torque_scale;
   out.min_distance = data.min_distance * model.torque_scale;
 
+  // The object's bounds (CheckObjectBounds): its deadline, the episodes' (half way to it, so
+  // that their candidates can be scored in the other half), and the episodes' shares.
+  using Clock = std::chrono::steady_clock;
+  std::optional<Clock::time_point> deadline, episodes_deadline;
+  if (run.planner->time_limit > 0.0) {
+    const Clock::time_point start = Clock::now();
+    auto after = [&](double seconds) {
+      return start +
+             std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+    };
+    deadline = after(run.planner->time_limit);
+    episodes_deadline = after(run.planner->time_limit / 2);
+  }
+  std::atomic<bool> timed_out{false};
+  auto past = [&] {
+    if (!deadline || Clock::now() < *deadline) return false;
+    timed_out.store(true);
+    return true;
+  };
+
   // The planner's episodes: seeds S, S+1, ..., each on one thread.
-  out.planner_episodes =
-      static_cast<int>(std::max(1L, (wanted + kGraspsPerEpisode - 1) / kGraspsPerEpisode));
+  out.planner_episodes = PlannerEpisodes(data);
+  const long episodes = out.planner_episodes;
   std::vector<std::vector<Candidate>> from_episodes(out.planner_episodes);
+  std::vector<long> episode_evaluations(out.planner_episodes, 0);
+  std::vector<PlanTermination> episode_ends(out.planner_episodes, PlanTermination::kCompleted);
   ParallelFor(out.planner_episodes, threads, [&](int e) {
     if (stop.load()) return;
     PlannerOptions o = EpisodeOptions(*run.planner, *run.model, *run.output, seed + e, 1);
     o.record_curve = false;
+    const long bound = run.planner->max_evaluations;
+    if (bound > 0) o.max_evaluations = bound / episodes + (e < bound % episodes ? 1 : 0);
+    if (episodes_deadline) {
+      o.time_limit = std::chrono::duration<double>(*episodes_deadline - Clock::now()).count();
+      if (!(o.time_limit > 0.0)) {
+        timed_out.store(true);
+        return;
+      }
+    }
     std::vector<Candidate>& mine = from_episodes[e];
     auto add = [&](const std::vector<SurfacePoint>& locations, GraspSource source) {
       if (locations.size() != static_cast<std::size_t>(fingers)) return;
@@ -193,15 +244,20 @@ ObjectGraspLabels LabelObjectGrasps(const MeshInput& input, const LabelSetup& se
     if (run.jaw) {
       o.fingers = 2;
       const JawPlanResult r = PlanJawGrasp(mesh, model, setup.jaw.jaw, o);
+      episode_evaluations[e] = r.plan.evaluations;
+      episode_ends[e] = r.plan.termination;
       for (const auto& restart : r.plan.restarts) {
         add(restart.start, GraspSource::kPlannerStart);
         add(restart.contacts, GraspSource::kPlannerEnd);
       }
     } else if (data.planner == "sample") {
       const SampleResult r = SampleGrasps(surface, model, o, setup.sample.sample.evaluations);
+      episode_evaluations[e] = r.evaluations;
       add(r.contacts, GraspSource::kPlannerEnd);
     } else {
       const PlanResult r = PlanGrasp(surface, model, o);
+      episode_evaluations[e] = r.evaluations;
+      episode_ends[e] = r.termination;
       for (const auto& restart : r.restarts) {
         add(restart.start, GraspSource::kPlannerStart);
         add(restart.contacts, GraspSource::kPlannerEnd);
@@ -213,6 +269,11 @@ ObjectGraspLabels LabelObjectGrasps(const MeshInput& input, const LabelSetup& se
     for (auto& c : list) candidates.push_back(std::move(c));
   }
   for (std::size_t i = 0; i < candidates.size(); ++i) candidates[i].stream = i;
+  for (int e = 0; e < out.planner_episodes; ++e) {
+    out.evaluations += episode_evaluations[e];
+    if (episode_ends[e] == PlanTermination::kTimeLimit) timed_out.store(true);
+    if (episode_ends[e] == PlanTermination::kEvaluationLimit) out.termination = "evaluation_limit";
+  }
 
   // A grasp's robust scores, from the stream of its candidate number.
   auto robust = [&](GraspLabel* g) {
@@ -230,8 +291,8 @@ ObjectGraspLabels LabelObjectGrasps(const MeshInput& input, const LabelSetup& se
   for (int round = 0;; ++round) {
     if (stop.load()) return {};
     // This round's sampler draws, after the candidates so far; a candidate's stream is its place
-    // in the list.
-    const long draws = kDrawsPerGrasp * wanted;
+    // in the list. None past the deadline: the choice is then made from what was scored.
+    const long draws = past() ? 0 : kDrawsPerGrasp * wanted;
     std::vector<Candidate> drawn(draws);
     ParallelFor(static_cast<int>(draws), threads, [&](int i) {
       if (stop.load()) return;
@@ -246,7 +307,7 @@ ObjectGraspLabels LabelObjectGrasps(const MeshInput& input, const LabelSetup& se
     const std::size_t from = scored.size();
     scored.resize(candidates.size());
     ParallelFor(static_cast<int>(candidates.size() - from), threads, [&](int k) {
-      if (stop.load()) return;
+      if (stop.load() || past()) return;
       const Candidate& c = candidates[from + k];
       GraspLabel g;
       g.locations = c.locations;
@@ -318,7 +379,8 @@ ObjectGraspLabels LabelObjectGrasps(const MeshInput& input, const LabelSetup& se
     const bool full = chosen_positives >= target_positives && chosen_negatives >= target_negatives;
     const bool stalled = chosen_positives == last_positives && chosen_negatives == last_negatives;
     last_positives = chosen_positives, last_negatives = chosen_negatives;
-    if (full || stalled || round + 1 >= kMaxRounds) {
+    if (full || stalled || round + 1 >= kMaxRounds || timed_out.load()) {
+      if (timed_out.load()) out.termination = "time_limit";
       std::stable_sort(chosen.begin(), chosen.end(), [&](int a, int b) {
         if (scored[a]->positive != scored[b]->positive) return scored[a]->positive;
         return scored[a]->positive && scored[a]->q_model > scored[b]->q_model;

@@ -21,6 +21,7 @@
 
 namespace trigrasp::app {
 
+struct DataSetOptions;
 struct LabelSetup;
 
 // Where a candidate came from.
@@ -54,6 +55,11 @@ struct ObjectGraspLabels {
   long candidates = 0;             // scored
   long duplicates = 0;             // of which dropped as too close to a chosen one
   int planner_episodes = 0;
+  long evaluations = 0;  // Q evaluations of the planner's episodes (their `evaluations`)
+  // How the object's labelling ended: "completed"; "evaluation_limit" when the object's
+  // --max-evaluations ended some restart of an episode; "time_limit" when its --time-limit ended
+  // an episode or the scoring (the grasps are those chosen from what was scored by then).
+  std::string termination = "completed";
   int contacts = 0;             // n
   double distance_scale = 0.0;  // rho: the rotation's length in the pose distance
   double min_distance = 0.0;    // in mesh units
@@ -61,6 +67,17 @@ struct ObjectGraspLabels {
 
 // The grasps of a run when --grasps is not given: 200 for the jaw, 100 for n fingers.
 long DefaultGrasps(const std::string& planner);
+
+// The planner episodes of each object: one per 100 grasps asked for (at least one).
+int PlannerEpisodes(const DataSetOptions& data);
+
+// The bounds apply per object: PlannerOptions::max_evaluations is shared equally among the
+// object's planner episodes (the first ones the remainder), and PlannerOptions::time_limit is a
+// deadline for the object's whole labelling from its start (after its mesh is read): the episodes
+// have its first half (an episode has what is left of that half as its time limit, and one not
+// begun by then is not run), and no candidate is drawn or scored after the deadline. Throws
+// OptionError naming max_evaluations when the bound leaves some episode less than K + restarts.
+void CheckObjectBounds(const LabelSetup& setup);
 
 // The pose distance of two jaw grasps: |t1 - t2| + rho * angle(R1, R2), the angle the smaller of
 // the two for R2 and R2 turned half a turn about the approach (the fingers swapped).
@@ -70,7 +87,8 @@ double JawPoseDistance(const Eigen::Matrix4d& a, const Eigen::Matrix4d& b, doubl
 // partner, under the pairing that makes it smallest (every pairing for n <= 6, else in order).
 double ContactDistance(const std::vector<Contact>& a, const std::vector<Contact>& b);
 
-// Labels one object under `setup` on `threads` threads: the same for any number of threads.
+// Labels one object under `setup` on `threads` threads: the same for any number of threads (but
+// where a time limit stops it).
 // Returns with `stop` turned true (empty grasps) as soon as it sees it. Throws InputError or
 // OptionError for a mesh or options the planner refuses.
 ObjectGraspLabels LabelObjectGrasps(const MeshInput& input, const LabelSetup& setup, int threads,

@@ -203,6 +203,8 @@ void WriteFile(const std::string& path, const ObjectLabels& labels) {
   IntAttribute(grasps, "candidates", l.candidates);
   IntAttribute(grasps, "duplicates", l.duplicates);
   IntAttribute(grasps, "planner_episodes", l.planner_episodes);
+  IntAttribute(grasps, "evaluations", l.evaluations);
+  StringAttribute(grasps, "termination", l.termination);
   DoubleAttribute(grasps, "min_distance", l.min_distance);
   DoubleAttribute(grasps, "distance_scale", l.distance_scale);
   DoubleAttribute(grasps, "negatives", labels.negatives);

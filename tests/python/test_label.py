@@ -321,6 +321,65 @@ def test_labels_are_the_same_on_any_number_of_threads(dataset, tmp_path):
     assert runs[0] == runs[1] == runs[2]
 
 
+def test_max_evaluations_bounds_each_object_the_same_on_any_number_of_threads(dataset, tmp_path):
+    """--max-evaluations is the object's: shared among its planner episodes (150 grasps: 2), so
+    each object makes at most the bound's evaluations in all, says that the bound ended its
+    labelling, and gets the same labels on 1 and 2 threads; without the bound it makes more."""
+    run = ["--grasps", 150, "--K", 20, "--restarts", 3]
+    free = tmp_path / "free"
+    label(dataset, "--out", free, *run)
+    free_lines = {l["object"]: l for l in index_lines(free) if l["status"] == "labelled"}
+    assert len(free_lines) == 5
+    for line in free_lines.values():
+        assert line["termination"] == "completed"
+        assert line["evaluations"] > 200  # what the bound cuts
+    files = []
+    for threads in (1, 2):
+        out = tmp_path / ("bounded%d" % threads)
+        label(dataset, "--out", out, *run, "--max-evaluations", 200, "--threads", threads)
+        lines = {l["object"]: l for l in index_lines(out) if l["status"] == "labelled"}
+        assert lines.keys() == free_lines.keys()
+        for name, line in lines.items():
+            assert 0 < line["evaluations"] <= 200, line
+            assert line["termination"] == "evaluation_limit", line
+            assert line["grasps"] > 0
+            with h5py.File(out / line["file"], "r") as f:
+                assert f["grasps"].attrs["evaluations"] == line["evaluations"]
+                assert f["grasps"].attrs["termination"] == "evaluation_limit"
+                assert f["grasps"].attrs["planner_episodes"] == 2
+                assert f["grasps/q"].shape[0] == line["grasps"]
+        files.append({p.name: datasets_of(p) for p in (out / "objects").glob("*.h5")})
+    assert files[0] == files[1]
+
+
+def test_max_evaluations_too_small_for_an_objects_episodes_is_refused(dataset, tmp_path):
+    refused = label(dataset, "--out", tmp_path / "o", "--grasps", 150, "--K", 20, "--restarts", 3,
+                    "--max-evaluations", 40, check=False)
+    assert refused.returncode == 2
+    assert refused.stderr == (
+        "trigrasp: error: --max-evaluations: the bound is per object, shared among its 2 planner "
+        "episodes (one per 100 grasps), each at least K + restarts = 23: at least 46, got 40\n")
+    assert not (tmp_path / "o").exists()
+
+
+def test_time_limit_ends_an_objects_labelling(tmp_path):
+    """An object whose planner episode alone would take seconds (a K phase of 300000 draws) is
+    stopped by its --time-limit: it is labelled from what was scored in time, and says so."""
+    folder = tmp_path / "data"
+    folder.mkdir()
+    shutil.copy(mesh_path("joystick"), folder / "joystick.off")
+    out = tmp_path / "out"
+    label(folder, "--out", out, "--grasps", 12, "--K", 300000, "--restarts", 2,
+          "--time-limit", 0.5)
+    [line] = index_lines(out)
+    assert line["status"] == "labelled"
+    assert line["termination"] == "time_limit"
+    assert line["evaluations"] < 300000  # the K phase was interrupted
+    with h5py.File(out / line["file"], "r") as f:
+        assert f["grasps"].attrs["termination"] == "time_limit"
+        assert f["grasps/q"].shape[0] == line["grasps"]
+
+
 def write_off(path, V, F):
     with open(path, "w") as f:
         f.write(f"OFF\n{len(V)} {len(F)} 0\n")
