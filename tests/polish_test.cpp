@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include "trigrasp/internal/corner_normals.h"
 #include "trigrasp/mesh/load_mesh.h"
 #include "trigrasp/planner/grasp_surface.h"
+#include "trigrasp/planner/internal/polisher.h"
 #include "trigrasp/planner/planner.h"
 #include "trigrasp/quality/qhull_quality.h"
 #include "trigrasp/random.h"
@@ -680,6 +682,35 @@ TEST(PolishGrasp, RefusesBadOptionsInItsOwnWords) {
   EXPECT_EQ(error,
             "max_evaluations must be 0 (no bound) or at least 6 (the start, a step of up to 3 "
             "evaluations and the end's check of up to 2), got 5");
+}
+
+// The planner's time limit reaches into the polish: with its deadline passed, the polish takes
+// no step (its start evaluated, its grasp the start's) and says so; with a deadline far ahead it
+// is PolishGrasp's polish.
+TEST(PolishGrasp, APassedDeadlineEndsThePolishBeforeItsNextStep) {
+  const TriangleMesh mesh = UvSphere(16, 8);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  const std::vector<SurfacePoint> start = WalkerOptimum(mesh, model, 3, 2, 30).contacts;
+  PolishOptions o;
+  o.hops = 2;
+  const PolishResult free = PolishGrasp(mesh, model, start, o);
+  ASSERT_GT(free.iterations, 0);
+  const auto now = std::chrono::steady_clock::now();
+  internal::Polisher late(mesh, model, o);
+  late.set_deadline(now - std::chrono::seconds(1));
+  const PolishResult r = late.Run(start);
+  EXPECT_EQ(r.termination, PolishTermination::kTimeLimit);
+  EXPECT_EQ(PolishTerminationName(r.termination), std::string("time_limit"));
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_EQ(r.evaluations, 1);
+  EXPECT_EQ(r.q, r.start_q);
+  EXPECT_EQ(r.hops, 0);
+  internal::Polisher early(mesh, model, o);
+  early.set_deadline(now + std::chrono::hours(1));
+  const PolishResult e = early.Run(start);
+  EXPECT_EQ(e.q, free.q);
+  EXPECT_EQ(e.evaluations, free.evaluations);
+  EXPECT_EQ(e.termination, free.termination);
 }
 
 // max_evaluations bounds the whole polish (the ascent on blended normals, the ascent, its hops and

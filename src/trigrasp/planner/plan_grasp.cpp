@@ -331,7 +331,10 @@ PlanTermination BoundMessage(const BasicPlanResult<Location>& result, const Plan
     if (rr.termination == RestartTermination::kEvaluationLimit || polish_cut) {
       evaluations += " " + std::to_string(r);
     }
-    if (rr.termination == RestartTermination::kTimeLimit) time += " " + std::to_string(r);
+    if (rr.termination == RestartTermination::kTimeLimit ||
+        (rr.polished && rr.polish.termination == PolishTermination::kTimeLimit)) {
+      time += " " + std::to_string(r);
+    }
   }
   std::string said;
   if (!time.empty()) said = TimeLimitText(options) + " ended restarts" + time;

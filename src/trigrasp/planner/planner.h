@@ -110,7 +110,8 @@ struct PlannerOptions {
   // walk evaluates. Past it, the K phase ends the plan with no grasp
   // (PlanTermination::kTimeLimit and a message saying so); a start search ends at its best draw so
   // far, and a walk at its best grasp so far, with RestartTermination::kTimeLimit; a restart not
-  // started by then draws nothing (no grasp), and no polish starts after it.
+  // started by then draws nothing (no grasp), and a polish takes no step or hop after it
+  // (PolishTermination::kTimeLimit).
   double time_limit = 0.0;
   // 0: all cores. Threads take restarts, help the searches for a start still running once none
   // is left, and share the K phase; the result and every count are the same for any number.

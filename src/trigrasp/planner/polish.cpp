@@ -91,7 +91,7 @@ void Polisher::Hop(PolishResult* out) {
         hopped[i] = ProjectToFace(mesh_, across, p.Position(mesh_));
         if (!AllFinite(hopped)) continue;  // overflowed, as in Ascend
         if (options_.admissible && !options_.admissible(hopped)) continue;
-        if (!Affords(1 + kTrialsPerStep)) return;  // the hop's start and a step
+        if (!Affords(1 + kTrialsPerStep) || Late()) return;  // the hop's start and a step
         PolishResult sub;
         Ascend(hopped, out->q + options_.min_gain, &sub);
         AddPolishWork(sub, out);
@@ -112,6 +112,7 @@ PolishResult Polisher::Finish(PolishTermination t, PolishResult* out) const {
   Verify(out);
   // The bound stopped an ascent or a hop (the first ascent may have ended on its own before).
   if (limited_ && t != PolishTermination::kNoGradient) t = PolishTermination::kEvaluationLimit;
+  if (timed_out_ && t != PolishTermination::kNoGradient) t = PolishTermination::kTimeLimit;
   out->termination = t;
   switch (t) {
     case PolishTermination::kConverged:
@@ -126,6 +127,11 @@ PolishResult Polisher::Finish(PolishTermination t, PolishResult* out) const {
     case PolishTermination::kNoGradient:
       out->message = std::isnan(out->q) ? "Q of the start cannot be evaluated (" + refused_ + ")"
                                         : "Q has no facet to follow (a lower-dimensional hull)";
+      break;
+    case PolishTermination::kTimeLimit:
+      out->message =
+          "the time limit passed before the next step or hop (the grasp is valid, possibly not "
+          "yet a local optimum)";
       break;
     case PolishTermination::kEvaluationLimit:
       out->message = "max_evaluations = " + std::to_string(options_.max_evaluations) +
@@ -209,6 +215,8 @@ const char* PolishTerminationName(PolishTermination t) {
       return "no_gradient";
     case PolishTermination::kEvaluationLimit:
       return "evaluation_limit";
+    case PolishTermination::kTimeLimit:
+      return "time_limit";
   }
   return "?";
 }

@@ -90,6 +90,9 @@ enum class PolishTermination {
   // PolishOptions::max_evaluations left too few evaluations for the next step or hop: the grasp
   // is the best so far (valid, possibly not yet a local optimum).
   kEvaluationLimit,
+  // The planner's PlannerOptions::time_limit passed before the next step or hop (PolishGrasp
+  // itself has no clock): the grasp is the best so far.
+  kTimeLimit,
 };
 const char* PolishTerminationName(PolishTermination t);  // "converged", ...
 

@@ -34,6 +34,7 @@ PolishTermination Polisher::Ascend(const std::vector<SurfacePoint>& start, doubl
   const int limit = step_limit_ > 0 ? step_limit_ : options_.max_iterations;
   while (out.iterations < limit) {
     if (!Affords(kTrialsPerStep)) return PolishTermination::kEvaluationLimit;
+    if (Late()) return PolishTermination::kTimeLimit;
     ++out.iterations;
     const PolishModel model = BuildModel(&s);
     const CandidateSteps steps = SolveSteps(s, model);

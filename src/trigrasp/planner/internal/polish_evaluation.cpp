@@ -124,6 +124,12 @@ double Polisher::MaxOffsetChange(const GraspState& x, double radius) const {
   return 2.0 * std::sqrt(2.0) * radius * reach;
 }
 
+bool Polisher::Late() {
+  if (!deadline_ || std::chrono::steady_clock::now() < *deadline_) return false;
+  timed_out_ = true;
+  return true;
+}
+
 bool Polisher::Affords(long evaluations) {
   if (options_.max_evaluations <= 0 ||
       spent_ + evaluations + reserve_ <= options_.max_evaluations) {

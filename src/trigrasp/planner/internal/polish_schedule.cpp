@@ -5,6 +5,7 @@
 
 #include "trigrasp/check.h"
 #include "trigrasp/planner/internal/polish_counts.h"
+#include "trigrasp/planner/internal/polisher.h"
 #include "trigrasp/planner/worker_pool.h"
 
 namespace trigrasp::internal {
@@ -27,7 +28,13 @@ void PolishRestart(const GraspSurface& surface, const GraspModel& model,
   if (!rules.free()) {
     o.admissible = [&rules](const std::vector<SurfacePoint>& g) { return rules.AdmitsGrasp(g); };
   }
-  PolishResult r = PolishGrasp(*mesh, model, out->contacts, o);
+  // PolishGrasp, with the planner's deadline (its options were checked with the planner's, and
+  // the walk's contacts are on the mesh).
+  std::string error;
+  TRIGRASP_CHECK(o.IsValid(&error), "the planner's polish options passed validation");
+  internal::Polisher polisher(*mesh, model, o);
+  polisher.set_deadline(bounds.deadline);
+  PolishResult r = polisher.Run(out->contacts);
   for (const double q : r.evaluated_q) out->evaluated_q.push_back(q);
   r.evaluated_q.clear();
   out->evaluations += r.evaluations;

@@ -8,7 +8,9 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <chrono>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -172,6 +174,11 @@ class Polisher {
   // The whole polish from `start` (validated): the ascents, the hops, the check of the end.
   PolishResult Run(const std::vector<SurfacePoint>& start);
 
+  // The planner's time limit: past it, no step or hop begins (PolishTermination::kTimeLimit).
+  void set_deadline(std::optional<std::chrono::steady_clock::time_point> deadline) {
+    deadline_ = deadline;
+  }
+
  private:
   // Stages (polish.cpp).
   PolishTermination BlendedThenAscend(const std::vector<SurfacePoint>& start, PolishResult* out);
@@ -205,6 +212,8 @@ class Polisher {
   // (the end's check, and during the ascent on blended normals the next ascent's start); when not,
   // limited_ is set.
   bool Affords(long evaluations);
+  // Whether the deadline has passed (and then timed_out_ is set).
+  bool Late();
 
   const TriangleMesh& mesh_;
   const GraspModel& model_;
@@ -218,6 +227,8 @@ class Polisher {
   long spent_ = 0;                         // evaluations so far, of every stage
   long reserve_ = kCheckEvaluations;       // kept for what must follow (Affords)
   bool limited_ = false;                   // PolishOptions::max_evaluations stopped something
+  std::optional<std::chrono::steady_clock::time_point> deadline_;
+  bool timed_out_ = false;  // the deadline stopped something
 };
 
 // Whether the step within the faces stops contact i on an edge of its face: only then can a step
