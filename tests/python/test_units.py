@@ -1,5 +1,5 @@
 """The mesh's options and the episode's bounds in Python: load(units=, strict=, fill_holes=) as
-the commands' --units, --strict and --fill-holes, and plan's max_evaluations."""
+the commands' --units, --strict and --fill-holes, plan's max_evaluations and label's per object."""
 
 import json
 import os
@@ -69,3 +69,21 @@ def test_max_evaluations_bounds_a_plan_and_names_its_termination():
     assert again.q == r.q and list(again.faces) == list(r.faces)
     with pytest.raises(ValueError, match=r"^max_evaluations: max_evaluations must be 0"):
         trigrasp.plan(mesh, max_evaluations=50)
+
+
+def test_label_bounds_each_object_in_python(tmp_path):
+    """label's max_evaluations is the object's: too small for its episodes it is refused naming
+    the keyword, before anything is written; within it, each object's line records the
+    evaluations and the termination."""
+    data = tmp_path / "data"
+    data.mkdir()
+    (data / "cube.off").write_text(open(os.path.join(MESHES, "cube.off")).read())
+    with pytest.raises(ValueError, match=r"^max_evaluations: the bound is per object, shared "
+                                         r"among its 2 planner episodes .* at least 46, got 40$"):
+        trigrasp.label(str(data), out=str(tmp_path / "refused"), grasps=150, K=20, restarts=3,
+                       max_evaluations=40)
+    assert not (tmp_path / "refused").exists()
+    [line] = trigrasp.label(str(data), out=str(tmp_path / "out"), grasps=150, K=20, restarts=3,
+                            max_evaluations=100, threads=2)
+    assert line["termination"] == "evaluation_limit"
+    assert 0 < line["evaluations"] <= 100
