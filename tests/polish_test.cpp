@@ -350,6 +350,50 @@ TEST(PolishGrasp, IsDeterministicAndTheSameOnAnyThreadCount) {
   }
 }
 
+// PlannerOptions::max_evaluations with the polish, polishing every walk as it ends and the best
+// walks after a screen: for bounds from the least up, the plan never makes more evaluations than
+// the bound, no restart more than its evaluation_budget, the K phase and the restarts add up to
+// the plan's count, and the result is the same on 1 and 3 threads; at some bound the polish hops.
+TEST(PolishGrasp, MaxEvaluationsBoundsThePlansPolishOnAnyThreadCount) {
+  const TriangleMesh mesh = UvSphere(16, 8);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  const MeshSurface surface(mesh);
+  int hops = 0;
+  for (const int best : {0, 2}) {
+    PlannerOptions o;
+    o.polish = true;
+    o.polish_options.hops = 2;
+    o.polish_options.best_restarts = best;
+    o.polish_options.screen_steps = best > 0 ? 5 : 0;
+    o.K = 30;
+    o.restarts = 4;
+    o.seed = 6;
+    for (const long bound : {34L, 60L, 150L, 300L, 600L}) {
+      SCOPED_TRACE("best " + std::to_string(best) + ", bound " + std::to_string(bound));
+      o.max_evaluations = bound;
+      o.threads = 1;
+      const PlanResult one = PlanGrasp(surface, model, o);
+      o.threads = 3;
+      const PlanResult three = PlanGrasp(surface, model, o);
+      EXPECT_LE(one.evaluations, bound);
+      long sum = 0;
+      for (std::size_t r = 0; r < one.restarts.size(); ++r) {
+        const RestartResult& rr = one.restarts[r];
+        EXPECT_LE(rr.evaluations, rr.evaluation_budget) << "restart " << r;
+        sum += rr.evaluations;
+        hops += rr.polished ? rr.polish.hops : 0;
+        EXPECT_EQ(rr.q, three.restarts[r].q) << "restart " << r;
+        EXPECT_EQ(rr.evaluations, three.restarts[r].evaluations) << "restart " << r;
+      }
+      EXPECT_EQ(sum + 30, one.evaluations);  // the K phase's 30 and the restarts'
+      EXPECT_EQ(one.q, three.q);
+      EXPECT_EQ(one.evaluations, three.evaluations);
+      EXPECT_EQ(one.termination, three.termination);
+    }
+  }
+  EXPECT_GT(hops, 0);
+}
+
 // The same locations, bit for bit.
 bool SameContacts(const std::vector<SurfacePoint>& a, const std::vector<SurfacePoint>& b) {
   return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const auto& p, const auto& q) {

@@ -235,7 +235,9 @@ struct BasicRestartResult {
   // PolishOptions::screen_steps: whether the polish went on past the screen (`polish` then
   // counts both stages: steps, evaluations, crossings; its termination is the last stage's).
   bool polish_continued = false;
-  // This restart's share of PlannerOptions::max_evaluations (0: no bound).
+  // The most evaluations PlannerOptions::max_evaluations let this restart make (0: no bound): its
+  // share; once polished, what it had made before its polish's last stage and that stage's
+  // allotment. `evaluations` never exceeds it.
   long evaluation_budget = 0;
 
   // One line: "q 0.3796 from 0.2011, 3 rounds, 212 evaluations (31 full), no improvement".

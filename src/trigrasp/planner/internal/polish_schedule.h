@@ -21,8 +21,8 @@ namespace trigrasp::internal {
 // has ended. Called again on a polished restart (PolishOptions::screen_steps), the polish goes on
 // from where the first ended, and `polish` counts both. `allotment`: the evaluations this polish
 // may make under PlannerOptions::max_evaluations (PolishOptions::max_evaluations; -1: no bound);
-// out->evaluation_budget grows by it. The polish does not start past the deadline or with fewer
-// than kMinPolishEvaluations allotted.
+// out->evaluation_budget becomes what it had made and the allotment. The polish does not start past
+// the deadline or with fewer than kMinPolishEvaluations allotted.
 void PolishRestart(const GraspSurface& surface, const GraspModel& model,
                    const PlannerOptions& options, const GraspRules<SurfacePoint>& rules,
                    RestartResult* out, const RestartBounds& bounds = {}, long allotment = -1);
