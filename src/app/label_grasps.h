@@ -75,7 +75,8 @@ int PlannerEpisodes(const DataSetOptions& data);
 // object's planner episodes (the first ones the remainder), and PlannerOptions::time_limit is a
 // deadline for the object's whole labelling from its start (after its mesh is read): the episodes
 // have its first half (an episode has what is left of that half as its time limit, and one not
-// begun by then is not run), and no candidate is drawn or scored after the deadline. Throws
+// begun by then is not run); after the deadline no round of sampler draws begins and no candidate
+// is scored (the robust scores of the chosen negatives are still drawn). Throws
 // OptionError naming max_evaluations when the bound leaves some episode less than K + restarts.
 void CheckObjectBounds(const LabelSetup& setup);
 
