@@ -133,8 +133,39 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
                                             const SimulateSetup& setup) {
   std::string error;
   if (!PhysicsOptionsValid(setup.physics, &error)) throw InputError(error);
-  const MeshInput input = LoadMeshInput(mesh_path);
-  const PhysicsScene scene(input.mesh, setup.physics);
+  // The mesh as the grasps' command read it (its unit and loader choices), the same for all.
+  const MeshInputOptions mesh_options =
+      records.empty() ? MeshInputOptions{} : RecordMeshOptions(records[0], result_path);
+  for (size_t r = 1; r < records.size(); ++r) {
+    const MeshInputOptions o = RecordMeshOptions(records[r], result_path);
+    if (o.units != mesh_options.units || o.strict != mesh_options.strict ||
+        o.fill_holes != mesh_options.fill_holes) {
+      throw InputError(result_path + ": line " + std::to_string(r + 1) +
+                       " read its mesh with other --units/--strict/--fill-holes than line 1");
+    }
+  }
+  const MeshInput input = LoadMeshInput(mesh_path, "", mesh_options);
+  // The fingertips the grasps were planned for (the planner's --fingertip-radius), unless
+  // --fingertip-radius says: one radius for all, as the scene is one.
+  PhysicsOptions physics = setup.physics;
+  if (!(physics.fingertip_radius > 0.0) && !records.empty()) {
+    const auto planned = [](const nlohmann::json& record) {
+      const nlohmann::json* s = record.contains("settings") ? &record["settings"] : nullptr;
+      return s != nullptr && s->is_object() && s->contains("fingertip_radius") &&
+                     (*s)["fingertip_radius"].is_number()
+                 ? (*s)["fingertip_radius"].get<double>()
+                 : 0.0;
+    };
+    physics.fingertip_radius = planned(records[0]);
+    for (size_t r = 1; r < records.size(); ++r) {
+      if (planned(records[r]) != physics.fingertip_radius) {
+        throw InputError(result_path + ": line " + std::to_string(r + 1) +
+                         " was planned for another --fingertip-radius than line 1; give "
+                         "simulate --fingertip-radius");
+      }
+    }
+  }
+  const PhysicsScene scene(input.mesh, physics);
 
   // Each grasp's contacts, model and Q (the exact evaluator, for its nearest facet).
   struct Job {
@@ -162,7 +193,7 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
   }
 
   std::vector<nlohmann::json> out(records.size());
-  const nlohmann::json settings = PhysicsSettingsJson(setup.physics);
+  const nlohmann::json settings = PhysicsSettingsJson(physics);
   auto simulate = [&](size_t r) {
     const Job& job = jobs[r];
     nlohmann::json j;
