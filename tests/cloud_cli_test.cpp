@@ -95,6 +95,30 @@ TEST(PlanCloudCli, FromMeshWritesBeliefTruthAndNormalError) {
   EXPECT_EQ(k["contacts"], j["contacts"]);
 }
 
+// The episode's bounds are the mesh planner's: an evaluation bound ends restarts the same on 1 and
+// 2 threads; a time limit that passes in the K phase leaves no grasp, said in the record.
+TEST(PlanCloudCli, TheBoundsEndAnEpisodeWithTheirTermination) {
+  const std::string common = "plan-cloud --from-mesh " + Octahedron() +
+                             " --points 1500 --K 30 --restarts 4 --seed 4 --max-evaluations 60";
+  const CliRun one = Cli(common + " --threads 1"), two = Cli(common + " --threads 2");
+  ASSERT_EQ(one.code, 0) << one.err;
+  ASSERT_EQ(two.code, 0) << two.err;
+  const auto a = nlohmann::json::parse(one.out), b = nlohmann::json::parse(two.out);
+  EXPECT_EQ(a["termination"], "evaluation_limit");
+  EXPECT_LE(a["evaluations"].get<long>(), 60);
+  EXPECT_EQ(a["contacts"], b["contacts"]);
+  EXPECT_EQ(a["evaluations"], b["evaluations"]);
+  EXPECT_EQ(a["settings"]["max_evaluations"], 60);
+  const CliRun late = Cli("plan-cloud --from-mesh " + Octahedron() +
+                          " --points 1500 --K 100000000 --restarts 2 --time-limit 0.2");
+  ASSERT_EQ(late.code, 0) << late.err;
+  const auto c = nlohmann::json::parse(late.out);
+  EXPECT_EQ(c["termination"], "time_limit");
+  EXPECT_TRUE(c["contacts"].empty());
+  EXPECT_TRUE(c["q"].is_null());
+  EXPECT_TRUE(c["q_true"].is_null());
+}
+
 TEST(PlanCloudCli, FileCloudWithoutAMeshUsesTheCentroid) {
   const std::string cloud = (Dir() / "octa_cloud.ply").string();
   std::ofstream out(cloud);

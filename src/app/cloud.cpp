@@ -87,6 +87,7 @@ OptionTable CloudTable(CloudSetup* setup) {
   table.Add(std::move(input), &setup->input);
   table.Add(GraspModelGroup(), &setup->model);
   table.Add(PlannerGroup().Without({"max_span", "fingertip_radius"}), &setup->planner);
+  table.Add(BoundsGroup(), &setup->planner);
   table.Add(PaperGroup(), &setup->planner);
   table.Add(OutputGroup().Without({"min_mu"}), &setup->output);
   return table;
@@ -203,7 +204,7 @@ nlohmann::json CloudEpisodes::Record(const PlannerOptions& o, const PreparedClou
     cj.push_back(c);
   }
   j["contacts"] = cj;
-  if (mesh_) {
+  if (mesh_ && !contacts.empty()) {  // a bound can end an episode before it has a grasp
     const GraspModel true_model = MakeGraspModel(mesh_->mesh, setup_.model);
     const QualityResult t = GraspQuality(truth, true_model, o.metric, o.evaluator);
     j["q_true"] = t.q;
