@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "trigrasp/error.h"
 #include "trigrasp/format_number.h"
 
 namespace trigrasp::app {
@@ -10,6 +11,7 @@ namespace {
 
 constexpr const char* kBodySection = "The object and the fingertips (metres, kilograms, newtons)";
 constexpr const char* kTestSection = "The tests (seconds; thresholds)";
+constexpr const char* kJawSection = "The jaw (plan-jaw's records; metres, seconds)";
 constexpr const char* kRunSection = "Runs and output";
 
 bool Fail(std::string* error, const std::string& what) {
@@ -43,6 +45,25 @@ OptionSpec<SimulateSetup> Integer(const char* name, const char* flag, const char
 
 }  // namespace
 
+const char* GripperChoiceName(GripperChoice choice) {
+  switch (choice) {
+    case GripperChoice::kAuto:
+      return "auto";
+    case GripperChoice::kFingertips:
+      return "fingertips";
+    case GripperChoice::kJaw:
+      return "jaw";
+  }
+  return "";
+}
+
+GripperChoice ParseGripperChoice(const std::string& name) {
+  for (GripperChoice c : {GripperChoice::kAuto, GripperChoice::kFingertips, GripperChoice::kJaw}) {
+    if (name == GripperChoiceName(c)) return c;
+  }
+  throw InputError("gripper: expected auto, fingertips or jaw, got '" + name + "'");
+}
+
 bool PhysicsOptionsValid(const PhysicsOptions& o, std::string* error) {
   auto positive = [&](const char* name, double x) {
     if (std::isfinite(x) && x > 0.0) return true;
@@ -60,7 +81,11 @@ bool PhysicsOptionsValid(const PhysicsOptions& o, std::string* error) {
       !non_negative("hold", o.hold_seconds) || !positive("move_threshold", o.move_threshold) ||
       !positive("turn_threshold", o.turn_threshold) || !positive("min_load", o.min_load) ||
       !non_negative("min_q_sim", o.min_q_sim) ||
-      !positive("penetration_warning", o.penetration_warning)) {
+      !positive("penetration_warning", o.penetration_warning) || !non_negative("lift", o.lift) ||
+      !positive("lift_time", o.lift_seconds) ||
+      !non_negative("shake_amplitude", o.shake_amplitude) ||
+      !positive("shake_frequency", o.shake_frequency) ||
+      !positive("closing_speed", o.closing_speed)) {
     return false;
   }
   if (!(o.timestep <= 0.01)) {
@@ -75,6 +100,9 @@ bool PhysicsOptionsValid(const PhysicsOptions& o, std::string* error) {
   }
   if (o.bisections < 0 || o.bisections > 60) {
     return Fail(error, "bisections must be in [0, 60], got " + std::to_string(o.bisections));
+  }
+  if (o.shake_cycles < 0 || o.shake_cycles > 1000) {
+    return Fail(error, "shake_cycles must be in [0, 1000], got " + std::to_string(o.shake_cycles));
   }
   if (!(o.wall_fraction > 0.0 && o.wall_fraction < 0.5)) {
     return Fail(error, "wall_fraction must be in (0, 0.5), got " + Shortest(o.wall_fraction));
@@ -98,8 +126,9 @@ OptionTable SimulateTable(SimulateSetup* setup) {
                              "the object's mass in kg (default: from --density and the volume)",
                              body, &PhysicsOptions::mass));
   g.options.push_back(Number("grip", "--grip", "N",
-                             "each fingertip's pressing force in newtons (default: --grip-weights "
-                             "times the object's weight, shared by the fingers)",
+                             "each finger's pressing force in newtons, a fingertip's spring or a "
+                             "jaw finger's closing force (default: --grip-weights times the "
+                             "object's weight, shared by the fingers)",
                              body, &PhysicsOptions::grip));
   g.options.push_back(Number("grip_weights", "--grip-weights", "X",
                              "the total grip as a multiple of the weight, when --grip is not "
@@ -169,6 +198,43 @@ OptionTable SimulateTable(SimulateSetup* setup) {
                              "(default " +
                                  Shortest(d.penetration_warning) + ")",
                              test, &PhysicsOptions::penetration_warning));
+  const char* jaw = kJawSection;
+  Option gripper = MakeOption("gripper", "--gripper", OptionType::kChoice, "G",
+                              "what holds each grasp: auto (default) the jaw for a record of "
+                              "plan-jaw and fingertips for the others; fingertips; or jaw (every "
+                              "record must be plan-jaw's)",
+                              jaw);
+  gripper.choices = {"auto", "fingertips", "jaw"};
+  g.options.push_back(
+      {gripper,
+       [](const OptionValue& v, T* s) {
+         s->gripper = ParseGripperChoice(std::get<std::string>(v));
+       },
+       [](const T& s) { return OptionValue(std::string(GripperChoiceName(s.gripper))); }});
+  g.options.push_back(Number("lift", "--lift", "M",
+                             "after gravity the gripper lifts by M along +z under gravity -z "
+                             "(default " +
+                                 Shortest(d.lift) + " m)",
+                             jaw, &PhysicsOptions::lift));
+  g.options.push_back(
+      Number("lift_time", "--lift-time", "S",
+             "in S seconds, at rest at both ends (default " + Shortest(d.lift_seconds) + ")", jaw,
+             &PhysicsOptions::lift_seconds));
+  g.options.push_back(Number("shake_amplitude", "--shake-amplitude", "M",
+                             "then it shakes up and down by M about M above the lifted height "
+                             "(default " +
+                                 Shortest(d.shake_amplitude) + " m)",
+                             jaw, &PhysicsOptions::shake_amplitude));
+  g.options.push_back(Number("shake_frequency", "--shake-frequency", "HZ",
+                             "at HZ (default " + Shortest(d.shake_frequency) + ")", jaw,
+                             &PhysicsOptions::shake_frequency));
+  g.options.push_back(Integer("shake_cycles", "--shake-cycles", "N",
+                              "for N cycles (default " + std::to_string(d.shake_cycles) + ")", jaw,
+                              &PhysicsOptions::shake_cycles));
+  g.options.push_back(Number("closing_speed", "--closing-speed", "M_S",
+                             "the fingers close at most this fast before the settle (default " +
+                                 Shortest(d.closing_speed) + " m/s)",
+                             jaw, &PhysicsOptions::closing_speed));
   g.options.push_back(
       {MakeOption("seed", "--seed", OptionType::kSeed, "S",
                   "seed of the random wrench directions (default 1)", kRunSection),
@@ -215,7 +281,13 @@ nlohmann::json PhysicsSettingsJson(const PhysicsOptions& o) {
           {"min_q_sim", o.min_q_sim},
           {"penetration_warning", o.penetration_warning},
           {"wall_fraction", o.wall_fraction},
-          {"seed", o.seed}};
+          {"seed", o.seed},
+          {"lift", o.lift},
+          {"lift_time", o.lift_seconds},
+          {"shake_amplitude", o.shake_amplitude},
+          {"shake_frequency", o.shake_frequency},
+          {"shake_cycles", o.shake_cycles},
+          {"closing_speed", o.closing_speed}};
 }
 
 }  // namespace trigrasp::app

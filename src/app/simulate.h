@@ -17,6 +17,7 @@ namespace trigrasp::app {
 
 struct SimulateSetup {
   PhysicsOptions physics;
+  GripperChoice gripper = GripperChoice::kAuto;
   int threads = 0;  // grasps simulated at once; 0: all cores
   std::string out;  // the command line's file; "" for stdout
 };

@@ -2,12 +2,14 @@
 
 // The physics of `trigrasp simulate` (target trigrasp_app_simulate, which links MuJoCo and CGAL;
 // neither shows here): the object as a free body with the mass properties of its closed mesh and
-// one thin convex prism per triangle as its collision shape, fingertip spheres on world-fixed
-// springs along the contact normals, and the settle, gravity and wrench tests of a grasp
-// (docs/design.md, "Grasps in physics").
+// one thin convex prism per triangle as its collision shape, held by fingertip spheres on
+// world-fixed springs along the contact normals or by a parallel jaw (its two finger boxes and
+// its palm, the fingers closing with a force), and the settle, gravity and wrench tests of a
+// grasp, with a lift and a shake for the jaw (docs/design.md, "Grasps in physics").
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,7 @@
 
 #include "trigrasp/grasp/contact_wrenches.h"
 #include "trigrasp/mesh/triangle_mesh.h"
+#include "trigrasp/planner/jaw.h"
 
 namespace trigrasp::app {
 
@@ -66,6 +69,35 @@ struct PhysicsOptions {
   double penetration_warning = 0.5;  // x the prism depth
   double wall_fraction = 0.45;
   std::uint64_t seed = 1;
+  // The jaw's tests after gravity (a grasp with a JawToSimulate), as for a gripper that came
+  // from above: gravity along the approach throughout, the gripper lifts by `lift` back along
+  // the approach in lift_seconds (half a cosine: at rest at both ends), then moves up and down
+  // by shake_amplitude about a point shake_amplitude above the lifted height (starting at the
+  // lifted height, at rest), shake_cycles times at shake_frequency.
+  double lift = 0.1;              // m
+  double lift_seconds = 0.5;      // s
+  double shake_amplitude = 0.02;  // m
+  double shake_frequency = 3.0;   // Hz
+  int shake_cycles = 3;
+  // The jaw's fingers close at most this fast (their joints' damping: grip / closing_speed), and
+  // the close lasts max_width / 2 / closing_speed more than the settle.
+  double closing_speed = 0.1;  // m/s
+};
+
+// How a record's grasp is held in the simulation: kAuto takes the jaw for a record of plan-jaw
+// (one with a pose and the jaw's settings) and fingertips for the others.
+enum class GripperChoice { kAuto, kFingertips, kJaw };
+const char* GripperChoiceName(GripperChoice choice);  // "auto", "fingertips", "jaw"
+// Throws InputError "gripper: expected auto, fingertips or jaw, got 'x'".
+GripperChoice ParseGripperChoice(const std::string& name);
+
+// A parallel jaw at its planned pose (plan-jaw's record): the gripper frame (origin midway
+// between the contacts, x the closing axis from contact 0 to contact 1, z the approach) in the
+// mesh's frame, and the fingers' and palm's dimensions (JawBoxes). Its fingers start open, as
+// the planner checked their room, and close along x.
+struct JawToSimulate {
+  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();
+  JawOptions jaw;
 };
 
 // One grasp to test: the contacts (world points on the mesh, outward normals), the friction,
@@ -78,6 +110,8 @@ struct GraspToSimulate {
   double torsion = 0.0;
   double torque_scale = 1.0;
   Eigen::Matrix<double, 6, 1> facet_normal = Eigen::Matrix<double, 6, 1>::Zero();
+  // Held by a jaw (two contacts) instead of fingertips.
+  std::optional<JawToSimulate> jaw;
 };
 
 // How a grasp's simulation ended.
@@ -87,6 +121,8 @@ enum class SimulationOutcome {
   kSettle,   // the object moved during the settle
   kGravity,  // it fell under gravity along one of the six directions
   kWrench,   // it resisted less than min_q_sim along some wrench direction
+  kLift,     // the jaw's: it moved in the gripper while the gripper lifted
+  kShake,    // the jaw's: it moved in the gripper while the gripper shook
 };
 const char* SimulationOutcomeName(SimulationOutcome outcome);  // "held", "contact", ...
 
@@ -113,6 +149,9 @@ struct SimulationResult {
   double grip = 0.0;  // N per finger
   double fingertip_radius = 0.0;
   int physics_warnings = 0;  // MuJoCo's warnings (contact buffers full, instability)
+  bool jaw = false;          // held by the jaw (else by fingertips)
+  bool lift_held = false;    // the jaw's lift and shake, each false when not reached
+  bool shake_held = false;
   double seconds = 0.0;
 };
 
@@ -132,6 +171,9 @@ class PhysicsScene {
   // The faces whose prisms a test includes: those within reach of a fingertip before any test
   // is decided (simulate_physics.cpp says how, and docs/design.md).
   std::vector<int> ReachableFaces(const std::vector<Contact>& contacts) const;
+  // The faces whose prisms a jaw's test includes: those within reach of its boxes, the fingers'
+  // swept from open to closed.
+  std::vector<int> JawReachableFaces(const JawToSimulate& jaw) const;
   // The MJCF text of the grasp's model.
   std::string ModelXml(const GraspToSimulate& grasp) const;
 
@@ -143,7 +185,16 @@ class PhysicsScene {
   double radius_ = 0.0;
   double rho_ = 0.0;  // the largest radius
   double nominal_depth_ = 0.0;
+
+  std::string JawModelXml(const GraspToSimulate& grasp) const;
+  void AppendPrismAssets(std::ostream& x, const std::vector<int>& faces) const;
+  void AppendObject(std::ostream& x, const std::vector<int>& faces) const;
 };
+
+// The jaw's bodies in its model (PhysicsScene::ModelXml): "gripper" (a slide along world z, the
+// palm's geom "palm"), its children "finger0" (at -x) and "finger1", each with the geom
+// "finger0_box" / "finger1_box" and the slide "finger0_slide" / "finger1_slide" (0 open,
+// positive closing); the object's body "object".
 
 // "mujoco 2.2.2" of the library linked.
 std::string PhysicsVersion();

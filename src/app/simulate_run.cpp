@@ -3,8 +3,11 @@
 #include <atomic>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <thread>
+
+#include <Eigen/LU>
 
 #include "app/mesh_input.h"
 #include "app/simulate.h"
@@ -105,6 +108,53 @@ GraspModelOptions RecordModel(const nlohmann::json& record, const std::string& w
   return o;
 }
 
+// The jaw of a plan-jaw record: its "pose" and settings' "jaw" (the fingers' and palm's
+// dimensions), or none when the record has no pose or no jaw settings.
+std::optional<JawToSimulate> RecordJaw(const nlohmann::json& record, const std::string& where) {
+  if (!record.contains("pose") || record["pose"].is_null() || !record.contains("settings") ||
+      !record["settings"].is_object() || !record["settings"].contains("jaw")) {
+    return std::nullopt;
+  }
+  JawToSimulate jaw;
+  const nlohmann::json& pose = record["pose"];
+  if (!pose.is_array() || pose.size() != 4)
+    throw InputError(where + ": \"pose\" is not a 4x4 matrix");
+  for (int r = 0; r < 4; ++r) {
+    if (!pose[r].is_array() || pose[r].size() != 4) {
+      throw InputError(where + ": \"pose\" is not a 4x4 matrix");
+    }
+    for (int c = 0; c < 4; ++c) {
+      if (!pose[r][c].is_number()) throw InputError(where + ": \"pose\" is not a 4x4 matrix");
+      jaw.pose(r, c) = pose[r][c].get<double>();
+    }
+  }
+  const Eigen::Matrix3d R = jaw.pose.topLeftCorner<3, 3>();
+  if (!jaw.pose.allFinite() || !(R.transpose() * R).isIdentity(1e-6) || !(R.determinant() > 0.0) ||
+      !jaw.pose.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1))) {
+    throw InputError(where + ": \"pose\" is not a rigid transform (a rotation and a translation)");
+  }
+  const nlohmann::json& s = record["settings"]["jaw"];
+  if (!s.is_object()) throw InputError(where + ": settings: \"jaw\" is not an object");
+  JawOptions& o = jaw.jaw;
+  try {
+    for (const auto& [name, field] : {std::pair<const char*, double*>{"max_width", &o.max_width},
+                                      {"min_width", &o.min_width},
+                                      {"finger_depth", &o.finger_depth},
+                                      {"finger_width", &o.finger_width},
+                                      {"finger_thickness", &o.finger_thickness},
+                                      {"palm_length", &o.palm_length},
+                                      {"palm_width", &o.palm_width},
+                                      {"palm_depth", &o.palm_depth}}) {
+      if (s.contains(name)) *field = s[name].get<double>();
+    }
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(where + ": settings: \"jaw\" has a field of the wrong type");
+  }
+  std::string error;
+  if (!o.IsValid(&error)) throw InputError(where + ": settings: jaw: " + error);
+  return jaw;
+}
+
 nlohmann::json Vec6Json(const Eigen::Matrix<double, 6, 1>& v) {
   nlohmann::json j = nlohmann::json::array();
   for (int k = 0; k < 6; ++k) j.push_back(v(k));
@@ -159,6 +209,18 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
     const std::string where = result_path + (single ? "" : ": line " + std::to_string(r + 1));
     Job& job = jobs[r];
     job.grasp.contacts = RecordContacts(records[r], where);
+    if (setup.gripper != GripperChoice::kFingertips && !job.grasp.contacts.empty()) {
+      job.grasp.jaw = RecordJaw(records[r], where);
+      if (!job.grasp.jaw && setup.gripper == GripperChoice::kJaw) {
+        throw InputError(where +
+                         ": --gripper jaw needs a record of plan-jaw (its \"pose\" and "
+                         "settings' \"jaw\")");
+      }
+      if (job.grasp.jaw && job.grasp.contacts.size() != 2) {
+        throw InputError(where + ": a jaw's record needs two contacts, got " +
+                         std::to_string(job.grasp.contacts.size()));
+      }
+    }
     job.options = RecordModel(records[r], where);
     job.model = MakeGraspModel(input.mesh, job.options);
     job.grasp.mu = job.model.mu;
@@ -173,7 +235,8 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
   }
 
   std::vector<nlohmann::json> out(records.size());
-  const nlohmann::json settings = PhysicsSettingsJson(setup.physics);
+  nlohmann::json settings = PhysicsSettingsJson(setup.physics);
+  settings["gripper"] = GripperChoiceName(setup.gripper);
   auto simulate = [&](size_t r) {
     const Job& job = jobs[r];
     nlohmann::json j;
@@ -188,6 +251,7 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
     j["q"] = NumberOrNull(job.q);
     j["contact"] = ContactTypeName(job.model.contact);
     j["settings"] = settings;
+    j["gripper"] = job.grasp.jaw ? "jaw" : "fingertips";
     if (job.grasp.contacts.empty()) {
       j["held"] = false;
       j["failed"] = "no_contacts";
@@ -217,7 +281,9 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
     j["prisms"] = s.prisms;
     j["mass"] = s.mass;
     j["grip"] = s.grip;
-    j["fingertip_radius"] = s.fingertip_radius;
+    j["fingertip_radius"] = s.jaw ? nlohmann::json() : nlohmann::json(s.fingertip_radius);
+    j["lift_held"] = s.jaw ? nlohmann::json(s.lift_held) : nlohmann::json();
+    j["shake_held"] = s.jaw ? nlohmann::json(s.shake_held) : nlohmann::json();
     if (s.physics_warnings > 0) j["physics_warnings"] = s.physics_warnings;
     j["seconds"] = s.seconds;
     out[r] = j;

@@ -180,9 +180,8 @@ std::optional<std::pair<SurfacePoint, SurfacePoint>> JawScene::ClosingContacts(
                         ProjectToFace(mesh_, hi_face, hi_point));
 }
 
-std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> JawScene::GripperBoxes() const {
-  const JawOptions& o = options_;
-  const double reach = size_;  // the path in: back along -z past the bounding box
+std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> JawBoxes(const JawOptions& o,
+                                                                  double reach) {
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes;
   const double x0 = o.max_width / 2, x1 = o.max_width / 2 + o.finger_thickness;
   for (const double side : {-1.0, 1.0}) {
@@ -197,6 +196,10 @@ std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> JawScene::GripperBoxes(
         Eigen::Vector3d(half, o.palm_width / 2, -o.finger_depth / 2));
   }
   return boxes;
+}
+
+std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> JawScene::GripperBoxes() const {
+  return JawBoxes(options_, size_);  // the path in: back along -z past the bounding box
 }
 
 bool JawScene::FingersCollide(const JawPose& pose) const {

@@ -118,6 +118,15 @@ class JawScene {
   std::unique_ptr<Tree> tree_;
 };
 
+// The gripper's boxes in its frame (fingers, the one at -x first, then the palm when
+// palm_width > 0), each as its lowest and highest corner: the fingers open, their inner faces at
+// x = -+max_width / 2, z from -finger_depth / 2 to finger_depth / 2; the palm from z =
+// -finger_depth / 2 back by palm_depth, max(palm_length / 2, max_width / 2 + finger_thickness)
+// either side of the axis. Each box reaches `reach` further back along -z (its path in; 0 for
+// the boxes themselves, as `trigrasp simulate` builds them).
+std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> JawBoxes(const JawOptions& options,
+                                                                  double reach);
+
 struct JawPlanResult {
   // The walker's result on two soft contacts (PlanGrasp's fields). No contacts, with termination
   // PlanTermination::kNoAdmissibleGrasp, when no random antipodal draw gave a pair the jaw admits.
