@@ -87,6 +87,7 @@ if(TRIGRASP_BUILD_TESTS)
   trigrasp_add_test(datasets_test LINKS trigrasp_datasets)
   trigrasp_add_test(native_frames_test LINKS trigrasp)
   trigrasp_add_test(simulate_test LINKS trigrasp_app_simulate)
+  trigrasp_add_test(simulate_jaw_test LINKS trigrasp_app_simulate RUNS trigrasp_cli)
   trigrasp_add_test(smooth_patch_test LINKS trigrasp_smooth)
   trigrasp_add_test(smooth_ipopt_test LINKS trigrasp_smooth RUNS trigrasp_cli trigrasp_smooth_cli)
   # The commands, run as a user runs them.

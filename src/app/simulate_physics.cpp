@@ -97,7 +97,44 @@ struct FreeModel {
   }
 };
 
+// The model of an MJCF text; throws InputError when MuJoCo refuses it.
+mjModel* LoadModel(const std::string& xml) {
+  std::lock_guard<std::mutex> lock(LoadMutex());
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  TRIGRASP_CHECK(mj_makeEmptyFileVFS(vfs.get(), "grasp.xml", static_cast<int>(xml.size())) == 0,
+                 "MuJoCo's virtual file system refused the model");
+  const int index = mj_findFileVFS(vfs.get(), "grasp.xml");
+  std::memcpy(vfs->filedata[index], xml.data(), xml.size());
+  char error[1000] = "";
+  mjModel* m = mj_loadXML("grasp.xml", vfs.get(), error, sizeof(error));
+  mj_deleteVFS(vfs.get());
+  if (!m) throw InputError(std::string("simulate: MuJoCo refused the model: ") + error);
+  return m;
+}
+
 }  // namespace
+
+std::vector<GeomPose> PhysicsScene::GeomPoses(const GraspToSimulate& grasp,
+                                              const std::vector<std::string>& names) const {
+  FreeModel model;
+  model.m = LoadModel(ModelXml(grasp));
+  model.base = mj_makeData(model.m);
+  mj_forward(model.m, model.base);
+  std::vector<GeomPose> poses;
+  for (const std::string& name : names) {
+    const int g = mj_name2id(model.m, mjOBJ_GEOM, name.c_str());
+    if (g < 0) throw InputError("simulate: the model has no geom '" + name + "'");
+    GeomPose pose;
+    for (int r = 0; r < 3; ++r) {
+      pose.position(r) = model.base->geom_xpos[3 * g + r];
+      pose.half_size(r) = model.m->geom_size[3 * g + r];
+      for (int c = 0; c < 3; ++c) pose.rotation(r, c) = model.base->geom_xmat[9 * g + 3 * r + c];
+    }
+    poses.push_back(pose);
+  }
+  return poses;
+}
 
 const char* SimulationOutcomeName(SimulationOutcome outcome) {
   switch (outcome) {
@@ -363,19 +400,7 @@ SimulationResult PhysicsScene::Simulate(const GraspToSimulate& grasp) const {
   const double total_grip = result.grip * n;
 
   FreeModel model;
-  {
-    std::lock_guard<std::mutex> lock(LoadMutex());
-    auto vfs = std::make_unique<mjVFS>();
-    mj_defaultVFS(vfs.get());
-    TRIGRASP_CHECK(mj_makeEmptyFileVFS(vfs.get(), "grasp.xml", static_cast<int>(xml.size())) == 0,
-                   "MuJoCo's virtual file system refused the model");
-    const int index = mj_findFileVFS(vfs.get(), "grasp.xml");
-    std::memcpy(vfs->filedata[index], xml.data(), xml.size());
-    char error[1000] = "";
-    model.m = mj_loadXML("grasp.xml", vfs.get(), error, sizeof(error));
-    mj_deleteVFS(vfs.get());
-    if (!model.m) throw InputError(std::string("simulate: MuJoCo refused the model: ") + error);
-  }
+  model.m = LoadModel(xml);
   mjModel* m = model.m;
   model.base = mj_makeData(m);
   model.work = mj_makeData(m);

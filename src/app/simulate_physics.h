@@ -155,6 +155,14 @@ struct SimulationResult {
   double seconds = 0.0;
 };
 
+// A geom of a model as MuJoCo places it in the world: its centre, its rotation (the columns
+// its axes) and its size (a box's half sides, a sphere's radius first).
+struct GeomPose {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d half_size = Eigen::Vector3d::Zero();
+};
+
 // A mesh ready for grasp tests: its mass properties and prism depths, computed once. Any threads
 // may Simulate at once. Throws InputError for a mesh without a volume (not closed) or invalid
 // options.
@@ -176,6 +184,10 @@ class PhysicsScene {
   std::vector<int> JawReachableFaces(const JawToSimulate& jaw) const;
   // The MJCF text of the grasp's model.
   std::string ModelXml(const GraspToSimulate& grasp) const;
+  // Where MuJoCo places each named geom of the grasp's model in its initial state (after
+  // mj_forward). Throws InputError for a name the model has not.
+  std::vector<GeomPose> GeomPoses(const GraspToSimulate& grasp,
+                                  const std::vector<std::string>& names) const;
 
  private:
   const TriangleMesh& mesh_;
