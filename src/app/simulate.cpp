@@ -212,8 +212,8 @@ OptionTable SimulateTable(SimulateSetup* setup) {
        },
        [](const T& s) { return OptionValue(std::string(GripperChoiceName(s.gripper))); }});
   g.options.push_back(Number("lift", "--lift", "M",
-                             "after gravity the gripper lifts by M along +z under gravity -z "
-                             "(default " +
+                             "after gravity the gripper lifts by M back along its approach, "
+                             "gravity along the approach (default " +
                                  Shortest(d.lift) + " m)",
                              jaw, &PhysicsOptions::lift));
   g.options.push_back(

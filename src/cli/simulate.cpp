@@ -29,6 +29,15 @@ world-fixed slide along -n, pressed by a spring preloaded --preload into the sur
 newtons; its weight is compensated. Soft contacts (the record's settings) have MuJoCo's
 torsional friction with the planner's gamma (condim 4), hard ones none (condim 3).
 
+A record of plan-jaw is held by the jaw instead (--gripper): its two finger boxes and its palm
+(the record's settings' dimensions), placed at the record's pose as plan-jaw's room check
+places them, the fingers open at --max-width. The fingers slide along the closing axis, coupled
+(one closes as far as the other), each pressed towards the object with --grip newtons, at most
+--closing-speed fast; the gripper is held still but in the lift and the shake. After gravity,
+as for a gripper that came from above (gravity along its approach): it lifts by --lift back
+along the approach in --lift-time, then shakes --shake-cycles times by --shake-amplitude at
+--shake-frequency; held while the object stays within the thresholds in the gripper.
+
 The tests, one after the other: the settle without gravity (each fingertip's contact error:
 distance and normal angle to the planned contact); gravity along +-x, +-y, +-z, each from the
 settled state; and the wrench test: along --directions random unit directions of (force,
@@ -36,13 +45,14 @@ torque / largest radius) at the centre of mass and along Q's nearest facet, the 
 disturbance held (each probe ramped in over --ramp and held for --hold; a bisection in log scale
 between --min-load and --max-load times the total grip). A grasp holds when the object moved
 less than --move-threshold x the largest radius and turned less than --turn-threshold in the
-settle and under every gravity direction, and q_sim (the least load held over all directions,
+settle, under every gravity direction (and the jaw's lift and shake), and q_sim (the least load held over all directions,
 over the total grip) is at least --min-q-sim. Q of the contacts (the record's grasp model, the
 exact evaluator) is beside q_sim and q_sim_facet (the load held along Q's facet): at unit grip
 the grasp resists Q along that direction in the model.
 
-Writes one JSON record per grasp (held, failed and why, contacts, gravity_held, directions,
-loads, q_sim, q_sim_facet, penetration, seconds; docs/formats.md): one object for a RESULT of
+Writes one JSON record per grasp (gripper, held, failed and why, contacts, gravity_held,
+lift_held, shake_held, directions, loads, q_sim, q_sim_facet, penetration, seconds;
+docs/formats.md): one object for a RESULT of
 one record, else JSON Lines. Grasps run on --threads cores; the result does not depend on it.
 
 )";

@@ -63,3 +63,20 @@ def test_a_bad_value_is_the_commands_message():
         trigrasp.simulate(CUBE, {"contacts": []}, timestep=-1.0)
     with pytest.raises(ValueError, match="not a unit vector"):
         trigrasp.simulate(CUBE, {"contacts": [{"p": [0.025, 0, 0], "n": [2, 0, 0]}]})
+
+
+@needs_physics
+def test_a_jaw_result_is_held_by_the_jaw_and_the_gripper_keyword_chooses():
+    mesh = trigrasp.load(CUBE)
+    result = trigrasp.plan_jaw(mesh, max_width=0.08, seed=1)
+    jaw = trigrasp.simulate(CUBE, result, directions=0, threads=1)
+    assert jaw["gripper"] == "jaw"
+    assert jaw["held"] and jaw["lift_held"] and jaw["shake_held"], jaw
+    assert jaw["settings"]["gripper"] == "auto"
+    # Half the grip the weight needs at mu = 0.5: the lift drops it.
+    weak = trigrasp.simulate(CUBE, result, directions=0, threads=1, grip=0.3)
+    assert not weak["held"] and not weak["lift_held"]
+    tips = trigrasp.simulate(CUBE, result, directions=0, threads=1, gripper="fingertips")
+    assert tips["gripper"] == "fingertips" and tips["lift_held"] is None
+    with pytest.raises(ValueError, match="gripper: expected auto, fingertips or jaw, got 'hand'"):
+        trigrasp.simulate(CUBE, result, gripper="hand")
