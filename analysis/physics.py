@@ -32,6 +32,9 @@ import pipeline as pl  # noqa: E402
 
 SEEDS = 10
 SIMULATE_FLAGS = ["--directions", "12", "--bisections", "6"]
+# plan-jaw's records are simulated as two fingertips (simulate's default holds them by the jaw's
+# boxes and palm), so that the jaw's row asks the same question of Q as the others'.
+JAW_FLAGS = ["--gripper", "fingertips"]
 SAMPLER_EVALUATIONS = 100
 # The factor the bisection's last bracket spans (simulate's --min-load 0.001, --max-load 2).
 BRACKET = (2.0 / 0.001) ** (1.0 / 2 ** 6)
@@ -76,7 +79,8 @@ def simulated(args, obj, planner, records):
     only the grasps the file does not hold, so a larger run extends a smaller one."""
     folder = os.path.join(args.results_dir, "physics")
     os.makedirs(folder, exist_ok=True)
-    settings = {"object": obj, "planner": planner, "flags": SIMULATE_FLAGS,
+    flags = SIMULATE_FLAGS + (JAW_FLAGS if planner == "jaw" else [])
+    settings = {"object": obj, "planner": planner, "flags": flags,
                 "mesh_sha256": pl.sha256_file(pl.mesh_path(args, obj)),
                 "code": pl.sha256_file(simulate_binary(args)), "quick": bool(args.quick)}
     stem = "%s-%s-%s" % (obj, planner, pl.settings_key(settings))
@@ -99,7 +103,7 @@ def simulated(args, obj, planner, records):
         grasps = os.path.join(folder, stem + ".grasps.jsonl")
         common.write_text(grasps, "".join(lines[i] + "\n" for i in missing))
         out = os.path.join(folder, stem + ".out.jsonl")
-        cmd = [args.trigrasp, "simulate", pl.mesh_path(args, obj), grasps, *SIMULATE_FLAGS,
+        cmd = [args.trigrasp, "simulate", pl.mesh_path(args, obj), grasps, *flags,
                "--threads", str(args.threads), "--out", out]
         start = time.time()
         pl.log("physics %s %s: %d of %d grasps cached, simulating %d"
