@@ -49,10 +49,16 @@ TEST(SimulateCli, BadInputIsOneLine) {
   run = RunTrigrasp(dir, "simulate '" + kCube + "' x.json --timestep -1");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_EQ(run.err, "trigrasp: error: --timestep: timestep must be > 0, got -1\n");
+  run = RunTrigrasp(dir, "simulate '" + kCube + "' x.json --gripper hand");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err,
+            "trigrasp: error: --gripper: unknown gripper 'hand' (expected auto, fingertips or "
+            "jaw)\n");
   run = RunTrigrasp(dir, "simulate --help");
   EXPECT_EQ(run.exit_code, 0);
   EXPECT_THAT(run.out, HasSubstr("usage: trigrasp simulate MESH RESULT [OPTIONS]"));
   EXPECT_THAT(run.out, HasSubstr("--fingertip-radius M"));
+  EXPECT_THAT(run.out, HasSubstr("--gripper G"));
 }
 
 }  // namespace

@@ -253,6 +253,14 @@ TEST_F(SimulateJaw, TheGripperChoice) {
   }
   setup.gripper = GripperChoice::kAuto;
   EXPECT_EQ(SimulateOne(*dir_, plan, setup)["gripper"], "fingertips");
+  // A record of plan-jaw that found no pair is the jaw's, and holds nothing.
+  nlohmann::json none = *record_;
+  none["contacts"] = nlohmann::json::array();
+  none["pose"] = nullptr;
+  const nlohmann::json r_none = SimulateOne(*dir_, none, setup);
+  EXPECT_EQ(r_none["gripper"], "jaw");
+  EXPECT_FALSE(r_none["held"].get<bool>());
+  EXPECT_EQ(r_none["failed"], "no_contacts");
 }
 
 }  // namespace

@@ -61,7 +61,7 @@ GripperChoice ParseGripperChoice(const std::string& name) {
   for (GripperChoice c : {GripperChoice::kAuto, GripperChoice::kFingertips, GripperChoice::kJaw}) {
     if (name == GripperChoiceName(c)) return c;
   }
-  throw InputError("gripper: expected auto, fingertips or jaw, got '" + name + "'");
+  throw InputError("unknown gripper '" + name + "' (expected auto, fingertips or jaw)");
 }
 
 bool PhysicsOptionsValid(const PhysicsOptions& o, std::string* error) {

@@ -88,7 +88,7 @@ struct PhysicsOptions {
 // (one with a pose and the jaw's settings) and fingertips for the others.
 enum class GripperChoice { kAuto, kFingertips, kJaw };
 const char* GripperChoiceName(GripperChoice choice);  // "auto", "fingertips", "jaw"
-// Throws InputError "gripper: expected auto, fingertips or jaw, got 'x'".
+// Throws InputError "unknown gripper 'x' (expected auto, fingertips or jaw)".
 GripperChoice ParseGripperChoice(const std::string& name);
 
 // A parallel jaw at its planned pose (plan-jaw's record): the gripper frame (origin midway

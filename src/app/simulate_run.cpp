@@ -251,7 +251,13 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
     j["q"] = NumberOrNull(job.q);
     j["contact"] = ContactTypeName(job.model.contact);
     j["settings"] = settings;
-    j["gripper"] = job.grasp.jaw ? "jaw" : "fingertips";
+    // A record of plan-jaw without a grasp (no pair admitted) is still the jaw's.
+    const bool jaw_record = records[r].contains("settings") && records[r]["settings"].is_object() &&
+                            records[r]["settings"].contains("jaw");
+    j["gripper"] = job.grasp.jaw || (job.grasp.contacts.empty() && jaw_record &&
+                                     setup.gripper != GripperChoice::kFingertips)
+                       ? "jaw"
+                       : "fingertips";
     if (job.grasp.contacts.empty()) {
       j["held"] = false;
       j["failed"] = "no_contacts";

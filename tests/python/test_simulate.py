@@ -78,5 +78,5 @@ def test_a_jaw_result_is_held_by_the_jaw_and_the_gripper_keyword_chooses():
     assert not weak["held"] and not weak["lift_held"]
     tips = trigrasp.simulate(CUBE, result, directions=0, threads=1, gripper="fingertips")
     assert tips["gripper"] == "fingertips" and tips["lift_held"] is None
-    with pytest.raises(ValueError, match="gripper: expected auto, fingertips or jaw, got 'hand'"):
+    with pytest.raises(ValueError, match=r"^gripper: unknown gripper 'hand' \(expected auto, fingertips or jaw\)$"):
         trigrasp.simulate(CUBE, result, gripper="hand")
