@@ -253,6 +253,22 @@ TEST_F(SimulateJaw, TheGripperChoice) {
   }
   setup.gripper = GripperChoice::kAuto;
   EXPECT_EQ(SimulateOne(*dir_, plan, setup)["gripper"], "fingertips");
+  // A jaw planned with a gripper mesh is not the boxes': fingertips hold it, or --gripper jaw
+  // says why not.
+  nlohmann::json meshed = *record_;
+  meshed["settings"]["jaw"]["gripper_mesh"] = {{"vertices", 8}, {"faces", 12}};
+  EXPECT_EQ(SimulateOne(*dir_, meshed, setup)["gripper"], "fingertips");
+  setup.gripper = GripperChoice::kJaw;
+  try {
+    SimulateOne(*dir_, meshed, setup);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              *dir_ +
+                  "/one.json: --gripper jaw holds a grasp by the jaw's boxes, and this one "
+                  "was planned with a gripper mesh (--gripper-mesh); use --gripper fingertips");
+  }
+  setup.gripper = GripperChoice::kAuto;
   // A record of plan-jaw that found no pair is the jaw's, and holds nothing.
   nlohmann::json none = *record_;
   none["contacts"] = nlohmann::json::array();

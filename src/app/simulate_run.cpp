@@ -195,7 +195,27 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
     }
   }
   const MeshInput input = LoadMeshInput(mesh_path, "", mesh_options);
-  const PhysicsScene scene(input.mesh, setup.physics);
+  // The fingertips the grasps were planned for (the planner's --fingertip-radius), unless
+  // --fingertip-radius says: one radius for all, as the scene is one.
+  PhysicsOptions physics = setup.physics;
+  if (!(physics.fingertip_radius > 0.0) && !records.empty()) {
+    const auto planned = [](const nlohmann::json& record) {
+      const nlohmann::json* s = record.contains("settings") ? &record["settings"] : nullptr;
+      return s != nullptr && s->is_object() && s->contains("fingertip_radius") &&
+                     (*s)["fingertip_radius"].is_number()
+                 ? (*s)["fingertip_radius"].get<double>()
+                 : 0.0;
+    };
+    physics.fingertip_radius = planned(records[0]);
+    for (size_t r = 1; r < records.size(); ++r) {
+      if (planned(records[r]) != physics.fingertip_radius) {
+        throw InputError(result_path + ": line " + std::to_string(r + 1) +
+                         " was planned for another --fingertip-radius than line 1; give "
+                         "simulate --fingertip-radius");
+      }
+    }
+  }
+  const PhysicsScene scene(input.mesh, physics);
 
   // Each grasp's contacts, model and Q (the exact evaluator, for its nearest facet).
   struct Job {
@@ -209,7 +229,19 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
     const std::string where = result_path + (single ? "" : ": line " + std::to_string(r + 1));
     Job& job = jobs[r];
     job.grasp.contacts = RecordContacts(records[r], where);
-    if (setup.gripper != GripperChoice::kFingertips && !job.grasp.contacts.empty()) {
+    // A jaw planned with a gripper mesh is not the boxes': auto holds it by fingertips.
+    const nlohmann::json& rec = records[r];
+    const bool mesh_gripper = rec.contains("settings") && rec["settings"].is_object() &&
+                              rec["settings"].contains("jaw") &&
+                              rec["settings"]["jaw"].is_object() &&
+                              rec["settings"]["jaw"].contains("gripper_mesh");
+    if (mesh_gripper && setup.gripper == GripperChoice::kJaw) {
+      throw InputError(where +
+                       ": --gripper jaw holds a grasp by the jaw's boxes, and this one was "
+                       "planned with a gripper mesh (--gripper-mesh); use --gripper fingertips");
+    }
+    if (setup.gripper != GripperChoice::kFingertips && !job.grasp.contacts.empty() &&
+        !mesh_gripper) {
       job.grasp.jaw = RecordJaw(records[r], where);
       if (!job.grasp.jaw && setup.gripper == GripperChoice::kJaw) {
         throw InputError(where +
@@ -235,7 +267,7 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
   }
 
   std::vector<nlohmann::json> out(records.size());
-  nlohmann::json settings = PhysicsSettingsJson(setup.physics);
+  nlohmann::json settings = PhysicsSettingsJson(physics);
   settings["gripper"] = GripperChoiceName(setup.gripper);
   auto simulate = [&](size_t r) {
     const Job& job = jobs[r];
@@ -253,7 +285,9 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
     j["settings"] = settings;
     // A record of plan-jaw without a grasp (no pair admitted) is still the jaw's.
     const bool jaw_record = records[r].contains("settings") && records[r]["settings"].is_object() &&
-                            records[r]["settings"].contains("jaw");
+                            records[r]["settings"].contains("jaw") &&
+                            !(records[r]["settings"]["jaw"].is_object() &&
+                              records[r]["settings"]["jaw"].contains("gripper_mesh"));
     j["gripper"] = job.grasp.jaw || (job.grasp.contacts.empty() && jaw_record &&
                                      setup.gripper != GripperChoice::kFingertips)
                        ? "jaw"

@@ -66,6 +66,29 @@ def test_a_bad_value_is_the_commands_message():
 
 
 @needs_physics
+def test_the_fingertips_are_the_radius_the_grasp_was_planned_for(tmp_path):
+    result = trigrasp.plan(trigrasp.load(CUBE), seed=2, K=20, restarts=2, fingertip_radius=0.004)
+    assert result.to_dict()["settings"]["fingertip_radius"] == 0.004
+    planned = trigrasp.simulate(CUBE, result, **FAST)
+    assert planned["fingertip_radius"] == 0.004
+    assert planned["settings"]["fingertip_radius"] == 0.004
+    given = trigrasp.simulate(CUBE, result, fingertip_radius=0.003, **FAST)
+    assert given["fingertip_radius"] == 0.003
+    point = trigrasp.simulate(CUBE, trigrasp.plan(trigrasp.load(CUBE), seed=2, K=20, restarts=2),
+                              **FAST)
+    assert point["fingertip_radius"] == pytest.approx(min(5e-3, 0.1 * 0.025 * 3 ** 0.5))
+    # Two grasps planned for other fingertips cannot share one scene.
+    path = tmp_path / "two.jsonl"
+    path.write_text(json.dumps(result.to_dict()) + "\n" +
+                    json.dumps(trigrasp.plan(trigrasp.load(CUBE), seed=3, K=20, restarts=2,
+                                             fingertip_radius=0.002).to_dict()) + "\n")
+    code, out, err = run_cli("simulate", CUBE, path, "--directions", 2)
+    assert code == 2
+    assert err.strip().endswith("line 2 was planned for another --fingertip-radius than line 1; "
+                                "give simulate --fingertip-radius"), err
+
+
+@needs_physics
 def test_a_jaw_result_is_held_by_the_jaw_and_the_gripper_keyword_chooses():
     mesh = trigrasp.load(CUBE)
     result = trigrasp.plan_jaw(mesh, max_width=0.08, seed=1)
@@ -78,5 +101,6 @@ def test_a_jaw_result_is_held_by_the_jaw_and_the_gripper_keyword_chooses():
     assert not weak["held"] and not weak["lift_held"]
     tips = trigrasp.simulate(CUBE, result, directions=0, threads=1, gripper="fingertips")
     assert tips["gripper"] == "fingertips" and tips["lift_held"] is None
-    with pytest.raises(ValueError, match=r"^gripper: unknown gripper 'hand' \(expected auto, fingertips or jaw\)$"):
+    with pytest.raises(ValueError,
+                       match=r"^gripper: unknown gripper 'hand' \(expected auto, fingertips or jaw\)$"):
         trigrasp.simulate(CUBE, result, gripper="hand")
