@@ -239,16 +239,21 @@ void PhysicsScene::AppendObject(std::ostream& x, const std::vector<int>& faces) 
   x << "</body>\n";
 }
 
-std::vector<int> PhysicsScene::JawReachableFaces(const JawToSimulate& jaw) const {
+std::vector<int> PhysicsScene::JawReachableFaces(const JawToSimulate& jaw,
+                                                 const std::vector<Contact>& contacts) const {
   // As ReachableFaces: until a test is decided no surface point moved more than (move_threshold
-  // + turn_threshold) rho in the gripper's frame; the fingers sweep from open to the axis's
-  // middle. A face whose bounding sphere lies farther from every box, swept, is never touched.
+  // + turn_threshold) rho in the gripper's frame. Each finger sweeps from open to its contact's
+  // plane across the axis: the contact's face lies under the middle of the finger's inner face,
+  // so its prism stops the finger there, within that bound and the prism's depth. A face whose
+  // bounding sphere lies farther from every box, swept, is never touched before a test is
+  // decided.
   const double reach = (options_.move_threshold + options_.turn_threshold) * rho_ + nominal_depth_;
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes = JawBoxes(jaw.jaw, 0.0);
-  boxes[0].second.x() = 0.0;
-  boxes[1].first.x() = 0.0;
   const Eigen::Matrix3d R = jaw.pose.topLeftCorner<3, 3>();
   const Eigen::Vector3d origin = jaw.pose.topRightCorner<3, 1>();
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boxes = JawBoxes(jaw.jaw, 0.0);
+  boxes[0].second.x() =
+      std::max(boxes[0].second.x(), (R.transpose() * (contacts[0].p - origin)).x());
+  boxes[1].first.x() = std::min(boxes[1].first.x(), (R.transpose() * (contacts[1].p - origin)).x());
   std::vector<int> faces;
   for (int f = 0; f < mesh_.num_faces(); ++f) {
     const Eigen::Vector3d a = Vertex(mesh_, f, 0), b = Vertex(mesh_, f, 1), c = Vertex(mesh_, f, 2);
@@ -316,7 +321,7 @@ std::string PhysicsScene::JawModelXml(const GraspToSimulate& grasp) const {
   const double finger_mass = std::max(0.01, mass_.mass);
   // Heavy, so that a step's contact forces hardly move it before its state is set again.
   const double gripper_mass = std::max(1.0, 100.0 * mass_.mass);
-  const std::vector<int> faces = JawReachableFaces(jaw);
+  const std::vector<int> faces = JawReachableFaces(jaw, grasp.contacts);
   // A box meets a prism in one contact (MuJoCo 2.2's convex collider); three boxes.
   const int nconmax = std::min(3 * static_cast<int>(faces.size()), 1000) + 32;
   const Eigen::Matrix3d R = jaw.pose.topLeftCorner<3, 3>();
@@ -391,7 +396,8 @@ SimulationResult PhysicsScene::Simulate(const GraspToSimulate& grasp) const {
   tls_warnings = 0;
   const std::string xml = ModelXml(grasp);
   result.prisms = static_cast<int>(
-      (jaw ? JawReachableFaces(*grasp.jaw) : ReachableFaces(grasp.contacts)).size());
+      (jaw ? JawReachableFaces(*grasp.jaw, grasp.contacts) : ReachableFaces(grasp.contacts))
+          .size());
   result.mass = mass_.mass;
   result.jaw = jaw;
   result.fingertip_radius = jaw ? 0.0 : radius_;

@@ -179,9 +179,10 @@ class PhysicsScene {
   // The faces whose prisms a test includes: those within reach of a fingertip before any test
   // is decided (simulate_physics.cpp says how, and docs/design.md).
   std::vector<int> ReachableFaces(const std::vector<Contact>& contacts) const;
-  // The faces whose prisms a jaw's test includes: those within reach of its boxes, the fingers'
-  // swept from open to closed.
-  std::vector<int> JawReachableFaces(const JawToSimulate& jaw) const;
+  // The faces whose prisms a jaw's test includes: those within reach of its boxes, each finger's
+  // swept from open to its contact (contacts[0] finger 0's, at -x).
+  std::vector<int> JawReachableFaces(const JawToSimulate& jaw,
+                                     const std::vector<Contact>& contacts) const;
   // The MJCF text of the grasp's model.
   std::string ModelXml(const GraspToSimulate& grasp) const;
   // Where MuJoCo places each named geom of the grasp's model in its initial state (after
