@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include "trigrasp/internal/corner_normals.h"
 #include "trigrasp/mesh/load_mesh.h"
 #include "trigrasp/planner/grasp_surface.h"
+#include "trigrasp/planner/internal/polisher.h"
 #include "trigrasp/planner/planner.h"
 #include "trigrasp/quality/qhull_quality.h"
 #include "trigrasp/random.h"
@@ -348,6 +350,50 @@ TEST(PolishGrasp, IsDeterministicAndTheSameOnAnyThreadCount) {
   }
 }
 
+// PlannerOptions::max_evaluations with the polish, polishing every walk as it ends and the best
+// walks after a screen: for bounds from the least up, the plan never makes more evaluations than
+// the bound, no restart more than its evaluation_budget, the K phase and the restarts add up to
+// the plan's count, and the result is the same on 1 and 3 threads; at some bound the polish hops.
+TEST(PolishGrasp, MaxEvaluationsBoundsThePlansPolishOnAnyThreadCount) {
+  const TriangleMesh mesh = UvSphere(16, 8);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  const MeshSurface surface(mesh);
+  int hops = 0;
+  for (const int best : {0, 2}) {
+    PlannerOptions o;
+    o.polish = true;
+    o.polish_options.hops = 2;
+    o.polish_options.best_restarts = best;
+    o.polish_options.screen_steps = best > 0 ? 5 : 0;
+    o.K = 30;
+    o.restarts = 4;
+    o.seed = 6;
+    for (const long bound : {34L, 60L, 150L, 300L, 600L}) {
+      SCOPED_TRACE("best " + std::to_string(best) + ", bound " + std::to_string(bound));
+      o.max_evaluations = bound;
+      o.threads = 1;
+      const PlanResult one = PlanGrasp(surface, model, o);
+      o.threads = 3;
+      const PlanResult three = PlanGrasp(surface, model, o);
+      EXPECT_LE(one.evaluations, bound);
+      long sum = 0;
+      for (std::size_t r = 0; r < one.restarts.size(); ++r) {
+        const RestartResult& rr = one.restarts[r];
+        EXPECT_LE(rr.evaluations, rr.evaluation_budget) << "restart " << r;
+        sum += rr.evaluations;
+        hops += rr.polished ? rr.polish.hops : 0;
+        EXPECT_EQ(rr.q, three.restarts[r].q) << "restart " << r;
+        EXPECT_EQ(rr.evaluations, three.restarts[r].evaluations) << "restart " << r;
+      }
+      EXPECT_EQ(sum + 30, one.evaluations);  // the K phase's 30 and the restarts'
+      EXPECT_EQ(one.q, three.q);
+      EXPECT_EQ(one.evaluations, three.evaluations);
+      EXPECT_EQ(one.termination, three.termination);
+    }
+  }
+  EXPECT_GT(hops, 0);
+}
+
 // The same locations, bit for bit.
 bool SameContacts(const std::vector<SurfacePoint>& a, const std::vector<SurfacePoint>& b) {
   return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const auto& p, const auto& q) {
@@ -674,6 +720,87 @@ TEST(PolishGrasp, RefusesBadOptionsInItsOwnWords) {
   o.smooth_steps = -2;
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_EQ(error, "smooth_steps must be non-negative (0: none), got -2");
+  o = PolishOptions{};
+  o.max_evaluations = 5;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_EQ(error,
+            "max_evaluations must be 0 (no bound) or at least 6 (the start, a step of up to 3 "
+            "evaluations and the end's check of up to 2), got 5");
+}
+
+// The planner's time limit reaches into the polish: with its deadline passed, the polish takes
+// no step (its start evaluated, its grasp the start's) and says so; with a deadline far ahead it
+// is PolishGrasp's polish.
+TEST(PolishGrasp, APassedDeadlineEndsThePolishBeforeItsNextStep) {
+  const TriangleMesh mesh = UvSphere(16, 8);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  const std::vector<SurfacePoint> start = WalkerOptimum(mesh, model, 3, 2, 30).contacts;
+  PolishOptions o;
+  o.hops = 2;
+  const PolishResult free = PolishGrasp(mesh, model, start, o);
+  ASSERT_GT(free.iterations, 0);
+  const auto now = std::chrono::steady_clock::now();
+  internal::Polisher late(mesh, model, o);
+  late.set_deadline(now - std::chrono::seconds(1));
+  const PolishResult r = late.Run(start);
+  EXPECT_EQ(r.termination, PolishTermination::kTimeLimit);
+  EXPECT_EQ(PolishTerminationName(r.termination), std::string("time_limit"));
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_EQ(r.evaluations, 1);
+  EXPECT_EQ(r.q, r.start_q);
+  EXPECT_EQ(r.hops, 0);
+  internal::Polisher early(mesh, model, o);
+  early.set_deadline(now + std::chrono::hours(1));
+  const PolishResult e = early.Run(start);
+  EXPECT_EQ(e.q, free.q);
+  EXPECT_EQ(e.evaluations, free.evaluations);
+  EXPECT_EQ(e.termination, free.termination);
+}
+
+// max_evaluations bounds the whole polish (the ascent on blended normals, the ascent, its hops and
+// the end's check): from every bound between the least and what the unbounded polish spends, the
+// polish evaluates no more than the bound, ends with kEvaluationLimit, never below its start,
+// and is the same when run again; the polish goes on hopping while the bound allows (a bound that
+// leaves room for the first ascent and a hop has hops); a bound above what it spends changes
+// nothing.
+TEST(PolishGrasp, MaxEvaluationsBoundsEveryStageOfThePolish) {
+  const TriangleMesh mesh = UvSphere(16, 8);
+  const GraspModel model = MeshGraspModel(mesh, 0.5, 8);
+  int hopped_under_a_bound = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const std::vector<SurfacePoint> start = WalkerOptimum(mesh, model, seed, 2, 30).contacts;
+    PolishOptions o;
+    o.hops = 3;
+    o.smooth_steps = seed % 2 == 0 ? 5 : 0;
+    const PolishResult free = PolishGrasp(mesh, model, start, o);
+    ASSERT_GT(free.evaluations, 20) << free.BriefReport();
+    // The first ascent's own cost (the polish without hops), and a bound between it and the whole.
+    PolishOptions ascent = o;
+    ascent.hops = 0;
+    const long first = PolishGrasp(mesh, model, start, ascent).evaluations;
+    for (const long bound : {kMinPolishEvaluations, kMinPolishEvaluations + 7, free.evaluations / 2,
+                             first + 12, free.evaluations - 1}) {
+      if (bound < kMinPolishEvaluations || bound >= free.evaluations) continue;
+      SCOPED_TRACE("seed " + std::to_string(seed) + ", bound " + std::to_string(bound));
+      o.max_evaluations = bound;
+      const PolishResult r = PolishGrasp(mesh, model, start, o);
+      EXPECT_LE(r.evaluations, bound) << r.BriefReport();
+      EXPECT_EQ(r.termination, PolishTermination::kEvaluationLimit) << r.BriefReport();
+      EXPECT_GE(r.q, r.start_q);
+      EXPECT_EQ(r.q, QualityOf(mesh, model, r.contacts, Metric::kL1));
+      ExpectValid(mesh, r.contacts);
+      const PolishResult again = PolishGrasp(mesh, model, start, o);
+      EXPECT_EQ(again.q, r.q);
+      EXPECT_EQ(again.evaluations, r.evaluations);
+      if (bound == first + 12 && r.hops > 0) ++hopped_under_a_bound;
+    }
+    o.max_evaluations = free.evaluations + 100;
+    const PolishResult loose = PolishGrasp(mesh, model, start, o);
+    EXPECT_EQ(loose.q, free.q);
+    EXPECT_EQ(loose.evaluations, free.evaluations);
+    EXPECT_EQ(loose.termination, free.termination);
+  }
+  EXPECT_GT(hopped_under_a_bound, 0);
 }
 
 // Near its end an ascent of linear steps zigzags along a ridge of few facets: the linear

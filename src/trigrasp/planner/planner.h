@@ -94,15 +94,24 @@ struct PlannerOptions {
   // out equally among the restarts in their order (the first ones getting the remainder), each
   // restart's start search, walk and polish keeping within its share; a restart's walk checks it
   // before each grasp it evaluates and ends there with RestartTermination::kEvaluationLimit, its
-  // best grasp so far kept. The same seed gives the same result on any number of threads. A
-  // restart's polish takes at most as many steps as its share has evaluations left for (at most
-  // 3 evaluations a step, 2 for the end's check, per hop one more), and is not run without them.
+  // best grasp so far kept. The same seed gives the same result on any number of threads. With
+  // the polish, the restarts share half of what the K phase leaves beyond one evaluation per
+  // restart, and the polish the rest with what the walks leave of theirs: polishing each walk as
+  // it ends (PolishOptions::best_restarts 0), restart r's polish gets r's equal share of that half
+  // and what r's walk left; polishing the best walks, each stage (the screens, then the polishes
+  // that go on) shares what is left when it begins equally among its restarts in its order. A
+  // polish keeps within its share (PolishOptions::max_evaluations: steps and hops while it
+  // allows), is not run with fewer than kMinPolishEvaluations, and one the bound stopped ends
+  // with PolishTermination::kEvaluationLimit.
   long max_evaluations = 0;
   // A bound on an episode's wall time in seconds, 0 for none, > 0 otherwise. Not deterministic:
-  // where it stops depends on the machine's speed and load. Checked before each grasp a start
-  // search or a walk evaluates; a walk past it ends with RestartTermination::kTimeLimit, its best
-  // grasp so far kept, a restart not started by then draws nothing (no grasp), and no polish
-  // starts after it.
+  // where it stops depends on the machine's speed and load. Checked every 16 grasps the K phase
+  // draws or evaluates, before each block of 16 draws of a start search and before each grasp a
+  // walk evaluates. Past it, the K phase ends the plan with no grasp
+  // (PlanTermination::kTimeLimit and a message saying so); a start search ends at its best draw so
+  // far, and a walk at its best grasp so far, with RestartTermination::kTimeLimit; a restart not
+  // started by then draws nothing (no grasp), and a polish takes no step or hop after it
+  // (PolishTermination::kTimeLimit).
   double time_limit = 0.0;
   // 0: all cores. Threads take restarts, help the searches for a start still running once none
   // is left, and share the K phase; the result and every count are the same for any number.
@@ -164,7 +173,8 @@ enum class RestartTermination {
   // The restart's share of PlannerOptions::max_evaluations was spent (in the start search or the
   // walk): the walk ended at its best grasp so far.
   kEvaluationLimit,
-  // PlannerOptions::time_limit passed: the walk ended at its best grasp so far.
+  // PlannerOptions::time_limit passed: the start search ended at its best draw so far (no grasp
+  // when it had none), or the walk at its best grasp so far.
   kTimeLimit,
 };
 
@@ -181,7 +191,8 @@ enum class PlanTermination {
   // within the bound, and `message` says which restarts it ended.
   kEvaluationLimit,
   // PlannerOptions::time_limit ended some restart early (or before it started); the result is
-  // the best grasp found in time.
+  // the best grasp found in time, or none (the limit passed in the K phase, or before any start
+  // search had a draw), and `message` says which.
   kTimeLimit,
 };
 
@@ -230,7 +241,9 @@ struct BasicRestartResult {
   // PolishOptions::screen_steps: whether the polish went on past the screen (`polish` then
   // counts both stages: steps, evaluations, crossings; its termination is the last stage's).
   bool polish_continued = false;
-  // This restart's share of PlannerOptions::max_evaluations (0: no bound).
+  // The most evaluations PlannerOptions::max_evaluations let this restart make (0: no bound): its
+  // share; once polished, what it had made before its polish's last stage and that stage's
+  // allotment. `evaluations` never exceeds it.
   long evaluation_budget = 0;
 
   // One line: "q 0.3796 from 0.2011, 3 rounds, 212 evaluations (31 full), no improvement".

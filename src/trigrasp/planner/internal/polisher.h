@@ -8,7 +8,9 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <chrono>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,11 @@ namespace trigrasp::internal {
 // cos 30 degrees: an edge whose faces' normals are farther apart is sharp (as in the plan record's
 // sharp_crossings).
 constexpr double kCosSharp = 0.86602540378443865;
+
+// PolishOptions::max_evaluations: an iteration evaluates at most this many trial steps (the
+// confined, curved and free steps of TrySteps), and the check of the end (Verify) at most 2.
+constexpr long kTrialsPerStep = 3;
+constexpr long kCheckEvaluations = 2;
 
 // Facets followed at once; the oldest is dropped beyond this.
 constexpr std::size_t kMaxFollowedFacets = 32;
@@ -167,6 +174,11 @@ class Polisher {
   // The whole polish from `start` (validated): the ascents, the hops, the check of the end.
   PolishResult Run(const std::vector<SurfacePoint>& start);
 
+  // The planner's time limit: past it, no step or hop begins (PolishTermination::kTimeLimit).
+  void set_deadline(std::optional<std::chrono::steady_clock::time_point> deadline) {
+    deadline_ = deadline;
+  }
+
  private:
   // Stages (polish.cpp).
   PolishTermination BlendedThenAscend(const std::vector<SurfacePoint>& start, PolishResult* out);
@@ -196,6 +208,12 @@ class Polisher {
   Eigen::VectorXd TangentGradient(const GraspState& e, const Wrenches& dq_dw) const;
   FacetPlane FacetPlaneAt(const GraspState& e, const std::vector<std::vector<int>>& points) const;
   double MaxOffsetChange(const GraspState& x, double radius) const;
+  // PolishOptions::max_evaluations: whether `evaluations` more leave the evaluations reserved
+  // (the end's check, and during the ascent on blended normals the next ascent's start); when not,
+  // limited_ is set.
+  bool Affords(long evaluations);
+  // Whether the deadline has passed (and then timed_out_ is set).
+  bool Late();
 
   const TriangleMesh& mesh_;
   const GraspModel& model_;
@@ -206,6 +224,11 @@ class Polisher {
   QualityOptions quality_;
   std::vector<double>* values_ = nullptr;  // record_values: where Evaluate appends each Q
   std::string refused_;                    // why the first unevaluable grasp was refused
+  long spent_ = 0;                         // evaluations so far, of every stage
+  long reserve_ = kCheckEvaluations;       // kept for what must follow (Affords)
+  bool limited_ = false;                   // PolishOptions::max_evaluations stopped something
+  std::optional<std::chrono::steady_clock::time_point> deadline_;
+  bool timed_out_ = false;  // the deadline stopped something
 };
 
 // Whether the step within the faces stops contact i on an edge of its face: only then can a step
