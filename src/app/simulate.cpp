@@ -202,8 +202,8 @@ OptionTable SimulateTable(SimulateSetup* setup) {
   const char* jaw = kJawSection;
   Option gripper = MakeOption("gripper", "--gripper", OptionType::kChoice, "G",
                               "what holds each grasp: auto (default) the jaw for a record of "
-                              "plan-jaw and fingertips for the others; fingertips; or jaw (every "
-                              "record must be plan-jaw's)",
+                              "plan-jaw (planned with the boxes) and fingertips for the others; "
+                              "fingertips; or jaw (every record must be such a plan-jaw's)",
                               jaw);
   gripper.choices = {"auto", "fingertips", "jaw"};
   g.options.push_back(

@@ -29,14 +29,15 @@ world-fixed slide along -n, pressed by a spring preloaded --preload into the sur
 newtons; its weight is compensated. Soft contacts (the record's settings) have MuJoCo's
 torsional friction with the planner's gamma (condim 4), hard ones none (condim 3).
 
-A record of plan-jaw is held by the jaw instead (--gripper): its two finger boxes and its palm
-(the record's settings' dimensions), placed at the record's pose as plan-jaw's room check
-places them, the fingers open at --max-width. The fingers slide along the closing axis, coupled
-(one closes as far as the other), each pressed towards the object with --grip newtons, at most
---closing-speed fast; the gripper is held still but in the lift and the shake. After gravity,
-as for a gripper that came from above (gravity along its approach): it lifts by --lift back
-along the approach in --lift-time, then shakes --shake-cycles times by --shake-amplitude at
---shake-frequency; held while the object stays within the thresholds in the gripper.
+A record of plan-jaw (planned with the boxes, not --gripper-mesh) is held by the jaw instead
+(--gripper): its two finger boxes and its palm (the record's settings' dimensions), placed at
+the record's pose as plan-jaw's room check places them, the fingers open at its max_width. The
+fingers slide along the closing axis, coupled (one closes as far as the other), each pressed
+towards the object with --grip newtons, at most --closing-speed fast; the gripper is held still
+but in the lift and the shake. After gravity, as for a gripper that came from above (gravity
+along its approach): it lifts by --lift back along the approach in --lift-time, then shakes
+--shake-cycles times by --shake-amplitude at --shake-frequency; held while the object stays
+within the thresholds in the gripper.
 
 The tests, one after the other: the settle without gravity (each fingertip's contact error:
 distance and normal angle to the planned contact); gravity along +-x, +-y, +-z, each from the
