@@ -86,3 +86,21 @@ def test_the_fingertips_are_the_radius_the_grasp_was_planned_for(tmp_path):
     assert code == 2
     assert err.strip().endswith("line 2 was planned for another --fingertip-radius than line 1; "
                                 "give simulate --fingertip-radius"), err
+
+
+@needs_physics
+def test_a_jaw_result_is_held_by_the_jaw_and_the_gripper_keyword_chooses():
+    mesh = trigrasp.load(CUBE)
+    result = trigrasp.plan_jaw(mesh, max_width=0.08, seed=1)
+    jaw = trigrasp.simulate(CUBE, result, directions=0, threads=1)
+    assert jaw["gripper"] == "jaw"
+    assert jaw["held"] and jaw["lift_held"] and jaw["shake_held"], jaw
+    assert jaw["settings"]["gripper"] == "auto"
+    # Half the grip the weight needs at mu = 0.5: the lift drops it.
+    weak = trigrasp.simulate(CUBE, result, directions=0, threads=1, grip=0.3)
+    assert not weak["held"] and not weak["lift_held"]
+    tips = trigrasp.simulate(CUBE, result, directions=0, threads=1, gripper="fingertips")
+    assert tips["gripper"] == "fingertips" and tips["lift_held"] is None
+    with pytest.raises(ValueError,
+                       match=r"^gripper: unknown gripper 'hand' \(expected auto, fingertips or jaw\)$"):
+        trigrasp.simulate(CUBE, result, gripper="hand")
