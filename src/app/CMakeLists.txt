@@ -35,7 +35,8 @@ if(TRIGRASP_BUILD_LABEL)
   find_package(HDF5 COMPONENTS C QUIET)
 endif()
 if(TRIGRASP_BUILD_LABEL AND HDF5_FOUND)
-  add_library(trigrasp_app_label STATIC label.cpp label_grasps.cpp label_objects.cpp label_store.cpp)
+  add_library(trigrasp_app_label STATIC label.cpp label_grasps.cpp label_objects.cpp label_store.cpp
+                                        label_physics.cpp)
   trigrasp_target_defaults(trigrasp_app_label)
   trigrasp_sanitizer_build_unoptimised(trigrasp_app_label)
   set_target_properties(trigrasp_app_label PROPERTIES POSITION_INDEPENDENT_CODE ON)  # trigrasp.label
@@ -66,4 +67,12 @@ else()
     message(STATUS "MuJoCo not found: trigrasp simulate is not built (apt-get install libmujoco-dev)")
   endif()
   set(TRIGRASP_BUILT_SIMULATE OFF PARENT_SCOPE)
+endif()
+
+# label --simulate: the labels checked in physics where MuJoCo is (label_physics.cpp).
+if(TARGET trigrasp_app_label AND TARGET trigrasp_app_simulate)
+  target_link_libraries(trigrasp_app_label PRIVATE trigrasp_app_simulate)
+  target_compile_definitions(trigrasp_app_label PRIVATE TRIGRASP_LABEL_SIMULATE=1)
+elseif(TARGET trigrasp_app_label)
+  target_compile_definitions(trigrasp_app_label PRIVATE TRIGRASP_LABEL_SIMULATE=0)
 endif()

@@ -105,6 +105,19 @@ OptionGroup<DataSetOptions> DataSetGroup() {
   g.options.push_back({option("merge", "--merge", OptionType::kText, "DIR",
                               "check DIR's shards and write DIR/index.jsonl (no INPUT)"),
                        [text](const OptionValue& v, T* d) { d->merge = text(v); }});
+  g.options.push_back(
+      {option("simulate", "--simulate", OptionType::kSwitch, "",
+              "check every labelled grasp in physics as `trigrasp simulate` does with its "
+              "defaults (MuJoCo): grasps/held and grasps/q_sim in each object's file"),
+       [](const OptionValue& v, T* d) {
+         d->simulate = std::get<bool>(v);
+         if (d->simulate && !LabelCanSimulate()) {
+           throw InputError(
+               "this build has no physics: install libmujoco-dev and build again (the "
+               "package list of ./reproduce has it)");
+         }
+       },
+       [](const T& d) { return OptionValue(d.simulate); }});
   return g;
 }
 
@@ -156,6 +169,7 @@ nlohmann::json RunKey(const LabelSetup& setup) {
   settings["negatives"] = data.negatives;
   settings["min_distance"] = data.min_distance;
   settings["min_pfc"] = data.min_pfc;
+  if (data.simulate) settings["simulate"] = true;  // a file without held and q_sim is not this run's
   settings["robust"] = {{"samples", data.robust.samples},
                         {"contact_std", data.robust.contact_std},
                         {"mu_std", data.robust.mu_std},
@@ -233,6 +247,7 @@ ObjectOutcome LabelObject(const Object& obj, const LabelSetup& setup, int thread
     }
     ObjectGraspLabels grasps = LabelObjectGrasps(input, setup, threads, stop);
     if (stop.load()) return ObjectOutcome::kStopped;
+    if (setup.data.simulate) SimulateLabels(input, setup, threads, &grasps);
     long closed = 0, positives = 0;
     for (const GraspLabel& g : grasps.grasps) {
       closed += g.force_closure ? 1 : 0;

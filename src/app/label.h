@@ -28,10 +28,14 @@ struct DataSetOptions {
   double min_distance = 0.02;  // no two grasps closer than this times rho (label_grasps.h)
   double min_pfc = 0.5;        // with robust samples: a positive's least pfc
   RobustOptions robust;
-  std::string planner;  // one of LabelPlanners()
-  std::string shard;    // "K/N"; "" for the environment's (Slurm's) or 1/1
-  std::string merge;    // a folder whose shards to merge
+  std::string planner;    // one of LabelPlanners()
+  std::string shard;      // "K/N"; "" for the environment's (Slurm's) or 1/1
+  std::string merge;      // a folder whose shards to merge
+  bool simulate = false;  // every labelled grasp checked in physics (grasps/held, grasps/q_sim)
 };
+
+// Whether this build can check labels in physics (label --simulate: MuJoCo was found).
+bool LabelCanSimulate();
 
 // The options of every planner: the chosen one's are set.
 struct LabelSetup {

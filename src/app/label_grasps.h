@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,10 @@ struct GraspLabel {
   JawPose pose;                // the jaw's
   bool collision_free = true;  // the jaw: its line of action is clear and its gripper meets nothing
   bool positive = false;
+  // label --simulate: whether it was checked in physics, held, and q_sim (NaN when none).
+  bool simulated = false;
+  bool held = false;
+  double q_sim = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ObjectGraspLabels {
@@ -94,5 +99,11 @@ double ContactDistance(const std::vector<Contact>& a, const std::vector<Contact>
 // OptionError for a mesh or options the planner refuses.
 ObjectGraspLabels LabelObjectGrasps(const MeshInput& input, const LabelSetup& setup, int threads,
                                     const std::atomic<bool>& stop);
+
+// label --simulate: each grasp of *labels checked in physics as `trigrasp simulate` checks its
+// record with the default options (label_physics.cpp), on `threads` threads: simulated, held
+// and q_sim set. Needs LabelCanSimulate().
+void SimulateLabels(const MeshInput& input, const LabelSetup& setup, int threads,
+                    ObjectGraspLabels* labels);
 
 }  // namespace trigrasp::app

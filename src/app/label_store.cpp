@@ -213,7 +213,9 @@ void WriteFile(const std::string& path, const ObjectLabels& labels) {
   std::vector<double> points, normals, bary, q, q_soft, min_mu, pfc, q_mean, q_p05;
   std::vector<double> transforms, width, approach;
   std::vector<std::int64_t> faces;
-  std::vector<std::uint8_t> closure, positive, source, collision_free;
+  std::vector<std::uint8_t> closure, positive, source, collision_free, held;
+  std::vector<double> q_sim;
+  const bool simulated = !l.grasps.empty() && l.grasps.front().simulated;
   const bool jaw = labels.planner == "plan-jaw";
   for (const GraspLabel& g : l.grasps) {
     for (hsize_t i = 0; i < n; ++i) {
@@ -232,6 +234,8 @@ void WriteFile(const std::string& path, const ObjectLabels& labels) {
     q_p05.push_back(g.q_p05);
     positive.push_back(g.positive ? 1 : 0);
     source.push_back(static_cast<std::uint8_t>(g.source));
+    held.push_back(g.held ? 1 : 0);
+    q_sim.push_back(g.q_sim);
     if (jaw) {
       for (int r = 0; r < 4; ++r) {
         for (int c = 0; c < 4; ++c) transforms.push_back(g.pose.pose(r, c));
@@ -254,6 +258,10 @@ void WriteFile(const std::string& path, const ObjectLabels& labels) {
   Doubles(grasps, "q_p05", {N}, q_p05);
   Bytes(grasps, "positive", {N}, positive);
   Bytes(grasps, "source", {N}, source);
+  if (simulated) {
+    Bytes(grasps, "held", {N}, held);
+    Doubles(grasps, "q_sim", {N}, q_sim);
+  }
   if (jaw) {
     Doubles(grasps, "transforms", {N, 4, 4}, transforms);
     Doubles(grasps, "width", {N}, width);

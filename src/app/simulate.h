@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/mesh_input.h"
 #include "app/options.h"
 #include "app/simulate_physics.h"
 
@@ -44,6 +45,11 @@ SimulateOutput RunSimulate(const std::string& mesh_path, const std::string& resu
 
 // The same for records in memory (Python's dicts); `where` names them in messages.
 std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
+                                            const std::vector<nlohmann::json>& records,
+                                            const std::string& where, bool single,
+                                            const SimulateSetup& setup);
+// The same on a mesh already read (label --simulate: scaled as its manifest says).
+std::vector<nlohmann::json> SimulateRecords(const MeshInput& input,
                                             const std::vector<nlohmann::json>& records,
                                             const std::string& where, bool single,
                                             const SimulateSetup& setup);

@@ -194,7 +194,16 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
                        " read its mesh with other --units/--strict/--fill-holes than line 1");
     }
   }
-  const MeshInput input = LoadMeshInput(mesh_path, "", mesh_options);
+  return SimulateRecords(LoadMeshInput(mesh_path, "", mesh_options), records, result_path, single,
+                         setup);
+}
+
+std::vector<nlohmann::json> SimulateRecords(const MeshInput& input,
+                                            const std::vector<nlohmann::json>& records,
+                                            const std::string& result_path, bool single,
+                                            const SimulateSetup& setup) {
+  std::string error;
+  if (!PhysicsOptionsValid(setup.physics, &error)) throw InputError(error);
   // The fingertips the grasps were planned for (the planner's --fingertip-radius), unless
   // --fingertip-radius says: one radius for all, as the scene is one.
   PhysicsOptions physics = setup.physics;
@@ -273,7 +282,7 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
     const Job& job = jobs[r];
     nlohmann::json j;
     j["simulator"] = PhysicsVersion();
-    j["mesh"] = mesh_path;
+    j["mesh"] = input.path;
     j["mesh_hash"] = input.hash;
     j["result"] = result_path;
     j["grasp"] = r;

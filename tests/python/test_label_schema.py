@@ -91,7 +91,8 @@ def test_every_entry_is_the_schemas(files, run):
                                  for d in re.findall(r"\w+", shape_doc))
                 assert shape == expected, (name, shape, shape_doc)
         for name, (kind, type_doc, shape_doc, when) in rows.items():
-            if name.endswith("@*") or (when == "jaw" and run != "jaw"):
+            # held and q_sim are label --simulate's (test_simulate.py labels with it).
+            if name.endswith("@*") or (when == "jaw" and run != "jaw") or "--simulate" in when:
                 continue
             assert name in found, "%s: %s is missing" % (path.name, name)
         with h5py.File(path, "r") as f:

@@ -8,6 +8,7 @@ import os
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 import trigrasp
@@ -104,3 +105,42 @@ def test_a_jaw_result_is_held_by_the_jaw_and_the_gripper_keyword_chooses():
     with pytest.raises(ValueError,
                        match=r"^gripper: unknown gripper 'hand' \(expected auto, fingertips or jaw\)$"):
         trigrasp.simulate(CUBE, result, gripper="hand")
+
+
+@needs_physics
+def test_label_simulate_writes_what_simulate_says_of_each_grasp(tmp_path):
+    import h5py
+
+    folder = tmp_path / "objects"
+    folder.mkdir()
+    (folder / "cube.off").write_text(open(CUBE).read())
+    jaw_record = json.loads(run_cli("plan-jaw", CUBE, "--max-width", 0.08, "--K", 10,
+                                    "--restarts", 1)[1])
+    for planner, extra in (("plan", []), ("plan-jaw", ["--max-width", 0.08])):
+        out = tmp_path / planner
+        code, _, err = run_cli("label", folder, "--out", out, "--planner", planner,
+                               "--grasps", 3, "--threads", 2, "--simulate", *extra)
+        assert code == 0, err
+        with h5py.File(out / "objects" / "cube.off.h5") as f:
+            g = f["grasps"]
+            held, q_sim = g["held"][:], g["q_sim"][:]
+            records = []
+            for i in range(len(held)):
+                record = {"contacts": [{"p": list(map(float, p)), "n": list(map(float, n))}
+                                       for p, n in zip(g["contacts"][i], g["normals"][i])]}
+                if planner == "plan-jaw":
+                    record.update(planner="plan-jaw", pose=g["transforms"][i].tolist(),
+                                  width=float(g["width"][i]), settings=jaw_record["settings"])
+                records.append(record)
+        path = tmp_path / (planner + ".jsonl")
+        path.write_text("".join(json.dumps(r) + "\n" for r in records))
+        code, out_text, err = run_cli("simulate", CUBE, path, "--threads", 2)
+        assert code == 0, err
+        sims = [json.loads(line) for line in out_text.splitlines()]
+        assert [int(s["held"]) for s in sims] == list(held), planner
+        for s, q in zip(sims, q_sim):
+            if s["q_sim"] is None:
+                assert np.isnan(q)
+            else:
+                assert s["q_sim"] == q, planner
+        assert held.any(), planner  # the cube's positives hold
