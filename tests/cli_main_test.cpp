@@ -91,8 +91,8 @@ TEST(CliMain, HelpListsEveryCommandWithItsSummary) {
                         "the true mesh" +
                         cloud_state +
                         "\n"
-                        "  plan-jaw      plan a parallel-jaw grasp (two soft contacts, box "
-                        "fingers)\n"
+                        "  plan-jaw      plan a parallel-jaw grasp (two soft contacts; finger "
+                        "boxes and a palm)\n"
                         "\n"
                         "Baselines:\n"
                         "  sample        the random-sampling baseline (best of N random grasps)\n"

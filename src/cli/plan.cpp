@@ -126,6 +126,7 @@ TRIGRASP_COMMAND(plan, "plan", kPlanning,
 TRIGRASP_COMMAND(sample, "sample", kBaselines,
                  "the random-sampling baseline (best of N random grasps)", RunSample);
 TRIGRASP_COMMAND(plan_jaw, "plan-jaw", kPlanning,
-                 "plan a parallel-jaw grasp (two soft contacts, box fingers)", RunPlanJaw);
+                 "plan a parallel-jaw grasp (two soft contacts; finger boxes and a palm)",
+                 RunPlanJaw);
 
 }  // namespace trigrasp::cli
