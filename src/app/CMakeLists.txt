@@ -35,7 +35,8 @@ if(TRIGRASP_BUILD_LABEL)
   find_package(HDF5 COMPONENTS C QUIET)
 endif()
 if(TRIGRASP_BUILD_LABEL AND HDF5_FOUND)
-  add_library(trigrasp_app_label STATIC label.cpp label_grasps.cpp label_objects.cpp label_store.cpp)
+  add_library(trigrasp_app_label STATIC label.cpp label_grasps.cpp label_objects.cpp label_store.cpp
+                                      label_view.cpp)
   trigrasp_target_defaults(trigrasp_app_label)
   trigrasp_sanitizer_build_unoptimised(trigrasp_app_label)
   set_target_properties(trigrasp_app_label PROPERTIES POSITION_INDEPENDENT_CODE ON)  # trigrasp.label

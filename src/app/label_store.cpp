@@ -302,7 +302,136 @@ herr_t ReadAttribute(hid_t location, const char* name, const H5A_info_t*, void* 
   return 0;
 }
 
+// Dataset `name` of `group` as doubles (or bytes), with its shape; false when it is absent or not
+// numeric.
+template <typename T>
+bool ReadDataset(hid_t group, const char* name, hid_t memory_type, std::vector<hsize_t>* dims,
+                 std::vector<T>* out) {
+  if (H5Lexists(group, name, H5P_DEFAULT) <= 0) return false;
+  const hid_t set = H5Dopen2(group, name, H5P_DEFAULT);
+  if (set < 0) return false;
+  bool ok = false;
+  const hid_t type = H5Dget_type(set);
+  const hid_t space = H5Dget_space(set);
+  const H5T_class_t cls = type >= 0 ? H5Tget_class(type) : H5T_NO_CLASS;
+  const int rank = space >= 0 ? H5Sget_simple_extent_ndims(space) : -1;
+  if ((cls == H5T_FLOAT || cls == H5T_INTEGER) && rank >= 0) {
+    dims->assign(static_cast<std::size_t>(rank), 0);
+    H5Sget_simple_extent_dims(space, dims->data(), nullptr);
+    hsize_t count = 1;
+    for (const hsize_t d : *dims) count *= d;
+    out->assign(count, T{});
+    ok = count == 0 || H5Dread(set, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out->data()) >= 0;
+  }
+  if (space >= 0) H5Sclose(space);
+  if (type >= 0) H5Tclose(type);
+  H5Dclose(set);
+  return ok;
+}
+
+std::string ShapeText(const std::vector<hsize_t>& dims) {
+  std::string text = "(";
+  for (std::size_t i = 0; i < dims.size(); ++i) {
+    text += (i ? ", " : "") + std::to_string(dims[i]);
+  }
+  return text + (dims.size() == 1 ? ",)" : ")");
+}
+
+// The attributes of `name` under `file` (a group), or of the file itself for "/".
+nlohmann::json GroupAttributes(hid_t file, const char* name) {
+  AttributeReader reader;
+  if (std::string(name) == "/") {
+    H5Aiterate2(file, H5_INDEX_NAME, H5_ITER_INC, nullptr, ReadAttribute, &reader);
+  } else if (H5Lexists(file, name, H5P_DEFAULT) > 0) {
+    const hid_t group = H5Gopen2(file, name, H5P_DEFAULT);
+    if (group >= 0) {
+      H5Aiterate2(group, H5_INDEX_NAME, H5_ITER_INC, nullptr, ReadAttribute, &reader);
+      H5Gclose(group);
+    }
+  }
+  return reader.out;
+}
+
 }  // namespace
+
+bool IsHdf5File(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  return H5Fis_hdf5(path.c_str()) > 0;
+}
+
+LabelFile ReadLabelFile(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path + ": not an HDF5 file");
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "open " + path);
+  const nlohmann::json root = GroupAttributes(file, "/");
+  if (root.value("format", "") != "trigrasp-labels") {
+    throw InputError(path +
+                     ": an HDF5 file but not a trigrasp labels file (no format attribute "
+                     "\"trigrasp-labels\")");
+  }
+  const nlohmann::json version = root.value("format_version", nlohmann::json());
+  if (version != nlohmann::json(kLabelsFormatVersion)) {
+    throw InputError(path + ": a trigrasp labels file of format version " + version.dump() +
+                     " (this trigrasp reads version " + std::to_string(kLabelsFormatVersion) + ")");
+  }
+  LabelFile out;
+  const nlohmann::json object = GroupAttributes(file, "object");
+  const nlohmann::json grasps = GroupAttributes(file, "grasps");
+  out.settings = GroupAttributes(file, "settings");
+  auto text = [&](const nlohmann::json& group, const char* group_name, const char* key) {
+    if (!group.contains(key) || !group[key].is_string()) {
+      throw InputError(path + ": /" + group_name + " has no attribute " + key);
+    }
+    return group[key].get<std::string>();
+  };
+  out.file = text(object, "object", "file");
+  out.label_root = text(object, "object", "label_root");
+  out.units = text(object, "object", "units");
+  out.mesh_hash = text(object, "object", "mesh_hash");
+  if (!object.contains("scale") || !object["scale"].is_number()) {
+    throw InputError(path + ": /object has no attribute scale");
+  }
+  out.scale = object["scale"].get<double>();
+  out.planner = text(grasps, "grasps", "planner");
+  out.contact = text(grasps, "grasps", "contact");
+  out.robust_samples = grasps.value("robust_samples", 0L);
+
+  const bool jaw = out.planner == "plan-jaw";
+  Handle group(H5Gopen2(file, "grasps", H5P_DEFAULT), H5Gclose, "open /grasps of " + path);
+  std::vector<hsize_t> dims;
+  if (!ReadDataset(group, "contacts", H5T_NATIVE_DOUBLE, &dims, &out.points) || dims.size() != 3 ||
+      dims[2] != 3) {
+    throw InputError(path + ": /grasps/contacts is missing or not (N, n, 3)");
+  }
+  out.grasps = static_cast<long>(dims[0]);
+  out.contacts = static_cast<long>(dims[1]);
+  const hsize_t N = dims[0], n = dims[1];
+  auto doubles = [&](const char* name, const std::vector<hsize_t>& shape, std::vector<double>* v) {
+    std::vector<hsize_t> d;
+    if (!ReadDataset(group, name, H5T_NATIVE_DOUBLE, &d, v) || d != shape) {
+      throw InputError(path + ": /grasps/" + name + " is missing or not " + ShapeText(shape));
+    }
+  };
+  auto bytes = [&](const char* name, std::vector<std::uint8_t>* v) {
+    std::vector<hsize_t> d;
+    if (!ReadDataset(group, name, H5T_NATIVE_UINT8, &d, v) || d != std::vector<hsize_t>{N}) {
+      throw InputError(path + ": /grasps/" + name + " is missing or not " + ShapeText({N}));
+    }
+  };
+  doubles("normals", {N, n, 3}, &out.normals);
+  doubles("q", {N}, &out.q);
+  doubles("q_soft", {N}, &out.q_soft);
+  doubles("pfc", {N}, &out.pfc);
+  doubles("min_mu", {N}, &out.min_mu);
+  bytes("positive", &out.positive);
+  bytes("force_closure", &out.force_closure);
+  if (jaw) {
+    doubles("transforms", {N, 4, 4}, &out.transforms);
+    doubles("width", {N}, &out.width);
+    bytes("collision_free", &out.collision_free);
+  }
+  return out;
+}
 
 std::string KeyHash(const std::string& key) {
   std::uint64_t h = 14695981039346656037ull;

@@ -12,6 +12,7 @@
 // A value that is missing is NaN. Objects' and datasets' modification times are not recorded, so
 // the same labels give the same bytes.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,6 +52,29 @@ struct LabelsHead {
   nlohmann::json index;
 };
 std::optional<LabelsHead> ReadLabelsHead(const std::string& path);
+
+// Whether `path` is an HDF5 file (by its signature), whatever it holds.
+bool IsHdf5File(const std::string& path);
+
+// What `trigrasp view` draws of a labels file: the object's mesh as the run read it, the gripper
+// (the run's settings) and the grasps' datasets, flat in row-major order.
+struct LabelFile {
+  std::string file, label_root, units, mesh_hash;  // /object's attributes
+  double scale = 1.0;
+  std::string planner, contact;  // /grasps@planner, @contact
+  long robust_samples = 0;
+  nlohmann::json settings = nlohmann::json::object();  // /settings's attributes
+  long grasps = 0, contacts = 0;                       // N and n
+  std::vector<double> points, normals;                 // (N, n, 3)
+  std::vector<double> q, q_soft, pfc, min_mu;          // (N)
+  std::vector<std::uint8_t> positive, force_closure;   // (N)
+  std::vector<double> transforms, width;               // the jaw: (N, 4, 4), (N)
+  std::vector<std::uint8_t> collision_free;            // the jaw: (N)
+};
+
+// Reads a labels file of this format. Throws InputError "PATH: why" for a file that is not one
+// (not HDF5, another format or version, a dataset missing or of the wrong shape).
+LabelFile ReadLabelFile(const std::string& path);
 
 // The hash that a file stores of a run key: FNV-1a (64 bits) as 16 hex digits.
 std::string KeyHash(const std::string& key);

@@ -1,5 +1,6 @@
 #include "app/view.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -50,10 +51,75 @@ Eigen::Vector3d Vec(const nlohmann::json& v, const std::string& what) {
   return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
 }
 
-// The panel's width in pixels, left of the view (the page data says it: `panel_width`).
-constexpr int kPanelWidth = 240;
-
 }  // namespace
+
+nlohmann::json JawBoxesJson(const Eigen::Matrix4d& pose, const JawBoxSizes& s) {
+  auto box = [&](const Eigen::Vector3d& centre, const Eigen::Vector3d& size) {
+    Eigen::Matrix4d local = Eigen::Matrix4d::Identity();
+    local.topRightCorner<3, 1>() = centre;
+    const Eigen::Matrix4d m = pose * local;
+    nlohmann::json matrix = nlohmann::json::array();
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) matrix.push_back(m(r, c));
+    }
+    return nlohmann::json{{"size", {size.x(), size.y(), size.z()}}, {"matrix", matrix}};
+  };
+  const double t = s.finger_thickness;
+  nlohmann::json fingers = nlohmann::json::array();
+  for (const double side : {-1.0, 1.0}) {
+    fingers.push_back(box(Eigen::Vector3d(side * (s.max_width / 2 + t / 2), 0, 0),
+                          Eigen::Vector3d(t, s.finger_width, s.finger_depth)));
+  }
+  nlohmann::json out = {{"fingers", fingers}};
+  if (s.palm_width > 0.0) {
+    // As JawScene::GripperBoxes: at least the open fingers' span, from half the fingers' depth
+    // behind the contacts back by palm_depth.
+    const double half = std::max(s.palm_length / 2, s.max_width / 2 + t);
+    out["palm"] = box(Eigen::Vector3d(0, 0, -(s.finger_depth / 2 + s.palm_depth / 2)),
+                      Eigen::Vector3d(2 * half, s.palm_width, s.palm_depth));
+  }
+  return out;
+}
+
+void AddMeshData(const TriangleMesh& mesh, nlohmann::json* data) {
+  std::vector<float> vertices(3 * mesh.num_vertices());
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    for (int k = 0; k < 3; ++k) vertices[3 * v + k] = static_cast<float>(mesh.vertices()(v, k));
+  }
+  std::vector<std::uint32_t> faces(3 * mesh.num_faces());
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    for (int k = 0; k < 3; ++k) faces[3 * f + k] = static_cast<std::uint32_t>(mesh.faces()(f, k));
+  }
+  (*data)["vertices"] = Base64(vertices.data(), vertices.size() * sizeof(float));
+  (*data)["faces"] = Base64(faces.data(), faces.size() * sizeof(std::uint32_t));
+}
+
+nlohmann::json CameraJson(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  const Eigen::Vector3d centre = (lo + hi) / 2;
+  const double radius = std::max((hi - lo).norm() / 2, 1e-12);
+  const double fov = 40.0;
+  const Eigen::Vector3d direction = Eigen::Vector3d(1.0, -1.4, 0.9).normalized();
+  const double distance = 1.15 * radius / std::sin(fov / 2 * M_PI / 180);
+  const Eigen::Vector3d eye = centre + distance * direction;
+  return {{"target", {centre.x(), centre.y(), centre.z()}},
+          {"position", {eye.x(), eye.y(), eye.z()}},
+          {"up", {0, 0, 1}},
+          {"fov", fov},
+          {"near", distance / 100},
+          {"far", distance * 100}};
+}
+
+bool LooksLikeHdf5(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  static constexpr char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  for (std::streamoff at = 0; in && at <= (std::streamoff{1} << 20); at = at ? 2 * at : 512) {
+    char head[8] = {};
+    in.seekg(at);
+    if (!in.read(head, sizeof head)) return false;
+    if (std::equal(head, head + 8, kSignature)) return true;
+  }
+  return false;
+}
 
 std::string ReadFileText(const std::string& path, const std::string& what) {
   std::ifstream in(path, std::ios::binary);
@@ -146,21 +212,11 @@ void CheckSameMesh(const nlohmann::json& record, const MeshInput& input,
 nlohmann::json PageData(const nlohmann::json& record, const MeshInput& input,
                         const std::string& result_path) {
   const TriangleMesh& mesh = input.mesh;
-  std::vector<float> vertices(3 * mesh.num_vertices());
-  for (int v = 0; v < mesh.num_vertices(); ++v) {
-    for (int k = 0; k < 3; ++k) vertices[3 * v + k] = static_cast<float>(mesh.vertices()(v, k));
-  }
-  std::vector<std::uint32_t> faces(3 * mesh.num_faces());
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    for (int k = 0; k < 3; ++k) faces[3 * f + k] = static_cast<std::uint32_t>(mesh.faces()(f, k));
-  }
   const Eigen::Vector3d lo = mesh.bbox_min(), hi = mesh.bbox_max();
-  const Eigen::Vector3d centre = (lo + hi) / 2;
   const double radius = std::max((hi - lo).norm() / 2, 1e-12);
   nlohmann::json data;
   data["title"] = record.value("planner", std::string("result")) + " on " + input.path;
-  data["vertices"] = Base64(vertices.data(), vertices.size() * sizeof(float));
-  data["faces"] = Base64(faces.data(), faces.size() * sizeof(std::uint32_t));
+  AddMeshData(mesh, &data);
   data["contacts"] = nlohmann::json::array();
   for (const auto& c : record["contacts"]) {
     const Eigen::Vector3d p = Vec(c.value("p", nlohmann::json()), result_path + ": a contact's p");
@@ -206,20 +262,18 @@ nlohmann::json PageData(const nlohmann::json& record, const MeshInput& input,
       }
       return jaw[key].get<double>();
     };
-    const double w = length("max_width"), t = length("finger_thickness");
-    const double a = length("finger_width"), d = length("finger_depth");
-    nlohmann::json fingers = nlohmann::json::array();
-    for (const double side : {-1.0, 1.0}) {
-      Eigen::Matrix4d local = Eigen::Matrix4d::Identity();
-      local(0, 3) = side * (w / 2 + t / 2);
-      const Eigen::Matrix4d m = pose * local;
-      nlohmann::json matrix = nlohmann::json::array();
-      for (int r = 0; r < 4; ++r) {
-        for (int c = 0; c < 4; ++c) matrix.push_back(m(r, c));
-      }
-      fingers.push_back({{"size", {t, a, d}}, {"matrix", matrix}});
+    JawBoxSizes sizes;
+    sizes.max_width = length("max_width");
+    sizes.finger_thickness = length("finger_thickness");
+    sizes.finger_width = length("finger_width");
+    sizes.finger_depth = length("finger_depth");
+    // A record of a jaw without a palm's settings has none.
+    if (jaw.contains("palm_width")) {
+      sizes.palm_length = length("palm_length");
+      sizes.palm_width = length("palm_width");
+      sizes.palm_depth = length("palm_depth");
     }
-    data["jaw"] = {{"fingers", fingers}};
+    data["jaw"] = JawBoxesJson(pose, sizes);
   }
   nlohmann::json panel;
   for (const char* key : {"planner", "q", "force_closure", "evaluations", "seconds", "seed",
@@ -229,17 +283,8 @@ nlohmann::json PageData(const nlohmann::json& record, const MeshInput& input,
   panel["triangles"] = mesh.num_faces();
   panel["settings"] = settings;
   data["panel"] = panel;
-  const double fov = 40.0;
-  const Eigen::Vector3d direction = Eigen::Vector3d(1.0, -1.4, 0.9).normalized();
-  const double distance = 1.15 * radius / std::sin(fov / 2 * M_PI / 180);
-  const Eigen::Vector3d eye = centre + distance * direction;
   data["panel_width"] = kPanelWidth;
-  data["camera"] = {{"target", {centre.x(), centre.y(), centre.z()}},
-                    {"position", {eye.x(), eye.y(), eye.z()}},
-                    {"up", {0, 0, 1}},
-                    {"fov", fov},
-                    {"near", distance / 100},
-                    {"far", distance * 100}};
+  data["camera"] = CameraJson(lo, hi);
   return data;
 }
 
@@ -303,6 +348,28 @@ OptionTable ViewTable(ViewOptions* options) {
   episode.none_default = true;
   g.options.push_back(
       {episode, [](const OptionValue& v, T* o) { o->episode = std::get<std::uint64_t>(v); }});
+  Option top;
+  top.name = "top";
+  top.flag = "--top";
+  top.type = OptionType::kCount;
+  top.metavar = "K";
+  top.help = "a labels file: its K best positives, >= 0 (default " +
+             std::to_string(kDefaultTopGrasps) + ")";
+  top.section = "A labels file";
+  top.none_default = true;
+  g.options.push_back({top, [](const OptionValue& v, T* o) {
+                         const long k = static_cast<long>(std::get<long long>(v));
+                         if (k < 0) throw InputError("expected K >= 0, got " + std::to_string(k));
+                         o->top = k;
+                       }});
+  Option negatives;
+  negatives.name = "negatives";
+  negatives.flag = "--negatives";
+  negatives.type = OptionType::kSwitch;
+  negatives.help = "a labels file: its K best negatives too";
+  negatives.section = "A labels file";
+  g.options.push_back(
+      {negatives, [](const OptionValue& v, T* o) { o->negatives = std::get<bool>(v); }});
   OptionTable table;
   table.Add(std::move(g), options);
   return table;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include "app/mesh_input.h"
@@ -18,7 +19,35 @@ namespace trigrasp::app {
 struct ViewOptions {
   std::string out;                       // the page; "" for RESULT with .html for its extension
   std::optional<std::uint64_t> episode;  // the record of this seed, of a JSON Lines RESULT
+  // A labels file's page (label_view.h): how many of its top grasps, and whether its top
+  // negatives too; given only for a labels file.
+  std::optional<long> top;
+  bool negatives = false;
 };
+
+// The grasps a labels page draws by default, of each kind.
+inline constexpr long kDefaultTopGrasps = 10;
+
+// The jaw's boxes as the page draws them: the fingers open at max_width, and the palm behind
+// them (JawOptions' fields, planner/jaw.h).
+struct JawBoxSizes {
+  double max_width = 0.0, finger_thickness = 0.0, finger_width = 0.0, finger_depth = 0.0;
+  double palm_length = 0.0, palm_width = 0.0, palm_depth = 0.0;  // palm_width 0: no palm
+};
+
+// {"fingers": [{"size", "matrix"} x 2], "palm": {"size", "matrix"}} (no "palm" without one): each
+// box's size along its axes and its pose (row-major 4 x 4: `pose` times the box's centre in the
+// grasp frame), without the path in that the collision check adds.
+nlohmann::json JawBoxesJson(const Eigen::Matrix4d& pose, const JawBoxSizes& sizes);
+
+// The page's mesh ("vertices", "faces": base64 float32 and uint32) into *data.
+void AddMeshData(const TriangleMesh& mesh, nlohmann::json* data);
+
+// The page's initial camera, looking at the box [lo, hi] (see `trigrasp view --help`).
+nlohmann::json CameraJson(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
+
+// The panel's width in pixels, left of the view (the page data says it: `panel_width`).
+inline constexpr int kPanelWidth = 240;
 
 // `trigrasp view`'s options, bound to *options.
 OptionTable ViewTable(ViewOptions* options);
@@ -46,6 +75,10 @@ std::string DefaultPagePath(const std::string& result_path);
 
 // Writes the page to `path` atomically; only a page of trigrasp view (or nothing) is replaced.
 void WriteViewPage(const std::string& path, const std::string& page);
+
+// Whether the file at `path` starts with HDF5's signature (at 0, or at 512, 1024, 2048, ...
+// bytes after a user block): a labels file for `view`, told apart without libhdf5.
+bool LooksLikeHdf5(const std::string& path);
 
 // The text of a file; InputError "PATH: cannot read WHAT (why)" when it cannot be read.
 std::string ReadFileText(const std::string& path, const std::string& what);

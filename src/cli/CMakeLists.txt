@@ -42,7 +42,7 @@ if(TARGET trigrasp_app_cloud)
 endif()
 
 if(TARGET trigrasp_app_label)
-  add_executable(trigrasp_label_cli label.cpp)
+  add_executable(trigrasp_label_cli label.cpp view_labels.cpp)
   set_target_properties(trigrasp_label_cli PROPERTIES OUTPUT_NAME trigrasp-label)
   trigrasp_target_defaults(trigrasp_label_cli)
   target_link_libraries(trigrasp_label_cli PRIVATE trigrasp_cli_common trigrasp_app_label)

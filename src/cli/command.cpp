@@ -2,10 +2,16 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <climits>
+#include <cstring>
 #include <exception>
+#include <fstream>
 #include <iostream>
 #include <new>
+
+#include "app/view.h"
+#include "trigrasp/error.h"
 
 namespace trigrasp::cli {
 
@@ -31,6 +37,21 @@ std::string OwnFolder() {
   if (n <= 0) return "";
   const std::string self(path, static_cast<size_t>(n));
   return self.substr(0, self.find_last_of('/'));
+}
+
+std::string ReadViewerAsset() {
+  const std::string bin = OwnFolder();
+  if (bin.empty()) {
+    throw InputError(std::string("cannot find the folder of trigrasp: ") + std::strerror(errno));
+  }
+  const std::string path = bin.substr(0, bin.find_last_of('/')) + "/share/trigrasp/viewer.js";
+  std::ifstream probe(path);
+  if (!probe) {
+    throw InputError("the viewer asset " + path +
+                     " is missing: it is built from three.js when Node.js and npm are "
+                     "installed (apt-get install nodejs npm), then cmake --build again");
+  }
+  return app::ReadFileText(path, "the viewer asset");
 }
 
 }  // namespace trigrasp::cli

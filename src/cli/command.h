@@ -43,6 +43,10 @@ int RunCommandMain(CommandFn run, int argc, char** argv, int first = 1);
 // executables it runs (beside it) and the viewer's asset (../share/trigrasp).
 std::string OwnFolder();
 
+// The viewer's script (`trigrasp view`), BIN/../share/trigrasp/viewer.js beside the running
+// executable, read. Throws InputError saying what to install when it is missing.
+std::string ReadViewerAsset();
+
 // The end of every planning command's --help.
 extern const char* const kPlanHelpFooter;
 

@@ -16,6 +16,7 @@
 #include "cli/args.h"
 #include "cli/command.h"
 #include "cli/flags.h"
+#include "cli/view_labels.h"
 #include "trigrasp/error.h"
 
 namespace trigrasp::cli {
@@ -152,5 +153,9 @@ int RunLabel(const std::vector<std::string>& argv) {
 }  // namespace trigrasp::cli
 
 int main(int argc, char** argv) {
+  // `trigrasp view` of a labels file runs here, where libhdf5 is (cli/view_labels.h).
+  if (argc >= 2 && std::string(argv[1]) == "--view") {
+    return trigrasp::cli::RunCommandMain(trigrasp::cli::RunLabelView, argc, argv, 2);
+  }
   return trigrasp::cli::RunCommandMain(trigrasp::cli::RunLabel, argc, argv);
 }

@@ -17,6 +17,9 @@
 #include <vector>
 
 #include "app/label.h"
+#include "app/label_store.h"
+#include "app/label_view.h"
+#include "app/view.h"
 #include "convert.h"
 #include "errors.h"
 #include "keywords.h"
@@ -247,6 +250,20 @@ keyword the function does not take (naming the nearest one) or a value of the wr
 is released while labelling; Ctrl-C discards the object under way (as SIGINT does to the command)
 and raises KeyboardInterrupt.)";
 
+// trigrasp.view of a labels file (app/label_view.h), which trigrasp.view calls: the page, as
+// `trigrasp view [MESH] LABELS` writes it.
+std::string ViewLabels(const std::string& labels_path, const std::string& mesh_path,
+                       const py::object& top, bool negatives, const std::string& asset) {
+  app::ViewOptions view;
+  if (!top.is_none()) view.top = top.cast<long>();
+  view.negatives = negatives;
+  py::gil_scoped_release release;
+  const app::LabelFile labels = app::ReadLabelFile(labels_path);
+  const app::MeshInput input = app::LoadLabelMesh(labels, labels_path, mesh_path);
+  return app::ViewPage(app::LabelPageData(labels, input, labels_path, view),
+                       app::ReadFileText(asset, "the viewer asset"));
+}
+
 }  // namespace
 }  // namespace trigrasp::python
 
@@ -258,4 +275,5 @@ PYBIND11_MODULE(_label, m) {
   m.doc() = "trigrasp.label (HDF5); imported by the trigrasp package when first used.";
   RegisterErrors();
   m.def("label", &Label, LabelSignature().Doc(kLabelIntro, kRaises).c_str());
+  m.def("_view_labels", &ViewLabels, "trigrasp.view of a labels file (internal).");
 }

@@ -21,14 +21,18 @@ const Signature& ViewSignature() {
     app::OptionTable table = app::ViewTable(&view);
     table["out"].none_default = true;
     table["out"].doc = "the page's file; None: the page is returned as a str";
-    return Signature("view",
-                     {{"mesh", "Mesh | str", "the mesh (a Mesh, or a mesh file)", ""},
-                      {"result", "Result | dict | str",
-                       "a result of plan, plan_jaw, sample, smooth or plan_cloud, its record "
-                       "(to_dict()), or a result file of the commands (JSON, or JSON Lines with "
-                       "episode)",
-                       ""}},
-                     table, "str");
+    return Signature(
+        "view",
+        {{"mesh", "Mesh | str",
+          "the mesh (a Mesh, or a mesh file); alone, a labels file (trigrasp label's "
+          "OUT/objects/NAME.h5) whose object is its mesh",
+          ""},
+         {"result", "Result | dict | str | None",
+          "a result of plan, plan_jaw, sample, smooth or plan_cloud, its record (to_dict()), a "
+          "result file of the commands (JSON, or JSON Lines with episode), or a labels file (the "
+          "mesh then the file's object, which it must be)",
+          "", "None"}},
+        table, "str");
   }();
   return signature;
 }
@@ -51,12 +55,61 @@ std::string ViewerAsset() {
       "cmake --build again");
 }
 
+// A str of a str or an os.PathLike, else None.
+py::object PathOf(const py::object& x) {
+  py::object path = x;
+  if (!py::isinstance<py::str>(path) && py::hasattr(path, "__fspath__")) {
+    path = py::module_::import("os").attr("fspath")(path);
+  }
+  return py::isinstance<py::str>(path) ? path : py::none();
+}
+
 py::object View(const py::args& args, const py::kwargs& kwargs) {
   const Call call = ViewSignature().Bind(args, kwargs);
   app::ViewOptions view;
   app::OptionTable table = app::ViewTable(&view);
   Signature::Apply(call, &table);
   const bool to_file = call.options.count("out") > 0;
+  if (to_file && view.out.empty()) throw InputError("out: expected a file, got ''");
+
+  // A labels file: drawn by the _label module (libhdf5), the mesh found from the file or given.
+  const py::object& first = call.parameters.at("mesh");
+  const auto given = call.parameters.find("result");
+  const py::object second = given == call.parameters.end() ? py::none() : given->second;
+  const py::object labels = PathOf(second.is_none() ? first : second);
+  if (!labels.is_none() && app::LooksLikeHdf5(labels.cast<std::string>())) {
+    if (view.episode) throw InputError("episode: only for a result file of JSON Lines");
+    std::string mesh_path;
+    if (!second.is_none()) {
+      if (py::isinstance<Mesh>(first)) {
+        mesh_path = first.cast<const Mesh&>().input->path;
+      } else if (!PathOf(first).is_none()) {
+        mesh_path = PathOf(first).cast<std::string>();
+      } else {
+        throw py::type_error(
+            "view(): mesh must be a trigrasp.Mesh or a str, got " +
+            py::str(py::type::handle_of(first).attr("__name__")).cast<std::string>());
+      }
+    }
+    const py::object top = view.top ? py::object(py::int_(*view.top)) : py::object(py::none());
+    const std::string page =
+        py::module_::import("trigrasp._label")
+            .attr("_view_labels")(labels, mesh_path, top, view.negatives, ViewerAsset())
+            .cast<std::string>();
+    if (!to_file) return py::str(page);
+    {
+      py::gil_scoped_release release;
+      app::WriteViewPage(view.out, page);
+    }
+    return py::str(view.out);
+  }
+  if (second.is_none()) {
+    throw py::type_error(
+        "view() missing required argument: 'result' (or give a labels file "
+        "alone)");
+  }
+  if (view.top) throw InputError("top: only for a labels file (HDF5)");
+  if (view.negatives) throw InputError("negatives: only for a labels file (HDF5)");
 
   // The mesh: a Mesh as it is, or its file loaded as the command loads it.
   const py::object& mesh_arg = call.parameters.at("mesh");
@@ -79,7 +132,7 @@ py::object View(const py::args& args, const py::kwargs& kwargs) {
   }
 
   // The record: a result file read as the command reads it, or a result's record.
-  const py::object& result = call.parameters.at("result");
+  const py::object& result = second;
   nlohmann::json record;
   std::string result_path;
   py::object file = result;
@@ -101,7 +154,6 @@ py::object View(const py::args& args, const py::kwargs& kwargs) {
     record = nlohmann::json::parse(text);
     result_path = "result";
   }
-  if (to_file && view.out.empty()) throw InputError("out: expected a file, got ''");
   const std::string asset = ViewerAsset();
   std::string page;
   {
@@ -119,9 +171,15 @@ constexpr const char* kViewIntro =
     R"(A result on its mesh as one self-contained HTML page (three.js inlined, offline).
 
 The page `trigrasp view MESH RESULT` writes, byte for byte: the mesh shaded, each contact with
-its normal and friction cone, the paths (trace=True), a jaw's fingers, and a panel with q and
-the settings. Returns the page as a str; with out=FILE writes it there (only a page of trigrasp
-view, or nothing, is replaced) and returns FILE. A result made on another mesh is refused.)";
+its normal and friction cone, the paths (trace=True), a jaw's gripper (fingers and palm), and a
+panel with q and the settings. Returns the page as a str; with out=FILE writes it there (only a
+page of trigrasp view, or nothing, is replaced) and returns FILE. A result made on another mesh
+is refused.
+
+view(LABELS) or view(mesh, LABELS), LABELS a labels file of trigrasp.label: the page of
+`trigrasp view [MESH] LABELS`, its top best positives (top=10 by default) and with
+negatives=True its top best negatives, each jaw grasp as its gripper with the palm, each
+n-finger grasp as its contacts (docs/formats.md; needs the trigrasp._label module).)";
 
 constexpr const char* kRaises =
     R"(Raises ValueError with the command's message (a result file that is not a trigrasp result,

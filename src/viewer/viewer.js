@@ -37,6 +37,8 @@ export const COLOURS = {
   normal: 0x202020,
   cone: 0xff9900,
   finger: 0x7a7a7a,
+  positive: 0x00b050,  // a labels file's positive grasp: its gripper or its contacts
+  negative: 0xe02020,  // and a negative one
 };
 
 function decode(base64, Type) {
@@ -115,6 +117,37 @@ function line(points, colour, hidden) {
   return group;
 }
 
+// A box of the gripper (its size along its axes, its pose row-major) in `colour`, translucent.
+function box(b, colour, opacity) {
+  const m = new THREE.Mesh(new THREE.BoxGeometry(b.size[0], b.size[1], b.size[2]),
+                           new THREE.MeshLambertMaterial({
+                             color: colour, transparent: true, opacity, depthWrite: false,
+                           }));
+  m.applyMatrix4(new THREE.Matrix4().fromArray(b.matrix).transpose());  // row-major in the data
+  return m;
+}
+
+// A labels file's grasp: a jaw's gripper (fingers and palm), or n fingers' contacts joined by
+// lines; green for a positive, red for a negative.
+function labelledGrasp(g, markerRadius) {
+  const colour = g.positive ? COLOURS.positive : COLOURS.negative;
+  const group = new THREE.Group();
+  if (g.gripper) {
+    for (const b of g.gripper.fingers) group.add(box(b, colour, 0.5));
+    if (g.gripper.palm) group.add(box(g.gripper.palm, colour, 0.35));
+    return group;
+  }
+  const points = g.contacts.map((c) => vec(c.p));
+  for (const p of points) {
+    group.add(marker(p, markerRadius, colour, colour, kHiddenContactOrder));
+  }
+  if (points.length > 1) {
+    group.add(new THREE.LineLoop(new THREE.BufferGeometry().setFromPoints(points),
+                                 new THREE.LineBasicMaterial({ color: colour })));
+  }
+  return group;
+}
+
 // The panel's numbers as a reader takes them in; the page's data keeps them exact. q and its
 // kind to 4 significant digits, a time in ms (in s from 10 s on), a length in mesh units (its
 // metres or millimetres are not known here), a count with thousands separators, an identifier
@@ -173,8 +206,9 @@ function rows(object, prefix = '') {
 }
 
 // The panel's facts in the order of the command's own line on stderr (q first), then the rest.
-const kFactOrder = ['planner', 'q', 'force_closure', 'evaluations', 'seconds', 'width', 'seed',
-                    'termination', 'triangles'];
+const kFactOrder = ['planner', 'object', 'q', 'force_closure', 'evaluations', 'seconds', 'width',
+                    'seed', 'termination', 'grasps', 'positives', 'negatives', 'ranked_by',
+                    'positives_drawn', 'negatives_drawn', 'triangles'];
 
 // The panel beside the view: the result's facts, the settings folded.
 function panel(data) {
@@ -186,7 +220,7 @@ function panel(data) {
                   '<details><summary>settings</summary><table>' +
                   rows(data.panel.settings || {}) + '</table></details>' +
                   '<div class="keys">drag: orbit, wheel: zoom, right drag: pan<br>' +
-                  'w: wireframe, c: cones, p: paths, f: fingers</div>';
+                  'w: wireframe, c: cones, p: paths, f: fingers, grippers</div>';
 }
 
 function main() {
@@ -240,16 +274,9 @@ function main() {
                        kHiddenStartOrder));
   }
   scene.add(paths);
-  for (const box of (data.jaw && data.jaw.fingers) || []) {
-    const m = new THREE.Mesh(new THREE.BoxGeometry(box.size[0], box.size[1], box.size[2]),
-                             new THREE.MeshLambertMaterial({
-                               color: COLOURS.finger, transparent: true, opacity: 0.45,
-                               depthWrite: false,
-                             }));
-    const pose = new THREE.Matrix4().fromArray(box.matrix).transpose();  // row-major in the data
-    m.applyMatrix4(pose);
-    fingers.add(m);
-  }
+  for (const b of (data.jaw && data.jaw.fingers) || []) fingers.add(box(b, COLOURS.finger, 0.45));
+  if (data.jaw && data.jaw.palm) fingers.add(box(data.jaw.palm, COLOURS.finger, 0.3));
+  for (const g of data.grasps || []) fingers.add(labelledGrasp(g, data.marker_radius));
   scene.add(fingers);
 
   const cam = data.camera;

@@ -349,6 +349,15 @@ def test_a_jaw_result_shows_its_fingers(tmp_path):
         centre = np.array(finger["matrix"]).reshape(4, 4)[:3, 3]
         expected = pose[:3, 3] + side * (0.04 + 0.005) * pose[:3, 0]
         assert np.allclose(centre, expected, atol=1e-12)
+    # The palm behind them (the default gripper's): at least the open fingers' span along x,
+    # from half the fingers' depth behind the contacts back by its depth.
+    jaw = record["settings"]["jaw"]
+    palm = data["jaw"]["palm"]
+    span = max(jaw["palm_length"], jaw["max_width"] + 2 * jaw["finger_thickness"])
+    assert palm["size"] == [span, jaw["palm_width"], jaw["palm_depth"]] == [0.2, 0.06, 0.06]
+    centre = np.array(palm["matrix"]).reshape(4, 4)[:3, 3]
+    expected = pose[:3, 3] - (jaw["finger_depth"] / 2 + jaw["palm_depth"] / 2) * pose[:3, 2]
+    assert np.allclose(centre, expected, atol=1e-12)
 
 
 def test_episodes_of_a_batch(tmp_path):
