@@ -37,10 +37,21 @@ OptionGroup<T> EvaluationGroup(Evaluator T::*evaluator, int T::*threads) {
 
 }  // namespace
 
-OptionTable ScoreTable(ScoreSetup* setup, bool mu) {
+OptionTable ScoreTable(ScoreSetup* setup, bool mu, bool robust) {
   OptionTable table;
   table.Add(mu ? GraspModelGroup() : GraspModelGroup().Without({"mu"}), &setup->model);
   table.Add(EvaluationGroup(&ScoreSetup::evaluator, &ScoreSetup::threads), setup);
+  if (robust) {
+    table.Add(RobustGroup(), &setup->robust);
+    OptionGroup<ScoreSetup> seed;
+    seed.options.push_back(
+        {RobustSeedOption("with robust: seed of the draws; grasp b (from 0) draws from stream b "
+                          "+ 1, as line b + 1 of `trigrasp quality --robust --seed S` (default "
+                          "1)"),
+         [](const OptionValue& v, ScoreSetup* s) { s->seed = std::get<std::uint64_t>(v); },
+         [](const ScoreSetup& s) { return OptionValue(s.seed); }});
+    table.Add(std::move(seed), setup);
+  }
   return table;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "app/options.h"
+#include "app/robust.h"
 #include "trigrasp/grasp/grasp_model.h"
 #include "trigrasp/quality/quality.h"
 
@@ -19,12 +20,15 @@ inline constexpr const char* kEvaluationSection = "The evaluation";
 struct ScoreSetup {
   GraspModelOptions model;
   Evaluator evaluator = Evaluator::kFast;
-  int threads = 0;  // 0: all cores; the values do not depend on it
+  int threads = 0;         // 0: all cores; the values do not depend on it
+  RobustOptions robust;    // with samples: each grasp's robust scores too
+  std::uint64_t seed = 1;  // of the robust draws: grasp b (from 0) takes stream kRobustStream +
+                           // b + 1, as line b + 1 of `trigrasp quality --robust --seed`
 };
 
-// The grasp model, then the evaluator and the threads. With `mu` false, without mu (min_mu seeks
-// it).
-OptionTable ScoreTable(ScoreSetup* setup, bool mu = true);
+// The grasp model, then the evaluator and the threads; with `robust`, the robust options and
+// their seed (RobustGroup, RobustSeedOption). With `mu` false, without mu (min_mu seeks it).
+OptionTable ScoreTable(ScoreSetup* setup, bool mu = true, bool robust = true);
 
 struct WrenchScoreSetup {
   QualityOptions quality;  // metric, evaluator, group_size

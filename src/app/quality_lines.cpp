@@ -221,13 +221,8 @@ OptionTable QualityTable(QualitySettings* settings) {
   min_mu.section = "The evaluation";
   evaluation.options.push_back(
       {min_mu, [](const OptionValue& v, T* s) { s->min_mu = std::get<bool>(v); }});
-  Option seed;
-  seed.name = "seed";
-  seed.flag = "--seed";
-  seed.type = OptionType::kSeed;
-  seed.metavar = "S";
-  seed.help = "with --robust: seed of the draws; line N draws from its stream N (default 1)";
-  seed.section = kRobustSection;
+  const Option seed = RobustSeedOption(
+      "with --robust: seed of the draws; line N draws from its stream N (default 1)");
   evaluation.options.push_back(
       {seed, [](const OptionValue& v, T* s) { s->seed = std::get<std::uint64_t>(v); }});
   table.Add(std::move(evaluation), settings);

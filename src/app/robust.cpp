@@ -67,6 +67,17 @@ OptionGroup<RobustOptions> RobustGroup() {
   return g;
 }
 
+Option RobustSeedOption(const std::string& help) {
+  Option seed;
+  seed.name = "seed";
+  seed.flag = "--seed";
+  seed.type = OptionType::kSeed;
+  seed.metavar = "S";
+  seed.help = help;
+  seed.section = kRobustSection;
+  return seed;
+}
+
 std::vector<RobustDraw> DrawPerturbations(const RobustOptions& options, int contacts, double mu,
                                           std::uint64_t seed, std::uint64_t stream) {
   Rng rng = StreamRng(seed, stream);

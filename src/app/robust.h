@@ -48,6 +48,10 @@ inline constexpr const char* kRobustSection = "Robust quality";
 // robust (--robust SAMPLES), contact_std, mu_std, translation_std, rotation_std.
 OptionGroup<RobustOptions> RobustGroup();
 
+// The seed of a batch's robust draws (`trigrasp quality --seed S`, Python's quality(seed=S)),
+// default 1; `help` says which stream a grasp takes.
+Option RobustSeedOption(const std::string& help);
+
 // The stream of a seed that a grasp's robust draws take: a planning episode's (plan, plan-jaw)
 // this one of its seed, line N of a quality batch this + N of --seed, and a label's candidate k
 // this + k of the run's seed.

@@ -71,6 +71,10 @@ py::object Scores(Score score, const Mesh& mesh, const py::handle& faces_in,
 
   py::array_t<double> q(std::vector<py::ssize_t>{B});
   double* out = q.mutable_data();
+  // With robust draws, quality() also gives each grasp's robust scores (as `trigrasp quality
+  // --robust` does for line b + 1).
+  const bool robust = score == Score::kQuality && setup.robust.samples > 0;
+  std::vector<app::RobustScores> robust_scores(robust ? B : 0);
   RunInterruptible(B, setup.threads, kChunk, [&](long b) {
     thread_local std::vector<Contact> contacts;  // one per thread, not one per grasp
     contacts.resize(n);
@@ -86,10 +90,37 @@ py::object Scores(Score score, const Mesh& mesh, const py::handle& faces_in,
       out[b] = score == Score::kQuality
                    ? EvaluateQuality(ContactWrenches(contacts, model), options).q
                    : MinimumFriction(contacts, model, options.metric, options.evaluator);
+      if (robust) {
+        const std::vector<app::RobustDraw> draws =
+            app::DrawPerturbations(setup.robust, static_cast<int>(n), model.mu, setup.seed,
+                                   app::kRobustStream + static_cast<std::uint64_t>(b) + 1);
+        robust_scores[b] = app::RobustQuality(tm, nullptr, contacts, model, setup.model.metric,
+                                              setup.evaluator, draws);
+      }
     } catch (const InputError& e) {
       throw InputError(Where(batch, b) + e.what());
     }
   });
+  if (robust) {
+    py::array_t<double> pfc(std::vector<py::ssize_t>{B}), mean(std::vector<py::ssize_t>{B}),
+        p05(std::vector<py::ssize_t>{B});
+    for (long b = 0; b < B; ++b) {
+      pfc.mutable_data()[b] = robust_scores[b].pfc;
+      mean.mutable_data()[b] = robust_scores[b].q_mean;
+      p05.mutable_data()[b] = robust_scores[b].q_p05;
+    }
+    py::dict scores;
+    auto value = [batch](const py::array_t<double>& a) -> py::object {
+      if (batch) return a;
+      return py::float_(a.data()[0]);
+    };
+    scores["q"] = value(q);
+    scores["pfc"] = value(pfc);
+    scores["q_mean"] = value(mean);
+    scores["q_p05"] = value(p05);
+    scores["samples"] = py::int_(setup.robust.samples);
+    return std::move(scores);
+  }
   if (!batch) return py::float_(out[0]);
   return std::move(q);
 }
@@ -134,7 +165,7 @@ const Signature& QualitySignature() {
   static const Signature signature = [] {
     app::ScoreSetup setup;
     return Signature("quality", {kMesh, kFaces, kBary}, app::ScoreTable(&setup),
-                     "float | numpy.ndarray");
+                     "float | numpy.ndarray | dict");
   }();
   return signature;
 }
@@ -142,7 +173,8 @@ const Signature& QualitySignature() {
 const Signature& MinMuSignature() {
   static const Signature signature = [] {
     app::ScoreSetup setup;
-    return Signature("min_mu", {kMesh, kFaces, kBary}, app::ScoreTable(&setup, /*mu=*/false),
+    return Signature("min_mu", {kMesh, kFaces, kBary},
+                     app::ScoreTable(&setup, /*mu=*/false, /*robust=*/false),
                      "float | numpy.ndarray");
   }();
   return signature;
@@ -166,7 +198,7 @@ py::object ScoresOf(Score score, const Signature& signature, const std::string& 
   const Call call = signature.Bind(args, kwargs);
   const Mesh& mesh = MeshArgument(call, "mesh", function);
   app::ScoreSetup setup;
-  app::OptionTable table = app::ScoreTable(&setup, mu);
+  app::OptionTable table = app::ScoreTable(&setup, mu, /*robust=*/mu);
   Signature::Apply(call, &table);
   return Scores(score, mesh, call.parameters.at("faces"), call.parameters.at("bary"), setup);
 }
@@ -176,7 +208,13 @@ constexpr const char* kQualityIntro =
 
 Returns (B,) float64, or a float for one grasp. The grasp model's keywords are plan()'s, with its
 defaults: the same model, so Q of plan()'s contacts is its q. Q is what
-`trigrasp quality --mesh MESH` computes for {"contacts": [{"face", "bary"}, ...]} lines.)";
+`trigrasp quality --mesh MESH` computes for {"contacts": [{"face", "bary"}, ...]} lines.
+
+With robust=SAMPLES, returns {"q", "pfc", "q_mean", "q_p05"} (each (B,) float64, or a float for
+one grasp) and "samples": the robust scores of docs/formats.md ("Robust scores") under the
+perturbations contact_std, mu_std, translation_std and rotation_std; grasp b draws from stream
+b + 1 of seed, so that they are `trigrasp quality --mesh MESH --robust SAMPLES --seed S`'s for
+line b + 1, on any number of threads.)";
 
 constexpr const char* kQualityOutro =
     R"(Every point is checked first (face in range, coordinates finite and inside the triangle to

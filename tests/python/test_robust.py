@@ -70,3 +70,41 @@ def test_label_robust_scores_without_perturbations_are_the_grasps(tmp_path):
     assert (g["pfc"] == g["force_closure"]).all()
     assert np.allclose(g["q_mean"], g["q_soft"], rtol=1e-9, atol=1e-12)
     assert np.allclose(g["q_p05"], g["q_soft"], rtol=1e-9, atol=1e-12)
+
+
+@pytest.mark.parametrize("mesh, keywords", [
+    ("joystick", {}),
+    ("teapot", {"contact": "soft", "mu": 0.4, "contact_std": 0.004, "mu_std": 0.05,
+                "translation_std": 0.002, "rotation_std": 0.1}),
+])
+def test_python_quality_gives_the_commands_robust_scores(mesh, keywords):
+    """quality(robust=...) of a batch is `trigrasp quality --robust` of the same grasps as lines,
+    grasp b as line b + 1, for the same seed; on one thread and on two."""
+    m = trigrasp.load(mesh_path(mesh))
+    rng = np.random.default_rng(5)
+    faces = rng.integers(0, m.faces.shape[0], size=(12, 3))
+    u = rng.uniform(0.05, 0.45, size=(12, 3, 2))
+    flags = [a for k, v in keywords.items() for a in ("--" + k.replace("_", "-"), v)]
+    lines = "".join(json.dumps({"contacts": [{"face": int(f), "bary": [float(a), float(b)]}
+                                             for f, (a, b) in zip(fs, us)]}) + "\n"
+                    for fs, us in zip(faces, u))
+    out = run_trigrasp("quality", "--mesh", mesh_path(mesh), "--robust", 25, "--seed", 7, *flags,
+                       input=lines).stdout.splitlines()
+    cli = [json.loads(line) for line in out]
+    for threads in (1, 2):
+        py = trigrasp.quality(m, faces, u, robust=25, seed=7, threads=threads, **keywords)
+        assert py["samples"] == 25
+        assert np.allclose(py["q"], [c["q"] for c in cli], rtol=0, atol=1e-12)
+        for key in ("pfc", "q_mean", "q_p05"):
+            assert np.allclose(py[key], [c["robust"][key] for c in cli], rtol=0, atol=1e-12), key
+    # The draws vary: some grasps are neither always nor never in force closure, and another seed
+    # gives other scores.
+    assert any(0 < c["robust"]["pfc"] < 1 for c in cli)
+    other = trigrasp.quality(m, faces, u, robust=25, seed=8, **keywords)
+    assert not np.array_equal(other["q_mean"], py["q_mean"])
+    # One grasp: floats, from the first stream (line 1's); without robust, Q alone as before.
+    one = trigrasp.quality(m, faces[0], u[0], robust=25, seed=7, **keywords)
+    assert one["q_mean"] == py["q_mean"][0] and isinstance(one["pfc"], float)
+    assert isinstance(trigrasp.quality(m, faces[3], u[3], **keywords), float)
+    with pytest.raises(ValueError, match="contact_std"):
+        trigrasp.quality(m, faces, u, robust=5, contact_std=-1.0)
