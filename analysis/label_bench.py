@@ -69,7 +69,9 @@ def write(args):
     refused = [l for l in lines if l["status"] == "refused"]
     held = sum(l["force_closure"] for l in labelled)
     triangles = sum(l["triangles"] for l in labelled)
-    rows = [[l["object"], l["status"], l.get("triangles", ""), l["grasps"],
+    # A refused mesh's triangle count is missing (null).
+    rows = [[l["object"], l["status"], "" if l.get("triangles") is None else l["triangles"],
+             l["grasps"],
              l.get("force_closure", ""), "%.3f" % l["seconds"],
              reason(l, meshes) if "error" in l else ""]
             for l in lines]

@@ -243,8 +243,15 @@ ObjectOutcome LabelObject(const Object& obj, const LabelSetup& setup, int thread
     labels->labels = std::move(grasps);
     return ObjectOutcome::kLabelled;
   } catch (const InputError& e) {
+    // Every line has the same numeric fields: a refused mesh labels no grasps, and its triangle
+    // count is missing (null here, NaN in its file).
     (*line)["status"] = "refused";
     (*line)["grasps"] = 0;
+    (*line)["force_closure"] = 0;
+    (*line)["positives"] = 0;
+    (*line)["negatives"] = 0;
+    (*line)["candidates"] = 0;
+    (*line)["triangles"] = nullptr;
     (*line)["error"] = e.what();
     labels->labels = ObjectGraspLabels();
     labels->labels.contacts = setup.data.planner == "plan-jaw" ? 2

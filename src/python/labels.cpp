@@ -17,13 +17,24 @@ def load_labels(path):
     One object's labels (`trigrasp label`'s OUT/objects/NAME.h5) as numpy arrays and Python
     values: {"grasps": {name: array}, "object": {name: value or array}, "settings": {...},
     "index": {...}, "grasps_info": {...}, "format_version": int}. Needs h5py (Debian's
-    python3-h5py). A value that is missing is NaN."""
+    python3-h5py).
+
+    Or a label folder's index (OUT, or OUT/index.jsonl) as columns, one entry per object in
+    the index's order: {field: numpy array}, numbers as int64 (float64 when one is missing or
+    not an integer), booleans as bool, strings as object arrays (None where a line has none).
+
+    A value that is missing is NaN, whether the file holds NaN (HDF5) or null (JSON, which has
+    no NaN), and for a number a line leaves out."""
+    import os
+    import numpy as np
+
+    if os.path.isdir(path) or str(path).endswith(".jsonl"):
+        return _load_index(os.path.join(path, "index.jsonl") if os.path.isdir(path) else path)
     try:
         import h5py
     except ImportError as e:
         raise ImportError("trigrasp.load_labels needs h5py (apt-get install python3-h5py or "
                           "pip install h5py)") from e
-    import numpy as np
 
     def attributes(obj):
         out = {}
@@ -46,6 +57,34 @@ def load_labels(path):
         labels["settings"] = attributes(f["settings"])
         labels["index"] = attributes(f["index"])
     return labels
+
+
+def _load_index(path):
+    """A label folder's index.jsonl as columns (load_labels)."""
+    import json
+    import numpy as np
+
+    with open(path, encoding="utf-8") as f:
+        lines = [json.loads(text) for text in f if text.strip()]
+    fields = []
+    for line in lines:
+        fields += [k for k in line if k not in fields]
+    columns = {}
+    for field in fields:
+        values = [line.get(field) for line in lines]
+        present = [v for v in values if v is not None]
+        if present and all(isinstance(v, bool) for v in present) and len(present) == len(values):
+            columns[field] = np.array(values, dtype=bool)
+        elif present and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                             for v in present):
+            if len(present) == len(values) and all(isinstance(v, int) for v in present):
+                columns[field] = np.array(values, dtype=np.int64)
+            else:
+                columns[field] = np.array([np.nan if v is None else v for v in values],
+                                          dtype=np.float64)
+        else:
+            columns[field] = np.array(values, dtype=object)
+    return columns
 
 
 # ACRONYM's Franka gripper frame: the same axes (x closing, z approach), its origin at the hand's

@@ -95,6 +95,39 @@ def test_every_object_is_labelled_or_refused_with_its_reason(dataset, whole):
         assert line["negatives"] >= 4 and line["positives"] >= 1
 
 
+def test_a_missing_value_is_nan_from_the_file_and_from_the_index(dataset, whole):
+    """The refused mesh's triangle count is missing: null in index.jsonl (strict JSON, no NaN
+    token), NaN in its file's /index, and NaN through load_labels from either; so are the robust
+    scores of a run without --robust."""
+    trigrasp = pytest.importorskip("trigrasp")
+    text = (whole / "index.jsonl").read_text()
+    assert "NaN" not in text and "Infinity" not in text
+    lines = index_lines(whole)
+    assert lines[0]["triangles"] is None and "triangles" in lines[0]
+    # Every line has the same numeric fields.
+    numeric = ["grasps", "positives", "negatives", "force_closure", "candidates", "triangles",
+               "seconds"]
+    assert all(set(numeric) <= set(line) for line in lines)
+    assert lines[0]["candidates"] == lines[0]["positives"] == 0
+    with h5py.File(whole / lines[0]["file"], "r") as f:
+        assert np.isnan(f["index"].attrs["triangles"])
+    for source in (whole, whole / "index.jsonl"):
+        index = trigrasp.load_labels(str(source))
+        assert list(index["object"]) == [line["object"] for line in lines]
+        assert index["triangles"].dtype == np.float64 and np.isnan(index["triangles"][0])
+        assert list(index["triangles"][1:]) == [line["triangles"] for line in lines[1:]]
+        assert index["grasps"].dtype == np.int64
+        assert index["error"][0] == lines[0]["error"] and index["error"][1] is None
+    refused = trigrasp.load_labels(str(whole / lines[0]["file"]))
+    assert np.isnan(refused["index"]["triangles"])
+    assert refused["index"]["grasps"] == index["grasps"][0] == 0
+    labelled = trigrasp.load_labels(str(whole / lines[1]["file"]))
+    assert labelled["index"]["triangles"] == index["triangles"][1]
+    for key in ("pfc", "q_mean", "q_p05"):
+        assert labelled["grasps"][key].dtype == np.float64
+        assert np.isnan(labelled["grasps"][key]).all()
+
+
 def quality_of(mesh, grasps, *args):
     """`trigrasp quality --mesh MESH` of grasps given by faces and barycentric coordinates."""
     lines = "".join(json.dumps({"contacts": [{"face": int(f), "bary": [float(a), float(b)]}
