@@ -39,6 +39,8 @@ export const COLOURS = {
   finger: 0x7a7a7a,
   positive: 0x00b050,  // a labels file's positive grasp: its gripper or its contacts
   negative: 0xe02020,  // and a negative one
+  hiddenPositive: 0x99dfb9,
+  hiddenNegative: 0xf3a6a6,
 };
 
 function decode(base64, Type) {
@@ -128,9 +130,10 @@ function box(b, colour, opacity) {
 }
 
 // A labels file's grasp: a jaw's gripper (fingers and palm), or n fingers' contacts joined by
-// lines; green for a positive, red for a negative.
+// lines; green for a positive, red for a negative, a contact the mesh hides pale.
 function labelledGrasp(g, markerRadius) {
   const colour = g.positive ? COLOURS.positive : COLOURS.negative;
+  const hidden = g.positive ? COLOURS.hiddenPositive : COLOURS.hiddenNegative;
   const group = new THREE.Group();
   if (g.gripper) {
     for (const b of g.gripper.fingers) group.add(box(b, colour, 0.5));
@@ -139,7 +142,7 @@ function labelledGrasp(g, markerRadius) {
   }
   const points = g.contacts.map((c) => vec(c.p));
   for (const p of points) {
-    group.add(marker(p, markerRadius, colour, colour, kHiddenContactOrder));
+    group.add(marker(p, markerRadius, colour, hidden, kHiddenContactOrder));
   }
   if (points.length > 1) {
     group.add(new THREE.LineLoop(new THREE.BufferGeometry().setFromPoints(points),

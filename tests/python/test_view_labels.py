@@ -286,3 +286,35 @@ def test_a_browser_draws_the_grippers(labelled, tmp_path):
         else:
             assert red.sum() > 300, red.sum()
             assert red[~drawn].sum() <= 0.01 * red.sum() + 10
+
+
+def test_a_browser_draws_the_contacts_of_n_fingers(labelled, tmp_path):
+    """Each drawn contact's marker, in its grasp's colour: green or red where the camera sees it,
+    pale where the cube hides it (the cube is convex: hidden exactly when its face is turned
+    away)."""
+    html = tmp_path / "hand.html"
+    run_trigrasp("view", hand_file(labelled), "--top", 2, "--negatives", "--out", html)
+    rendered_dom(html)
+    data = page_data(html)
+    image = screenshot(html, tmp_path).astype(int)
+    height, width = image.shape[:2]
+    left = data["panel_width"]
+    camera = data["camera"]
+    eye = np.array(camera["position"])
+    target = np.array(camera["target"])
+    back = (eye - target) / np.linalg.norm(eye - target)
+    focal = height / 2 / np.tan(np.radians(camera["fov"]) / 2)
+    colours = {(True, True): (0x00, 0xb0, 0x50), (True, False): (0x99, 0xdf, 0xb9),
+               (False, True): (0xe0, 0x20, 0x20), (False, False): (0xf3, 0xa6, 0xa6)}
+    ys, xs = np.mgrid[0:height, 0:width]
+    shown = []
+    for g in data["grasps"]:
+        for c in g["contacts"]:
+            seen = np.dot(c["n"], eye - np.array(c["p"])) > 0
+            x, y = project(c["p"], camera, width - left, height, left)
+            radius = max(2.0, data["marker_radius"] * focal / ((eye - np.array(c["p"])) @ back))
+            disk = (xs - x) ** 2 + (ys - y) ** 2 <= (0.6 * radius) ** 2
+            want = np.array(colours[(g["positive"], seen)])
+            shown.append((np.abs(image[disk] - want) <= 12).all(axis=1).mean())
+    # A marker may lie under another grasp's: most, not all, show their own colour.
+    assert len(shown) == 16 and np.mean(np.array(shown) > 0.6) >= 0.75, shown
