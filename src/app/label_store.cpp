@@ -378,6 +378,9 @@ LabelFile ReadLabelFile(const std::string& path) {
   const nlohmann::json object = GroupAttributes(file, "object");
   const nlohmann::json grasps = GroupAttributes(file, "grasps");
   out.settings = GroupAttributes(file, "settings");
+  const nlohmann::json index = GroupAttributes(file, "index");
+  out.status = index.value("status", "");
+  out.error = index.value("error", "");
   auto text = [&](const nlohmann::json& group, const char* group_name, const char* key) {
     if (!group.contains(key) || !group[key].is_string()) {
       throw InputError(path + ": /" + group_name + " has no attribute " + key);

@@ -62,6 +62,7 @@ struct LabelFile {
   std::string file, label_root, units, mesh_hash;  // /object's attributes
   double scale = 1.0;
   std::string planner, contact;  // /grasps@planner, @contact
+  std::string status, error;     // /index@status ("labelled" or "refused"), @error when refused
   long robust_samples = 0;
   nlohmann::json settings = nlohmann::json::object();  // /settings's attributes
   long grasps = 0, contacts = 0;                       // N and n

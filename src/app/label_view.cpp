@@ -28,6 +28,10 @@ nlohmann::json Number(double x) { return std::isnan(x) ? nlohmann::json() : nloh
 
 MeshInput LoadLabelMesh(const LabelFile& labels, const std::string& labels_path,
                         const std::string& mesh_path) {
+  if (labels.status == "refused") {
+    throw InputError(labels_path + ": an object trigrasp label refused (" + labels.error +
+                     "): it has no grasps to draw");
+  }
   std::string path = mesh_path;
   if (path.empty()) {
     const std::filesystem::path file(labels.file);

@@ -353,8 +353,7 @@ OptionTable ViewTable(ViewOptions* options) {
   top.flag = "--top";
   top.type = OptionType::kCount;
   top.metavar = "K";
-  top.help = "a labels file: its K best positives, >= 0 (default " +
-             std::to_string(kDefaultTopGrasps) + ")";
+  top.help = "its K best positives, >= 0 (default " + std::to_string(kDefaultTopGrasps) + ")";
   top.section = "A labels file";
   top.none_default = true;
   g.options.push_back({top, [](const OptionValue& v, T* o) {
@@ -366,7 +365,7 @@ OptionTable ViewTable(ViewOptions* options) {
   negatives.name = "negatives";
   negatives.flag = "--negatives";
   negatives.type = OptionType::kSwitch;
-  negatives.help = "a labels file: its K best negatives too";
+  negatives.help = "its K best negatives too";
   negatives.section = "A labels file";
   g.options.push_back(
       {negatives, [](const OptionValue& v, T* o) { o->negatives = std::get<bool>(v); }});

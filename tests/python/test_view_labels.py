@@ -206,6 +206,16 @@ def test_an_hdf5_file_that_is_not_labels_is_refused(tmp_path):
         trigrasp.view(str(other))
 
 
+def test_a_refused_object_has_nothing_to_draw(tmp_path):
+    (tmp_path / "data").mkdir()
+    (tmp_path / "data" / "broken.off").write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n")
+    run_trigrasp("label", tmp_path / "data", "--out", tmp_path / "out", "--grasps", 5)
+    path = tmp_path / "out" / "objects" / "broken.off.h5"
+    reason = json.loads((tmp_path / "out" / "index.jsonl").read_text())["error"]
+    assert cli_error("view", path) == (
+        "%s: an object trigrasp label refused (%s): it has no grasps to draw" % (path, reason))
+
+
 def test_labels_options_are_for_labels_files(tmp_path):
     result = tmp_path / "grasp.json"
     result.write_text(run_trigrasp("plan", mesh_path("cube"), "--K", 5, "--restarts", 1).stdout)
