@@ -104,9 +104,7 @@ py::object View(const py::args& args, const py::kwargs& kwargs) {
     return py::str(view.out);
   }
   if (second.is_none()) {
-    throw py::type_error(
-        "view() missing required argument: 'result' (or give a labels file "
-        "alone)");
+    throw py::type_error("view() missing required argument: 'result'");
   }
   if (view.top) throw InputError("top: only for a labels file (HDF5)");
   if (view.negatives) throw InputError("negatives: only for a labels file (HDF5)");
