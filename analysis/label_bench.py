@@ -188,7 +188,9 @@ def write(args):
                if os.path.isfile(os.path.join(base, folder, "index.jsonl"))]
     same = all(i == indexes[0] for i in indexes)
 
-    rows = [[l["object"], l["status"], l.get("triangles", ""), l["grasps"],
+    # A refused mesh's triangle count is missing (null).
+    rows = [[l["object"], l["status"], "" if l.get("triangles") is None else l["triangles"],
+             l["grasps"],
              l.get("positives", ""), l.get("negatives", ""), "%.3f" % l["seconds"],
              reason(l, meshes) if "error" in l else ""] for l in lines]
     common.write_csv(os.path.join(args.out_dir, "label_bench.csv"),
