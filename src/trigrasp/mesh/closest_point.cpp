@@ -72,14 +72,18 @@ ClosestPoints::ClosestPoints(const TriangleMesh& mesh)
 
 ClosestPoints::~ClosestPoints() = default;
 
+double ClosestPoints::Distance(const Eigen::Vector3d& p) const {
+  if (tree_->triangles.empty()) return std::numeric_limits<double>::infinity();
+  return std::sqrt(
+      CGAL::to_double(tree_->tree.squared_distance(Kernel::Point_3(p.x(), p.y(), p.z()))));
+}
+
 SurfacePoint ClosestPoints::operator()(const Eigen::Vector3d& p) const {
   if (tree_->triangles.empty()) return SurfacePoint();
   // The tree's distance (its constructions are rounded), then every face whose box meets the
   // box of that radius and a little more, each measured as ClosestPoint measures it: the lowest
   // face at the least distance, as its scan in face order takes.
-  const Kernel::Point_3 q(p.x(), p.y(), p.z());
-  const double d = std::sqrt(CGAL::to_double(tree_->tree.squared_distance(q)));
-  const double r = d * (1.0 + 1e-7) + tree_->tiny;
+  const double r = Distance(p) * (1.0 + 1e-7) + tree_->tiny;
   std::vector<Triangles::const_iterator> near;
   tree_->tree.all_intersected_primitives(
       CGAL::Bbox_3(p.x() - r, p.y() - r, p.z() - r, p.x() + r, p.y() + r, p.z() + r),

@@ -29,6 +29,10 @@ class ClosestPoints {
 
   SurfacePoint operator()(const Eigen::Vector3d& p) const;
 
+  // The distance from p to the mesh, as the tree measures it (its constructions rounded):
+  // infinity for a mesh without faces.
+  double Distance(const Eigen::Vector3d& p) const;
+
  private:
   struct Tree;
   const TriangleMesh& mesh_;

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "trigrasp/format_number.h"
+#include "trigrasp/mesh/closest_point.h"
 #include "trigrasp/mesh/surface_point.h"
 #include "trigrasp/mesh/triangle_mesh.h"
 #include "trigrasp/planner/grasp_surface.h"
@@ -18,15 +19,13 @@
 
 namespace trigrasp::internal {
 
-// The mesh's triangles in CGAL's AABB tree (built once), asked how far a fingertip's centre is
-// from the surface. Immutable after construction; any threads may use it at once.
+// The mesh's AABB tree (ClosestPoints, built once), asked how far a fingertip's centre is from
+// the surface. Immutable after construction; any threads may use it at once. `mesh` must outlive
+// it.
 class FingertipReach {
  public:
   // `radius` > 0, in the mesh's units.
   FingertipReach(const TriangleMesh& mesh, double radius);
-  ~FingertipReach();
-  FingertipReach(const FingertipReach&) = delete;
-  FingertipReach& operator=(const FingertipReach&) = delete;
 
   // Whether the sphere of the radius centred at p + radius n (n the outward unit normal at p)
   // keeps clear of the mesh: no point of the mesh nearer its centre than the radius, less a
@@ -37,8 +36,7 @@ class FingertipReach {
   double radius() const { return radius_; }
 
  private:
-  struct Tree;
-  std::unique_ptr<Tree> tree_;
+  ClosestPoints nearest_;
   double radius_;
 };
 
