@@ -199,6 +199,14 @@ OptionTable SimulateTable(SimulateSetup* setup) {
                              "(default " +
                                  Shortest(d.penetration_warning) + ")",
                              test, &PhysicsOptions::penetration_warning));
+  Option units = MakeOption("units", "--units", OptionType::kChoice, "U",
+                            "the unit of MESH's coordinates, m, cm, mm or in (default: the one "
+                            "the result was planned with, m when it does not say); a result "
+                            "planned on the mesh read in another unit is refused",
+                            body);
+  units.choices = MeshUnits();
+  g.options.push_back(
+      {units, [](const OptionValue& v, T* s) { s->units = Choose(v, MeshUnits()); }});
   const char* jaw = kJawSection;
   Option gripper = MakeOption("gripper", "--gripper", OptionType::kChoice, "G",
                               "what holds each grasp: auto (default) the jaw for a record of "

@@ -17,6 +17,9 @@
 namespace trigrasp::app {
 
 struct SimulateSetup {
+  // The unit of the mesh file's coordinates; "" for the one its result was planned with (the
+  // records' settings, m when they do not say).
+  std::string units;
   PhysicsOptions physics;
   GripperChoice gripper = GripperChoice::kAuto;
   int threads = 0;  // grasps simulated at once; 0: all cores

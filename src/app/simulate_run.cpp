@@ -194,8 +194,24 @@ std::vector<nlohmann::json> SimulateRecords(const std::string& mesh_path,
                        " read its mesh with other --units/--strict/--fill-holes than line 1");
     }
   }
-  return SimulateRecords(LoadMeshInput(mesh_path, "", mesh_options), records, result_path, single,
-                         setup);
+  MeshInputOptions read = mesh_options;
+  if (!setup.units.empty()) {
+    // A record of trigrasp says the unit it was planned in (its mesh_input); one made elsewhere
+    // takes --units.
+    for (size_t r = 0; r < records.size(); ++r) {
+      const nlohmann::json& record = records[r];
+      if (record.contains("mesh_input") && record["mesh_input"].is_object() &&
+          record["mesh_input"].contains("units") && record["mesh_input"]["units"].is_string() &&
+          record["mesh_input"]["units"].get<std::string>() != setup.units) {
+        throw InputError("--units " + setup.units + ": " + result_path +
+                         (single ? "" : ": line " + std::to_string(r + 1)) +
+                         " was planned on the mesh read in " +
+                         record["mesh_input"]["units"].get<std::string>());
+      }
+    }
+    read.units = setup.units;
+  }
+  return SimulateRecords(LoadMeshInput(mesh_path, "", read), records, result_path, single, setup);
 }
 
 std::vector<nlohmann::json> SimulateRecords(const MeshInput& input,

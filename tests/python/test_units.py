@@ -241,6 +241,20 @@ def test_view_and_simulate_read_the_mesh_as_the_result_was_planned(tmp_path):
                                  "--threads", 1)
         assert code == 0, err
         sims.append(json.loads(out))
+    # --units says the same, or is refused for a result planned in another unit; a record made
+    # elsewhere (no mesh_input) takes it.
+    code, out, err = run_cli("simulate", path, record, "--units", "mm", "--directions", 2,
+                             "--bisections", 3, "--threads", 1)
+    assert code == 0, err
+    assert json.loads(out)["q_sim"] == sims[0]["q_sim"]
+    assert cli_error("simulate", path, record, "--units", "cm") == (
+        "--units cm: %s was planned on the mesh read in mm" % record)
+    bare = tmp_path / "bare.json"
+    bare.write_text(json.dumps({"contacts": result.to_dict()["contacts"]}))
+    code, out, err = run_cli("simulate", path, bare, "--units", "mm", "--directions", 2,
+                             "--bisections", 3, "--threads", 1)
+    assert code == 0, err
+    assert json.loads(out)["mass"] == pytest.approx(sims[1]["mass"], rel=1e-9)
     # The millimetre file read in millimetres is the metre cube in physics: the same object, the
     # same contacts, the same outcome.
     assert abs(sims[0]["q"] - result.q) <= 1e-6
