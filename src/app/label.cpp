@@ -169,7 +169,8 @@ nlohmann::json RunKey(const LabelSetup& setup) {
   settings["negatives"] = data.negatives;
   settings["min_distance"] = data.min_distance;
   settings["min_pfc"] = data.min_pfc;
-  if (data.simulate) settings["simulate"] = true;  // a file without held and q_sim is not this run's
+  if (data.simulate)
+    settings["simulate"] = true;  // a file without held and q_sim is not this run's
   settings["robust"] = {{"samples", data.robust.samples},
                         {"contact_std", data.robust.contact_std},
                         {"mu_std", data.robust.mu_std},
