@@ -42,22 +42,6 @@ struct Candidate {
   std::optional<JawPose> pose;  // the jaw's, chosen when drawn
 };
 
-// What one run needs of its set-up, whichever planner it names.
-struct RunParts {
-  bool jaw = false;
-  const GraspModelOptions* model = nullptr;
-  const PlannerOptions* planner = nullptr;
-  const OutputOptions* output = nullptr;
-};
-
-RunParts PartsOf(const LabelSetup& setup) {
-  const std::string& p = setup.data.planner;
-  if (p == "plan-jaw") return {true, &setup.jaw.model, &setup.jaw.planner, &setup.jaw.output};
-  if (p == "sample")
-    return {false, &setup.sample.model, &setup.sample.planner, &setup.sample.output};
-  return {false, &setup.plan.model, &setup.plan.planner, &setup.plan.output};
-}
-
 // A direction about the unit vector n: its angle to n has cosine uniform in [cos_lo, 1] (uniform
 // over that cap of the sphere).
 Eigen::Vector3d InCap(const Eigen::Vector3d& n, double cos_lo, Rng& rng) {
@@ -119,6 +103,14 @@ GraspModel ModelWith(const TriangleMesh& mesh, GraspModelOptions options, Contac
 }
 
 }  // namespace
+
+RunParts PartsOf(const LabelSetup& setup) {
+  const std::string& p = setup.data.planner;
+  if (p == "plan-jaw") return {true, &setup.jaw.model, &setup.jaw.planner, &setup.jaw.output};
+  if (p == "sample")
+    return {false, &setup.sample.model, &setup.sample.planner, &setup.sample.output};
+  return {false, &setup.plan.model, &setup.plan.planner, &setup.plan.output};
+}
 
 long DefaultGrasps(const std::string& planner) { return planner == "plan-jaw" ? 200 : 100; }
 

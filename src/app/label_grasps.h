@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "app/mesh_input.h"
+#include "app/planning_options.h"
 #include "app/robust.h"
 #include "trigrasp/grasp/contact_wrenches.h"
 #include "trigrasp/mesh/surface_point.h"
@@ -69,6 +70,15 @@ struct ObjectGraspLabels {
   double distance_scale = 0.0;  // rho: the rotation's length in the pose distance
   double min_distance = 0.0;    // in mesh units
 };
+
+// What one run needs of its set-up, whichever planner it names (setup.data.planner).
+struct RunParts {
+  bool jaw = false;
+  const GraspModelOptions* model = nullptr;
+  const PlannerOptions* planner = nullptr;
+  const OutputOptions* output = nullptr;
+};
+RunParts PartsOf(const LabelSetup& setup);
 
 // The grasps of a run when --grasps is not given: 200 for the jaw, 100 for n fingers.
 long DefaultGrasps(const std::string& planner);

@@ -22,29 +22,18 @@ bool LabelCanSimulate() { return TRIGRASP_LABEL_SIMULATE != 0; }
 
 namespace {
 
-// The set-up of the planner the labels were made with.
-const GraspModelOptions& ModelOf(const LabelSetup& setup) {
-  const std::string& planner = setup.data.planner;
-  return planner == "plan-jaw" ? setup.jaw.model
-         : planner == "sample" ? setup.sample.model
-                               : setup.plan.model;
-}
-
 // A grasp as the record simulate reads: its contacts, the run's grasp model and, for the jaw, its
 // pose and the jaw's boxes.
 nlohmann::json GraspRecord(const GraspLabel& g, const LabelSetup& setup) {
-  const bool jaw = setup.data.planner == "plan-jaw";
+  const RunParts run = PartsOf(setup);
   nlohmann::json r;
   r["planner"] = setup.data.planner;
   r["contacts"] = nlohmann::json::array();
   for (const Contact& c : g.contacts) {
     r["contacts"].push_back({{"p", Vec3Json(c.p)}, {"n", Vec3Json(c.n_out)}});
   }
-  const PlannerOptions& planner = jaw                              ? setup.jaw.planner
-                                  : setup.data.planner == "sample" ? setup.sample.planner
-                                                                   : setup.plan.planner;
-  r["settings"] = SettingsJson(ModelOf(setup), planner, OutputOptions());
-  if (jaw) {
+  r["settings"] = SettingsJson(*run.model, *run.planner, OutputOptions());
+  if (run.jaw) {
     r["settings"]["jaw"] = JawSettingsJson(setup.jaw.jaw);
     nlohmann::json pose = nlohmann::json::array();
     for (int i = 0; i < 4; ++i) {
