@@ -362,6 +362,74 @@ def read_records(path):
     return records
 
 
+
+def record_lines(path):
+    """The lines of a JSON Lines file of records keyed by seed, as written (a torn line is
+    ignored)."""
+    lines = {}
+    if not os.path.isfile(path):
+        return lines
+    with open(path) as handle:
+        for line in handle:
+            try:
+                record = json.loads(line)
+            except ValueError:
+                continue
+            if isinstance(record, dict) and "seed" in record:
+                lines[int(record["seed"])] = (line.rstrip("\n") + "\n", "error" in record)
+    return lines
+
+
+def piece_paths(path):
+    """prefetch()'s piece files of the results file path (<stem>.part<first seed>.jsonl)."""
+    folder, name = os.path.split(path)
+    prefix = name[:-len(".jsonl")] + ".part"
+    if not os.path.isdir(folder):
+        return []
+    return sorted(os.path.join(folder, f) for f in os.listdir(folder)
+                  if f.startswith(prefix) and f.endswith(".jsonl"))
+
+
+def merge_pieces(path):
+    """Moves the episodes of path's piece files into path, in seed order, and removes the pieces.
+    Each line is kept as the command wrote it, so the file is the one a single run writes. A
+    piece's episode replaces a failed one (a record with "error"), never a finished one."""
+    pieces = piece_paths(path)
+    if not pieces:
+        return
+    lines = record_lines(path)
+    for piece in pieces:
+        for seed, (line, failed) in record_lines(piece).items():
+            if seed not in lines or (lines[seed][1] and not failed):
+                lines[seed] = (line, failed)
+    temporary = path + ".merging"
+    with open(temporary, "w") as handle:
+        handle.writelines(lines[seed][0] for seed in sorted(lines))
+    os.replace(temporary, path)
+    for piece in pieces:
+        os.remove(piece)
+
+
+def pieces_of(missing, threads):
+    """The missing seeds as (first seed, count) pieces: each contiguous run cut into pieces of
+    decreasing size (a share 1 / (threads + 1) of what is left each time, down to one episode),
+    so that run largest first the last pieces to finish are single episodes."""
+    runs = []
+    for seed in sorted(missing):
+        if runs and runs[-1][0] + runs[-1][1] == seed:
+            runs[-1][1] += 1
+        else:
+            runs.append([seed, 1])
+    out = []
+    for first, count in runs:
+        while count > 0:
+            size = -(-count // (threads + 1))
+            out.append((first, size))
+            first += size
+            count -= size
+    return out
+
+
 class RunStats:
     """How many episodes each target computed and how many it took from the cache."""
     computed = 0
@@ -383,6 +451,7 @@ def episodes(args, experiment, settings, count, label=None, command=None, stem=N
     settings_path = os.path.join(folder, stem + ".settings.json")
     if not os.path.isfile(settings_path):
         common.write_json(settings_path, settings)
+    merge_pieces(path)  # an interrupted prefetch() keeps its finished episodes
     first = int(settings["first_seed"])
     wanted = list(range(first, first + count))
     records = read_records(path)
@@ -423,32 +492,45 @@ PREFETCHED = {}  # path -> episodes prefetch() ran into it
 
 def prefetch(args, jobs):
     """Runs the missing episodes of several settings at once, up to --threads commands at a time
-    with one thread each, so that one setting's slowest episodes overlap with the others' instead
-    of leaving cores idle at the end of each command (episodes are heavy-tailed). jobs: dicts of
-    episodes()'s arguments, {"experiment", "settings", "count"} and optionally "command" and
-    "stem". The results do not depend on it (every episode's result comes from its seed); the
-    targets then read the episodes with episodes(), which checks them and reruns nothing."""
+    with one thread each. Each setting's missing seeds are cut into pieces (pieces_of), run
+    largest first, each into its own piece file, and merged into the setting's file when all are
+    done: the cores stay busy to the end, although episodes are heavy-tailed, and an episode's
+    time is measured with a core to itself. The results do not depend on it (every episode's
+    result comes from its seed); the targets then read the episodes with episodes(), which
+    checks them and reruns nothing. jobs: dicts of episodes()'s arguments, {"experiment",
+    "settings", "count"} and optionally "command" and "stem"."""
+    if args.threads < 2:
+        return  # episodes() runs them
     one = argparse.Namespace(**dict(vars(args), threads=1))
-    pending = []
+    pending = []  # (episodes, command)
+    paths = []
     for job in jobs:
         settings, count = job["settings"], job["count"]
         folder = os.path.join(args.results_dir, job["experiment"])
         stem = job.get("stem") or "%s-%s" % (settings["object"], settings_key(settings))
         path = os.path.join(folder, stem + ".jsonl")
+        merge_pieces(path)
         first = int(settings["first_seed"])
         records = read_records(path)
-        missing = sum(1 for s in range(first, first + count)
-                      if s not in records or "error" in records[s])
+        missing = [s for s in range(first, first + count)
+                   if s not in records or "error" in records[s]]
         if not missing:
             continue
-        PREFETCHED[path] = missing
+        PREFETCHED[path] = PREFETCHED.get(path, 0) + len(missing)
+        paths.append(path)
         os.makedirs(folder, exist_ok=True)
         settings_path = os.path.join(folder, stem + ".settings.json")
         if not os.path.isfile(settings_path):
             common.write_json(settings_path, settings)
-        pending.append((job.get("command") or command_line)(one, settings, count, path))
-    if len(pending) < 2 or args.threads < 2:
-        return  # episodes() runs it with every thread
+        for seed, size in pieces_of(missing, args.threads):
+            piece = dict(settings, first_seed=seed)
+            piece_path = os.path.join(folder, "%s.part%d.jsonl" % (stem, seed))
+            pending.append((size, (job.get("command") or command_line)(one, piece, size,
+                                                                       piece_path)))
+    if not pending:
+        return
+    # Largest first (a stable sort: among equals, in the jobs' order).
+    pending = [cmd for _, cmd in sorted(pending, key=lambda p: -p[0])]
     log("running %d commands, %d at a time" % (len(pending), args.threads))
     running = []
     while pending or running:
@@ -458,6 +540,8 @@ def prefetch(args, jobs):
         time.sleep(0.05)
         # A failure is left to episodes(), which reruns the command and reports it.
         running = [p for p in running if p.poll() is None]
+    for path in paths:
+        merge_pieces(path)
 
 
 def main_settings(args, obj, **overrides):

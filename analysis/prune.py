@@ -23,7 +23,8 @@ import common  # noqa: E402
 import pipeline as pl  # noqa: E402
 
 SETTINGS = ".settings.json"
-# What an entry's episodes are stored as, beside its settings (the stem's suffixes).
+# What an entry's episodes are stored as, beside its settings (the stem's suffixes), and the
+# piece files of an interrupted pipeline.prefetch().
 EPISODE_SUFFIXES = (".jsonl", ".json", ".jsonl.lock")
 
 
@@ -45,6 +46,7 @@ def stale_entries(results_dir, code):
                 continue
             stem = path[:-len(SETTINGS)]
             paths = [path] + [stem + s for s in EPISODE_SUFFIXES if os.path.isfile(stem + s)]
+            paths += pl.piece_paths(stem + ".jsonl")
             entries.append((os.path.relpath(folder, results_dir), paths))
     return entries
 
