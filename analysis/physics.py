@@ -9,7 +9,9 @@ simulated), 10 seeds (3 with --quick; --episodes N takes fewer) of each planner'
 - sampler: `trigrasp sample --evaluations 100` (the best of 100 random grasps), in force closure
   or not (the table counts both; the correlations take those in force closure);
 - jaw contacts: `trigrasp plan-jaw`'s two soft contacts of the grippers table, simulated as two
-  fingertips (not as the jaw's boxes and palm).
+  fingertips;
+- jaw held by the jaw: the same plan-jaw grasps simulated with the jaw's finger boxes and palm
+  (`--gripper jaw`: closing, lift and shake).
 Each grasp: `trigrasp simulate --directions 12 --bisections 6` (12 random wrench directions and
 Q's nearest facet's; the other settings the command's defaults: 500 kg/m^3, a total grip of 5
 weights, fingertips of min(5 mm, 0.1 x the largest radius)). q_sim_facet is the largest
@@ -32,16 +34,20 @@ import pipeline as pl  # noqa: E402
 
 SEEDS = 10
 SIMULATE_FLAGS = ["--directions", "12", "--bisections", "6"]
-# plan-jaw's records are simulated as two fingertips (simulate's default holds them by the jaw's
-# boxes and palm), so that the jaw's row asks the same question of Q as the others'.
-JAW_FLAGS = ["--gripper", "fingertips"]
+# plan-jaw's records are simulated twice: as two fingertips, so that the jaw's row asks the same
+# question of Q as the others', and held by the jaw itself (its finger boxes on their coupled
+# slide and its palm, then lifted and shaken), the question a user of the jaw asks.
+PLANNER_FLAGS = {"jaw": ["--gripper", "fingertips"], "jaw_hand": ["--gripper", "jaw"]}
 SAMPLER_EVALUATIONS = 100
 # The factor the bisection's last bracket spans (simulate's --min-load 0.001, --max-load 2).
 BRACKET = (2.0 / 0.001) ** (1.0 / 2 ** 6)
-PLANNERS = ["walker", "walker_polish", "sampler", "jaw"]
+PLANNERS = ["walker", "walker_polish", "sampler", "jaw", "jaw_hand"]
+# The rows that simulate each grasp once with fingertips (the pooled "all").
+AS_FINGERTIPS = ["walker", "walker_polish", "sampler", "jaw"]
 PLANNER_NAMES = {"walker": "walker", "walker_polish": "walker + polish",
                  "sampler": "random sampler (best of %d)" % SAMPLER_EVALUATIONS,
-                 "jaw": "plan-jaw's contacts (2 soft)"}
+                 "jaw": "plan-jaw's contacts (2 soft)",
+                 "jaw_hand": "plan-jaw held by the jaw"}
 
 
 def closed_objects(args):
@@ -79,7 +85,7 @@ def simulated(args, obj, planner, records):
     only the grasps the file does not hold, so a larger run extends a smaller one."""
     folder = os.path.join(args.results_dir, "physics")
     os.makedirs(folder, exist_ok=True)
-    flags = SIMULATE_FLAGS + (JAW_FLAGS if planner == "jaw" else [])
+    flags = SIMULATE_FLAGS + PLANNER_FLAGS.get(planner, [])
     settings = {"object": obj, "planner": planner, "flags": flags,
                 "mesh_sha256": pl.sha256_file(pl.mesh_path(args, obj)),
                 "code": pl.sha256_file(simulate_binary(args)), "quick": bool(args.quick)}
@@ -211,7 +217,7 @@ def fmt_or_dash(x, form="%.2f"):
 def figure(args, data):
     plt = common.matplotlib_pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.8))
-    markers = {"walker": "o", "walker_polish": "s", "sampler": "^", "jaw": "D"}
+    markers = {"walker": "o", "walker_polish": "s", "sampler": "^", "jaw": "D", "jaw_hand": "x"}
     colours = dict(zip(data.keys(), ["C0", "C1", "C2", "C3", "C4"]))
     top = 0.0
     for obj, by_planner in data.items():
@@ -253,9 +259,16 @@ def write(args):
         for planner in PLANNERS:
             rows.append({"object": obj, "planner": planner, **summary(data[obj][planner])})
     pooled = {p: summary([s for obj in objs for s in data[obj][p]]) for p in PLANNERS}
-    hands = [p for p in PLANNERS if p != "jaw"]
+    hands = [p for p in PLANNERS if p not in ("jaw", "jaw_hand")]
     fingertips = summary([s for obj in objs for p in hands for s in data[obj][p]])
-    everything = summary([s for obj in objs for p in PLANNERS for s in data[obj][p]])
+    everything = summary([s for obj in objs for p in AS_FINGERTIPS for s in data[obj][p]])
+    jaw_sims = [s for obj in objs for s in data[obj]["jaw_hand"]]
+    jaw_stages = {"grasps": len(jaw_sims),
+                  "lift_held": sum(bool(s.get("lift_held")) for s in jaw_sims),
+                  "shake_held": sum(bool(s.get("shake_held")) for s in jaw_sims),
+                  "failed": {f: sum(s.get("failed") == f for s in jaw_sims)
+                             for f in sorted({s.get("failed") for s in jaw_sims
+                                              if s.get("failed")})}}
     within = {obj: summary([s for p in ("walker", "walker_polish") for s in data[obj][p]])
               for obj in objs}
     header = list(rows[0].keys())
@@ -292,7 +305,8 @@ def write(args):
                       fmt_or_dash(r["median_seconds"], "%.1f")])
     pooled_table = []
     for name, s in [(PLANNER_NAMES[p], pooled[p]) for p in PLANNERS] + [
-            ("all fingertip planners", fingertips), ("all", everything)]:
+            ("all fingertip planners", fingertips),
+            ("all simulated as fingertips", everything)]:
         pooled_table.append([name, share(s["held"], s["grasps"]),
                              share(s["held_fc"], s["force_closure"]),
                              share(s["held_not_fc"], s["grasps"] - s["force_closure"]),
@@ -319,8 +333,11 @@ def write(args):
           "Q's nearest facet's, q_sim_facet the one along that facet, each over the total grip; "
           "at unit grip the model predicts q_sim_facet = Q. The walker and walker + polish are "
           "the calibrated model of Tables II-IV (4 hard fingers), the sampler the best of %d "
-          "random grasps in that model, the jaw's row plan-jaw's two soft contacts as fingertips "
-          "(the jaw's boxes and palm are not in the simulation).\n"
+          "random grasps in that model, the jaw's first row plan-jaw's two soft contacts as "
+          "fingertips, its second the same grasps held by the jaw itself (`--gripper jaw`: the "
+          "finger boxes closing on a coupled slide with the grip, the palm behind them; after "
+          "the gravity tests the object is lifted 0.1 m in 0.5 s and shaken 3 times at 3 Hz by "
+          "2 cm, then the wrench test).\n"
           % (count, ", ".join(common.DISPLAY_NAMES[o] for o in objs), " ".join(SIMULATE_FLAGS),
              SAMPLER_EVALUATIONS),
           "## Pooled over the objects\n",
@@ -335,6 +352,12 @@ def write(args):
           common.markdown_table(
               ["Object", "Grasps", "Rank corr. Q, q_sim", "Rank corr. Q, q_sim_facet",
                "q_sim_facet / Q median (10th-90th pct.)"], within_table),
+          "\n## The jaw's stages\n",
+          "Of the %d plan-jaw grasps held by the jaw: %d held the lift, %d the shake too%s.\n"
+          % (jaw_stages["grasps"], jaw_stages["lift_held"], jaw_stages["shake_held"],
+             "; the others failed at: " + ", ".join("%s %d" % kv for kv in
+                                                    jaw_stages["failed"].items())
+             if jaw_stages["failed"] else ""),
           "\n## Per object and planner\n",
           common.markdown_table(
               ["Object", "Planner", "Held", "Held (FC)", "Held (not FC)", "Rank corr. Q, q_sim",
@@ -352,6 +375,7 @@ def write(args):
     common.write_json(os.path.join(args.out_dir, "physics.json"),
                       {"seeds": count, "objects": objs, "pooled": pooled,
                        "fingertips": fingertips, "all": everything, "within": within,
+                       "jaw_stages": jaw_stages,
                        "rows": rows})
 
 
