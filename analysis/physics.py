@@ -367,7 +367,9 @@ def write(args):
           "%.3f (the bracket 0.001-2 times the grip halved 6 times in log scale): a load is low "
           "by up to %.0f%% of itself, so q_sim_facet / Q is too.\n" % (BRACKET, 100 * (1 - 1 / BRACKET)),
           "\"Largest contact error\": the distance between a planned contact and where its "
-          "fingertip touched after the settle. The seconds are wall time per grasp on a shared "
+          "fingertip touched after the settle; for the jaw held by the jaw, to its finger box's deepest "
+          "contact, anywhere on the face it presses with, so there it measures the box's size, "
+          "not a placement error. The seconds are wall time per grasp on a shared "
           "machine (grasps run two at a time).\n",
           "![Q against the simulated resistance](physics.png)\n"]
     md.append(answer(pooled, fingertips, everything, within))
