@@ -71,6 +71,11 @@ struct JawScene::Tree {
   Triangles triangles;
   AabbTree tree;
   std::vector<Eigen::Vector3d> part_points;  // a vertex of each connected part
+  // The faces in the order the tree's traversals meet them (its leaves from left to right), each
+  // with a ball about its centroid through its farthest corner.
+  std::vector<int> leaf_order;
+  std::vector<Eigen::Vector3d> ball_centres;
+  std::vector<double> ball_radii;
 };
 
 // A gripper mesh in the grasp frame: its faces in an AABB tree and a closed surface for the
@@ -171,6 +176,25 @@ JawScene::JawScene(const TriangleMesh& mesh, const JawOptions& options)
   }
   tree_->tree.insert(tree_->triangles.begin(), tree_->triangles.end());
   tree_->tree.build();
+  // Every face meets the tree's bounding box, so a traversal with it lists all, in leaf order.
+  std::vector<Triangles::const_iterator> leaves;
+  tree_->tree.all_intersected_primitives(tree_->tree.bbox(), std::back_inserter(leaves));
+  for (const auto& leaf : leaves) {
+    tree_->leaf_order.push_back(static_cast<int>(std::distance(tree_->triangles.cbegin(), leaf)));
+  }
+  std::vector<int> sorted = tree_->leaf_order;
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<int> all(static_cast<std::size_t>(mesh.num_faces()));
+  std::iota(all.begin(), all.end(), 0);
+  TRIGRASP_CHECK(sorted == all, "the AABB tree's traversal lists each face once");
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const Eigen::Vector3d a = V.row(F(f, 0)).transpose(), b = V.row(F(f, 1)).transpose(),
+                          c = V.row(F(f, 2)).transpose();
+    const Eigen::Vector3d centre = (a + b + c) / 3;
+    tree_->ball_centres.push_back(centre);
+    tree_->ball_radii.push_back(
+        std::max({(a - centre).norm(), (b - centre).norm(), (c - centre).norm()}));
+  }
   for (const int v : PartRepresentatives(mesh)) tree_->part_points.push_back(V.row(v).transpose());
   if (options.gripper_faces.rows() > 0) {
     gripper_ = std::make_unique<Gripper>();
@@ -228,10 +252,25 @@ JawScene::~JawScene() = default;
 std::optional<std::pair<SurfacePoint, SurfacePoint>> JawScene::LineContacts(
     const Eigen::Vector3d& p, const Eigen::Vector3d& d) const {
   const Eigen::Vector3d u = d.normalized();
-  const Kernel::Line_3 line(ToCgal(p), ToCgal(p + u));
+  const Point3 from = ToCgal(p), to = ToCgal(p + u);
+  const Kernel::Line_3 line(from, to);
+  // The faces the line meets, as the tree's all_intersections lists them (its leaves in order,
+  // each face's intersection with the line), without walking its boxes: a face whose ball the
+  // line passes wide of, by a margin far above the rounding of the distance, cannot meet it.
+  const Eigen::Vector3d along = (ToEigen(to) - p).normalized();
+  const double margin = 1e-9 * (size_ + p.lpNorm<Eigen::Infinity>());
+  const auto intersect = Kernel().intersect_3_object();
   using Hit = AabbTree::Intersection_and_primitive_id<Kernel::Line_3>::Type;
   std::vector<Hit> hits;
-  tree_->tree.all_intersections(line, std::back_inserter(hits));
+  for (const int f : tree_->leaf_order) {
+    const Eigen::Vector3d w = tree_->ball_centres[static_cast<std::size_t>(f)] - p;
+    if ((w - w.dot(along) * along).norm() >
+        tree_->ball_radii[static_cast<std::size_t>(f)] + margin) {
+      continue;
+    }
+    const auto face = tree_->triangles.cbegin() + f;
+    if (auto hit = intersect(line, *face)) hits.emplace_back(std::move(*hit), face);
+  }
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   int lo_face = -1, hi_face = -1;
   Eigen::Vector3d lo_point, hi_point;
@@ -350,25 +389,77 @@ bool JawScene::FingersCollide(const JawPose& pose) const {
   if (gripper_) return MeshGripperCollides(pose);
   const Eigen::Matrix3d R = pose.pose.topLeftCorner<3, 3>();
   const Eigen::Vector3d origin = pose.pose.topRightCorner<3, 1>();
-  for (const auto& [lo, hi] : GripperBoxes()) {
+  const auto boxes = GripperBoxes();
+  const auto& V = mesh_.vertices();
+  const auto& F = mesh_.faces();
+  // The mesh's vertices in the gripper's frame, where each box is axis-aligned.
+  const int num_vertices = static_cast<int>(V.rows());
+  Eigen::Matrix3Xd local(3, num_vertices);
+  for (int v = 0; v < num_vertices; ++v)
+    local.col(v) = R.transpose() * (V.row(v).transpose() - origin);
+  // A margin far above the rounding of the box's corners and of the vertices' frame coordinates
+  // (about 1e-16 of these lengths), so that a vertex classified against the box with it is on
+  // the same side of the box's exact faces (the triangles below) as of the box.
+  double extent = size_ + origin.lpNorm<Eigen::Infinity>();
+  for (const auto& [lo, hi] : boxes) {
+    extent = std::max({extent, lo.lpNorm<Eigen::Infinity>(), hi.lpNorm<Eigen::Infinity>()});
+  }
+  const double margin = 1e-9 * extent;
+  std::vector<unsigned char> outside(static_cast<std::size_t>(num_vertices));
+  std::vector<char> inside(static_cast<std::size_t>(num_vertices));
+  std::vector<int> unsure;
+  for (const auto& [lo, hi] : boxes) {
     // A part of the mesh wholly inside the box meets none of its faces.
     for (const Eigen::Vector3d& v : tree_->part_points) {
-      const Eigen::Vector3d local = R.transpose() * (v - origin);
-      if ((local.array() >= lo.array()).all() && (local.array() <= hi.array()).all()) return true;
+      const Eigen::Vector3d p = R.transpose() * (v - origin);
+      if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all()) return true;
     }
+    // Each vertex: the box's sides it is beyond by more than the margin (a bit each), and whether
+    // it is inside by more than the margin.
+    for (int v = 0; v < num_vertices; ++v) {
+      const Eigen::Vector3d p = local.col(v);
+      unsigned char bits = 0;
+      bool in = true;
+      for (int k = 0; k < 3; ++k) {
+        bits |= static_cast<unsigned char>((p[k] < lo[k] - margin) << (2 * k));
+        bits |= static_cast<unsigned char>((p[k] > hi[k] + margin) << (2 * k + 1));
+        in = in && p[k] > lo[k] + margin && p[k] < hi[k] - margin;
+      }
+      outside[static_cast<std::size_t>(v)] = bits;
+      inside[static_cast<std::size_t>(v)] = in;
+    }
+    // The exact test below asks whether a face of the mesh meets a face of the box. A face beyond
+    // one side of the box, or within it, meets none; a face with a vertex within and one beyond
+    // has an edge through the box's closed surface, so it meets one. The others are asked.
+    unsure.clear();
+    for (int f = 0; f < F.rows(); ++f) {
+      const std::size_t a = F(f, 0), b = F(f, 1), c = F(f, 2);
+      if ((outside[a] & outside[b] & outside[c]) != 0) continue;
+      const int within = inside[a] + inside[b] + inside[c];
+      if (within == 3) continue;
+      if (within > 0 && (outside[a] | outside[b] | outside[c]) != 0) return true;
+      unsure.push_back(f);
+    }
+    if (unsure.empty()) continue;
     Point3 c[8];
     for (int k = 0; k < 8; ++k) {
-      const Eigen::Vector3d local((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(),
-                                  (k & 4) ? hi.z() : lo.z());
-      c[k] = ToCgal(origin + R * local);
+      const Eigen::Vector3d corner((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(),
+                                   (k & 4) ? hi.z() : lo.z());
+      c[k] = ToCgal(origin + R * corner);
     }
     // The box's six faces, two triangles each (corner k has bit 0 for x, 1 for y, 2 for z).
     static constexpr int kFaces[6][4] = {{0, 2, 6, 4}, {1, 3, 7, 5}, {0, 1, 5, 4},
                                          {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 5, 7, 6}};
-    for (const auto& q : kFaces) {
-      if (tree_->tree.do_intersect(Triangle3(c[q[0]], c[q[1]], c[q[2]])) ||
-          tree_->tree.do_intersect(Triangle3(c[q[0]], c[q[2]], c[q[3]]))) {
-        return true;
+    std::array<Triangle3, 12> sides;
+    for (int q = 0; q < 6; ++q) {
+      const int* r = kFaces[q];
+      sides[2 * q] = Triangle3(c[r[0]], c[r[1]], c[r[2]]);
+      sides[2 * q + 1] = Triangle3(c[r[0]], c[r[2]], c[r[3]]);
+    }
+    for (const int f : unsure) {
+      const Triangle3& face = tree_->triangles[static_cast<std::size_t>(f)];
+      for (const Triangle3& side : sides) {
+        if (CGAL::do_intersect(side, face)) return true;
       }
     }
   }
