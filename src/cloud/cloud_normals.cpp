@@ -1,18 +1,22 @@
 #include "cloud/cloud_normals.h"
 
+#include <flann/flann.hpp>
 #include <pcl/features/normal_3d.h>
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
+#include <pcl/search/search.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <functional>
+#include <memory>
 #include <queue>
 #include <tuple>
 #include <vector>
 
+#include "trigrasp/check.h"
 #include "trigrasp/error.h"
 #include "trigrasp/format_number.h"
 
@@ -31,6 +35,92 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(const Eigen::MatrixX3d& P) {
   }
   return cloud;
 }
+
+// The k-d tree of PCL's KdTreeFLANN (FLANN's single k-d tree of the points as floats, 15 points
+// a leaf, searched exactly), asked for the nearest points of all points in one search. PCL asks
+// FLANN one point at a time, and each of FLANN's searches opens an OpenMP parallel region whose
+// end wakes its team through a system call, which costs more than the search itself; the
+// answers, each point's from the same tree by the same search, are the same.
+class CloudIndex {
+ public:
+  explicit CloudIndex(const Eigen::MatrixX3d& P)
+      : rows_(static_cast<std::size_t>(P.rows())),
+        xyz_(Floats(P)),
+        index_(flann::Matrix<float>(xyz_.data(), rows_, 3), flann::KDTreeSingleIndexParams(15)) {
+    index_.buildIndex();
+  }
+
+  // Row i (of k) of *ids and *d2: the k points nearest to point i, nearest first (itself among
+  // them), and their squared distances, as KdTreeFLANN::nearestKSearch gives them.
+  void Nearest(int k, std::vector<std::size_t>* ids, std::vector<float>* d2) const {
+    const std::size_t columns = static_cast<std::size_t>(k);
+    ids->resize(rows_ * columns);
+    d2->resize(rows_ * columns);
+    flann::Matrix<std::size_t> id_matrix(ids->data(), rows_, columns);
+    flann::Matrix<float> d2_matrix(d2->data(), rows_, columns);
+    index_.knnSearch(flann::Matrix<float>(const_cast<float*>(xyz_.data()), rows_, 3), id_matrix,
+                     d2_matrix, columns, flann::SearchParams(-1, 0.0f));
+  }
+
+ private:
+  static std::vector<float> Floats(const Eigen::MatrixX3d& P) {
+    std::vector<float> xyz(static_cast<std::size_t>(P.rows()) * 3);
+    for (Eigen::Index i = 0; i < P.rows(); ++i) {
+      for (int c = 0; c < 3; ++c)
+        xyz[static_cast<std::size_t>(3 * i + c)] = static_cast<float>(P(i, c));
+    }
+    return xyz;
+  }
+
+  std::size_t rows_;
+  std::vector<float> xyz_;
+  flann::KDTreeSingleIndex<flann::L2_Simple<float>> index_;
+};
+
+// Hands PCL's NormalEstimation the neighbours found beforehand (CloudIndex::Nearest): it asks for
+// the k nearest points of each point of its own cloud, by index, and nothing else.
+class FoundNeighbours final : public pcl::search::Search<pcl::PointXYZ> {
+ public:
+  FoundNeighbours(const std::vector<std::size_t>& ids, const std::vector<float>& d2, int k)
+      : pcl::search::Search<pcl::PointXYZ>("found neighbours", true), ids_(ids), d2_(d2), k_(k) {}
+
+  using pcl::search::Search<pcl::PointXYZ>::nearestKSearch;
+
+  int nearestKSearch(const pcl::PointCloud<pcl::PointXYZ>& cloud, pcl::index_t index, int k,
+                     pcl::Indices& k_indices, std::vector<float>& k_sqr_distances) const override {
+    TRIGRASP_CHECK(k == k_ && &cloud == input_.get() && index >= 0 &&
+                       static_cast<std::size_t>(index) * k_ < ids_.size(),
+                   "NormalEstimation asks for the neighbours that were found");
+    const std::size_t from = static_cast<std::size_t>(index) * static_cast<std::size_t>(k_);
+    k_indices.resize(static_cast<std::size_t>(k_));
+    k_sqr_distances.resize(static_cast<std::size_t>(k_));
+    for (std::size_t c = 0; c < static_cast<std::size_t>(k_); ++c) {
+      k_indices[c] = static_cast<pcl::index_t>(ids_[from + c]);
+      k_sqr_distances[c] = d2_[from + c];
+    }
+    return k_;
+  }
+  int nearestKSearch(const pcl::PointXYZ& /*point*/, int /*k*/, pcl::Indices& /*k_indices*/,
+                     std::vector<float>& /*k_sqr_distances*/) const override {
+    TRIGRASP_CHECK(false, "NormalEstimation asks for neighbours by index");
+    return 0;
+  }
+  int radiusSearch(const pcl::PointXYZ& /*point*/, double /*radius*/, pcl::Indices& /*k_indices*/,
+                   std::vector<float>& /*k_sqr_distances*/,
+                   unsigned int /*max_nn*/) const override {
+    TRIGRASP_CHECK(false, "NormalEstimation with k asks for no radius");
+    return 0;
+  }
+
+ private:
+  const std::vector<std::size_t>& ids_;
+  const std::vector<float>& d2_;
+  int k_;
+};
+
+// OrientNormalsOutward with the index of P.
+void OrientWithIndex(const Eigen::MatrixX3d& P, int orient_k, const CloudIndex& index,
+                     Eigen::MatrixX3d* N);
 
 }  // namespace
 
@@ -63,13 +153,18 @@ Eigen::MatrixX3d EstimateNormals(const Eigen::MatrixX3d& P, const NormalOptions&
     throw InputError(std::to_string(n) + " points, fewer than the 3 a normal is fitted to");
   }
   auto cloud = ToPcl(P);
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  const CloudIndex index(P);
   pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimation;
   estimation.setInputCloud(cloud);
-  estimation.setSearchMethod(tree);
+  std::vector<std::size_t> ids;
+  std::vector<float> d2;
   if (options.radius > 0.0) {
+    estimation.setSearchMethod(
+        pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
     estimation.setRadiusSearch(options.radius);
   } else {
+    index.Nearest(options.k, &ids, &d2);
+    estimation.setSearchMethod(std::make_shared<FoundNeighbours>(ids, d2, options.k));
     estimation.setKSearch(options.k);
   }
   pcl::PointCloud<pcl::Normal> normals;
@@ -97,29 +192,35 @@ Eigen::MatrixX3d EstimateNormals(const Eigen::MatrixX3d& P, const NormalOptions&
                      " points have no normal: their " + std::to_string(options.k) +
                      " nearest neighbours coincide or lie on a line (choose a larger k)");
   }
-  OrientNormalsOutward(P, options.orient_k, &N);
+  OrientWithIndex(P, options.orient_k, index, &N);
   return N;
 }
 
 void OrientNormalsOutward(const Eigen::MatrixX3d& P, int orient_k, Eigen::MatrixX3d* N) {
-  const int n = static_cast<int>(P.rows());
-  if (N->rows() != n) {
-    throw InputError(std::to_string(N->rows()) + " normals for " + std::to_string(n) + " points");
+  if (N->rows() != P.rows()) {
+    throw InputError(std::to_string(N->rows()) + " normals for " + std::to_string(P.rows()) +
+                     " points");
   }
-  if (n == 0) return;
+  if (P.rows() == 0) return;
+  OrientWithIndex(P, orient_k, CloudIndex(P), N);
+}
+
+namespace {
+
+void OrientWithIndex(const Eigen::MatrixX3d& P, int orient_k, const CloudIndex& index,
+                     Eigen::MatrixX3d* N) {
+  const int n = static_cast<int>(P.rows());
   const int k = std::min(orient_k, n - 1);
 
   // The symmetric k-nearest-neighbour graph.
   std::vector<std::vector<int>> adjacency(static_cast<std::size_t>(n));
   if (k > 0) {
-    auto cloud = ToPcl(P);
-    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-    tree.setInputCloud(cloud);
-    std::vector<int> ids;
+    std::vector<std::size_t> ids;
     std::vector<float> d2;
+    index.Nearest(k + 1, &ids, &d2);
     for (int i = 0; i < n; ++i) {
-      tree.nearestKSearch((*cloud)[static_cast<std::size_t>(i)], k + 1, ids, d2);
-      for (int j : ids) {
+      for (int c = 0; c <= k; ++c) {
+        const int j = static_cast<int>(ids[static_cast<std::size_t>(i) * (k + 1) + c]);
         if (j == i) continue;
         adjacency[static_cast<std::size_t>(i)].push_back(j);
         adjacency[static_cast<std::size_t>(j)].push_back(i);
@@ -180,6 +281,8 @@ void OrientNormalsOutward(const Eigen::MatrixX3d& P, int orient_k, Eigen::Matrix
     }
   }
 }
+
+}  // namespace
 
 NormalError CompareNormals(const Eigen::MatrixX3d& estimated, const Eigen::MatrixX3d& truth) {
   if (estimated.rows() != truth.rows()) {
