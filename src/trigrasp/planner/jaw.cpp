@@ -72,10 +72,14 @@ struct JawScene::Tree {
   AabbTree tree;
   std::vector<Eigen::Vector3d> part_points;  // a vertex of each connected part
   // The faces in the order the tree's traversals meet them (its leaves from left to right), each
-  // with a ball about its centroid through its farthest corner.
+  // with a ball about its centroid through its farthest corner, held in that order; and a ball
+  // about each run of kRun of them (neighbours in the tree, so near each other).
+  static constexpr int kRun = 16;
   std::vector<int> leaf_order;
   std::vector<Eigen::Vector3d> ball_centres;
   std::vector<double> ball_radii;
+  std::vector<Eigen::Vector3d> run_centres;
+  std::vector<double> run_radii;
 };
 
 // A gripper mesh in the grasp frame: its faces in an AABB tree and a closed surface for the
@@ -187,13 +191,25 @@ JawScene::JawScene(const TriangleMesh& mesh, const JawOptions& options)
   std::vector<int> all(static_cast<std::size_t>(mesh.num_faces()));
   std::iota(all.begin(), all.end(), 0);
   TRIGRASP_CHECK(sorted == all, "the AABB tree's traversal lists each face once");
-  for (int f = 0; f < mesh.num_faces(); ++f) {
+  for (const int f : tree_->leaf_order) {
     const Eigen::Vector3d a = V.row(F(f, 0)).transpose(), b = V.row(F(f, 1)).transpose(),
                           c = V.row(F(f, 2)).transpose();
     const Eigen::Vector3d centre = (a + b + c) / 3;
     tree_->ball_centres.push_back(centre);
     tree_->ball_radii.push_back(
         std::max({(a - centre).norm(), (b - centre).norm(), (c - centre).norm()}));
+  }
+  for (std::size_t from = 0; from < tree_->leaf_order.size(); from += Tree::kRun) {
+    const std::size_t to = std::min(tree_->leaf_order.size(), from + Tree::kRun);
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (std::size_t i = from; i < to; ++i) centre += tree_->ball_centres[i];
+    centre /= static_cast<double>(to - from);
+    double radius = 0.0;
+    for (std::size_t i = from; i < to; ++i) {
+      radius = std::max(radius, (tree_->ball_centres[i] - centre).norm() + tree_->ball_radii[i]);
+    }
+    tree_->run_centres.push_back(centre);
+    tree_->run_radii.push_back(radius);
   }
   for (const int v : PartRepresentatives(mesh)) tree_->part_points.push_back(V.row(v).transpose());
   if (options.gripper_faces.rows() > 0) {
@@ -255,21 +271,26 @@ std::optional<std::pair<SurfacePoint, SurfacePoint>> JawScene::LineContacts(
   const Point3 from = ToCgal(p), to = ToCgal(p + u);
   const Kernel::Line_3 line(from, to);
   // The faces the line meets, as the tree's all_intersections lists them (its leaves in order,
-  // each face's intersection with the line), without walking its boxes: a face whose ball the
-  // line passes wide of, by a margin far above the rounding of the distance, cannot meet it.
+  // each face's intersection with the line), without walking its boxes: a face or a run of faces
+  // whose ball the line passes wide of, by a margin far above the rounding of the distance,
+  // cannot meet it.
   const Eigen::Vector3d along = (ToEigen(to) - p).normalized();
   const double margin = 1e-9 * (size_ + p.lpNorm<Eigen::Infinity>());
+  auto wide_of = [&](const Eigen::Vector3d& centre, double radius) {
+    const Eigen::Vector3d w = centre - p;
+    return (w - w.dot(along) * along).squaredNorm() > (radius + margin) * (radius + margin);
+  };
   const auto intersect = Kernel().intersect_3_object();
   using Hit = AabbTree::Intersection_and_primitive_id<Kernel::Line_3>::Type;
   std::vector<Hit> hits;
-  for (const int f : tree_->leaf_order) {
-    const Eigen::Vector3d w = tree_->ball_centres[static_cast<std::size_t>(f)] - p;
-    if ((w - w.dot(along) * along).norm() >
-        tree_->ball_radii[static_cast<std::size_t>(f)] + margin) {
-      continue;
+  const std::size_t count = tree_->leaf_order.size();
+  for (std::size_t run = 0; run * Tree::kRun < count; ++run) {
+    if (wide_of(tree_->run_centres[run], tree_->run_radii[run])) continue;
+    for (std::size_t i = run * Tree::kRun; i < std::min(count, (run + 1) * Tree::kRun); ++i) {
+      if (wide_of(tree_->ball_centres[i], tree_->ball_radii[i])) continue;
+      const auto face = tree_->triangles.cbegin() + tree_->leaf_order[i];
+      if (auto hit = intersect(line, *face)) hits.emplace_back(std::move(*hit), face);
     }
-    const auto face = tree_->triangles.cbegin() + f;
-    if (auto hit = intersect(line, *face)) hits.emplace_back(std::move(*hit), face);
   }
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   int lo_face = -1, hi_face = -1;
@@ -392,53 +413,68 @@ bool JawScene::FingersCollide(const JawPose& pose) const {
   const auto boxes = GripperBoxes();
   const auto& V = mesh_.vertices();
   const auto& F = mesh_.faces();
-  // The mesh's vertices in the gripper's frame, where each box is axis-aligned.
-  const int num_vertices = static_cast<int>(V.rows());
-  Eigen::Matrix3Xd local(3, num_vertices);
-  for (int v = 0; v < num_vertices; ++v)
-    local.col(v) = R.transpose() * (V.row(v).transpose() - origin);
-  // A margin far above the rounding of the box's corners and of the vertices' frame coordinates
-  // (about 1e-16 of these lengths), so that a vertex classified against the box with it is on
-  // the same side of the box's exact faces (the triangles below) as of the box.
+  // A margin far above the rounding of the box's corners and of points' coordinates in the
+  // gripper's frame (about 1e-16 of these lengths), so that a point classified against the box
+  // with it is on the same side of the box's exact faces (the triangles below) as of the box.
   double extent = size_ + origin.lpNorm<Eigen::Infinity>();
   for (const auto& [lo, hi] : boxes) {
     extent = std::max({extent, lo.lpNorm<Eigen::Infinity>(), hi.lpNorm<Eigen::Infinity>()});
   }
   const double margin = 1e-9 * extent;
-  std::vector<unsigned char> outside(static_cast<std::size_t>(num_vertices));
-  std::vector<char> inside(static_cast<std::size_t>(num_vertices));
+  const std::size_t num_vertices = static_cast<std::size_t>(V.rows());
+  // Per vertex, once asked for in a box: the box's sides it is beyond by more than the margin (a
+  // bit each, 1 << 7 for not yet asked), and whether it is inside by more than the margin.
+  constexpr unsigned char kUnknown = 1 << 7;
+  std::vector<unsigned char> outside(num_vertices);
+  std::vector<char> inside(num_vertices);
   std::vector<int> unsure;
   for (const auto& [lo, hi] : boxes) {
     // A part of the mesh wholly inside the box meets none of its faces.
     for (const Eigen::Vector3d& v : tree_->part_points) {
-      const Eigen::Vector3d p = R.transpose() * (v - origin);
-      if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all()) return true;
+      const Eigen::Vector3d local = R.transpose() * (v - origin);
+      if ((local.array() >= lo.array()).all() && (local.array() <= hi.array()).all()) return true;
     }
-    // Each vertex: the box's sides it is beyond by more than the margin (a bit each), and whether
-    // it is inside by more than the margin.
-    for (int v = 0; v < num_vertices; ++v) {
-      const Eigen::Vector3d p = local.col(v);
-      unsigned char bits = 0;
-      bool in = true;
-      for (int k = 0; k < 3; ++k) {
-        bits |= static_cast<unsigned char>((p[k] < lo[k] - margin) << (2 * k));
-        bits |= static_cast<unsigned char>((p[k] > hi[k] + margin) << (2 * k + 1));
-        in = in && p[k] > lo[k] + margin && p[k] < hi[k] - margin;
+    std::fill(outside.begin(), outside.end(), kUnknown);
+    auto classify = [&](int v) {
+      const std::size_t i = static_cast<std::size_t>(v);
+      if (outside[i] == kUnknown) {
+        const Eigen::Vector3d p = R.transpose() * (V.row(v).transpose() - origin);
+        unsigned char bits = 0;
+        bool in = true;
+        for (int k = 0; k < 3; ++k) {
+          bits |= static_cast<unsigned char>((p[k] < lo[k] - margin) << (2 * k));
+          bits |= static_cast<unsigned char>((p[k] > hi[k] + margin) << (2 * k + 1));
+          in = in && p[k] > lo[k] + margin && p[k] < hi[k] - margin;
+        }
+        outside[i] = bits;
+        inside[i] = in;
       }
-      outside[static_cast<std::size_t>(v)] = bits;
-      inside[static_cast<std::size_t>(v)] = in;
-    }
+      return i;
+    };
     // The exact test below asks whether a face of the mesh meets a face of the box. A face beyond
     // one side of the box, or within it, meets none; a face with a vertex within and one beyond
-    // has an edge through the box's closed surface, so it meets one. The others are asked.
+    // has an edge through the box's closed surface, so it meets one. The others are asked. A run
+    // of faces whose ball is beyond a side or within is settled at once.
     unsure.clear();
-    for (int f = 0; f < F.rows(); ++f) {
-      const std::size_t a = F(f, 0), b = F(f, 1), c = F(f, 2);
-      if ((outside[a] & outside[b] & outside[c]) != 0) continue;
-      const int within = inside[a] + inside[b] + inside[c];
-      if (within == 3) continue;
-      if (within > 0 && (outside[a] | outside[b] | outside[c]) != 0) return true;
-      unsure.push_back(f);
+    const std::size_t count = tree_->leaf_order.size();
+    for (std::size_t run = 0; run * Tree::kRun < count; ++run) {
+      const Eigen::Vector3d centre = R.transpose() * (tree_->run_centres[run] - origin);
+      const double r = tree_->run_radii[run];
+      if ((centre.array() + r < lo.array() - margin).any() ||
+          (centre.array() - r > hi.array() + margin).any() ||
+          ((centre.array() - r > lo.array() + margin).all() &&
+           (centre.array() + r < hi.array() - margin).all())) {
+        continue;
+      }
+      for (std::size_t i = run * Tree::kRun; i < std::min(count, (run + 1) * Tree::kRun); ++i) {
+        const int f = tree_->leaf_order[i];
+        const std::size_t a = classify(F(f, 0)), b = classify(F(f, 1)), c = classify(F(f, 2));
+        if ((outside[a] & outside[b] & outside[c]) != 0) continue;
+        const int within = inside[a] + inside[b] + inside[c];
+        if (within == 3) continue;
+        if (within > 0 && (outside[a] | outside[b] | outside[c]) != 0) return true;
+        unsure.push_back(f);
+      }
     }
     if (unsure.empty()) continue;
     Point3 c[8];
