@@ -72,14 +72,70 @@ struct JawScene::Tree {
   AabbTree tree;
   std::vector<Eigen::Vector3d> part_points;  // a vertex of each connected part
   // The faces in the order the tree's traversals meet them (its leaves from left to right), each
-  // with a ball about its centroid through its farthest corner, held in that order; and a ball
-  // about each run of kRun of them (neighbours in the tree, so near each other).
-  static constexpr int kRun = 16;
+  // with a ball about its centroid through its farthest corner, held in that order.
   std::vector<int> leaf_order;
   std::vector<Eigen::Vector3d> ball_centres;
   std::vector<double> ball_radii;
-  std::vector<Eigen::Vector3d> run_centres;
-  std::vector<double> run_radii;
+  // A hierarchy of balls over that order, split as the tree splits its nodes (the first half of
+  // a node's faces to the left), each ball holding its faces' balls; nodes[0] is the root.
+  struct Ball {
+    Eigen::Vector3d centre;
+    double radius = 0.0;
+    int begin = 0, end = 0;     // its faces, positions in leaf_order
+    int left = -1, right = -1;  // children, none for a leaf
+  };
+  static constexpr int kLeafFaces = 4;
+  std::vector<Ball> nodes;
+
+  int Build(int begin, int end) {
+    const int at = static_cast<int>(nodes.size());
+    nodes.emplace_back();
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int i = begin; i < end; ++i) centre += ball_centres[static_cast<std::size_t>(i)];
+    centre /= static_cast<double>(end - begin);
+    double radius = 0.0;
+    for (int i = begin; i < end; ++i) {
+      const std::size_t f = static_cast<std::size_t>(i);
+      radius = std::max(radius, (ball_centres[f] - centre).norm() + ball_radii[f]);
+    }
+    nodes[static_cast<std::size_t>(at)].centre = centre;
+    nodes[static_cast<std::size_t>(at)].radius = radius;
+    nodes[static_cast<std::size_t>(at)].begin = begin;
+    nodes[static_cast<std::size_t>(at)].end = end;
+    if (end - begin > kLeafFaces) {
+      const int mid = begin + (end - begin) / 2;
+      const int left = Build(begin, mid);
+      const int right = Build(mid, end);
+      nodes[static_cast<std::size_t>(at)].left = left;
+      nodes[static_cast<std::size_t>(at)].right = right;
+    }
+    return at;
+  }
+
+  // Calls face(i) for the positions i in leaf_order, in order, of the faces in no ball for which
+  // skip(centre, radius) holds, until face returns true; returns whether one did.
+  template <typename Skip, typename Face>
+  bool Walk(const Skip& skip, const Face& face) const {
+    int stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Ball& b = nodes[static_cast<std::size_t>(stack[--top])];
+      if (skip(b.centre, b.radius)) continue;
+      if (b.left < 0) {
+        for (int i = b.begin; i < b.end; ++i) {
+          const std::size_t f = static_cast<std::size_t>(i);
+          if (b.end - b.begin > 1 && skip(ball_centres[f], ball_radii[f])) continue;
+          if (face(f)) return true;
+        }
+      } else {
+        TRIGRASP_CHECK(top + 2 <= 64, "the ball hierarchy is balanced");
+        stack[top++] = b.right;
+        stack[top++] = b.left;
+      }
+    }
+    return false;
+  }
 };
 
 // A gripper mesh in the grasp frame: its faces in an AABB tree and a closed surface for the
@@ -199,18 +255,7 @@ JawScene::JawScene(const TriangleMesh& mesh, const JawOptions& options)
     tree_->ball_radii.push_back(
         std::max({(a - centre).norm(), (b - centre).norm(), (c - centre).norm()}));
   }
-  for (std::size_t from = 0; from < tree_->leaf_order.size(); from += Tree::kRun) {
-    const std::size_t to = std::min(tree_->leaf_order.size(), from + Tree::kRun);
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (std::size_t i = from; i < to; ++i) centre += tree_->ball_centres[i];
-    centre /= static_cast<double>(to - from);
-    double radius = 0.0;
-    for (std::size_t i = from; i < to; ++i) {
-      radius = std::max(radius, (tree_->ball_centres[i] - centre).norm() + tree_->ball_radii[i]);
-    }
-    tree_->run_centres.push_back(centre);
-    tree_->run_radii.push_back(radius);
-  }
+  tree_->Build(0, static_cast<int>(tree_->leaf_order.size()));
   for (const int v : PartRepresentatives(mesh)) tree_->part_points.push_back(V.row(v).transpose());
   if (options.gripper_faces.rows() > 0) {
     gripper_ = std::make_unique<Gripper>();
@@ -271,9 +316,9 @@ std::optional<std::pair<SurfacePoint, SurfacePoint>> JawScene::LineContacts(
   const Point3 from = ToCgal(p), to = ToCgal(p + u);
   const Kernel::Line_3 line(from, to);
   // The faces the line meets, as the tree's all_intersections lists them (its leaves in order,
-  // each face's intersection with the line), without walking its boxes: a face or a run of faces
-  // whose ball the line passes wide of, by a margin far above the rounding of the distance,
-  // cannot meet it.
+  // each face's intersection with the line), without its boxes' costly tests: the faces of a
+  // ball the line passes wide of, by a margin far above the rounding of the distance, cannot
+  // meet it.
   const Eigen::Vector3d along = (ToEigen(to) - p).normalized();
   const double margin = 1e-9 * (size_ + p.lpNorm<Eigen::Infinity>());
   auto wide_of = [&](const Eigen::Vector3d& centre, double radius) {
@@ -283,15 +328,11 @@ std::optional<std::pair<SurfacePoint, SurfacePoint>> JawScene::LineContacts(
   const auto intersect = Kernel().intersect_3_object();
   using Hit = AabbTree::Intersection_and_primitive_id<Kernel::Line_3>::Type;
   std::vector<Hit> hits;
-  const std::size_t count = tree_->leaf_order.size();
-  for (std::size_t run = 0; run * Tree::kRun < count; ++run) {
-    if (wide_of(tree_->run_centres[run], tree_->run_radii[run])) continue;
-    for (std::size_t i = run * Tree::kRun; i < std::min(count, (run + 1) * Tree::kRun); ++i) {
-      if (wide_of(tree_->ball_centres[i], tree_->ball_radii[i])) continue;
-      const auto face = tree_->triangles.cbegin() + tree_->leaf_order[i];
-      if (auto hit = intersect(line, *face)) hits.emplace_back(std::move(*hit), face);
-    }
-  }
+  tree_->Walk(wide_of, [&](std::size_t i) {
+    const auto face = tree_->triangles.cbegin() + tree_->leaf_order[i];
+    if (auto hit = intersect(line, *face)) hits.emplace_back(std::move(*hit), face);
+    return false;
+  });
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   int lo_face = -1, hi_face = -1;
   Eigen::Vector3d lo_point, hi_point;
@@ -453,29 +494,27 @@ bool JawScene::FingersCollide(const JawPose& pose) const {
     };
     // The exact test below asks whether a face of the mesh meets a face of the box. A face beyond
     // one side of the box, or within it, meets none; a face with a vertex within and one beyond
-    // has an edge through the box's closed surface, so it meets one. The others are asked. A run
-    // of faces whose ball is beyond a side or within is settled at once.
+    // has an edge through the box's closed surface, so it meets one. The others are asked. The
+    // faces of a ball beyond a side or within are settled at once.
     unsure.clear();
-    const std::size_t count = tree_->leaf_order.size();
-    for (std::size_t run = 0; run * Tree::kRun < count; ++run) {
-      const Eigen::Vector3d centre = R.transpose() * (tree_->run_centres[run] - origin);
-      const double r = tree_->run_radii[run];
-      if ((centre.array() + r < lo.array() - margin).any() ||
-          (centre.array() - r > hi.array() + margin).any() ||
-          ((centre.array() - r > lo.array() + margin).all() &&
-           (centre.array() + r < hi.array() - margin).all())) {
-        continue;
-      }
-      for (std::size_t i = run * Tree::kRun; i < std::min(count, (run + 1) * Tree::kRun); ++i) {
-        const int f = tree_->leaf_order[i];
-        const std::size_t a = classify(F(f, 0)), b = classify(F(f, 1)), c = classify(F(f, 2));
-        if ((outside[a] & outside[b] & outside[c]) != 0) continue;
-        const int within = inside[a] + inside[b] + inside[c];
-        if (within == 3) continue;
-        if (within > 0 && (outside[a] | outside[b] | outside[c]) != 0) return true;
-        unsure.push_back(f);
-      }
-    }
+    auto settled = [&](const Eigen::Vector3d& world, double r) {
+      const Eigen::Vector3d centre = R.transpose() * (world - origin);
+      return (centre.array() + r < lo.array() - margin).any() ||
+             (centre.array() - r > hi.array() + margin).any() ||
+             ((centre.array() - r > lo.array() + margin).all() &&
+              (centre.array() + r < hi.array() - margin).all());
+    };
+    const bool crossing = tree_->Walk(settled, [&](std::size_t i) {
+      const int f = tree_->leaf_order[i];
+      const std::size_t a = classify(F(f, 0)), b = classify(F(f, 1)), c = classify(F(f, 2));
+      if ((outside[a] & outside[b] & outside[c]) != 0) return false;
+      const int within = inside[a] + inside[b] + inside[c];
+      if (within == 3) return false;
+      if (within > 0 && (outside[a] | outside[b] | outside[c]) != 0) return true;
+      unsure.push_back(f);
+      return false;
+    });
+    if (crossing) return true;
     if (unsure.empty()) continue;
     Point3 c[8];
     for (int k = 0; k < 8; ++k) {
