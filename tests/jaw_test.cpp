@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -232,6 +233,97 @@ TEST(Jaw, LineContactsAreTheFirstAndLastHits) {
                    .Pose(Eigen::Vector3d(-0.025, 0, 0), Eigen::Vector3d(0.025, 0, 0))
                    .has_value());
   EXPECT_TRUE(scene.Pose(Eigen::Vector3d(-0.025, 0, 0), Eigen::Vector3d(0.025, 0, 0)).has_value());
+}
+
+// Where the line through p along d crosses the triangle, as the parameter t of p + t d, or none
+// (Moeller-Trumbore without the segment's bounds).
+std::optional<double> LineCrossing(const Eigen::Vector3d& p, const Eigen::Vector3d& d,
+                                   const std::array<Eigen::Vector3d, 3>& v) {
+  const Eigen::Vector3d e1 = v[1] - v[0], e2 = v[2] - v[0];
+  const Eigen::Vector3d h = d.cross(e2);
+  const double a = e1.dot(h);
+  if (std::abs(a) < 1e-18) return std::nullopt;
+  const Eigen::Vector3d s = p - v[0];
+  const double u = s.dot(h) / a;
+  const Eigen::Vector3d q = s.cross(e1);
+  const double w = d.dot(q) / a;
+  if (u < 0 || w < 0 || u + w > 1) return std::nullopt;
+  return e2.dot(q) / a;
+}
+
+// On the paper objects, lines from points inside faces in random directions: the contacts are
+// where the line crosses the surface first and last, as every face crossed says.
+TEST(Jaw, LineContactsAreTheExtremeCrossingsOfAllFaces) {
+  for (const char* name : {"teapot", "joystick", "c_shape", "sphere", "cube"}) {
+    SCOPED_TRACE(name);
+    const TriangleMesh mesh = PaperMesh(name);
+    JawOptions jaw;
+    jaw.max_width = 0.08;
+    const JawScene scene(mesh, jaw);
+    std::srand(11);
+    int crossed = 0;
+    for (int i = 0; i < 300; ++i) {
+      const int f = std::rand() % mesh.num_faces();
+      const auto v = Corners(mesh, f);
+      const double s = 0.1 + 0.8 * std::rand() / RAND_MAX, t = (0.9 - s) * std::rand() / RAND_MAX;
+      const Eigen::Vector3d p = v[0] + s * (v[1] - v[0]) + t * (v[2] - v[0]);
+      const Eigen::Vector3d d = Eigen::Vector3d::Random().normalized();
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (int g = 0; g < mesh.num_faces(); ++g) {
+        if (const auto x = LineCrossing(p, d, Corners(mesh, g))) {
+          lo = std::min(lo, *x);
+          hi = std::max(hi, *x);
+        }
+      }
+      const auto pair = scene.LineContacts(p, d);
+      if (!(hi - lo > 1e-9)) {
+        EXPECT_FALSE(pair.has_value()) << "line " << i;
+        continue;
+      }
+      ++crossed;
+      ASSERT_TRUE(pair.has_value()) << "line " << i;
+      EXPECT_LT((pair->first.Position(mesh) - (p + lo * d)).norm(), 1e-12) << "line " << i;
+      EXPECT_LT((pair->second.Position(mesh) - (p + hi * d)).norm(), 1e-12) << "line " << i;
+    }
+    EXPECT_GT(crossed, 200);
+  }
+}
+
+// On the paper objects, poses near the surface: the fingers and the palm, with their path in,
+// meet the mesh exactly when some triangle meets one of their boxes (the separating-axis test).
+TEST(Jaw, FingersCollideWhenSomeTriangleMeetsABox) {
+  for (const char* name : {"teapot", "joystick", "c_shape", "sphere", "cube"}) {
+    SCOPED_TRACE(name);
+    const TriangleMesh mesh = PaperMesh(name);
+    JawOptions jaw;
+    jaw.max_width = 0.08;
+    const JawScene scene(mesh, jaw);
+    std::srand(5);
+    int colliding = 0, free = 0;
+    for (int i = 0; i < 1000; ++i) {
+      const int fa = std::rand() % mesh.num_faces();
+      const Eigen::Vector3d a = mesh.vertices().row(mesh.faces()(fa, 0)).transpose();
+      const Eigen::Vector3d b = a + 0.04 * Eigen::Vector3d::Random();
+      if ((a - b).norm() < 1e-6) continue;
+      const JawPose pose = scene.PoseAt(a, b, 2 * M_PI * (std::rand() % 360) / 360.0);
+      const Eigen::Matrix3d R = pose.pose.topLeftCorner<3, 3>();
+      const Eigen::Vector3d origin = pose.pose.topRightCorner<3, 1>();
+      bool meets = false;
+      for (const auto& [lo, hi] : scene.GripperBoxes()) {
+        const Eigen::Vector3d centre = (lo + hi) / 2, half = (hi - lo) / 2;
+        for (int f = 0; f < mesh.num_faces() && !meets; ++f) {
+          std::array<Eigen::Vector3d, 3> local;
+          const auto v = Corners(mesh, f);
+          for (int k = 0; k < 3; ++k) local[k] = R.transpose() * (v[k] - origin) - centre;
+          meets = TriangleMeetsBox(local, half);
+        }
+      }
+      EXPECT_EQ(scene.FingersCollide(pose), meets) << "pose " << i;
+      (meets ? colliding : free) += 1;
+    }
+    EXPECT_GT(colliding, 20);
+    EXPECT_GT(free, 20);
+  }
 }
 
 // The palm: behind the fingers, 2 cm behind the contacts (half of the 4 cm finger depth), it meets
