@@ -10,10 +10,10 @@ of q_belief (Q with the estimated normals at the cloud points) and q_true (each 
 the nearest mesh point, with the mesh's normal), next to the triangle walker on the mesh (the
 Table II episodes, shared cache).
 
-Size: one cloud episode at 10,000 points costs about 0.23 s of CPU (sampling, PCL normals, the
-orientation tree and the planner; measured on the teapot and the sphere), so 20 settings x 100
-episodes would take about 4 minutes on 2 cores. Unless --episodes is given, the full run uses
-CLOUD_EPISODES = 40 cloud episodes per object and noise level (about 1.5 minutes on 2 cores);
+Size: one cloud episode at 10,000 points costs about 0.1 s of CPU (sampling, PCL normals, the
+orientation tree and the planner; 0.08 to 0.13 s over the five objects), so 20 settings x 100
+episodes would take under 2 minutes on 2 cores. Unless --episodes is given, the full run uses
+CLOUD_EPISODES = 40 cloud episodes per object and noise level (under a minute on 2 cores);
 --quick uses 3 episodes at 2,000 points. Raw episodes are cached under results/table6/<settings-hash>.jsonl
 (`trigrasp plan-cloud --episodes N --out FILE` resumes them). Writes OUT/table6.md and .csv.
 """
