@@ -1,11 +1,11 @@
 #include "cloud/cloud_normals.h"
 
-#include <flann/flann.hpp>
 #include <pcl/features/normal_3d.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/search/search.h>
+#include <flann/flann.hpp>
 
 #include <algorithm>
 #include <cmath>
