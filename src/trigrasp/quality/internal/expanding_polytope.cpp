@@ -17,7 +17,7 @@ namespace trigrasp::internal {
 namespace {
 
 struct Facet {
-  // User-provided and empty, so that facets.emplace_back() initialises nothing: every field is
+  // User-provided and empty, so that growing the facets initialises nothing: every field is
   // written when a facet is made (Start, Cone).
   Facet() {}
   Wrench normal;           // unit, outward
@@ -53,8 +53,12 @@ struct Workspace {
   std::vector<Wrench> vertices;
   std::vector<Facet> facets;
   std::vector<std::pair<double, int>> heap;  // (offset, facet), nearest on top
+  // The visible facets and the horizon of the latest FindVisible: the first stack_size and
+  // horizon_size entries (the vectors only grow, so that the search writes without a check).
   std::vector<int> stack;
   std::vector<Horizon> horizon;
+  int stack_size = 0;
+  int horizon_size = 0;
   std::vector<char> planar;  // per new facet of a cone: ConeNormal gave a normal
   std::vector<TableSlot> table;
   std::uint32_t table_stamp = 0;
@@ -316,16 +320,22 @@ bool Polytope::AddVertex(int from_facet, const Wrench& point) {
 void Polytope::FindVisible(int from_facet, const Wrench& point, double threshold) {
   const int stamp = ++stamp_;
   Facet* facets = ws_.facets.data();
-  std::vector<int>& stack = ws_.stack;
-  std::vector<Horizon>& horizon = ws_.horizon;
-  stack.clear();
-  horizon.clear();
+  // Each visible facet adds at most 6 horizon ridges, and the facets are at most all visible.
+  const std::size_t bound = ws_.facets.size();
+  if (ws_.stack.size() < bound) ws_.stack.resize(2 * bound);
+  if (ws_.horizon.size() < 6 * bound) ws_.horizon.resize(12 * bound);
+  int* stack = ws_.stack.data();
+  Horizon* horizon = ws_.horizon.data();
   Facet& from = facets[from_facet];
   from.seen = stamp;
   from.visible = true;
   from.height = from.normal.dot(point) - from.offset;
-  stack.push_back(from_facet);
-  for (std::size_t i = 0; i < stack.size(); ++i) {
+  stack[0] = from_facet;
+  int stack_size = 1;
+  int horizon_size = 0;
+  // Whether a facet is visible is a coin toss for the branch predictor: each entry is written
+  // whatever it is, and kept by advancing the count.
+  for (int i = 0; i < stack_size; ++i) {
     const int fi = stack[i];
     for (int j = 0; j < 6; ++j) {
       const int gi = facets[fi].neighbour[j];
@@ -334,25 +344,31 @@ void Polytope::FindVisible(int from_facet, const Wrench& point, double threshold
         g.seen = stamp;
         g.height = g.normal.dot(point) - g.offset;
         g.visible = g.height > threshold;
-        if (g.visible) stack.push_back(gi);
+        stack[stack_size] = gi;
+        stack_size += g.visible;
       }
-      if (!g.visible) horizon.push_back({fi, j, gi});
+      horizon[horizon_size] = {fi, j, gi};
+      horizon_size += !g.visible;
     }
   }
+  ws_.stack_size = stack_size;
+  ws_.horizon_size = horizon_size;
 }
 
 // Replaces the visible facets (ws_.stack) by the cone of `apex` over the horizon. kOpenHorizon
 // leaves the polytope as it was before the call.
 Polytope::ConeEnd Polytope::Cone(int apex) {
   std::vector<Facet>& facets = ws_.facets;
-  if (static_cast<int>(facets.size() + ws_.horizon.size()) > kMaxFacets) {
+  const int made = ws_.horizon_size;
+  const Horizon* horizon = ws_.horizon.data();
+  if (static_cast<int>(facets.size()) + made > kMaxFacets) {
     return ConeFailed("too many polytope facets");
   }
   // Each new ridge through the apex is shared by exactly two new facets: pair them through an
   // open-addressing table keyed by the ridge's other four vertices, filled as the facets are made,
   // with Fibonacci hashing (the top bits of key * 2^64 / phi, which depend on every bit of the
   // key).
-  const std::size_t ridges = 5 * ws_.horizon.size();
+  const std::size_t ridges = 5 * static_cast<std::size_t>(made);
   int bits = 4;
   while ((std::size_t{1} << bits) < 2 * ridges) ++bits;
   const std::size_t size = std::size_t{1} << bits;
@@ -365,12 +381,15 @@ Polytope::ConeEnd Polytope::Cone(int apex) {
   TableSlot* table = ws_.table.data();
   std::size_t pairs = 0;
   const int first_new = static_cast<int>(facets.size());
+  // The new facets, made in place; `linked` of them point their kept facets back at them so far.
+  facets.resize(first_new + made);
+  int linked = 0;
   // Undo: the kept facets point back at the visible ones they were adjacent to, and the new
   // facets go. Nothing else has changed yet (the visible facets die, and the new ones enter the
   // heap, only once the cone is closed).
   const auto undo = [&] {
-    for (int ni = first_new; ni < static_cast<int>(facets.size()); ++ni) {
-      const Horizon& h = ws_.horizon[ni - first_new];
+    for (int ni = first_new; ni < first_new + linked; ++ni) {
+      const Horizon& h = horizon[ni - first_new];
       Facet& g = facets[h.outside];
       const int back = facets[ni].mirror[5];
       g.neighbour[back] = h.visible;
@@ -379,9 +398,10 @@ Polytope::ConeEnd Polytope::Cone(int apex) {
     facets.resize(first_new);
     return ConeEnd::kOpenHorizon;
   };
-  for (const Horizon& h : ws_.horizon) {
-    const int ni = static_cast<int>(facets.size());
-    Facet& n = facets.emplace_back();
+  for (int i = 0; i < made; ++i) {
+    const Horizon& h = horizon[i];
+    const int ni = first_new + i;
+    Facet& n = facets[ni];
     const Facet& f = facets[h.visible];
     // The visible facet's vertices but the one at h.slot (off the ridge), then the apex.
     for (int j = 0; j < 5; ++j) n.vertex[j] = f.vertex[j < h.slot ? j : j + 1];
@@ -398,6 +418,7 @@ Polytope::ConeEnd Polytope::Cone(int apex) {
     g.mirror[back] = 5;
     n.neighbour[5] = h.outside;
     n.mirror[5] = static_cast<std::int8_t>(back);
+    ++linked;
     // The ridge through the apex opposite vertex t is keyed by the other four of the five ridge
     // vertices, 12 bits each (ids < kMaxVertices <= 4096), ascending.
     const std::uint64_t r0 = n.vertex[0], r1 = n.vertex[1], r2 = n.vertex[2], r3 = n.vertex[3],
@@ -426,12 +447,11 @@ Polytope::ConeEnd Polytope::Cone(int apex) {
     }
   }
   if (2 * pairs != ridges) return undo();  // a ridge with one facet
-  for (const int fi : ws_.stack) facets[fi].alive = false;
-  const int made = static_cast<int>(ws_.horizon.size());
+  for (int i = 0; i < ws_.stack_size; ++i) facets[ws_.stack[i]].alive = false;
   std::vector<char>& planar = ws_.planar;
   planar.resize(made);
   for (int i = 0; i < made; ++i) {
-    planar[i] = ConeNormal(first_new + i, ws_.horizon[i].visible, ws_.horizon[i].outside);
+    planar[i] = ConeNormal(first_new + i, horizon[i].visible, horizon[i].outside);
   }
   for (int i = 0; i < made; ++i) {
     const int ni = first_new + i;
