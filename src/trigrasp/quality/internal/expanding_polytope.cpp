@@ -340,15 +340,18 @@ void Polytope::FindVisible(int from_facet, const Wrench& point, double threshold
     for (int j = 0; j < 6; ++j) {
       const int gi = facets[fi].neighbour[j];
       Facet& g = facets[gi];
-      if (g.seen != stamp) {
-        g.seen = stamp;
-        g.height = g.normal.dot(point) - g.offset;
-        g.visible = g.height > threshold;
-        stack[stack_size] = gi;
-        stack_size += g.visible;
-      }
+      // A facet met again keeps its height and flag (the same numbers: the same plane and
+      // point), which is what recomputing them gives too, so they are computed every time.
+      const bool fresh = g.seen != stamp;
+      const double height = g.normal.dot(point) - g.offset;
+      const bool visible = fresh ? height > threshold : g.visible;
+      g.seen = stamp;
+      g.height = fresh ? height : g.height;
+      g.visible = visible;
+      stack[stack_size] = gi;
+      stack_size += fresh & visible;
       horizon[horizon_size] = {fi, j, gi};
-      horizon_size += !g.visible;
+      horizon_size += !visible;
     }
   }
   ws_.stack_size = stack_size;
