@@ -320,10 +320,11 @@ bool Polytope::AddVertex(int from_facet, const Wrench& point) {
 void Polytope::FindVisible(int from_facet, const Wrench& point, double threshold) {
   const int stamp = ++stamp_;
   Facet* facets = ws_.facets.data();
-  // Each visible facet adds at most 6 horizon ridges, and the facets are at most all visible.
+  // At most every facet is visible and each adds at most 6 horizon ridges; the search writes one
+  // entry past each count.
   const std::size_t bound = ws_.facets.size();
-  if (ws_.stack.size() < bound) ws_.stack.resize(2 * bound);
-  if (ws_.horizon.size() < 6 * bound) ws_.horizon.resize(12 * bound);
+  if (ws_.stack.size() <= bound) ws_.stack.resize(2 * bound + 1);
+  if (ws_.horizon.size() <= 6 * bound) ws_.horizon.resize(12 * bound + 1);
   int* stack = ws_.stack.data();
   Horizon* horizon = ws_.horizon.data();
   Facet& from = facets[from_facet];
