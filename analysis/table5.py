@@ -402,7 +402,7 @@ def write(args):
           "(`--polish-effort thorough`): table5.csv.\n"
           % (count, args.seed, args.seed + count - 1,
              "" if count >= 100 else "; fewer than Tables II-IV's 100: a smooth episode takes "
-             "%.0f-%.0f s here" % (min(r["smooth_mean_s"] for r in table),
+             "%.1f-%.1f s here" % (min(r["smooth_mean_s"] for r in table),
                                   max(r["smooth_mean_s"] for r in table)),
              "Danskin's (analytic)" if args.smooth_gradient == "analytic"
              else "central finite-difference", stop_rule_words(table, max_iter), pl.PAPER_R,
