@@ -232,8 +232,9 @@ def startup(r, counts, commands):
 
 def python_quality(r, counts, commands):
     module_dir = os.path.join(r.build, "python")
-    if not any(n.startswith("trigrasp.") and n.endswith(".so") for n in
-               (os.listdir(module_dir) if os.path.isdir(module_dir) else [])):
+    package = os.path.join(module_dir, "trigrasp")
+    if not any(n.startswith("_core.") and n.endswith(".so") for n in
+               (os.listdir(package) if os.path.isdir(package) else [])):
         fail("%s: no Python module built (pybind11 missing?)" % r.rel(module_dir))
     env = {"PYTHONPATH": module_dir}
     argv = [sys.executable, os.path.join(HERE, "bench_python_quality.py"),
