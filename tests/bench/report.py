@@ -511,7 +511,10 @@ def introduction(data):
             load),
         "",
     ]
-    if max(run["load_average_start"] + run["load_average_end"]) > m["cores"]:
+    # The 15-minute (and the start's 5-minute) averages reach back before the run: the load
+    # during it is the 1-minute ones at either end and the 5-minute one at the end.
+    during = [run["load_average_start"][0]] + run["load_average_end"][:2]
+    if max(during) > m["cores"]:
         lines += ["The machine was shared with other work during this run (a load average above "
                   "its %d cores), so its wall times are longer than on an idle machine, and the "
                   "ratios of wall times noisier." % m["cores"], ""]
